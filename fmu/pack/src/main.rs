@@ -1,0 +1,161 @@
+//! `cargo run --release -p railfmu-pack`: builds every FMU's cdylib (release), writes
+//! `target/fmu/<ModelIdentifier>.fmu` for each, prints what it built, then runs the
+//! demo (a car collision) through each packaged archive.
+//!
+//! Options: `--no-build` (use the libraries already in target/release),
+//! `--no-demo`.
+
+use std::fs;
+use std::io::{Read, Write};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use railfmu::host::{collision, Collision, Library, Slave};
+use railfmu::models::{catalogue, FmuEntry};
+use railfmu_model_description::{documentation_html, model_description_xml};
+
+/// The demo scenario: two 100 t cars, the hammer car at 1.5 m/s, 1 ms steps.
+const DEMO_MASS: f64 = 100e3;
+const DEMO_SPEED: f64 = 1.5;
+const DEMO_STEP: f64 = 1e-3;
+
+fn workspace_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..").canonicalize().expect("workspace root exists")
+}
+
+fn target_dir(root: &Path) -> PathBuf {
+    std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| root.join("target"))
+}
+
+fn build(root: &Path, entries: &[FmuEntry]) -> Result<(), String> {
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let mut cmd = Command::new(cargo);
+    cmd.current_dir(root).args(["build", "--release"]);
+    for e in entries {
+        cmd.args(["-p", e.package]);
+    }
+    let st = cmd.status().map_err(|e| format!("cannot run cargo: {e}"))?;
+    st.success().then_some(()).ok_or_else(|| format!("cargo build failed: {st}"))
+}
+
+fn run_demo(lib_path: &Path, e: &FmuEntry) -> Result<Collision, String> {
+    let lib = Library::load(lib_path)?;
+    let mut s = Slave::ready(&lib, "demo", &e.meta.guid(), &[], &[])?;
+    collision(&mut s, DEMO_MASS, DEMO_MASS, DEMO_SPEED, DEMO_STEP, 2.0)
+}
+
+fn example_html(c: &Collision) -> String {
+    format!(
+        "<table><tr><th>quantity</th><th>value</th></tr>\
+<tr><td>cars</td><td>2 x {:.0} t, hammer car at {} m/s, 1 ms communication step</td></tr>\
+<tr><td>peak force |S|</td><td>{:.1} kN</td></tr>\
+<tr><td>maximum coupling compression -q</td><td>{:.1} mm</td></tr>\
+<tr><td>kinetic energy before / after</td><td>{:.2} kJ / {:.2} kJ</td></tr>\
+<tr><td>absorbed energy E_abs</td><td>{:.2} kJ</td></tr>\
+<tr><td>separation speed</td><td>{:.3} m/s after {:.3} s</td></tr></table>",
+        DEMO_MASS * 1e-3,
+        DEMO_SPEED,
+        c.peak_force * 1e-3,
+        c.max_compression * 1e3,
+        c.kinetic_before * 1e-3,
+        c.kinetic_after * 1e-3,
+        c.absorbed * 1e-3,
+        c.separation_speed,
+        c.duration
+    )
+}
+
+fn write_fmu(path: &Path, id: &str, xml: &str, so: &[u8], docs: &str) -> Result<(), String> {
+    use zip::write::SimpleFileOptions;
+    let file = fs::File::create(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut z = zip::ZipWriter::new(file);
+    // Fixed timestamps (the zip crate's default epoch) keep the archive reproducible.
+    let opts = SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
+    let so_opts = opts.unix_permissions(0o755);
+    for (name, data, o) in [
+        ("modelDescription.xml".to_string(), xml.as_bytes(), opts),
+        (format!("binaries/linux64/{id}.so"), so, so_opts),
+        ("documentation/index.html".to_string(), docs.as_bytes(), opts),
+    ] {
+        z.start_file(name, o).map_err(|e| e.to_string())?;
+        z.write_all(data).map_err(|e| e.to_string())?;
+    }
+    z.finish().map_err(|e| e.to_string())?;
+    Ok(())
+}
+
+/// Extracts the binary from a packaged archive, as a host would.
+fn extract_binary(fmu: &Path, id: &str, dir: &Path) -> Result<PathBuf, String> {
+    let f = fs::File::open(fmu).map_err(|e| e.to_string())?;
+    let mut z = zip::ZipArchive::new(f).map_err(|e| e.to_string())?;
+    let mut entry = z.by_name(&format!("binaries/linux64/{id}.so")).map_err(|e| e.to_string())?;
+    let mut bytes = Vec::new();
+    entry.read_to_end(&mut bytes).map_err(|e| e.to_string())?;
+    fs::create_dir_all(dir).map_err(|e| e.to_string())?;
+    let out = dir.join(format!("{id}.so"));
+    fs::write(&out, bytes).map_err(|e| e.to_string())?;
+    Ok(out)
+}
+
+fn main() {
+    if let Err(e) = run() {
+        eprintln!("railfmu-pack: {e}");
+        std::process::exit(1);
+    }
+}
+
+fn run() -> Result<(), String> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let root = workspace_root();
+    let target = target_dir(&root);
+    let entries = catalogue();
+    for e in &entries {
+        e.meta.self_check()?;
+    }
+    if !args.iter().any(|a| a == "--no-build") {
+        build(&root, &entries)?;
+    }
+    let out_dir = target.join("fmu");
+    fs::create_dir_all(&out_dir).map_err(|e| e.to_string())?;
+    println!("\n{:<20} {:>9} {:>5} {:<40}", "FMU", "size", "vars", "GUID");
+    let mut built = Vec::new();
+    for e in &entries {
+        let id = e.meta.model_identifier;
+        let so_path = target.join("release").join(format!("lib{id}.so"));
+        let so = fs::read(&so_path).map_err(|err| format!("{}: {err} (was it built?)", so_path.display()))?;
+        let example = run_demo(&so_path, e).map_err(|err| format!("{id}: worked example failed: {err}"))?;
+        let xml = model_description_xml(e.meta);
+        let docs = documentation_html(e.meta, &example_html(&example));
+        let fmu_path = out_dir.join(format!("{id}.fmu"));
+        write_fmu(&fmu_path, id, &xml, &so, &docs)?;
+        let size = fs::metadata(&fmu_path).map_err(|e| e.to_string())?.len();
+        println!("{:<20} {:>6} kB {:>5} {:<40}", id, size / 1024, e.meta.variables.len(), e.meta.guid());
+        built.push(fmu_path);
+    }
+    println!("written to {}", out_dir.display());
+    if args.iter().any(|a| a == "--no-demo") {
+        return Ok(());
+    }
+    println!(
+        "\nDemo: two {:.0} t cars, the hammer car at {} m/s, through each packaged FMU (binary extracted from the .fmu):",
+        DEMO_MASS * 1e-3,
+        DEMO_SPEED
+    );
+    println!("{:<20} {:>12} {:>14} {:>10} {:>10} {:>12}", "FMU", "peak |S| kN", "max -q mm", "KE0 kJ", "E_abs kJ", "v_sep m/s");
+    let tmp = std::env::temp_dir().join(format!("railfmu-demo-{}", std::process::id()));
+    for (e, fmu) in entries.iter().zip(&built) {
+        let so = extract_binary(fmu, e.meta.model_identifier, &tmp)?;
+        let c = run_demo(&so, e)?;
+        println!(
+            "{:<20} {:>12.1} {:>14.1} {:>10.2} {:>10.2} {:>12.3}",
+            e.meta.model_identifier,
+            c.peak_force * 1e-3,
+            c.max_compression * 1e3,
+            c.kinetic_before * 1e-3,
+            c.absorbed * 1e-3,
+            c.separation_speed
+        );
+    }
+    let _ = fs::remove_dir_all(&tmp);
+    Ok(())
+}

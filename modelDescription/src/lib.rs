@@ -1,0 +1,9 @@
+//! Generates `modelDescription.xml` (quick-xml) and `documentation/index.html` from the
+//! same [`ModelMeta`] that the binary serves, so the two cannot drift: the GUID the
+//! binary checks at `fmi2Instantiate` is computed from that metadata too.
+
+mod docs;
+mod xml;
+
+pub use docs::documentation_html;
+pub use xml::model_description_xml;

@@ -1,0 +1,75 @@
+//! The one coupling interface of every one-dimensional railfmu FMU.
+//!
+//! A coupling FMU sits between body 1 and body 2 along one axis:
+//! * input `q = x1 − x2` [m]: relative displacement (positive = extension, tension);
+//! * input `v = dq/dt` [m/s]: relative velocity; within a communication step the
+//!   FMU moves `q` as `q + v·τ`, so set both at every communication point;
+//! * output `S` [N]: the coupling force, positive in tension. It acts as `−S` on
+//!   body 1 and `+S` on body 2, so the power into the element is `S·v`;
+//! * outputs `W` (work done on the element, `∫S·v dt`), `E_abs` (energy dissipated
+//!   in it), `P_diss` (dissipated power) and `E_stored` (elastic energy it still holds),
+//!   so that `W = E_abs + E_stored` at every instant.
+//!
+//! These seven variables have the same names, value references (0-6), units and
+//! meaning in every FMU of the project, so a host swaps one gear for another without
+//! rewiring. Model-specific variables follow from value reference 7 on.
+
+use crate::fmi::meta::{Causality, VarType, Variable};
+
+/// Value references of the common interface.
+pub const Q: usize = 0;
+pub const V: usize = 1;
+pub const S: usize = 2;
+pub const W: usize = 3;
+pub const E_ABS: usize = 4;
+pub const P_DISS: usize = 5;
+pub const E_STORED: usize = 6;
+/// First value reference free for model-specific variables.
+pub const FIRST_MODEL_VR: usize = 7;
+
+const fn input(name: &'static str, unit: &'static str, display: &'static str, rate: Option<&'static str>, description: &'static str) -> Variable {
+    Variable {
+        name,
+        ty: VarType::Real,
+        causality: Causality::Input,
+        start: 0.0,
+        min: None,
+        max: None,
+        unit,
+        display_unit: display,
+        description,
+        rate,
+        feedthrough: false,
+    }
+}
+
+/// The common variables, in value-reference order; a model's table starts with them.
+pub const INTERFACE: [Variable; 7] = [
+    input("q", "m", "mm", Some("v"), "Relative displacement q = x1 - x2 of the coupled bodies (positive = extension/tension, negative = compression)"),
+    input("v", "m/s", "", None, "Relative velocity v = dq/dt = v1 - v2; within a step q moves as q + v*tau"),
+    Variable::output("S", "N", "kN", None, true, "Coupling force, positive in tension: acts as -S on body 1 and +S on body 2; power into the element is S*v"),
+    Variable::output("W", "J", "kJ", None, true, "Work done on the coupling by the bodies, integral of S*v dt"),
+    Variable::output("E_abs", "J", "kJ", Some(0.0), true, "Energy absorbed (dissipated) in the coupling since the start"),
+    Variable::output("P_diss", "W", "kW", Some(0.0), true, "Dissipated power at the end of the last step"),
+    Variable::output("E_stored", "J", "kJ", Some(0.0), true, "Elastic energy still stored in the coupling (W = E_abs + E_stored)"),
+];
+
+/// Writes the common outputs.
+pub fn write_interface(values: &mut [f64], force: f64, work: f64, absorbed: f64, power: f64, stored: f64) {
+    values[S] = force;
+    values[W] = work;
+    values[E_ABS] = absorbed;
+    values[P_DISS] = power;
+    values[E_STORED] = stored;
+}
+
+/// The interface as an HTML fragment for every FMU's documentation page.
+pub const INTERFACE_HTML: &str = "<p>Body 1 and body 2 are coupled along one axis. Inputs: \
+<code>q = x1 - x2</code> [m] (positive = extension/tension) and <code>v = dq/dt</code> [m/s]; within a \
+communication step the FMU moves <code>q</code> as <code>q + v&middot;&tau;</code>, so the host sets both at every \
+communication point. Output <code>S</code> [N] is positive in tension and acts as <code>-S</code> on body 1 and \
+<code>+S</code> on body 2: the power into the element is <code>S&middot;v</code>. Draft gears act alike in tension \
+and compression, <code>S(-q) = -S(q)</code>. Energy outputs: <code>W = &int;S&middot;v dt</code> (work done on the \
+element), <code>E_abs</code> (dissipated), <code>E_stored</code> (elastic), with <code>W = E_abs + E_stored</code>, and \
+<code>P_diss</code> (dissipated power). These seven variables have value references 0-6 and the same names, units and \
+meaning in every railfmu FMU.</p>";

@@ -1,0 +1,339 @@
+//! Static description of a model: the single source from which both the binary's
+//! value-reference table and the generated `modelDescription.xml` are made.
+//!
+//! Value references are the positions of the variables in [`ModelMeta::variables`];
+//! the instance keeps every variable's value in one `Vec<f64>` indexed by them.
+
+use crate::hash::fnv1a_128;
+
+/// FMI 2.0 base type of a variable.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum VarType {
+    Real,
+    Integer,
+}
+
+/// FMI 2.0 causality (the subset our coupling models use).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Causality {
+    /// Fixed parameter: set before initialization, validated at `fmi2ExitInitializationMode`.
+    Parameter,
+    Input,
+    Output,
+}
+
+impl Causality {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Causality::Parameter => "parameter",
+            Causality::Input => "input",
+            Causality::Output => "output",
+        }
+    }
+}
+
+/// One model variable. All physical values are SI; `display_unit` names the monograph's unit.
+#[derive(Clone, Copy, Debug)]
+pub struct Variable {
+    pub name: &'static str,
+    pub ty: VarType,
+    pub causality: Causality,
+    /// Start value (parameters, inputs) or the value reported before the first step (outputs).
+    pub start: f64,
+    pub min: Option<f64>,
+    pub max: Option<f64>,
+    /// Name of a unit in [`UNITS`] ("" for dimensionless and Integer variables).
+    pub unit: &'static str,
+    pub display_unit: &'static str,
+    pub description: &'static str,
+    /// For an input displacement: the name of the input that is its rate. Within a
+    /// communication step the layer moves such inputs as `q(t+τ) = q + v·τ`.
+    pub rate: Option<&'static str>,
+    /// For outputs: whether the value depends on the inputs at the same instant
+    /// (direct feedthrough), which is what `<ModelStructure>` declares.
+    pub feedthrough: bool,
+}
+
+impl Variable {
+    /// A Real parameter with its physical bounds.
+    pub const fn parameter(
+        name: &'static str,
+        start: f64,
+        min: f64,
+        max: f64,
+        unit: &'static str,
+        display_unit: &'static str,
+        description: &'static str,
+    ) -> Self {
+        Variable {
+            name,
+            ty: VarType::Real,
+            causality: Causality::Parameter,
+            start,
+            min: Some(min),
+            max: Some(max),
+            unit,
+            display_unit,
+            description,
+            rate: None,
+            feedthrough: false,
+        }
+    }
+
+    /// An Integer parameter with bounds.
+    pub const fn integer_parameter(name: &'static str, start: i32, min: i32, max: i32, description: &'static str) -> Self {
+        Variable {
+            name,
+            ty: VarType::Integer,
+            causality: Causality::Parameter,
+            start: start as f64,
+            min: Some(min as f64),
+            max: Some(max as f64),
+            unit: "",
+            display_unit: "",
+            description,
+            rate: None,
+            feedthrough: false,
+        }
+    }
+
+    /// A Real output; `feedthrough` says whether it follows the inputs at the same instant.
+    pub const fn output(
+        name: &'static str,
+        unit: &'static str,
+        display_unit: &'static str,
+        min: Option<f64>,
+        feedthrough: bool,
+        description: &'static str,
+    ) -> Self {
+        Variable {
+            name,
+            ty: VarType::Real,
+            causality: Causality::Output,
+            start: 0.0,
+            min,
+            max: None,
+            unit,
+            display_unit,
+            description,
+            rate: None,
+            feedthrough,
+        }
+    }
+
+    /// An Integer output (discrete state such as a branch code) with its range.
+    pub const fn integer_output(name: &'static str, min: i32, max: i32, description: &'static str) -> Self {
+        Variable {
+            name,
+            ty: VarType::Integer,
+            causality: Causality::Output,
+            start: 0.0,
+            min: Some(min as f64),
+            max: Some(max as f64),
+            unit: "",
+            display_unit: "",
+            description,
+            rate: None,
+            feedthrough: true,
+        }
+    }
+
+    /// Check a value for this variable against its type and bounds; the message names both.
+    pub fn check(&self, value: f64) -> Result<(), String> {
+        if !value.is_finite() {
+            return Err(format!("{} = {} is not a finite number", self.name, value));
+        }
+        if self.ty == VarType::Integer && value.fract() != 0.0 {
+            return Err(format!("{} = {} is not an integer", self.name, value));
+        }
+        let below = self.min.is_some_and(|m| value < m);
+        let above = self.max.is_some_and(|m| value > m);
+        if below || above {
+            return Err(format!(
+                "{} = {} {} is outside the allowed range [{}, {}]",
+                self.name,
+                value,
+                self.unit,
+                self.min.map_or("-inf".to_string(), |m| m.to_string()),
+                self.max.map_or("inf".to_string(), |m| m.to_string()),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// A display unit: `display = factor·value + offset` (FMI 2.0 convention).
+#[derive(Clone, Copy, Debug)]
+pub struct DisplayUnit {
+    pub name: &'static str,
+    pub factor: f64,
+    pub offset: f64,
+}
+
+/// An SI unit with its base-unit exponents (kg, m, s, K) and the monograph's display units.
+#[derive(Clone, Copy, Debug)]
+pub struct Unit {
+    pub name: &'static str,
+    pub kg: i32,
+    pub m: i32,
+    pub s: i32,
+    pub k: i32,
+    pub display: &'static [DisplayUnit],
+}
+
+const fn du(name: &'static str, factor: f64) -> DisplayUnit {
+    DisplayUnit { name, factor, offset: 0.0 }
+}
+
+/// Every unit any railfmu model may use. Conversions to the monograph's units live here
+/// and nowhere else.
+pub const UNITS: &[Unit] = &[
+    Unit { name: "m", kg: 0, m: 1, s: 0, k: 0, display: &[du("mm", 1e3)] },
+    Unit { name: "m/s", kg: 0, m: 1, s: -1, k: 0, display: &[du("km/h", 3.6)] },
+    Unit { name: "N", kg: 1, m: 1, s: -2, k: 0, display: &[du("kN", 1e-3), du("MN", 1e-6)] },
+    Unit { name: "N/m", kg: 1, m: 0, s: -2, k: 0, display: &[du("kN/mm", 1e-6), du("MN/m", 1e-6)] },
+    Unit { name: "N.s/m", kg: 1, m: 0, s: -1, k: 0, display: &[du("kN.s/m", 1e-3)] },
+    Unit { name: "J", kg: 1, m: 2, s: -2, k: 0, display: &[du("kJ", 1e-3), du("MJ", 1e-6)] },
+    Unit { name: "W", kg: 1, m: 2, s: -3, k: 0, display: &[du("kW", 1e-3)] },
+    Unit { name: "J/K", kg: 1, m: 2, s: -2, k: -1, display: &[du("kJ/K", 1e-3)] },
+    Unit { name: "W/K", kg: 1, m: 2, s: -3, k: -1, display: &[] },
+    Unit {
+        name: "K",
+        kg: 0,
+        m: 0,
+        s: 0,
+        k: 1,
+        display: &[DisplayUnit { name: "degC", factor: 1.0, offset: -273.15 }],
+    },
+    Unit { name: "Pa", kg: 1, m: -1, s: -2, k: 0, display: &[du("MPa", 1e-6), du("bar", 1e-5)] },
+    Unit { name: "s", kg: 0, m: 0, s: 1, k: 0, display: &[du("ms", 1e3)] },
+];
+
+/// Looks a unit up by name.
+pub fn unit(name: &str) -> Option<&'static Unit> {
+    UNITS.iter().find(|u| u.name == name)
+}
+
+/// A log category declared in `<LogCategories>`.
+#[derive(Clone, Copy, Debug)]
+pub struct LogCategory {
+    pub name: &'static str,
+    pub description: &'static str,
+}
+
+/// The categories every railfmu FMU declares and honours.
+pub const LOG_CATEGORIES: &[LogCategory] = &[
+    LogCategory { name: "logStatusError", description: "Errors: bad parameters, bad inputs, illegal calls" },
+    LogCategory { name: "logStatusWarning", description: "Warnings: values accepted but unusual" },
+    LogCategory { name: "logEvents", description: "Branch changes of the hysteresis (loading, unloading, stuck, closed)" },
+    LogCategory { name: "logCalls", description: "Every FMI function call (verbose)" },
+];
+
+/// Documentation that goes into `documentation/index.html`.
+#[derive(Clone, Copy, Debug)]
+pub struct ModelDocs {
+    /// One paragraph: what the model is.
+    pub summary: &'static str,
+    /// Monograph chapter and lines.
+    pub source: &'static str,
+    /// The equations implemented, each with what the code does with it (HTML allowed).
+    pub equations: &'static [(&'static str, &'static str)],
+    /// How every default parameter was derived (HTML allowed).
+    pub defaults: &'static str,
+    /// A worked example (HTML allowed).
+    pub example: &'static str,
+}
+
+/// Everything that describes one FMU.
+#[derive(Clone, Copy, Debug)]
+pub struct ModelMeta {
+    pub model_identifier: &'static str,
+    pub model_name: &'static str,
+    pub description: &'static str,
+    pub variables: &'static [Variable],
+    /// Default experiment: stop time and communication step size [s].
+    pub default_stop_time: f64,
+    pub default_step_size: f64,
+    pub docs: ModelDocs,
+}
+
+/// Version of the generator and of the FMI layer; part of the GUID.
+pub const GENERATOR: &str = concat!("railfmu ", env!("CARGO_PKG_VERSION"));
+
+impl ModelMeta {
+    /// Value reference of a variable by name.
+    pub fn vr(&self, name: &str) -> Option<u32> {
+        self.variables.iter().position(|v| v.name == name).map(|i| i as u32)
+    }
+
+    pub fn variable(&self, vr: u32) -> Option<&'static Variable> {
+        self.variables.get(vr as usize)
+    }
+
+    /// Value references of the inputs, in declaration order.
+    pub fn inputs(&self) -> impl Iterator<Item = usize> + '_ {
+        self.variables.iter().enumerate().filter(|(_, v)| v.causality == Causality::Input).map(|(i, _)| i)
+    }
+
+    /// Deterministic GUID derived from everything the description says: the same
+    /// metadata always gives the same GUID, any change gives another one.
+    pub fn guid(&self) -> String {
+        let mut text = format!(
+            "{}|{}|{}|{}|{}|{}\n",
+            GENERATOR,
+            self.model_identifier,
+            self.model_name,
+            self.description,
+            self.default_stop_time,
+            self.default_step_size
+        );
+        for v in self.variables {
+            text.push_str(&format!(
+                "{}|{:?}|{:?}|{:e}|{:?}|{:?}|{}|{}|{}|{:?}|{}\n",
+                v.name,
+                v.ty,
+                v.causality,
+                v.start,
+                v.min,
+                v.max,
+                v.unit,
+                v.display_unit,
+                v.description,
+                v.rate,
+                v.feedthrough
+            ));
+        }
+        let h = fnv1a_128(text.as_bytes()).to_be_bytes();
+        let hex: String = h.iter().map(|b| format!("{b:02x}")).collect();
+        format!("{{{}-{}-{}-{}-{}}}", &hex[0..8], &hex[8..12], &hex[12..16], &hex[16..20], &hex[20..32])
+    }
+
+    /// Checks the table itself: unique names, known units, start values within bounds,
+    /// rate inputs that exist. Run by tests and by the packer before writing anything.
+    pub fn self_check(&self) -> Result<(), String> {
+        for (i, v) in self.variables.iter().enumerate() {
+            if self.variables[..i].iter().any(|w| w.name == v.name) {
+                return Err(format!("{}: variable name {} used twice", self.model_identifier, v.name));
+            }
+            if !v.unit.is_empty() {
+                let u = unit(v.unit).ok_or_else(|| format!("{}: unknown unit {}", v.name, v.unit))?;
+                if !v.display_unit.is_empty() && !u.display.iter().any(|d| d.name == v.display_unit) {
+                    return Err(format!("{}: display unit {} is not defined for {}", v.name, v.display_unit, v.unit));
+                }
+            }
+            if v.causality != Causality::Output {
+                v.check(v.start).map_err(|e| format!("{}: start value: {e}", self.model_identifier))?;
+            }
+            if let Some(r) = v.rate {
+                let rv = self.vr(r).and_then(|i| self.variable(i));
+                if !rv.is_some_and(|rv| rv.causality == Causality::Input) {
+                    return Err(format!("{}: rate {} of {} is not an input", self.model_identifier, r, v.name));
+                }
+            }
+            if v.description.is_empty() {
+                return Err(format!("{}: {} has no description", self.model_identifier, v.name));
+            }
+        }
+        Ok(())
+    }
+}

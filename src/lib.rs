@@ -1,0 +1,16 @@
+//! railfmu: railway shock absorbers, oscillation dampers and draft gears as FMI 2.0
+//! Co-Simulation units (Manashkin, Myamlin, Prikhodko, 2007).
+//!
+//! * [`models`]: the physics, plain Rust, one module per model family;
+//! * [`coupling`]: the one interface (q, v, S, …) shared by all coupling FMUs;
+//! * [`fmi`]: the generic FMI 2.0 CS layer that turns any model into the C ABI;
+//! * [`host`]: a minimal FMI 2.0 importer (libloading) for tests, demo and bench.
+
+pub mod coupling;
+pub mod fmi;
+pub mod hash;
+pub mod host;
+pub mod models;
+pub mod thermal;
+
+pub use fmi_sys;

@@ -1,0 +1,208 @@
+//! `FrictionDraftGear` FMU: the metadata table and the glue between the value table
+//! and [`physics::Coupling`].
+
+pub mod physics;
+
+use crate::coupling::{self, INTERFACE};
+use crate::fmi::meta::{ModelDocs, ModelMeta, Variable};
+use crate::fmi::CouplingModel;
+use crate::thermal::ThermalParams;
+use physics::{Coupling, CouplingParams, GearLaw};
+
+// Model-specific value references (after the common interface 0..=6).
+pub const T_HOUSING: usize = 7;
+pub const Q_AMBIENT: usize = 8;
+pub const X_GEAR: usize = 9;
+pub const Q_K: usize = 10;
+pub const BRANCH: usize = 11;
+pub const S_0L: usize = 12;
+pub const K_GEAR: usize = 13;
+pub const ETA: usize = 14;
+pub const STROKE: usize = 15;
+pub const K_B: usize = 16;
+pub const K_K: usize = 17;
+pub const BETA_K: usize = 18;
+pub const GAP: usize = 19;
+pub const N_GEARS: usize = 20;
+pub const C_HOUSING: usize = 21;
+pub const G_HOUSING: usize = 22;
+pub const T_AMBIENT: usize = 23;
+pub const T_START: usize = 24;
+pub const H_MAX: usize = 25;
+
+/// Sh-2-V run-in defaults (derivation in [`DEFAULTS_DOC`]).
+pub const SH2V_STROKE: f64 = 0.090;
+pub const SH2V_S0: f64 = 100e3;
+/// Run-in energy capacity 60 kJ reached at closure, below 2 MN: Δ·(S_0l + S_l(Δ))/2 = 60 kJ.
+pub const SH2V_CAPACITY: f64 = 60e3;
+pub const SH2V_K: f64 = (2.0 * SH2V_CAPACITY / SH2V_STROKE - 2.0 * SH2V_S0) / SH2V_STROKE;
+
+const VARIABLES: [Variable; 26] = [
+    INTERFACE[0],
+    INTERFACE[1],
+    INTERFACE[2],
+    INTERFACE[3],
+    INTERFACE[4],
+    INTERFACE[5],
+    INTERFACE[6],
+    Variable::output("T_housing", "K", "degC", Some(0.0), true, "Lumped housing temperature of each gear, heated by its friction work"),
+    Variable::output("Q_ambient", "J", "kJ", None, true, "Heat given off by all gear housings to ambient since the start"),
+    Variable::output("x_gear", "m", "mm", Some(0.0), true, "Compression of each gear (0 ... stroke), same in tension and compression"),
+    Variable::output("q_k", "m", "mm", None, true, "Deformation of the structure element k (car structure and fixtures), signed like q"),
+    Variable::integer_output("branch", 0, 4, "Branch of the characteristic: 0 gap/unloaded, 1 loading, 2 unloading, 3 stuck (dead zone, slope k_b), 4 closed"),
+    Variable::parameter("S_0l", SH2V_S0, 0.0, 1e8, "N", "kN", "Initial force S_0l of the loading branch S_l = S_0l + k_gear*x (2.7)"),
+    Variable::parameter("k_gear", SH2V_K, 0.0, 1e12, "N/m", "MN/m", "Loading stiffness k of one gear alone; with element k in series the loading slope is (2.8)"),
+    Variable::parameter("eta", 0.8, 0.0, 0.999, "", "", "Irreversible energy absorption coefficient eta (2.5): unloading branch S_u = (1-eta)*S_l (2.6)"),
+    Variable::parameter("stroke", SH2V_STROKE, 0.0, 1.0, "m", "mm", "Stroke Delta of one gear: full closure beyond it"),
+    Variable::parameter("k_b", 2.0e9, 0.0, 1e13, "N/m", "MN/m", "Transition stiffness k_b of the stuck branch between loading and unloading (2.2); must exceed k_gear"),
+    Variable::parameter("k_k", 1.0e8, 0.0, 1e13, "N/m", "MN/m", "Stiffness k_k of the structure element k in series (I.4)-(I.5)"),
+    Variable::parameter("beta_k", 5.0e4, 0.0, 1e9, "N.s/m", "kN.s/m", "Viscous coefficient beta_k of the structure element k (I.5)"),
+    Variable::parameter("gap", 0.0, 0.0, 0.5, "m", "mm", "Total coupler slack delta: no force while |q| <= delta/2 (I.2)-(I.3), symmetric"),
+    Variable::integer_parameter("n_gears", 2, 1, 8, "Number a of identical gears in series: 1 car against a rigid stop, 2 two cars each with its gear (I.2)"),
+    Variable::parameter("C_housing", 6.0e4, 0.0, 1e9, "J/K", "kJ/K", "Heat capacity of one gear housing (about 130 kg of steel)"),
+    Variable::parameter("G_housing", 8.0, 0.0, 1e7, "W/K", "", "Heat-transfer conductance from one gear housing to ambient"),
+    Variable::parameter("T_ambient", 293.15, 150.0, 500.0, "K", "degC", "Ambient temperature"),
+    Variable::parameter("T_start", 293.15, 150.0, 1000.0, "K", "degC", "Housing temperature at the start"),
+    Variable::parameter("h_max", 1e-5, 1e-7, 1e-2, "s", "ms", "Largest internal sub-step; communication steps are split into equal sub-steps no longer than this"),
+];
+
+pub const DEFAULTS_DOC: &str = "<ul>\
+<li><b>stroke</b> = 90 mm: Sh-2-V maximum working stroke (monograph line 351).</li>\
+<li><b>S_0l</b> = 100 kN: the monograph gives no Sh-2-V figure; chosen next to the 115-120 kN initial forces it states for the friction part of TsNII-N6 (line 377) and for R-2P.</li>\
+<li><b>k_gear</b> = 12.59 MN/m: run-in energy capacity 60 kJ at 2 MN (line 351), read as the area under the loading line up to 2 MN (10.1, line 2688). A linear gear whose line ended at 2 MN at 90 mm would hold at most 90 mm x 2 MN / 2 = 90 kJ minus the initial-force part and could not reach 60 kJ with S_0l &gt;= 0 and closure at 2 MN, so the run-in gear closes below 2 MN and 2 MN is reached on the closure branch: 0.09 m x (S_0l + S_l(stroke))/2 = 60 kJ gives S_l(stroke) = 1.233 MN and k_gear = (1.233 - 0.1) MN / 0.09 m.</li>\
+<li><b>eta</b> = 0.8: 75-90 % of the impact energy becomes heat in hexagon friction gears (line 345); TsNII-N6 has 0.70-0.75 (line 392).</li>\
+<li><b>k_b</b> = 2 GN/m: not given; stiff enough that the stuck reversal changes the loop area by 0.5 % (loop area / loading work = 0.796 against eta = 0.8).</li>\
+<li><b>k_k</b> = 100 MN/m, <b>beta_k</b> = 50 kN s/m: structure of a freight car (centre sill, coupler, fixtures); beta_k is about 1 % of critical damping of 50 t on k_k. The monograph gives neither value.</li>\
+<li><b>gap</b> = 0, <b>n_gears</b> = 2: two cars in contact, each with its gear (collision test set-up).</li>\
+<li><b>C_housing</b> = 60 kJ/K: about 130 kg of steel (c = 460 J/(kg K)) for a gear of 230x318x568 mm; <b>G_housing</b> = 8 W/K: natural convection of about 10 W/(m2 K) over the housing's 0.77 m2.</li>\
+<li><b>h_max</b> = 10 us: one sub-step grid for every host step of 10 us or more.</li>\
+</ul>";
+
+const DOCS: ModelDocs = ModelDocs {
+    summary: "Friction draft gear coupling between two railway vehicles: the elasto-friction hysteresis of chapter 2 \
+(loading, unloading and stuck branches, full closure), a number of identical gears in series with the \
+coupler slack and the structure element k (Introduction), absorbed energy and a lumped housing temperature. \
+Default parameters describe a run-in Sh-2-V gear.",
+    source: "Manashkin, Myamlin, Prikhodko, Oscillation Dampers and Shock Absorbers in Railway Vehicles (2007): \
+chapter 2 (lines 903-1039) and the Introduction (lines 55-120); Sh-2-V data from chapter 1 (line 351).",
+    equations: &[
+        ("(I.1)-(I.3)", "Coupling of <i>a</i> identical gears, the slack delta and element k in series: q_f = a*x + q_k beyond the free play |q| &lt;= delta/2."),
+        ("(I.5)", "Element k: S = k_k*q_k + beta_k*dq_k/dt, integrated by backward Euler over each sub-step."),
+        ("(2.1)-(2.2)", "Hysteresis with loading, unloading, stuck (slope k_b) and closure branches, held as a state (wedge slip position) rather than a velocity-sign switch."),
+        ("(2.3)-(2.5)", "Energy capacity A, absorbed work A_abs and eta; the outputs W, E_abs and E_stored satisfy W = E_abs + E_stored."),
+        ("(2.6)-(2.7)", "Linear loading branch S_l = S_0l + k_gear*x and unloading branch S_u = (1-eta)*S_l."),
+        ("(2.8)", "Loading slope of the integrated element 1/(a/k_gear + 1/k_k): a consequence of the exact series solution, checked by the tests."),
+        ("(2.11)", "Series condition S_l(q_f - q_k) = k_k*q_k solved exactly at every sub-step (piecewise-linear intersection), so the step bound (2.15) of the incremental form (2.12)-(2.14) does not apply."),
+    ],
+    defaults: DEFAULTS_DOC,
+    example: "Two 100 t cars, each with a Sh-2-V gear (n_gears = 2), the hammer car at 1.5 m/s: the host sets q = x1 - x2 \
+and v = v1 - v2 at every step, reads S, and applies -S to car 1 and +S to car 2. With the defaults the force peaks \
+and the table below, computed by the packer through this model with its default parameters, gives the peak force, \
+the maximum gear compression, the absorbed energy and the separation speed.",
+};
+
+pub static META: ModelMeta = ModelMeta {
+    model_identifier: "FrictionDraftGear",
+    model_name: "railfmu.FrictionDraftGear",
+    description: "Friction draft gear coupling (monograph ch. 2): elasto-friction hysteresis, closure, gears in series, slack, structure element k, housing temperature",
+    variables: &VARIABLES,
+    default_stop_time: 1.0,
+    default_step_size: 1e-3,
+    docs: DOCS,
+};
+
+fn positive(name: &str, value: f64, unit: &str) -> Result<(), String> {
+    if value > 0.0 {
+        Ok(())
+    } else {
+        Err(format!("{name} = {value} {unit}: must be > 0"))
+    }
+}
+
+/// The FMU model: parameters, the coupling state, and the sub-step bound.
+#[derive(Clone, Debug)]
+pub struct FrictionDraftGear {
+    coupling: Coupling,
+    h_max: f64,
+    /// Branch last reported through `logEvents`.
+    reported: physics::Branch,
+}
+
+impl FrictionDraftGear {
+    /// Reads and validates the parameters from a value table.
+    pub fn params(values: &[f64]) -> Result<CouplingParams, String> {
+        positive("stroke", values[STROKE], "m")?;
+        positive("k_gear", values[K_GEAR], "N/m")?;
+        positive("k_k", values[K_K], "N/m")?;
+        positive("C_housing", values[C_HOUSING], "J/K")?;
+        if !(values[ETA] >= 0.0 && values[ETA] < 1.0) {
+            return Err(format!("eta = {}: must be in [0, 1)", values[ETA]));
+        }
+        if values[K_B] <= values[K_GEAR] {
+            return Err(format!(
+                "k_b = {} N/m: must exceed k_gear = {} N/m (the stuck branch is steeper than the loading branch)",
+                values[K_B], values[K_GEAR]
+            ));
+        }
+        Ok(CouplingParams {
+            gear: GearLaw { s0: values[S_0L], k: values[K_GEAR], eta: values[ETA], stroke: values[STROKE], k_b: values[K_B] },
+            k_k: values[K_K],
+            beta_k: values[BETA_K],
+            gap: values[GAP],
+            n_gears: values[N_GEARS],
+            thermal: ThermalParams { capacity: values[C_HOUSING], conductance: values[G_HOUSING], ambient: values[T_AMBIENT] },
+        })
+    }
+}
+
+impl CouplingModel for FrictionDraftGear {
+    fn meta() -> &'static ModelMeta {
+        &META
+    }
+
+    fn new(values: &[f64]) -> Result<Self, String> {
+        let p = Self::params(values)?;
+        Ok(FrictionDraftGear { coupling: Coupling::new(p, values[coupling::Q], values[T_START]), h_max: values[H_MAX], reported: physics::Branch::Gap })
+    }
+
+    fn max_substep(&self) -> f64 {
+        self.h_max
+    }
+
+    fn substep(&mut self, inputs: &[f64], dt: f64) {
+        self.coupling.move_to(inputs[0], dt);
+    }
+
+    fn write_outputs(&self, values: &mut [f64]) {
+        let c = &self.coupling;
+        coupling::write_interface(values, c.force(), c.work(), c.dissipated(), c.power(), c.stored());
+        values[T_HOUSING] = c.housing.temperature;
+        values[Q_AMBIENT] = c.p.n_gears * c.housing.heat_lost;
+        values[X_GEAR] = c.gear_compression();
+        values[Q_K] = c.structure_deformation();
+        values[BRANCH] = c.branch() as i32 as f64;
+    }
+
+    fn save_state(&self) -> Vec<f64> {
+        self.coupling.save()
+    }
+
+    fn load_state(&mut self, state: &[f64]) -> Result<(), String> {
+        self.coupling.load(state)?;
+        self.reported = self.coupling.branch();
+        Ok(())
+    }
+
+    fn take_events(&mut self) -> Vec<String> {
+        let now = self.coupling.branch();
+        if now == self.reported {
+            return Vec::new();
+        }
+        let was = std::mem::replace(&mut self.reported, now);
+        vec![format!(
+            "branch {was:?} -> {now:?} at S = {:.3} kN, x_gear = {:.3} mm",
+            self.coupling.force() * 1e-3,
+            self.coupling.gear_compression() * 1e3
+        )]
+    }
+}

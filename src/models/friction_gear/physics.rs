@@ -1,0 +1,424 @@
+//! Friction draft gear coupling (monograph chapter 2 and Introduction), plain Rust.
+//!
+//! # The model
+//! The coupling between two cars is `a` identical gears ((I.2)'s `a_i`), the coupler
+//! slack δ and the structure element **k** (stiffness `k_k`, viscous `β_k`, (I.5)), in
+//! series. One gear is an elasto-friction element whose force `F` and compression
+//! `x ∈ [0, Δ]` follow (2.1)-(2.2):
+//! * loading branch `S_l(x) = S_0l + k·x` (2.7), reached while the gear slides inwards;
+//! * unloading branch `S_u(x) = (1 − η)·S_l(x)` (2.6)-(2.7), while it slides outwards;
+//! * the stuck (transition) branch between them, slope `k_b` (the `S_bc` line of (2.2)):
+//!   the wedges hold and only the gear's elasticity deforms. Its force stays within
+//!   `[S_u(x), S_l(x)]`, the dead zone of (2.1);
+//! * closure at `x = Δ`: the gear goes solid and the force rises with element **k**
+//!   only (first line of (2.2) with the separate element **k**).
+//!
+//! The hysteresis is a state, not a velocity-sign switch: the state is the slip
+//! position `y` of the wedges and the compression `x`; the gear's force is
+//! `F = k_b·(x − y)`, and `y` moves only when `F` would leave the dead zone. This is
+//! rate-independent and exact for any motion that is monotone within a sub-step, so
+//! there is no spurious "transition stiffness" chatter and no dependence on the step.
+//!
+//! # Series solution (2.11), exact
+//! Within a sub-step the gear, element **k** and the slack carry one force:
+//! `F = K·(w − a·x') − c` with `w` the coupling deformation beyond the slack, and
+//! `K = k_k + β_k/dt`, `c = β_k·q_k/dt` from the backward-Euler form of (I.5). The gear's
+//! admissible path from its current state is piecewise linear and increasing in `x'`
+//! (stuck line, then loading or unloading branch, then the vertical closure or rest
+//! segments), the series line is decreasing, so their single intersection is found
+//! exactly segment by segment: this solves (2.11) exactly, without the step bound
+//! (2.15) that the incremental form (2.12)-(2.14) needs.
+//!
+//! # Energy
+//! For the bookkeeping the gear is read as a Prandtl element: the wedge elasticity
+//! `k_b` (force `F`, energy `F²/2k_b`) in series with a spring `P(y)` parallel to a
+//! friction slider `R(y)`, where `P ± R` are the loading/unloading thresholds in `y`:
+//! `F_l(y) = (S_0l + k·y)/(1 − k/k_b)`, `F_u(y) = (1 − η)(S_0l + k·y)/(1 − (1 − η)k/k_b)`.
+//! This reproduces the branches exactly in `x = y + F/k_b`, stores `∫P dy + F²/2k_b`
+//! and dissipates `R·|dy|` ≥ 0, so work = dissipated + stored holds as an identity.
+//!
+//! # Readings chosen where the monograph is ambiguous
+//! * Slack: (I.2) puts the gap on the extension side only; the project's convention
+//!   `S(−q) = −S(q)` needs a symmetric one, so δ is the *total* free play and the
+//!   coupling is free for `|q| ≤ δ/2`.
+//! * At `x = 0` with `y = 0` the gear rests on its stop; below the initial force it
+//!   deforms only elastically (slope `k_b`), so the loading branch is met at
+//!   `x = S_0l/(k_b − k)` (0.4 mm for the defaults), not exactly at 0.
+//! * `β_k` acts in element **k** in every state ((I.5)), not only at closure as written
+//!   in (2.2); inside the free play no force is transmitted at all.
+
+use crate::thermal::{ThermalNode, ThermalParams};
+
+/// Branch of the characteristic, as reported in the `branch` output.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Branch {
+    /// Inside the slack or unloaded at rest: no force.
+    Gap = 0,
+    /// Sliding inwards on S_l.
+    Loading = 1,
+    /// Sliding outwards on S_u.
+    Unloading = 2,
+    /// Wedges stuck: the dead zone between the branches (slope k_b).
+    Stuck = 3,
+    /// Full closure: stroke used up, force through element k.
+    Closed = 4,
+}
+
+impl Branch {
+    pub fn from_code(c: f64) -> Option<Branch> {
+        [Branch::Gap, Branch::Loading, Branch::Unloading, Branch::Stuck, Branch::Closed]
+            .into_iter()
+            .find(|b| *b as i32 as f64 == c)
+    }
+}
+
+/// One gear's characteristic.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GearLaw {
+    /// Initial force S_0l [N].
+    pub s0: f64,
+    /// Loading stiffness k of the gear alone [N/m].
+    pub k: f64,
+    /// Irreversible energy absorption coefficient η (2.5).
+    pub eta: f64,
+    /// Stroke Δ [m].
+    pub stroke: f64,
+    /// Transition (stuck) stiffness k_b [N/m].
+    pub k_b: f64,
+}
+
+impl GearLaw {
+    /// (2.7) loading branch.
+    pub fn s_l(&self, x: f64) -> f64 {
+        self.s0 + self.k * x
+    }
+
+    /// (2.6)-(2.7) unloading branch.
+    pub fn s_u(&self, x: f64) -> f64 {
+        (1.0 - self.eta) * self.s_l(x)
+    }
+
+    /// Compression where the stuck line from slip position `y` meets S_l.
+    fn x_meets_loading(&self, y: f64) -> f64 {
+        (self.k_b * y + self.s0) / (self.k_b - self.k)
+    }
+
+    /// Compression where the stuck line from slip position `y` meets S_u.
+    fn x_meets_unloading(&self, y: f64) -> f64 {
+        (self.k_b * y + (1.0 - self.eta) * self.s0) / (self.k_b - (1.0 - self.eta) * self.k)
+    }
+
+    /// Loading and unloading threshold factors in the slip coordinate y.
+    fn alphas(&self) -> (f64, f64) {
+        let al = 1.0 / (1.0 - self.k / self.k_b);
+        let au = (1.0 - self.eta) / (1.0 - (1.0 - self.eta) * self.k / self.k_b);
+        (al, au)
+    }
+
+    /// Energy stored in one gear at slip position `y` with force `f`: ∫P dy + F²/2k_b.
+    pub fn stored_energy(&self, y: f64, f: f64) -> f64 {
+        let (al, au) = self.alphas();
+        0.5 * (al + au) * (self.s0 * y + 0.5 * self.k * y * y) + f * f / (2.0 * self.k_b)
+    }
+
+    /// Friction work of one gear when the slip position moves from `y0` to `y1`: ∫R|dy|.
+    pub fn friction_work(&self, y0: f64, y1: f64) -> f64 {
+        let (al, au) = self.alphas();
+        0.5 * (al - au) * (self.s0 * (y1 - y0) + 0.5 * self.k * (y1 * y1 - y0 * y0)).abs()
+    }
+
+    /// Energy absorbed by one gear over a full quasi-static cycle 0 → Δ → 0: the area
+    /// between loading and unloading lines including the stuck reversal at Δ. With the
+    /// stuck segment shrunk to nothing (k_b → ∞) it is η·A of (2.3)-(2.5).
+    pub fn cycle_loop_area(&self) -> f64 {
+        // Loading: elastic line F = k_b x up to x0 = S_0l/(k_b - k), then S_l to Δ.
+        // Reversal: stuck line from (Δ, S_l(Δ)) down to S_u, then S_u to its rest
+        // point x_r, then elastic line to 0. Area enclosed = loading work − returned work.
+        let x0 = self.s0 / (self.k_b - self.k);
+        let loading = 0.5 * self.s_l(x0) * x0 + 0.5 * (self.s_l(x0) + self.s_l(self.stroke)) * (self.stroke - x0);
+        let y = self.stroke - self.s_l(self.stroke) / self.k_b;
+        let xd = self.x_meets_unloading(y);
+        let xr = self.x_meets_unloading(0.0);
+        let returned = 0.5 * (self.s_l(self.stroke) + self.s_u(xd)) * (self.stroke - xd)
+            + 0.5 * (self.s_u(xd) + self.s_u(xr)) * (xd - xr)
+            + 0.5 * self.s_u(xr) * xr;
+        loading - returned
+    }
+}
+
+/// The coupling: gears, slack, structure element, thermal node.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CouplingParams {
+    pub gear: GearLaw,
+    /// Structure stiffness k_k [N/m].
+    pub k_k: f64,
+    /// Structure viscous coefficient β_k [N·s/m], (I.5).
+    pub beta_k: f64,
+    /// Total coupler slack δ [m].
+    pub gap: f64,
+    /// Number of identical gears in series a (1: car against a rigid stop; 2: two cars).
+    pub n_gears: f64,
+    /// Lumped housing of one gear.
+    pub thermal: ThermalParams,
+}
+
+impl CouplingParams {
+    /// (2.8) stiffness of the integrated element (gears + element k) under loading.
+    pub fn k_l_integrated(&self) -> f64 {
+        1.0 / (self.n_gears / self.gear.k + 1.0 / self.k_k)
+    }
+}
+
+/// Result of the series solution in the frame of the force direction σ.
+struct Solution {
+    x: f64,
+    y: f64,
+    f: f64,
+    branch: Branch,
+}
+
+/// State of the coupling.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Coupling {
+    pub p: CouplingParams,
+    /// Direction of the force: +1 tension side, −1 compression side.
+    sigma: f64,
+    /// Wedge slip position of each gear [m].
+    y: f64,
+    /// Compression of each gear [m].
+    x: f64,
+    /// Deformation of element k [m] (signed like q).
+    q_k: f64,
+    /// Coupling force S [N] (positive in tension).
+    s: f64,
+    /// Last input q [m].
+    q: f64,
+    branch: Branch,
+    /// Work done on the coupling ∫S dq [J].
+    work: f64,
+    /// Friction work of all gears [J].
+    friction: f64,
+    /// Viscous dissipation in element k [J].
+    viscous: f64,
+    /// Dissipated power over the last sub-step of positive length [W].
+    power: f64,
+    /// Housing of one gear.
+    pub housing: ThermalNode,
+}
+
+impl Coupling {
+    pub fn new(p: CouplingParams, q0: f64, t_start: f64) -> Self {
+        let mut c = Coupling {
+            p,
+            sigma: 1.0,
+            y: 0.0,
+            x: 0.0,
+            q_k: 0.0,
+            s: 0.0,
+            q: 0.0,
+            branch: Branch::Gap,
+            work: 0.0,
+            friction: 0.0,
+            viscous: 0.0,
+            power: 0.0,
+            housing: ThermalNode::new(t_start),
+        };
+        // Start from the unloaded gear at q0: the initial displacement is applied as a
+        // quasi-static preload, and its work is not counted as if done by the host.
+        c.q = q0;
+        c.move_to(q0, 0.0);
+        c.work = 0.0;
+        c.friction = 0.0;
+        c.housing = ThermalNode::new(t_start);
+        c
+    }
+
+    pub fn force(&self) -> f64 {
+        self.s
+    }
+    pub fn gear_compression(&self) -> f64 {
+        self.x
+    }
+    pub fn structure_deformation(&self) -> f64 {
+        self.q_k
+    }
+    pub fn branch(&self) -> Branch {
+        self.branch
+    }
+    pub fn work(&self) -> f64 {
+        self.work
+    }
+    /// Energy dissipated by friction in the gears and by β_k in element k [J].
+    pub fn dissipated(&self) -> f64 {
+        self.friction + self.viscous
+    }
+    pub fn friction_work(&self) -> f64 {
+        self.friction
+    }
+    pub fn power(&self) -> f64 {
+        self.power
+    }
+
+    /// Elastic energy still stored in the gears and element k [J].
+    pub fn stored(&self) -> f64 {
+        let fg = self.p.gear.k_b * (self.x - self.y);
+        self.p.n_gears * self.p.gear.stored_energy(self.y, fg) + 0.5 * self.p.k_k * self.q_k * self.q_k
+    }
+
+    /// Gear force along the series line at compression `x` (σ frame).
+    fn series(kk: f64, w: f64, c: f64, a: f64, x: f64) -> f64 {
+        kk * (w - a * x) - c
+    }
+
+    /// Compression where the line `f0 + slope·(x − x0)` meets the series line.
+    fn meet(kk: f64, w: f64, c: f64, a: f64, x0: f64, f0: f64, slope: f64) -> f64 {
+        (kk * w - c - f0 + slope * x0) / (slope + a * kk)
+    }
+
+    /// Exact series solution (2.11) from the current (x, y) in the σ frame; `None` when
+    /// the force would change sign (the gear must first be found at rest on the other side).
+    fn solve(&self, x: f64, y: f64, w: f64, kk: f64, c: f64) -> Option<Solution> {
+        let g = &self.p.gear;
+        let a = self.p.n_gears;
+        let kb = g.k_b;
+        let d = g.stroke;
+        let series = |x: f64| Self::series(kk, w, c, a, x);
+        let meet = |x0: f64, f0: f64, slope: f64| Self::meet(kk, w, c, a, x0, f0, slope);
+        let stuck = |x: f64| Solution { x, y, f: kb * (x - y), branch: Branch::Stuck };
+        if series(x) >= kb * (x - y) {
+            // Moving inwards: stuck line up to S_l (or to closure), then S_l, then closure.
+            let xc = g.x_meets_loading(y);
+            let xe = xc.min(d);
+            if series(xe) <= kb * (xe - y) {
+                return Some(stuck(meet(y, 0.0, kb)));
+            }
+            if xc < d && series(d) <= g.s_l(d) {
+                let xn = meet(0.0, g.s0, g.k);
+                return Some(Solution { x: xn, y: (xn - g.s_l(xn) / kb).max(0.0), f: g.s_l(xn), branch: Branch::Loading });
+            }
+            let yn = if xc < d { d - g.s_l(d) / kb } else { y };
+            return Some(Solution { x: d, y: yn, f: series(d), branch: Branch::Closed });
+        }
+        // Moving outwards: stuck line down to S_u, then S_u until the wedges are back
+        // at their stop (y = 0), then the elastic rest line to zero force.
+        if y > 0.0 {
+            let xd = g.x_meets_unloading(y);
+            if series(xd) >= kb * (xd - y) {
+                return Some(stuck(meet(y, 0.0, kb)));
+            }
+            let xr = g.x_meets_unloading(0.0);
+            if series(xr) >= g.s_u(xr) {
+                let xn = meet(0.0, (1.0 - g.eta) * g.s0, (1.0 - g.eta) * g.k);
+                return Some(Solution { x: xn, y: (xn - g.s_u(xn) / kb).max(0.0), f: g.s_u(xn), branch: Branch::Unloading });
+            }
+        }
+        if series(0.0) >= 0.0 {
+            let xn = meet(0.0, 0.0, kb).max(0.0);
+            return Some(Solution { x: xn, y: 0.0, f: kb * xn, branch: Branch::Stuck });
+        }
+        None
+    }
+
+    /// Moves the coupling to input `q` over `dt` seconds (0: instantaneously).
+    pub fn move_to(&mut self, q: f64, dt: f64) {
+        let half_gap = 0.5 * self.p.gap;
+        let s_old = self.s;
+        let q_old = self.q;
+        let mut friction = 0.0;
+        let mut viscous = 0.0;
+        if q.abs() <= half_gap {
+            // Free play: nothing is in contact, the massless gears spring back to rest.
+            friction += self.p.gear.friction_work(self.y, 0.0);
+            self.x = 0.0;
+            self.y = 0.0;
+            self.q_k = 0.0;
+            self.s = 0.0;
+            self.branch = Branch::Gap;
+        } else {
+            let u = q - half_gap * q.signum();
+            let (kk, beta_dt) = if dt > 0.0 {
+                (self.p.k_k + self.p.beta_k / dt, self.p.beta_k / dt)
+            } else {
+                (self.p.k_k, 0.0)
+            };
+            let q_k_old = self.q_k;
+            let mut sol = self.solve(self.x, self.y, self.sigma * u, kk, self.sigma * beta_dt * q_k_old);
+            if sol.is_none() {
+                // The force passes through zero: the old side unloads to rest, the other
+                // side loads from rest.
+                friction += self.p.gear.friction_work(self.y, 0.0);
+                self.sigma = -self.sigma;
+                self.y = 0.0;
+                self.x = 0.0;
+                sol = self.solve(0.0, 0.0, self.sigma * u, kk, self.sigma * beta_dt * q_k_old);
+            }
+            let Solution { x, y, f, branch } = sol.unwrap_or(Solution { x: 0.0, y: 0.0, f: 0.0, branch: Branch::Gap });
+            friction += self.p.gear.friction_work(self.y, y);
+            self.x = x;
+            self.y = y;
+            self.q_k = self.sigma * (self.sigma * u - self.p.n_gears * x);
+            self.s = self.sigma * f;
+            self.branch = if f == 0.0 && x == 0.0 { Branch::Gap } else { branch };
+            if dt > 0.0 {
+                viscous = self.p.beta_k * (self.q_k - q_k_old).powi(2) / dt;
+            }
+        }
+        let friction_all = self.p.n_gears * friction;
+        self.work += 0.5 * (s_old + self.s) * (q - q_old);
+        self.friction += friction_all;
+        self.viscous += viscous;
+        self.q = q;
+        if dt > 0.0 {
+            self.power = (friction_all + viscous) / dt;
+        }
+        // All friction heat of a gear goes into its housing; the viscous part of
+        // element k is dissipated in the car structure, not in the gear.
+        self.housing.step(&self.p.thermal, friction, dt);
+    }
+
+    /// The dynamic state as plain numbers (for FMU states).
+    pub fn save(&self) -> Vec<f64> {
+        vec![
+            self.sigma,
+            self.y,
+            self.x,
+            self.q_k,
+            self.s,
+            self.q,
+            self.branch as i32 as f64,
+            self.work,
+            self.friction,
+            self.viscous,
+            self.power,
+            self.housing.temperature,
+            self.housing.heat_lost,
+        ]
+    }
+
+    /// Restores [`Coupling::save`]'s numbers; rejects impossible states.
+    pub fn load(&mut self, s: &[f64]) -> Result<(), String> {
+        let &[sigma, y, x, q_k, force, q, branch, work, friction, viscous, power, t, lost] = s else {
+            return Err(format!("expected 13 state values, got {}", s.len()));
+        };
+        if s.iter().any(|v| !v.is_finite()) {
+            return Err("state holds a non-finite value".into());
+        }
+        let branch = Branch::from_code(branch).ok_or("state holds an unknown branch code")?;
+        if sigma.abs() != 1.0 || !(0.0..=self.p.gear.stroke).contains(&x) || y < 0.0 || y > x + 1e-12 || t <= 0.0 {
+            return Err("state outside the model's domain".into());
+        }
+        self.sigma = sigma;
+        self.y = y;
+        self.x = x;
+        self.q_k = q_k;
+        self.s = force;
+        self.q = q;
+        self.branch = branch;
+        self.work = work;
+        self.friction = friction;
+        self.viscous = viscous;
+        self.power = power;
+        self.housing = ThermalNode { temperature: t, heat_lost: lost };
+        Ok(())
+    }
+}

@@ -1,0 +1,105 @@
+//! `SpringDamper` FMU: a linear Kelvin-Voigt element, S = k·q + c·v (the form of (I.5)).
+//! It is the reference "trivial FMU" for measuring the FMI layer's own cost, and a
+//! check that the layer serves any model through the same coupling interface.
+
+use crate::coupling::{self, INTERFACE};
+use crate::fmi::meta::{ModelDocs, ModelMeta, Variable};
+use crate::fmi::CouplingModel;
+
+pub const K: usize = 7;
+pub const C: usize = 8;
+
+const VARIABLES: [Variable; 9] = [
+    INTERFACE[0],
+    INTERFACE[1],
+    INTERFACE[2],
+    INTERFACE[3],
+    INTERFACE[4],
+    INTERFACE[5],
+    INTERFACE[6],
+    Variable::parameter("k", 1.0e7, 0.0, 1e13, "N/m", "MN/m", "Stiffness k of the spring"),
+    Variable::parameter("c", 1.0e4, 0.0, 1e10, "N.s/m", "kN.s/m", "Viscous coefficient c of the damper"),
+];
+
+pub static META: ModelMeta = ModelMeta {
+    model_identifier: "SpringDamper",
+    model_name: "railfmu.SpringDamper",
+    description: "Linear spring and viscous damper in parallel, S = k*q + c*v: the trivial reference FMU",
+    variables: &VARIABLES,
+    default_stop_time: 1.0,
+    default_step_size: 1e-3,
+    docs: ModelDocs {
+        summary: "Linear spring and viscous damper in parallel (Kelvin-Voigt element). It carries the same coupling \
+interface as every railfmu FMU and serves as the trivial reference when measuring the cost of the FMI layer.",
+        source: "Form of the structure element k of the Introduction, (I.5): S = k_k*q_k + beta_k*dq_k/dt.",
+        equations: &[("(I.5)", "S = k*q + c*v, E_stored = k*q^2/2, P_diss = c*v^2.")],
+        defaults: "<ul><li><b>k</b> = 10 MN/m, <b>c</b> = 10 kN s/m: round numbers of the order of a draft gear coupling.</li></ul>",
+        example: "A 50 t body on the element, released from q = 10 mm: it oscillates at sqrt(k/m) = 14.1 rad/s with damping ratio c/(2 sqrt(k m)) = 0.7 %.",
+    },
+};
+
+/// State: the last input and the energy integrals.
+#[derive(Clone, Debug)]
+pub struct SpringDamper {
+    k: f64,
+    c: f64,
+    q: f64,
+    v: f64,
+    work: f64,
+    absorbed: f64,
+}
+
+impl SpringDamper {
+    fn force(&self) -> f64 {
+        self.k * self.q + self.c * self.v
+    }
+}
+
+impl CouplingModel for SpringDamper {
+    fn meta() -> &'static ModelMeta {
+        &META
+    }
+
+    fn new(values: &[f64]) -> Result<Self, String> {
+        if values[K] <= 0.0 {
+            return Err(format!("k = {} N/m: must be > 0", values[K]));
+        }
+        Ok(SpringDamper { k: values[K], c: values[C], q: values[coupling::Q], v: values[coupling::V], work: 0.0, absorbed: 0.0 })
+    }
+
+    fn max_substep(&self) -> f64 {
+        // Exact for any step: the velocity is constant within a step.
+        f64::INFINITY
+    }
+
+    fn substep(&mut self, inputs: &[f64], dt: f64) {
+        let (q, v) = (inputs[0], inputs[1]);
+        // Spring work exactly, damper work c·v² over the step (v constant within it).
+        let spring = 0.5 * self.k * (q * q - self.q * self.q);
+        let damper = self.c * v * v * dt;
+        self.work += spring + damper;
+        self.absorbed += damper;
+        self.q = q;
+        self.v = v;
+    }
+
+    fn write_outputs(&self, values: &mut [f64]) {
+        let stored = 0.5 * self.k * self.q * self.q;
+        coupling::write_interface(values, self.force(), self.work, self.absorbed, self.c * self.v * self.v, stored);
+    }
+
+    fn save_state(&self) -> Vec<f64> {
+        vec![self.q, self.v, self.work, self.absorbed]
+    }
+
+    fn load_state(&mut self, s: &[f64]) -> Result<(), String> {
+        let &[q, v, work, absorbed] = s else {
+            return Err(format!("expected 4 state values, got {}", s.len()));
+        };
+        if s.iter().any(|x| !x.is_finite()) {
+            return Err("state holds a non-finite value".into());
+        }
+        (self.q, self.v, self.work, self.absorbed) = (q, v, work, absorbed);
+        Ok(())
+    }
+}

@@ -1,0 +1,79 @@
+//! Lumped thermal node: one heat capacity that receives the dissipated energy and
+//! loses heat to ambient through a conductance. Every railfmu model with a thermal
+//! state (gear housing, damper oil) uses this node.
+//!
+//! `C·dT/dt = P − G·(T − T_amb)`, integrated exactly for constant `P` over a sub-step:
+//! `T' = T + (P·dt/C − (T − T_amb)·r)·(1 − e^(−r))/r` with `r = G·dt/C`
+//! (the factor tends to 1 as r → 0, which also covers `G = 0` and `dt = 0`).
+
+/// Parameters of the node.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ThermalParams {
+    /// Heat capacity C [J/K].
+    pub capacity: f64,
+    /// Heat-transfer conductance to ambient G [W/K].
+    pub conductance: f64,
+    /// Ambient temperature [K].
+    pub ambient: f64,
+}
+
+/// State of the node.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ThermalNode {
+    /// Temperature T [K].
+    pub temperature: f64,
+    /// Heat given off to ambient since the start [J].
+    pub heat_lost: f64,
+}
+
+impl ThermalNode {
+    pub fn new(temperature: f64) -> Self {
+        ThermalNode { temperature, heat_lost: 0.0 }
+    }
+
+    /// Adds `heat` [J] spread evenly over `dt` [s] (dt = 0: added at once).
+    pub fn step(&mut self, p: &ThermalParams, heat: f64, dt: f64) {
+        let r = p.conductance * dt / p.capacity;
+        // (1 - e^-r)/r, with its series near 0 where the quotient loses precision.
+        let f = if r < 1e-8 { 1.0 - 0.5 * r } else { -(-r).exp_m1() / r };
+        let t0 = self.temperature;
+        let t1 = t0 + (heat / p.capacity - (t0 - p.ambient) * r) * f;
+        // Energy balance of the step closes exactly: heat in = stored + lost.
+        self.heat_lost += heat - p.capacity * (t1 - t0);
+        self.temperature = t1;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const P: ThermalParams = ThermalParams { capacity: 6.0e4, conductance: 8.0, ambient: 293.15 };
+
+    #[test]
+    fn constant_power_matches_the_closed_form_for_any_substep() {
+        // T(t) = T_amb + P/G (1 - e^{-G t / C}) from T_amb.
+        let (power, t_end) = (500.0, 3600.0);
+        let exact = P.ambient + power / P.conductance * (1.0 - (-P.conductance * t_end / P.capacity).exp());
+        for n in [1, 7, 3600] {
+            let mut node = ThermalNode::new(P.ambient);
+            let dt = t_end / n as f64;
+            for _ in 0..n {
+                node.step(&P, power * dt, dt);
+            }
+            assert!((node.temperature - exact).abs() < 1e-9 * exact, "n = {n}: {} vs {exact}", node.temperature);
+            let stored = P.capacity * (node.temperature - P.ambient);
+            assert!((stored + node.heat_lost - power * t_end).abs() < 1e-6);
+        }
+    }
+
+    #[test]
+    fn no_conductance_is_adiabatic() {
+        let p = ThermalParams { conductance: 0.0, ..P };
+        let mut node = ThermalNode::new(300.0);
+        node.step(&p, 6.0e4, 0.0);
+        node.step(&p, 6.0e4, 10.0);
+        assert_eq!(node.temperature, 302.0);
+        assert_eq!(node.heat_lost, 0.0);
+    }
+}

@@ -341,7 +341,7 @@ pub unsafe fn set_fmu_state<M: CouplingModel>(c: fmi2Component, state: fmi2FMUst
             let s = (state as *const Snapshot<M>)
                 .as_ref()
                 .ok_or_else(|| Failure { status: Status::Error, message: "FMUstate is NULL".into() })?;
-            i.require("fmi2SetFMUstate", &[Phase::Instantiated, Phase::InitializationMode, Phase::StepComplete, Phase::Terminated, Phase::Error])?;
+            i.require("fmi2SetFMUstate", &[Phase::Instantiated, Phase::InitializationMode, Phase::StepComplete, Phase::Terminated])?;
             i.restore(s);
             Ok(())
         })
@@ -442,7 +442,7 @@ pub unsafe fn get_status<M: CouplingModel>(c: fmi2Component, kind: fmi2StatusKin
     // SAFETY: per contract.
     unsafe {
         call::<M>(c, "fmi2GetStatus", |i| {
-            i.require("fmi2GetStatus", &[Phase::StepComplete, Phase::Terminated, Phase::Error])?;
+            i.require("fmi2GetStatus", &[Phase::StepComplete, Phase::Terminated])?;
             let out = value.as_mut().ok_or_else(|| Failure { status: Status::Error, message: "value pointer is NULL".into() })?;
             match kind {
                 k if k == fmi2StatusKind_fmi2DoStepStatus => {
@@ -461,7 +461,7 @@ pub unsafe fn get_real_status<M: CouplingModel>(c: fmi2Component, kind: fmi2Stat
     // SAFETY: per contract.
     unsafe {
         call::<M>(c, "fmi2GetRealStatus", |i| {
-            i.require("fmi2GetRealStatus", &[Phase::StepComplete, Phase::Terminated, Phase::Error])?;
+            i.require("fmi2GetRealStatus", &[Phase::StepComplete, Phase::Terminated])?;
             let out = value.as_mut().ok_or_else(|| Failure { status: Status::Error, message: "value pointer is NULL".into() })?;
             match kind {
                 k if k == fmi2StatusKind_fmi2LastSuccessfulTime => {
@@ -480,7 +480,7 @@ pub unsafe fn get_boolean_status<M: CouplingModel>(c: fmi2Component, kind: fmi2S
     // SAFETY: per contract.
     unsafe {
         call::<M>(c, "fmi2GetBooleanStatus", |i| {
-            i.require("fmi2GetBooleanStatus", &[Phase::StepComplete, Phase::Terminated, Phase::Error])?;
+            i.require("fmi2GetBooleanStatus", &[Phase::StepComplete, Phase::Terminated])?;
             let out = value.as_mut().ok_or_else(|| Failure { status: Status::Error, message: "value pointer is NULL".into() })?;
             match kind {
                 k if k == fmi2StatusKind_fmi2Terminated => {

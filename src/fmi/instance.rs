@@ -16,13 +16,12 @@ pub enum Phase {
     InitializationMode = 1,
     StepComplete = 2,
     Terminated = 3,
-    Error = 4,
-    Fatal = 5,
+    Fatal = 4,
 }
 
 impl Phase {
     fn from_code(c: f64) -> Option<Phase> {
-        [Phase::Instantiated, Phase::InitializationMode, Phase::StepComplete, Phase::Terminated, Phase::Error]
+        [Phase::Instantiated, Phase::InitializationMode, Phase::StepComplete, Phase::Terminated]
             .into_iter()
             .find(|p| *p as i32 as f64 == c)
     }
@@ -107,14 +106,15 @@ impl<M: CouplingModel> Instance<M> {
         self.time
     }
 
-    /// Logs a failure and moves to the error (or fatal) state, as FMI 2.0 prescribes.
+    /// Logs a failure. Every `fmi2Error` of this layer is a rejected call: it is
+    /// detected before anything changes, so the instance stays in its state and the
+    /// host may correct the call and go on (a strict FMI 2.0 host calls `fmi2Reset`,
+    /// which works too). Only `fmi2Fatal` (an internal panic) ends the instance.
     pub fn fail(&mut self, function: &str, f: Failure) -> Status {
         let category = if f.status >= Status::Error { Category::Error } else { Category::Warning };
         self.logger.log(f.status, category, &format!("{function}: {}", f.message));
         if f.status == Status::Fatal {
             self.phase = Phase::Fatal;
-        } else if f.status == Status::Error {
-            self.phase = Phase::Error;
         }
         f.status
     }
@@ -187,7 +187,7 @@ impl<M: CouplingModel> Instance<M> {
     pub fn reset(&mut self) -> Outcome<()> {
         self.require(
             "fmi2Reset",
-            &[Phase::Instantiated, Phase::InitializationMode, Phase::StepComplete, Phase::Terminated, Phase::Error],
+            &[Phase::Instantiated, Phase::InitializationMode, Phase::StepComplete, Phase::Terminated],
         )?;
         let fresh_values = meta::<M>().variables.iter().map(|v| v.start).collect();
         self.values = fresh_values;
@@ -224,7 +224,7 @@ impl<M: CouplingModel> Instance<M> {
         }
     }
 
-    const GET_PHASES: [Phase; 4] = [Phase::InitializationMode, Phase::StepComplete, Phase::Terminated, Phase::Error];
+    const GET_PHASES: [Phase; 3] = [Phase::InitializationMode, Phase::StepComplete, Phase::Terminated];
 
     pub fn get(&mut self, function: &str, vrs: &[u32], ty: VarType, out: &mut [f64]) -> Outcome<()> {
         self.require(function, &Self::GET_PHASES)?;

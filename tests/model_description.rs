@@ -1,0 +1,126 @@
+//! The generated modelDescription.xml against the metadata and against the binary:
+//! the two must never drift.
+
+mod common;
+
+use quick_xml::events::Event;
+use quick_xml::Reader;
+use railfmu::fmi::log::Status;
+use railfmu::fmi::meta::{unit, Causality, VarType};
+use railfmu::host::Slave;
+use railfmu::models::catalogue;
+use railfmu_model_description::{documentation_html, model_description_xml};
+
+/// (name, valueReference, causality, start) of every ScalarVariable, and the GUID.
+fn parse(xml: &str) -> (String, Vec<(String, u32, String, Option<f64>)>) {
+    let mut r = Reader::from_str(xml);
+    let (mut guid, mut vars) = (String::new(), vec![]);
+    loop {
+        match r.read_event().expect("well-formed XML") {
+            Event::Eof => break,
+            Event::Start(e) | Event::Empty(e) => {
+                let attr = |k: &str| {
+                    e.attributes()
+                        .flatten()
+                        .find(|a| a.key.as_ref() == k.as_bytes())
+                        .map(|a| a.unescape_value().unwrap().into_owned())
+                };
+                match e.name().as_ref() {
+                    b"fmiModelDescription" => guid = attr("guid").unwrap(),
+                    b"ScalarVariable" => vars.push((
+                        attr("name").unwrap(),
+                        attr("valueReference").unwrap().parse().unwrap(),
+                        attr("causality").unwrap(),
+                        None,
+                    )),
+                    b"Real" | b"Integer" => {
+                        if let (Some(v), Some(s)) = (vars.last_mut(), attr("start")) {
+                            v.3 = Some(s.parse().unwrap());
+                        }
+                    }
+                    _ => {}
+                }
+            }
+            _ => {}
+        }
+    }
+    (guid, vars)
+}
+
+#[test]
+fn packaged_xml_is_the_generated_one_and_matches_the_binary() {
+    for e in catalogue() {
+        let m = e.meta;
+        m.self_check().unwrap();
+        let id = m.model_identifier;
+        let xml = model_description_xml(m);
+        let packaged = String::from_utf8(common::fmu_member(id, "modelDescription.xml")).unwrap();
+        assert_eq!(packaged, xml, "{id}: packaged XML differs from the generator's: repack");
+        let (guid, vars) = parse(&xml);
+        assert_eq!(guid, m.guid());
+        assert_eq!(vars.len(), m.variables.len());
+        // The binary accepts this GUID and serves these start values at these references.
+        let lib = common::load(m);
+        let mut s = Slave::instantiate(&lib, &format!("md-{id}"), &guid, None, false).unwrap();
+        assert_eq!(s.setup(0.0, None).unwrap(), Status::Ok);
+        assert_eq!(s.enter_initialization().unwrap(), Status::Ok);
+        for ((name, vr, causality, start), v) in vars.iter().zip(m.variables) {
+            assert_eq!((name.as_str(), *vr as usize, causality.as_str()), (v.name, m.vr(v.name).unwrap() as usize, v.causality.as_str()));
+            if v.causality == Causality::Output {
+                assert!(start.is_none(), "{name}: outputs are calculated, no start");
+                continue;
+            }
+            let served = match v.ty {
+                VarType::Real => s.get_real(&[*vr]).unwrap().1[0],
+                VarType::Integer => s.get_integer(&[*vr]).unwrap().1[0] as f64,
+            };
+            assert_eq!(Some(served), *start, "{id}.{name}: binary serves {served}, XML says {start:?}");
+        }
+    }
+}
+
+#[test]
+fn guid_changes_with_the_description() {
+    let m = railfmu::models::friction_gear::META;
+    let mut vars = m.variables.to_vec();
+    vars[12].start *= 1.01;
+    let changed = railfmu::fmi::meta::ModelMeta { variables: Box::leak(vars.into_boxed_slice()), ..m };
+    assert_ne!(changed.guid(), m.guid());
+    assert_eq!(m.guid(), railfmu::models::friction_gear::META.guid(), "deterministic");
+}
+
+#[test]
+fn display_units_convert_to_the_monographs_units() {
+    // display = factor * SI + offset, as FMI 2.0 defines it.
+    let conv = |u: &str, d: &str, x: f64| {
+        let du = unit(u).unwrap().display.iter().find(|k| k.name == d).unwrap();
+        du.factor * x + du.offset
+    };
+    assert_eq!(conv("m", "mm", 0.09), 90.0);
+    assert_eq!(conv("N", "kN", 2.5e3), 2.5);
+    assert_eq!(conv("N", "MN", 2.0e6), 2.0);
+    assert_eq!(conv("J", "kJ", 6.0e4), 60.0);
+    assert!((conv("K", "degC", 353.15) - 80.0).abs() < 1e-12);
+    assert_eq!(conv("Pa", "MPa", 1.0e8), 100.0);
+    assert_eq!(conv("N/m", "MN/m", 1.0e8), 100.0);
+    // And the XML declares them so.
+    let xml = model_description_xml(&railfmu::models::friction_gear::META);
+    for needle in [r#"<DisplayUnit name="mm" factor="1000"/>"#, r#"<DisplayUnit name="degC" factor="1" offset="-273.15"/>"#, r#"<DisplayUnit name="MPa" factor="0.000001"/>"#] {
+        assert!(xml.contains(needle), "missing {needle}");
+    }
+}
+
+#[test]
+fn documentation_lists_every_variable_and_equation() {
+    for e in catalogue() {
+        let html = documentation_html(e.meta, "<p>example</p>");
+        let packaged = String::from_utf8(common::fmu_member(e.meta.model_identifier, "documentation/index.html")).unwrap();
+        for v in e.meta.variables {
+            assert!(html.contains(&format!("<code>{}</code>", v.name)) && packaged.contains(&format!("<code>{}</code>", v.name)));
+        }
+        for (eq, _) in e.meta.docs.equations {
+            assert!(packaged.contains(eq), "{eq}");
+        }
+        assert!(packaged.contains("peak force"), "worked example results are in the packaged page");
+    }
+}

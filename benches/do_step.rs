@@ -1,0 +1,58 @@
+//! Cost of one `fmi2DoStep` through the C ABI of the packaged binaries, in a native
+//! loop, for the friction draft gear and for the trivial SpringDamper FMU.
+//! Run: `cargo bench --bench do_step` (after packaging).
+
+#[path = "../tests/common/mod.rs"]
+mod common;
+
+use std::time::Instant;
+
+use railfmu::coupling::{Q, V};
+use railfmu::fmi::meta::ModelMeta;
+use railfmu::host::Slave;
+use railfmu::models::{friction_gear, spring_damper};
+
+/// Median over 5 runs of the time per step [ns] of `n` doSteps of length `h` while
+/// q follows a cycle of ±0.15 m at 0.5 Hz (the gear slides, sticks and unloads).
+fn per_step(meta: &ModelMeta, h: f64, n: usize, with_io: bool) -> f64 {
+    let lib = common::load(meta);
+    let mut runs = vec![];
+    for r in 0..5 {
+        let mut s = Slave::ready(&lib, &format!("bench-{}-{r}", meta.model_identifier), &meta.guid(), &[], &[]).unwrap();
+        let w = std::f64::consts::PI;
+        let t0 = Instant::now();
+        let mut t = 0.0;
+        for _ in 0..n {
+            if with_io {
+                let q = -0.15 * (w * t).sin().abs();
+                s.set_real(&[Q as u32, V as u32], &[q, -0.15 * w * (w * t).cos() * (w * t).sin().signum()]).unwrap();
+            }
+            s.do_step(t, h).unwrap();
+            if with_io {
+                std::hint::black_box(s.get_real(&[2]).unwrap());
+            }
+            t += h;
+        }
+        runs.push(t0.elapsed().as_nanos() as f64 / n as f64);
+    }
+    runs.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    runs[2]
+}
+
+fn main() {
+    println!("{:<20} {:>10} {:>16} {:>22}", "FMU", "h", "doStep ns", "set+doStep+get ns");
+    for h in [1e-5, 1e-3] {
+        let n = if h < 1e-4 { 200_000 } else { 20_000 };
+        let mut gear = 0.0;
+        for meta in [&friction_gear::META, &spring_damper::META] {
+            let bare = per_step(meta, h, n, false);
+            let io = per_step(meta, h, n, true);
+            println!("{:<20} {:>10} {:>16.1} {:>22.1}", meta.model_identifier, h, bare, io);
+            if meta.model_identifier == "FrictionDraftGear" {
+                gear = io;
+            } else {
+                println!("{:<20} {:>10} ratio gear / trivial (with I/O): {:.1}", "", h, gear / io);
+            }
+        }
+    }
+}

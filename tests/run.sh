@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# Runs every test: packages the FMUs, runs the Rust tests (physics, C ABI through the
+# packaged binaries, model description) and the fmpy suite against target/fmu/*.fmu.
+# Sets up everything it needs on a fresh machine (libclang, a Python venv in .venv
+# with the pinned packages of tests/fmpy/requirements.txt).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+. fmu/ensure-deps.sh
+cargo run --release -p railfmu-pack -- --no-demo
+cargo test --release --workspace
+PY=${PYTHON:-python3}
+if [ ! -x .venv/bin/python ]; then
+    "$PY" -m venv .venv
+fi
+.venv/bin/python -m pip install -q --disable-pip-version-check -r tests/fmpy/requirements.txt
+.venv/bin/python -m pytest -q tests/fmpy

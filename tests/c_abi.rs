@@ -45,9 +45,27 @@ fn bits(rows: &[Vec<f64>]) -> Vec<Vec<u64>> {
     rows.iter().map(|r| r.iter().map(|x| x.to_bits()).collect()).collect()
 }
 
+const FMI2_CS_FUNCTIONS: [&str; 34] = [
+    "fmi2GetTypesPlatform", "fmi2GetVersion", "fmi2SetDebugLogging", "fmi2Instantiate", "fmi2FreeInstance",
+    "fmi2SetupExperiment", "fmi2EnterInitializationMode", "fmi2ExitInitializationMode", "fmi2Terminate", "fmi2Reset",
+    "fmi2GetReal", "fmi2GetInteger", "fmi2GetBoolean", "fmi2GetString", "fmi2SetReal", "fmi2SetInteger",
+    "fmi2SetBoolean", "fmi2SetString", "fmi2GetFMUstate", "fmi2SetFMUstate", "fmi2FreeFMUstate",
+    "fmi2SerializedFMUstateSize", "fmi2SerializeFMUstate", "fmi2DeSerializeFMUstate", "fmi2GetDirectionalDerivative",
+    "fmi2SetRealInputDerivatives", "fmi2GetRealOutputDerivatives", "fmi2DoStep", "fmi2CancelStep", "fmi2GetStatus",
+    "fmi2GetRealStatus", "fmi2GetIntegerStatus", "fmi2GetBooleanStatus", "fmi2GetStringStatus",
+];
+
 #[test]
 fn exports_all_34_functions_and_checks_the_guid() {
     let lib = common::load(&META);
+    let so = common::extracted_binary(&META);
+    // SAFETY: loading our own FMU binary (no global constructors); symbols only looked up.
+    let raw = unsafe { libloading::Library::new(&so) }.unwrap();
+    for name in FMI2_CS_FUNCTIONS {
+        // SAFETY: only the presence of the symbol is checked; it is never called.
+        let sym = unsafe { raw.get::<unsafe extern "C" fn()>(name.as_bytes()) };
+        assert!(sym.is_ok(), "{name} is not exported");
+    }
     let e = Slave::instantiate(&lib, "wrong-guid", "{00000000-0000-0000-0000-000000000000}", None, false).err().unwrap();
     assert!(e.contains("does not match"), "{e}");
     // Resource locations are URIs: both forms, percent-escapes.

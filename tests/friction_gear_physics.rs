@@ -227,3 +227,23 @@ fn bad_parameters_are_named() {
     v[K_B] = 1e6;
     assert!(FrictionDraftGear::new(&v).unwrap_err().contains("k_b = 1000000"));
 }
+
+#[test]
+fn default_preset_holds_60_kj_at_2_mn_like_a_run_in_sh_2_v() {
+    // Energy capacity (10.1: area under the loading line of the gear's force-stroke
+    // diagram) up to 2 MN, quasi-statically; monograph line 351: about 60 kJ, stroke 90 mm.
+    let p = params(&defaults());
+    let mut c = Coupling::new(p, 0.0, 293.15);
+    let (mut work, mut prev_x, mut prev_f, mut q) = (0.0, 0.0, 0.0, 0.0);
+    while -c.force() < 2.0e6 {
+        q -= 1e-5;
+        c.move_to(q, 1e-3);
+        let (x, f) = (c.gear_compression(), -c.force());
+        work += 0.5 * (f + prev_f) * (x - prev_x);
+        (prev_x, prev_f) = (x, f);
+    }
+    eprintln!("energy capacity at 2 MN: {work:.0} J, stroke used {:.2} mm", prev_x * 1e3);
+    assert!((work - 60e3).abs() < 0.01 * 60e3, "{work} J");
+    assert!((prev_x - 0.090).abs() < 1e-9, "closed at the 90 mm stroke");
+    assert_eq!(c.branch(), Branch::Closed);
+}

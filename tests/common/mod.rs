@@ -33,6 +33,11 @@ pub fn fmu_member(id: &str, member: &str) -> Vec<u8> {
 
 /// Extracts the binary of a packaged FMU into a per-process temp dir and loads it.
 pub fn load(meta: &ModelMeta) -> Arc<Library> {
+    Library::load(&extracted_binary(meta)).expect("the packaged binary loads")
+}
+
+/// Path of the binary extracted from the packaged FMU.
+pub fn extracted_binary(meta: &ModelMeta) -> PathBuf {
     let id = meta.model_identifier;
     let bytes = fmu_member(id, &format!("binaries/linux64/{id}.so"));
     let dir = std::env::temp_dir().join(format!("railfmu-tests-{}", std::process::id()));
@@ -43,5 +48,5 @@ pub fn load(meta: &ModelMeta) -> Arc<Library> {
         std::fs::write(&tmp, bytes).unwrap();
         std::fs::rename(&tmp, &so).unwrap();
     }
-    Library::load(&so).expect("the packaged binary loads")
+    so
 }

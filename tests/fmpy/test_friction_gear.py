@@ -175,3 +175,16 @@ def test_eight_threads_match_sequential_runs(gear):
     for t in threads:
         t.join()
     assert par == seq
+
+
+def test_friction_heat_warms_the_housings(gear):
+    # With beta_k = 0 all absorbed energy is friction heat of the gears' housings:
+    # n_gears * C * dT + heat lost to ambient = E_abs.
+    s = gear.slave(reals={"beta_k": 0.0})
+    c = collision(gear, s, 100e3, 100e3, 2.0, 1e-3)
+    t, lost = s.getReal([gear.vr["T_housing"], gear.vr["Q_ambient"]])
+    a, cap, t0 = gear.var["n_gears"].start, gear.start("C_housing"), gear.start("T_start")
+    heat = int(a) * cap * (t - t0) + lost
+    print(f"E_abs {c['absorbed']:.1f} J, housings {heat:.1f} J, dT {t - t0:.4f} K")
+    assert abs(heat - c["absorbed"]) < 1e-9 * c["absorbed"]
+    assert t > t0

@@ -54,6 +54,19 @@ pub const INTERFACE: [Variable; 7] = [
     Variable::output("E_stored", "J", "kJ", Some(0.0), true, "Elastic energy still stored in the coupling (W = E_abs + E_stored)"),
 ];
 
+/// A model's variable table: the interface followed by `extra`. `N` must be
+/// `7 + extra.len()` (checked at compile time when used in a `const`).
+pub const fn table<const N: usize>(extra: &[Variable]) -> [Variable; N] {
+    assert!(N == INTERFACE.len() + extra.len(), "table length must be 7 + extra.len()");
+    let mut out = [INTERFACE[0]; N];
+    let mut i = 0;
+    while i < N {
+        out[i] = if i < INTERFACE.len() { INTERFACE[i] } else { extra[i - INTERFACE.len()] };
+        i += 1;
+    }
+    out
+}
+
 /// Writes the common outputs.
 pub fn write_interface(values: &mut [f64], force: f64, work: f64, absorbed: f64, power: f64, stored: f64) {
     values[S] = force;

@@ -300,7 +300,8 @@ impl<M: CouplingModel> Instance<M> {
         model.substep(&u0, 0.0);
         // Equal sub-steps no longer than the model's bound: the same grid for one long
         // step as for many short ones, so results do not depend on the host's step.
-        let n = (h / model.max_substep()).ceil().max(1.0);
+        // (the small tolerance keeps h = 100·h_max at 100 sub-steps despite rounding)
+        let n = (h / model.max_substep() * (1.0 - 1e-12)).ceil().max(1.0);
         let dt = h / n;
         let mut u = u0.clone();
         for k in 1..=(n as u64) {

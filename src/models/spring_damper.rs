@@ -2,24 +2,17 @@
 //! It is the reference "trivial FMU" for measuring the FMI layer's own cost, and a
 //! check that the layer serves any model through the same coupling interface.
 
-use crate::coupling::{self, INTERFACE};
+use crate::coupling;
 use crate::fmi::meta::{ModelDocs, ModelMeta, Variable};
 use crate::fmi::CouplingModel;
 
 pub const K: usize = 7;
 pub const C: usize = 8;
 
-const VARIABLES: [Variable; 9] = [
-    INTERFACE[0],
-    INTERFACE[1],
-    INTERFACE[2],
-    INTERFACE[3],
-    INTERFACE[4],
-    INTERFACE[5],
-    INTERFACE[6],
+const VARIABLES: [Variable; 9] = coupling::table(&[
     Variable::parameter("k", 1.0e7, 0.0, 1e13, "N/m", "MN/m", "Stiffness k of the spring"),
     Variable::parameter("c", 1.0e4, 0.0, 1e10, "N.s/m", "kN.s/m", "Viscous coefficient c of the damper"),
-];
+]);
 
 pub static META: ModelMeta = ModelMeta {
     model_identifier: "SpringDamper",

@@ -3,7 +3,7 @@
 
 pub mod physics;
 
-use crate::coupling::{self, INTERFACE};
+use crate::coupling;
 use crate::fmi::meta::{ModelDocs, ModelMeta, Variable};
 use crate::fmi::CouplingModel;
 use crate::thermal::ThermalParams;
@@ -37,14 +37,7 @@ pub const SH2V_S0: f64 = 100e3;
 pub const SH2V_CAPACITY: f64 = 60e3;
 pub const SH2V_K: f64 = (2.0 * SH2V_CAPACITY / SH2V_STROKE - 2.0 * SH2V_S0) / SH2V_STROKE;
 
-const VARIABLES: [Variable; 26] = [
-    INTERFACE[0],
-    INTERFACE[1],
-    INTERFACE[2],
-    INTERFACE[3],
-    INTERFACE[4],
-    INTERFACE[5],
-    INTERFACE[6],
+const VARIABLES: [Variable; 26] = coupling::table(&[
     Variable::output("T_housing", "K", "degC", Some(0.0), true, "Lumped housing temperature of each gear, heated by its friction work"),
     Variable::output("Q_ambient", "J", "kJ", None, true, "Heat given off by all gear housings to ambient since the start"),
     Variable::output("x_gear", "m", "mm", Some(0.0), true, "Compression of each gear (0 ... stroke), same in tension and compression"),
@@ -64,7 +57,7 @@ const VARIABLES: [Variable; 26] = [
     Variable::parameter("T_ambient", 293.15, 150.0, 500.0, "K", "degC", "Ambient temperature"),
     Variable::parameter("T_start", 293.15, 150.0, 1000.0, "K", "degC", "Housing temperature at the start"),
     Variable::parameter("h_max", 1e-5, 1e-7, 1e-2, "s", "ms", "Largest internal sub-step; communication steps are split into equal sub-steps no longer than this"),
-];
+]);
 
 pub const DEFAULTS_DOC: &str = "<ul>\
 <li><b>stroke</b> = 90 mm: Sh-2-V maximum working stroke (monograph line 351).</li>\

@@ -112,7 +112,9 @@ def collision(fmu, s, m1, m2, speed, h, t_max=3.0):
     v1, v2 = 0.0, speed
     ke0 = 0.5 * m1 * v1**2 + 0.5 * m2 * v2**2
     force = s.getReal([vr_s])[0]
+    vr_b = fmu.vr.get("branch")
     t, peak, max_c, max_x, compressed = 0.0, 0.0, 0.0, 0.0, False
+    branches = []
     while t < t_max - 0.5 * h:
         v1h = v1 - force / m1 * 0.5 * h
         v2h = v2 + force / m2 * 0.5 * h
@@ -129,6 +131,10 @@ def collision(fmu, s, m1, m2, speed, h, t_max=3.0):
         max_c = max(max_c, x2 - x1)
         if vr_x is not None:
             max_x = max(max_x, out[1])
+        if vr_b is not None:
+            b = s.getInteger([vr_b])[0]
+            if not branches or branches[-1] != b:
+                branches.append(b)
         compressed |= x1 - x2 < 0
         if compressed and x1 - x2 >= 0:
             break
@@ -142,4 +148,5 @@ def collision(fmu, s, m1, m2, speed, h, t_max=3.0):
         absorbed=e_abs,
         stored=e_stored,
         duration=t,
+        branches=branches,
     )

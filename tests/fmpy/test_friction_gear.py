@@ -87,6 +87,10 @@ def test_collision_energy_balance_and_step_independence(gear):
         err = abs(c["ke0"] - c["ke1"] - c["absorbed"]) / c["ke0"]
         print(f"KE0 {c['ke0']:.1f} J = KE1 {c['ke1']:.1f} + E_abs {c['absorbed']:.1f}: error {err:.2e}")
         assert err < 5e-3
+    # A hysteresis state, not a velocity-sign switch: one pass through each branch,
+    # no chatter at the reversal, whatever the step.
+    for c in (coarse, fine):
+        assert c["branches"] == [1, 3, 2, 3], c["branches"]  # the last: elastic rest line
     for k in ("peak", "max_compression", "max_gear"):
         rel = abs(coarse[k] - fine[k]) / fine[k]
         print(f"{k}: 1 ms {coarse[k]:.6g}, 10 us {fine[k]:.6g}, rel {rel:.2e}")

@@ -90,7 +90,9 @@ def test_collision_energy_balance_and_step_independence(gear):
     # A hysteresis state, not a velocity-sign switch: one pass through each branch,
     # no chatter at the reversal, whatever the step.
     for c in (coarse, fine):
-        assert c["branches"] == [1, 3, 2, 3], c["branches"]  # the last: elastic rest line
+        # (stuck at the start and the end: the elastic rest line below the initial force)
+        seq = c["branches"][1:] if c["branches"][0] == 3 else c["branches"]
+        assert seq == [1, 3, 2, 3], c["branches"]
     for k in ("peak", "max_compression", "max_gear"):
         rel = abs(coarse[k] - fine[k]) / fine[k]
         print(f"{k}: 1 ms {coarse[k]:.6g}, 10 us {fine[k]:.6g}, rel {rel:.2e}")

@@ -66,6 +66,7 @@ fn quasi_static_cycle_follows_loading_and_unloading_branches() {
     }
     let a_load = 0.5 * (g.s_l(0.0) + g.s_l(g.stroke)) * g.stroke; // (2.3)
     let ratio = area / a_load;
+    eprintln!("loop area {area:.1} J, closed form {:.1} J, loading work {a_load:.1} J, ratio {ratio:.5}", g.cycle_loop_area());
     assert!((ratio - g.eta).abs() <= 0.01 * g.eta, "loop area / loading work = {ratio}, eta = {}", g.eta);
     // And exactly the closed-form area of the model's loop (stuck reversal included).
     assert!((area - g.cycle_loop_area()).abs() <= 1e-3 * area, "{area} vs {}", g.cycle_loop_area());
@@ -86,6 +87,7 @@ fn partial_cycle_reverses_on_the_stuck_branch_of_stiffness_k_b() {
     assert!(stuck.len() > 10, "stuck segment has {} samples", stuck.len());
     let (a, b) = (stuck[0], stuck[stuck.len() - 1]);
     let slope = (a.1 - b.1) / (a.2 - b.2) * -1.0;
+    eprintln!("stuck slope {slope:.6e} N/m vs k_b {:.6e} (rel {:.1e})", g.k_b, (slope / g.k_b - 1.0).abs());
     assert!((slope - g.k_b).abs() <= 1e-3 * g.k_b, "stuck slope {slope} vs k_b {}", g.k_b);
     // It ends where it meets the unloading branch, and continues on it.
     let after = samples[rev + stuck.len()];
@@ -142,6 +144,7 @@ fn work_equals_absorbed_plus_stored_along_an_irregular_path() {
         q = target;
     }
     let scale = c.work().abs().max(1.0);
+    eprintln!("energy identity: worst |W - E_abs - E_stored| = {worst:.3} J, W = {scale:.0} J");
     assert!(worst <= 2e-3 * scale, "energy identity off by {worst} J of {scale} J");
     assert!(c.dissipated() > 0.0);
 }

@@ -43,7 +43,7 @@
 //!   coupling is free for `|q| ≤ δ/2`.
 //! * At `x = 0` with `y = 0` the gear rests on its stop; below the initial force it
 //!   deforms only elastically (slope `k_b`), so the loading branch is met at
-//!   `x = S_0l/(k_b − k)` (0.4 mm for the defaults), not exactly at 0.
+//!   `x = S_0l/(k_b − k)` (0.05 mm for the defaults), not exactly at 0.
 //! * `β_k` acts in element **k** in every state ((I.5)), not only at closure as written
 //!   in (2.2); inside the free play no force is transmitted at all.
 

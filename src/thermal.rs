@@ -24,18 +24,29 @@ pub struct ThermalNode {
     pub temperature: f64,
     /// Heat given off to ambient since the start [J].
     pub heat_lost: f64,
+    /// The factor (1 − e^(−r))/r for the last r: sub-steps of one step share it.
+    cached: (f64, f64),
 }
 
 impl ThermalNode {
     pub fn new(temperature: f64) -> Self {
-        ThermalNode { temperature, heat_lost: 0.0 }
+        ThermalNode { temperature, heat_lost: 0.0, cached: (0.0, 1.0) }
+    }
+
+    /// A node restored from saved numbers.
+    pub fn restored(temperature: f64, heat_lost: f64) -> Self {
+        ThermalNode { heat_lost, ..ThermalNode::new(temperature) }
     }
 
     /// Adds `heat` [J] spread evenly over `dt` [s] (dt = 0: added at once).
     pub fn step(&mut self, p: &ThermalParams, heat: f64, dt: f64) {
         let r = p.conductance * dt / p.capacity;
-        // (1 - e^-r)/r, with its series near 0 where the quotient loses precision.
-        let f = if r < 1e-8 { 1.0 - 0.5 * r } else { -(-r).exp_m1() / r };
+        if r != self.cached.0 {
+            // (1 - e^-r)/r, with its series near 0 where the quotient loses precision.
+            let f = if r < 1e-8 { 1.0 - 0.5 * r } else { -(-r).exp_m1() / r };
+            self.cached = (r, f);
+        }
+        let f = self.cached.1;
         let t0 = self.temperature;
         let t1 = t0 + (heat / p.capacity - (t0 - p.ambient) * r) * f;
         // Energy balance of the step closes exactly: heat in = stored + lost.

@@ -32,14 +32,50 @@ fn drive(c: &mut Coupling, path: &[f64], speed: f64, dt: f64) -> Vec<(f64, f64, 
 
 /// q at which each of `a` gears reaches compression x on the loading branch.
 fn q_for_gear(p: &CouplingParams, x: f64) -> f64 {
-    -(p.n_gears * x + p.gear.s_l(x) / p.k_k)
+    -(p.n_gears * x + p.gear.loading.eval(x) / p.k_k)
+}
+
+/// The default linear gear as in (2.7): S_0l, k, eta, stroke, k_b.
+struct Linear {
+    s0: f64,
+    k: f64,
+    eta: f64,
+    stroke: f64,
+    k_b: f64,
+}
+
+impl Linear {
+    fn of(v: &[f64]) -> Linear {
+        use railfmu::models::friction_gear::{ETA, K_B, K_GEAR, STROKE, S_0L};
+        Linear { s0: v[S_0L], k: v[K_GEAR], eta: v[ETA], stroke: v[STROKE], k_b: v[K_B] }
+    }
+    fn s_l(&self, x: f64) -> f64 {
+        self.s0 + self.k * x
+    }
+    fn s_u(&self, x: f64) -> f64 {
+        (1.0 - self.eta) * self.s_l(x)
+    }
+    /// Closed-form loop area of a full cycle 0 -> stroke -> 0 of this model: loading
+    /// on the elastic line to S_l, S_l to the stroke; back on the stuck line to S_u,
+    /// S_u to the rest point, elastic line to 0.
+    fn cycle_loop_area(&self) -> f64 {
+        let x0 = self.s0 / (self.k_b - self.k);
+        let loading = 0.5 * self.s_l(x0) * x0 + 0.5 * (self.s_l(x0) + self.s_l(self.stroke)) * (self.stroke - x0);
+        let y = self.stroke - self.s_l(self.stroke) / self.k_b;
+        let meet_u = |y: f64| (self.k_b * y + (1.0 - self.eta) * self.s0) / (self.k_b - (1.0 - self.eta) * self.k);
+        let (xd, xr) = (meet_u(y), meet_u(0.0));
+        let returned = 0.5 * (self.s_l(self.stroke) + self.s_u(xd)) * (self.stroke - xd)
+            + 0.5 * (self.s_u(xd) + self.s_u(xr)) * (xd - xr)
+            + 0.5 * self.s_u(xr) * xr;
+        loading - returned
+    }
 }
 
 #[test]
 fn quasi_static_cycle_follows_loading_and_unloading_branches() {
     let p = params(&defaults());
-    let g = p.gear;
-    let mut c = Coupling::new(p, 0.0, 293.15);
+    let g = Linear::of(&defaults());
+    let mut c = Coupling::new(p.clone(), 0.0, 293.15);
     let qmax = q_for_gear(&p, g.stroke);
     let samples = drive(&mut c, &[0.0, qmax, 0.0], 0.01, 1e-4);
     let (mut nl, mut nu) = (0, 0);
@@ -78,8 +114,8 @@ fn quasi_static_cycle_follows_loading_and_unloading_branches() {
 #[test]
 fn partial_cycle_reverses_on_the_stuck_branch_of_stiffness_k_b() {
     let p = params(&defaults());
-    let g = p.gear;
-    let mut c = Coupling::new(p, 0.0, 293.15);
+    let g = Linear::of(&defaults());
+    let mut c = Coupling::new(p.clone(), 0.0, 293.15);
     let half = q_for_gear(&p, 0.5 * g.stroke);
     let samples = drive(&mut c, &[0.0, half, 0.0], 0.01, 1e-4);
     let rev = samples.iter().position(|s| s.3 == Branch::Stuck && s.2 > 0.01).expect("a stuck segment after reversal");
@@ -106,7 +142,8 @@ fn integrated_loading_slope_is_2_8_and_closure_slope_is_k_k() {
         v[railfmu::models::friction_gear::N_GEARS] = n;
         v[railfmu::models::friction_gear::BETA_K] = 0.0;
         let p = params(&v);
-        let mut c = Coupling::new(p, 0.0, 293.15);
+        let k = Linear::of(&v).k;
+        let mut c = Coupling::new(p.clone(), 0.0, 293.15);
         let (q1, q2) = (q_for_gear(&p, 0.02), q_for_gear(&p, 0.05));
         c.move_to(q1, 0.0);
         let s1 = c.force();
@@ -114,9 +151,9 @@ fn integrated_loading_slope_is_2_8_and_closure_slope_is_k_k() {
         let s2 = c.force();
         let slope = (s2 - s1) / (q2 - q1);
         // (2.8) with a gears: k_l = 1 / (a/k + 1/k_k).
-        assert!((slope - p.k_l_integrated()).abs() < 1e-9 * slope, "a = {n}: {slope} vs {}", p.k_l_integrated());
+        assert!((slope - p.k_l_integrated(k)).abs() < 1e-9 * slope, "a = {n}: {slope} vs {}", p.k_l_integrated(k));
         // Beyond closure only element k deforms.
-        let qc = q_for_gear(&p, p.gear.stroke);
+        let qc = q_for_gear(&p, p.gear.stroke());
         c.move_to(qc - 0.001, 0.0);
         let s3 = c.force();
         c.move_to(qc - 0.002, 0.0);
@@ -152,7 +189,7 @@ fn work_equals_absorbed_plus_stored_along_an_irregular_path() {
 #[test]
 fn tension_and_compression_are_symmetric() {
     let p = params(&defaults());
-    let mut a = Coupling::new(p, 0.0, 293.15);
+    let mut a = Coupling::new(p.clone(), 0.0, 293.15);
     let mut b = Coupling::new(p, 0.0, 293.15);
     for i in 0..3000 {
         let q = 0.15 * (i as f64 * 0.004).sin() * (1.0 + 0.3 * (i as f64 * 0.0013).cos());
@@ -171,7 +208,7 @@ fn rate_independent_part_does_not_depend_on_the_sub_step() {
     v[railfmu::models::friction_gear::BETA_K] = 0.0;
     let p = params(&v);
     let path = [0.0, -0.15, -0.07, -0.19, -0.02];
-    let mut coarse = Coupling::new(p, 0.0, 293.15);
+    let mut coarse = Coupling::new(p.clone(), 0.0, 293.15);
     let mut fine = Coupling::new(p, 0.0, 293.15);
     let mut q = 0.0;
     for &t in &path[1..] {
@@ -191,7 +228,7 @@ fn slack_transmits_no_force_inside_the_free_play() {
     let mut v = defaults();
     v[railfmu::models::friction_gear::GAP] = 0.02;
     let p = params(&v);
-    let mut c = Coupling::new(p, 0.0, 293.15);
+    let mut c = Coupling::new(p.clone(), 0.0, 293.15);
     for q in [0.0, -0.005, -0.01, 0.01, 0.0099] {
         c.move_to(q, 1e-3);
         assert_eq!(c.force(), 0.0, "q = {q}");
@@ -206,7 +243,7 @@ fn slack_transmits_no_force_inside_the_free_play() {
 #[test]
 fn housing_heat_balance_closes() {
     let p = params(&defaults());
-    let mut c = Coupling::new(p, 0.0, 293.15);
+    let mut c = Coupling::new(p.clone(), 0.0, 293.15);
     for cycle in 0..5 {
         let _ = cycle;
         drive(&mut c, &[0.0, -0.18, 0.0], 0.5, 1e-4);

@@ -1,13 +1,17 @@
 //! `FrictionDraftGear` FMU: the metadata table and the glue between the value table
 //! and [`physics::Coupling`].
 
+pub mod curve;
+pub mod gear;
 pub mod physics;
 
 use crate::coupling;
 use crate::fmi::meta::{ModelDocs, ModelMeta, Variable};
 use crate::fmi::CouplingModel;
 use crate::thermal::ThermalParams;
-use physics::{Coupling, CouplingParams, GearLaw};
+use curve::Curve;
+use gear::GearLaw;
+use physics::{Coupling, CouplingParams};
 
 // Model-specific value references (after the common interface 0..=6).
 pub const T_HOUSING: usize = 7;
@@ -137,8 +141,10 @@ impl FrictionDraftGear {
                 values[K_B], values[K_GEAR]
             ));
         }
+        let loading = Curve::linear(values[S_0L], values[K_GEAR], values[STROKE]);
+        let unloading = loading.scaled(1.0 - values[ETA]);
         Ok(CouplingParams {
-            gear: GearLaw { s0: values[S_0L], k: values[K_GEAR], eta: values[ETA], stroke: values[STROKE], k_b: values[K_B] },
+            gear: GearLaw::new(loading, unloading, values[K_B])?,
             k_k: values[K_K],
             beta_k: values[BETA_K],
             gap: values[GAP],

@@ -47,6 +47,7 @@
 //! * `β_k` acts in element **k** in every state ((I.5)), not only at closure as written
 //!   in (2.2); inside the free play no force is transmitted at all.
 
+use super::gear::{End, GearLaw, Piece};
 use crate::thermal::{ThermalNode, ThermalParams};
 
 /// Branch of the characteristic, as reported in the `branch` output.
@@ -72,82 +73,9 @@ impl Branch {
     }
 }
 
-/// One gear's characteristic.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct GearLaw {
-    /// Initial force S_0l [N].
-    pub s0: f64,
-    /// Loading stiffness k of the gear alone [N/m].
-    pub k: f64,
-    /// Irreversible energy absorption coefficient η (2.5).
-    pub eta: f64,
-    /// Stroke Δ [m].
-    pub stroke: f64,
-    /// Transition (stuck) stiffness k_b [N/m].
-    pub k_b: f64,
-}
-
-impl GearLaw {
-    /// (2.7) loading branch.
-    pub fn s_l(&self, x: f64) -> f64 {
-        self.s0 + self.k * x
-    }
-
-    /// (2.6)-(2.7) unloading branch.
-    pub fn s_u(&self, x: f64) -> f64 {
-        (1.0 - self.eta) * self.s_l(x)
-    }
-
-    /// Compression where the stuck line from slip position `y` meets S_l.
-    fn x_meets_loading(&self, y: f64) -> f64 {
-        (self.k_b * y + self.s0) / (self.k_b - self.k)
-    }
-
-    /// Compression where the stuck line from slip position `y` meets S_u.
-    fn x_meets_unloading(&self, y: f64) -> f64 {
-        (self.k_b * y + (1.0 - self.eta) * self.s0) / (self.k_b - (1.0 - self.eta) * self.k)
-    }
-
-    /// Loading and unloading threshold factors in the slip coordinate y.
-    fn alphas(&self) -> (f64, f64) {
-        let al = 1.0 / (1.0 - self.k / self.k_b);
-        let au = (1.0 - self.eta) / (1.0 - (1.0 - self.eta) * self.k / self.k_b);
-        (al, au)
-    }
-
-    /// Energy stored in one gear at slip position `y` with force `f`: ∫P dy + F²/2k_b.
-    pub fn stored_energy(&self, y: f64, f: f64) -> f64 {
-        let (al, au) = self.alphas();
-        0.5 * (al + au) * (self.s0 * y + 0.5 * self.k * y * y) + f * f / (2.0 * self.k_b)
-    }
-
-    /// Friction work of one gear when the slip position moves from `y0` to `y1`: ∫R|dy|.
-    pub fn friction_work(&self, y0: f64, y1: f64) -> f64 {
-        let (al, au) = self.alphas();
-        0.5 * (al - au) * (self.s0 * (y1 - y0) + 0.5 * self.k * (y1 * y1 - y0 * y0)).abs()
-    }
-
-    /// Energy absorbed by one gear over a full quasi-static cycle 0 → Δ → 0: the area
-    /// between loading and unloading lines including the stuck reversal at Δ. With the
-    /// stuck segment shrunk to nothing (k_b → ∞) it is η·A of (2.3)-(2.5).
-    pub fn cycle_loop_area(&self) -> f64 {
-        // Loading: elastic line F = k_b x up to x0 = S_0l/(k_b - k), then S_l to Δ.
-        // Reversal: stuck line from (Δ, S_l(Δ)) down to S_u, then S_u to its rest
-        // point x_r, then elastic line to 0. Area enclosed = loading work − returned work.
-        let x0 = self.s0 / (self.k_b - self.k);
-        let loading = 0.5 * self.s_l(x0) * x0 + 0.5 * (self.s_l(x0) + self.s_l(self.stroke)) * (self.stroke - x0);
-        let y = self.stroke - self.s_l(self.stroke) / self.k_b;
-        let xd = self.x_meets_unloading(y);
-        let xr = self.x_meets_unloading(0.0);
-        let returned = 0.5 * (self.s_l(self.stroke) + self.s_u(xd)) * (self.stroke - xd)
-            + 0.5 * (self.s_u(xd) + self.s_u(xr)) * (xd - xr)
-            + 0.5 * self.s_u(xr) * xr;
-        loading - returned
-    }
-}
 
 /// The coupling: gears, slack, structure element, thermal node.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct CouplingParams {
     pub gear: GearLaw,
     /// Structure stiffness k_k [N/m].
@@ -163,13 +91,14 @@ pub struct CouplingParams {
 }
 
 impl CouplingParams {
-    /// (2.8) stiffness of the integrated element (gears + element k) under loading.
-    pub fn k_l_integrated(&self) -> f64 {
-        1.0 / (self.n_gears / self.gear.k + 1.0 / self.k_k)
+    /// (2.8) stiffness of the integrated element (gears + element k) under loading,
+    /// for a gear of loading stiffness `k`.
+    pub fn k_l_integrated(&self, k: f64) -> f64 {
+        1.0 / (self.n_gears / k + 1.0 / self.k_k)
     }
 }
 
-/// Result of the series solution in the frame of the force direction σ.
+/// The series solution in the frame of the force direction σ.
 struct Solution {
     x: f64,
     y: f64,
@@ -196,14 +125,47 @@ pub struct Coupling {
     branch: Branch,
     /// Work done on the coupling ∫S dq [J].
     work: f64,
-    /// Friction work of all gears [J].
+    /// Friction work of all gears (including grasp releases) [J].
     friction: f64,
     /// Viscous dissipation in element k [J].
     viscous: f64,
     /// Dissipated power over the last sub-step of positive length [W].
     power: f64,
+    /// Grasp releases (2.9) since the start.
+    jumps: u64,
     /// Housing of one gear.
     pub housing: ThermalNode,
+}
+
+/// Series line F(x') = K·(w − a·x') − c and its intersection with a gear path.
+struct Series {
+    kk: f64,
+    w: f64,
+    c: f64,
+    a: f64,
+}
+
+impl Series {
+    fn force(&self, x: f64) -> f64 {
+        self.kk * (self.w - self.a * x) - self.c
+    }
+
+    /// Where the series line meets the piece from `a` to `b`, if it does: the gear's
+    /// path is increasing (up) or decreasing (down), the series line decreasing in x.
+    fn meet(&self, a: (f64, f64), b: (f64, f64), up: bool) -> Option<(f64, f64)> {
+        let ((xa, fa), (xb, fb)) = (a, b);
+        let beyond = if up { self.force(xb) > fb } else { self.force(xb) < fb };
+        if beyond {
+            return None;
+        }
+        if xb == xa {
+            return Some((xa, fb));
+        }
+        let m = (fb - fa) / (xb - xa);
+        let x = (self.kk * self.w - self.c - fa + m * xa) / (m + self.a * self.kk);
+        let x = if up { x.clamp(xa, xb) } else { x.clamp(xb, xa) };
+        Some((x, fa + m * (x - xa)))
+    }
 }
 
 impl Coupling {
@@ -221,6 +183,7 @@ impl Coupling {
             friction: 0.0,
             viscous: 0.0,
             power: 0.0,
+            jumps: 0,
             housing: ThermalNode::new(t_start),
         };
         // Start from the unloaded gear at q0: the initial displacement is applied as a
@@ -229,6 +192,7 @@ impl Coupling {
         c.move_to(q0, 0.0);
         c.work = 0.0;
         c.friction = 0.0;
+        c.jumps = 0;
         c.housing = ThermalNode::new(t_start);
         c
     }
@@ -258,6 +222,10 @@ impl Coupling {
     pub fn power(&self) -> f64 {
         self.power
     }
+    /// Number of grasp releases (jumps of (2.9)) so far.
+    pub fn jumps(&self) -> u64 {
+        self.jumps
+    }
 
     /// Elastic energy still stored in the gears and element k [J].
     pub fn stored(&self) -> f64 {
@@ -265,58 +233,48 @@ impl Coupling {
         self.p.n_gears * self.p.gear.stored_energy(self.y, fg) + 0.5 * self.p.k_k * self.q_k * self.q_k
     }
 
-    /// Gear force along the series line at compression `x` (σ frame).
-    fn series(kk: f64, w: f64, c: f64, a: f64, x: f64) -> f64 {
-        kk * (w - a * x) - c
-    }
-
-    /// Compression where the line `f0 + slope·(x − x0)` meets the series line.
-    fn meet(kk: f64, w: f64, c: f64, a: f64, x0: f64, f0: f64, slope: f64) -> f64 {
-        (kk * w - c - f0 + slope * x0) / (slope + a * kk)
-    }
-
-    /// Exact series solution (2.11) from the current (x, y) in the σ frame; `None` when
-    /// the force would change sign (the gear must first be found at rest on the other side).
-    fn solve(&self, x: f64, y: f64, w: f64, kk: f64, c: f64) -> Option<Solution> {
+    /// Exact series solution (2.11) in the σ frame from the current (x, y); `None` when
+    /// the force would change sign. Grasp releases move (x, y) on the way.
+    fn solve(&mut self, line: &Series) -> Option<Solution> {
         let g = &self.p.gear;
-        let a = self.p.n_gears;
         let kb = g.k_b;
-        let d = g.stroke;
-        let series = |x: f64| Self::series(kk, w, c, a, x);
-        let meet = |x0: f64, f0: f64, slope: f64| Self::meet(kk, w, c, a, x0, f0, slope);
-        let stuck = |x: f64| Solution { x, y, f: kb * (x - y), branch: Branch::Stuck };
-        if series(x) >= kb * (x - y) {
-            // Moving inwards: stuck line up to S_l (or to closure), then S_l, then closure.
-            let xc = g.x_meets_loading(y);
-            let xe = xc.min(d);
-            if series(xe) <= kb * (xe - y) {
-                return Some(stuck(meet(y, 0.0, kb)));
+        loop {
+            let up = line.force(self.x) >= kb * (self.x - self.y);
+            let mut found = None;
+            let mut last_piece = Piece::Stuck(self.y);
+            let visit = |a, b, piece| {
+                last_piece = piece;
+                found = line.meet(a, b, up).map(|(x, f)| (x, f, piece));
+                found.is_some()
+            };
+            let end = if up { g.walk_up(self.x, self.y, visit) } else { g.walk_down(self.x, self.y, visit) };
+            if let Some((x, f, piece)) = found {
+                let (y, branch) = match piece {
+                    Piece::Stuck(y) => (y, Branch::Stuck),
+                    Piece::Loading => ((x - f / kb).max(0.0), Branch::Loading),
+                    Piece::Unloading => ((x - f / kb).max(0.0), Branch::Unloading),
+                };
+                return Some(Solution { x, y, f, branch });
             }
-            if xc < d && series(d) <= g.s_l(d) {
-                let xn = meet(0.0, g.s0, g.k);
-                return Some(Solution { x: xn, y: (xn - g.s_l(xn) / kb).max(0.0), f: g.s_l(xn), branch: Branch::Loading });
+            match end.unwrap_or(End::Rest) {
+                End::Closure => {
+                    let d = g.stroke();
+                    let y = match last_piece {
+                        Piece::Stuck(y) => y,
+                        _ => d - g.loading.eval(d) / kb,
+                    };
+                    return Some(Solution { x: d, y, f: line.force(d), branch: Branch::Closed });
+                }
+                End::Jump { x, f } => {
+                    // The wedges let go and slide to the next junction (2.9); the
+                    // energy this releases is counted by the caller's balance.
+                    self.x = x;
+                    self.y = x - f / kb;
+                    self.jumps += 1;
+                }
+                End::Rest => return None,
             }
-            let yn = if xc < d { d - g.s_l(d) / kb } else { y };
-            return Some(Solution { x: d, y: yn, f: series(d), branch: Branch::Closed });
         }
-        // Moving outwards: stuck line down to S_u, then S_u until the wedges are back
-        // at their stop (y = 0), then the elastic rest line to zero force.
-        if y > 0.0 {
-            let xd = g.x_meets_unloading(y);
-            if series(xd) >= kb * (xd - y) {
-                return Some(stuck(meet(y, 0.0, kb)));
-            }
-            let xr = g.x_meets_unloading(0.0);
-            if series(xr) >= g.s_u(xr) {
-                let xn = meet(0.0, (1.0 - g.eta) * g.s0, (1.0 - g.eta) * g.k);
-                return Some(Solution { x: xn, y: (xn - g.s_u(xn) / kb).max(0.0), f: g.s_u(xn), branch: Branch::Unloading });
-            }
-        }
-        if series(0.0) >= 0.0 {
-            let xn = meet(0.0, 0.0, kb).max(0.0);
-            return Some(Solution { x: xn, y: 0.0, f: kb * xn, branch: Branch::Stuck });
-        }
-        None
     }
 
     /// Moves the coupling to input `q` over `dt` seconds (0: instantaneously).
@@ -324,6 +282,8 @@ impl Coupling {
         let half_gap = 0.5 * self.p.gap;
         let s_old = self.s;
         let q_old = self.q;
+        let before = (self.x, self.y, self.q_k);
+        let jumps_old = self.jumps;
         let mut friction = 0.0;
         let mut viscous = 0.0;
         if q.abs() <= half_gap {
@@ -342,7 +302,9 @@ impl Coupling {
                 (self.p.k_k, 0.0)
             };
             let q_k_old = self.q_k;
-            let mut sol = self.solve(self.x, self.y, self.sigma * u, kk, self.sigma * beta_dt * q_k_old);
+            let a = self.p.n_gears;
+            let line = |sigma: f64| Series { kk, w: sigma * u, c: sigma * beta_dt * q_k_old, a };
+            let mut sol = self.solve(&line(self.sigma));
             if sol.is_none() {
                 // The force passes through zero: the old side unloads to rest, the other
                 // side loads from rest.
@@ -350,21 +312,31 @@ impl Coupling {
                 self.sigma = -self.sigma;
                 self.y = 0.0;
                 self.x = 0.0;
-                sol = self.solve(0.0, 0.0, self.sigma * u, kk, self.sigma * beta_dt * q_k_old);
+                sol = self.solve(&line(self.sigma));
             }
             let Solution { x, y, f, branch } = sol.unwrap_or(Solution { x: 0.0, y: 0.0, f: 0.0, branch: Branch::Gap });
             friction += self.p.gear.friction_work(self.y, y);
             self.x = x;
             self.y = y;
-            self.q_k = self.sigma * (self.sigma * u - self.p.n_gears * x);
+            self.q_k = self.sigma * (self.sigma * u - a * x);
             self.s = self.sigma * f;
             self.branch = if f == 0.0 && x == 0.0 { Branch::Gap } else { branch };
             if dt > 0.0 {
                 viscous = self.p.beta_k * (self.q_k - q_k_old).powi(2) / dt;
             }
         }
-        let friction_all = self.p.n_gears * friction;
+        let mut friction_all = self.p.n_gears * friction;
         self.work += 0.5 * (s_old + self.s) * (q - q_old);
+        if self.jumps != jumps_old {
+            // A grasp release: its dissipation follows from the energy balance of the
+            // sub-step (the slip formula does not hold through the snap).
+            let now = (self.x, self.y, self.q_k);
+            (self.x, self.y, self.q_k) = before;
+            let stored_old = self.stored();
+            (self.x, self.y, self.q_k) = now;
+            friction_all = (0.5 * (s_old + self.s) * (q - q_old) - (self.stored() - stored_old) - viscous).max(0.0);
+            friction = friction_all / self.p.n_gears;
+        }
         self.friction += friction_all;
         self.viscous += viscous;
         self.q = q;
@@ -375,7 +347,6 @@ impl Coupling {
         // element k is dissipated in the car structure, not in the gear.
         self.housing.step(&self.p.thermal, friction, dt);
     }
-
     /// The dynamic state as plain numbers (for FMU states).
     pub fn save(&self) -> Vec<f64> {
         vec![
@@ -392,19 +363,20 @@ impl Coupling {
             self.power,
             self.housing.temperature,
             self.housing.heat_lost,
+            self.jumps as f64,
         ]
     }
 
     /// Restores [`Coupling::save`]'s numbers; rejects impossible states.
     pub fn load(&mut self, s: &[f64]) -> Result<(), String> {
-        let &[sigma, y, x, q_k, force, q, branch, work, friction, viscous, power, t, lost] = s else {
-            return Err(format!("expected 13 state values, got {}", s.len()));
+        let &[sigma, y, x, q_k, force, q, branch, work, friction, viscous, power, t, lost, jumps] = s else {
+            return Err(format!("expected 14 state values, got {}", s.len()));
         };
         if s.iter().any(|v| !v.is_finite()) {
             return Err("state holds a non-finite value".into());
         }
         let branch = Branch::from_code(branch).ok_or("state holds an unknown branch code")?;
-        if sigma.abs() != 1.0 || !(0.0..=self.p.gear.stroke).contains(&x) || y < 0.0 || y > x + 1e-12 || t <= 0.0 {
+        if sigma.abs() != 1.0 || !(0.0..=self.p.gear.stroke()).contains(&x) || jumps < 0.0 || y < 0.0 || y > x + 1e-12 || t <= 0.0 {
             return Err("state outside the model's domain".into());
         }
         self.sigma = sigma;
@@ -418,7 +390,8 @@ impl Coupling {
         self.friction = friction;
         self.viscous = viscous;
         self.power = power;
-        self.housing = ThermalNode { temperature: t, heat_lost: lost };
+        self.housing = ThermalNode::restored(t, lost);
+        self.jumps = jumps as u64;
         Ok(())
     }
 }

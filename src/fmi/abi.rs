@@ -144,18 +144,18 @@ pub unsafe fn instantiate<M: CouplingModel>(
             logger.log(Status::Error, Category::Error, &format!("fmi2Instantiate: {msg}"));
             None
         };
-        let meta = M::meta();
         if name.is_empty() {
             return fail("instanceName is NULL or empty".into());
         }
-        if fmu_type != fmi2Type_fmi2CoSimulation {
-            return fail(format!("{} supports Co-Simulation only (fmuType = {fmu_type})", meta.model_identifier));
-        }
         // SAFETY: per contract.
         let given = unsafe { text(guid) }.unwrap_or_default();
-        let expected = meta.guid();
-        if given != expected {
-            return fail(format!("fmuGUID {given} does not match this binary's {expected}"));
+        // One binary may serve several variants (presets): the GUID says which.
+        let Some(meta) = M::variants().iter().copied().find(|m| m.guid() == given) else {
+            let known: Vec<String> = M::variants().iter().map(|m| format!("{} {}", m.model_identifier, m.guid())).collect();
+            return fail(format!("fmuGUID {given} does not match this binary ({})", known.join(", ")));
+        };
+        if fmu_type != fmi2Type_fmi2CoSimulation {
+            return fail(format!("{} supports Co-Simulation only (fmuType = {fmu_type})", meta.model_identifier));
         }
         // SAFETY: per contract.
         let resource_dir = match unsafe { text(resource_location) } {
@@ -168,7 +168,7 @@ pub unsafe fn instantiate<M: CouplingModel>(
                 }
             },
         };
-        Some(Box::new(Instance::<M>::new(logger, resource_dir)))
+        Some(Box::new(Instance::<M>::new(meta, logger, resource_dir)))
     }));
     match made {
         Ok(Some(b)) => Box::into_raw(b) as fmi2Component,
@@ -303,11 +303,11 @@ pub unsafe fn set_integer<M: CouplingModel>(c: fmi2Component, vr: *const fmi2Val
 pub unsafe fn no_variables_of_type<M: CouplingModel>(c: fmi2Component, function: &'static str, vr: *const fmi2ValueReference, n: usize) -> fmi2Status {
     // SAFETY: per contract.
     unsafe {
-        call::<M>(c, function, |_| match slice(vr, n)?.first() {
+        call::<M>(c, function, |i| match slice(vr, n)?.first() {
             None => Ok(()),
             Some(v) => Err(Failure {
                 status: Status::Error,
-                message: format!("value reference {v}: {} has no variables of this type", M::meta().model_identifier),
+                message: format!("value reference {v}: {} has no variables of this type", i.meta.model_identifier),
             }),
         })
     }
@@ -370,12 +370,12 @@ pub unsafe fn free_fmu_state<M: CouplingModel>(c: fmi2Component, state: *mut fmi
 pub unsafe fn serialized_size<M: CouplingModel>(c: fmi2Component, state: fmi2FMUstate, size: *mut usize) -> fmi2Status {
     // SAFETY: per contract.
     unsafe {
-        call::<M>(c, "fmi2SerializedFMUstateSize", |_| {
+        call::<M>(c, "fmi2SerializedFMUstateSize", |i| {
             let s = (state as *const Snapshot<M>)
                 .as_ref()
                 .ok_or_else(|| Failure { status: Status::Error, message: "FMUstate is NULL".into() })?;
             let out = size.as_mut().ok_or_else(|| Failure { status: Status::Error, message: "size pointer is NULL".into() })?;
-            *out = Instance::<M>::serialize(s).len();
+            *out = i.serialize(s).len();
             Ok(())
         })
     }
@@ -386,11 +386,11 @@ pub unsafe fn serialized_size<M: CouplingModel>(c: fmi2Component, state: fmi2FMU
 pub unsafe fn serialize<M: CouplingModel>(c: fmi2Component, state: fmi2FMUstate, buffer: *mut fmi2Byte, size: usize) -> fmi2Status {
     // SAFETY: per contract.
     unsafe {
-        call::<M>(c, "fmi2SerializeFMUstate", |_| {
+        call::<M>(c, "fmi2SerializeFMUstate", |i| {
             let s = (state as *const Snapshot<M>)
                 .as_ref()
                 .ok_or_else(|| Failure { status: Status::Error, message: "FMUstate is NULL".into() })?;
-            let bytes = Instance::<M>::serialize(s);
+            let bytes = i.serialize(s);
             if size < bytes.len() {
                 return Err(Failure { status: Status::Error, message: format!("buffer of {size} bytes, the state needs {}", bytes.len()) });
             }
@@ -406,9 +406,9 @@ pub unsafe fn serialize<M: CouplingModel>(c: fmi2Component, state: fmi2FMUstate,
 pub unsafe fn deserialize<M: CouplingModel>(c: fmi2Component, buffer: *const fmi2Byte, size: usize, state: *mut fmi2FMUstate) -> fmi2Status {
     // SAFETY: per contract.
     unsafe {
-        call::<M>(c, "fmi2DeSerializeFMUstate", |_| {
+        call::<M>(c, "fmi2DeSerializeFMUstate", |i| {
             let bytes = slice(buffer as *const u8, size)?;
-            let snap = Instance::<M>::deserialize(bytes)?;
+            let snap = i.deserialize(bytes)?;
             let slot = state.as_mut().ok_or_else(|| Failure { status: Status::Error, message: "FMUstate pointer is NULL".into() })?;
             if slot.is_null() {
                 *slot = Box::into_raw(Box::new(snap)) as fmi2FMUstate;
@@ -519,8 +519,9 @@ mod tests {
     };
 
     impl CouplingModel for Panicky {
-        fn meta() -> &'static ModelMeta {
-            &META
+        fn variants() -> &'static [&'static ModelMeta] {
+            static VARIANTS: [&ModelMeta; 1] = [&META];
+            &VARIANTS
         }
         fn new(_: &[f64]) -> Result<Self, String> {
             Ok(Panicky)

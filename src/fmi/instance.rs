@@ -52,6 +52,8 @@ pub struct Snapshot<M> {
 
 pub struct Instance<M: CouplingModel> {
     pub logger: Logger,
+    /// The variant this instance was made for (chosen by GUID at instantiation).
+    pub meta: &'static ModelMeta,
     pub resource_dir: Option<PathBuf>,
     phase: Phase,
     time: f64,
@@ -67,13 +69,9 @@ pub struct Instance<M: CouplingModel> {
     rates: Vec<Option<usize>>,
 }
 
-fn meta<M: CouplingModel>() -> &'static ModelMeta {
-    M::meta()
-}
-
 impl<M: CouplingModel> Instance<M> {
-    pub fn new(logger: Logger, resource_dir: Option<PathBuf>) -> Self {
-        let m = meta::<M>();
+    pub fn new(meta: &'static ModelMeta, logger: Logger, resource_dir: Option<PathBuf>) -> Self {
+        let m = meta;
         let inputs: Vec<usize> = m.inputs().collect();
         let rates = inputs
             .iter()
@@ -85,6 +83,7 @@ impl<M: CouplingModel> Instance<M> {
             .collect();
         Instance {
             logger,
+            meta,
             resource_dir,
             phase: Phase::Instantiated,
             time: 0.0,
@@ -156,7 +155,7 @@ impl<M: CouplingModel> Instance<M> {
 
     /// Validates every parameter and builds the model.
     fn build_model(&self) -> Outcome<M> {
-        for (vr, v) in meta::<M>().variables.iter().enumerate() {
+        for (vr, v) in self.meta.variables.iter().enumerate() {
             if v.causality != Causality::Output {
                 if let Err(e) = v.check(self.values[vr]) {
                     return error(format!("bad {}: {e}", v.causality.as_str()));
@@ -189,7 +188,7 @@ impl<M: CouplingModel> Instance<M> {
             "fmi2Reset",
             &[Phase::Instantiated, Phase::InitializationMode, Phase::StepComplete, Phase::Terminated],
         )?;
-        let fresh_values = meta::<M>().variables.iter().map(|v| v.start).collect();
+        let fresh_values = self.meta.variables.iter().map(|v| v.start).collect();
         self.values = fresh_values;
         self.model = None;
         self.phase = Phase::Instantiated;
@@ -201,7 +200,7 @@ impl<M: CouplingModel> Instance<M> {
     }
 
     fn check_vr(&self, vr: u32, ty: VarType) -> Outcome<usize> {
-        let m = meta::<M>();
+        let m = self.meta;
         match m.variable(vr) {
             None => error(format!(
                 "unknown value reference {vr} ({} has value references 0..{})",
@@ -246,7 +245,7 @@ impl<M: CouplingModel> Instance<M> {
 
     pub fn set(&mut self, function: &str, vrs: &[u32], ty: VarType, vals: &[f64]) -> Outcome<()> {
         self.require(function, &[Phase::Instantiated, Phase::InitializationMode, Phase::StepComplete])?;
-        let m = meta::<M>();
+        let m = self.meta;
         // Check everything before changing anything: a rejected call leaves no trace.
         for (&vr, &x) in vrs.iter().zip(vals) {
             let i = self.check_vr(vr, ty)?;
@@ -352,7 +351,7 @@ impl<M: CouplingModel> Instance<M> {
         self.model.clone_from(&s.model);
     }
 
-    pub fn serialize(s: &Snapshot<M>) -> Vec<u8> {
+    pub fn serialize(&self, s: &Snapshot<M>) -> Vec<u8> {
         let mut p = vec![s.phase as i32 as f64, s.time, s.last_step, s.inputs_dirty as i32 as f64];
         p.push(s.values.len() as f64);
         p.extend_from_slice(&s.values);
@@ -364,16 +363,16 @@ impl<M: CouplingModel> Instance<M> {
                 p.extend(st);
             }
         }
-        snapshot::encode(&meta::<M>().guid(), &p)
+        snapshot::encode(&self.meta.guid(), &p)
     }
 
-    pub fn deserialize(bytes: &[u8]) -> Outcome<Snapshot<M>> {
-        let p = snapshot::decode(&meta::<M>().guid(), bytes).or_else(error)?;
+    pub fn deserialize(&self, bytes: &[u8]) -> Outcome<Snapshot<M>> {
+        let p = snapshot::decode(&self.meta.guid(), bytes).or_else(error)?;
         let bad = || Failure { status: Status::Error, message: "FMU state payload is inconsistent".into() };
         let head = p.get(..5).ok_or_else(bad)?;
         let phase = Phase::from_code(head[0]).ok_or_else(bad)?;
         let nvals = head[4] as usize;
-        if nvals != meta::<M>().variables.len() {
+        if nvals != self.meta.variables.len() {
             return Err(bad());
         }
         let values = p.get(5..5 + nvals).ok_or_else(bad)?.to_vec();

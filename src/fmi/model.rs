@@ -9,8 +9,9 @@ use super::meta::ModelMeta;
 /// ([`ModelMeta::variables`] order): parameters and inputs are read from it, outputs
 /// are written into it.
 pub trait CouplingModel: Clone + Send + 'static {
-    /// The static description (variables, units, docs).
-    fn meta() -> &'static ModelMeta;
+    /// Every variant this binary serves: the same variables with other start values
+    /// and documentation (catalogue presets). `fmi2Instantiate` picks one by GUID.
+    fn variants() -> &'static [&'static ModelMeta];
 
     /// Builds the model from the parameter values and the inputs at the start time.
     /// The layer has already checked every value against its declared `min`/`max`;

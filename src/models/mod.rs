@@ -5,17 +5,19 @@ pub mod spring_damper;
 
 use crate::fmi::meta::ModelMeta;
 
-/// One packaged FMU: its metadata and the cargo package of its cdylib.
+/// One packaged FMU: its metadata, the cargo package of its cdylib and the library's
+/// name (one binary may serve several FMUs, e.g. the presets of a catalogue).
 pub struct FmuEntry {
     pub meta: &'static ModelMeta,
-    /// Cargo package that builds `lib<ModelIdentifier>.so`.
+    /// Cargo package that builds `lib<binary>.so`.
     pub package: &'static str,
+    pub binary: &'static str,
 }
 
 /// Every FMU the packer builds, in build order.
 pub fn catalogue() -> Vec<FmuEntry> {
     vec![
-        FmuEntry { meta: &friction_gear::META, package: "fmu-friction-draft-gear" },
-        FmuEntry { meta: &spring_damper::META, package: "fmu-spring-damper" },
+        FmuEntry { meta: &friction_gear::META, package: "fmu-friction-draft-gear", binary: "FrictionDraftGear" },
+        FmuEntry { meta: &spring_damper::META, package: "fmu-spring-damper", binary: "SpringDamper" },
     ]
 }

@@ -49,8 +49,9 @@ impl SpringDamper {
 }
 
 impl CouplingModel for SpringDamper {
-    fn meta() -> &'static ModelMeta {
-        &META
+    fn variants() -> &'static [&'static ModelMeta] {
+        static VARIANTS: [&ModelMeta; 1] = [&META];
+        &VARIANTS
     }
 
     fn new(values: &[f64]) -> Result<Self, String> {

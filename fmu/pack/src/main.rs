@@ -31,8 +31,10 @@ fn build(root: &Path, entries: &[FmuEntry]) -> Result<(), String> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let mut cmd = Command::new(cargo);
     cmd.current_dir(root).args(["build", "--release"]);
-    for e in entries {
-        cmd.args(["-p", e.package]);
+    let mut packages: Vec<&str> = entries.iter().map(|e| e.package).collect();
+    packages.dedup();
+    for p in packages {
+        cmd.args(["-p", p]);
     }
     let st = cmd.status().map_err(|e| format!("cannot run cargo: {e}"))?;
     st.success().then_some(()).ok_or_else(|| format!("cargo build failed: {st}"))
@@ -121,7 +123,7 @@ fn run() -> Result<(), String> {
     let mut built = Vec::new();
     for e in &entries {
         let id = e.meta.model_identifier;
-        let so_path = target.join("release").join(format!("lib{id}.so"));
+        let so_path = target.join("release").join(format!("lib{}.so", e.binary));
         let so = fs::read(&so_path).map_err(|err| format!("{}: {err} (was it built?)", so_path.display()))?;
         let example = run_demo(&so_path, e).map_err(|err| format!("{id}: worked example failed: {err}"))?;
         let xml = model_description_xml(e.meta);

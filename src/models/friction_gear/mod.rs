@@ -155,8 +155,9 @@ impl FrictionDraftGear {
 }
 
 impl CouplingModel for FrictionDraftGear {
-    fn meta() -> &'static ModelMeta {
-        &META
+    fn variants() -> &'static [&'static ModelMeta] {
+        static VARIANTS: [&ModelMeta; 1] = [&META];
+        &VARIANTS
     }
 
     fn new(values: &[f64]) -> Result<Self, String> {

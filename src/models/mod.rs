@@ -16,8 +16,13 @@ pub struct FmuEntry {
 
 /// Every FMU the packer builds, in build order.
 pub fn catalogue() -> Vec<FmuEntry> {
-    vec![
+    let mut all = vec![
         FmuEntry { meta: &friction_gear::META, package: "fmu-friction-draft-gear", binary: "FrictionDraftGear" },
         FmuEntry { meta: &spring_damper::META, package: "fmu-spring-damper", binary: "SpringDamper" },
-    ]
+    ];
+    // One binary, one FMU per catalogue preset.
+    for &meta in friction_gear::catalogue::VARIANTS.iter() {
+        all.push(FmuEntry { meta, package: "fmu-draft-gear", binary: "DraftGear" });
+    }
+    all
 }

@@ -119,7 +119,7 @@ fn run() -> Result<(), String> {
     }
     let out_dir = target.join("fmu");
     fs::create_dir_all(&out_dir).map_err(|e| e.to_string())?;
-    println!("\n{:<20} {:>9} {:>5} {:<40}", "FMU", "size", "vars", "GUID");
+    println!("\n{:<30} {:>9} {:>5} {:<40}", "FMU", "size", "vars", "GUID");
     let mut built = Vec::new();
     for e in &entries {
         let id = e.meta.model_identifier;
@@ -131,7 +131,7 @@ fn run() -> Result<(), String> {
         let fmu_path = out_dir.join(format!("{id}.fmu"));
         write_fmu(&fmu_path, id, &xml, &so, &docs)?;
         let size = fs::metadata(&fmu_path).map_err(|e| e.to_string())?.len();
-        println!("{:<20} {:>6} kB {:>5} {:<40}", id, size / 1024, e.meta.variables.len(), e.meta.guid());
+        println!("{:<30} {:>6} kB {:>5} {:<40}", id, size / 1024, e.meta.variables.len(), e.meta.guid());
         built.push(fmu_path);
     }
     println!("written to {}", out_dir.display());
@@ -143,13 +143,13 @@ fn run() -> Result<(), String> {
         DEMO_MASS * 1e-3,
         DEMO_SPEED
     );
-    println!("{:<20} {:>12} {:>14} {:>10} {:>10} {:>12}", "FMU", "peak |S| kN", "max -q mm", "KE0 kJ", "E_abs kJ", "v_sep m/s");
+    println!("{:<30} {:>12} {:>14} {:>10} {:>10} {:>12}", "FMU", "peak |S| kN", "max -q mm", "KE0 kJ", "E_abs kJ", "v_sep m/s");
     let tmp = std::env::temp_dir().join(format!("railfmu-demo-{}", std::process::id()));
     for (e, fmu) in entries.iter().zip(&built) {
         let so = extract_binary(fmu, e.meta.model_identifier, &tmp)?;
         let c = run_demo(&so, e)?;
         println!(
-            "{:<20} {:>12.1} {:>14.1} {:>10.2} {:>10.2} {:>12.3}",
+            "{:<30} {:>12.1} {:>14.1} {:>10.2} {:>10.2} {:>12.3}",
             e.meta.model_identifier,
             c.peak_force * 1e-3,
             c.max_compression * 1e3,

@@ -1,9 +1,11 @@
 //! `FrictionDraftGear` FMU: the metadata table and the glue between the value table
 //! and [`physics::Coupling`].
 
+pub mod catalogue;
 pub mod curve;
 pub mod gear;
 pub mod physics;
+pub mod tabulated;
 
 use crate::coupling;
 use crate::fmi::meta::{ModelDocs, ModelMeta, Variable};

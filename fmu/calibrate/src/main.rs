@@ -1,0 +1,28 @@
+//! `cargo run --release -p railfmu-calibrate`: fits every catalogue preset to the
+//! monograph's statements, writes `src/models/friction_gear/catalogue_fitted.rs` and
+//! `fmu/CALIBRATION.md`, and prints the worst error of each preset.
+
+use std::path::Path;
+
+use railfmu::models::friction_gear::catalogue::{calibration_markdown, evaluate, fit, fitted_source, SPECS};
+
+fn main() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let mut fitted = vec![];
+    for s in SPECS.iter() {
+        match fit(s) {
+            Ok(d) => fitted.push(d),
+            Err(e) => {
+                eprintln!("railfmu-calibrate: {}: {e}", s.id);
+                std::process::exit(1);
+            }
+        }
+    }
+    std::fs::write(root.join("src/models/friction_gear/catalogue_fitted.rs"), fitted_source(&fitted)).expect("write fitted presets");
+    std::fs::write(root.join("fmu/CALIBRATION.md"), calibration_markdown(&fitted)).expect("write calibration table");
+    println!("{:<32} {:>12}", "preset", "worst error");
+    for (s, d) in SPECS.iter().zip(&fitted) {
+        let worst = evaluate(s, d).iter().filter_map(|r| r.error).fold(0.0f64, |a, e| a.max(e.abs()));
+        println!("{:<32} {:>10.2} %", s.id, 100.0 * worst);
+    }
+}

@@ -819,3 +819,27 @@ two cars of the stated mass. Energy capacity is the area under the quasi-static 
     }
     md
 }
+
+/// The statements to check through the packaged FMUs, as JSON (`fmu/catalogue_claims.json`,
+/// read by the fmpy suite): preset id → list of claims with SI numbers.
+pub fn claims_json() -> String {
+    let mut out = String::from("{\n");
+    for (i, s) in SPECS.iter().enumerate() {
+        let claims: Vec<String> = s
+            .statements
+            .iter()
+            .filter_map(|st| match st.claim {
+                Claim::Capacity { force, energy } => Some(format!("{{\"kind\": \"capacity\", \"force\": {force:?}, \"energy\": {energy:?}, \"line\": {}}}", st.line)),
+                Claim::ClosureEnergy { energy } => Some(format!("{{\"kind\": \"closure_energy\", \"energy\": {energy:?}, \"line\": {}}}", st.line)),
+                Claim::Collision { mass, speed, force } => Some(format!(
+                    "{{\"kind\": \"collision\", \"mass\": {mass:?}, \"speed\": {speed:?}, \"force\": {force:?}, \"line\": {}}}",
+                    st.line
+                )),
+                _ => None,
+            })
+            .collect();
+        out.push_str(&format!("  \"{}\": [{}]{}\n", s.id, claims.join(", "), if i + 1 < SPECS.len() { "," } else { "" }));
+    }
+    out.push_str("}\n");
+    out
+}

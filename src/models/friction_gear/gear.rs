@@ -191,8 +191,15 @@ impl GearLaw {
                     return None;
                 }
                 if fb < fa {
-                    // Met on a descending segment: the grasp releases at once.
-                    return Some(End::Jump { x: xb, f: fb });
+                    // Met on a descending segment: the grasp releases at once, unless
+                    // the meeting is its end junction (where a release just put us).
+                    if xc < xb - 1e-12 * xb.max(1e-3) {
+                        return Some(End::Jump { x: xb, f: fb });
+                    }
+                    if j == last {
+                        return Some(End::Closure);
+                    }
+                    j += 1;
                 }
                 break;
             }

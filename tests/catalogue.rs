@@ -1,0 +1,126 @@
+//! The catalogue presets: fitted data and calibration table current, every statement
+//! within tolerance, and the tabulated characteristic's grasp releases (2.9).
+
+use railfmu::models::friction_gear::catalogue::{calibration_markdown, claims_json, evaluate, fit, fitted_source, Claim, FITTED, SPECS};
+use railfmu::models::friction_gear::curve::Curve;
+use railfmu::models::friction_gear::gear::GearLaw;
+use railfmu::models::friction_gear::physics::{Branch, Coupling, CouplingParams};
+use railfmu::thermal::ThermalParams;
+
+#[test]
+fn catalogue_is_current() {
+    let fitted: Vec<_> = SPECS.iter().map(|s| fit(s).unwrap()).collect();
+    assert_eq!(fitted.as_slice(), FITTED.as_slice(), "re-run `cargo run --release -p railfmu-calibrate`");
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let read = |p: &str| std::fs::read_to_string(root.join(p)).unwrap();
+    assert_eq!(read("src/models/friction_gear/catalogue_fitted.rs"), fitted_source(&fitted));
+    assert_eq!(read("fmu/CALIBRATION.md"), calibration_markdown(&fitted));
+    assert_eq!(read("fmu/catalogue_claims.json"), claims_json());
+}
+
+#[test]
+fn every_preset_meets_its_statements() {
+    for (s, d) in SPECS.iter().zip(FITTED.iter()) {
+        for (row, st) in evaluate(s, d).iter().zip(s.statements) {
+            let tol = if matches!(st.claim, Claim::Collision { .. }) { 0.10 } else { 0.05 };
+            if let Some(e) = row.error {
+                assert!(e.abs() <= tol, "{}: {} ({}): {} vs {}", s.id, row.statement, row.line, row.preset, row.stated);
+            }
+        }
+    }
+}
+
+/// A gear whose loading table grasps at 30 mm and releases to 40 mm (descending
+/// segment 30 → 40 mm from 1.0 MN to 0.7 MN).
+fn grasping(k_k: f64, beta_k: f64) -> CouplingParams {
+    let loading = Curve::new(vec![(0.0, 1e5), (0.03, 1.0e6), (0.04, 0.7e6), (0.09, 1.8e6)]).unwrap();
+    let unloading = loading.scaled(0.2);
+    CouplingParams {
+        gear: GearLaw::new(loading, unloading, 2e9).unwrap(),
+        k_k,
+        beta_k,
+        gap: 0.0,
+        n_gears: 1.0,
+        thermal: ThermalParams { capacity: 6e4, conductance: 8.0, ambient: 293.15 },
+    }
+}
+
+#[test]
+fn grasp_release_jumps_over_the_descending_segment_2_9() {
+    // Element k soft enough (20 MN/m) that the release does not unload the gear.
+    let k_k = 2e7;
+    let p = grasping(k_k, 0.0);
+    let mut c = Coupling::new(p.clone(), 0.0, 293.15);
+    let (mut q, mut samples) = (0.0, vec![]);
+    while c.gear_compression() < 0.08 {
+        q -= 1e-5;
+        let before = (c.force(), c.gear_compression(), c.work(), c.dissipated(), c.stored());
+        c.move_to(q, 1e-3);
+        samples.push((before, (-c.force(), c.gear_compression(), c.branch(), c.jumps())));
+    }
+    assert_eq!(c.jumps(), 1, "one release per pass, no chatter");
+    let i = samples.iter().position(|s| s.1 .3 == 1).unwrap();
+    let ((f_before, x_before, w0, d0, e0), (f_after, x_after, _, _)) = samples[i];
+    // Just before: on the loading table at its 1.0 MN grasp point.
+    assert!((-f_before - 1.0e6).abs() < 2e3 && (x_before - 0.03).abs() < 1e-4, "{f_before} {x_before}");
+    // The gear jumped over the descending segment onto the next one; the force is the
+    // series solution there: S_l(x') = 0.7 MN + k_seg (x' - 40 mm) = k_k (w - x').
+    assert!(x_after > 0.04, "x after the release {x_after}");
+    let k_seg = (1.8e6 - 0.7e6) / 0.05;
+    let w = x_before + (-f_before) / k_k + 1e-5; // coupling deformation after the sub-step
+    let x_exp = (k_k * w - 0.7e6 + k_seg * 0.04) / (k_seg + k_k);
+    let f_exp = 0.7e6 + k_seg * (x_exp - 0.04);
+    assert!((x_after - x_exp).abs() < 1e-9 && (f_after - f_exp).abs() < 1e-3 * f_exp, "{x_after} {f_after} vs {x_exp} {f_exp}");
+    eprintln!("release: {:.1} kN at {:.3} mm -> {:.1} kN at {:.3} mm (table step 300 kN)", -f_before * 1e-3, x_before * 1e3, f_after * 1e-3, x_after * 1e3);
+    assert!(f_after < -f_before - 1e5, "the force drops at the release");
+    // No loading sample inside the descending segment.
+    assert!(!samples.iter().any(|s| s.1 .2 == Branch::Loading && s.1 .1 > 0.0301 && s.1 .1 < 0.0399));
+    // After the release the loading branch is S_l of the next segment: level 0.7 MN + slope.
+    let later = samples.iter().find(|s| s.1 .2 == Branch::Loading && s.1 .1 > 0.05).unwrap().1;
+    let expected = 0.7e6 + (1.8e6 - 0.7e6) / 0.05 * (later.1 - 0.04);
+    assert!((later.0 - expected).abs() < 1e-6 * expected);
+    // The release dissipates the elastic energy it frees: the balance holds through it.
+    let (w1, d1, e1) = (c.work(), c.dissipated(), c.stored());
+    assert!(d1 - d0 > 0.0);
+    assert!(((w1 - w0) - (d1 - d0) - (e1 - e0)).abs() < 1e-6 * (w1 - w0), "energy balance over the release");
+    // A full cycle back to rest: all the work is absorbed.
+    let mut q2 = q;
+    while q2 < 0.0 {
+        q2 = (q2 + 1e-5).min(0.0);
+        c.move_to(q2, 1e-3);
+    }
+    assert!(c.stored() < 1e-9 * c.work());
+    assert!((c.work() - c.dissipated()).abs() < 1e-3 * c.work(), "{} vs {}", c.work(), c.dissipated());
+}
+
+#[test]
+fn grasp_release_in_a_collision_does_not_depend_on_the_step() {
+    // Two 80 t cars at 2 m/s through a grasping gear, host steps 1 ms and 10 us.
+    let run = |h: f64| {
+        let p = grasping(1e8, 5e4);
+        let mut c = Coupling::new(p, 0.0, 293.15);
+        let (m, n_sub) = (80e3, ((h / 1e-5).round() as usize).max(1));
+        let (mut x1, mut x2, mut v1, mut v2, mut f, mut peak, mut t) = (0.0f64, 0.0f64, 0.0f64, 2.0f64, 0.0f64, 0.0f64, 0.0);
+        let mut x_max = 0.0f64;
+        while t < 0.6 {
+            let (v1h, v2h) = (v1 - f / m * 0.5 * h, v2 + f / m * 0.5 * h);
+            let q0 = x1 - x2;
+            for k in 1..=n_sub {
+                c.move_to(q0 + (v1h - v2h) * h * k as f64 / n_sub as f64, h / n_sub as f64);
+            }
+            f = c.force();
+            x1 += v1h * h;
+            x2 += v2h * h;
+            v1 = v1h - f / m * 0.5 * h;
+            v2 = v2h + f / m * 0.5 * h;
+            t += h;
+            peak = peak.max(f.abs());
+            x_max = x_max.max(c.gear_compression());
+        }
+        (peak, x_max, c.jumps())
+    };
+    let (a, b) = (run(1e-3), run(1e-5));
+    eprintln!("1 ms: peak {:.1} kN, x_max {:.2} mm, {} releases; 10 us: {:.1} kN, {:.2} mm, {}", a.0 * 1e-3, a.1 * 1e3, a.2, b.0 * 1e-3, b.1 * 1e3, b.2);
+    assert!(a.2 == b.2 && a.2 >= 1, "releases {a:?} {b:?}");
+    assert!((a.0 - b.0).abs() < 0.01 * b.0 && (a.1 - b.1).abs() < 0.01 * b.1);
+}

@@ -1,0 +1,65 @@
+"""Every catalogue preset through its packaged FMU against the monograph's statements
+(fmu/catalogue_claims.json, written by the calibration tool from the same specs)."""
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+from conftest import ROOT, Fmu, collision
+
+CLAIMS = json.loads((ROOT / "fmu" / "catalogue_claims.json").read_text())
+
+
+@pytest.fixture(scope="module", params=sorted(CLAIMS), ids=lambda p: p)
+def preset(request):
+    f = Fmu(request.param)
+    yield f, CLAIMS[request.param]
+    f.cleanup()
+
+
+def quasi_static_loading(f, s, force_stop, speed=0.01, h=1e-3):
+    """Compresses one gear (n_gears = 1) quasi-statically until the force reaches
+    `force_stop` or the gear is closed; returns (x_gear, |S|) samples."""
+    vq, vv, vs, vx, vb = (f.vr[n] for n in ["q", "v", "S", "x_gear", "branch"])
+    xs, fs, t, q = [0.0], [0.0], 0.0, 0.0
+    while True:
+        s.setReal([vq, vv], [q, -speed])
+        s.doStep(currentCommunicationPoint=t, communicationStepSize=h)
+        q -= speed * h
+        t += h
+        S, x = s.getReal([vs, vx])
+        xs.append(x)
+        fs.append(-S)
+        if -S >= force_stop or s.getInteger([vb])[0] == 4:
+            return np.array(xs), np.array(fs)
+
+
+def test_quasi_static_energy_capacity_within_5_percent(preset):
+    f, claims = preset
+    for c in claims:
+        if c["kind"] not in ("capacity", "closure_energy"):
+            continue
+        s = f.slave(ints={"n_gears": 1}, reals={"beta_k": 0.0})
+        force = c.get("force", math.inf)
+        x, F = quasi_static_loading(f, s, force)
+        # Area under the loading line up to the force (cut exactly at it) or to closure.
+        if F[-1] > force:
+            x[-1] = x[-2] + (x[-1] - x[-2]) * (force - F[-2]) / (F[-1] - F[-2])
+            F[-1] = force
+        e = float(np.sum(0.5 * (F[1:] + F[:-1]) * np.diff(x)))
+        err = e / c["energy"] - 1
+        print(f"{f.md.coSimulation.modelIdentifier} line {c['line']}: {e / 1e3:.2f} kJ vs {c['energy'] / 1e3:.2f} kJ ({100 * err:+.2f} %)")
+        assert abs(err) < 0.05
+
+
+def test_collision_reaches_the_stated_force_at_the_stated_speed(preset):
+    f, claims = preset
+    for c in claims:
+        if c["kind"] != "collision":
+            continue
+        r = collision(f, f.slave(), c["mass"], c["mass"], c["speed"], 1e-3)
+        err = r["peak"] / c["force"] - 1
+        print(f"{f.md.coSimulation.modelIdentifier} line {c['line']}: {r['peak'] / 1e6:.3f} MN at {c['speed']} m/s vs {c['force'] / 1e6:.2f} MN ({100 * err:+.2f} %)")
+        assert abs(err) < 0.10

@@ -116,11 +116,14 @@ fn grasp_release_in_a_collision_does_not_depend_on_the_step() {
             t += h;
             peak = peak.max(f.abs());
             x_max = x_max.max(c.gear_compression());
+            if x1 - x2 >= 0.0 {
+                break; // separated: one pass of compression
+            }
         }
         (peak, x_max, c.jumps())
     };
     let (a, b) = (run(1e-3), run(1e-5));
     eprintln!("1 ms: peak {:.1} kN, x_max {:.2} mm, {} releases; 10 us: {:.1} kN, {:.2} mm, {}", a.0 * 1e-3, a.1 * 1e3, a.2, b.0 * 1e-3, b.1 * 1e3, b.2);
-    assert!(a.2 == b.2 && a.2 >= 1, "releases {a:?} {b:?}");
+    assert!(a.2 == 1 && b.2 == 1, "one release per junction, no chatter: {a:?} {b:?}");
     assert!((a.0 - b.0).abs() < 0.01 * b.0 && (a.1 - b.1).abs() < 0.01 * b.1);
 }

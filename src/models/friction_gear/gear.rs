@@ -114,7 +114,19 @@ impl GearLaw {
                 return Err(format!("the unloading branch ({f} N) lies above the loading branch ({} N) at x = {x} m", loading.eval(x)));
             }
         }
-        let fl_y = loading.in_slip_coordinate(k_b);
+        // Loading threshold in y as the paths use it: a descending segment is its
+        // release (a drop at x_j) followed by the level S_l,j+1.
+        let mut fl_y = vec![];
+        for (i, &(x, f)) in loading.points().iter().enumerate() {
+            if let Some(&(_, f_next)) = loading.points().get(i + 1) {
+                if f_next < f {
+                    fl_y.push((x - f / k_b, f));
+                    fl_y.push((x - f_next / k_b, f_next));
+                    continue;
+                }
+            }
+            fl_y.push((x - f / k_b, f));
+        }
         let fu_y = unloading.in_slip_coordinate(k_b);
         let top = loading.stroke() * 2.0;
         let mut ys: Vec<f64> = fl_y.iter().chain(fu_y.iter()).map(|p| p.0).filter(|&y| y > 0.0 && y < top).collect();
@@ -180,21 +192,26 @@ impl GearLaw {
             *at = to;
             stop
         };
-        // Stuck line until it meets S_l.
+        // Stuck line until it meets S_l. Inside a descending segment the threshold is
+        // the level after the release, S_l,j+1: the gear only grasps again when it
+        // arrives at the junction x_j sliding on S_l, never by sticking in between.
         let mut j = self.loading.segment(x);
         loop {
             let ((xa, fa), (xb, fb)) = (p[j], p[j + 1]);
             if kb * (xb - y) >= fb {
-                let m = (fb - fa) / (xb - xa);
-                let xc = ((kb * y + fa - m * xa) / (kb - m)).clamp(xa.max(x), xb);
+                let (xc, flat) = if fb < fa {
+                    (y + fb / kb, true)
+                } else {
+                    let m = (fb - fa) / (xb - xa);
+                    ((kb * y + fa - m * xa) / (kb - m), false)
+                };
+                let xc = xc.clamp(xa.max(x), xb);
                 if step((xc, kb * (xc - y)), Piece::Stuck(y), &mut at) {
                     return None;
                 }
-                if fb < fa {
-                    // Met on a descending segment: the grasp releases at once, unless
-                    // the meeting is its end junction (where a release just put us).
-                    if xc < xb - 1e-12 * xb.max(1e-3) {
-                        return Some(End::Jump { x: xb, f: fb });
+                if flat {
+                    if at.0 < xb && step((xb, fb), Piece::Loading, &mut at) {
+                        return None;
                     }
                     if j == last {
                         return Some(End::Closure);

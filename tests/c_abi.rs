@@ -155,7 +155,7 @@ fn bad_inputs_and_calls_are_rejected_with_named_errors() {
     assert_eq!(s.set_real(&[fg::K_B as u32], &[1e6]).unwrap(), Status::Ok);
     let st = s.exit_initialization().unwrap();
     rejected(&s, st, "k_b = 1000000");
-    assert_eq!(s.set_real(&[fg::K_B as u32], &[2e9]).unwrap(), Status::Ok);
+    assert_eq!(s.set_real(&[fg::K_B as u32], &[META.variables[fg::K_B].start]).unwrap(), Status::Ok);
     assert_eq!(s.set_integer(&[fg::N_GEARS as u32], &[0]).unwrap(), Status::Ok);
     let st = s.exit_initialization().unwrap();
     rejected(&s, st, "n_gears = 0");

@@ -284,6 +284,6 @@ fn default_preset_holds_60_kj_at_2_mn_like_a_run_in_sh_2_v() {
     }
     eprintln!("energy capacity at 2 MN: {work:.0} J, stroke used {:.2} mm", prev_x * 1e3);
     assert!((work - 60e3).abs() < 0.01 * 60e3, "{work} J");
-    assert!((prev_x - 0.090).abs() < 1e-9, "closed at the 90 mm stroke");
-    assert_eq!(c.branch(), Branch::Closed);
+    // Not closed at 2 MN: the collision statements need the gear still working there.
+    assert!(prev_x < 0.090 && c.branch() == Branch::Loading, "x = {prev_x}, {:?}", c.branch());
 }

@@ -87,11 +87,11 @@ const fn st(claim: Claim, line: u32, text: &'static str) -> Statement {
 /// Defaults where the monograph gives nothing (see each spec's `choices`).
 const S0_FRICTION: f64 = 100e3;
 const ETA_FRICTION: f64 = 0.8;
-const K_B_FRICTION: f64 = 2.0e9;
+const K_B_FRICTION: f64 = 5.0e9;
 const K_B_RUBBER: f64 = 1.0e9;
 const K_K_DEFAULT: f64 = 1.0e8;
 const C_HOUSING: f64 = 6.0e4;
-const COMMON_CHOICES: &str = "Initial force 100 kN where not stated; eta = 0.8 for hexagon friction gears (75-90 % of the energy becomes heat, line 345); k_b = 2 GN/m (friction) or k_bc = 1 GN/m (rubber); the last loading segment is extended linearly to the stroke; heat capacity 60 kJ/K per gear. k_k stands for the structure of the test cars (and cargo); where a collision is stated it is fitted to it, otherwise 100 MN/m.";
+const COMMON_CHOICES: &str = "Initial force 100 kN where not stated; eta = 0.8 for hexagon friction gears (75-90 % of the energy becomes heat, line 345); k_b = 5 GN/m (friction) or k_bc = 1 GN/m (rubber); the last loading segment is extended linearly to the stroke; heat capacity 60 kJ/K per gear. k_k stands for the structure of the test cars (and cargo); where a collision is stated it is fitted to it, otherwise 100 MN/m.";
 
 pub const SPECS: [Spec; 20] = [
     Spec {
@@ -419,7 +419,26 @@ pub const SPECS: [Spec; 20] = [
     },
 ];
 
-/// Force at which the loading curve first reaches `force`, or None beyond the table.
+/// Position of a preset in [`SPECS`] by id (usable in constants).
+pub const fn index(id: &str) -> usize {
+    let mut i = 0;
+    while i < SPECS.len() {
+        let (a, b) = (SPECS[i].id.as_bytes(), id.as_bytes());
+        if a.len() == b.len() {
+            let mut k = 0;
+            while k < a.len() && a[k] == b[k] {
+                k += 1;
+            }
+            if k == a.len() {
+                return i;
+            }
+        }
+        i += 1;
+    }
+    panic!("no such preset")
+}
+
+/// Compression at which the loading curve first reaches `force`, or None beyond the table.
 fn x_at_force(c: &Curve, force: f64) -> Option<f64> {
     for w in c.points().windows(2) {
         if w[1].1 >= force && w[0].1 < force {

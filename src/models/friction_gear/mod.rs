@@ -36,12 +36,11 @@ pub const T_AMBIENT: usize = 23;
 pub const T_START: usize = 24;
 pub const H_MAX: usize = 25;
 
-/// Sh-2-V run-in defaults (derivation in [`DEFAULTS_DOC`]).
-pub const SH2V_STROKE: f64 = 0.090;
-pub const SH2V_S0: f64 = 100e3;
-/// Run-in energy capacity 60 kJ reached at closure, below 2 MN: Δ·(S_0l + S_l(Δ))/2 = 60 kJ.
-pub const SH2V_CAPACITY: f64 = 60e3;
-pub const SH2V_K: f64 = (2.0 * SH2V_CAPACITY / SH2V_STROKE - 2.0 * SH2V_S0) / SH2V_STROKE;
+/// Defaults: the fitted run-in Sh-2-V of the catalogue (derivation in [`DEFAULTS_DOC`]).
+const SH2V: tabulated::GearData = catalogue::FITTED[catalogue::index("DraftGear_Sh2V_RunIn")];
+pub const SH2V_STROKE: f64 = SH2V.loading[SH2V.n - 1].0;
+pub const SH2V_S0: f64 = SH2V.loading[0].1;
+pub const SH2V_K: f64 = (SH2V.loading[1].1 - SH2V.loading[0].1) / SH2V.loading[1].0;
 
 const VARIABLES: [Variable; 26] = coupling::table(&[
     Variable::output("T_housing", "K", "degC", Some(0.0), true, "Lumped housing temperature of each gear, heated by its friction work"),
@@ -53,8 +52,8 @@ const VARIABLES: [Variable; 26] = coupling::table(&[
     Variable::parameter("k_gear", SH2V_K, 0.0, 1e12, "N/m", "MN/m", "Loading stiffness k of one gear alone; with element k in series the loading slope is (2.8)"),
     Variable::parameter("eta", 0.8, 0.0, 0.999, "", "", "Irreversible energy absorption coefficient eta (2.5): unloading branch S_u = (1-eta)*S_l (2.6)"),
     Variable::parameter("stroke", SH2V_STROKE, 0.0, 1.0, "m", "mm", "Stroke Delta of one gear: full closure beyond it"),
-    Variable::parameter("k_b", 2.0e9, 0.0, 1e13, "N/m", "MN/m", "Transition stiffness k_b of the stuck branch between loading and unloading (2.2); must exceed k_gear"),
-    Variable::parameter("k_k", 1.0e8, 0.0, 1e13, "N/m", "MN/m", "Stiffness k_k of the structure element k in series (I.4)-(I.5)"),
+    Variable::parameter("k_b", SH2V.k_b, 0.0, 1e13, "N/m", "MN/m", "Transition stiffness k_b of the stuck branch between loading and unloading (2.2); must exceed k_gear"),
+    Variable::parameter("k_k", SH2V.k_k, 0.0, 1e13, "N/m", "MN/m", "Stiffness k_k of the structure element k in series (I.4)-(I.5)"),
     Variable::parameter("beta_k", 5.0e4, 0.0, 1e9, "N.s/m", "kN.s/m", "Viscous coefficient beta_k of the structure element k (I.5)"),
     Variable::parameter("gap", 0.0, 0.0, 0.5, "m", "mm", "Total coupler slack delta: no force while |q| <= delta/2 (I.2)-(I.3), symmetric"),
     Variable::integer_parameter("n_gears", 2, 1, 8, "Number a of identical gears in series: 1 car against a rigid stop, 2 two cars each with its gear (I.2)"),
@@ -65,13 +64,16 @@ const VARIABLES: [Variable; 26] = coupling::table(&[
     Variable::parameter("h_max", 1e-5, 1e-7, 1e-2, "s", "ms", "Largest internal sub-step; communication steps are split into equal sub-steps no longer than this"),
 ]);
 
-pub const DEFAULTS_DOC: &str = "<ul>\
+pub const DEFAULTS_DOC: &str = "<p>The defaults are the run-in Sh-2-V preset of the catalogue \
+(<code>DraftGear_Sh2V_RunIn</code>, fitted by <code>cargo run -p railfmu-calibrate</code>, table in \
+<code>fmu/CALIBRATION.md</code>):</p><ul>\
 <li><b>stroke</b> = 90 mm: Sh-2-V maximum working stroke (monograph line 351).</li>\
-<li><b>S_0l</b> = 100 kN: the monograph gives no Sh-2-V figure; chosen next to the 115-120 kN initial forces it states for the friction part of TsNII-N6 (line 377) and for R-2P.</li>\
-<li><b>k_gear</b> = 12.59 MN/m: run-in energy capacity 60 kJ at 2 MN (line 351), read as the area under the loading line up to 2 MN (10.1, line 2688). A linear gear whose line ended at 2 MN at 90 mm would hold at most 90 mm x 2 MN / 2 = 90 kJ minus the initial-force part and could not reach 60 kJ with S_0l &gt;= 0 and closure at 2 MN, so the run-in gear closes below 2 MN and 2 MN is reached on the closure branch: 0.09 m x (S_0l + S_l(stroke))/2 = 60 kJ gives S_l(stroke) = 1.233 MN and k_gear = (1.233 - 0.1) MN / 0.09 m.</li>\
-<li><b>eta</b> = 0.8: 75-90 % of the impact energy becomes heat in hexagon friction gears (line 345); TsNII-N6 has 0.70-0.75 (line 392).</li>\
-<li><b>k_b</b> = 2 GN/m: not given; stiff enough that the stuck reversal changes the loop area by 0.5 % (loop area / loading work = 0.796 against eta = 0.8).</li>\
-<li><b>k_k</b> = 100 MN/m, <b>beta_k</b> = 50 kN s/m: structure of a freight car (centre sill, coupler, fixtures); beta_k is about 1 % of critical damping of 50 t on k_k. The monograph gives neither value.</li>\
+<li><b>S_0l</b> = 100 kN: not given for Sh-2-V; chosen next to the 115-120 kN initial forces stated for the friction part of TsNII-N6 (line 377) and for R-2P (line 552).</li>\
+<li><b>k_gear</b> = 33.3 MN/m: run-in energy capacity 60 kJ under 2 MN (line 351), read as the area under the quasi-static loading line up to 2 MN (10.1, line 2688): the line reaches 2 MN at 57.1 mm, so (0.1 + 2.0) MN / 2 x 57.1 mm = 60 kJ; beyond, the same slope to 3.09 MN at the stroke. The gear is not closed at 2 MN, as the collision statements require (2 MN at 2.78 m/s, closure only above 3.06 m/s).</li>\
+<li><b>k_k</b> = 46.6 MN/m: fitted so that two 85 t cars colliding at 2.78 m/s reach 2 MN (line 351); it stands for the structure and cargo of the test cars.</li>\
+<li><b>eta</b> = 0.8: 75-90 % of the impact energy becomes heat in hexagon friction gears (line 345).</li>\
+<li><b>k_b</b> = 5 GN/m: not given; stiff enough that the stuck reversal at full stroke changes the loop area by about 0.5 %.</li>\
+<li><b>beta_k</b> = 50 kN s/m: about 1 % of critical damping of 50 t on 100 MN/m; not given.</li>\
 <li><b>gap</b> = 0, <b>n_gears</b> = 2: two cars in contact, each with its gear (collision test set-up).</li>\
 <li><b>C_housing</b> = 60 kJ/K: about 130 kg of steel (c = 460 J/(kg K)) for a gear of 230x318x568 mm; <b>G_housing</b> = 8 W/K: natural convection of about 10 W/(m2 K) over the housing's 0.77 m2.</li>\
 <li><b>h_max</b> = 10 us: one sub-step grid for every host step of 10 us or more.</li>\

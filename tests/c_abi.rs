@@ -236,6 +236,10 @@ fn car_collision_conserves_energy_and_does_not_depend_on_the_step() {
         let err = (c.kinetic_before - balance).abs() / c.kinetic_before;
         eprintln!("steps {}: KE0 {:.1} J, KE1 {:.1} J, E_abs {:.1} J, E_stored {:.1} J, balance error {:.2e}", c.steps, c.kinetic_before, c.kinetic_after, c.absorbed, c.stored, err);
         assert!((c.kinetic_before - c.kinetic_after - c.absorbed).abs() <= 5e-3 * c.kinetic_before);
+        if c.steps > 10_000 {
+            // At 10 us the host and the FMU see the same sub-steps: the balance is exact.
+            assert!(err < 1e-6, "balance error {err}");
+        }
     }
     let df = (coarse.peak_force - fine.peak_force).abs() / fine.peak_force;
     let dq = (coarse.max_compression - fine.max_compression).abs() / fine.max_compression;

@@ -182,7 +182,7 @@ fn work_equals_absorbed_plus_stored_along_an_irregular_path() {
     }
     let scale = c.work().abs().max(1.0);
     eprintln!("energy identity: worst |W - E_abs - E_stored| = {worst:.3} J, W = {scale:.0} J");
-    assert!(worst <= 2e-3 * scale, "energy identity off by {worst} J of {scale} J");
+    assert!(worst <= 1e-5 * scale, "energy identity off by {worst} J of {scale} J");
     assert!(c.dissipated() > 0.0);
 }
 

@@ -118,6 +118,8 @@ pub struct Coupling {
     x: f64,
     /// Deformation of element k [m] (signed like q).
     q_k: f64,
+    /// Its rate over the last sub-step [m/s].
+    rate_k: f64,
     /// Coupling force S [N] (positive in tension).
     s: f64,
     /// Last input q [m].
@@ -176,6 +178,7 @@ impl Coupling {
             y: 0.0,
             x: 0.0,
             q_k: 0.0,
+            rate_k: 0.0,
             s: 0.0,
             q: 0.0,
             branch: Branch::Gap,
@@ -188,10 +191,10 @@ impl Coupling {
         };
         // Start from the unloaded gear at q0: the initial displacement is applied as a
         // quasi-static preload, and its work is not counted as if done by the host.
-        c.q = q0;
         c.move_to(q0, 0.0);
         c.work = 0.0;
         c.friction = 0.0;
+        c.viscous = 0.0;
         c.jumps = 0;
         c.housing = ThermalNode::new(t_start);
         c
@@ -279,31 +282,38 @@ impl Coupling {
 
     /// Moves the coupling to input `q` over `dt` seconds (0: instantaneously).
     pub fn move_to(&mut self, q: f64, dt: f64) {
+        if dt == 0.0 && q == self.q {
+            return; // nothing moves in no time
+        }
         let half_gap = 0.5 * self.p.gap;
         let s_old = self.s;
         let q_old = self.q;
         let before = (self.x, self.y, self.q_k);
         let jumps_old = self.jumps;
+        let q_k_old = self.q_k;
+        let rate_old = self.rate_k;
         let mut friction = 0.0;
-        let mut viscous = 0.0;
+        let mut balance = self.jumps != jumps_old;
         if q.abs() <= half_gap {
             // Free play: nothing is in contact, the massless gears spring back to rest.
-            friction += self.p.gear.friction_work(self.y, 0.0);
+            balance |= self.s != 0.0;
             self.x = 0.0;
             self.y = 0.0;
             self.q_k = 0.0;
+            self.rate_k = 0.0;
             self.s = 0.0;
             self.branch = Branch::Gap;
         } else {
             let u = q - half_gap * q.signum();
-            let (kk, beta_dt) = if dt > 0.0 {
-                (self.p.k_k + self.p.beta_k / dt, self.p.beta_k / dt)
+            // (I.5) by backward Euler: F = k_k·q_k' + β_k·(q_k' − q_k)/dt. In no time
+            // (dt = 0) the structure keeps its rate, and its viscous force with it.
+            let (kk, c) = if dt > 0.0 {
+                (self.p.k_k + self.p.beta_k / dt, self.p.beta_k / dt * q_k_old)
             } else {
-                (self.p.k_k, 0.0)
+                (self.p.k_k, -self.p.beta_k * rate_old)
             };
-            let q_k_old = self.q_k;
             let a = self.p.n_gears;
-            let line = |sigma: f64| Series { kk, w: sigma * u, c: sigma * beta_dt * q_k_old, a };
+            let line = |sigma: f64| Series { kk, w: sigma * u, c: sigma * c, a };
             let mut sol = self.solve(&line(self.sigma));
             if sol.is_none() {
                 // The force passes through zero: the old side unloads to rest, the other
@@ -319,24 +329,27 @@ impl Coupling {
             self.x = x;
             self.y = y;
             self.q_k = self.sigma * (self.sigma * u - a * x);
+            self.rate_k = if dt > 0.0 { (self.q_k - q_k_old) / dt } else { rate_old };
             self.s = self.sigma * f;
             self.branch = if f == 0.0 && x == 0.0 { Branch::Gap } else { branch };
-            if dt > 0.0 {
-                viscous = self.p.beta_k * (self.q_k - q_k_old).powi(2) / dt;
-            }
         }
+        balance |= self.jumps != jumps_old;
+        // Viscous work of element k by the trapezoid rule, like the work W itself, so
+        // that W = E_abs + E_stored holds to rounding along any piece of a path.
+        let viscous = self.p.beta_k * 0.5 * (rate_old + self.rate_k) * (self.q_k - q_k_old);
+        let work = 0.5 * (s_old + self.s) * (q - q_old);
         let mut friction_all = self.p.n_gears * friction;
-        self.work += 0.5 * (s_old + self.s) * (q - q_old);
-        if self.jumps != jumps_old {
-            // A grasp release: its dissipation follows from the energy balance of the
-            // sub-step (the slip formula does not hold through the snap).
+        if balance {
+            // A grasp release or a contact that opens under load: the dissipation follows
+            // from the energy balance of the sub-step (no slip formula holds through a snap).
             let now = (self.x, self.y, self.q_k);
             (self.x, self.y, self.q_k) = before;
             let stored_old = self.stored();
             (self.x, self.y, self.q_k) = now;
-            friction_all = (0.5 * (s_old + self.s) * (q - q_old) - (self.stored() - stored_old) - viscous).max(0.0);
+            friction_all = (work - (self.stored() - stored_old) - viscous).max(0.0);
             friction = friction_all / self.p.n_gears;
         }
+        self.work += work;
         self.friction += friction_all;
         self.viscous += viscous;
         self.q = q;
@@ -347,6 +360,7 @@ impl Coupling {
         // element k is dissipated in the car structure, not in the gear.
         self.housing.step(&self.p.thermal, friction, dt);
     }
+
     /// The dynamic state as plain numbers (for FMU states).
     pub fn save(&self) -> Vec<f64> {
         vec![
@@ -354,6 +368,7 @@ impl Coupling {
             self.y,
             self.x,
             self.q_k,
+            self.rate_k,
             self.s,
             self.q,
             self.branch as i32 as f64,
@@ -369,8 +384,8 @@ impl Coupling {
 
     /// Restores [`Coupling::save`]'s numbers; rejects impossible states.
     pub fn load(&mut self, s: &[f64]) -> Result<(), String> {
-        let &[sigma, y, x, q_k, force, q, branch, work, friction, viscous, power, t, lost, jumps] = s else {
-            return Err(format!("expected 14 state values, got {}", s.len()));
+        let &[sigma, y, x, q_k, rate_k, force, q, branch, work, friction, viscous, power, t, lost, jumps] = s else {
+            return Err(format!("expected 15 state values, got {}", s.len()));
         };
         if s.iter().any(|v| !v.is_finite()) {
             return Err("state holds a non-finite value".into());
@@ -383,6 +398,7 @@ impl Coupling {
         self.y = y;
         self.x = x;
         self.q_k = q_k;
+        self.rate_k = rate_k;
         self.s = force;
         self.q = q;
         self.branch = branch;

@@ -35,14 +35,7 @@ fn every_preset_meets_its_statements() {
 fn grasping(k_k: f64, beta_k: f64) -> CouplingParams {
     let loading = Curve::new(vec![(0.0, 1e5), (0.03, 1.0e6), (0.04, 0.7e6), (0.09, 1.8e6)]).unwrap();
     let unloading = loading.scaled(0.2);
-    CouplingParams {
-        gear: GearLaw::new(loading, unloading, 2e9).unwrap(),
-        k_k,
-        beta_k,
-        gap: 0.0,
-        n_gears: 1.0,
-        thermal: ThermalParams { capacity: 6e4, conductance: 8.0, ambient: 293.15 },
-    }
+    CouplingParams::single(GearLaw::new(loading, unloading, 2e9).unwrap(), 1.0, k_k, beta_k, 0.0, ThermalParams { capacity: 6e4, conductance: 8.0, ambient: 293.15 })
 }
 
 #[test]

@@ -32,7 +32,7 @@ fn drive(c: &mut Coupling, path: &[f64], speed: f64, dt: f64) -> Vec<(f64, f64, 
 
 /// q at which each of `a` gears reaches compression x on the loading branch.
 fn q_for_gear(p: &CouplingParams, x: f64) -> f64 {
-    -(p.n_gears * x + p.gear.loading.eval(x) / p.k_k)
+    -(p.n_gears() * x + p.gear().loading.eval(x) / p.k_k)
 }
 
 /// The default linear gear as in (2.7): S_0l, k, eta, stroke, k_b.
@@ -153,7 +153,7 @@ fn integrated_loading_slope_is_2_8_and_closure_slope_is_k_k() {
         // (2.8) with a gears: k_l = 1 / (a/k + 1/k_k).
         assert!((slope - p.k_l_integrated(k)).abs() < 1e-9 * slope, "a = {n}: {slope} vs {}", p.k_l_integrated(k));
         // Beyond closure only element k deforms.
-        let qc = q_for_gear(&p, p.gear.stroke());
+        let qc = q_for_gear(&p, p.gear().stroke());
         c.move_to(qc - 0.001, 0.0);
         let s3 = c.force();
         c.move_to(qc - 0.002, 0.0);
@@ -236,7 +236,7 @@ fn slack_transmits_no_force_inside_the_free_play() {
     }
     c.move_to(-0.011, 0.0);
     // 1 mm beyond the free play: only elastic deformation below the initial force.
-    let expected = 1.0 / (2.0 / p.gear.k_b + 1.0 / p.k_k) * 0.001;
+    let expected = 1.0 / (2.0 / p.gear().k_b + 1.0 / p.k_k) * 0.001;
     assert!((-c.force() - expected).abs() < 1e-6 * expected, "{} vs {expected}", c.force());
 }
 
@@ -248,10 +248,10 @@ fn housing_heat_balance_closes() {
         let _ = cycle;
         drive(&mut c, &[0.0, -0.18, 0.0], 0.5, 1e-4);
     }
-    let per_gear = c.friction_work() / p.n_gears;
-    let stored_heat = p.thermal.capacity * (c.housing.temperature - 293.15);
+    let per_gear = c.friction_work() / p.n_gears();
+    let stored_heat = p.gears[0].thermal.capacity * (c.housing().temperature - 293.15);
     assert!(per_gear > 1e5);
-    assert!((stored_heat + c.housing.heat_lost - per_gear).abs() < 1e-9 * per_gear);
+    assert!((stored_heat + c.housing().heat_lost - per_gear).abs() < 1e-9 * per_gear);
 }
 
 #[test]

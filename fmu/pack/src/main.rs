@@ -11,6 +11,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use railfmu::host::{collision, Collision, Library, Slave};
+use railfmu::models::friction_gear::catalogue::{evaluate, table_html, FITTED, SPECS};
 use railfmu::models::{catalogue, FmuEntry};
 use railfmu_model_description::{documentation_html, model_description_xml};
 
@@ -127,7 +128,12 @@ fn run() -> Result<(), String> {
         let so = fs::read(&so_path).map_err(|err| format!("{}: {err} (was it built?)", so_path.display()))?;
         let example = run_demo(&so_path, e).map_err(|err| format!("{id}: worked example failed: {err}"))?;
         let xml = model_description_xml(e.meta);
-        let docs = documentation_html(e.meta, &example_html(&example));
+        let mut extra = example_html(&example);
+        // Catalogue presets carry their calibration against the monograph.
+        if let Some(i) = SPECS.iter().position(|s| s.id == id) {
+            extra.push_str(&table_html(&SPECS[i], &evaluate(&SPECS[i], &FITTED[i])));
+        }
+        let docs = documentation_html(e.meta, &extra);
         let fmu_path = out_dir.join(format!("{id}.fmu"));
         write_fmu(&fmu_path, id, &xml, &so, &docs)?;
         let size = fs::metadata(&fmu_path).map_err(|e| e.to_string())?.len();

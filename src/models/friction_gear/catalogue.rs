@@ -659,7 +659,7 @@ pub struct Row {
 /// Evaluates every statement of a spec against fitted data.
 pub fn evaluate(s: &Spec, d: &GearData) -> Vec<Row> {
     let p = params_of(d);
-    let c = &p.gear.loading;
+    let c = &p.gear().loading;
     let stroke = c.stroke();
     s.statements
         .iter()
@@ -824,7 +824,7 @@ two cars of the stated mass. Energy capacity is the area under the quasi-static 
     md.push_str("\n| preset | stroke mm | S_l(0) kN | S_l(stroke) kN | eta | k_k MN/m | choices |\n|---|---|---|---|---|---|---|\n");
     for (d, s) in fitted.iter().zip(SPECS.iter()) {
         let p = params_of(d);
-        let c = &p.gear.loading;
+        let c = &p.gear().loading;
         md.push_str(&format!(
             "| {} | {:.1} | {:.0} | {:.0} | {:.3} | {:.1} | {} |\n",
             s.id,

@@ -147,14 +147,14 @@ impl FrictionDraftGear {
         }
         let loading = Curve::linear(values[S_0L], values[K_GEAR], values[STROKE]);
         let unloading = loading.scaled(1.0 - values[ETA]);
-        Ok(CouplingParams {
-            gear: GearLaw::new(loading, unloading, values[K_B])?,
-            k_k: values[K_K],
-            beta_k: values[BETA_K],
-            gap: values[GAP],
-            n_gears: values[N_GEARS],
-            thermal: ThermalParams { capacity: values[C_HOUSING], conductance: values[G_HOUSING], ambient: values[T_AMBIENT] },
-        })
+        Ok(CouplingParams::single(
+            GearLaw::new(loading, unloading, values[K_B])?,
+            values[N_GEARS],
+            values[K_K],
+            values[BETA_K],
+            values[GAP],
+            ThermalParams { capacity: values[C_HOUSING], conductance: values[G_HOUSING], ambient: values[T_AMBIENT] },
+        ))
     }
 }
 
@@ -180,8 +180,8 @@ impl CouplingModel for FrictionDraftGear {
     fn write_outputs(&self, values: &mut [f64]) {
         let c = &self.coupling;
         coupling::write_interface(values, c.force(), c.work(), c.dissipated(), c.power(), c.stored());
-        values[T_HOUSING] = c.housing.temperature;
-        values[Q_AMBIENT] = c.p.n_gears * c.housing.heat_lost;
+        values[T_HOUSING] = c.housing().temperature;
+        values[Q_AMBIENT] = c.p.n_gears() * c.housing().heat_lost;
         values[X_GEAR] = c.gear_compression();
         values[Q_K] = c.structure_deformation();
         values[BRANCH] = c.branch() as i32 as f64;

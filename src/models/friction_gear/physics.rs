@@ -1,12 +1,13 @@
 //! Friction draft gear coupling (monograph chapter 2 and Introduction), plain Rust.
 //!
 //! # The model
-//! The coupling between two cars is `a` identical gears ((I.2)'s `a_i`), the coupler
-//! slack δ and the structure element **k** (stiffness `k_k`, viscous `β_k`, (I.5)), in
-//! series. One gear is an elasto-friction element whose force `F` and compression
-//! `x ∈ [0, Δ]` follow (2.1)-(2.2):
-//! * loading branch `S_l(x) = S_0l + k·x` (2.7), reached while the gear slides inwards;
-//! * unloading branch `S_u(x) = (1 − η)·S_l(x)` (2.6)-(2.7), while it slides outwards;
+//! The coupling between two cars is one or more sets of identical gears (set i has
+//! `a_i` gears, (I.2)), the coupler slack δ and the structure element **k** (stiffness
+//! `k_k`, viscous `β_k`, (I.5)), all in series: every gear carries the same force, each
+//! on its own branch. One gear is an elasto-friction element whose force `F` and
+//! compression `x ∈ [0, Δ]` follow (2.1)-(2.2) (see [`super::gear`]):
+//! * loading branch `S_l(x)`: (2.7) or the table (2.9), while the gear slides inwards;
+//! * unloading branch `S_u(x)`: (1 − η)·S_l (2.6) or its own table (2.10);
 //! * the stuck (transition) branch between them, slope `k_b` (the `S_bc` line of (2.2)):
 //!   the wedges hold and only the gear's elasticity deforms. Its force stays within
 //!   `[S_u(x), S_l(x)]`, the dead zone of (2.1);
@@ -20,14 +21,15 @@
 //! there is no spurious "transition stiffness" chatter and no dependence on the step.
 //!
 //! # Series solution (2.11), exact
-//! Within a sub-step the gear, element **k** and the slack carry one force:
-//! `F = K·(w − a·x') − c` with `w` the coupling deformation beyond the slack, and
-//! `K = k_k + β_k/dt`, `c = β_k·q_k/dt` from the backward-Euler form of (I.5). The gear's
-//! admissible path from its current state is piecewise linear and increasing in `x'`
-//! (stuck line, then loading or unloading branch, then the vertical closure or rest
-//! segments), the series line is decreasing, so their single intersection is found
-//! exactly segment by segment: this solves (2.11) exactly, without the step bound
-//! (2.15) that the incremental form (2.12)-(2.14) needs.
+//! Within a sub-step the gears, element **k** and the slack carry one force:
+//! `F = K·(w − X) − c` with `w` the coupling deformation beyond the slack,
+//! `X = Σ a_i·x_i` the gears' total compression, and `K = k_k + β_k/dt`,
+//! `c = β_k·q_k/dt` from the backward-Euler form of (I.5). Each gear's admissible path
+//! from its state is piecewise linear and monotone (stuck line, loading or unloading
+//! branch, closure or rest); adding the gears' compressions at equal force gives the
+//! coupling's path `X(F)`, also piecewise linear and monotone, and the series line
+//! crosses it once. The crossing is found exactly, piece by piece: this solves (2.11)
+//! exactly, without the step bound (2.15) of the incremental form (2.12)-(2.14).
 //!
 //! # Energy
 //! For the bookkeeping the gear is read as a Prandtl element: the wedge elasticity
@@ -73,37 +75,121 @@ impl Branch {
     }
 }
 
+/// A set of identical gears in the coupling, with the housing of one of them.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GearSet {
+    pub law: GearLaw,
+    /// Number a_i of these gears in series.
+    pub count: f64,
+    pub thermal: ThermalParams,
+}
 
-/// The coupling: gears, slack, structure element, thermal node.
+/// The coupling: gear sets, slack, structure element.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CouplingParams {
-    pub gear: GearLaw,
+    pub gears: Vec<GearSet>,
     /// Structure stiffness k_k [N/m].
     pub k_k: f64,
     /// Structure viscous coefficient β_k [N·s/m], (I.5).
     pub beta_k: f64,
     /// Total coupler slack δ [m].
     pub gap: f64,
-    /// Number of identical gears in series a (1: car against a rigid stop; 2: two cars).
-    pub n_gears: f64,
-    /// Lumped housing of one gear.
-    pub thermal: ThermalParams,
 }
 
 impl CouplingParams {
-    /// (2.8) stiffness of the integrated element (gears + element k) under loading,
-    /// for a gear of loading stiffness `k`.
+    /// `n` identical gears (1: car against a rigid stop; 2: two cars).
+    pub fn single(gear: GearLaw, n: f64, k_k: f64, beta_k: f64, gap: f64, thermal: ThermalParams) -> Self {
+        CouplingParams { gears: vec![GearSet { law: gear, count: n, thermal }], k_k, beta_k, gap }
+    }
+
+    /// The first gear set's characteristic.
+    pub fn gear(&self) -> &GearLaw {
+        &self.gears[0].law
+    }
+
+    /// Number of gears of the first set.
+    pub fn n_gears(&self) -> f64 {
+        self.gears[0].count
+    }
+
+    /// (2.8) stiffness of the integrated element (one gear set + element k) under
+    /// loading, for a gear of loading stiffness `k`.
     pub fn k_l_integrated(&self, k: f64) -> f64 {
-        1.0 / (self.n_gears / k + 1.0 / self.k_k)
+        1.0 / (self.n_gears() / k + 1.0 / self.k_k)
     }
 }
 
-/// The series solution in the frame of the force direction σ.
-struct Solution {
-    x: f64,
-    y: f64,
-    f: f64,
-    branch: Branch,
+/// State of one gear set.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GearState {
+    /// Compression of each gear of the set [m].
+    pub x: f64,
+    /// Wedge slip position [m].
+    pub y: f64,
+    pub branch: Branch,
+    /// Friction work of all gears of the set [J].
+    pub friction: f64,
+    /// Grasp releases (2.9) so far.
+    pub jumps: u64,
+    /// Housing of one gear of the set.
+    pub housing: ThermalNode,
+    /// Scratch of the current sub-step: (x, y, jumps) at its start, friction work of
+    /// one gear in it.
+    before: (f64, f64, u64),
+    slip: f64,
+}
+
+/// Series line F(X) = K·(w − X) − c.
+struct Series {
+    kk: f64,
+    w: f64,
+    c: f64,
+}
+
+impl Series {
+    fn force(&self, x: f64) -> f64 {
+        self.kk * (self.w - x) - self.c
+    }
+}
+
+/// One gear set's response from its state over all forces: the path down to rest,
+/// reversed, then the path up; vertices in increasing force, and what lies beyond.
+struct GearPath {
+    v: Vec<(f64, f64)>,
+    pieces: Vec<Piece>,
+    end: End,
+}
+
+impl GearPath {
+    /// Where the path has force `f`: the first and last compression (different on a
+    /// piece at constant force) and the piece, or `None` beyond a grasp release. Beyond
+    /// a closure the compression stays at the stroke (no piece).
+    fn at(&self, f: f64) -> Option<(f64, f64, Option<Piece>)> {
+        let mut k = 0;
+        while k < self.pieces.len() {
+            let ((xa, fa), (xb, fb)) = (self.v[k], self.v[k + 1]);
+            if fa <= f && f <= fb {
+                let lo = if fb == fa { xa } else { xa + (f - fa) / (fb - fa) * (xb - xa) };
+                let (mut hi, mut piece) = (if fb == fa { xb } else { lo }, self.pieces[k]);
+                // Pieces at this very force that follow: the range of a flat.
+                while k + 1 < self.pieces.len() && self.v[k + 1].1 == f && self.v[k + 2].1 == f {
+                    k += 1;
+                    if self.v[k + 1].0 != self.v[k].0 {
+                        // A flat of some length: its kind (a sliding branch) holds inside.
+                        piece = self.pieces[k];
+                    }
+                    hi = self.v[k + 1].0;
+                }
+                return Some((lo, hi, Some(piece)));
+            }
+            k += 1;
+        }
+        let last = *self.v.last()?;
+        if self.pieces.is_empty() && f == last.1 {
+            return Some((last.0, last.0, None));
+        }
+        (self.end == End::Closure && f >= last.1).then_some((last.0, last.0, None))
+    }
 }
 
 /// State of the coupling.
@@ -112,10 +198,7 @@ pub struct Coupling {
     pub p: CouplingParams,
     /// Direction of the force: +1 tension side, −1 compression side.
     sigma: f64,
-    /// Wedge slip position of each gear [m].
-    y: f64,
-    /// Compression of each gear [m].
-    x: f64,
+    pub sets: Vec<GearState>,
     /// Deformation of element k [m] (signed like q).
     q_k: f64,
     /// Its rate over the last sub-step [m/s].
@@ -124,159 +207,294 @@ pub struct Coupling {
     s: f64,
     /// Last input q [m].
     q: f64,
-    branch: Branch,
     /// Work done on the coupling ∫S dq [J].
     work: f64,
-    /// Friction work of all gears (including grasp releases) [J].
-    friction: f64,
     /// Viscous dissipation in element k [J].
     viscous: f64,
     /// Dissipated power over the last sub-step of positive length [W].
     power: f64,
-    /// Grasp releases (2.9) since the start.
-    jumps: u64,
-    /// Housing of one gear.
-    pub housing: ThermalNode,
-}
-
-/// Series line F(x') = K·(w − a·x') − c and its intersection with a gear path.
-struct Series {
-    kk: f64,
-    w: f64,
-    c: f64,
-    a: f64,
-}
-
-impl Series {
-    fn force(&self, x: f64) -> f64 {
-        self.kk * (self.w - self.a * x) - self.c
-    }
-
-    /// Where the series line meets the piece from `a` to `b`, if it does: the gear's
-    /// path is increasing (up) or decreasing (down), the series line decreasing in x.
-    fn meet(&self, a: (f64, f64), b: (f64, f64), up: bool) -> Option<(f64, f64)> {
-        let ((xa, fa), (xb, fb)) = (a, b);
-        let beyond = if up { self.force(xb) > fb } else { self.force(xb) < fb };
-        if beyond {
-            return None;
-        }
-        if xb == xa {
-            return Some((xa, fb));
-        }
-        let m = (fb - fa) / (xb - xa);
-        let x = (self.kk * self.w - self.c - fa + m * xa) / (m + self.a * self.kk);
-        let x = if up { x.clamp(xa, xb) } else { x.clamp(xb, xa) };
-        Some((x, fa + m * (x - xa)))
-    }
 }
 
 impl Coupling {
     pub fn new(p: CouplingParams, q0: f64, t_start: f64) -> Self {
-        let mut c = Coupling {
-            p,
-            sigma: 1.0,
-            y: 0.0,
-            x: 0.0,
-            q_k: 0.0,
-            rate_k: 0.0,
-            s: 0.0,
-            q: 0.0,
-            branch: Branch::Gap,
-            work: 0.0,
-            friction: 0.0,
-            viscous: 0.0,
-            power: 0.0,
-            jumps: 0,
-            housing: ThermalNode::new(t_start),
-        };
-        // Start from the unloaded gear at q0: the initial displacement is applied as a
+        let sets = p
+            .gears
+            .iter()
+            .map(|_| GearState {
+                x: 0.0,
+                y: 0.0,
+                branch: Branch::Gap,
+                friction: 0.0,
+                jumps: 0,
+                housing: ThermalNode::new(t_start),
+                before: (0.0, 0.0, 0),
+                slip: 0.0,
+            })
+            .collect();
+        let mut c = Coupling { p, sigma: 1.0, sets, q_k: 0.0, rate_k: 0.0, s: 0.0, q: 0.0, work: 0.0, viscous: 0.0, power: 0.0 };
+        // Start from the unloaded gears at q0: the initial displacement is applied as a
         // quasi-static preload, and its work is not counted as if done by the host.
         c.move_to(q0, 0.0);
         c.work = 0.0;
-        c.friction = 0.0;
         c.viscous = 0.0;
-        c.jumps = 0;
-        c.housing = ThermalNode::new(t_start);
+        for g in &mut c.sets {
+            g.friction = 0.0;
+            g.jumps = 0;
+            g.housing = ThermalNode::new(t_start);
+        }
         c
     }
 
     pub fn force(&self) -> f64 {
         self.s
     }
+    /// Compression of each gear of the first set.
     pub fn gear_compression(&self) -> f64 {
-        self.x
+        self.sets[0].x
     }
     pub fn structure_deformation(&self) -> f64 {
         self.q_k
     }
+    /// Branch of the first gear set.
     pub fn branch(&self) -> Branch {
-        self.branch
+        self.sets[0].branch
     }
     pub fn work(&self) -> f64 {
         self.work
     }
     /// Energy dissipated by friction in the gears and by β_k in element k [J].
     pub fn dissipated(&self) -> f64 {
-        self.friction + self.viscous
+        self.friction_work() + self.viscous
     }
     pub fn friction_work(&self) -> f64 {
-        self.friction
+        self.sets.iter().map(|g| g.friction).sum()
     }
     pub fn power(&self) -> f64 {
         self.power
     }
-    /// Number of grasp releases (jumps of (2.9)) so far.
+    /// Grasp releases (jumps of (2.9)) of all gears so far.
     pub fn jumps(&self) -> u64 {
-        self.jumps
+        self.sets.iter().map(|g| g.jumps).sum()
+    }
+    /// Housing of one gear of the first set.
+    pub fn housing(&self) -> &ThermalNode {
+        &self.sets[0].housing
     }
 
     /// Elastic energy still stored in the gears and element k [J].
     pub fn stored(&self) -> f64 {
-        let fg = self.p.gear.k_b * (self.x - self.y);
-        self.p.n_gears * self.p.gear.stored_energy(self.y, fg) + 0.5 * self.p.k_k * self.q_k * self.q_k
+        let gears: f64 = self
+            .p
+            .gears
+            .iter()
+            .zip(&self.sets)
+            .map(|(set, g)| set.count * set.law.stored_energy(g.y, set.law.k_b * (g.x - g.y)))
+            .sum();
+        gears + 0.5 * self.p.k_k * self.q_k * self.q_k
     }
 
-    /// Exact series solution (2.11) in the σ frame from the current (x, y); `None` when
-    /// the force would change sign. Grasp releases move (x, y) on the way.
-    fn solve(&mut self, line: &Series) -> Option<Solution> {
-        let g = &self.p.gear;
-        let kb = g.k_b;
+    /// Each gear set's response over all forces from its state.
+    fn paths(&self) -> Vec<GearPath> {
+        self.p
+            .gears
+            .iter()
+            .zip(&self.sets)
+            .map(|(set, g)| {
+                let mut v = vec![(g.x, set.law.k_b * (g.x - g.y))];
+                let mut pieces = vec![];
+                set.law.walk_down(g.x, g.y, |_, b, piece| {
+                    v.push(b);
+                    pieces.push(piece);
+                    false
+                });
+                v.reverse();
+                pieces.reverse();
+                let end = set.law.walk_up(g.x, g.y, |_, b, piece| {
+                    v.push(b);
+                    pieces.push(piece);
+                    false
+                });
+                // Rounding puts vertices a hair off the levels they share (a gear sitting on
+                // a flat branch): snap them, and keep the path monotone.
+                for k in 1..v.len() {
+                    let (x0, f0) = v[k - 1];
+                    let (x1, f1) = &mut v[k];
+                    if (*f1 - f0).abs() <= 1e-9 * f0.abs().max(1.0) || *f1 < f0 {
+                        *f1 = f0;
+                    }
+                    *x1 = x1.max(x0);
+                }
+                GearPath { v, pieces, end: end.unwrap_or(End::Closure) }
+            })
+            .collect()
+    }
+
+    /// Exact series solution (2.11) in the σ frame; false when the force would change
+    /// sign (all gears are back at rest and must load from the other side). Each gear's
+    /// compression is a non-decreasing function of the common force, so is their sum
+    /// X(F), while the series line gives a decreasing F(X): one crossing, found piece by
+    /// piece. Grasp releases move a gear on the way.
+    fn solve(&mut self, line: &Series) -> bool {
+        if self.sets.len() == 1 {
+            return self.solve_one(line);
+        }
         loop {
-            let up = line.force(self.x) >= kb * (self.x - self.y);
+            let paths = self.paths();
+            // The lowest force at which a gear lets go of a grasp (2.9).
+            let cap = paths.iter().filter(|p| matches!(p.end, End::Jump { .. })).map(|p| p.v.last().unwrap().1).fold(f64::INFINITY, f64::min);
+            // Force levels where some gear's path turns.
+            let mut levels: Vec<f64> = paths.iter().flat_map(|p| p.v.iter().map(|v| v.1)).filter(|&f| f > 0.0 && f <= cap).collect();
+            levels.push(0.0);
+            levels.sort_by(f64::total_cmp);
+            levels.dedup();
+            // The coupling's path X(F) = Σ a_i x_i(F), each vertex with every gear's x.
+            let mut verts: Vec<(f64, f64, Vec<f64>)> = vec![];
+            for &f in &levels {
+                let spots: Option<Vec<(f64, f64)>> = paths.iter().map(|p| p.at(f).map(|(l, h, _)| (l, h))).collect();
+                let Some(spots) = spots else { break };
+                let sum = |pick: fn(&(f64, f64)) -> f64| -> f64 { spots.iter().zip(&self.p.gears).map(|(s, set)| set.count * pick(s)).sum() };
+                let (lo, hi) = (sum(|s| s.0), sum(|s| s.1));
+                verts.push((lo, f, spots.iter().map(|s| s.0).collect()));
+                if hi != lo {
+                    verts.push((hi, f, spots.iter().map(|s| s.1).collect()));
+                }
+            }
+            if line.force(verts[0].0) < 0.0 {
+                return false;
+            }
+            let crossing = verts.windows(2).find_map(|w| {
+                let ((xa, fa, _), (xb, fb, _)) = (&w[0], &w[1]);
+                let (xa, fa, xb, fb) = (*xa, *fa, *xb, *fb);
+                if line.force(xb) > fb {
+                    return None;
+                }
+                // Position along the piece: by compression where it moves, by force where
+                // it is vertical (a gear at closure or at its stop).
+                let t = if xb != xa {
+                    let m = (fb - fa) / (xb - xa);
+                    let x = ((line.kk * line.w - line.c - fa + m * xa) / (m + line.kk)).clamp(xa, xb);
+                    (x - xa) / (xb - xa)
+                } else {
+                    ((line.force(xa) - fa) / (fb - fa)).clamp(0.0, 1.0)
+                };
+                Some((w[0].clone(), w[1].clone(), t))
+            });
+            if let Some((a, b, t)) = crossing {
+                self.place(&paths, &a, &b, t);
+                return true;
+            }
+            let (x_end, f_end, xs_end) = verts.last().unwrap().clone();
+            if cap.is_finite() && f_end >= cap {
+                // The weakest grasp gives first: that gear jumps to its next junction.
+                for ((p, set), g) in paths.iter().zip(&self.p.gears).zip(self.sets.iter_mut()) {
+                    if let End::Jump { x, f } = p.end {
+                        if p.v.last().unwrap().1 <= cap {
+                            g.x = x;
+                            g.y = x - f / set.law.k_b;
+                            g.jumps += 1;
+                        }
+                    }
+                }
+                continue;
+            }
+            // Every gear closed: only element k deforms further.
+            let f = line.force(x_end).max(f_end);
+            let end = (x_end, f_end, xs_end);
+            self.place(&paths, &end, &(x_end, f, end.2.clone()), 1.0);
+            return true;
+        }
+    }
+
+    /// [`Coupling::solve`] for one gear set (the common case), walking only the path
+    /// in the direction of motion and stopping at the crossing: the same result
+    /// without building the whole response (a test checks both agree).
+    fn solve_one(&mut self, line: &Series) -> bool {
+        let set = &self.p.gears[0];
+        let (law, a, kb) = (&set.law, set.count, set.law.k_b);
+        let g = &mut self.sets[0];
+        loop {
+            let up = line.force(a * g.x) >= kb * (g.x - g.y);
             let mut found = None;
-            let mut last_piece = Piece::Stuck(self.y);
-            let visit = |a, b, piece| {
+            let mut last_piece = Piece::Stuck(g.y);
+            let visit = |(xa, fa): (f64, f64), (xb, fb): (f64, f64), piece| {
                 last_piece = piece;
-                found = line.meet(a, b, up).map(|(x, f)| (x, f, piece));
+                let beyond = if up { line.force(a * xb) > fb } else { line.force(a * xb) < fb };
+                if !beyond {
+                    let x = if xb == xa {
+                        xa
+                    } else {
+                        let m = (fb - fa) / (xb - xa);
+                        let x = (line.kk * line.w - line.c - fa + m * xa) / (m + a * line.kk);
+                        if up { x.clamp(xa, xb) } else { x.clamp(xb, xa) }
+                    };
+                    let f = if xb == xa { fb } else { fa + (fb - fa) / (xb - xa) * (x - xa) };
+                    found = Some((x, f, piece));
+                }
                 found.is_some()
             };
-            let end = if up { g.walk_up(self.x, self.y, visit) } else { g.walk_down(self.x, self.y, visit) };
+            let end = if up { law.walk_up(g.x, g.y, visit) } else { law.walk_down(g.x, g.y, visit) };
             if let Some((x, f, piece)) = found {
                 let (y, branch) = match piece {
                     Piece::Stuck(y) => (y, Branch::Stuck),
                     Piece::Loading => ((x - f / kb).max(0.0), Branch::Loading),
                     Piece::Unloading => ((x - f / kb).max(0.0), Branch::Unloading),
                 };
-                return Some(Solution { x, y, f, branch });
+                (g.x, g.y) = (x, y);
+                g.branch = if f == 0.0 && x == 0.0 { Branch::Gap } else { branch };
+                return true;
             }
             match end.unwrap_or(End::Rest) {
                 End::Closure => {
-                    let d = g.stroke();
-                    let y = match last_piece {
+                    let d = law.stroke();
+                    g.y = match last_piece {
                         Piece::Stuck(y) => y,
-                        _ => d - g.loading.eval(d) / kb,
+                        _ => d - law.loading.eval(d) / kb,
                     };
-                    return Some(Solution { x: d, y, f: line.force(d), branch: Branch::Closed });
+                    g.x = d;
+                    g.branch = Branch::Closed;
+                    return true;
                 }
                 End::Jump { x, f } => {
                     // The wedges let go and slide to the next junction (2.9); the
                     // energy this releases is counted by the caller's balance.
-                    self.x = x;
-                    self.y = x - f / kb;
-                    self.jumps += 1;
+                    g.x = x;
+                    g.y = x - f / kb;
+                    g.jumps += 1;
                 }
-                End::Rest => return None,
+                End::Rest => return false,
             }
+        }
+    }
+
+    /// Puts every gear at fraction `t` of the coupling's path piece from `a` to `b`
+    /// (total compression, force, each gear's compression).
+    fn place(&mut self, paths: &[GearPath], a: &(f64, f64, Vec<f64>), b: &(f64, f64, Vec<f64>), t: f64) {
+        let f = a.1 + t * (b.1 - a.1);
+        let f_mid = 0.5 * (a.1 + b.1);
+        for (i, ((p, set), g)) in paths.iter().zip(&self.p.gears).zip(self.sets.iter_mut()).enumerate() {
+            let kb = set.law.k_b;
+            let x = a.2[i] + t * (b.2[i] - a.2[i]);
+            // The kind of the gear's piece on this stretch of the coupling's path.
+            let piece = p.at(f_mid).and_then(|s| s.2);
+            let y = match piece {
+                Some(Piece::Stuck(y)) => y,
+                Some(_) => (x - f / kb).max(0.0),
+                None => {
+                    // Beyond the end of a closure: the slip where the path reached the stroke.
+                    let l = *p.v.last().unwrap();
+                    (l.0 - l.1 / kb).max(0.0)
+                }
+            };
+            let closed = x >= set.law.stroke() && f > kb * (x - y) * (1.0 + 1e-12) + 1e-9;
+            g.x = x;
+            g.y = y;
+            g.branch = match piece {
+                _ if closed => Branch::Closed,
+                _ if f == 0.0 && x == 0.0 => Branch::Gap,
+                Some(Piece::Loading) => Branch::Loading,
+                Some(Piece::Unloading) => Branch::Unloading,
+                _ => Branch::Stuck,
+            };
         }
     }
 
@@ -286,23 +504,21 @@ impl Coupling {
             return; // nothing moves in no time
         }
         let half_gap = 0.5 * self.p.gap;
-        let s_old = self.s;
-        let q_old = self.q;
-        let before = (self.x, self.y, self.q_k);
-        let jumps_old = self.jumps;
-        let q_k_old = self.q_k;
-        let rate_old = self.rate_k;
-        let mut friction = 0.0;
-        let mut balance = self.jumps != jumps_old;
+        let (s_old, q_old, q_k_old, rate_old) = (self.s, self.q, self.q_k, self.rate_k);
+        for g in &mut self.sets {
+            g.before = (g.x, g.y, g.jumps);
+            g.slip = 0.0;
+        }
+        let mut balance = false;
         if q.abs() <= half_gap {
             // Free play: nothing is in contact, the massless gears spring back to rest.
-            balance |= self.s != 0.0;
-            self.x = 0.0;
-            self.y = 0.0;
+            balance = self.s != 0.0;
+            for g in &mut self.sets {
+                (g.x, g.y, g.branch) = (0.0, 0.0, Branch::Gap);
+            }
             self.q_k = 0.0;
             self.rate_k = 0.0;
             self.s = 0.0;
-            self.branch = Branch::Gap;
         } else {
             let u = q - half_gap * q.signum();
             // (I.5) by backward Euler: F = k_k·q_k' + β_k·(q_k' − q_k)/dt. In no time
@@ -312,102 +528,106 @@ impl Coupling {
             } else {
                 (self.p.k_k, -self.p.beta_k * rate_old)
             };
-            let a = self.p.n_gears;
-            let line = |sigma: f64| Series { kk, w: sigma * u, c: sigma * c, a };
-            let mut sol = self.solve(&line(self.sigma));
-            if sol.is_none() {
-                // The force passes through zero: the old side unloads to rest, the other
+            let line = |sigma: f64| Series { kk, w: sigma * u, c: sigma * c };
+            if !self.solve(&line(self.sigma)) {
+                // The force passes through zero: each side unloads to rest, the other
                 // side loads from rest.
-                friction += self.p.gear.friction_work(self.y, 0.0);
+                for (set, g) in self.p.gears.iter().zip(self.sets.iter_mut()) {
+                    g.slip = set.law.friction_work(g.before.1, 0.0);
+                    (g.x, g.y, g.before.1) = (0.0, 0.0, 0.0);
+                }
                 self.sigma = -self.sigma;
-                self.y = 0.0;
-                self.x = 0.0;
-                sol = self.solve(&line(self.sigma));
+                self.s = 0.0;
+                if !self.solve(&line(self.sigma)) {
+                    for g in &mut self.sets {
+                        (g.x, g.y, g.branch) = (0.0, 0.0, Branch::Gap);
+                    }
+                }
             }
-            let Solution { x, y, f, branch } = sol.unwrap_or(Solution { x: 0.0, y: 0.0, f: 0.0, branch: Branch::Gap });
-            friction += self.p.gear.friction_work(self.y, y);
-            self.x = x;
-            self.y = y;
-            self.q_k = self.sigma * (self.sigma * u - a * x);
+            let x_total: f64 = self.p.gears.iter().zip(&self.sets).map(|(s, g)| s.count * g.x).sum();
+            self.q_k = self.sigma * (self.sigma * u - x_total);
             self.rate_k = if dt > 0.0 { (self.q_k - q_k_old) / dt } else { rate_old };
-            self.s = self.sigma * f;
-            self.branch = if f == 0.0 && x == 0.0 { Branch::Gap } else { branch };
+            self.s = self.p.k_k * self.q_k + self.p.beta_k * self.rate_k;
         }
-        balance |= self.jumps != jumps_old;
         // Viscous work of element k by the trapezoid rule, like the work W itself, so
         // that W = E_abs + E_stored holds to rounding along any piece of a path.
         let viscous = self.p.beta_k * 0.5 * (rate_old + self.rate_k) * (self.q_k - q_k_old);
         let work = 0.5 * (s_old + self.s) * (q - q_old);
-        let mut friction_all = self.p.n_gears * friction;
-        if balance {
+        let any_jump = self.sets.iter().any(|g| g.jumps != g.before.2);
+        // Friction heat of one gear of each set: the slip formula along its path.
+        for (set, g) in self.p.gears.iter().zip(self.sets.iter_mut()) {
+            g.slip += set.law.friction_work(g.before.1, g.y);
+        }
+        if balance || any_jump {
             // A grasp release or a contact that opens under load: the dissipation follows
-            // from the energy balance of the sub-step (no slip formula holds through a snap).
-            let now = (self.x, self.y, self.q_k);
-            (self.x, self.y, self.q_k) = before;
+            // from the energy balance of the sub-step (no slip formula holds through a
+            // snap); it goes to the gears that let go (or to all, by number).
+            let now: Vec<(f64, f64)> = self.sets.iter().map(|g| (g.x, g.y)).collect();
+            let q_k_now = self.q_k;
+            for g in &mut self.sets {
+                (g.x, g.y) = (g.before.0, g.before.1);
+            }
+            self.q_k = q_k_old;
             let stored_old = self.stored();
-            (self.x, self.y, self.q_k) = now;
-            friction_all = (work - (self.stored() - stored_old) - viscous).max(0.0);
-            friction = friction_all / self.p.n_gears;
+            for (g, n) in self.sets.iter_mut().zip(&now) {
+                (g.x, g.y) = *n;
+            }
+            self.q_k = q_k_now;
+            let total = (work - (self.stored() - stored_old) - viscous).max(0.0);
+            let weight = |g: &GearState, set: &GearSet| if any_jump { (g.jumps != g.before.2) as u8 as f64 } else { set.count };
+            let sum: f64 = self.sets.iter().zip(&self.p.gears).map(|(g, set)| weight(g, set)).sum();
+            for (g, set) in self.sets.iter_mut().zip(&self.p.gears) {
+                g.slip = total * weight(g, set) / sum / set.count;
+            }
         }
         self.work += work;
-        self.friction += friction_all;
         self.viscous += viscous;
         self.q = q;
+        let mut friction_all = 0.0;
+        for (g, set) in self.sets.iter_mut().zip(&self.p.gears) {
+            g.friction += set.count * g.slip;
+            friction_all += set.count * g.slip;
+            // All friction heat of a gear goes into its housing; the viscous part of
+            // element k is dissipated in the car structure, not in the gears.
+            g.housing.step(&set.thermal, g.slip, dt);
+        }
         if dt > 0.0 {
             self.power = (friction_all + viscous) / dt;
         }
-        // All friction heat of a gear goes into its housing; the viscous part of
-        // element k is dissipated in the car structure, not in the gear.
-        self.housing.step(&self.p.thermal, friction, dt);
     }
 
     /// The dynamic state as plain numbers (for FMU states).
     pub fn save(&self) -> Vec<f64> {
-        vec![
-            self.sigma,
-            self.y,
-            self.x,
-            self.q_k,
-            self.rate_k,
-            self.s,
-            self.q,
-            self.branch as i32 as f64,
-            self.work,
-            self.friction,
-            self.viscous,
-            self.power,
-            self.housing.temperature,
-            self.housing.heat_lost,
-            self.jumps as f64,
-        ]
+        let mut v = vec![self.sigma, self.q_k, self.rate_k, self.s, self.q, self.work, self.viscous, self.power];
+        for g in &self.sets {
+            v.extend([g.x, g.y, g.branch as i32 as f64, g.friction, g.jumps as f64, g.housing.temperature, g.housing.heat_lost]);
+        }
+        v
     }
 
     /// Restores [`Coupling::save`]'s numbers; rejects impossible states.
     pub fn load(&mut self, s: &[f64]) -> Result<(), String> {
-        let &[sigma, y, x, q_k, rate_k, force, q, branch, work, friction, viscous, power, t, lost, jumps] = s else {
-            return Err(format!("expected 15 state values, got {}", s.len()));
-        };
+        let n = 8 + 7 * self.sets.len();
+        if s.len() != n {
+            return Err(format!("expected {n} state values, got {}", s.len()));
+        }
         if s.iter().any(|v| !v.is_finite()) {
             return Err("state holds a non-finite value".into());
         }
-        let branch = Branch::from_code(branch).ok_or("state holds an unknown branch code")?;
-        if sigma.abs() != 1.0 || !(0.0..=self.p.gear.stroke()).contains(&x) || jumps < 0.0 || y < 0.0 || y > x + 1e-12 || t <= 0.0 {
-            return Err("state outside the model's domain".into());
+        if s[0].abs() != 1.0 {
+            return Err("state outside the model's domain (direction)".into());
         }
-        self.sigma = sigma;
-        self.y = y;
-        self.x = x;
-        self.q_k = q_k;
-        self.rate_k = rate_k;
-        self.s = force;
-        self.q = q;
-        self.branch = branch;
-        self.work = work;
-        self.friction = friction;
-        self.viscous = viscous;
-        self.power = power;
-        self.housing = ThermalNode::restored(t, lost);
-        self.jumps = jumps as u64;
+        let mut sets = self.sets.clone();
+        for ((g, set), c) in sets.iter_mut().zip(&self.p.gears).zip(s[8..].chunks(7)) {
+            let branch = Branch::from_code(c[2]).ok_or("state holds an unknown branch code")?;
+            if !(0.0..=set.law.stroke()).contains(&c[0]) || c[1] < 0.0 || c[1] > c[0] + 1e-12 || c[4] < 0.0 || c[5] <= 0.0 {
+                return Err("state outside the model's domain".into());
+            }
+            (g.x, g.y, g.branch, g.friction, g.jumps) = (c[0], c[1], branch, c[3], c[4] as u64);
+            g.housing = ThermalNode::restored(c[5], c[6]);
+        }
+        self.sets = sets;
+        (self.sigma, self.q_k, self.rate_k, self.s, self.q, self.work, self.viscous, self.power) = (s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7]);
         Ok(())
     }
 }

@@ -10,7 +10,7 @@ fn defaults() -> Vec<f64> {
 }
 
 fn params(values: &[f64]) -> CouplingParams {
-    FrictionDraftGear::params(values).expect("defaults are valid")
+    railfmu::models::friction_gear::Linear::params(values).expect("defaults are valid")
 }
 
 /// Drives q along `path` (piecewise linear, compressive) at `speed`, sub-step `dt`;

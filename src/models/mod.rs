@@ -24,5 +24,8 @@ pub fn catalogue() -> Vec<FmuEntry> {
     for &meta in friction_gear::catalogue::VARIANTS.iter() {
         all.push(FmuEntry { meta, package: "fmu-draft-gear", binary: "DraftGear" });
     }
+    for &meta in friction_gear::catalogue::PAIR_VARIANTS.iter() {
+        all.push(FmuEntry { meta, package: "fmu-draft-gear-pair", binary: "DraftGearPair" });
+    }
     all
 }

@@ -10,7 +10,7 @@
 
 use super::curve::Curve;
 use super::physics::{Coupling, CouplingParams};
-use super::tabulated::{docs, variables, GearData, MAX_POINTS, N_VARS};
+use super::tabulated::{docs, pair, variables, GearData, MAX_POINTS, N_VARS};
 use crate::coupling::INTERFACE;
 use crate::fmi::meta::{ModelMeta, Variable};
 
@@ -753,6 +753,75 @@ static METAS: [ModelMeta; N_PRESETS] = {
             default_step_size: 1e-3,
             docs: docs(SPECS[i].summary, SPECS[i].choices),
         };
+        i += 1;
+    }
+    a
+};
+
+/// Two-gear couplings for the car-collision test (10.1): the preset's gear on the test
+/// car (gear 1) against a run-in Sh-2-V on the hammer car (gear 2), in [`SPECS`] order.
+pub const PAIR_IDS: [&str; N_PRESETS] = [
+    "DraftGearPair_Sh1TM_RunIn",
+    "DraftGearPair_Sh1TM_AsDelivered",
+    "DraftGearPair_Sh2V_RunIn",
+    "DraftGearPair_Sh2V_AsDelivered",
+    "DraftGearPair_Sh2T_RunIn",
+    "DraftGearPair_Sh2T_AsDelivered",
+    "DraftGearPair_TsNIIN6",
+    "DraftGearPair_PMK110A_RunIn",
+    "DraftGearPair_PMK110A_AsDelivered",
+    "DraftGearPair_PMKP110",
+    "DraftGearPair_Sh6TO4_RunIn",
+    "DraftGearPair_Sh6TO4_AsDelivered",
+    "DraftGearPair_PF4_RunIn",
+    "DraftGearPair_PF4_AsDelivered",
+    "DraftGearPair_R2P_Static",
+    "DraftGearPair_R2P_Dynamic",
+    "DraftGearPair_R5P_Static",
+    "DraftGearPair_R5P_Dynamic",
+    "DraftGearPair_RF431CF_Static",
+    "DraftGearPair_RF431CF_Dynamic",
+];
+
+const PAIR_SUMMARY: &str = "Car-collision test coupling (10.1): gear 1 is the catalogue gear under test on the test car, \
+gear 2 a run-in Sh-2-V on the hammer car, with the coupler slack and the structure element k in series. Both gears \
+carry one force, each on its own hysteresis branch; every parameter of both gears can be set.";
+const PAIR_CHOICES: &str = "Gear 1: the preset of the same name (see its calibration); gear 2: the run-in Sh-2-V preset; k_k and beta_k of gear 1's preset.";
+
+static PAIR_VARS: [[Variable; pair::N_VARS]; N_PRESETS] = {
+    let mut a = [[INTERFACE[0]; pair::N_VARS]; N_PRESETS];
+    let mut i = 0;
+    while i < N_PRESETS {
+        a[i] = pair::variables(&FITTED[i], &FITTED[index("DraftGear_Sh2V_RunIn")]);
+        i += 1;
+    }
+    a
+};
+
+static PAIR_METAS: [ModelMeta; N_PRESETS] = {
+    let mut a = [PLACEHOLDER; N_PRESETS];
+    let mut i = 0;
+    while i < N_PRESETS {
+        a[i] = ModelMeta {
+            model_identifier: PAIR_IDS[i],
+            model_name: PAIR_IDS[i],
+            description: PAIR_SUMMARY,
+            variables: &PAIR_VARS[i],
+            default_stop_time: 1.0,
+            default_step_size: 1e-3,
+            docs: docs(PAIR_SUMMARY, PAIR_CHOICES),
+        };
+        i += 1;
+    }
+    a
+};
+
+/// The metadata of every two-gear coupling, in [`SPECS`] order.
+pub static PAIR_VARIANTS: [&ModelMeta; N_PRESETS] = {
+    let mut a = [&PAIR_METAS[0]; N_PRESETS];
+    let mut i = 0;
+    while i < N_PRESETS {
+        a[i] = &PAIR_METAS[i];
         i += 1;
     }
     a

@@ -3,16 +3,17 @@
 
 pub mod catalogue;
 pub mod curve;
+pub mod fmu;
 pub mod gear;
 pub mod physics;
 pub mod tabulated;
 
 use crate::coupling;
 use crate::fmi::meta::{ModelDocs, ModelMeta, Variable};
-use crate::fmi::CouplingModel;
 use crate::thermal::ThermalParams;
 use curve::Curve;
 use gear::GearLaw;
+use fmu::{GearCoupling, Layout};
 use physics::{Coupling, CouplingParams};
 
 // Model-specific value references (after the common interface 0..=6).
@@ -120,16 +121,14 @@ fn positive(name: &str, value: f64, unit: &str) -> Result<(), String> {
     }
 }
 
-/// The FMU model: parameters, the coupling state, and the sub-step bound.
-#[derive(Clone, Debug)]
-pub struct FrictionDraftGear {
-    coupling: Coupling,
-    h_max: f64,
-    /// Branch last reported through `logEvents`.
-    reported: physics::Branch,
-}
+/// The linear layout of (2.7): S_0l, k_gear, eta, stroke.
+#[derive(Clone, Copy, Debug)]
+pub struct Linear;
 
-impl FrictionDraftGear {
+/// The `FrictionDraftGear` FMU.
+pub type FrictionDraftGear = GearCoupling<Linear>;
+
+impl Linear {
     /// Reads and validates the parameters from a value table.
     pub fn params(values: &[f64]) -> Result<CouplingParams, String> {
         positive("stroke", values[STROKE], "m")?;
@@ -158,55 +157,22 @@ impl FrictionDraftGear {
     }
 }
 
-impl CouplingModel for FrictionDraftGear {
+impl Layout for Linear {
     fn variants() -> &'static [&'static ModelMeta] {
         static VARIANTS: [&ModelMeta; 1] = [&META];
         &VARIANTS
     }
-
-    fn new(values: &[f64]) -> Result<Self, String> {
-        let p = Self::params(values)?;
-        Ok(FrictionDraftGear { coupling: Coupling::new(p, values[coupling::Q], values[T_START]), h_max: values[H_MAX], reported: physics::Branch::Gap })
+    fn params(values: &[f64]) -> Result<CouplingParams, String> {
+        Linear::params(values)
     }
-
-    fn max_substep(&self) -> f64 {
-        self.h_max
+    fn run(values: &[f64]) -> (f64, f64) {
+        (values[T_START], values[H_MAX])
     }
-
-    fn substep(&mut self, inputs: &[f64], dt: f64) {
-        self.coupling.move_to(inputs[0], dt);
-    }
-
-    fn write_outputs(&self, values: &mut [f64]) {
-        let c = &self.coupling;
-        coupling::write_interface(values, c.force(), c.work(), c.dissipated(), c.power(), c.stored());
+    fn write(c: &Coupling, values: &mut [f64]) {
         values[T_HOUSING] = c.housing().temperature;
         values[Q_AMBIENT] = c.p.n_gears() * c.housing().heat_lost;
         values[X_GEAR] = c.gear_compression();
         values[Q_K] = c.structure_deformation();
         values[BRANCH] = c.branch() as i32 as f64;
-    }
-
-    fn save_state(&self) -> Vec<f64> {
-        self.coupling.save()
-    }
-
-    fn load_state(&mut self, state: &[f64]) -> Result<(), String> {
-        self.coupling.load(state)?;
-        self.reported = self.coupling.branch();
-        Ok(())
-    }
-
-    fn take_events(&mut self) -> Vec<String> {
-        let now = self.coupling.branch();
-        if now == self.reported {
-            return Vec::new();
-        }
-        let was = std::mem::replace(&mut self.reported, now);
-        vec![format!(
-            "branch {was:?} -> {now:?} at S = {:.3} kN, x_gear = {:.3} mm",
-            self.coupling.force() * 1e-3,
-            self.coupling.gear_compression() * 1e3
-        )]
     }
 }

@@ -3,10 +3,10 @@
 
 use super::curve::Curve;
 use super::gear::GearLaw;
-use super::physics::{Coupling, CouplingParams};
+use super::fmu::{GearCoupling, Layout};
+use super::physics::{Coupling, CouplingParams, GearSet};
 use crate::coupling;
 use crate::fmi::meta::{ModelDocs, ModelMeta, Variable};
-use crate::fmi::CouplingModel;
 use crate::thermal::ThermalParams;
 
 /// Largest number of junction points of a table.
@@ -31,132 +31,235 @@ pub struct GearData {
     pub g_housing: f64,
 }
 
-// Value references after the common interface (0..=6).
+/// Names of one gear's parameter block (with a prefix in the two-gear layout).
+pub struct BlockNames {
+    pub n_points: &'static str,
+    pub x: [&'static str; MAX_POINTS],
+    pub s: [&'static str; MAX_POINTS],
+    pub eta: &'static str,
+    pub n_points_u: &'static str,
+    pub xu: [&'static str; MAX_POINTS],
+    pub su: [&'static str; MAX_POINTS],
+    pub k_b: &'static str,
+    pub c_housing: &'static str,
+    pub g_housing: &'static str,
+}
+
+macro_rules! numbered {
+    ($p:literal, $q:literal) => {
+        [
+            concat!($p, $q, "1"), concat!($p, $q, "2"), concat!($p, $q, "3"), concat!($p, $q, "4"),
+            concat!($p, $q, "5"), concat!($p, $q, "6"), concat!($p, $q, "7"), concat!($p, $q, "8"),
+            concat!($p, $q, "9"), concat!($p, $q, "10"), concat!($p, $q, "11"), concat!($p, $q, "12"),
+        ]
+    };
+}
+
+macro_rules! block_names {
+    ($p:literal) => {
+        BlockNames {
+            n_points: concat!($p, "n_points"),
+            x: numbered!($p, "x_"),
+            s: numbered!($p, "S_"),
+            eta: concat!($p, "eta"),
+            n_points_u: concat!($p, "n_points_u"),
+            xu: numbered!($p, "xu_"),
+            su: numbered!($p, "Su_"),
+            k_b: concat!($p, "k_b"),
+            c_housing: concat!($p, "C_housing"),
+            g_housing: concat!($p, "G_housing"),
+        }
+    };
+}
+
+pub const SINGLE: BlockNames = block_names!("");
+pub const GEAR_1: BlockNames = block_names!("g1_");
+pub const GEAR_2: BlockNames = block_names!("g2_");
+
+/// Offsets of a gear's parameter block.
+pub const B_N_POINTS: usize = 0;
+pub const B_X_1: usize = 1;
+pub const B_S_1: usize = B_X_1 + MAX_POINTS;
+pub const B_ETA: usize = B_S_1 + MAX_POINTS;
+pub const B_N_POINTS_U: usize = B_ETA + 1;
+pub const B_XU_1: usize = B_N_POINTS_U + 1;
+pub const B_SU_1: usize = B_XU_1 + MAX_POINTS;
+pub const B_K_B: usize = B_SU_1 + MAX_POINTS;
+pub const B_C_HOUSING: usize = B_K_B + 1;
+pub const B_G_HOUSING: usize = B_K_B + 2;
+pub const BLOCK: usize = B_G_HOUSING + 1;
+
+/// Writes a gear's parameter block at value reference `at` of `vars`.
+const fn write_block<const N: usize>(vars: &mut [Variable; N], at: usize, n: &BlockNames, d: &GearData) {
+    vars[at + B_N_POINTS] = Variable::integer_parameter(n.n_points, d.n as i32, 2, MAX_POINTS as i32, "Number of junction points (x_j, S_j) of the loading branch used (2.9); x_1 = 0, the last x is the stroke");
+    let mut j = 0;
+    while j < MAX_POINTS {
+        vars[at + B_X_1 + j] = Variable::parameter(n.x[j], d.loading[j].0, 0.0, 1.0, "m", "mm", "Loading branch junction point: gear compression x_j (2.9)");
+        vars[at + B_S_1 + j] = Variable::parameter(n.s[j], d.loading[j].1, 0.0, 1e8, "N", "kN", "Loading branch junction point: force S_lj (2.9); a lower S_l,j+1 is a grasp release");
+        vars[at + B_XU_1 + j] = Variable::parameter(n.xu[j], d.unloading[j].0, 0.0, 1.0, "m", "mm", "Own unloading branch junction point: gear compression (2.10)");
+        vars[at + B_SU_1 + j] = Variable::parameter(n.su[j], d.unloading[j].1, 0.0, 1e8, "N", "kN", "Own unloading branch junction point: force (2.10)");
+        j += 1;
+    }
+    vars[at + B_ETA] = Variable::parameter(n.eta, d.eta, 0.0, 0.999, "", "", "Irreversible energy absorption coefficient eta: S_u = (1-eta)*S_l (2.6) when n_points_u = 0");
+    vars[at + B_N_POINTS_U] = Variable::integer_parameter(n.n_points_u, d.n_u as i32, 0, MAX_POINTS as i32, "Junction points of an own unloading branch (2.10); 0: S_u = (1-eta)*S_l");
+    vars[at + B_K_B] = Variable::parameter(n.k_b, d.k_b, 0.0, 1e13, "N/m", "MN/m", "Transition stiffness k_b (k_bc for rubber-metal gears) of the stuck branch (2.2)");
+    vars[at + B_C_HOUSING] = Variable::parameter(n.c_housing, d.c_housing, 0.0, 1e9, "J/K", "kJ/K", "Heat capacity of one gear housing");
+    vars[at + B_G_HOUSING] = Variable::parameter(n.g_housing, d.g_housing, 0.0, 1e7, "W/K", "", "Heat-transfer conductance from one gear housing to ambient");
+}
+
+/// Reads a gear's parameter block at value reference `at`.
+fn read_block(values: &[f64], at: usize, n: &BlockNames, ambient: f64) -> Result<GearSet, String> {
+    let table = |count: f64, x0: usize, s0: usize, what: &str| {
+        let pts = (0..count as usize).map(|j| (values[at + x0 + j], values[at + s0 + j])).collect();
+        Curve::new(pts).map_err(|e| format!("{what}: {e}"))
+    };
+    let loading = table(values[at + B_N_POINTS], B_X_1, B_S_1, &format!("loading table {}.., {}..", n.x[0], n.s[0]))?;
+    let unloading = if values[at + B_N_POINTS_U] == 0.0 {
+        loading.scaled(1.0 - values[at + B_ETA])
+    } else {
+        table(values[at + B_N_POINTS_U], B_XU_1, B_SU_1, &format!("unloading table {}.., {}..", n.xu[0], n.su[0]))?
+    };
+    if values[at + B_C_HOUSING] <= 0.0 {
+        return Err(format!("{} = {}: must be > 0", n.c_housing, values[at + B_C_HOUSING]));
+    }
+    let law = GearLaw::new(loading, unloading, values[at + B_K_B]).map_err(|e| e.replace("k_b =", &format!("{} =", n.k_b)))?;
+    let thermal = ThermalParams { capacity: values[at + B_C_HOUSING], conductance: values[at + B_G_HOUSING], ambient };
+    Ok(GearSet { law, count: 1.0, thermal })
+}
+
+// The one-gear-type layout: value references after the common interface (0..=6).
 pub const T_HOUSING: usize = 7;
 pub const Q_AMBIENT: usize = 8;
 pub const X_GEAR: usize = 9;
 pub const Q_K: usize = 10;
 pub const BRANCH: usize = 11;
 pub const JUMPS: usize = 12;
-pub const N_POINTS: usize = 13;
-pub const X_1: usize = 14;
-pub const S_1: usize = X_1 + MAX_POINTS;
-pub const ETA: usize = S_1 + MAX_POINTS;
-pub const N_POINTS_U: usize = ETA + 1;
-pub const XU_1: usize = N_POINTS_U + 1;
-pub const SU_1: usize = XU_1 + MAX_POINTS;
-pub const K_B: usize = SU_1 + MAX_POINTS;
-pub const K_K: usize = K_B + 1;
-pub const BETA_K: usize = K_B + 2;
-pub const GAP: usize = K_B + 3;
-pub const N_GEARS: usize = K_B + 4;
-pub const C_HOUSING: usize = K_B + 5;
-pub const G_HOUSING: usize = K_B + 6;
-pub const T_AMBIENT: usize = K_B + 7;
-pub const T_START: usize = K_B + 8;
-pub const H_MAX: usize = K_B + 9;
+pub const GEAR: usize = 13;
+pub const N_POINTS: usize = GEAR + B_N_POINTS;
+pub const X_1: usize = GEAR + B_X_1;
+pub const S_1: usize = GEAR + B_S_1;
+pub const ETA: usize = GEAR + B_ETA;
+pub const K_B: usize = GEAR + B_K_B;
+pub const C_HOUSING: usize = GEAR + B_C_HOUSING;
+pub const K_K: usize = GEAR + BLOCK;
+pub const BETA_K: usize = K_K + 1;
+pub const GAP: usize = K_K + 2;
+pub const N_GEARS: usize = K_K + 3;
+pub const T_AMBIENT: usize = K_K + 4;
+pub const T_START: usize = K_K + 5;
+pub const H_MAX: usize = K_K + 6;
 pub const N_VARS: usize = H_MAX + 1;
 
-const X_NAMES: [&str; MAX_POINTS] = ["x_1", "x_2", "x_3", "x_4", "x_5", "x_6", "x_7", "x_8", "x_9", "x_10", "x_11", "x_12"];
-const S_NAMES: [&str; MAX_POINTS] = ["S_1", "S_2", "S_3", "S_4", "S_5", "S_6", "S_7", "S_8", "S_9", "S_10", "S_11", "S_12"];
-const XU_NAMES: [&str; MAX_POINTS] = ["xu_1", "xu_2", "xu_3", "xu_4", "xu_5", "xu_6", "xu_7", "xu_8", "xu_9", "xu_10", "xu_11", "xu_12"];
-const SU_NAMES: [&str; MAX_POINTS] = ["Su_1", "Su_2", "Su_3", "Su_4", "Su_5", "Su_6", "Su_7", "Su_8", "Su_9", "Su_10", "Su_11", "Su_12"];
+/// Outputs shared by both layouts, written at their value references.
+const fn coupling_outputs<const N: usize>(v: &mut [Variable; N], q_k: usize, jumps: usize) {
+    v[q_k] = Variable::output("q_k", "m", "mm", None, true, "Deformation of the structure element k (car structure and fixtures), signed like q");
+    v[jumps] = Variable::integer_output("n_jumps", 0, i32::MAX, "Grasp releases so far: jumps over descending segments of the loading tables (2.9)");
+}
+
+/// Parameters of element k, the slack and the run, written from value reference `at`.
+const fn coupling_parameters<const N: usize>(v: &mut [Variable; N], at: usize, d: &GearData) {
+    v[at] = Variable::parameter("k_k", d.k_k, 0.0, 1e13, "N/m", "MN/m", "Stiffness k_k of the structure element k in series (I.4)-(I.5)");
+    v[at + 1] = Variable::parameter("beta_k", d.beta_k, 0.0, 1e9, "N.s/m", "kN.s/m", "Viscous coefficient beta_k of the structure element k (I.5)");
+    v[at + 2] = Variable::parameter("gap", d.gap, 0.0, 0.5, "m", "mm", "Total coupler slack delta: no force while |q| <= delta/2 (I.2)-(I.3), symmetric");
+}
+
+const fn run_parameters<const N: usize>(v: &mut [Variable; N], at: usize) {
+    v[at] = Variable::parameter("T_ambient", 293.15, 150.0, 500.0, "K", "degC", "Ambient temperature");
+    v[at + 1] = Variable::parameter("T_start", 293.15, 150.0, 1000.0, "K", "degC", "Housing temperature at the start");
+    v[at + 2] = Variable::parameter("h_max", 1e-5, 1e-7, 1e-2, "s", "ms", "Largest internal sub-step; communication steps are split into equal sub-steps no longer than this");
+}
 
 /// The variable table of a preset (all presets share the layout, not the start values).
 pub const fn variables(d: &GearData) -> [Variable; N_VARS] {
-    let mut extra = [coupling::INTERFACE[0]; N_VARS - 7];
-    let o = 7;
-    extra[T_HOUSING - o] = Variable::output("T_housing", "K", "degC", Some(0.0), true, "Lumped housing temperature of each gear, heated by its friction work");
-    extra[Q_AMBIENT - o] = Variable::output("Q_ambient", "J", "kJ", None, true, "Heat given off by all gear housings to ambient since the start");
-    extra[X_GEAR - o] = Variable::output("x_gear", "m", "mm", Some(0.0), true, "Compression of each gear (0 ... stroke), same in tension and compression");
-    extra[Q_K - o] = Variable::output("q_k", "m", "mm", None, true, "Deformation of the structure element k (car structure and fixtures), signed like q");
-    extra[BRANCH - o] = Variable::integer_output("branch", 0, 4, "Branch of the characteristic: 0 gap/unloaded, 1 loading, 2 unloading, 3 stuck (dead zone, slope k_b), 4 closed");
-    extra[JUMPS - o] = Variable::integer_output("n_jumps", 0, i32::MAX, "Grasp releases so far: jumps over descending segments of the loading table (2.9)");
-    extra[N_POINTS - o] = Variable::integer_parameter("n_points", d.n as i32, 2, MAX_POINTS as i32, "Number of junction points (x_j, S_j) of the loading branch used (2.9); x_1 = 0, the last x is the stroke");
-    let mut j = 0;
-    while j < MAX_POINTS {
-        extra[X_1 + j - o] = Variable::parameter(X_NAMES[j], d.loading[j].0, 0.0, 1.0, "m", "mm", "Loading branch junction point: gear compression x_j (2.9)");
-        extra[S_1 + j - o] = Variable::parameter(S_NAMES[j], d.loading[j].1, 0.0, 1e8, "N", "kN", "Loading branch junction point: force S_lj (2.9); a lower S_l,j+1 is a grasp release");
-        extra[XU_1 + j - o] = Variable::parameter(XU_NAMES[j], d.unloading[j].0, 0.0, 1.0, "m", "mm", "Own unloading branch junction point: gear compression (2.10)");
-        extra[SU_1 + j - o] = Variable::parameter(SU_NAMES[j], d.unloading[j].1, 0.0, 1e8, "N", "kN", "Own unloading branch junction point: force (2.10)");
-        j += 1;
-    }
-    extra[ETA - o] = Variable::parameter("eta", d.eta, 0.0, 0.999, "", "", "Irreversible energy absorption coefficient eta: S_u = (1-eta)*S_l (2.6) when n_points_u = 0");
-    extra[N_POINTS_U - o] = Variable::integer_parameter("n_points_u", d.n_u as i32, 0, MAX_POINTS as i32, "Junction points of an own unloading branch (2.10); 0: S_u = (1-eta)*S_l");
-    extra[K_B - o] = Variable::parameter("k_b", d.k_b, 0.0, 1e13, "N/m", "MN/m", "Transition stiffness k_b (k_bc for rubber-metal gears) of the stuck branch (2.2)");
-    extra[K_K - o] = Variable::parameter("k_k", d.k_k, 0.0, 1e13, "N/m", "MN/m", "Stiffness k_k of the structure element k in series (I.4)-(I.5)");
-    extra[BETA_K - o] = Variable::parameter("beta_k", d.beta_k, 0.0, 1e9, "N.s/m", "kN.s/m", "Viscous coefficient beta_k of the structure element k (I.5)");
-    extra[GAP - o] = Variable::parameter("gap", d.gap, 0.0, 0.5, "m", "mm", "Total coupler slack delta: no force while |q| <= delta/2 (I.2)-(I.3), symmetric");
-    extra[N_GEARS - o] = Variable::integer_parameter("n_gears", d.n_gears, 1, 8, "Number a of identical gears in series: 1 car against a rigid stop, 2 two cars each with its gear (I.2)");
-    extra[C_HOUSING - o] = Variable::parameter("C_housing", d.c_housing, 0.0, 1e9, "J/K", "kJ/K", "Heat capacity of one gear housing");
-    extra[G_HOUSING - o] = Variable::parameter("G_housing", d.g_housing, 0.0, 1e7, "W/K", "", "Heat-transfer conductance from one gear housing to ambient");
-    extra[T_AMBIENT - o] = Variable::parameter("T_ambient", 293.15, 150.0, 500.0, "K", "degC", "Ambient temperature");
-    extra[T_START - o] = Variable::parameter("T_start", 293.15, 150.0, 1000.0, "K", "degC", "Housing temperature at the start");
-    extra[H_MAX - o] = Variable::parameter("h_max", 1e-5, 1e-7, 1e-2, "s", "ms", "Largest internal sub-step; communication steps are split into equal sub-steps no longer than this");
-    coupling::table(&extra)
+    let mut v = coupling::table::<N_VARS>(&[coupling::INTERFACE[0]; N_VARS - 7]);
+    v[T_HOUSING] = Variable::output("T_housing", "K", "degC", Some(0.0), true, "Lumped housing temperature of each gear, heated by its friction work");
+    v[Q_AMBIENT] = Variable::output("Q_ambient", "J", "kJ", None, true, "Heat given off by all gear housings to ambient since the start");
+    v[X_GEAR] = Variable::output("x_gear", "m", "mm", Some(0.0), true, "Compression of each gear (0 ... stroke), same in tension and compression");
+    v[BRANCH] = Variable::integer_output("branch", 0, 4, "Branch of the characteristic: 0 gap/unloaded, 1 loading, 2 unloading, 3 stuck (dead zone, slope k_b), 4 closed");
+    coupling_outputs(&mut v, Q_K, JUMPS);
+    write_block(&mut v, GEAR, &SINGLE, d);
+    coupling_parameters(&mut v, K_K, d);
+    v[N_GEARS] = Variable::integer_parameter("n_gears", d.n_gears, 1, 8, "Number a of identical gears in series: 1 car against a rigid stop, 2 two cars each with its gear (I.2)");
+    run_parameters(&mut v, T_AMBIENT);
+    v
 }
 
-/// Reads a table of `n` points starting at value references `x0` and `s0`.
-fn read_table(values: &[f64], n: usize, x0: usize, s0: usize, what: &str) -> Result<Curve, String> {
-    let pts = (0..n).map(|j| (values[x0 + j], values[s0 + j])).collect();
-    Curve::new(pts).map_err(|e| format!("{what}: {e}"))
-}
-
-/// Coupling parameters from a value table of this layout.
+/// Coupling parameters from a value table of the one-gear-type layout.
 pub fn params(values: &[f64]) -> Result<CouplingParams, String> {
-    let loading = read_table(values, values[N_POINTS] as usize, X_1, S_1, "loading table x_j, S_j")?;
-    let n_u = values[N_POINTS_U] as usize;
-    let unloading = if n_u == 0 {
-        loading.scaled(1.0 - values[ETA])
-    } else {
-        read_table(values, n_u, XU_1, SU_1, "unloading table xu_j, Su_j")?
-    };
-    for (name, vr) in [("k_k", K_K), ("C_housing", C_HOUSING)] {
-        if values[vr] <= 0.0 {
-            return Err(format!("{name} = {}: must be > 0", values[vr]));
-        }
+    if values[K_K] <= 0.0 {
+        return Err(format!("k_k = {}: must be > 0", values[K_K]));
     }
-    Ok(CouplingParams::single(
-        GearLaw::new(loading, unloading, values[K_B])?,
-        values[N_GEARS],
-        values[K_K],
-        values[BETA_K],
-        values[GAP],
-        ThermalParams { capacity: values[C_HOUSING], conductance: values[G_HOUSING], ambient: values[T_AMBIENT] },
-    ))
+    let set = GearSet { count: values[N_GEARS], ..read_block(values, GEAR, &SINGLE, values[T_AMBIENT])? };
+    Ok(CouplingParams { gears: vec![set], k_k: values[K_K], beta_k: values[BETA_K], gap: values[GAP] })
 }
 
-/// The FMU model.
-#[derive(Clone, Debug)]
-pub struct DraftGear {
-    coupling: Coupling,
-    h_max: f64,
-    reported: (super::physics::Branch, u64),
+// The two-gear layout (`DraftGearPair`).
+pub mod pair {
+    use super::*;
+
+    pub const T_HOUSING_1: usize = 7;
+    pub const T_HOUSING_2: usize = 8;
+    pub const Q_AMBIENT: usize = 9;
+    pub const X_GEAR_1: usize = 10;
+    pub const X_GEAR_2: usize = 11;
+    pub const Q_K: usize = 12;
+    pub const BRANCH_1: usize = 13;
+    pub const BRANCH_2: usize = 14;
+    pub const JUMPS: usize = 15;
+    pub const GEAR_1_AT: usize = 16;
+    pub const GEAR_2_AT: usize = GEAR_1_AT + BLOCK;
+    pub const K_K: usize = GEAR_2_AT + BLOCK;
+    pub const BETA_K: usize = K_K + 1;
+    pub const GAP: usize = K_K + 2;
+    pub const T_AMBIENT: usize = K_K + 3;
+    pub const T_START: usize = K_K + 4;
+    pub const H_MAX: usize = K_K + 5;
+    pub const N_VARS: usize = H_MAX + 1;
+
+    /// Variables of a coupling of gear `g1` (on body 1's side, say the test car) and
+    /// gear `g2` (body 2's side, the hammer car), each one gear.
+    pub const fn variables(g1: &GearData, g2: &GearData) -> [Variable; N_VARS] {
+        let mut v = coupling::table::<N_VARS>(&[coupling::INTERFACE[0]; N_VARS - 7]);
+        v[T_HOUSING_1] = Variable::output("T_housing_1", "K", "degC", Some(0.0), true, "Housing temperature of gear 1");
+        v[T_HOUSING_2] = Variable::output("T_housing_2", "K", "degC", Some(0.0), true, "Housing temperature of gear 2");
+        v[Q_AMBIENT] = Variable::output("Q_ambient", "J", "kJ", None, true, "Heat given off by both gear housings to ambient since the start");
+        v[X_GEAR_1] = Variable::output("x_gear_1", "m", "mm", Some(0.0), true, "Compression of gear 1 (0 ... its stroke)");
+        v[X_GEAR_2] = Variable::output("x_gear_2", "m", "mm", Some(0.0), true, "Compression of gear 2 (0 ... its stroke)");
+        v[BRANCH_1] = Variable::integer_output("branch_1", 0, 4, "Branch of gear 1: 0 gap/unloaded, 1 loading, 2 unloading, 3 stuck, 4 closed");
+        v[BRANCH_2] = Variable::integer_output("branch_2", 0, 4, "Branch of gear 2: 0 gap/unloaded, 1 loading, 2 unloading, 3 stuck, 4 closed");
+        coupling_outputs(&mut v, Q_K, JUMPS);
+        write_block(&mut v, GEAR_1_AT, &GEAR_1, g1);
+        write_block(&mut v, GEAR_2_AT, &GEAR_2, g2);
+        coupling_parameters(&mut v, K_K, g1);
+        run_parameters(&mut v, T_AMBIENT);
+        v
+    }
+
+    pub fn params(values: &[f64]) -> Result<CouplingParams, String> {
+        if values[K_K] <= 0.0 {
+            return Err(format!("k_k = {}: must be > 0", values[K_K]));
+        }
+        let g1 = read_block(values, GEAR_1_AT, &GEAR_1, values[T_AMBIENT])?;
+        let g2 = read_block(values, GEAR_2_AT, &GEAR_2, values[T_AMBIENT])?;
+        Ok(CouplingParams { gears: vec![g1, g2], k_k: values[K_K], beta_k: values[BETA_K], gap: values[GAP] })
+    }
 }
 
-impl CouplingModel for DraftGear {
+/// The one-gear-type catalogue layout.
+#[derive(Clone, Copy, Debug)]
+pub struct Single;
+
+impl Layout for Single {
     fn variants() -> &'static [&'static ModelMeta] {
         &super::catalogue::VARIANTS
     }
-
-    fn new(values: &[f64]) -> Result<Self, String> {
-        let p = params(values)?;
-        let coupling = Coupling::new(p, values[coupling::Q], values[T_START]);
-        let reported = (coupling.branch(), 0);
-        Ok(DraftGear { coupling, h_max: values[H_MAX], reported })
+    fn params(values: &[f64]) -> Result<CouplingParams, String> {
+        params(values)
     }
-
-    fn max_substep(&self) -> f64 {
-        self.h_max
+    fn run(values: &[f64]) -> (f64, f64) {
+        (values[T_START], values[H_MAX])
     }
-
-    fn substep(&mut self, inputs: &[f64], dt: f64) {
-        self.coupling.move_to(inputs[0], dt);
-    }
-
-    fn write_outputs(&self, values: &mut [f64]) {
-        let c = &self.coupling;
-        coupling::write_interface(values, c.force(), c.work(), c.dissipated(), c.power(), c.stored());
+    fn write(c: &Coupling, values: &mut [f64]) {
         values[T_HOUSING] = c.housing().temperature;
         values[Q_AMBIENT] = c.p.n_gears() * c.housing().heat_lost;
         values[X_GEAR] = c.gear_compression();
@@ -164,33 +267,41 @@ impl CouplingModel for DraftGear {
         values[BRANCH] = c.branch() as i32 as f64;
         values[JUMPS] = c.jumps().min(i32::MAX as u64) as f64;
     }
+}
 
-    fn save_state(&self) -> Vec<f64> {
-        self.coupling.save()
+/// The two-gear layout.
+#[derive(Clone, Copy, Debug)]
+pub struct Pair;
+
+impl Layout for Pair {
+    fn variants() -> &'static [&'static ModelMeta] {
+        &super::catalogue::PAIR_VARIANTS
     }
-
-    fn load_state(&mut self, state: &[f64]) -> Result<(), String> {
-        self.coupling.load(state)?;
-        self.reported = (self.coupling.branch(), self.coupling.jumps());
-        Ok(())
+    fn params(values: &[f64]) -> Result<CouplingParams, String> {
+        pair::params(values)
     }
-
-    fn take_events(&mut self) -> Vec<String> {
-        let now = (self.coupling.branch(), self.coupling.jumps());
-        if now == self.reported {
-            return Vec::new();
-        }
-        let was = std::mem::replace(&mut self.reported, now);
-        let mut ev = vec![];
-        if now.0 != was.0 {
-            ev.push(format!("branch {:?} -> {:?} at S = {:.3} kN, x_gear = {:.3} mm", was.0, now.0, self.coupling.force() * 1e-3, self.coupling.gear_compression() * 1e3));
-        }
-        if now.1 != was.1 {
-            ev.push(format!("{} grasp release(s) (2.9), now at x_gear = {:.3} mm", now.1 - was.1, self.coupling.gear_compression() * 1e3));
-        }
-        ev
+    fn run(values: &[f64]) -> (f64, f64) {
+        (values[pair::T_START], values[pair::H_MAX])
+    }
+    fn write(c: &Coupling, values: &mut [f64]) {
+        use pair::*;
+        let (g1, g2) = (&c.sets[0], &c.sets[1]);
+        values[T_HOUSING_1] = g1.housing.temperature;
+        values[T_HOUSING_2] = g2.housing.temperature;
+        values[Q_AMBIENT] = g1.housing.heat_lost + g2.housing.heat_lost;
+        values[X_GEAR_1] = g1.x;
+        values[X_GEAR_2] = g2.x;
+        values[Q_K] = c.structure_deformation();
+        values[BRANCH_1] = g1.branch as i32 as f64;
+        values[BRANCH_2] = g2.branch as i32 as f64;
+        values[JUMPS] = c.jumps().min(i32::MAX as u64) as f64;
     }
 }
+
+/// `DraftGear_*` FMUs: one gear type, tabulated characteristics.
+pub type DraftGear = GearCoupling<Single>;
+/// `DraftGearPair_*` FMUs: two different gears in one coupling.
+pub type DraftGearPair = GearCoupling<Pair>;
 
 /// Documentation common to every preset; the preset adds its own summary and table.
 pub const fn docs(summary: &'static str, defaults: &'static str) -> ModelDocs {

@@ -1,0 +1,96 @@
+//! One FMU model for every gear-coupling layout: the glue between a value table and
+//! [`Coupling`]. A [`Layout`] says how the parameters are read and which model-specific
+//! outputs are written; everything else (sub-steps, states, events) is common.
+
+use std::marker::PhantomData;
+
+use super::physics::{Branch, Coupling, CouplingParams};
+use crate::coupling;
+use crate::fmi::meta::ModelMeta;
+use crate::fmi::CouplingModel;
+
+/// How one FMU layout maps its value table to the coupling and back.
+pub trait Layout: Clone + Send + 'static {
+    fn variants() -> &'static [&'static ModelMeta];
+    /// The coupling's parameters, validated; errors name the parameter and value.
+    fn params(values: &[f64]) -> Result<CouplingParams, String>;
+    /// Start temperature [K] and sub-step bound [s].
+    fn run(values: &[f64]) -> (f64, f64);
+    /// The model-specific outputs (the common interface is written by the model).
+    fn write(c: &Coupling, values: &mut [f64]);
+}
+
+/// A gear coupling FMU with layout `L`.
+#[derive(Clone, Debug)]
+pub struct GearCoupling<L> {
+    coupling: Coupling,
+    h_max: f64,
+    /// Branches and grasp releases last reported through `logEvents`.
+    reported: (Vec<Branch>, u64),
+    layout: PhantomData<L>,
+}
+
+impl<L> GearCoupling<L> {
+    fn now(&self) -> (Vec<Branch>, u64) {
+        (self.coupling.sets.iter().map(|g| g.branch).collect(), self.coupling.jumps())
+    }
+}
+
+impl<L: Layout> CouplingModel for GearCoupling<L> {
+    fn variants() -> &'static [&'static ModelMeta] {
+        L::variants()
+    }
+
+    fn new(values: &[f64]) -> Result<Self, String> {
+        let p = L::params(values)?;
+        let (t_start, h_max) = L::run(values);
+        let coupling = Coupling::new(p, values[coupling::Q], t_start);
+        let mut m = GearCoupling { coupling, h_max, reported: (vec![], 0), layout: PhantomData };
+        m.reported = m.now();
+        Ok(m)
+    }
+
+    fn max_substep(&self) -> f64 {
+        self.h_max
+    }
+
+    fn substep(&mut self, inputs: &[f64], dt: f64) {
+        self.coupling.move_to(inputs[0], dt);
+    }
+
+    fn write_outputs(&self, values: &mut [f64]) {
+        let c = &self.coupling;
+        coupling::write_interface(values, c.force(), c.work(), c.dissipated(), c.power(), c.stored());
+        L::write(c, values);
+    }
+
+    fn save_state(&self) -> Vec<f64> {
+        self.coupling.save()
+    }
+
+    fn load_state(&mut self, state: &[f64]) -> Result<(), String> {
+        self.coupling.load(state)?;
+        self.reported = self.now();
+        Ok(())
+    }
+
+    fn take_events(&mut self) -> Vec<String> {
+        let now = self.now();
+        if now == self.reported {
+            return Vec::new();
+        }
+        let was = std::mem::replace(&mut self.reported, now.clone());
+        let c = &self.coupling;
+        let mut ev = vec![];
+        for (i, (a, b)) in was.0.iter().zip(&now.0).enumerate() {
+            if a != b {
+                let gear = if now.0.len() > 1 { format!("gear {}: ", i + 1) } else { String::new() };
+                ev.push(format!("{gear}branch {a:?} -> {b:?} at S = {:.3} kN, x_gear = {:.3} mm", c.force() * 1e-3, c.sets[i].x * 1e3));
+            }
+        }
+        if now.1 != was.1 {
+            ev.push(format!("{} grasp release(s) (2.9) at S = {:.3} kN", now.1 - was.1, c.force() * 1e-3));
+        }
+        ev
+    }
+}

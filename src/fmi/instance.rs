@@ -317,10 +317,9 @@ impl<M: CouplingModel> Instance<M> {
         self.time = current + h;
         self.last_step = h;
         self.inputs_dirty = false;
-        if self.logger.enabled(Category::Events) {
-            for e in events {
-                self.logger.log(Status::Ok, Category::Events, &format!("t = {:.6} s: {e}", self.time));
-            }
+        for e in events {
+            let (status, category) = if e.warning { (Status::Warning, Category::Warning) } else { (Status::Ok, Category::Events) };
+            self.logger.log(status, category, &format!("t = {:.6} s: {}", self.time, e.text));
         }
         Ok(())
     }

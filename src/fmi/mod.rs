@@ -9,4 +9,4 @@ pub mod model;
 pub mod snapshot;
 pub mod uri;
 
-pub use model::CouplingModel;
+pub use model::{CouplingModel, Event};

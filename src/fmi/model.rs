@@ -37,8 +37,26 @@ pub trait CouplingModel: Clone + Send + 'static {
     /// same parameters. Rejects a vector of the wrong length or with impossible values.
     fn load_state(&mut self, state: &[f64]) -> Result<(), String>;
 
-    /// Discrete events since the last call (e.g. branch changes), for `logEvents`.
-    fn take_events(&mut self) -> Vec<String> {
+    /// Discrete events since the last call (e.g. branch changes): logged under
+    /// `logEvents`, or under `logStatusWarning` for warnings.
+    fn take_events(&mut self) -> Vec<Event> {
         Vec::new()
+    }
+}
+
+/// A discrete event of a model, for the log.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Event {
+    /// Something the user should know (logged as a warning), not just a branch change.
+    pub warning: bool,
+    pub text: String,
+}
+
+impl Event {
+    pub fn info(text: String) -> Event {
+        Event { warning: false, text }
+    }
+    pub fn warning(text: String) -> Event {
+        Event { warning: true, text }
     }
 }

@@ -7,7 +7,7 @@ use std::marker::PhantomData;
 use super::physics::{Branch, Coupling, CouplingParams};
 use crate::coupling;
 use crate::fmi::meta::ModelMeta;
-use crate::fmi::CouplingModel;
+use crate::fmi::{CouplingModel, Event};
 
 /// How one FMU layout maps its value table to the coupling and back.
 pub trait Layout: Clone + Send + 'static {
@@ -25,8 +25,10 @@ pub trait Layout: Clone + Send + 'static {
 pub struct GearCoupling<L> {
     coupling: Coupling,
     h_max: f64,
-    /// Branches and grasp releases last reported through `logEvents`.
+    /// Branches and grasp releases last reported through `logEvents`, and whether a
+    /// residual deformation has been reported.
     reported: (Vec<Branch>, u64),
+    residual_reported: bool,
     layout: PhantomData<L>,
 }
 
@@ -45,7 +47,7 @@ impl<L: Layout> CouplingModel for GearCoupling<L> {
         let p = L::params(values)?;
         let (t_start, h_max) = L::run(values);
         let coupling = Coupling::new(p, values[coupling::Q], t_start);
-        let mut m = GearCoupling { coupling, h_max, reported: (vec![], 0), layout: PhantomData };
+        let mut m = GearCoupling { coupling, h_max, reported: (vec![], 0), residual_reported: false, layout: PhantomData };
         m.reported = m.now();
         Ok(m)
     }
@@ -71,25 +73,37 @@ impl<L: Layout> CouplingModel for GearCoupling<L> {
     fn load_state(&mut self, state: &[f64]) -> Result<(), String> {
         self.coupling.load(state)?;
         self.reported = self.now();
+        let [t, comp] = self.coupling.residual();
+        self.residual_reported = t > 0.0 || comp > 0.0;
         Ok(())
     }
 
-    fn take_events(&mut self) -> Vec<String> {
+    fn take_events(&mut self) -> Vec<Event> {
+        let mut ev = vec![];
+        let c = &self.coupling;
+        let [t, comp] = c.residual();
+        if !self.residual_reported && (t > 0.0 || comp > 0.0) {
+            self.residual_reported = true;
+            ev.push(Event::warning(format!(
+                "element k deformed plastically at S = {:.3} MN: residual deformation {:.3} mm (compression), {:.3} mm (tension) (I.6)-(I.8)",
+                c.force() * 1e-6,
+                comp * 1e3,
+                t * 1e3
+            )));
+        }
         let now = self.now();
         if now == self.reported {
-            return Vec::new();
+            return ev;
         }
         let was = std::mem::replace(&mut self.reported, now.clone());
-        let c = &self.coupling;
-        let mut ev = vec![];
         for (i, (a, b)) in was.0.iter().zip(&now.0).enumerate() {
             if a != b {
                 let gear = if now.0.len() > 1 { format!("gear {}: ", i + 1) } else { String::new() };
-                ev.push(format!("{gear}branch {a:?} -> {b:?} at S = {:.3} kN, x_gear = {:.3} mm", c.force() * 1e-3, c.sets[i].x * 1e3));
+                ev.push(Event::info(format!("{gear}branch {a:?} -> {b:?} at S = {:.3} kN, x_gear = {:.3} mm", c.force() * 1e-3, c.sets[i].x * 1e3)));
             }
         }
         if now.1 != was.1 {
-            ev.push(format!("{} grasp release(s) (2.9) at S = {:.3} kN", now.1 - was.1, c.force() * 1e-3));
+            ev.push(Event::info(format!("{} grasp release(s) (2.9) at S = {:.3} kN", now.1 - was.1, c.force() * 1e-3)));
         }
         ev
     }

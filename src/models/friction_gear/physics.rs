@@ -84,6 +84,16 @@ pub struct GearSet {
     pub thermal: ThermalParams,
 }
 
+/// Plastic deformation of element k beyond its elastic limit, (I.6)-(I.8): Prandtl's
+/// model, stiffness k_k up to the force S_s, then the hardening stiffness k_ks.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Plastic {
+    /// Elastic limit S_s [N] (the force at Δ_s = S_s/k_k).
+    pub s_s: f64,
+    /// Stiffness in the elasto-plastic zone k_ks [N/m], below k_k.
+    pub k_ks: f64,
+}
+
 /// The coupling: gear sets, slack, structure element.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CouplingParams {
@@ -94,12 +104,14 @@ pub struct CouplingParams {
     pub beta_k: f64,
     /// Total coupler slack δ [m].
     pub gap: f64,
+    /// Plastic deformation of element k, if it can yield.
+    pub plastic: Option<Plastic>,
 }
 
 impl CouplingParams {
     /// `n` identical gears (1: car against a rigid stop; 2: two cars).
     pub fn single(gear: GearLaw, n: f64, k_k: f64, beta_k: f64, gap: f64, thermal: ThermalParams) -> Self {
-        CouplingParams { gears: vec![GearSet { law: gear, count: n, thermal }], k_k, beta_k, gap }
+        CouplingParams { gears: vec![GearSet { law: gear, count: n, thermal }], k_k, beta_k, gap, plastic: None }
     }
 
     /// The first gear set's characteristic.
@@ -211,8 +223,28 @@ pub struct Coupling {
     work: f64,
     /// Viscous dissipation in element k [J].
     viscous: f64,
+    /// Residual (plastic) deformation of element k on the tension [0] and compression
+    /// [1] side [m], ≥ 0; and the work it absorbed [J].
+    residual: [f64; 2],
+    plastic_work: f64,
     /// Dissipated power over the last sub-step of positive length [W].
     power: f64,
+}
+
+/// The plastic part of element k as one more element in series: rigid below the
+/// current yield force S_s* = S_s + H·δ_s, flowing with dδ_s = dF/H above it, never back;
+/// H = k_k·k_ks/(k_k − k_ks) makes the elastic-plastic chain's slope k_ks.
+fn plastic_path(p: &Plastic, k_k: f64, residual: f64) -> GearPath {
+    let h = k_k * p.k_ks / (k_k - p.k_ks);
+    let yield_force = p.s_s + h * residual;
+    let far = 1e13;
+    let x_far = if h > 0.0 { residual + (far - yield_force) / h } else { residual + 1e3 };
+    let f_far = if h > 0.0 { far } else { yield_force };
+    GearPath {
+        v: vec![(residual, 0.0), (residual, yield_force), (x_far, f_far)],
+        pieces: vec![Piece::Stuck(residual), Piece::Loading],
+        end: End::Closure,
+    }
 }
 
 impl Coupling {
@@ -231,7 +263,20 @@ impl Coupling {
                 slip: 0.0,
             })
             .collect();
-        let mut c = Coupling { p, sigma: 1.0, sets, q_k: 0.0, rate_k: 0.0, s: 0.0, q: 0.0, work: 0.0, viscous: 0.0, power: 0.0 };
+        let mut c = Coupling {
+            p,
+            sigma: 1.0,
+            sets,
+            q_k: 0.0,
+            rate_k: 0.0,
+            s: 0.0,
+            q: 0.0,
+            work: 0.0,
+            viscous: 0.0,
+            residual: [0.0; 2],
+            plastic_work: 0.0,
+            power: 0.0,
+        };
         // Start from the unloaded gears at q0: the initial displacement is applied as a
         // quasi-static preload, and its work is not counted as if done by the host.
         c.move_to(q0, 0.0);
@@ -262,9 +307,18 @@ impl Coupling {
     pub fn work(&self) -> f64 {
         self.work
     }
-    /// Energy dissipated by friction in the gears and by β_k in element k [J].
+    /// Energy dissipated by friction in the gears, by β_k and by plastic deformation in
+    /// element k [J].
     pub fn dissipated(&self) -> f64 {
-        self.friction_work() + self.viscous
+        self.friction_work() + self.viscous + self.plastic_work
+    }
+    /// Residual deformation of element k on the tension and the compression side [m].
+    pub fn residual(&self) -> [f64; 2] {
+        self.residual
+    }
+    /// Index of the residual of the current force direction.
+    fn side(&self) -> usize {
+        (self.sigma < 0.0) as usize
     }
     pub fn friction_work(&self) -> f64 {
         self.sets.iter().map(|g| g.friction).sum()
@@ -335,11 +389,18 @@ impl Coupling {
     /// X(F), while the series line gives a decreasing F(X): one crossing, found piece by
     /// piece. Grasp releases move a gear on the way.
     fn solve(&mut self, line: &Series) -> bool {
-        if self.sets.len() == 1 {
+        if self.sets.len() == 1 && self.p.plastic.is_none() {
             return self.solve_one(line);
         }
+        let mut counts: Vec<f64> = self.p.gears.iter().map(|g| g.count).collect();
+        if self.p.plastic.is_some() {
+            counts.push(1.0);
+        }
         loop {
-            let paths = self.paths();
+            let mut paths = self.paths();
+            if let Some(pl) = &self.p.plastic {
+                paths.push(plastic_path(pl, self.p.k_k, self.residual[self.side()]));
+            }
             // The lowest force at which a gear lets go of a grasp (2.9).
             let cap = paths.iter().filter(|p| matches!(p.end, End::Jump { .. })).map(|p| p.v.last().unwrap().1).fold(f64::INFINITY, f64::min);
             // Force levels where some gear's path turns.
@@ -352,7 +413,7 @@ impl Coupling {
             for &f in &levels {
                 let spots: Option<Vec<(f64, f64)>> = paths.iter().map(|p| p.at(f).map(|(l, h, _)| (l, h))).collect();
                 let Some(spots) = spots else { break };
-                let sum = |pick: fn(&(f64, f64)) -> f64| -> f64 { spots.iter().zip(&self.p.gears).map(|(s, set)| set.count * pick(s)).sum() };
+                let sum = |pick: fn(&(f64, f64)) -> f64| -> f64 { spots.iter().zip(&counts).map(|(s, n)| n * pick(s)).sum() };
                 let (lo, hi) = (sum(|s| s.0), sum(|s| s.1));
                 verts.push((lo, f, spots.iter().map(|s| s.0).collect()));
                 if hi != lo {
@@ -470,6 +531,12 @@ impl Coupling {
     /// (total compression, force, each gear's compression).
     fn place(&mut self, paths: &[GearPath], a: &(f64, f64, Vec<f64>), b: &(f64, f64, Vec<f64>), t: f64) {
         let f = a.1 + t * (b.1 - a.1);
+        if self.p.plastic.is_some() {
+            // The plastic element is the last path: its compression is the residual.
+            let i = paths.len() - 1;
+            let side = self.side();
+            self.residual[side] = self.residual[side].max(a.2[i] + t * (b.2[i] - a.2[i]));
+        }
         let f_mid = 0.5 * (a.1 + b.1);
         for (i, ((p, set), g)) in paths.iter().zip(&self.p.gears).zip(self.sets.iter_mut()).enumerate() {
             let kb = set.law.k_b;
@@ -510,6 +577,8 @@ impl Coupling {
             g.slip = 0.0;
         }
         let mut balance = false;
+        let mut free = false;
+        let residual_old = self.residual;
         if q.abs() <= half_gap {
             // Free play: nothing is in contact, the massless gears spring back to rest.
             balance = self.s != 0.0;
@@ -539,16 +608,28 @@ impl Coupling {
                 self.sigma = -self.sigma;
                 self.s = 0.0;
                 if !self.solve(&line(self.sigma)) {
+                    // In contact on neither side: the free play widened by the residual
+                    // deformations of element k (I.3).
                     for g in &mut self.sets {
                         (g.x, g.y, g.branch) = (0.0, 0.0, Branch::Gap);
                     }
+                    free = true;
                 }
             }
-            let x_total: f64 = self.p.gears.iter().zip(&self.sets).map(|(s, g)| s.count * g.x).sum();
-            self.q_k = self.sigma * (self.sigma * u - x_total);
-            self.rate_k = if dt > 0.0 { (self.q_k - q_k_old) / dt } else { rate_old };
-            self.s = self.p.k_k * self.q_k + self.p.beta_k * self.rate_k;
+            if free {
+                self.q_k = 0.0;
+                self.rate_k = 0.0;
+                self.s = 0.0;
+            } else {
+                let x_total: f64 = self.p.gears.iter().zip(&self.sets).map(|(s, g)| s.count * g.x).sum::<f64>()
+                    + if self.p.plastic.is_some() { self.residual[self.side()] } else { 0.0 };
+                self.q_k = self.sigma * (self.sigma * u - x_total);
+                self.rate_k = if dt > 0.0 { (self.q_k - q_k_old) / dt } else { rate_old };
+                self.s = self.p.k_k * self.q_k + self.p.beta_k * self.rate_k;
+            }
         }
+        // Plastic work of element k: the force times the growth of the residual.
+        let plastic: f64 = (0..2).map(|i| 0.5 * (s_old.abs() + self.s.abs()) * (self.residual[i] - residual_old[i])).sum();
         // Viscous work of element k by the trapezoid rule, like the work W itself, so
         // that W = E_abs + E_stored holds to rounding along any piece of a path.
         let viscous = self.p.beta_k * 0.5 * (rate_old + self.rate_k) * (self.q_k - q_k_old);
@@ -573,7 +654,7 @@ impl Coupling {
                 (g.x, g.y) = *n;
             }
             self.q_k = q_k_now;
-            let total = (work - (self.stored() - stored_old) - viscous).max(0.0);
+            let total = (work - (self.stored() - stored_old) - viscous - plastic).max(0.0);
             let weight = |g: &GearState, set: &GearSet| if any_jump { (g.jumps != g.before.2) as u8 as f64 } else { set.count };
             let sum: f64 = self.sets.iter().zip(&self.p.gears).map(|(g, set)| weight(g, set)).sum();
             for (g, set) in self.sets.iter_mut().zip(&self.p.gears) {
@@ -582,6 +663,7 @@ impl Coupling {
         }
         self.work += work;
         self.viscous += viscous;
+        self.plastic_work += plastic;
         self.q = q;
         let mut friction_all = 0.0;
         for (g, set) in self.sets.iter_mut().zip(&self.p.gears) {
@@ -592,13 +674,25 @@ impl Coupling {
             g.housing.step(&set.thermal, g.slip, dt);
         }
         if dt > 0.0 {
-            self.power = (friction_all + viscous) / dt;
+            self.power = (friction_all + viscous + plastic) / dt;
         }
     }
 
     /// The dynamic state as plain numbers (for FMU states).
     pub fn save(&self) -> Vec<f64> {
-        let mut v = vec![self.sigma, self.q_k, self.rate_k, self.s, self.q, self.work, self.viscous, self.power];
+        let mut v = vec![
+            self.sigma,
+            self.q_k,
+            self.rate_k,
+            self.s,
+            self.q,
+            self.work,
+            self.viscous,
+            self.power,
+            self.residual[0],
+            self.residual[1],
+            self.plastic_work,
+        ];
         for g in &self.sets {
             v.extend([g.x, g.y, g.branch as i32 as f64, g.friction, g.jumps as f64, g.housing.temperature, g.housing.heat_lost]);
         }
@@ -607,7 +701,7 @@ impl Coupling {
 
     /// Restores [`Coupling::save`]'s numbers; rejects impossible states.
     pub fn load(&mut self, s: &[f64]) -> Result<(), String> {
-        let n = 8 + 7 * self.sets.len();
+        let n = 11 + 7 * self.sets.len();
         if s.len() != n {
             return Err(format!("expected {n} state values, got {}", s.len()));
         }
@@ -618,7 +712,10 @@ impl Coupling {
             return Err("state outside the model's domain (direction)".into());
         }
         let mut sets = self.sets.clone();
-        for ((g, set), c) in sets.iter_mut().zip(&self.p.gears).zip(s[8..].chunks(7)) {
+        if s[8] < 0.0 || s[9] < 0.0 || s[10] < 0.0 {
+            return Err("state outside the model's domain (residual deformation)".into());
+        }
+        for ((g, set), c) in sets.iter_mut().zip(&self.p.gears).zip(s[11..].chunks(7)) {
             let branch = Branch::from_code(c[2]).ok_or("state holds an unknown branch code")?;
             if !(0.0..=set.law.stroke()).contains(&c[0]) || c[1] < 0.0 || c[1] > c[0] + 1e-12 || c[4] < 0.0 || c[5] <= 0.0 {
                 return Err("state outside the model's domain".into());
@@ -628,6 +725,7 @@ impl Coupling {
         }
         self.sets = sets;
         (self.sigma, self.q_k, self.rate_k, self.s, self.q, self.work, self.viscous, self.power) = (s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7]);
+        (self.residual, self.plastic_work) = ([s[8], s[9]], s[10]);
         Ok(())
     }
 }

@@ -4,7 +4,7 @@
 use super::curve::Curve;
 use super::gear::GearLaw;
 use super::fmu::{GearCoupling, Layout};
-use super::physics::{Coupling, CouplingParams, GearSet};
+use super::physics::{Coupling, CouplingParams, GearSet, Plastic};
 use crate::coupling;
 use crate::fmi::meta::{ModelDocs, ModelMeta, Variable};
 use crate::thermal::ThermalParams;
@@ -134,7 +134,9 @@ pub const X_GEAR: usize = 9;
 pub const Q_K: usize = 10;
 pub const BRANCH: usize = 11;
 pub const JUMPS: usize = 12;
-pub const GEAR: usize = 13;
+pub const DELTA_S_C: usize = 13;
+pub const DELTA_S_T: usize = 14;
+pub const GEAR: usize = 15;
 pub const N_POINTS: usize = GEAR + B_N_POINTS;
 pub const X_1: usize = GEAR + B_X_1;
 pub const S_1: usize = GEAR + B_S_1;
@@ -144,16 +146,41 @@ pub const C_HOUSING: usize = GEAR + B_C_HOUSING;
 pub const K_K: usize = GEAR + BLOCK;
 pub const BETA_K: usize = K_K + 1;
 pub const GAP: usize = K_K + 2;
-pub const N_GEARS: usize = K_K + 3;
-pub const T_AMBIENT: usize = K_K + 4;
-pub const T_START: usize = K_K + 5;
-pub const H_MAX: usize = K_K + 6;
+pub const S_S: usize = K_K + 3;
+pub const K_KS: usize = K_K + 4;
+pub const N_GEARS: usize = K_K + 5;
+pub const T_AMBIENT: usize = K_K + 6;
+pub const T_START: usize = K_K + 7;
+pub const H_MAX: usize = K_K + 8;
 pub const N_VARS: usize = H_MAX + 1;
 
+/// S_s at or above this switches plasticity of element k off.
+pub const NO_YIELD: f64 = 1e10;
+
 /// Outputs shared by both layouts, written at their value references.
-const fn coupling_outputs<const N: usize>(v: &mut [Variable; N], q_k: usize, jumps: usize) {
-    v[q_k] = Variable::output("q_k", "m", "mm", None, true, "Deformation of the structure element k (car structure and fixtures), signed like q");
+const fn coupling_outputs<const N: usize>(v: &mut [Variable; N], q_k: usize, jumps: usize, delta_s: usize) {
+    v[q_k] = Variable::output("q_k", "m", "mm", None, true, "Elastic deformation of the structure element k (car structure and fixtures), signed like q");
     v[jumps] = Variable::integer_output("n_jumps", 0, i32::MAX, "Grasp releases so far: jumps over descending segments of the loading tables (2.9)");
+    v[delta_s] = Variable::output("delta_s_c", "m", "mm", Some(0.0), true, "Residual (plastic) deformation of element k on the compression side (I.6)-(I.8): widens the free play");
+    v[delta_s + 1] = Variable::output("delta_s_t", "m", "mm", Some(0.0), true, "Residual (plastic) deformation of element k on the tension side (I.6)-(I.8): widens the free play");
+}
+
+/// Writes the residual deformations.
+fn write_residual(c: &Coupling, values: &mut [f64], at: usize) {
+    let [t, comp] = c.residual();
+    values[at] = comp;
+    values[at + 1] = t;
+}
+
+/// Plasticity of element k from S_s and k_ks (off for S_s >= [`NO_YIELD`]).
+fn read_plastic(values: &[f64], s_s: usize, k_ks: usize, k_k: f64) -> Result<Option<Plastic>, String> {
+    if values[s_s] >= NO_YIELD {
+        return Ok(None);
+    }
+    if !(values[k_ks] >= 0.0 && values[k_ks] < k_k) {
+        return Err(format!("k_ks = {} N/m: must be in [0, k_k = {k_k} N/m) (hardening softer than the elastic structure)", values[k_ks]));
+    }
+    Ok(Some(Plastic { s_s: values[s_s], k_ks: values[k_ks] }))
 }
 
 /// Parameters of element k, the slack and the run, written from value reference `at`.
@@ -161,6 +188,8 @@ const fn coupling_parameters<const N: usize>(v: &mut [Variable; N], at: usize, d
     v[at] = Variable::parameter("k_k", d.k_k, 0.0, 1e13, "N/m", "MN/m", "Stiffness k_k of the structure element k in series (I.4)-(I.5)");
     v[at + 1] = Variable::parameter("beta_k", d.beta_k, 0.0, 1e9, "N.s/m", "kN.s/m", "Viscous coefficient beta_k of the structure element k (I.5)");
     v[at + 2] = Variable::parameter("gap", d.gap, 0.0, 0.5, "m", "mm", "Total coupler slack delta: no force while |q| <= delta/2 (I.2)-(I.3), symmetric");
+    v[at + 3] = Variable::parameter("S_s", NO_YIELD, 0.0, NO_YIELD, "N", "MN", "Elastic limit S_s of element k (I.6)-(I.8); 1e10 N (the default) means it never yields");
+    v[at + 4] = Variable::parameter("k_ks", 0.1 * d.k_k, 0.0, 1e13, "N/m", "MN/m", "Stiffness k_ks of element k beyond its elastic limit (I.6)-(I.8), below k_k");
 }
 
 const fn run_parameters<const N: usize>(v: &mut [Variable; N], at: usize) {
@@ -176,7 +205,7 @@ pub const fn variables(d: &GearData) -> [Variable; N_VARS] {
     v[Q_AMBIENT] = Variable::output("Q_ambient", "J", "kJ", None, true, "Heat given off by all gear housings to ambient since the start");
     v[X_GEAR] = Variable::output("x_gear", "m", "mm", Some(0.0), true, "Compression of each gear (0 ... stroke), same in tension and compression");
     v[BRANCH] = Variable::integer_output("branch", 0, 4, "Branch of the characteristic: 0 gap/unloaded, 1 loading, 2 unloading, 3 stuck (dead zone, slope k_b), 4 closed");
-    coupling_outputs(&mut v, Q_K, JUMPS);
+    coupling_outputs(&mut v, Q_K, JUMPS, DELTA_S_C);
     write_block(&mut v, GEAR, &SINGLE, d);
     coupling_parameters(&mut v, K_K, d);
     v[N_GEARS] = Variable::integer_parameter("n_gears", d.n_gears, 1, 8, "Number a of identical gears in series: 1 car against a rigid stop, 2 two cars each with its gear (I.2)");
@@ -190,7 +219,8 @@ pub fn params(values: &[f64]) -> Result<CouplingParams, String> {
         return Err(format!("k_k = {}: must be > 0", values[K_K]));
     }
     let set = GearSet { count: values[N_GEARS], ..read_block(values, GEAR, &SINGLE, values[T_AMBIENT])? };
-    Ok(CouplingParams { gears: vec![set], k_k: values[K_K], beta_k: values[BETA_K], gap: values[GAP] })
+    let plastic = read_plastic(values, S_S, K_KS, values[K_K])?;
+    Ok(CouplingParams { gears: vec![set], k_k: values[K_K], beta_k: values[BETA_K], gap: values[GAP], plastic })
 }
 
 // The two-gear layout (`DraftGearPair`).
@@ -206,14 +236,18 @@ pub mod pair {
     pub const BRANCH_1: usize = 13;
     pub const BRANCH_2: usize = 14;
     pub const JUMPS: usize = 15;
-    pub const GEAR_1_AT: usize = 16;
+    pub const DELTA_S_C: usize = 16;
+    pub const DELTA_S_T: usize = 17;
+    pub const GEAR_1_AT: usize = 18;
     pub const GEAR_2_AT: usize = GEAR_1_AT + BLOCK;
     pub const K_K: usize = GEAR_2_AT + BLOCK;
     pub const BETA_K: usize = K_K + 1;
     pub const GAP: usize = K_K + 2;
-    pub const T_AMBIENT: usize = K_K + 3;
-    pub const T_START: usize = K_K + 4;
-    pub const H_MAX: usize = K_K + 5;
+    pub const S_S: usize = K_K + 3;
+    pub const K_KS: usize = K_K + 4;
+    pub const T_AMBIENT: usize = K_K + 5;
+    pub const T_START: usize = K_K + 6;
+    pub const H_MAX: usize = K_K + 7;
     pub const N_VARS: usize = H_MAX + 1;
 
     /// Variables of a coupling of gear `g1` (on body 1's side, say the test car) and
@@ -227,7 +261,7 @@ pub mod pair {
         v[X_GEAR_2] = Variable::output("x_gear_2", "m", "mm", Some(0.0), true, "Compression of gear 2 (0 ... its stroke)");
         v[BRANCH_1] = Variable::integer_output("branch_1", 0, 4, "Branch of gear 1: 0 gap/unloaded, 1 loading, 2 unloading, 3 stuck, 4 closed");
         v[BRANCH_2] = Variable::integer_output("branch_2", 0, 4, "Branch of gear 2: 0 gap/unloaded, 1 loading, 2 unloading, 3 stuck, 4 closed");
-        coupling_outputs(&mut v, Q_K, JUMPS);
+        coupling_outputs(&mut v, Q_K, JUMPS, DELTA_S_C);
         write_block(&mut v, GEAR_1_AT, &GEAR_1, g1);
         write_block(&mut v, GEAR_2_AT, &GEAR_2, g2);
         coupling_parameters(&mut v, K_K, g1);
@@ -241,7 +275,8 @@ pub mod pair {
         }
         let g1 = read_block(values, GEAR_1_AT, &GEAR_1, values[T_AMBIENT])?;
         let g2 = read_block(values, GEAR_2_AT, &GEAR_2, values[T_AMBIENT])?;
-        Ok(CouplingParams { gears: vec![g1, g2], k_k: values[K_K], beta_k: values[BETA_K], gap: values[GAP] })
+        let plastic = read_plastic(values, S_S, K_KS, values[K_K])?;
+        Ok(CouplingParams { gears: vec![g1, g2], k_k: values[K_K], beta_k: values[BETA_K], gap: values[GAP], plastic })
     }
 }
 
@@ -266,6 +301,7 @@ impl Layout for Single {
         values[Q_K] = c.structure_deformation();
         values[BRANCH] = c.branch() as i32 as f64;
         values[JUMPS] = c.jumps().min(i32::MAX as u64) as f64;
+        write_residual(c, values, DELTA_S_C);
     }
 }
 
@@ -295,6 +331,7 @@ impl Layout for Pair {
         values[BRANCH_1] = g1.branch as i32 as f64;
         values[BRANCH_2] = g2.branch as i32 as f64;
         values[JUMPS] = c.jumps().min(i32::MAX as u64) as f64;
+        write_residual(c, values, DELTA_S_C);
     }
 }
 

@@ -1,0 +1,93 @@
+//! Residual (plastic) deformation of the structure element k, (I.6)-(I.8).
+
+use railfmu::models::friction_gear::catalogue::{index, params_of, FITTED};
+use railfmu::models::friction_gear::physics::{Coupling, Plastic};
+
+#[test]
+fn overload_leaves_the_residual_of_i7_and_reloads_elastically_to_the_old_maximum_i6() {
+    let mut p = params_of(&FITTED[index("DraftGear_Sh2V_RunIn")]);
+    p.beta_k = 0.0;
+    p.gears[0].count = 1.0;
+    let (s_s, k_ks, k_k) = (1.5e6, 2.0e7, p.k_k);
+    p.plastic = Some(Plastic { s_s, k_ks });
+    let mut c = Coupling::new(p, 0.0, 293.15);
+    // Compress quasi-statically to 2.5 MN, then release to zero force.
+    let f_max = 2.5e6;
+    let mut q = 0.0;
+    while -c.force() < f_max {
+        q -= 1e-6;
+        c.move_to(q, 1e-4);
+    }
+    let reached = -c.force();
+    while c.force() < 0.0 {
+        q += 1e-6;
+        c.move_to(q, 1e-4);
+    }
+    // (I.7): δ_s = (|S|max − S_s)(1/k_ks − 1/k_k).
+    let expected = (reached - s_s) * (1.0 / k_ks - 1.0 / k_k);
+    let got = c.residual()[1];
+    eprintln!("residual {:.4} mm, (I.7) gives {:.4} mm at |S|max = {:.4} MN", got * 1e3, expected * 1e3, reached * 1e-6);
+    assert!((got - expected).abs() < 1e-4 * expected, "{got} vs {expected}");
+    assert_eq!(c.residual()[0], 0.0, "nothing on the tension side");
+    // Energy: the plastic work is absorbed.
+    assert!((c.work() - c.dissipated() - c.stored()).abs() < 1e-6 * c.work());
+    // The free play on the compression side grew by δ_s (I.3): the force came back to
+    // zero at q = −δ_s, and there is none between it and 0.
+    assert!((q + got).abs() < 1e-5, "released at q = {q}, residual {got}");
+    c.move_to(q + 0.5 * got, 1e-4);
+    assert_eq!(c.force(), 0.0, "inside the widened gap");
+    let q_contact = q;
+    // Reloading: elastic (no new residual) up to the old maximum force, S_s* of (I.6).
+    let mut q2 = q_contact;
+    let mut yield_again = None;
+    while -c.force() < 3.0e6 {
+        q2 -= 1e-6;
+        let before = c.residual()[1];
+        c.move_to(q2, 1e-4);
+        if yield_again.is_none() && c.residual()[1] > before {
+            yield_again = Some(-c.force());
+        }
+    }
+    let f_yield = yield_again.expect("yields again above the old maximum");
+    eprintln!("reloading yields at {:.4} MN (old maximum {:.4} MN)", f_yield * 1e-6, reached * 1e-6);
+    assert!((f_yield - reached).abs() < 2e-3 * reached);
+}
+
+#[test]
+fn the_next_collision_sees_the_wider_gap() {
+    let mut p = params_of(&FITTED[index("DraftGear_Sh2V_RunIn")]);
+    p.plastic = Some(Plastic { s_s: 1.5e6, k_ks: 2.0e7 });
+    let collide = |c: &mut Coupling, speed: f64| {
+        // Two 100 t cars, hammer car at `speed`, velocity Verlet, 0.1 ms steps.
+        let (m, h) = (100e3, 1e-4);
+        let (mut x1, mut x2, mut v1, mut v2, mut f) = (0.0f64, 0.0f64, 0.0f64, speed, 0.0f64);
+        let mut first_force_at = None;
+        let q0 = c.structure_deformation() * 0.0;
+        for _ in 0..20_000 {
+            let (v1h, v2h) = (v1 - f / m * 0.5 * h, v2 + f / m * 0.5 * h);
+            let q = q0 + x1 - x2;
+            for k in 1..=10 {
+                c.move_to(q + (v1h - v2h) * h * k as f64 / 10.0, h / 10.0);
+            }
+            f = c.force();
+            if first_force_at.is_none() && f != 0.0 {
+                first_force_at = Some(x2 - x1);
+            }
+            x1 += v1h * h;
+            x2 += v2h * h;
+            v1 = v1h - f / m * 0.5 * h;
+            v2 = v2h + f / m * 0.5 * h;
+            if x1 - x2 >= 0.0 {
+                break;
+            }
+        }
+        first_force_at.unwrap_or(f64::NAN)
+    };
+    let mut c = Coupling::new(p, 0.0, 293.15);
+    let first = collide(&mut c, 3.5);
+    let residual = c.residual()[1];
+    assert!(residual > 1e-3, "the 3.5 m/s collision yields the structure: {residual}");
+    let second = collide(&mut c, 1.0);
+    eprintln!("contact after {:.3} mm, then after {:.3} mm (residual {:.3} mm)", first * 1e3, second * 1e3, residual * 1e3);
+    assert!(first < 1e-4 && (second - residual).abs() < 1e-4, "{first} {second} {residual}");
+}

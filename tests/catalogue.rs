@@ -39,10 +39,8 @@ fn grasping(k_k: f64, beta_k: f64) -> CouplingParams {
 }
 
 #[test]
-fn grasp_release_jumps_over_the_descending_segment_2_9() {
-    // Element k soft enough (20 MN/m) that the release does not unload the gear.
-    let k_k = 2e7;
-    let p = grasping(k_k, 0.0);
+fn grasp_release_drops_the_force_by_the_table_step_2_9() {
+    let p = grasping(1e8, 0.0);
     let mut c = Coupling::new(p.clone(), 0.0, 293.15);
     let (mut q, mut samples) = (0.0, vec![]);
     while c.gear_compression() < 0.08 {
@@ -54,21 +52,17 @@ fn grasp_release_jumps_over_the_descending_segment_2_9() {
     assert_eq!(c.jumps(), 1, "one release per pass, no chatter");
     let i = samples.iter().position(|s| s.1 .3 == 1).unwrap();
     let ((f_before, x_before, w0, d0, e0), (f_after, x_after, _, _)) = samples[i];
-    // Just before: on the loading table at its 1.0 MN grasp point.
-    assert!((-f_before - 1.0e6).abs() < 2e3 && (x_before - 0.03).abs() < 1e-4, "{f_before} {x_before}");
-    // The gear jumped over the descending segment onto the next one; the force is the
-    // series solution there: S_l(x') = 0.7 MN + k_seg (x' - 40 mm) = k_k (w - x').
-    assert!(x_after > 0.04, "x after the release {x_after}");
-    let k_seg = (1.8e6 - 0.7e6) / 0.05;
-    let w = x_before + (-f_before) / k_k + 1e-5; // coupling deformation after the sub-step
-    let x_exp = (k_k * w - 0.7e6 + k_seg * 0.04) / (k_seg + k_k);
-    let f_exp = 0.7e6 + k_seg * (x_exp - 0.04);
-    assert!((x_after - x_exp).abs() < 1e-9 && (f_after - f_exp).abs() < 1e-3 * f_exp, "{x_after} {f_after} vs {x_exp} {f_exp}");
-    eprintln!("release: {:.1} kN at {:.3} mm -> {:.1} kN at {:.3} mm (table step 300 kN)", -f_before * 1e-3, x_before * 1e3, f_after * 1e-3, x_after * 1e3);
-    assert!(f_after < -f_before - 1e5, "the force drops at the release");
-    // No loading sample inside the descending segment.
-    assert!(!samples.iter().any(|s| s.1 .2 == Branch::Loading && s.1 .1 > 0.0301 && s.1 .1 < 0.0399));
-    // After the release the loading branch is S_l of the next segment: level 0.7 MN + slope.
+    eprintln!("release: {:.1} kN at {:.3} mm -> {:.1} kN at {:.3} mm", -f_before * 1e-3, x_before * 1e3, f_after * 1e-3, x_after * 1e3);
+    // Just before: on the loading table at its 1.0 MN grasp junction (30 mm).
+    assert!((-f_before - 1.0e6).abs() < 2e3 && (x_before - 0.03).abs() < 1e-4);
+    // The force drops by the table's step, 1.0 -> 0.7 MN, and the gear slides on at
+    // that level into the descending segment (element k is stiff enough to stop it there).
+    assert!((f_after - 0.7e6).abs() < 1e-6 * 0.7e6, "force after the release {f_after}");
+    assert!(x_after > 0.03 && x_after < 0.04, "{x_after}");
+    // It slides at 0.7 MN to the next junction, then follows the next segment of S_l.
+    for s in samples.iter().filter(|s| s.1 .3 == 1 && s.1 .1 > x_after && s.1 .1 < 0.0399) {
+        assert!((s.1 .0 - 0.7e6).abs() < 1e-6 * 0.7e6 && s.1 .2 == Branch::Loading);
+    }
     let later = samples.iter().find(|s| s.1 .2 == Branch::Loading && s.1 .1 > 0.05).unwrap().1;
     let expected = 0.7e6 + (1.8e6 - 0.7e6) / 0.05 * (later.1 - 0.04);
     assert!((later.0 - expected).abs() < 1e-6 * expected);
@@ -83,7 +77,31 @@ fn grasp_release_jumps_over_the_descending_segment_2_9() {
         c.move_to(q2, 1e-3);
     }
     assert!(c.stored() < 1e-9 * c.work());
-    assert!((c.work() - c.dissipated()).abs() < 1e-3 * c.work(), "{} vs {}", c.work(), c.dissipated());
+    assert!((c.work() - c.dissipated()).abs() < 1e-6 * c.work(), "{} vs {}", c.work(), c.dissipated());
+}
+
+#[test]
+fn own_unloading_table_2_10_is_followed() {
+    let loading = Curve::linear(1e5, 2e7, 0.08);
+    let unloading = Curve::new(vec![(0.0, 0.0), (0.04, 2e5), (0.08, 6e5)]).unwrap();
+    let p = CouplingParams::single(GearLaw::new(loading, unloading.clone(), 2e9).unwrap(), 1.0, 1e8, 0.0, 0.0, ThermalParams { capacity: 6e4, conductance: 8.0, ambient: 293.15 });
+    let mut c = Coupling::new(p, 0.0, 293.15);
+    let mut q = 0.0;
+    while c.gear_compression() < 0.07 {
+        q -= 1e-5;
+        c.move_to(q, 1e-3);
+    }
+    let mut checked = 0;
+    while q < 0.0 {
+        q = (q + 1e-5).min(0.0);
+        c.move_to(q, 1e-3);
+        if c.branch() == Branch::Unloading {
+            let x = c.gear_compression();
+            assert!((-c.force() - unloading.eval(x)).abs() < 1e-6 * unloading.eval(x).max(1.0));
+            checked += 1;
+        }
+    }
+    assert!(checked > 1000);
 }
 
 #[test]

@@ -23,8 +23,9 @@ pub enum Piece {
 pub enum End {
     /// Stroke used up: the gear is solid, the force may rise at x = Δ.
     Closure,
-    /// (2.9) second condition: the wedges were grasped and now release; the gear
-    /// jumps to the junction (x, f) at the end of the descending segment.
+    /// (2.9) second condition: the wedges were grasped at the junction x and release:
+    /// their friction falls at once to the level f = S_l,j+1 that ends the descending
+    /// segment, and the gear slides on at that level (as far as the series allows).
     Jump { x: f64, f: f64 },
     /// Back at rest (x = 0, F = 0): beyond it the force changes sign.
     Rest,
@@ -236,7 +237,7 @@ impl GearLaw {
             }
             j += 1;
             if p[j + 1].1 < p[j].1 {
-                return Some(End::Jump { x: p[j + 1].0, f: p[j + 1].1 });
+                return Some(End::Jump { x: p[j].0, f: p[j + 1].1 });
             }
         }
     }

@@ -39,7 +39,26 @@
 //! This reproduces the branches exactly in `x = y + F/k_b`, stores `∫P dy + F²/2k_b`
 //! and dissipates `R·|dy|` ≥ 0, so work = dissipated + stored holds as an identity.
 //!
+//! # Residual deformation (I.6)-(I.8)
+//! Beyond its elastic limit S_s element **k** yields with the stiffness k_ks (Prandtl's
+//! model): it is read as the elastic k_k in series with a rigid-hardening element that
+//! is rigid below its yield force S_s* = S_s + H·δ_s and flows above it
+//! (H = k_k·k_ks/(k_k − k_ks)). Unloaded from |S|max it keeps
+//! δ_s = (|S|max − S_s)(1/k_ks − 1/k_k), (I.7), and reloads elastically up to
+//! S_s* = |S|max, (I.6). The residual of each side (compression, tension) stays with
+//! that side and widens its free play (I.3): the next collision meets the gears only
+//! after it. The plastic work counts as absorbed energy (it heats the car structure,
+//! not the gear housings).
+//!
 //! # Readings chosen where the monograph is ambiguous
+//! * Grasp release (2.9): (2.9) sets the force to S_l,j+1 and moves q by the
+//!   junction gap, i.e. it moves the bodies. An FMU cannot move its input q, so the
+//!   release is read as the wedges' friction falling at once from S_l,j to S_l,j+1: the
+//!   gear slides on at S_l,j+1, the force drops by the table's step, and the slide ends
+//!   where element k has relaxed to that force (or at x_j+1, if the structure is soft,
+//!   after which the gear loads the next segment). Inside the descending segment the
+//!   threshold stays S_l,j+1, so a gear that unloads there and reloads does not grasp
+//!   again; it grasps again only when it slides into x_j anew.
 //! * Slack: (I.2) puts the gap on the extension side only; the project's convention
 //!   `S(−q) = −S(q)` needs a symmetric one, so δ is the *total* free play and the
 //!   coupling is free for `|q| ≤ δ/2`.
@@ -516,8 +535,9 @@ impl Coupling {
                     return true;
                 }
                 End::Jump { x, f } => {
-                    // The wedges let go and slide to the next junction (2.9); the
-                    // energy this releases is counted by the caller's balance.
+                    // The wedges let go (2.9): at the grasp junction their threshold is
+                    // now the post-release level; the next pass slides the gear on at
+                    // it. The energy this releases is counted by the caller's balance.
                     g.x = x;
                     g.y = x - f / kb;
                     g.jumps += 1;

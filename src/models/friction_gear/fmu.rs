@@ -20,6 +20,24 @@ pub trait Layout: Clone + Send + 'static {
     fn write(c: &Coupling, values: &mut [f64]);
 }
 
+/// Value references of the outputs that every one-gear-type layout has after the
+/// common interface, in this order.
+pub const T_HOUSING: usize = 7;
+pub const Q_AMBIENT: usize = 8;
+pub const X_GEAR: usize = 9;
+pub const Q_K: usize = 10;
+pub const BRANCH: usize = 11;
+
+/// Writes those outputs: housing temperature, heat to ambient, gear compression,
+/// element k, branch.
+pub fn write_one_type(c: &Coupling, values: &mut [f64]) {
+    values[T_HOUSING] = c.housing().temperature;
+    values[Q_AMBIENT] = c.p.n_gears() * c.housing().heat_lost;
+    values[X_GEAR] = c.gear_compression();
+    values[Q_K] = c.structure_deformation();
+    values[BRANCH] = c.branch() as i32 as f64;
+}
+
 /// A gear coupling FMU with layout `L`.
 #[derive(Clone, Debug)]
 pub struct GearCoupling<L> {

@@ -17,11 +17,7 @@ use fmu::{GearCoupling, Layout};
 use physics::{Coupling, CouplingParams};
 
 // Model-specific value references (after the common interface 0..=6).
-pub const T_HOUSING: usize = 7;
-pub const Q_AMBIENT: usize = 8;
-pub const X_GEAR: usize = 9;
-pub const Q_K: usize = 10;
-pub const BRANCH: usize = 11;
+pub use fmu::{BRANCH, Q_AMBIENT, Q_K, T_HOUSING, X_GEAR};
 pub const S_0L: usize = 12;
 pub const K_GEAR: usize = 13;
 pub const ETA: usize = 14;
@@ -169,10 +165,6 @@ impl Layout for Linear {
         (values[T_START], values[H_MAX])
     }
     fn write(c: &Coupling, values: &mut [f64]) {
-        values[T_HOUSING] = c.housing().temperature;
-        values[Q_AMBIENT] = c.p.n_gears() * c.housing().heat_lost;
-        values[X_GEAR] = c.gear_compression();
-        values[Q_K] = c.structure_deformation();
-        values[BRANCH] = c.branch() as i32 as f64;
+        fmu::write_one_type(c, values);
     }
 }

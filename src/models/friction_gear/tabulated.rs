@@ -128,11 +128,7 @@ fn read_block(values: &[f64], at: usize, n: &BlockNames, ambient: f64) -> Result
 }
 
 // The one-gear-type layout: value references after the common interface (0..=6).
-pub const T_HOUSING: usize = 7;
-pub const Q_AMBIENT: usize = 8;
-pub const X_GEAR: usize = 9;
-pub const Q_K: usize = 10;
-pub const BRANCH: usize = 11;
+pub use super::fmu::{BRANCH, Q_AMBIENT, Q_K, T_HOUSING, X_GEAR};
 pub const JUMPS: usize = 12;
 pub const DELTA_S_C: usize = 13;
 pub const DELTA_S_T: usize = 14;
@@ -295,11 +291,7 @@ impl Layout for Single {
         (values[T_START], values[H_MAX])
     }
     fn write(c: &Coupling, values: &mut [f64]) {
-        values[T_HOUSING] = c.housing().temperature;
-        values[Q_AMBIENT] = c.p.n_gears() * c.housing().heat_lost;
-        values[X_GEAR] = c.gear_compression();
-        values[Q_K] = c.structure_deformation();
-        values[BRANCH] = c.branch() as i32 as f64;
+        super::fmu::write_one_type(c, values);
         values[JUMPS] = c.jumps().min(i32::MAX as u64) as f64;
         write_residual(c, values, DELTA_S_C);
     }

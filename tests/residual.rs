@@ -62,6 +62,7 @@ fn the_next_collision_sees_the_wider_gap() {
         let (m, h) = (100e3, 1e-4);
         let (mut x1, mut x2, mut v1, mut v2, mut f) = (0.0f64, 0.0f64, 0.0f64, speed, 0.0f64);
         let mut first_force_at = None;
+        let mut peak = 0.0f64;
         let q0 = c.structure_deformation() * 0.0;
         for _ in 0..20_000 {
             let (v1h, v2h) = (v1 - f / m * 0.5 * h, v2 + f / m * 0.5 * h);
@@ -70,6 +71,7 @@ fn the_next_collision_sees_the_wider_gap() {
                 c.move_to(q + (v1h - v2h) * h * k as f64 / 10.0, h / 10.0);
             }
             f = c.force();
+            peak = peak.max(f.abs());
             if first_force_at.is_none() && f != 0.0 {
                 first_force_at = Some(x2 - x1);
             }
@@ -81,13 +83,18 @@ fn the_next_collision_sees_the_wider_gap() {
                 break;
             }
         }
-        first_force_at.unwrap_or(f64::NAN)
+        (first_force_at.unwrap_or(f64::NAN), peak)
     };
+    let (k_k, Plastic { s_s, k_ks }) = (p.k_k, p.plastic.unwrap());
     let mut c = Coupling::new(p, 0.0, 293.15);
-    let first = collide(&mut c, 3.5);
+    let (first, peak) = collide(&mut c, 3.5);
     let residual = c.residual()[1];
     assert!(residual > 1e-3, "the 3.5 m/s collision yields the structure: {residual}");
-    let second = collide(&mut c, 1.0);
+    // (I.7) by hand from the collision's peak force.
+    let by_hand = (peak - s_s) * (1.0 / k_ks - 1.0 / k_k);
+    eprintln!("collision: peak {:.3} MN, residual {:.3} mm, (I.7) {:.3} mm", peak * 1e-6, residual * 1e3, by_hand * 1e3);
+    assert!((residual - by_hand).abs() < 1e-3 * by_hand);
+    let (second, _) = collide(&mut c, 1.0);
     eprintln!("contact after {:.3} mm, then after {:.3} mm (residual {:.3} mm)", first * 1e3, second * 1e3, residual * 1e3);
     assert!(first < 1e-4 && (second - residual).abs() < 1e-4, "{first} {second} {residual}");
 }

@@ -47,6 +47,8 @@ pub enum Claim {
     InitialForce { force: f64 },
     /// Force at full quasi-static stroke does not exceed this [N].
     MaxStaticForce { force: f64 },
+    /// Force at full stroke (final force) [N].
+    FinalForce { force: f64 },
     /// Completeness factor E(Δ)/(S_l(Δ)·Δ).
     Fullness { value: f64 },
     /// Irreversible absorption coefficient η.
@@ -203,6 +205,7 @@ pub const SPECS: [Spec; 20] = [
         c_housing: 169.0 * 460.0,
         statements: &[
             st(Claim::ClosureEnergy { energy: 19.5e3 }, 390, "energy capacity 15...24 kJ"),
+            st(Claim::FinalForce { force: 1.5e6 }, 377, "nominal final resistance force of the run-in unit 1.5 MN"),
             st(Claim::Eta { value: 0.725 }, 392, "eta 70...75 %"),
         ],
     },
@@ -693,6 +696,10 @@ pub fn evaluate(s: &Spec, d: &GearData) -> Vec<Row> {
                 Claim::MaxStaticForce { force } => {
                     let f = c.eval(stroke);
                     (format!("at most {:.2} MN", force * 1e-6), format!("{:.3} MN", f * 1e-6), if f <= force { None } else { Some(f / force - 1.0) })
+                }
+                Claim::FinalForce { force } => {
+                    let f = c.eval(stroke);
+                    (format!("{:.2} MN", force * 1e-6), format!("{:.3} MN", f * 1e-6), Some(f / force - 1.0))
                 }
                 Claim::Fullness { value } => {
                     let f = c.area(stroke) / (c.eval(stroke) * stroke);

@@ -1,6 +1,7 @@
 //! Physics models, one module per model family, each with its FMU metadata table.
 
 pub mod friction_gear;
+pub mod hydraulic;
 pub mod spring_damper;
 
 use crate::fmi::meta::ModelMeta;

@@ -1,0 +1,169 @@
+//! Quadratic hydraulic damper (4.35) in series with the structure element k (4.4)-(4.6),
+//! with the oil temperature of (4.38)-(4.41), plain Rust.
+//!
+//! The plunger stroke q_d and element k share the force: `S = k_k·(q − q_d)` and
+//! `S = β·q̇_d·|q̇_d|` (β_e in extension, β_c in compression), so the force cannot jump.
+//! Over a sub-step the damper's rate is taken at its end (backward Euler), which has a
+//! closed form: with `A = k_k·(q' − q_d)` (the force if the plunger stood still) and
+//! `b = k_k·dt/√β`, `|S'| = ((√(b² + 4|A|) − b)/2)²`, `sign S' = sign A`. An
+//! instantaneous move (dt = 0) finds the plunger rigid.
+//!
+//! β follows the oil: given directly (β at the reference temperature, scaled with the
+//! density ρ(T)/ρ(T_ref), the resistance coefficient being taken constant), or from the
+//! port geometry by (4.28) with ξ from the Reynolds number of the port flow, (4.30)-(4.33),
+//! ν(T) and ρ(T) of [`super::oil`]. The dissipated power heats one lumped node (oil and
+//! housing, capacity C) that loses heat to ambient through the conductance α: (4.39)
+//! with the heat capacity kept, so that it is the differential equation the monograph
+//! says must be integrated for a series of impacts; for C → 0 it is (4.39) itself.
+
+use super::oil::Oil;
+use super::orifice::{self, Port};
+use crate::thermal::{ThermalNode, ThermalParams};
+
+/// Ports that set β by (4.28) instead of a given β.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Ports {
+    /// Plunger area F0 [m²].
+    pub plunger_area: f64,
+    /// Port area in compression and in extension [m²].
+    pub area_c: f64,
+    pub area_e: f64,
+    pub kind: Port,
+    /// Port length over hydraulic diameter, and the hydraulic diameter [m].
+    pub l_over_d: f64,
+    pub d_h: f64,
+    /// Wall friction coefficient λ of a nozzle (4.30).
+    pub lambda: f64,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DamperParams {
+    /// β in compression and extension at `t_ref` [N·s²/m²] (used without ports).
+    pub beta_c: f64,
+    pub beta_e: f64,
+    pub t_ref: f64,
+    /// Whether β follows the oil temperature (off: β held at its reference value).
+    pub follows_temperature: bool,
+    pub ports: Option<Ports>,
+    pub k_k: f64,
+    pub oil: Oil,
+    pub thermal: ThermalParams,
+}
+
+/// State of the damper.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Damper {
+    pub p: DamperParams,
+    /// Plunger stroke q_d [m] (signed like q).
+    q_d: f64,
+    /// Its rate over the last sub-step [m/s].
+    v_d: f64,
+    q: f64,
+    s: f64,
+    work: f64,
+    dissipated: f64,
+    power: f64,
+    /// Oil and housing.
+    pub oil: ThermalNode,
+}
+
+impl Damper {
+    pub fn new(p: DamperParams, q0: f64, t_start: f64) -> Damper {
+        let mut d = Damper { p, q_d: q0, v_d: 0.0, q: q0, s: 0.0, work: 0.0, dissipated: 0.0, power: 0.0, oil: ThermalNode::new(t_start) };
+        d.s = 0.0;
+        d
+    }
+
+    pub fn force(&self) -> f64 {
+        self.s
+    }
+    pub fn stroke(&self) -> f64 {
+        self.q_d
+    }
+    pub fn structure_deformation(&self) -> f64 {
+        self.q - self.q_d
+    }
+    pub fn work(&self) -> f64 {
+        self.work
+    }
+    pub fn dissipated(&self) -> f64 {
+        self.dissipated
+    }
+    pub fn power(&self) -> f64 {
+        self.power
+    }
+    pub fn stored(&self) -> f64 {
+        let q_k = self.q - self.q_d;
+        0.5 * self.p.k_k * q_k * q_k
+    }
+
+    /// β for a force of sign `dir` (> 0 extension) at the current oil temperature and
+    /// plunger rate.
+    pub fn beta(&self, dir: f64) -> f64 {
+        let p = &self.p;
+        let t = if p.follows_temperature { self.oil.temperature } else { p.t_ref };
+        match &p.ports {
+            None => {
+                let b = if dir > 0.0 { p.beta_e } else { p.beta_c };
+                b * p.oil.density(t) / p.oil.density(p.t_ref)
+            }
+            Some(ports) => {
+                let area = if dir > 0.0 { ports.area_e } else { ports.area_c };
+                // Port velocity from continuity, Reynolds number of the port flow.
+                let u = ports.plunger_area * self.v_d.abs() / area;
+                let re = (u * ports.d_h / p.oil.viscosity(t)).max(1.0);
+                let xi = match ports.kind {
+                    Port::Diaphragm => orifice::xi_diaphragm(re),
+                    Port::Nozzle => orifice::xi_nozzle(re, ports.l_over_d, ports.lambda),
+                };
+                orifice::beta(ports.plunger_area, area, p.oil.density(t), xi)
+            }
+        }
+    }
+
+    /// Moves to input `q` over `dt` seconds (0: instantaneously, the plunger rigid).
+    pub fn move_to(&mut self, q: f64, dt: f64) {
+        if dt == 0.0 && q == self.q {
+            return;
+        }
+        let a = self.p.k_k * (q - self.q_d);
+        let s = if dt > 0.0 && a != 0.0 {
+            let beta = self.beta(a);
+            let b = self.p.k_k * dt / beta.sqrt();
+            let z = 0.5 * ((b * b + 4.0 * a.abs()).sqrt() - b);
+            a.signum() * z * z
+        } else {
+            a
+        };
+        let q_d = q - s / self.p.k_k;
+        // Work and dissipation by the trapezoid rule: W = E_abs + E_stored exactly.
+        let work = 0.5 * (self.s + s) * (q - self.q);
+        let heat = 0.5 * (self.s + s) * (q_d - self.q_d);
+        if dt > 0.0 {
+            self.v_d = (q_d - self.q_d) / dt;
+            self.power = heat / dt;
+        }
+        self.work += work;
+        self.dissipated += heat;
+        self.q_d = q_d;
+        self.q = q;
+        self.s = s;
+        self.oil.step(&self.p.thermal, heat, dt);
+    }
+
+    pub fn save(&self) -> Vec<f64> {
+        vec![self.q_d, self.v_d, self.q, self.s, self.work, self.dissipated, self.power, self.oil.temperature, self.oil.heat_lost]
+    }
+
+    pub fn load(&mut self, s: &[f64]) -> Result<(), String> {
+        let &[q_d, v_d, q, f, work, dissipated, power, t, lost] = s else {
+            return Err(format!("expected 9 state values, got {}", s.len()));
+        };
+        if s.iter().any(|x| !x.is_finite()) || t <= 0.0 {
+            return Err("state outside the model's domain".into());
+        }
+        (self.q_d, self.v_d, self.q, self.s, self.work, self.dissipated, self.power) = (q_d, v_d, q, f, work, dissipated, power);
+        self.oil = ThermalNode::restored(t, lost);
+        Ok(())
+    }
+}

@@ -86,3 +86,8 @@ and compression, <code>S(-q) = -S(q)</code>. Energy outputs: <code>W = &int;S&mi
 element), <code>E_abs</code> (dissipated), <code>E_stored</code> (elastic), with <code>W = E_abs + E_stored</code>, and \
 <code>P_diss</code> (dissipated power). These seven variables have value references 0-6 and the same names, units and \
 meaning in every railfmu FMU.</p>";
+
+/// Whether a model carries this interface (a one-directional coupling FMU).
+pub fn has_interface(meta: &crate::fmi::meta::ModelMeta) -> bool {
+    meta.variables.len() >= INTERFACE.len() && meta.variables.iter().zip(INTERFACE.iter()).all(|(a, b)| a.name == b.name && a.causality == b.causality)
+}

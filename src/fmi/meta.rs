@@ -207,6 +207,11 @@ pub const UNITS: &[Unit] = &[
     },
     Unit { name: "Pa", kg: 1, m: -1, s: -2, k: 0, display: &[du("MPa", 1e-6), du("bar", 1e-5)] },
     Unit { name: "s", kg: 0, m: 0, s: 1, k: 0, display: &[du("ms", 1e3)] },
+    Unit { name: "N.s2/m2", kg: 1, m: -1, s: 0, k: 0, display: &[du("kN.s2/m2", 1e-3)] },
+    Unit { name: "m2", kg: 0, m: 2, s: 0, k: 0, display: &[du("cm2", 1e4), du("mm2", 1e6)] },
+    Unit { name: "m2/s", kg: 0, m: 2, s: -1, k: 0, display: &[du("mm2/s", 1e6)] },
+    Unit { name: "kg/m3", kg: 1, m: -3, s: 0, k: 0, display: &[] },
+    Unit { name: "1/K", kg: 0, m: 0, s: 0, k: -1, display: &[] },
 ];
 
 /// Looks a unit up by name.

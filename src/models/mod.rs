@@ -20,6 +20,8 @@ pub fn catalogue() -> Vec<FmuEntry> {
     let mut all = vec![
         FmuEntry { meta: &friction_gear::META, package: "fmu-friction-draft-gear", binary: "FrictionDraftGear" },
         FmuEntry { meta: &spring_damper::META, package: "fmu-spring-damper", binary: "SpringDamper" },
+        FmuEntry { meta: &hydraulic::fmu::DAMPER_META, package: "fmu-hydraulic-damper", binary: "HydraulicDamper" },
+        FmuEntry { meta: &hydraulic::fmu::inclined::META, package: "fmu-inclined-damper", binary: "InclinedDamper" },
     ];
     // One binary, one FMU per catalogue preset.
     for &meta in friction_gear::catalogue::VARIANTS.iter() {

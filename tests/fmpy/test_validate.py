@@ -23,7 +23,8 @@ def test_validate_fmu_finds_no_problem(path):
 def test_fmu2slave_instantiates_initializes_and_steps(path):
     f = Fmu(path.stem)
     s = f.slave()
-    s.setReal([f.vr["q"], f.vr["v"]], [-0.001, -0.1])
+    q, v = ("q", "v") if "q" in f.vr else ("Delta", "Delta_dot")
+    s.setReal([f.vr[q], f.vr[v]], [-0.001, -0.1])
     s.doStep(currentCommunicationPoint=0.0, communicationStepSize=1e-3)
     assert s.getReal([f.vr["S"]])[0] < 0, "compression gives a negative (compressive) force"
     s.terminate()
@@ -36,6 +37,8 @@ def test_every_fmu_has_the_same_coupling_interface():
     for path in all_fmus():
         md = read_model_description(str(path))
         vs = {v.name: v for v in md.modelVariables}
+        if "q" not in vs:
+            continue  # a two-directional FMU (InclinedDamper) has its own interface
         sig = [(n, vs[n].valueReference, vs[n].causality, vs[n].unit) for n in COMMON]
         assert ref is None or sig == ref, f"{path.stem}: {sig} != {ref}"
         ref = sig

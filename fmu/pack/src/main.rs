@@ -126,9 +126,13 @@ fn run() -> Result<(), String> {
         let id = e.meta.model_identifier;
         let so_path = target.join("release").join(format!("lib{}.so", e.binary));
         let so = fs::read(&so_path).map_err(|err| format!("{}: {err} (was it built?)", so_path.display()))?;
-        let example = run_demo(&so_path, e).map_err(|err| format!("{id}: worked example failed: {err}"))?;
         let xml = model_description_xml(e.meta);
-        let mut extra = example_html(&example);
+        // The collision demo needs the one-directional coupling interface.
+        let mut extra = if railfmu::coupling::has_interface(e.meta) {
+            example_html(&run_demo(&so_path, e).map_err(|err| format!("{id}: worked example failed: {err}"))?)
+        } else {
+            String::new()
+        };
         // Catalogue presets carry their calibration against the monograph.
         if let Some(i) = SPECS.iter().position(|s| s.id == id) {
             extra.push_str(&table_html(&SPECS[i], &evaluate(&SPECS[i], &FITTED[i])));
@@ -151,7 +155,7 @@ fn run() -> Result<(), String> {
     );
     println!("{:<30} {:>12} {:>14} {:>10} {:>10} {:>12}", "FMU", "peak |S| kN", "max -q mm", "KE0 kJ", "E_abs kJ", "v_sep m/s");
     let tmp = std::env::temp_dir().join(format!("railfmu-demo-{}", std::process::id()));
-    for (e, fmu) in entries.iter().zip(&built) {
+    for (e, fmu) in entries.iter().zip(&built).filter(|(e, _)| railfmu::coupling::has_interface(e.meta)) {
         let so = extract_binary(fmu, e.meta.model_identifier, &tmp)?;
         let c = run_demo(&so, e)?;
         println!(

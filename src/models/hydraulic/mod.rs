@@ -2,5 +2,6 @@
 //! with its oil temperature (4.38)-(4.41), the inclined damper (4.36)-(4.37).
 
 pub mod damper;
+pub mod fmu;
 pub mod oil;
 pub mod orifice;

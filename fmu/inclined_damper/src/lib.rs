@@ -1,0 +1,4 @@
+//! The InclinedDamper FMU: the generic FMI 2.0 layer around `railfmu::models::hydraulic::fmu::inclined::InclinedDamper`.
+#![allow(non_snake_case)]
+
+railfmu::export_fmu!(railfmu::models::hydraulic::fmu::inclined::InclinedDamper);

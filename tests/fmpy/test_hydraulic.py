@@ -1,0 +1,52 @@
+"""Hydraulic dampers through the packaged FMUs (chapter 4)."""
+
+import math
+
+import pytest
+from fmpy.fmi1 import FMICallException
+
+from conftest import Fmu
+
+
+def harmonic(f, s, h, t_end=2.0, a=0.025, v_max=0.15, names=("q", "v")):
+    w = v_max / a
+    vq, vv = f.vr[names[0]], f.vr[names[1]]
+    peak, t = 0.0, 0.0
+    for _ in range(int(round(t_end / h))):
+        s.setReal([vq, vv], [a * math.sin(w * t), a * w * math.cos(w * t)])
+        s.doStep(currentCommunicationPoint=t, communicationStepSize=h)
+        t += h
+        peak = max(peak, abs(s.getReal([f.vr["S"]])[0]))
+    return peak, s.getReal([f.vr["T_oil"], f.vr["E_abs"]])
+
+
+def test_bench_drive_does_not_depend_on_the_step():
+    f = Fmu("HydraulicDamper")
+    (pa, (ta, ea)), (pb, (tb, eb)) = harmonic(f, f.slave(), 1e-3), harmonic(f, f.slave(), 1e-5)
+    print(f"peak {pa:.1f} / {pb:.1f} N, T_oil {ta - 273.15:.4f} / {tb - 273.15:.4f} degC, E_abs {ea:.2f} / {eb:.2f} J")
+    assert abs(pa - pb) < 0.01 * pb and abs(ea - eb) < 0.01 * eb and abs(ta - tb) < 0.01 * (tb - 293.15)
+    # The force follows beta*v^2 at the peak velocity (0.15 m/s), element k's lag aside.
+    assert abs(pb - 1e5 * 0.15**2) < 0.02 * 1e5 * 0.15**2
+    f.cleanup()
+
+
+def test_inclined_damper_steps_and_projects():
+    f = Fmu("InclinedDamper")
+    s = f.slave()
+    harmonic(f, s, 1e-3, t_end=1.0, names=("Delta", "Delta_dot"))
+    S, Sz, Sy = s.getReal([f.vr["S"], f.vr["S_z"], f.vr["S_y"]])
+    assert abs(math.hypot(Sz, Sy) - abs(S)) < 1e-9 * abs(S) and Sy != 0.0
+    f.cleanup()
+
+
+@pytest.mark.parametrize("name,value,culprit", [("beta_c", -1.0, "beta_c = -1"), ("k_k", 0.0, "k_k = 0"), ("nu_2_T", 323.15, "nu_1_T = nu_2_T")])
+def test_bad_parameters_are_named(name, value, culprit):
+    f = Fmu("HydraulicDamper")
+    s = f.instantiate()
+    s.setupExperiment(startTime=0.0)
+    s.enterInitializationMode()
+    s.setReal([f.vr[name]], [value])
+    with pytest.raises(FMICallException):
+        s.exitInitializationMode()
+    assert culprit in s.messages[-1][2], s.messages
+    f.cleanup()

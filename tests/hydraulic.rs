@@ -1,0 +1,125 @@
+//! Hydraulic dampers (chapter 4) against (4.35)-(4.40) and energy balances.
+
+use railfmu::fmi::CouplingModel;
+use railfmu::models::hydraulic::damper::{Damper, DamperParams};
+use railfmu::models::hydraulic::fmu::{self as hf, inclined, HydraulicDamper};
+use railfmu::models::hydraulic::oil::AMG10;
+use railfmu::models::hydraulic::orifice;
+use railfmu::thermal::ThermalParams;
+
+fn params(beta_c: f64, beta_e: f64, k_k: f64, c: f64, alpha: f64, follows: bool) -> DamperParams {
+    DamperParams {
+        beta_c,
+        beta_e,
+        t_ref: 293.15,
+        follows_temperature: follows,
+        ports: None,
+        k_k,
+        oil: AMG10,
+        thermal: ThermalParams { capacity: c, conductance: alpha, ambient: 293.15 },
+    }
+}
+
+#[test]
+fn force_follows_beta_v_squared_at_the_control_rates_4_35() {
+    let (bc, be) = (1.2e5, 0.8e5);
+    for v in [0.075, 0.15, 0.3, 0.6] {
+        for dir in [1.0, -1.0] {
+            let mut d = Damper::new(params(bc, be, 5e6, 3.2e3, 2.0, false), 0.0, 293.15);
+            let dt = 1e-4;
+            for i in 1..=5000 {
+                d.move_to(dir * v * dt * i as f64, dt);
+            }
+            let beta = if dir > 0.0 { be } else { bc };
+            let expected = dir * beta * v * v;
+            let err = (d.force() - expected).abs() / expected.abs();
+            assert!(err < 5e-3, "v = {dir}*{v}: S = {} vs {expected} ({err:.2e})", d.force());
+        }
+    }
+}
+
+#[test]
+fn steady_harmonic_heating_matches_4_40_and_the_heat_balance_closes() {
+    // beta held constant; a short thermal time constant so the steady state comes fast.
+    let (beta, alpha, c) = (1.0e5, 20.0, 2.0e3);
+    let (a, w) = (0.025, 6.0); // 25 mm at 0.15 m/s
+    let mut d = Damper::new(params(beta, beta, 1e9, c, alpha, false), 0.0, 293.15);
+    let dt = 1e-4;
+    let period = 2.0 * std::f64::consts::PI / w;
+    let n_total = (600.0 / dt) as usize;
+    let (mut t_sum, mut t_n) = (0.0, 0);
+    for i in 1..=n_total {
+        let t = i as f64 * dt;
+        d.move_to(a * (w * t).sin(), dt);
+        if t > 600.0 - 20.0 * period {
+            t_sum += d.oil.temperature;
+            t_n += 1;
+        }
+    }
+    let rise = t_sum / t_n as f64 - 293.15;
+    let expected = 4.0 * beta * w.powi(3) * a.powi(3) / (3.0 * std::f64::consts::PI * alpha); // (4.40)
+    eprintln!("steady rise {rise:.3} K, (4.40) gives {expected:.3} K");
+    assert!((rise - expected).abs() < 0.02 * expected);
+    let stored = c * (d.oil.temperature - 293.15);
+    assert!((d.dissipated() - stored - d.oil.heat_lost).abs() < 5e-3 * d.dissipated());
+    assert!((d.work() - d.dissipated() - d.stored()).abs() < 1e-9 * d.work());
+}
+
+#[test]
+fn hot_oil_lowers_beta_with_its_density() {
+    let mut d = Damper::new(params(1e5, 1e5, 5e6, 3.2e3, 2.0, true), 0.0, 353.15);
+    d.move_to(0.001, 1e-3);
+    let ratio = d.beta(1.0) / 1e5;
+    let t = d.oil.temperature;
+    assert!((ratio - AMG10.density(t) / AMG10.density(293.15)).abs() < 1e-12);
+    assert!(ratio < 0.96);
+}
+
+#[test]
+fn beta_from_the_port_is_4_28_with_the_reynolds_number_of_the_flow() {
+    let mut v: Vec<f64> = hf::DAMPER_META.variables.iter().map(|x| x.start).collect();
+    v[hf::PLUNGER_AREA] = 2e-3;
+    v[hf::BETA_FOLLOWS_T] = 0.0; // the oil warms during the run: compare at T_ref
+    let mut m = HydraulicDamper::new(&v).unwrap();
+    for i in 1..=8000 {
+        m.substep(&[0.3 * 1e-4 * i as f64, 0.3], 1e-4);
+    }
+    let mut out = v.clone();
+    m.write_outputs(&mut out);
+    let (f0, f, dh) = (2e-3, v[hf::PORT_E], v[hf::PORT_D_H]);
+    let v_d = 0.3; // steady: the plunger moves with the drive
+    let re = f0 * v_d / f * dh / AMG10.viscosity(293.15);
+    let expected = orifice::beta(f0, f, AMG10.density(293.15), orifice::xi_diaphragm(re));
+    let s = out[railfmu::coupling::S];
+    eprintln!("beta {} (4.28) {expected}; S {s} vs beta*v^2 {}", out[hf::BETA], expected * v_d * v_d);
+    assert!((out[hf::BETA] - expected).abs() < 1e-3 * expected, "{} vs {expected}", out[hf::BETA]);
+    assert!((s - expected * v_d * v_d).abs() < 5e-3 * expected * v_d * v_d);
+}
+
+#[test]
+fn inclined_damper_projections_recombine_and_carry_the_power_4_36_4_37() {
+    let v: Vec<f64> = inclined::META.variables.iter().map(|x| x.start).collect();
+    let mut m = inclined::InclinedDamper::new(&v).unwrap();
+    let mut out = v.clone();
+    let dt = 1e-4;
+    let (mut power_work, mut worst) = (0.0, 0.0f64);
+    let mut prev: Option<(f64, f64)> = None;
+    for i in 1..=20000 {
+        let t = i as f64 * dt;
+        let (dz, dzd) = (0.02 * (5.0 * t).sin(), 0.1 * (5.0 * t).cos());
+        let (dy, dyd) = (0.015 * ((3.0 * t).cos() - 1.0), -0.045 * (3.0 * t).sin());
+        m.substep(&[dz, dzd, dy, dyd], dt);
+        m.write_outputs(&mut out);
+        let (s, sz, sy) = (out[inclined::S], out[inclined::S_Z], out[inclined::S_Y]);
+        worst = worst.max((sz.hypot(sy) - s.abs()).abs() / s.abs().max(1.0));
+        // Work of the projections on the drive, trapezoid rule like W.
+        let pw = sz * dzd + sy * dyd;
+        if let Some((p0, _)) = prev {
+            power_work += 0.5 * (p0 + pw) * dt;
+        }
+        prev = Some((pw, 0.0));
+    }
+    eprintln!("projections recombine to {worst:.1e}; work of S_z, S_y {power_work:.3} J, W {:.3} J", out[inclined::W]);
+    assert!(worst < 1e-12);
+    assert!((power_work - out[inclined::W]).abs() < 5e-3 * out[inclined::W].abs());
+}

@@ -121,6 +121,9 @@ fn documentation_lists_every_variable_and_equation() {
         for (eq, _) in e.meta.docs.equations {
             assert!(packaged.contains(eq), "{eq}");
         }
-        assert!(packaged.contains("peak force"), "worked example results are in the packaged page");
+        if railfmu::coupling::has_interface(e.meta) {
+            assert!(packaged.contains("peak force"), "worked example results are in the packaged page");
+        }
+        assert!(packaged.contains(e.meta.docs.example), "the worked example is in the page");
     }
 }

@@ -4,7 +4,7 @@
 use railfmu::models::friction_gear::catalogue::{calibration_markdown, claims_json, evaluate, fit, fitted_source, Claim, FITTED, SPECS};
 use railfmu::models::friction_gear::curve::Curve;
 use railfmu::models::friction_gear::gear::GearLaw;
-use railfmu::models::friction_gear::physics::{Branch, Coupling, CouplingParams};
+use railfmu::models::friction_gear::physics::{two_car_collision, Branch, Coupling, CouplingParams};
 use railfmu::thermal::ThermalParams;
 
 #[test]
@@ -108,30 +108,9 @@ fn own_unloading_table_2_10_is_followed() {
 fn grasp_release_in_a_collision_does_not_depend_on_the_step() {
     // Two 80 t cars at 2 m/s through a grasping gear, host steps 1 ms and 10 us.
     let run = |h: f64| {
-        let p = grasping(1e8, 5e4);
-        let mut c = Coupling::new(p, 0.0, 293.15);
-        let (m, n_sub) = (80e3, ((h / 1e-5).round() as usize).max(1));
-        let (mut x1, mut x2, mut v1, mut v2, mut f, mut peak, mut t) = (0.0f64, 0.0f64, 0.0f64, 2.0f64, 0.0f64, 0.0f64, 0.0);
-        let mut x_max = 0.0f64;
-        while t < 0.6 {
-            let (v1h, v2h) = (v1 - f / m * 0.5 * h, v2 + f / m * 0.5 * h);
-            let q0 = x1 - x2;
-            for k in 1..=n_sub {
-                c.move_to(q0 + (v1h - v2h) * h * k as f64 / n_sub as f64, h / n_sub as f64);
-            }
-            f = c.force();
-            x1 += v1h * h;
-            x2 += v2h * h;
-            v1 = v1h - f / m * 0.5 * h;
-            v2 = v2h + f / m * 0.5 * h;
-            t += h;
-            peak = peak.max(f.abs());
-            x_max = x_max.max(c.gear_compression());
-            if x1 - x2 >= 0.0 {
-                break; // separated: one pass of compression
-            }
-        }
-        (peak, x_max, c.jumps())
+        let mut c = Coupling::new(grasping(1e8, 5e4), 0.0, 293.15);
+        let i = two_car_collision(&mut c, 80e3, 2.0, h, ((h / 1e-5).round() as usize).max(1));
+        (i.peak_force, i.max_gear, c.jumps())
     };
     let (a, b) = (run(1e-3), run(1e-5));
     eprintln!("1 ms: peak {:.1} kN, x_max {:.2} mm, {} releases; 10 us: {:.1} kN, {:.2} mm, {}", a.0 * 1e-3, a.1 * 1e3, a.2, b.0 * 1e-3, b.1 * 1e3, b.2);

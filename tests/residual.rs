@@ -1,7 +1,7 @@
 //! Residual (plastic) deformation of the structure element k, (I.6)-(I.8).
 
 use railfmu::models::friction_gear::catalogue::{index, params_of, FITTED};
-use railfmu::models::friction_gear::physics::{Coupling, Plastic};
+use railfmu::models::friction_gear::physics::{two_car_collision, Coupling, Plastic};
 
 #[test]
 fn overload_leaves_the_residual_of_i7_and_reloads_elastically_to_the_old_maximum_i6() {
@@ -57,33 +57,10 @@ fn overload_leaves_the_residual_of_i7_and_reloads_elastically_to_the_old_maximum
 fn the_next_collision_sees_the_wider_gap() {
     let mut p = params_of(&FITTED[index("DraftGear_Sh2V_RunIn")]);
     p.plastic = Some(Plastic { s_s: 1.5e6, k_ks: 2.0e7 });
+    // Two 100 t cars, the hammer car at `speed`, 0.1 ms steps of 10 sub-steps.
     let collide = |c: &mut Coupling, speed: f64| {
-        // Two 100 t cars, hammer car at `speed`, velocity Verlet, 0.1 ms steps.
-        let (m, h) = (100e3, 1e-4);
-        let (mut x1, mut x2, mut v1, mut v2, mut f) = (0.0f64, 0.0f64, 0.0f64, speed, 0.0f64);
-        let mut first_force_at = None;
-        let mut peak = 0.0f64;
-        let q0 = c.structure_deformation() * 0.0;
-        for _ in 0..20_000 {
-            let (v1h, v2h) = (v1 - f / m * 0.5 * h, v2 + f / m * 0.5 * h);
-            let q = q0 + x1 - x2;
-            for k in 1..=10 {
-                c.move_to(q + (v1h - v2h) * h * k as f64 / 10.0, h / 10.0);
-            }
-            f = c.force();
-            peak = peak.max(f.abs());
-            if first_force_at.is_none() && f != 0.0 {
-                first_force_at = Some(x2 - x1);
-            }
-            x1 += v1h * h;
-            x2 += v2h * h;
-            v1 = v1h - f / m * 0.5 * h;
-            v2 = v2h + f / m * 0.5 * h;
-            if x1 - x2 >= 0.0 {
-                break;
-            }
-        }
-        (first_force_at.unwrap_or(f64::NAN), peak)
+        let i = two_car_collision(c, 100e3, speed, 1e-4, 10);
+        (i.first_contact, i.peak_force)
     };
     let (k_k, Plastic { s_s, k_ks }) = (p.k_k, p.plastic.unwrap());
     let mut c = Coupling::new(p, 0.0, 293.15);

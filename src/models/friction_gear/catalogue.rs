@@ -9,7 +9,7 @@
 //! re-runs the fit and checks both are current.
 
 use super::curve::Curve;
-use super::physics::{Coupling, CouplingParams};
+use super::physics::{two_car_collision, Coupling, CouplingParams};
 use super::tabulated::{docs, pair, variables, GearData, MAX_POINTS, N_VARS};
 use crate::coupling::INTERFACE;
 use crate::fmi::meta::{ModelMeta, Variable};
@@ -562,31 +562,8 @@ pub fn params_of(d: &GearData) -> CouplingParams {
 /// Peak force and whether the gears closed when two cars of `mass` collide at `speed`
 /// (the physics directly, velocity Verlet with 0.1 ms steps and 10 µs sub-steps).
 pub fn collide(p: &CouplingParams, mass: f64, speed: f64) -> (f64, bool) {
-    let mut c = Coupling::new(p.clone(), 0.0, 293.15);
-    let (h, n_sub) = (1e-4, 10);
-    let (mut x1, mut x2, mut v1, mut v2) = (0.0f64, 0.0f64, 0.0f64, speed);
-    let (mut peak, mut closed, mut t) = (0.0f64, false, 0.0);
-    let mut force = c.force();
-    while t < 3.0 {
-        let v1h = v1 - force / mass * 0.5 * h;
-        let v2h = v2 + force / mass * 0.5 * h;
-        let q0 = x1 - x2;
-        for k in 1..=n_sub {
-            c.move_to(q0 + (v1h - v2h) * h * k as f64 / n_sub as f64, h / n_sub as f64);
-        }
-        force = c.force();
-        x1 += v1h * h;
-        x2 += v2h * h;
-        v1 = v1h - force / mass * 0.5 * h;
-        v2 = v2h + force / mass * 0.5 * h;
-        t += h;
-        peak = peak.max(force.abs());
-        closed |= c.branch() == super::physics::Branch::Closed;
-        if x1 - x2 >= 0.0 && t > h {
-            break;
-        }
-    }
-    (peak, closed)
+    let i = two_car_collision(&mut Coupling::new(p.clone(), 0.0, 293.15), mass, speed, 1e-4, 10);
+    (i.peak_force, i.closed)
 }
 
 /// Speed at which two cars of `mass` reach `force` (bisection on simulated collisions).

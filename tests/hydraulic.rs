@@ -123,3 +123,20 @@ fn inclined_damper_projections_recombine_and_carry_the_power_4_36_4_37() {
     assert!(worst < 1e-12);
     assert!((power_work - out[inclined::W]).abs() < 5e-3 * out[inclined::W].abs());
 }
+
+#[test]
+fn compressibility_approximations_4_15_4_17_against_4_13_4_16() {
+    use railfmu::models::hydraulic::compressibility::*;
+    let err = |approx: f64, exact: f64| approx / exact - 1.0;
+    // The monograph: "less than 3 per cent error in determination of eps under p = 100 MPa".
+    // With p in MPa, as (4.11)-(4.12) give realistic moduli (1.32 GPa isothermal,
+    // 1.68 GPa adiabatic at 20 degC), the errors at 100 MPa are far larger; the claim
+    // holds near 100 kgf/cm2 (9.81 MPa) for (4.15), and within 4 % for (4.17).
+    let t = 20.0;
+    let (iso_100, ad_100) = (err(eps_iso_approx(100.0, t), eps_iso(100.0, t)), err(eps_ad_approx(100.0, t), eps_ad(100.0, t)));
+    let (iso_10, ad_10) = (err(eps_iso_approx(9.81, t), eps_iso(9.81, t)), err(eps_ad_approx(9.81, t), eps_ad(9.81, t)));
+    eprintln!("(4.15) error {:+.1} % at 100 MPa, {:+.2} % at 9.81 MPa; (4.17) {:+.1} % at 100 MPa, {:+.2} % at 9.81 MPa", 100.0 * iso_100, 100.0 * iso_10, 100.0 * ad_100, 100.0 * ad_10);
+    assert!((e_iso(0.0, t) - 1319.3).abs() < 0.1 && (e_ad(0.0, t) - 1678.1).abs() < 0.1);
+    assert!(iso_10.abs() < 0.03 && ad_10.abs() < 0.04);
+    assert!(iso_100 > 0.3 && ad_100 > 0.3, "the 3 % claim does not hold at 100 MPa");
+}

@@ -6,6 +6,7 @@
 //! * [`fmi`]: the generic FMI 2.0 CS layer that turns any model into the C ABI;
 //! * [`host`]: a minimal FMI 2.0 importer (libloading) for tests, demo and bench.
 
+pub mod bench;
 pub mod coupling;
 pub mod fmi;
 pub mod hash;

@@ -140,3 +140,35 @@ fn compressibility_approximations_4_15_4_17_against_4_13_4_16() {
     assert!(iso_10.abs() < 0.03 && ad_10.abs() < 0.04);
     assert!(iso_100 > 0.3 && ad_100 > 0.3, "the 3 % claim does not hold at 100 MPa");
 }
+
+#[path = "common/mod.rs"]
+mod common;
+
+#[test]
+fn bench_10_1_1_through_the_packaged_fmu() {
+    use railfmu::bench::{Bench, Dut, CONTROL_RATES};
+    let meta = &hf::DAMPER_META;
+    let lib = common::load(meta);
+    let vr = |n: &str| meta.vr(n).unwrap();
+    // Stiff fixings and beta held constant: the bench must then see beta*V^2 and the
+    // cycle energy (8/3)*beta*a^3*w^2 of the quadratic law.
+    let dut = Dut {
+        lib,
+        guid: meta.guid(),
+        reals: vec![(vr("k_k"), 1e9), (vr("beta_c"), 1.2e5), (vr("beta_e"), 0.8e5)],
+        ints: vec![(vr("beta_follows_T"), 0)],
+        t_oil: Some(vr("T_oil")),
+    };
+    let bench = Bench { bleed: 2.0, ..Bench::default() };
+    let s_bench: Vec<_> = CONTROL_RATES.iter().map(|&v| bench.run_rate(&dut, v).unwrap()).collect();
+    for r in &s_bench {
+        let (pe, pc) = (0.8e5 * r.rate * r.rate, -1.2e5 * r.rate * r.rate);
+        let w = r.rate / bench.amplitude;
+        let area = 4.0 / 3.0 * (0.8e5 + 1.2e5) * bench.amplitude.powi(3) * w * w;
+        eprintln!("V {}: P {:.1} / {:.1} N (beta V^2: {pe:.1} / {pc:.1}), area {:.2} J ({area:.2})", r.rate, r.p_extension, r.p_compression, r.area);
+        assert!((r.p_extension - pe).abs() < 0.01 * pe && (r.p_compression - pc).abs() < 0.01 * pc.abs());
+        assert!((r.area - area).abs() < 0.01 * area);
+        // First method: the mean force rises with the rate in both strokes.
+        assert!(r.pv.windows(2).all(|w| w[1].1 > w[0].1 && w[1].2 < w[0].2));
+    }
+}

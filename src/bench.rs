@@ -1,0 +1,169 @@
+//! Hydraulic damper bench test (monograph 10.1.1), run on any packaged damper FMU with
+//! the coupling interface, through its C ABI like an external bench host.
+//!
+//! The fixing heads move harmonically, q = a·sin(ω t), with the velocity amplitude at
+//! each control rate V (ω = V/a). After the 30 s bleed, one cycle is recorded:
+//! * the working diagram P(S): force against the damper's extension, and its area (the
+//!   energy of one cycle);
+//! * the power characteristic P(V) by the first method: force against the current rate
+//!   in both strokes, the arithmetic mean of the acceleration and deceleration zones at
+//!   each rate; and by the second method, one point per control rate (the force at the
+//!   greatest rate of each stroke).
+//!
+//! Forces follow the monograph's sign: P > 0 resists extension, P < 0 compression.
+
+use std::fmt::Write as _;
+use std::sync::Arc;
+
+use crate::coupling::{Q, S, V};
+use crate::fmi::log::Status;
+use crate::host::{Library, Slave};
+
+/// The control rates of Table 10.1 [m/s].
+pub const CONTROL_RATES: [f64; 4] = [0.075, 0.15, 0.3, 0.6];
+
+/// Bench settings.
+#[derive(Clone, Debug)]
+pub struct Bench {
+    /// Drive amplitude a [m] (25 mm by default).
+    pub amplitude: f64,
+    /// Bleeding before recording [s].
+    pub bleed: f64,
+    /// Communication step [s].
+    pub step: f64,
+    /// Velocity bins of the continuous P(V) per control rate.
+    pub bins: usize,
+}
+
+impl Default for Bench {
+    fn default() -> Self {
+        Bench { amplitude: 0.025, bleed: 30.0, step: 1e-3, bins: 10 }
+    }
+}
+
+/// The damper under test: its binary, GUID, parameter settings and the value reference
+/// of its oil temperature, if it has one.
+pub struct Dut {
+    pub lib: Arc<Library>,
+    pub guid: String,
+    pub reals: Vec<(u32, f64)>,
+    pub ints: Vec<(u32, i32)>,
+    pub t_oil: Option<u32>,
+}
+
+/// The recorded cycle at one control rate.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RateResult {
+    pub rate: f64,
+    /// Samples of the recorded cycle: (t, extension S, rate v, force P).
+    pub cycle: Vec<(f64, f64, f64, f64)>,
+    /// Second method: force at the greatest rate in extension and in compression [N].
+    pub p_extension: f64,
+    pub p_compression: f64,
+    /// Area of the working diagram P(S) [J].
+    pub area: f64,
+    /// First method: (|v|, mean force in extension, mean force in compression) per bin.
+    pub pv: Vec<(f64, f64, f64)>,
+    /// Oil temperature at the end [K], where the FMU has `T_oil`.
+    pub t_oil: Option<f64>,
+}
+
+fn ok(st: Status, s: &Slave, what: &str) -> Result<(), String> {
+    if st <= Status::Warning {
+        Ok(())
+    } else {
+        Err(format!("{what}: {st:?}: {}", s.messages().join(" | ")))
+    }
+}
+
+impl Bench {
+    /// Runs one control rate on a fresh instance with the given parameters.
+    pub fn run_rate(&self, dut: &Dut, rate: f64) -> Result<RateResult, String> {
+        let mut s = Slave::ready(&dut.lib, &format!("bench-{rate}"), &dut.guid, &dut.reals, &dut.ints)?;
+        let (a, h) = (self.amplitude, self.step);
+        let w = rate / a;
+        let period = 2.0 * std::f64::consts::PI / w;
+        // Bleed for whole cycles, then record one.
+        let n_bleed = ((self.bleed / period).ceil() * period / h).round() as usize;
+        let n_cycle = (period / h).round() as usize;
+        let mut cycle = Vec::with_capacity(n_cycle);
+        let mut t = 0.0;
+        for k in 0..n_bleed + n_cycle {
+            let (q, v) = (a * (w * t).sin(), a * w * (w * t).cos());
+            ok(s.set_real(&[Q as u32, V as u32], &[q, v])?, &s, "fmi2SetReal")?;
+            ok(s.do_step(t, h)?, &s, "fmi2DoStep")?;
+            t += h;
+            if k >= n_bleed {
+                let (st, out) = s.get_real(&[S as u32])?;
+                ok(st, &s, "fmi2GetReal")?;
+                cycle.push((t, a * (w * t).sin(), a * w * (w * t).cos(), out[0]));
+            }
+        }
+        let t_oil = match dut.t_oil {
+            Some(vr) => Some(s.get_real(&[vr])?.1[0]),
+            None => None,
+        };
+        let p_extension = cycle.iter().filter(|c| c.2 > 0.0).max_by(|x, y| x.2.total_cmp(&y.2)).map_or(0.0, |c| c.3);
+        let p_compression = cycle.iter().filter(|c| c.2 < 0.0).min_by(|x, y| x.2.total_cmp(&y.2)).map_or(0.0, |c| c.3);
+        // Area of the closed loop P(S) over the recorded cycle.
+        let mut area = 0.0;
+        for w2 in cycle.windows(2) {
+            area += 0.5 * (w2[0].3 + w2[1].3) * (w2[1].1 - w2[0].1);
+        }
+        // First method: bins of |v| in each stroke, accelerating and decelerating zones
+        // averaged (both fall into the same bin).
+        let mut sums = vec![(0.0, 0usize, 0.0, 0usize); self.bins];
+        for c in &cycle {
+            let i = ((c.2.abs() / rate) * self.bins as f64).floor().min(self.bins as f64 - 1.0) as usize;
+            if c.2 >= 0.0 {
+                sums[i].0 += c.3;
+                sums[i].1 += 1;
+            } else {
+                sums[i].2 += c.3;
+                sums[i].3 += 1;
+            }
+        }
+        let pv = sums
+            .iter()
+            .enumerate()
+            .map(|(i, s)| ((i as f64 + 0.5) / self.bins as f64 * rate, s.0 / s.1.max(1) as f64, s.2 / s.3.max(1) as f64))
+            .collect();
+        Ok(RateResult { rate, cycle, p_extension, p_compression, area, pv, t_oil })
+    }
+
+    /// Runs every control rate.
+    pub fn run(&self, dut: &Dut) -> Result<Vec<RateResult>, String> {
+        CONTROL_RATES.iter().map(|&v| self.run_rate(dut, v)).collect()
+    }
+}
+
+/// CSV of the second-method power characteristic and the diagram areas.
+pub fn summary_csv(results: &[RateResult]) -> String {
+    let mut s = String::from("\"rate [m/s]\",\"P extension [N]\",\"P compression [N]\",\"P(S) area [J]\",\"T_oil [K]\"\n");
+    for r in results {
+        let _ = writeln!(s, "{},{},{},{},{}", r.rate, r.p_extension, r.p_compression, r.area, r.t_oil.map_or(String::new(), |t| t.to_string()));
+    }
+    s
+}
+
+/// CSV of the first-method power characteristic P(V), all rates.
+pub fn pv_csv(results: &[RateResult]) -> String {
+    let mut s = String::from("\"control rate [m/s]\",\"|v| [m/s]\",\"P extension [N]\",\"P compression [N]\"\n");
+    for r in results {
+        for (v, pe, pc) in &r.pv {
+            let _ = writeln!(s, "{},{},{},{}", r.rate, v, pe, pc);
+        }
+    }
+    s
+}
+
+/// CSV of the working diagrams P(S), all rates.
+pub fn ps_csv(results: &[RateResult]) -> String {
+    let mut s = String::from("\"control rate [m/s]\",\"t [s]\",\"S [m]\",\"v [m/s]\",\"P [N]\"\n");
+    for r in results {
+        for (t, x, v, p) in &r.cycle {
+            let _ = writeln!(s, "{},{},{},{},{}", r.rate, t, x, v, p);
+        }
+    }
+    s
+}

@@ -1,0 +1,67 @@
+//! The hydraulic damper bench test (10.1.1) on a packaged FMU:
+//! `cargo run --release --bin damper_bench -- [FMU] [OUT_DIR]`
+//! (defaults: target/fmu/HydraulicDamper.fmu, target/bench/HydraulicDamper). Writes
+//! summary.csv (second method and P(S) areas), pv.csv (first method) and ps.csv
+//! (working diagrams); prints the summary.
+
+use std::io::Read;
+use std::path::PathBuf;
+
+use railfmu::bench::{pv_csv, ps_csv, summary_csv, Bench, Dut};
+use railfmu::host::Library;
+
+fn main() {
+    if let Err(e) = run() {
+        eprintln!("damper_bench: {e}");
+        std::process::exit(1);
+    }
+}
+
+/// The GUID of a packaged FMU, read from its modelDescription.xml.
+fn guid_and_binary(fmu: &PathBuf, dir: &std::path::Path) -> Result<(String, PathBuf, Option<u32>), String> {
+    let f = std::fs::File::open(fmu).map_err(|e| format!("{}: {e}", fmu.display()))?;
+    let mut z = zip::ZipArchive::new(f).map_err(|e| e.to_string())?;
+    let mut xml = String::new();
+    z.by_name("modelDescription.xml").map_err(|e| e.to_string())?.read_to_string(&mut xml).map_err(|e| e.to_string())?;
+    let attr = |tag: &str, key: &str| -> Option<String> {
+        let start = xml.find(tag)?;
+        let rest = &xml[start..];
+        let k = rest.find(&format!("{key}=\""))? + key.len() + 2;
+        Some(rest[k..k + rest[k..].find('"')?].to_string())
+    };
+    let guid = attr("<fmiModelDescription", "guid").ok_or("no guid")?;
+    let id = attr("<CoSimulation", "modelIdentifier").ok_or("no modelIdentifier")?;
+    // The value reference of T_oil, if the FMU has one.
+    let t_oil = xml.find("name=\"T_oil\"").and_then(|i| {
+        let rest = &xml[i..];
+        let k = rest.find("valueReference=\"")? + 16;
+        rest[k..k + rest[k..].find('"')?].parse().ok()
+    });
+    let mut bytes = Vec::new();
+    z.by_name(&format!("binaries/linux64/{id}.so")).map_err(|e| e.to_string())?.read_to_end(&mut bytes).map_err(|e| e.to_string())?;
+    std::fs::create_dir_all(dir).map_err(|e| e.to_string())?;
+    let so = dir.join(format!("{id}.so"));
+    std::fs::write(&so, bytes).map_err(|e| e.to_string())?;
+    Ok((guid, so, t_oil))
+}
+
+fn run() -> Result<(), String> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let fmu = args.first().map(PathBuf::from).unwrap_or_else(|| root.join("target/fmu/HydraulicDamper.fmu"));
+    let stem = fmu.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    let out = args.get(1).map(PathBuf::from).unwrap_or_else(|| root.join("target/bench").join(&stem));
+    let (guid, so, t_oil) = guid_and_binary(&fmu, &out)?;
+    let lib = Library::load(&so)?;
+    let dut = Dut { lib, guid, reals: vec![], ints: vec![], t_oil };
+    let results = Bench::default().run(&dut)?;
+    for (name, text) in [("summary.csv", summary_csv(&results)), ("pv.csv", pv_csv(&results)), ("ps.csv", ps_csv(&results))] {
+        std::fs::write(out.join(name), text).map_err(|e| e.to_string())?;
+    }
+    println!("{:>10} {:>14} {:>14} {:>12}", "V m/s", "P ext kN", "P comp kN", "area J");
+    for r in &results {
+        println!("{:>10} {:>14.3} {:>14.3} {:>12.2}", r.rate, r.p_extension * 1e-3, r.p_compression * 1e-3, r.area);
+    }
+    println!("written to {}", out.display());
+    Ok(())
+}

@@ -137,6 +137,17 @@ impl Bench {
     }
 }
 
+/// The control forces at V2 = 0.15 m/s with the oil at a given temperature, relative to
+/// those at the reference run (10.1.1: heated to 80 °C; cooled to the minimum climatic
+/// temperature). The FMU must have `T_start` (value reference `t_start`).
+pub fn at_temperature(bench: &Bench, dut: &Dut, t_start: u32, temperature: f64) -> Result<RateResult, String> {
+    let mut hot = Dut { lib: dut.lib.clone(), guid: dut.guid.clone(), reals: dut.reals.clone(), ints: dut.ints.clone(), t_oil: dut.t_oil };
+    hot.reals.retain(|(vr, _)| *vr != t_start);
+    hot.reals.push((t_start, temperature));
+    // No bleed: the damper is tested as it comes out of the oven or the climatic chamber.
+    Bench { bleed: 0.0, ..bench.clone() }.run_rate(&hot, CONTROL_RATES[1])
+}
+
 /// CSV of the second-method power characteristic and the diagram areas.
 pub fn summary_csv(results: &[RateResult]) -> String {
     let mut s = String::from("\"rate [m/s]\",\"P extension [N]\",\"P compression [N]\",\"P(S) area [J]\",\"T_oil [K]\"\n");

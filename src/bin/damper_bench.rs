@@ -2,12 +2,13 @@
 //! `cargo run --release --bin damper_bench -- [FMU] [OUT_DIR]`
 //! (defaults: target/fmu/HydraulicDamper.fmu, target/bench/HydraulicDamper). Writes
 //! summary.csv (second method and P(S) areas), pv.csv (first method) and ps.csv
-//! (working diagrams); prints the summary.
+//! (working diagrams), with the hot (80 °C) and cold (−60 °C) runs at V2 appended;
+//! prints the summary.
 
 use std::io::Read;
 use std::path::PathBuf;
 
-use railfmu::bench::{pv_csv, ps_csv, summary_csv, Bench, Dut};
+use railfmu::bench::{at_temperature, pv_csv, ps_csv, summary_csv, Bench, Dut};
 use railfmu::host::Library;
 
 fn main() {
@@ -45,6 +46,19 @@ fn guid_and_binary(fmu: &PathBuf, dir: &std::path::Path) -> Result<(String, Path
     Ok((guid, so, t_oil))
 }
 
+/// The value reference of a variable in a packaged FMU's description.
+fn vr_of(fmu: &PathBuf, name: &str) -> Result<Option<u32>, String> {
+    let f = std::fs::File::open(fmu).map_err(|e| e.to_string())?;
+    let mut z = zip::ZipArchive::new(f).map_err(|e| e.to_string())?;
+    let mut xml = String::new();
+    z.by_name("modelDescription.xml").map_err(|e| e.to_string())?.read_to_string(&mut xml).map_err(|e| e.to_string())?;
+    Ok(xml.find(&format!("name=\"{name}\"")).and_then(|i| {
+        let rest = &xml[i..];
+        let k = rest.find("valueReference=\"")? + 16;
+        rest[k..k + rest[k..].find('"')?].parse().ok()
+    }))
+}
+
 fn run() -> Result<(), String> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
@@ -54,13 +68,30 @@ fn run() -> Result<(), String> {
     let (guid, so, t_oil) = guid_and_binary(&fmu, &out)?;
     let lib = Library::load(&so)?;
     let dut = Dut { lib, guid, reals: vec![], ints: vec![], t_oil };
-    let results = Bench::default().run(&dut)?;
+    let bench = Bench::default();
+    let mut results = bench.run(&dut)?;
+    // Hot (80 degC) and cold (the minimum climatic temperature, -60 degC for cold
+    // climates) runs at V2, where the FMU has T_start.
+    if let Some(t_start) = vr_of(&fmu, "T_start")? {
+        for t in [353.15, 213.15] {
+            results.push(at_temperature(&bench, &dut, t_start, t)?);
+        }
+    }
     for (name, text) in [("summary.csv", summary_csv(&results)), ("pv.csv", pv_csv(&results)), ("ps.csv", ps_csv(&results))] {
         std::fs::write(out.join(name), text).map_err(|e| e.to_string())?;
     }
-    println!("{:>10} {:>14} {:>14} {:>12}", "V m/s", "P ext kN", "P comp kN", "area J");
+    println!("{:>10} {:>14} {:>14} {:>12} {:>10}", "V m/s", "P ext kN", "P comp kN", "area J", "T_oil degC");
     for r in &results {
-        println!("{:>10} {:>14.3} {:>14.3} {:>12.2}", r.rate, r.p_extension * 1e-3, r.p_compression * 1e-3, r.area);
+        let t = r.t_oil.map_or(String::new(), |t| format!("{:.1}", t - 273.15));
+        println!("{:>10} {:>14.3} {:>14.3} {:>12.2} {:>10}", r.rate, r.p_extension * 1e-3, r.p_compression * 1e-3, r.area, t);
+    }
+    if results.len() == 6 {
+        let (base, hot, cold) = (&results[1], &results[4], &results[5]);
+        println!(
+            "V2 = 0.15 m/s: extension force {:+.1} % at 80 degC, {:+.1} % at -60 degC against the run at 20 degC",
+            100.0 * (hot.p_extension / base.p_extension - 1.0),
+            100.0 * (cold.p_extension / base.p_extension - 1.0)
+        );
     }
     println!("written to {}", out.display());
     Ok(())

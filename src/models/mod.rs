@@ -22,6 +22,7 @@ pub fn catalogue() -> Vec<FmuEntry> {
         FmuEntry { meta: &spring_damper::META, package: "fmu-spring-damper", binary: "SpringDamper" },
         FmuEntry { meta: &hydraulic::fmu::DAMPER_META, package: "fmu-hydraulic-damper", binary: "HydraulicDamper" },
         FmuEntry { meta: &hydraulic::fmu::inclined::META, package: "fmu-inclined-damper", binary: "InclinedDamper" },
+        FmuEntry { meta: &hydraulic::fmu::member::META, package: "fmu-hydraulic-member", binary: "HydraulicMember" },
     ];
     // One binary, one FMU per catalogue preset.
     for &meta in friction_gear::catalogue::VARIANTS.iter() {

@@ -50,3 +50,17 @@ def test_bad_parameters_are_named(name, value, culprit):
         s.exitInitializationMode()
     assert culprit in s.messages[-1][2], s.messages
     f.cleanup()
+
+
+def test_hydraulic_member_absorbs_a_collision_within_its_strokes():
+    from conftest import collision
+
+    f = Fmu("HydraulicMember")
+    s = f.slave()
+    r = collision(f, s, 20e3, 20e3, 1.0, 1e-3, t_max=2.0)
+    q1, W, E, Es = s.getReal([f.vr["q_1"], f.vr["W"], f.vr["E_abs"], f.vr["E_stored"]])
+    print(f"peak {r['peak'] / 1e3:.1f} kN, absorbed {E:.1f} J of W {W:.1f} J, q_1 {q1 * 1e3:.2f} mm")
+    assert 0.0 <= q1 <= f.start("stroke_1")
+    assert E > 0 and abs(W - E - Es) < 1e-6 * abs(W)
+    assert abs(r["ke0"] - r["ke1"] - E - Es) < 0.01 * r["ke0"]
+    f.cleanup()

@@ -207,4 +207,28 @@ impl Member {
         }
         self.oil.step(&self.p.thermal, heat, dt);
     }
+
+    pub fn save(&self) -> Vec<f64> {
+        let mut v = vec![self.s, self.u, self.work, self.dissipated, self.power, self.oil.temperature, self.oil.heat_lost];
+        v.extend(&self.q);
+        v
+    }
+
+    pub fn load(&mut self, s: &[f64]) -> Result<(), String> {
+        if s.len() != 7 + self.q.len() {
+            return Err(format!("expected {} state values, got {}", 7 + self.q.len(), s.len()));
+        }
+        if s.iter().any(|x| !x.is_finite()) || s[0] < 0.0 || s[5] <= 0.0 {
+            return Err("state outside the model's domain".into());
+        }
+        for ((q, &x), c) in self.q.iter_mut().zip(&s[7..]).zip(&self.p.chambers) {
+            if !(0.0..=c.stroke).contains(&x) {
+                return Err("state outside the model's domain (piston beyond its stops)".into());
+            }
+            *q = x;
+        }
+        (self.s, self.u, self.work, self.dissipated, self.power) = (s[0], s[1], s[2], s[3], s[4]);
+        self.oil = ThermalNode::restored(s[5], s[6]);
+        Ok(())
+    }
 }

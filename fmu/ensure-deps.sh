@@ -14,4 +14,9 @@ if ! have_libclang; then
         exit 1
     fi
 fi
+# The bench's PNG plots label their axes with DejaVu Sans (optional: no plots without it).
+if [ ! -f /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf ] && [ -z "${RAILFMU_FONT:-}" ] \
+    && command -v apt-get >/dev/null 2>&1 && [ "$(id -u)" = 0 ]; then
+    apt-get install -y -qq fonts-dejavu-core >/dev/null 2>&1 || true
+fi
 command -v cargo >/dev/null 2>&1 || { echo "cargo is missing: install Rust (https://rustup.rs)" >&2; exit 1; }

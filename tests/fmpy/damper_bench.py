@@ -1,5 +1,5 @@
 """The hydraulic damper bench test (monograph 10.1.1) as an fmpy script, the same
-scenario as `cargo run --release --bin damper_bench`:
+scenario as `cargo run --release -p railfmu-bench`:
 
     .venv/bin/python tests/fmpy/damper_bench.py [FMU] [OUT_DIR]
 

@@ -1,12 +1,15 @@
 //! The hydraulic damper bench test (10.1.1) on a packaged FMU:
-//! `cargo run --release --bin damper_bench -- [FMU] [OUT_DIR]`
+//! `cargo run --release -p railfmu-bench -- [FMU] [OUT_DIR]`
 //! (defaults: target/fmu/HydraulicDamper.fmu, target/bench/HydraulicDamper). Writes
 //! summary.csv (second method and P(S) areas), pv.csv (first method) and ps.csv
-//! (working diagrams), with the hot (80 °C) and cold (−60 °C) runs at V2 appended;
-//! prints the summary.
+//! (working diagrams), with the hot (80 °C) and cold (−60 °C) runs at V2 appended, and
+//! the plots pv.png (power characteristic) and ps.png (working diagrams); prints the
+//! summary.
 
 use std::io::Read;
 use std::path::PathBuf;
+
+mod plot;
 
 use railfmu::bench::{at_temperature, pv_csv, ps_csv, summary_csv, Bench, Dut};
 use railfmu::host::Library;
@@ -61,7 +64,7 @@ fn vr_of(fmu: &PathBuf, name: &str) -> Result<Option<u32>, String> {
 
 fn run() -> Result<(), String> {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
     let fmu = args.first().map(PathBuf::from).unwrap_or_else(|| root.join("target/fmu/HydraulicDamper.fmu"));
     let stem = fmu.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
     let out = args.get(1).map(PathBuf::from).unwrap_or_else(|| root.join("target/bench").join(&stem));
@@ -79,6 +82,12 @@ fn run() -> Result<(), String> {
     }
     for (name, text) in [("summary.csv", summary_csv(&results)), ("pv.csv", pv_csv(&results)), ("ps.csv", ps_csv(&results))] {
         std::fs::write(out.join(name), text).map_err(|e| e.to_string())?;
+    }
+    if plot::register_font() {
+        plot::power_characteristic(&results, &out.join("pv.png"))?;
+        plot::working_diagrams(&results, &out.join("ps.png"))?;
+    } else {
+        eprintln!("damper_bench: no TrueType font (install fonts-dejavu-core or set RAILFMU_FONT): no plots");
     }
     println!("{:>10} {:>14} {:>14} {:>12} {:>10}", "V m/s", "P ext kN", "P comp kN", "area J", "T_oil degC");
     for r in &results {

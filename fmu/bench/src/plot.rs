@@ -109,7 +109,7 @@ mod tests {
         working_diagrams(&results, &dir.join("ps.png")).unwrap();
         for f in ["pv.png", "ps.png"] {
             let bytes = std::fs::read(dir.join(f)).unwrap();
-            assert_eq!(&bytes[..8], b"\\x89PNG\\r\\n\\x1a\\n", "{f} is a PNG");
+            assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "{f} is a PNG");
             assert!(bytes.len() > 10_000, "{f} has content");
         }
         let _ = std::fs::remove_dir_all(&dir);

@@ -33,11 +33,14 @@ pub struct Bench {
     pub step: f64,
     /// Velocity bins of the continuous P(V) per control rate.
     pub bins: usize,
+    /// Keep bleeding (whole cycles, up to two hours) until the oil reaches this
+    /// temperature [K]: the hot test of 10.1.1 (80 °C at V2).
+    pub heat_to: Option<f64>,
 }
 
 impl Default for Bench {
     fn default() -> Self {
-        Bench { amplitude: 0.025, bleed: 30.0, step: 1e-3, bins: 10 }
+        Bench { amplitude: 0.025, bleed: 30.0, step: 1e-3, bins: 10, heat_to: None }
     }
 }
 
@@ -83,12 +86,14 @@ impl Bench {
         let (a, h) = (self.amplitude, self.step);
         let w = rate / a;
         let period = 2.0 * std::f64::consts::PI / w;
-        // Bleed for whole cycles, then record one.
-        let n_bleed = ((self.bleed / period).ceil() * period / h).round() as usize;
+        // Bleed for whole cycles (until the oil is hot enough, for the hot test), then
+        // record one.
         let n_cycle = (period / h).round() as usize;
+        let mut n_bleed = ((self.bleed / period).ceil() * period / h).round() as usize;
         let mut cycle = Vec::with_capacity(n_cycle);
         let mut t = 0.0;
-        for k in 0..n_bleed + n_cycle {
+        let mut k = 0;
+        while k < n_bleed + n_cycle {
             let (q, v) = (a * (w * t).sin(), a * w * (w * t).cos());
             ok(s.set_real(&[Q as u32, V as u32], &[q, v])?, &s, "fmi2SetReal")?;
             ok(s.do_step(t, h)?, &s, "fmi2DoStep")?;
@@ -97,6 +102,14 @@ impl Bench {
                 let (st, out) = s.get_real(&[S as u32])?;
                 ok(st, &s, "fmi2GetReal")?;
                 cycle.push((t, a * (w * t).sin(), a * w * (w * t).cos(), out[0]));
+            }
+            k += 1;
+            if k == n_bleed {
+                if let (Some(target), Some(vr)) = (self.heat_to, dut.t_oil) {
+                    if s.get_real(&[vr])?.1[0] < target && t < 7200.0 {
+                        n_bleed += n_cycle;
+                    }
+                }
             }
         }
         let t_oil = match dut.t_oil {
@@ -137,9 +150,15 @@ impl Bench {
     }
 }
 
-/// The control forces at V2 = 0.15 m/s with the oil at a given temperature, relative to
-/// those at the reference run (10.1.1: heated to 80 °C; cooled to the minimum climatic
-/// temperature). The FMU must have `T_start` (value reference `t_start`).
+/// The hot test of 10.1.1: bleeding at V2 = 0.15 m/s until the oil has reached
+/// `temperature`, then one recorded cycle.
+pub fn heated(bench: &Bench, dut: &Dut, temperature: f64) -> Result<RateResult, String> {
+    Bench { heat_to: Some(temperature), ..bench.clone() }.run_rate(dut, CONTROL_RATES[1])
+}
+
+/// The cold test of 10.1.1 (and any other start temperature): the damper comes out of
+/// the climatic chamber at `temperature` and is tested at V2 without bleeding. The FMU
+/// must have `T_start` (value reference `t_start`).
 pub fn at_temperature(bench: &Bench, dut: &Dut, t_start: u32, temperature: f64) -> Result<RateResult, String> {
     let mut hot = Dut { lib: dut.lib.clone(), guid: dut.guid.clone(), reals: dut.reals.clone(), ints: dut.ints.clone(), t_oil: dut.t_oil };
     hot.reals.retain(|(vr, _)| *vr != t_start);

@@ -11,7 +11,7 @@ use std::path::PathBuf;
 
 mod plot;
 
-use railfmu::bench::{at_temperature, pv_csv, ps_csv, summary_csv, Bench, Dut};
+use railfmu::bench::{at_temperature, heated, pv_csv, ps_csv, summary_csv, Bench, Dut};
 use railfmu::host::Library;
 
 fn main() {
@@ -73,12 +73,11 @@ fn run() -> Result<(), String> {
     let dut = Dut { lib, guid, reals: vec![], ints: vec![], t_oil };
     let bench = Bench::default();
     let mut results = bench.run(&dut)?;
-    // Hot (80 degC) and cold (the minimum climatic temperature, -60 degC for cold
-    // climates) runs at V2, where the FMU has T_start.
-    if let Some(t_start) = vr_of(&fmu, "T_start")? {
-        for t in [353.15, 213.15] {
-            results.push(at_temperature(&bench, &dut, t_start, t)?);
-        }
+    // Hot (bled at V2 until the oil reaches 80 degC) and cold (out of the climatic
+    // chamber at -60 degC, the minimum for cold climates) runs at V2.
+    if let (Some(t_start), Some(_)) = (vr_of(&fmu, "T_start")?, t_oil) {
+        results.push(heated(&bench, &dut, 353.15)?);
+        results.push(at_temperature(&bench, &dut, t_start, 213.15)?);
     }
     for (name, text) in [("summary.csv", summary_csv(&results)), ("pv.csv", pv_csv(&results)), ("ps.csv", ps_csv(&results))] {
         std::fs::write(out.join(name), text).map_err(|e| e.to_string())?;

@@ -21,45 +21,41 @@ fn main() {
     }
 }
 
-/// The GUID of a packaged FMU, read from its modelDescription.xml.
-fn guid_and_binary(fmu: &PathBuf, dir: &std::path::Path) -> Result<(String, PathBuf, Option<u32>), String> {
-    let f = std::fs::File::open(fmu).map_err(|e| format!("{}: {e}", fmu.display()))?;
-    let mut z = zip::ZipArchive::new(f).map_err(|e| e.to_string())?;
-    let mut xml = String::new();
-    z.by_name("modelDescription.xml").map_err(|e| e.to_string())?.read_to_string(&mut xml).map_err(|e| e.to_string())?;
-    let attr = |tag: &str, key: &str| -> Option<String> {
-        let start = xml.find(tag)?;
-        let rest = &xml[start..];
-        let k = rest.find(&format!("{key}=\""))? + key.len() + 2;
-        Some(rest[k..k + rest[k..].find('"')?].to_string())
-    };
-    let guid = attr("<fmiModelDescription", "guid").ok_or("no guid")?;
-    let id = attr("<CoSimulation", "modelIdentifier").ok_or("no modelIdentifier")?;
-    // The value reference of T_oil, if the FMU has one.
-    let t_oil = xml.find("name=\"T_oil\"").and_then(|i| {
-        let rest = &xml[i..];
-        let k = rest.find("valueReference=\"")? + 16;
-        rest[k..k + rest[k..].find('"')?].parse().ok()
-    });
-    let mut bytes = Vec::new();
-    z.by_name(&format!("binaries/linux64/{id}.so")).map_err(|e| e.to_string())?.read_to_end(&mut bytes).map_err(|e| e.to_string())?;
-    std::fs::create_dir_all(dir).map_err(|e| e.to_string())?;
-    let so = dir.join(format!("{id}.so"));
-    std::fs::write(&so, bytes).map_err(|e| e.to_string())?;
-    Ok((guid, so, t_oil))
+/// What the bench needs of a packaged FMU: its GUID, its binary (extracted into `dir`)
+/// and its modelDescription.xml, from one read of the archive.
+struct Packaged {
+    guid: String,
+    so: PathBuf,
+    xml: String,
 }
 
-/// The value reference of a variable in a packaged FMU's description.
-fn vr_of(fmu: &PathBuf, name: &str) -> Result<Option<u32>, String> {
-    let f = std::fs::File::open(fmu).map_err(|e| e.to_string())?;
-    let mut z = zip::ZipArchive::new(f).map_err(|e| e.to_string())?;
-    let mut xml = String::new();
-    z.by_name("modelDescription.xml").map_err(|e| e.to_string())?.read_to_string(&mut xml).map_err(|e| e.to_string())?;
-    Ok(xml.find(&format!("name=\"{name}\"")).and_then(|i| {
-        let rest = &xml[i..];
-        let k = rest.find("valueReference=\"")? + 16;
-        rest[k..k + rest[k..].find('"')?].parse().ok()
-    }))
+impl Packaged {
+    fn open(fmu: &PathBuf, dir: &std::path::Path) -> Result<Packaged, String> {
+        let f = std::fs::File::open(fmu).map_err(|e| format!("{}: {e}", fmu.display()))?;
+        let mut z = zip::ZipArchive::new(f).map_err(|e| e.to_string())?;
+        let mut xml = String::new();
+        z.by_name("modelDescription.xml").map_err(|e| e.to_string())?.read_to_string(&mut xml).map_err(|e| e.to_string())?;
+        let guid = attr(&xml, "<fmiModelDescription", "guid").ok_or("no guid")?;
+        let id = attr(&xml, "<CoSimulation", "modelIdentifier").ok_or("no modelIdentifier")?;
+        let mut bytes = Vec::new();
+        z.by_name(&format!("binaries/linux64/{id}.so")).map_err(|e| e.to_string())?.read_to_end(&mut bytes).map_err(|e| e.to_string())?;
+        std::fs::create_dir_all(dir).map_err(|e| e.to_string())?;
+        let so = dir.join(format!("{id}.so"));
+        std::fs::write(&so, bytes).map_err(|e| e.to_string())?;
+        Ok(Packaged { guid, so, xml })
+    }
+
+    /// The value reference of a variable, if the FMU has it.
+    fn vr(&self, name: &str) -> Option<u32> {
+        attr(&self.xml, &format!("name=\"{name}\""), "valueReference")?.parse().ok()
+    }
+}
+
+/// The value of attribute `key` of the first element at or after `anchor`.
+fn attr(xml: &str, anchor: &str, key: &str) -> Option<String> {
+    let rest = &xml[xml.find(anchor)?..];
+    let k = rest.find(&format!("{key}=\""))? + key.len() + 2;
+    Some(rest[k..k + rest[k..].find('"')?].to_string())
 }
 
 fn run() -> Result<(), String> {
@@ -68,14 +64,15 @@ fn run() -> Result<(), String> {
     let fmu = args.first().map(PathBuf::from).unwrap_or_else(|| root.join("target/fmu/HydraulicDamper.fmu"));
     let stem = fmu.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
     let out = args.get(1).map(PathBuf::from).unwrap_or_else(|| root.join("target/bench").join(&stem));
-    let (guid, so, t_oil) = guid_and_binary(&fmu, &out)?;
-    let lib = Library::load(&so)?;
-    let dut = Dut { lib, guid, reals: vec![], ints: vec![], t_oil };
+    let packaged = Packaged::open(&fmu, &out)?;
+    let t_oil = packaged.vr("T_oil");
+    let lib = Library::load(&packaged.so)?;
+    let dut = Dut { lib, guid: packaged.guid.clone(), reals: vec![], ints: vec![], t_oil };
     let bench = Bench::default();
     let mut results = bench.run(&dut)?;
     // Hot (bled at V2 until the oil reaches 80 degC) and cold (out of the climatic
     // chamber at -60 degC, the minimum for cold climates) runs at V2.
-    if let (Some(t_start), Some(_)) = (vr_of(&fmu, "T_start")?, t_oil) {
+    if let (Some(t_start), Some(_)) = (packaged.vr("T_start"), t_oil) {
         results.push(heated(&bench, &dut, 353.15)?);
         results.push(at_temperature(&bench, &dut, t_start, 213.15)?);
     }

@@ -69,9 +69,7 @@ pub struct Damper {
 
 impl Damper {
     pub fn new(p: DamperParams, q0: f64, t_start: f64) -> Damper {
-        let mut d = Damper { p, q_d: q0, v_d: 0.0, q: q0, s: 0.0, work: 0.0, dissipated: 0.0, power: 0.0, oil: ThermalNode::new(t_start) };
-        d.s = 0.0;
-        d
+        Damper { p, q_d: q0, v_d: 0.0, q: q0, s: 0.0, work: 0.0, dissipated: 0.0, power: 0.0, oil: ThermalNode::new(t_start) }
     }
 
     pub fn force(&self) -> f64 {

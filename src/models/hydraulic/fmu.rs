@@ -11,7 +11,6 @@ use crate::thermal::ThermalParams;
 
 /// Parameters every hydraulic damper FMU shares, from value reference `at`: β, the
 /// oil and its node, the run.
-const OIL_BLOCK: usize = 18;
 const fn oil_block<const N: usize>(v: &mut [Variable; N], at: usize) {
     v[at] = Variable::parameter("beta_c", 1.0e5, 0.0, 1e10, "N.s2/m2", "kN.s2/m2", "Resistance coefficient beta in compression at T_ref: S = beta*v*|v| (4.35)");
     v[at + 1] = Variable::parameter("beta_e", 1.0e5, 0.0, 1e10, "N.s2/m2", "kN.s2/m2", "Resistance coefficient beta in extension at T_ref (4.35)");
@@ -30,7 +29,6 @@ const fn oil_block<const N: usize>(v: &mut [Variable; N], at: usize) {
     v[at + 14] = Variable::parameter("T_ambient", 293.15, 150.0, 500.0, "K", "degC", "Ambient temperature t_ext (4.41)");
     v[at + 15] = Variable::parameter("T_start", 293.15, 150.0, 1000.0, "K", "degC", "Oil temperature at the start");
     v[at + 16] = Variable::parameter("h_max", 1e-4, 1e-7, 1e-2, "s", "ms", "Largest internal sub-step");
-    let _ = OIL_BLOCK;
 }
 const OIL_N: usize = 17;
 
@@ -76,7 +74,7 @@ pub const PORT_E: usize = 14;
 pub const PORT_KIND: usize = 15;
 pub const PORT_L_OVER_D: usize = 16;
 pub const PORT_D_H: usize = 17;
-pub const LAMBDA: usize = OIL_BLOCK;
+pub const LAMBDA: usize = 18;
 pub const OIL_AT: usize = LAMBDA + 1;
 pub const BETA_C: usize = OIL_AT;
 pub const BETA_E: usize = OIL_AT + 1;

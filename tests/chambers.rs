@@ -12,6 +12,7 @@ fn member(chambers: Vec<Chamber>, kappa_0: f64) -> Member {
         adiabatic: true,
         mean_pressure: 10e6,
         kappa_0,
+        rear_beta: None,
         thermal: ThermalParams { capacity: 1e4, conductance: 5.0, ambient: 293.15 },
     };
     Member::new(p, 293.15)
@@ -78,4 +79,79 @@ fn pistons_stay_between_their_stops_4_27() {
     assert!((m.work() - m.dissipated()).abs() < 1e-6 * m.work());
     let heat = m.p.thermal.capacity * (m.oil.temperature - 293.15) + m.oil.heat_lost;
     assert!((heat - m.dissipated()).abs() < 1e-6 * m.dissipated());
+}
+
+/// A member with one spring chamber and the after-plunger chamber (4.34). The return
+/// spring is weak, so that on the way back the chamber's piston (at most
+/// √(S_R/β) = 0.012 m/s) lags behind the plunger and chamber O stays unloaded.
+fn double_acting(rear_beta: f64) -> Member {
+    let ret = Return::Spring { s0: 10.0, k: 100.0 };
+    let mut m = member(vec![Chamber { count: 1.0, beta: 1e5, stroke: 1.0, kappa: 0.0, ret }], 0.0);
+    m.p.rear_beta = Some(rear_beta);
+    m
+}
+
+#[test]
+fn the_after_plunger_chamber_4_34_resists_extension_with_beta_v_squared() {
+    let beta_r = 4e5;
+    let dt = 1e-5;
+    for v in [0.075f64, 0.15, 0.3, 0.6] {
+        let mut m = double_acting(beta_r);
+        // Advance 50 mm: the chamber fills through its valve and adds no force.
+        let n = (0.05 / v / dt).round() as usize;
+        let mut u = 0.0;
+        for _ in 0..n {
+            u += v * dt;
+            m.move_to(-u, dt);
+            assert!(m.rear_force() < 1e-6, "no force while advancing: {}", m.rear_force());
+            assert!((m.rear - m.plunger()).abs() < 1e-12);
+        }
+        let damping = -m.force() - m.p.chambers[0].ret.force(m.q[0]);
+        assert!((damping / (1e5 * v * v) - 1.0).abs() < 5e-3, "compression at {v}: {damping}");
+        // Return at the same rate for 30 mm: the after-plunger liquid is compressed,
+        // and the member pulls with beta_rear*v^2 (the coupling force is positive).
+        let mut heat = m.dissipated();
+        for _ in 0..((0.03 / v / dt).round() as usize) {
+            u -= v * dt;
+            m.move_to(-u, dt);
+            // Heat only grows, up to the first-order error of the reversal sub-step
+            // (measured 2e-5 J of 112 J at 0.15 m/s).
+            assert!(m.dissipated() >= heat - 1e-6 * heat, "heat only grows: {} -> {} at u = {u}, S = {}, S_N+1 = {}", heat, m.dissipated(), m.force(), m.rear_force());
+            heat = m.dissipated();
+        }
+        // The compressed liquid (strain ε = S/(E·F0), 0.9 % at 0.6 m/s) leaves faster
+        // than the capacity shrinks: outflow v·(1 + ε) as x falls at constant strain.
+        let tension = m.force();
+        let strain = tension / (m.p.modulus(293.15) * m.p.plunger_area);
+        let expected = beta_r * (v * (1.0 + strain)).powi(2);
+        let err = tension / expected - 1.0;
+        println!("v = {v}: extension {tension:.1} N vs {expected:.1} N ({err:.2e}), strain {strain:.2e}");
+        assert!(err.abs() < 5e-3, "extension at {v}: {tension} vs {expected} ({err:.2e})");
+        assert!((m.rear_force() - tension).abs() < 1e-6 * tension, "S = -S_N+1 while chamber O is unloaded");
+        assert!(m.rear >= m.plunger(), "the chamber holds more liquid than its capacity");
+        // Energy identity through the extension.
+        assert!((m.work() - m.dissipated() - m.stored()).abs() < 1e-9 * m.work().abs().max(1.0));
+    }
+}
+
+#[test]
+fn the_after_plunger_chamber_does_not_depend_on_the_sub_step() {
+    let run = |dt: f64| {
+        let mut m = double_acting(4e5);
+        let t_end = 1.0;
+        let n = (t_end / dt).round() as usize;
+        let (mut peak_tension, mut peak_compression) = (0.0f64, 0.0f64);
+        for i in 1..=n {
+            let t = i as f64 * dt;
+            m.move_to(-0.025 * (1.0 - (2.0 * std::f64::consts::PI * 2.0 * t).cos()), dt);
+            peak_tension = peak_tension.max(m.force());
+            peak_compression = peak_compression.max(-m.force());
+        }
+        (peak_tension, peak_compression, m.dissipated())
+    };
+    let (a, b) = (run(1e-5), run(1e-6));
+    for (x, y) in [(a.0, b.0), (a.1, b.1), (a.2, b.2)] {
+        assert!((x / y - 1.0).abs() < 1e-3, "{x} vs {y}");
+    }
+    assert!(a.0 > 0.0 && a.1 > 0.0, "the member works both ways: {a:?}");
 }

@@ -64,3 +64,35 @@ def test_hydraulic_member_absorbs_a_collision_within_its_strokes():
     assert E > 0 and abs(W - E - Es) < 1e-6 * abs(W)
     assert abs(r["ke0"] - r["ke1"] - E - Es) < 0.01 * r["ke0"]
     f.cleanup()
+
+
+def test_hydraulic_member_with_after_plunger_chamber_works_both_ways():
+    """(4.34): with beta_rear the member resists extension too, independent of the step."""
+    f = Fmu("HydraulicMember")
+    a, w = 0.025, 2 * math.pi * 2.0
+
+    def run(h):
+        s = f.slave(reals={"beta_rear": 4e5})
+        t, lo, hi, rear_at_hi = 0.0, 0.0, 0.0, 0.0
+        for _ in range(int(round(1.0 / h))):
+            s.setReal([f.vr["q"], f.vr["v"]], [-a * (1 - math.cos(w * t)), -a * w * math.sin(w * t)])
+            s.doStep(currentCommunicationPoint=t, communicationStepSize=h)
+            t += h
+            S, S_rear = s.getReal([f.vr["S"], f.vr["S_rear"]])
+            lo = min(lo, S)
+            if S > hi:
+                hi, rear_at_hi = S, S_rear
+        W, E, Es = s.getReal([f.vr["W"], f.vr["E_abs"], f.vr["E_stored"]])
+        return lo, hi, rear_at_hi, E, abs(W - E - Es) / W
+
+    (lo_a, hi_a, rear_a, e_a, bal_a), (lo_b, hi_b, rear_b, e_b, bal_b) = run(1e-3), run(1e-5)
+    print(f"compression {-lo_a / 1e3:.3f} / {-lo_b / 1e3:.3f} kN, extension {hi_a / 1e3:.3f} / {hi_b / 1e3:.3f} kN, "
+          f"E_abs {e_a:.2f} / {e_b:.2f} J")
+    assert lo_b < 0 < hi_b, "compression and extension resisted"
+    # The pull is the after-plunger chamber's force less chamber O's (4.3), which the
+    # return spring of chamber 1 loads as it pushes its liquid back.
+    assert 0 < hi_b <= rear_b * (1 + 1e-12)
+    for x, y in [(lo_a, lo_b), (hi_a, hi_b), (e_a, e_b)]:
+        assert abs(x - y) < 0.01 * abs(y)
+    assert bal_a < 1e-9 and bal_b < 1e-9
+    f.cleanup()

@@ -12,12 +12,24 @@
 //! * each chamber (4.27): `q̇_i = ±√(|S_0 − S_i|/β_i)` beyond the friction band
 //!   `S_Ri(1 ± κ_i)`, zero inside it, held at its stops 0 and Δ_i;
 //! * return mechanisms `S_Ri(q_i)`: a preloaded linear spring, or a gas volume
-//!   compressed polytropically (the form of (5.6)): `S_R0·(l_g/(l_g − q_i))^n`.
+//!   compressed polytropically (the form of (5.6)): `S_R0·(l_g/(l_g − q_i))^n`;
+//! * the compressed after-plunger chamber N+1 (4.34), optional: its force
+//!   `S_{N+1} = E_fl·F0·(q*/x − 1)` for liquid content q* above the plunger position x
+//!   enters (4.3) as `S_0 = (S + S_{N+1})/(1 + κ_0·sign u̇)`.
+//!
+//! Reading of (4.34), which the monograph leaves open: the chamber behind the plunger
+//! opens as the plunger advances (capacity x, reduced) and fills freely through a
+//! non-return valve, so it never holds less liquid than its capacity and exerts no force
+//! while the plunger advances. When the plunger returns faster than the chamber's liquid
+//! q* can leave through its channel (resistance β_{N+1}, rate `√(S_{N+1}/β_{N+1})`), the
+//! liquid is compressed, and the member resists extension: a double-acting damper.
 //!
 //! Per sub-step the chamber rates are taken at the end of the step with S_Ri at its
-//! start (semi-implicit); the force then solves the series condition, increasing in S,
-//! by bisection. The member transmits no tension: when the chambers' pistons are ahead
-//! of the coupling, the plunger lifts off and the return mechanisms push them back.
+//! start (semi-implicit), the after-plunger chamber's outflow fully implicitly (closed
+//! form); the plunger position then solves chamber O's volume balance `x = Σ a_i q_i`,
+//! decreasing in x, by bisection. Chamber O cannot hold tension: when the chambers'
+//! pistons are ahead of the plunger, the plunger lifts off the liquid (S_0 = 0) and the
+//! return mechanisms push the pistons back.
 
 use super::compressibility;
 use crate::thermal::{ThermalNode, ThermalParams};
@@ -75,17 +87,24 @@ pub struct MemberParams {
     pub mean_pressure: f64,
     /// Plunger seal friction κ_0.
     pub kappa_0: f64,
+    /// Resistance coefficient β_{N+1} of the after-plunger chamber's outflow (4.34),
+    /// reduced to the plunger; `None`: no such chamber.
+    pub rear_beta: Option<f64>,
     pub thermal: ThermalParams,
 }
 
 impl MemberParams {
     /// Series stiffness k* of element k and the liquid column at oil temperature `t`.
     pub fn k_series(&self, t: f64) -> f64 {
+        let k_lq = self.modulus(t) * self.plunger_area / self.liquid_length;
+        self.k_k * k_lq / (self.k_k + k_lq)
+    }
+
+    /// Liquid modulus E_lq at the mean pressure and temperature `t` (4.15)/(4.17).
+    pub fn modulus(&self, t: f64) -> f64 {
         // (4.11)-(4.12) are fits for the working range; outside -60...150 degC they are
         // held at its ends (the adiabatic fit would turn negative near 227 degC).
-        let e = compressibility::modulus_si(self.adiabatic, self.mean_pressure, t.clamp(213.15, 423.15));
-        let k_lq = e * self.plunger_area / self.liquid_length;
-        self.k_k * k_lq / (self.k_k + k_lq)
+        compressibility::modulus_si(self.adiabatic, self.mean_pressure, t.clamp(213.15, 423.15))
     }
 }
 
@@ -99,7 +118,13 @@ pub struct Member {
     /// drift with the oil temperature during a run is left out: it would make the
     /// stored energy change without work).
     k: f64,
-    /// Compressive force S ≥ 0 [N] and coupling compression u [m].
+    /// E_fl·F0 of the after-plunger chamber (4.34), at the start temperature like k*.
+    e_f0: f64,
+    /// Liquid content q* of the after-plunger chamber (reduced) and its force S_{N+1}.
+    pub rear: f64,
+    rear_force: f64,
+    /// Compressive force S [N] (negative: the after-plunger chamber resists extension)
+    /// and coupling compression u [m].
     s: f64,
     u: f64,
     work: f64,
@@ -112,7 +137,8 @@ impl Member {
     pub fn new(p: MemberParams, t_start: f64) -> Member {
         let n = p.chambers.len();
         let k = p.k_series(t_start);
-        Member { p, q: vec![0.0; n], k, s: 0.0, u: 0.0, work: 0.0, dissipated: 0.0, power: 0.0, oil: ThermalNode::new(t_start) }
+        let e_f0 = p.modulus(t_start) * p.plunger_area;
+        Member { p, q: vec![0.0; n], k, e_f0, rear: 0.0, rear_force: 0.0, s: 0.0, u: 0.0, work: 0.0, dissipated: 0.0, power: 0.0, oil: ThermalNode::new(t_start) }
     }
 
     /// Coupling force (the project's sign: compression negative).
@@ -132,12 +158,38 @@ impl Member {
     pub fn power(&self) -> f64 {
         self.power
     }
+    /// Force S_{N+1} of the after-plunger chamber (4.34) [N].
+    pub fn rear_force(&self) -> f64 {
+        self.rear_force
+    }
+    /// Plunger position x (reduced): coupling compression less the series element.
+    pub fn plunger(&self) -> f64 {
+        self.u - self.s / self.k
+    }
 
-    /// Elastic energy: element k and liquid, and the return mechanisms.
+    /// Elastic energy: element k and liquid, the return mechanisms and the compressed
+    /// after-plunger liquid (½·E·ε²·F0·x = ½·S_{N+1}²·x/(E·F0)).
     pub fn stored(&self) -> f64 {
         let k = self.k;
         let chambers: f64 = self.p.chambers.iter().zip(&self.q).map(|(c, &q)| c.count * (c.ret.energy(q) - c.ret.energy(0.0))).sum();
-        0.5 * self.s * self.s / k + chambers
+        let rear = 0.5 * self.rear_force * self.rear_force * self.plunger().max(0.0) / self.e_f0;
+        0.5 * self.s * self.s / k + chambers + rear
+    }
+
+    /// (4.34) The after-plunger chamber at the end of a sub-step with the plunger at `x`:
+    /// its liquid content and force. Filling through the valve is free; the outflow
+    /// `√(S/β)` is implicit: with a = x·β/(E·F0), the content c' = x + a·z² and
+    /// c' = c − dt·z give a·z² + dt·z − (c − x) = 0 for the outflow rate z.
+    fn rear_after(&self, x: f64, dt: f64) -> (f64, f64) {
+        let Some(beta) = self.p.rear_beta else { return (0.0, 0.0) };
+        let c = self.rear;
+        if c <= x {
+            return (x.max(0.0), 0.0);
+        }
+        let a = x.max(1e-12) * beta / self.e_f0;
+        let d = c - x;
+        let z = 2.0 * d / (dt + (dt * dt + 4.0 * a * d).sqrt());
+        (x + a * z * z, beta * z * z)
     }
 
     /// Chamber displacements at the end of a sub-step for plunger-side force `s0`.
@@ -164,38 +216,36 @@ impl Member {
         }
         let k = self.k;
         let sgn = if u > self.u { 1.0 } else if u < self.u { -1.0 } else { 0.0 };
-        let s0_of = |s: f64| s / (1.0 + self.p.kappa_0 * sgn);
+        let friction = 1.0 + self.p.kappa_0 * sgn;
+        // (4.3) with the plunger at x: S = k*·(u − x), S_0 = (S + S_{N+1})/(1 ± κ_0).
+        let s0_of = |x: f64| (k * (u - x) + self.rear_after(x, dt).1) / friction;
         let mut next = vec![0.0; self.q.len()];
         let counts: Vec<f64> = self.p.chambers.iter().map(|c| c.count).collect();
-        let gap = |s: f64, next: &mut [f64]| -> f64 {
-            self.chambers_after(s0_of(s), dt, next);
-            s / k + next.iter().zip(&counts).map(|(q, a)| a * q).sum::<f64>() - u
+        // Chamber O's volume balance, decreasing in x; ≥ −x, so positive for x < 0.
+        let balance = |x: f64, s0: f64, next: &mut [f64]| -> f64 {
+            self.chambers_after(s0, dt, next);
+            next.iter().zip(&counts).map(|(q, a)| a * q).sum::<f64>() - x
         };
-        let stored_old = self.stored();
-        let s_new = if gap(0.0, &mut next) >= 0.0 {
-            0.0 // lifted off: the chambers' pistons are ahead of the coupling
+        // Where chamber O's pressure vanishes (S_0 = 0): u without an after-plunger
+        // chamber, else between u and the chamber's content.
+        let x_free = if self.p.rear_beta.is_some() && self.rear > u {
+            bisect(u, self.rear, |x| s0_of(x) > 0.0)
         } else {
-            let (mut lo, mut hi) = (0.0, (k * u.max(0.0)).max(1.0));
-            for _ in 0..200 {
-                if gap(hi, &mut next) >= 0.0 {
-                    break;
-                }
-                hi *= 2.0;
-            }
-            for _ in 0..80 {
-                let mid = 0.5 * (lo + hi);
-                if gap(mid, &mut next) < 0.0 {
-                    lo = mid;
-                } else {
-                    hi = mid;
-                }
-            }
-            let s = 0.5 * (lo + hi);
-            gap(s, &mut next);
-            s
+            u
         };
+        let x = if balance(x_free, 0.0, &mut next) >= 0.0 {
+            x_free // lifted off: the chambers' pistons are ahead of the plunger
+        } else {
+            let x = bisect(-1e-12, x_free, |x| balance(x, s0_of(x).max(0.0), &mut next) > 0.0);
+            balance(x, s0_of(x).max(0.0), &mut next);
+            x
+        };
+        let (rear, rear_force) = self.rear_after(x, dt);
+        let s_new = k * (u - x);
         let work = 0.5 * (self.s + s_new) * (u - self.u);
+        let stored_old = self.stored();
         self.q = next;
+        (self.rear, self.rear_force) = (rear, rear_force);
         self.s = s_new;
         self.u = u;
         // Throttling and seal friction: what the work did not store.
@@ -209,26 +259,45 @@ impl Member {
     }
 
     pub fn save(&self) -> Vec<f64> {
-        let mut v = vec![self.s, self.u, self.work, self.dissipated, self.power, self.oil.temperature, self.oil.heat_lost];
+        let mut v = vec![self.s, self.u, self.work, self.dissipated, self.power, self.oil.temperature, self.oil.heat_lost, self.rear, self.rear_force];
         v.extend(&self.q);
         v
     }
 
     pub fn load(&mut self, s: &[f64]) -> Result<(), String> {
-        if s.len() != 7 + self.q.len() {
-            return Err(format!("expected {} state values, got {}", 7 + self.q.len(), s.len()));
+        const FIXED: usize = 9;
+        if s.len() != FIXED + self.q.len() {
+            return Err(format!("expected {} state values, got {}", FIXED + self.q.len(), s.len()));
         }
-        if s.iter().any(|x| !x.is_finite()) || s[0] < 0.0 || s[5] <= 0.0 {
+        if s.iter().any(|x| !x.is_finite()) || s[5] <= 0.0 || s[7] < 0.0 || s[8] < 0.0 {
             return Err("state outside the model's domain".into());
         }
-        for ((q, &x), c) in self.q.iter_mut().zip(&s[7..]).zip(&self.p.chambers) {
+        for ((q, &x), c) in self.q.iter_mut().zip(&s[FIXED..]).zip(&self.p.chambers) {
             if !(0.0..=c.stroke).contains(&x) {
                 return Err("state outside the model's domain (piston beyond its stops)".into());
             }
             *q = x;
         }
         (self.s, self.u, self.work, self.dissipated, self.power) = (s[0], s[1], s[2], s[3], s[4]);
+        (self.rear, self.rear_force) = (s[7], s[8]);
         self.oil = ThermalNode::restored(s[5], s[6]);
         Ok(())
     }
+}
+
+/// The point where `left` turns false on [lo, hi] (`left(lo)` assumed true), to the
+/// resolution of f64.
+fn bisect(mut lo: f64, mut hi: f64, mut left: impl FnMut(f64) -> bool) -> f64 {
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if mid <= lo || mid >= hi {
+            break;
+        }
+        if left(mid) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
 }

@@ -372,7 +372,9 @@ pub mod member {
     pub const T_AMBIENT: usize = C_OIL + 2;
     pub const T_START: usize = C_OIL + 3;
     pub const H_MAX: usize = C_OIL + 4;
-    pub const N_VARS: usize = H_MAX + 1;
+    pub const BETA_REAR: usize = H_MAX + 1;
+    pub const S_REAR: usize = H_MAX + 2;
+    pub const N_VARS: usize = H_MAX + 3;
 
     const NAMES: [[&str; CHAMBER]; 2] = [
         ["n_1", "beta_1", "stroke_1", "kappa_1", "return_1", "S_R0_1", "k_R_1", "l_gas_1", "n_gas_1"],
@@ -411,6 +413,9 @@ pub mod member {
         v[T_AMBIENT] = Variable::parameter("T_ambient", 293.15, 150.0, 500.0, "K", "degC", "Ambient temperature");
         v[T_START] = Variable::parameter("T_start", 293.15, 150.0, 1000.0, "K", "degC", "Oil temperature at the start");
         v[H_MAX] = Variable::parameter("h_max", 1e-5, 1e-7, 1e-2, "s", "ms", "Largest internal sub-step");
+        v[BETA_REAR] = Variable::parameter("beta_rear", 0.0, 0.0, 1e12, "N.s2/m2", "kN.s2/m2",
+            "Resistance coefficient of the after-plunger chamber's outflow (4.34), reduced; 0: no after-plunger chamber");
+        v[S_REAR] = Variable::output("S_rear", "N", "kN", Some(0.0), true, "Force S_N+1 of the compressed after-plunger chamber (4.34)");
         v
     }
 
@@ -426,10 +431,11 @@ pub mod member {
         docs: ModelDocs {
             summary: "A plunger presses liquid from chamber O through throttling channels into up to two types of chambers (a_i each), each with a \
 return mechanism (spring or gas), a stroke and seal friction; the liquid column's compressibility and element k are in series. Works in \
-compression (q &lt; 0); it lifts off when the chambers' pistons are ahead of the coupling, and the return mechanisms push them back.",
+compression (q &lt; 0); it lifts off when the chambers' pistons are ahead of the coupling, and the return mechanisms push them back. With beta_rear &gt; 0 the after-plunger chamber (4.34) fills through a non-return valve as the plunger advances and is compressed when the plunger returns faster than its liquid can leave: the member then also resists extension, about beta_rear*v^2.",
             source: "Manashkin, Myamlin, Prikhodko (2007), chapter 4 (lines 1155-1315); gas return in the form of (5.6).",
             equations: &[
-                ("(4.3)", "Plunger seal friction: S_0 = S/(1 + kappa_0*sign(dq/dt))."),
+                ("(4.3)", "Plunger seal friction and the after-plunger chamber: S_0 = (S + S_N+1)/(1 + kappa_0*sign(dq/dt))."),
+                ("(4.34)", "After-plunger chamber: S_N+1 = E_fl*F0*(q*/x - 1) while its liquid q* exceeds the plunger position x; outflow sqrt(S_N+1/beta_rear)."),
                 ("(4.15), (4.17), (4.25)-(4.26)", "Liquid column k_lq = E_lq*F0/l in series with element k, E_lq of AMG-10 at the mean pressure."),
                 ("(4.27)", "Chamber rates sqrt(|S_0 - S_i|/beta_i) beyond the friction band, stop conditions at 0 and Delta_i."),
                 ("(5.6)", "Gas return S_R0*(l/(l - q))^n."),
@@ -474,6 +480,7 @@ return spring brings the piston back after the car has stopped.",
             adiabatic: values[ADIABATIC] != 0.0,
             mean_pressure: values[MEAN_PRESSURE],
             kappa_0: values[KAPPA_0],
+            rear_beta: if values[BETA_REAR] > 0.0 { Some(values[BETA_REAR]) } else { None },
             thermal: ThermalParams { capacity: values[C_OIL], conductance: values[ALPHA], ambient: values[T_AMBIENT] },
         })
     }
@@ -514,6 +521,7 @@ return spring brings the piston back after the car has stopped.",
             values[Q_1] = if self.present[0] { *qs.next().unwrap_or(&0.0) } else { 0.0 };
             values[Q_2] = if self.present[1] { *qs.next().unwrap_or(&0.0) } else { 0.0 };
             values[K_SERIES] = m.k_series();
+            values[S_REAR] = m.rear_force();
         }
         fn save_state(&self) -> Vec<f64> {
             self.m.save()

@@ -1,0 +1,203 @@
+//! The device under test: a packaged FMU opened as an external host would (unzip, read
+//! modelDescription.xml, load the binary), checked for the coupling interface, with the
+//! bench's parameter settings.
+
+use std::io::Read;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use quick_xml::events::Event;
+
+use crate::host::{Library, Slave};
+
+/// A scalar variable as the model description declares it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct VarInfo {
+    pub name: String,
+    pub vr: u32,
+    pub causality: String,
+    /// "Real", "Integer", "Boolean", …
+    pub kind: String,
+    pub start: Option<f64>,
+}
+
+/// A packaged FMU, loaded.
+pub struct Device {
+    pub path: PathBuf,
+    pub model: String,
+    pub guid: String,
+    pub vars: Vec<VarInfo>,
+    pub lib: Arc<Library>,
+    /// Parameter settings applied to every instance: (name, value).
+    pub sets: Vec<(String, f64)>,
+}
+
+/// The variables of the coupling interface the bench needs, and what it can use.
+const REQUIRED: [(&str, &str, &str); 3] = [
+    ("q", "input", "relative displacement [m], compression negative"),
+    ("v", "input", "relative velocity [m/s]"),
+    ("S", "output", "coupling force [N], compression negative"),
+];
+
+impl Device {
+    /// Opens `fmu`, extracting its binary into `scratch`.
+    pub fn open(fmu: &Path, scratch: &Path) -> Result<Device, String> {
+        let name = fmu.display().to_string();
+        let f = std::fs::File::open(fmu).map_err(|e| format!("{name}: {e}"))?;
+        let mut z = zip::ZipArchive::new(f).map_err(|e| format!("{name}: not an FMU archive ({e})"))?;
+        let mut xml = String::new();
+        z.by_name("modelDescription.xml")
+            .map_err(|e| format!("{name}: no modelDescription.xml ({e})"))?
+            .read_to_string(&mut xml)
+            .map_err(|e| format!("{name}: {e}"))?;
+        let (model, guid, vars) = parse(&xml).map_err(|e| format!("{name}: modelDescription.xml: {e}"))?;
+        let member = format!("binaries/linux64/{model}.so");
+        let mut bytes = Vec::new();
+        z.by_name(&member)
+            .map_err(|e| format!("{name}: no {member} ({e}): the bench runs linux64 binaries"))?
+            .read_to_end(&mut bytes)
+            .map_err(|e| format!("{name}: {e}"))?;
+        std::fs::create_dir_all(scratch).map_err(|e| format!("{}: {e}", scratch.display()))?;
+        // One file per archive and process, so that two devices of the same model
+        // identifier (a catalogue preset and its reference) do not clash.
+        let so = scratch.join(format!("{model}-{}-{}.so", crate::hash::fnv1a_64(name.as_bytes()), std::process::id()));
+        std::fs::write(&so, bytes).map_err(|e| format!("{}: {e}", so.display()))?;
+        let lib = Library::load(&so)?;
+        Ok(Device { path: fmu.to_path_buf(), model, guid, vars, lib, sets: vec![] })
+    }
+
+    pub fn var(&self, name: &str) -> Option<&VarInfo> {
+        self.vars.iter().find(|v| v.name == name)
+    }
+
+    /// Fails with every missing piece of the coupling interface named.
+    pub fn check_interface(&self) -> Result<(), String> {
+        let missing: Vec<String> = REQUIRED
+            .iter()
+            .filter(|(n, c, _)| !self.var(n).is_some_and(|v| v.causality == *c && v.kind == "Real"))
+            .map(|(n, c, what)| format!("{c} `{n}` ({what})"))
+            .collect();
+        if missing.is_empty() {
+            Ok(())
+        } else {
+            Err(format!(
+                "{} ({}) does not follow the coupling interface: missing Real {}",
+                self.path.display(),
+                self.model,
+                missing.join(", ")
+            ))
+        }
+    }
+
+    /// Sets parameter `name` for every instance; fails for unknown names and for
+    /// variables that are not parameters.
+    pub fn set(&mut self, name: &str, value: f64) -> Result<(), String> {
+        match self.var(name) {
+            Some(v) if v.causality == "parameter" => {
+                self.sets.retain(|(n, _)| n != name);
+                self.sets.push((name.to_string(), value));
+                Ok(())
+            }
+            Some(v) => Err(format!("{}: `{name}` is an {}, not a parameter", self.model, v.causality)),
+            None => Err(format!("{}: no variable `{name}`", self.model)),
+        }
+    }
+
+    /// Sets `name` if the FMU has it and the user has not set it.
+    pub fn set_default(&mut self, name: &str, value: f64) -> bool {
+        if self.var(name).is_some_and(|v| v.causality == "parameter") && !self.sets.iter().any(|(n, _)| n == name) {
+            self.sets.push((name.to_string(), value));
+            true
+        } else {
+            false
+        }
+    }
+
+    /// The value a parameter will have: the bench's setting, else the start value.
+    pub fn value(&self, name: &str) -> Option<f64> {
+        self.sets.iter().find(|(n, _)| n == name).map(|s| s.1).or_else(|| self.var(name)?.start)
+    }
+
+    /// The value reference of output `name`, if the FMU has it.
+    pub fn output(&self, name: &str) -> Option<u32> {
+        self.var(name).filter(|v| v.causality == "output" && v.kind == "Real").map(|v| v.vr)
+    }
+
+    /// The first Real output among `names`.
+    pub fn output_of(&self, names: &[&str]) -> Option<(u32, String)> {
+        names.iter().find_map(|n| self.output(n).map(|vr| (vr, n.to_string())))
+    }
+
+    /// The first temperature output (T_housing, T_oil, …).
+    pub fn temperature(&self) -> Option<(u32, String)> {
+        self.vars.iter().find(|v| v.causality == "output" && v.kind == "Real" && v.name.starts_with("T_")).map(|v| (v.vr, v.name.clone()))
+    }
+
+    /// The structural stroke St_k: parameter `stroke`, else the last junction of a
+    /// tabulated loading line (`x_<n_points>`).
+    pub fn structural_stroke(&self) -> Option<f64> {
+        if let Some(s) = self.value("stroke") {
+            return Some(s);
+        }
+        let n = self.value("n_points")?;
+        self.value(&format!("x_{}", n as i64))
+    }
+
+    /// A fresh instance, initialized with the bench's settings.
+    pub fn instance(&self, name: &str) -> Result<Slave, String> {
+        let (mut reals, mut ints) = (vec![], vec![]);
+        for (n, value) in &self.sets {
+            let v = self.var(n).ok_or_else(|| format!("no variable `{n}`"))?;
+            match v.kind.as_str() {
+                "Real" => reals.push((v.vr, *value)),
+                "Integer" | "Enumeration" | "Boolean" => ints.push((v.vr, *value as i32)),
+                k => return Err(format!("{}: cannot set `{n}` of type {k}", self.model)),
+            }
+        }
+        Slave::ready(&self.lib, name, &self.guid, &reals, &ints).map_err(|e| format!("{}: {e}", self.model))
+    }
+}
+
+/// modelIdentifier, GUID and scalar variables of a model description.
+fn parse(xml: &str) -> Result<(String, String, Vec<VarInfo>), String> {
+    let mut r = quick_xml::Reader::from_str(xml);
+    let (mut model, mut guid, mut vars) = (None, None, Vec::<VarInfo>::new());
+    let mut in_var = false;
+    loop {
+        let ev = r.read_event().map_err(|e| e.to_string())?;
+        let (e, empty) = match &ev {
+            Event::Start(e) => (e, false),
+            Event::Empty(e) => (e, true),
+            Event::End(e) if e.name().as_ref() == b"ScalarVariable" => {
+                in_var = false;
+                continue;
+            }
+            Event::Eof => break,
+            _ => continue,
+        };
+        let attr = |key: &str| -> Option<String> {
+            e.try_get_attribute(key).ok().flatten().and_then(|a| a.unescape_value().ok()).map(|v| v.into_owned())
+        };
+        match e.name().as_ref() {
+            b"fmiModelDescription" => guid = attr("guid"),
+            b"CoSimulation" => model = attr("modelIdentifier"),
+            b"ScalarVariable" => {
+                let name = attr("name").ok_or("a ScalarVariable without a name")?;
+                let vr = attr("valueReference").and_then(|v| v.parse().ok()).ok_or_else(|| format!("`{name}` has no valueReference"))?;
+                let causality = attr("causality").unwrap_or_else(|| "local".into());
+                vars.push(VarInfo { name, vr, causality, kind: String::new(), start: None });
+                in_var = !empty;
+            }
+            kind if in_var => {
+                if let Some(v) = vars.last_mut() {
+                    if v.kind.is_empty() {
+                        v.kind = String::from_utf8_lossy(kind).into_owned();
+                        v.start = attr("start").and_then(|s| s.parse().ok());
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+    Ok((model.ok_or("no CoSimulation modelIdentifier")?, guid.ok_or("no guid")?, vars))
+}

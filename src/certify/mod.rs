@@ -1,0 +1,47 @@
+//! Certification bench: the test methods of monograph 10.1 run on any FMU with the
+//! coupling interface (inputs q, v; output S), loaded through its C ABI exactly as an
+//! external host would. Each procedure returns a [`Report`]: the figures a
+//! certification report needs, tables, time series, plot data and the FMI Cross-Check
+//! files; the `railfmu bench` command writes them out.
+//!
+//! Signs: the coupling's q and S are negative in compression; the bench reports the
+//! certification quantities positive: force P = −S, stroke St = −q (or the FMU's own
+//! gear stroke output `x_gear`, where it has one).
+
+pub mod collision;
+pub mod damper;
+mod device;
+pub mod drop_hammer;
+pub mod endurance;
+mod report;
+mod rig;
+pub mod static_test;
+
+pub use device::{Device, VarInfo};
+pub use report::{CrossCheck, Figure, Plot, Report, Series, Table};
+pub use rig::{Rig, Sample};
+
+/// Reports progress of long campaigns: `done` of `total` units, with a message.
+pub trait Progress {
+    fn update(&self, done: u64, total: u64, message: &str);
+}
+
+/// No progress display.
+impl Progress for () {
+    fn update(&self, _: u64, _: u64, _: &str) {}
+}
+
+/// Stiffness put in place of the car structure (the FMU's element k, parameter `k_k`,
+/// where it has one) on the press, the anvil and the pulsator [N/m].
+pub const FIXTURE_STIFFNESS: f64 = 1e10;
+
+/// Linear interpolation of y at x over points sorted by x; None outside.
+pub fn interpolate(points: &[(f64, f64)], x: f64) -> Option<f64> {
+    points.windows(2).find(|w| (w[0].0 <= x && x <= w[1].0) || (w[1].0 <= x && x <= w[0].0)).map(|w| {
+        if w[1].0 == w[0].0 {
+            w[0].1
+        } else {
+            w[0].1 + (w[1].1 - w[0].1) * (x - w[0].0) / (w[1].0 - w[0].0)
+        }
+    })
+}

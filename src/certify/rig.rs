@@ -1,0 +1,125 @@
+//! One FMU instance driven step by step: inputs q, v in, the coupling outputs out, every
+//! status checked (an error ends the procedure with the FMU's messages), and optionally
+//! every communication point recorded for the FMI Cross-Check files.
+
+use crate::coupling::{Q, S, V};
+use crate::fmi::log::Status;
+use crate::host::Slave;
+
+use super::{Device, Table};
+
+/// The outputs after one step. Optional ones are NaN where the FMU lacks them.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sample {
+    /// Coupling force S [N] (compression negative).
+    pub s: f64,
+    pub e_abs: f64,
+    pub e_stored: f64,
+    /// The gear's own stroke (`x_gear`) [m], NaN if the FMU has none.
+    pub x_gear: f64,
+    /// The first temperature output [K].
+    pub temperature: f64,
+}
+
+pub struct Rig {
+    slave: Slave,
+    pub t: f64,
+    vq: u32,
+    vv: u32,
+    vs: u32,
+    /// (vr, index in Sample) of the optional outputs read every step.
+    optional: Vec<(u32, usize)>,
+    record: Option<(Table, Table)>,
+    pub last: Sample,
+}
+
+fn check(st: Status, s: &Slave, what: &str) -> Result<(), String> {
+    if st <= Status::Warning {
+        Ok(())
+    } else {
+        Err(format!("{what} returned {st:?}: {}", s.messages().join(" | ")))
+    }
+}
+
+impl Rig {
+    /// A fresh instance of `device` (its coupling interface checked).
+    pub fn new(device: &Device, name: &str) -> Result<Rig, String> {
+        device.check_interface()?;
+        let slave = device.instance(name)?;
+        let vr = |n: &str| device.var(n).map(|v| v.vr);
+        let mut optional = vec![];
+        for (i, names) in [&["E_abs"][..], &["E_stored"], &["x_gear", "x_gear_1"]].iter().enumerate() {
+            if let Some((v, _)) = device.output_of(names) {
+                optional.push((v, i));
+            }
+        }
+        if let Some((v, _)) = device.temperature() {
+            optional.push((v, 3));
+        }
+        let _ = (Q, V, S); // the interface's names, looked up in the description
+        let mut rig = Rig {
+            slave,
+            t: 0.0,
+            vq: vr("q").unwrap_or(Q as u32),
+            vv: vr("v").unwrap_or(V as u32),
+            vs: vr("S").unwrap_or(S as u32),
+            optional,
+            record: None,
+            last: Sample { s: 0.0, e_abs: f64::NAN, e_stored: f64::NAN, x_gear: f64::NAN, temperature: f64::NAN },
+        };
+        rig.last = rig.read()?;
+        Ok(rig)
+    }
+
+    /// Records every step from now on: inputs (time, q, v) and outputs (time, S, …).
+    pub fn record(&mut self) {
+        let inputs = Table::new("inputs", &["time", "q", "v"]);
+        let outputs = Table::new("outputs", &["time", "S", "E_abs", "E_stored"]);
+        self.record = Some((inputs, outputs));
+    }
+
+    /// The recorded (inputs, outputs).
+    pub fn recorded(&mut self) -> Option<(Table, Table)> {
+        self.record.take()
+    }
+
+    fn read(&mut self) -> Result<Sample, String> {
+        let mut vrs = vec![self.vs];
+        vrs.extend(self.optional.iter().map(|o| o.0));
+        let (st, out) = self.slave.get_real(&vrs)?;
+        check(st, &self.slave, "fmi2GetReal")?;
+        let mut extra = [f64::NAN; 4];
+        for (k, (_, i)) in self.optional.iter().enumerate() {
+            extra[*i] = out[k + 1];
+        }
+        Ok(Sample { s: out[0], e_abs: extra[0], e_stored: extra[1], x_gear: extra[2], temperature: extra[3] })
+    }
+
+    /// Sets q (at the start of the step) and v, steps by h, reads the outputs.
+    pub fn step(&mut self, q: f64, v: f64, h: f64) -> Result<Sample, String> {
+        if let Some((inputs, _)) = &mut self.record {
+            inputs.rows.push(vec![self.t, q, v]);
+        }
+        let st = self.slave.set_real(&[self.vq, self.vv], &[q, v])?;
+        check(st, &self.slave, "fmi2SetReal")?;
+        let st = self.slave.do_step(self.t, h)?;
+        check(st, &self.slave, &format!("fmi2DoStep at t = {} s", self.t))?;
+        self.t += h;
+        self.last = self.read()?;
+        if let Some((_, outputs)) = &mut self.record {
+            let l = self.last;
+            outputs.rows.push(vec![self.t, l.s, l.e_abs, l.e_stored]);
+        }
+        Ok(self.last)
+    }
+
+    /// The gear stroke after the last step: the FMU's `x_gear` where it has one, else
+    /// the coupling compression −q.
+    pub fn stroke(&self, q: f64) -> f64 {
+        if self.last.x_gear.is_nan() {
+            -q
+        } else {
+            self.last.x_gear
+        }
+    }
+}

@@ -61,7 +61,12 @@ impl Device {
         // One file per archive and process, so that two devices of the same model
         // identifier (a catalogue preset and its reference) do not clash.
         let so = scratch.join(format!("{model}-{}-{}.so", crate::hash::fnv1a_64(name.as_bytes()), std::process::id()));
-        std::fs::write(&so, bytes).map_err(|e| format!("{}: {e}", so.display()))?;
+        if !so.exists() {
+            // Written aside and renamed, so that a concurrent open never loads a part.
+            let tmp = so.with_extension(format!("{:?}.part", std::thread::current().id()).replace(['(', ')'], ""));
+            std::fs::write(&tmp, bytes).map_err(|e| format!("{}: {e}", tmp.display()))?;
+            std::fs::rename(&tmp, &so).map_err(|e| format!("{}: {e}", so.display()))?;
+        }
         let lib = Library::load(&so)?;
         Ok(Device { path: fmu.to_path_buf(), model, guid, vars, lib, sets: vec![] })
     }

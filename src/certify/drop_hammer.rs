@@ -1,1 +1,237 @@
+//! Drop-hammer test (10.1.2, impact machine): a 12.8 t weight (G = 126.2 kN) falls from
+//! height H onto the gear standing on the anvil.
+//! * Energy capacity as delivered: first height H0 = (0.6…0.8)·E0/G − St_k, raised by
+//!   0.02 m until the gear closes (St = St_k); E0 = (H + St_k)·G at the closing drop.
+//! * Running-in: cycles of drops from 0.02 m upwards in steps of 0.02 m until the gear
+//!   closes or the force reaches 3.5 MN; the energy of the last drop is the cycle's
+//!   capacity; run in when three successive cycles lie within 5 % of their mean.
+//! * The 600 kJ per 30 min limit: drops are spaced, and pauses inserted, on the test's
+//!   time line (each drop is simulated on a gear at rest at room temperature).
+//!
+//! The weight's motion is integrated by velocity Verlet with gravity; body 1 of the
+//! coupling is the anvil, body 2 the weight: q = −d (d the weight's travel from
+//! contact), force P = −S on the weight, upwards.
 
+use super::static_test::stroke_of;
+use super::{CrossCheck, Device, Plot, Progress, Report, Rig, Series, Table};
+
+#[derive(Clone, Debug)]
+pub struct DropHammer {
+    /// Weight G [N] and gravity [m/s²].
+    pub weight: f64,
+    pub gravity: f64,
+    /// Rated energy capacity as delivered for H0 [J], and the factor of H0.
+    pub rated_energy: f64,
+    pub h0_factor: f64,
+    /// Height increment [m].
+    pub increment: f64,
+    /// Force that ends a running-in cycle [N].
+    pub cycle_force: f64,
+    pub max_cycles: usize,
+    /// Communication step [s].
+    pub step: f64,
+    /// Time between drops on the test's time line [s], and the thermal limit
+    /// (energy per window [J], window [s]).
+    pub interval: f64,
+    pub limit_energy: f64,
+    pub limit_window: f64,
+    pub stroke: Option<f64>,
+}
+
+impl Default for DropHammer {
+    fn default() -> Self {
+        DropHammer {
+            weight: 126.2e3,
+            gravity: 9.81,
+            rated_energy: 30e3,
+            h0_factor: 0.7,
+            increment: 0.02,
+            cycle_force: 3.5e6,
+            max_cycles: 10,
+            step: 1e-4,
+            interval: 60.0,
+            limit_energy: 600e3,
+            limit_window: 1800.0,
+            stroke: None,
+        }
+    }
+}
+
+/// One drop.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Drop {
+    pub height: f64,
+    /// Largest gear stroke St and weight travel d [m].
+    pub stroke: f64,
+    pub travel: f64,
+    pub p_max: f64,
+    /// Area under the loading line [J].
+    pub w_a: f64,
+    /// Introduced energy E = (H + St)·G [J].
+    pub energy: f64,
+    /// (E_abs + E_stored) / (G·(H + d) − ½·m·ḋ²) − 1 at the largest travel.
+    pub balance: f64,
+    pub closed: bool,
+    /// (stroke, force) of the impact.
+    pub line: Vec<(f64, f64)>,
+}
+
+/// Simulates one drop from `height` on a fresh instance.
+pub fn drop_once(device: &Device, p: &DropHammer, st_k: f64, height: f64, record: bool) -> Result<(Drop, Option<(Table, Table)>), String> {
+    let mut rig = Rig::new(device, "drop")?;
+    if record {
+        rig.record();
+    }
+    let (g, h) = (p.weight, p.step);
+    let m = g / p.gravity;
+    let (mut d, mut vd) = (0.0f64, (2.0 * p.gravity * height).sqrt());
+    let mut force = -rig.last.s;
+    let mut r = Drop { height, ..Default::default() };
+    let mut loading = true;
+    let mut t_top = f64::INFINITY;
+    let steps = (2.0 / h).ceil() as usize;
+    for k in 0..steps {
+        let vh = vd + (g - force) / m * (0.5 * h);
+        let s = rig.step(-d, -vh, h)?;
+        d += vh * h;
+        force = -s.s;
+        vd = vh + (g - force) / m * (0.5 * h);
+        let x = rig.stroke(-d);
+        if loading && d > r.travel {
+            if let Some(&(x0, f0)) = r.line.last() {
+                r.w_a += 0.5 * (f0 + force) * (x - x0);
+            }
+            r.travel = d;
+            let input = g * (height + d) - 0.5 * m * vd * vd;
+            r.balance = (s.e_abs + s.e_stored) / input - 1.0;
+        } else if loading && d < r.travel {
+            loading = false;
+            t_top = k as f64 * h;
+        }
+        r.stroke = r.stroke.max(x);
+        r.p_max = r.p_max.max(force);
+        r.closed |= x >= st_k * (1.0 - 1e-6);
+        r.line.push((x, force));
+        // The weight leaves the gear, or comes to rest on it (held by friction).
+        if !loading && (d <= 0.0 || (force <= 0.0 && vd < 0.0) || k as f64 * h > t_top + 0.05) {
+            break;
+        }
+    }
+    r.energy = (height + r.stroke.min(st_k)) * g;
+    Ok((r, rig.recorded()))
+}
+
+/// Runs the drop-hammer test.
+pub fn run(device: &mut Device, p: &DropHammer, progress: &dyn Progress) -> Result<Report, String> {
+    let st_k = stroke_of(device, p.stroke)?;
+    let mut r = Report::new("drop-hammer", "Drop-hammer test (monograph 10.1.2)", &device.model, &device.path.display().to_string());
+    r.setting("weight G", format!("{} kN ({:.0} kg)", p.weight * 1e-3, p.weight / p.gravity));
+    r.setting("rated capacity for H0", format!("{} kJ x {}", p.rated_energy * 1e-3, p.h0_factor));
+    r.setting("height increment", format!("{} m", p.increment));
+    r.setting("running-in cycle ends at", format!("closure or {} MN", p.cycle_force * 1e-6));
+    r.setting("structural stroke St_k", format!("{} mm", st_k * 1e3));
+    r.setting("communication step", format!("{} s", p.step));
+    super::fixture(device, &mut r, "anvil");
+    for (n, v) in &device.sets {
+        r.setting(&format!("parameter {n}"), v);
+    }
+    let guard = 200usize;
+    // Energy capacity as delivered.
+    let mut h = (p.h0_factor * p.rated_energy / p.weight - st_k).max(p.increment);
+    let mut delivered = vec![];
+    for i in 0..guard {
+        progress.update(i as u64, guard as u64, "capacity as delivered");
+        let (d, _) = drop_once(device, p, st_k, h, false)?;
+        let closed = d.closed;
+        delivered.push(d);
+        if closed {
+            break;
+        }
+        h += p.increment;
+    }
+    let closing = delivered.last().cloned().unwrap_or_default();
+    if !closing.closed {
+        return Err(format!("the gear did not close from heights up to {h:.2} m"));
+    }
+    let (_, rec) = drop_once(device, p, st_k, closing.height, true)?;
+    // Running-in cycles.
+    let mut cycles: Vec<Vec<Drop>> = vec![];
+    let mut capacities: Vec<f64> = vec![];
+    let mut run_in = None;
+    while cycles.len() < p.max_cycles && run_in.is_none() {
+        let mut cycle = vec![];
+        let mut h = p.increment;
+        for _ in 0..guard {
+            progress.update(cycles.len() as u64, p.max_cycles as u64, "running-in cycles");
+            let (d, _) = drop_once(device, p, st_k, h, false)?;
+            let end = d.closed || d.p_max >= p.cycle_force;
+            cycle.push(d);
+            if end {
+                break;
+            }
+            h += p.increment;
+        }
+        capacities.push(cycle.last().map_or(0.0, |d| d.energy));
+        cycles.push(cycle);
+        if capacities.len() >= 3 {
+            let last3 = &capacities[capacities.len() - 3..];
+            let mean = last3.iter().sum::<f64>() / 3.0;
+            if last3.iter().all(|c| (c / mean - 1.0).abs() <= 0.05) {
+                run_in = Some(capacities.len());
+            }
+        }
+    }
+    // The thermal limit on the test's time line.
+    let all: Vec<&Drop> = delivered.iter().chain(cycles.iter().flatten()).collect();
+    let (mut t, mut window_start, mut window_energy, mut pauses) = (0.0f64, 0.0, 0.0, 0);
+    for d in &all {
+        if window_energy + d.energy > p.limit_energy {
+            t = t.max(window_start + p.limit_window);
+            pauses += 1;
+            window_start = t;
+            window_energy = 0.0;
+        }
+        window_energy += d.energy;
+        t += p.interval;
+    }
+    let worst = all.iter().map(|d| d.balance.abs()).fold(0.0, f64::max);
+    r.figure("H_close", "closing drop height H (as delivered)", closing.height, "m", "m", 1.0);
+    r.figure("E0", "energy capacity as delivered E0 = (H + St_k)·G", closing.energy, "J", "kJ", 1e-3);
+    r.figure("P_close", "force of the closing drop", closing.p_max, "N", "MN", 1e-6);
+    r.figure("W_a_close", "energy absorbed in the closing drop (area under loading)", closing.w_a, "J", "kJ", 1e-3);
+    r.figure("balance_close", "(E_abs + E_stored)/(G·(H + d)) − 1 at the largest travel, closing drop", closing.balance, "", "", 1.0);
+    r.figure("balance_worst", "largest |energy balance error| of all drops", worst, "", "", 1.0);
+    r.figure("cycles", "running-in cycles", cycles.len() as f64, "", "", 1.0);
+    r.figure("run_in_after", "running-in criterion met after cycle", run_in.map_or(f64::NAN, |c| c as f64), "", "", 1.0);
+    r.figure("E_cycle", "energy capacity of the last running-in cycle", capacities.last().copied().unwrap_or(f64::NAN), "J", "kJ", 1e-3);
+    r.figure("drops", "drops in all", all.len() as f64, "", "", 1.0);
+    r.figure("duration", "test duration with the thermal-limit pauses", t, "s", "h", 1.0 / 3600.0);
+    r.figure("pauses", "cooling pauses (600 kJ per 30 min)", pauses as f64, "", "", 1.0);
+    let mut table = Table::new("drops", &["phase (0 as delivered, n running-in cycle)", "H [m]", "St [m]", "P_max [N]", "W_a [J]", "E [J]", "closed"]);
+    for (phase, drops) in std::iter::once(&delivered).chain(cycles.iter()).enumerate() {
+        for d in drops {
+            table.rows.push(vec![phase as f64, d.height, d.stroke, d.p_max, d.w_a, d.energy, d.closed as u8 as f64]);
+        }
+    }
+    r.tables.push(Table { name: "running-in cycles".into(), columns: vec!["cycle".into(), "capacity E [J]".into()], rows: capacities.iter().enumerate().map(|(i, c)| vec![(i + 1) as f64, *c]).collect() });
+    r.traces.push(table);
+    let mut loops = Table::new("force_stroke", &["H [m]", "stroke [m]", "force [N]"]);
+    let mut plot = Plot { file: "force_stroke.png".into(), title: "Drop-hammer impacts, as delivered".into(), x_label: "stroke St, mm".into(), y_label: "force P, kN".into(), series: vec![] };
+    for d in &delivered {
+        loops.rows.extend(d.line.iter().map(|&(x, f)| vec![d.height, x, f]));
+        plot.series.push(Series { label: format!("H = {:.2} m", d.height), points: d.line.iter().map(|&(x, f)| (x * 1e3, f * 1e-3)).collect(), dots: false });
+    }
+    r.traces.push(loops);
+    r.plots.push(plot);
+    if let Some(last) = cycles.last() {
+        let pts = last.iter().map(|d| (d.p_max * 1e-6, d.w_a * 1e-3)).collect();
+        r.plots.push(Plot { file: "energy_force.png".into(), title: "Absorbed energy against maximum force, last running-in cycle".into(), x_label: "P_max, MN".into(), y_label: "W_a, kJ".into(), series: vec![Series { label: "drops".into(), points: pts, dots: true }] });
+    }
+    r.notes.push("Each drop starts from a gear at rest at its start temperature: the model's wear and heating between drops are not carried over.".into());
+    if let Some((inputs, reference)) = rec {
+        let stop = inputs.rows.last().map_or(0.0, |x| x[0] + p.step);
+        r.crosscheck = Some(CrossCheck { model: device.model.clone(), inputs, reference, step: p.step, stop });
+    }
+    progress.update(1, 1, "done");
+    Ok(r)
+}

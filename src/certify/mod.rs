@@ -35,6 +35,18 @@ impl Progress for () {
 /// where it has one) on the press, the anvil and the pulsator [N/m].
 pub const FIXTURE_STIFFNESS: f64 = 1e10;
 
+/// Puts the gear on a press, an anvil or a pulsator: one gear (`n_gears` = 1) and a
+/// rigid fixture in place of the car structure (`k_k`), where the FMU has these
+/// parameters and the user has not set them. Notes what was set.
+pub fn fixture(device: &mut Device, report: &mut Report, what: &str) {
+    if device.set_default("n_gears", 1.0) {
+        report.notes.push(format!("n_gears = 1: one gear on the {what}."));
+    }
+    if device.set_default("k_k", FIXTURE_STIFFNESS) {
+        report.notes.push(format!("k_k = {FIXTURE_STIFFNESS:e} N/m: the {what} replaces the car structure of element k."));
+    }
+}
+
 /// Linear interpolation of y at x over points sorted by x; None outside.
 pub fn interpolate(points: &[(f64, f64)], x: f64) -> Option<f64> {
     points.windows(2).find(|w| (w[0].0 <= x && x <= w[1].0) || (w[1].0 <= x && x <= w[0].0)).map(|w| {

@@ -4,7 +4,7 @@
 //! back-stroke energy W_B (area under the unloading line), η = (W_a − W_B)/W_a; then a
 //! fourth loading to 1.2 MN held for 30 min under force control: the stroke change ε.
 
-use super::{Device, Plot, Progress, Report, Rig, Series, Table, FIXTURE_STIFFNESS};
+use super::{Device, Plot, Progress, Report, Rig, Series, Table};
 
 #[derive(Clone, Debug)]
 pub struct StaticTest {
@@ -164,7 +164,6 @@ pub fn run(device: &mut Device, p: &StaticTest, progress: &dyn Progress) -> Resu
         return Err(format!("rate = {} m/s: the static test presses at 0 < rate <= 0.05 m/s", p.rate));
     }
     let st_k = stroke_of(device, p.stroke)?;
-    let fixture = device.set_default("k_k", FIXTURE_STIFFNESS);
     device.set_default("h_max", p.step);
     let mut r = Report::new("static", "Static test (monograph 10.1.2)", &device.model, &device.path.display().to_string());
     r.setting("press rate", format!("{} m/s", p.rate));
@@ -172,11 +171,9 @@ pub fn run(device: &mut Device, p: &StaticTest, progress: &dyn Progress) -> Resu
     r.setting("structural stroke St_k", format!("{} mm", st_k * 1e3));
     r.setting("loadings", p.cycles);
     r.setting("held force, time", format!("{} kN, {} s", p.hold_force * 1e-3, p.hold_time));
+    super::fixture(device, &mut r, "press");
     for (n, v) in &device.sets {
         r.setting(&format!("parameter {n}"), v);
-    }
-    if fixture {
-        r.notes.push(format!("k_k = {FIXTURE_STIFFNESS:e} N/m: the press replaces the car structure of element k."));
     }
     let mut rig = Rig::new(device, "static")?;
     rig.record();

@@ -45,3 +45,44 @@ fn drop_hammer_energy_bookkeeping_closes() {
     assert_eq!(r.get("run_in_after"), Some(3.0), "a gear without wear is run in after three cycles");
 }
 
+
+fn collision(id: &str, masses: f64, k_k: Option<f64>) -> certify::Report {
+    let (mut reference, mut test) = (device("DraftGear_Sh2V_RunIn"), device(id));
+    if let Some(k) = k_k {
+        reference.set("k_k", k).unwrap();
+        test.set("k_k", k).unwrap();
+    }
+    let p = certify::collision::CarCollision { hammer_mass: masses, test_mass: masses, ..Default::default() };
+    certify::collision::run(&mut reference, &mut test, &p, &()).unwrap()
+}
+
+#[test]
+fn car_collision_of_two_sh2v_gears() {
+    let r = collision("DraftGear_Sh2V_RunIn", 100e3, None);
+    for k in ["E_n", "V_n", "E_m", "V_m", "P_kd", "impacts", "balance_worst"] {
+        println!("{k}: {:.6e}", r.get(k).unwrap());
+    }
+    let t = r.table("impacts").unwrap();
+    for row in &t.rows {
+        println!("{row:?}");
+    }
+    // W(P_max) is monotone.
+    let (p, w) = (t.column("P_max [N]").unwrap(), t.column("W_a [J]").unwrap());
+    assert!(p.windows(2).all(|x| x[1] > x[0]) && w.windows(2).all(|x| x[1] > x[0]));
+    // Nominal capacity against the quasi-static 60 kJ at 2 MN of the preset.
+    let e_n = r.get("E_n").unwrap();
+    assert!((e_n / 60e3 - 1.0).abs() < 0.10, "E_n = {e_n}");
+    assert!(r.get("balance_worst").unwrap() < 1e-3);
+}
+
+#[test]
+fn car_collision_speed_at_2_mn_matches_the_catalogue_calibration() {
+    // The calibration ran one FMU with both gears (n_gears = 2) and one element k of
+    // k_k = 46.5 MN/m for both cars; here each car's FMU has its own element k, so each
+    // gets 2·k_k to put the same structure stiffness in series.
+    let k_k = 2.0 * device("DraftGear_Sh2V_RunIn").value("k_k").unwrap();
+    let r = collision("DraftGear_Sh2V_RunIn", 85e3, Some(k_k));
+    let v_n = r.get("V_n").unwrap();
+    println!("V_n = {v_n:.4} m/s against the calibration's 2.78 m/s (85 t cars)");
+    assert!((v_n / 2.78 - 1.0).abs() < 0.01, "V_n = {v_n}");
+}

@@ -1,1 +1,239 @@
+//! Car-collision test (10.1.2): a 100 t hammer car with a Sh-2-V gear (the reference)
+//! runs into a free-standing 100 t test car with the gear under test, from 0.83 m/s
+//! upwards in steps of 0.27…0.55 m/s until the force reaches 3.0…3.5 MN. Per impact:
+//! the maximum force, both strokes, the absorbed energy; then W(P_max), the nominal
+//! energy capacity E_n at 2 MN, the maximum E_m at 3 MN or at closure (whichever comes
+//! first), the nominal and maximum collision speeds V_n, V_m and the dynamic closing
+//! force P_kd.
+//!
+//! The master algorithm (replayed step for step by `tests/fmpy/replay_collision.py`):
+//! three bodies on a line, hammer car h (speed V), the coupler heads c (mass m_c, at
+//! rest: they join at first contact) and the test car t (at rest). The reference gear
+//! couples c (body 1) and h (body 2), the test gear t (body 1) and c (body 2); each
+//! gear's force S acts −S on its body 1 and +S on its body 2. Velocity Verlet with step
+//! h, every FMU given q at the start of the step and the half-step velocity:
+//!
+//! ```text
+//! v_h' = v_h + S_r/m_h·(h/2);  v_c' = v_c + (S_t − S_r)/m_c·(h/2);  v_t' = v_t + (−S_t/m_t)·(h/2)
+//! ref: q = x_c − x_h, v = v_c' − v_h';  test: q = x_t − x_c, v = v_t' − v_c';  doStep(t, h)
+//! x += v'·h (each body);  S_r, S_t read;  the second half kicks as the first
+//! ```
+//!
+//! An impact ends when both gears carry no force (|S| < 1 N) and the cars separate, or
+//! after `t_max`.
 
+use super::static_test::area;
+use super::{interpolate, CrossCheck, Device, Plot, Progress, Report, Rig, Series, Table};
+
+#[derive(Clone, Debug)]
+pub struct CarCollision {
+    pub hammer_mass: f64,
+    pub test_mass: f64,
+    pub coupler_mass: f64,
+    pub v_start: f64,
+    pub v_step: f64,
+    /// The campaign ends at the first impact reaching this force [N].
+    pub p_stop: f64,
+    pub max_impacts: usize,
+    /// Communication step [s] and longest impact [s].
+    pub step: f64,
+    pub t_max: f64,
+    /// Structural stroke of the test gear [m]; None: from its parameters (or none).
+    pub stroke: Option<f64>,
+}
+
+impl Default for CarCollision {
+    fn default() -> Self {
+        CarCollision {
+            hammer_mass: 100e3,
+            test_mass: 100e3,
+            coupler_mass: 500.0,
+            v_start: 0.83,
+            v_step: 0.27,
+            p_stop: 3.0e6,
+            max_impacts: 30,
+            step: 1e-4,
+            t_max: 3.0,
+            stroke: None,
+        }
+    }
+}
+
+/// One impact.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Impact {
+    pub speed: f64,
+    /// Largest force in the test gear [N].
+    pub p_max: f64,
+    /// Largest strokes of the test and the reference gear [m].
+    pub stroke_test: f64,
+    pub stroke_ref: f64,
+    /// Energy absorbed by the test gear: area under its loading line up to its largest
+    /// stroke [J]; and its `E_abs` output at the end.
+    pub w_a: f64,
+    pub e_abs: f64,
+    /// Force of the test gear when its stroke first reached St_k (NaN: not closed).
+    pub p_close: f64,
+    /// (KE0 − KE_end − work into both gears)/KE0.
+    pub balance: f64,
+    pub duration: f64,
+    /// (t, stroke test, force test, stroke ref, force ref) per step.
+    pub trace: Vec<[f64; 5]>,
+}
+
+/// Runs one impact at `speed` on fresh instances of both gears.
+pub fn impact(reference: &Device, test: &Device, p: &CarCollision, st_k: Option<f64>, speed: f64, record: bool) -> Result<(Impact, Option<(Table, Table)>), String> {
+    let mut rr = Rig::new(reference, "reference")?;
+    let mut rt = Rig::new(test, "test")?;
+    if record {
+        rt.record();
+    }
+    let (mh, mc, mt, h) = (p.hammer_mass, p.coupler_mass, p.test_mass, p.step);
+    let (mut xh, mut xc, mut xt) = (0.0f64, 0.0f64, 0.0f64);
+    let (mut vh, mut vc, mut vt) = (speed, 0.0f64, 0.0f64);
+    let (mut fr, mut ft) = (rr.last.s, rt.last.s);
+    let mut im = Impact { speed, p_close: f64::NAN, ..Default::default() };
+    let mut loaded = false;
+    let steps = (p.t_max / h).ceil() as usize;
+    for k in 1..=steps {
+        let vh2 = vh + fr / mh * (0.5 * h);
+        let vc2 = vc + (ft - fr) / mc * (0.5 * h);
+        let vt2 = vt + (-ft / mt) * (0.5 * h);
+        let sr = rr.step(xc - xh, vc2 - vh2, h)?;
+        let st = rt.step(xt - xc, vt2 - vc2, h)?;
+        xh += vh2 * h;
+        xc += vc2 * h;
+        xt += vt2 * h;
+        fr = sr.s;
+        ft = st.s;
+        vh = vh2 + fr / mh * (0.5 * h);
+        vc = vc2 + (ft - fr) / mc * (0.5 * h);
+        vt = vt2 + (-ft / mt) * (0.5 * h);
+        let t = k as f64 * h;
+        let (x_t, x_r) = (rt.stroke(xt - xc), rr.stroke(xc - xh));
+        im.trace.push([t, x_t, -ft, x_r, -fr]);
+        im.p_max = im.p_max.max(-ft);
+        im.stroke_ref = im.stroke_ref.max(x_r);
+        if let Some(s) = st_k {
+            if im.p_close.is_nan() && x_t >= s * (1.0 - 1e-6) {
+                im.p_close = -ft;
+            }
+        }
+        loaded |= ft.abs() >= 1.0;
+        if loaded && ft.abs() < 1.0 && fr.abs() < 1.0 && vt > vh {
+            break;
+        }
+    }
+    // Loading line of the test gear: up to its largest stroke.
+    let top = im.trace.iter().enumerate().max_by(|a, b| a.1[1].total_cmp(&b.1[1])).map_or(0, |(i, _)| i);
+    im.stroke_test = im.trace.get(top).map_or(0.0, |r| r[1]);
+    let line: Vec<(f64, f64)> = std::iter::once((rt.stroke(0.0).max(0.0).min(0.0), 0.0)).chain(im.trace[..=top.min(im.trace.len().saturating_sub(1))].iter().map(|r| (r[1], r[2]))).collect();
+    im.w_a = area(&line);
+    im.e_abs = rt.last.e_abs;
+    im.duration = im.trace.last().map_or(0.0, |r| r[0]);
+    let ke0 = 0.5 * mh * speed * speed;
+    let ke1 = 0.5 * mh * vh * vh + 0.5 * mc * vc * vc + 0.5 * mt * vt * vt;
+    let work = rr.last.e_abs + rr.last.e_stored + rt.last.e_abs + rt.last.e_stored;
+    im.balance = (ke0 - ke1 - work) / ke0;
+    Ok((im, rt.recorded()))
+}
+
+/// Runs the campaign.
+pub fn run(reference: &mut Device, test: &mut Device, p: &CarCollision, progress: &dyn Progress) -> Result<Report, String> {
+    reference.check_interface()?;
+    test.check_interface()?;
+    if !(p.v_step > 0.0 && p.v_start > 0.0 && p.hammer_mass > 0.0 && p.test_mass > 0.0 && p.coupler_mass > 0.0) {
+        return Err("speeds, speed step and masses must be > 0".into());
+    }
+    let mut r = Report::new("collision", "Car-collision test (monograph 10.1.2)", &test.model, &test.path.display().to_string());
+    for (d, which) in [(&mut *reference, "reference"), (&mut *test, "test")] {
+        if d.set_default("n_gears", 1.0) {
+            r.notes.push(format!("{which} gear: n_gears = 1 (one gear per car)."));
+        }
+    }
+    let st_k = p.stroke.or_else(|| test.structural_stroke());
+    r.setting("hammer car", format!("{} t, reference gear {}", p.hammer_mass * 1e-3, reference.path.display()));
+    r.setting("test car", format!("{} t", p.test_mass * 1e-3));
+    r.setting("coupler heads", format!("{} kg", p.coupler_mass));
+    r.setting("speeds", format!("from {} m/s in steps of {} m/s until {} MN", p.v_start, p.v_step, p.p_stop * 1e-6));
+    r.setting("communication step", format!("{} s", p.step));
+    r.setting("structural stroke of the test gear", st_k.map_or("unknown: closure not detected".into(), |s| format!("{} mm", s * 1e3)));
+    for (d, which) in [(&*reference, "reference"), (&*test, "test")] {
+        for (n, v) in &d.sets {
+            r.setting(&format!("{which} parameter {n}"), v);
+        }
+    }
+    let mut impacts: Vec<Impact> = vec![];
+    let mut rec = None;
+    for i in 0..p.max_impacts {
+        progress.update(i as u64, p.max_impacts as u64, "impacts");
+        let speed = p.v_start + i as f64 * p.v_step;
+        let (im, recorded) = impact(reference, test, p, st_k, speed, true)?;
+        let done = im.p_max >= p.p_stop;
+        impacts.push(im);
+        rec = recorded;
+        if done {
+            break;
+        }
+    }
+    let by_force: Vec<(f64, f64)> = impacts.iter().map(|i| (i.p_max, i.w_a)).collect();
+    let speed_by_force: Vec<(f64, f64)> = impacts.iter().map(|i| (i.p_max, i.speed)).collect();
+    let nominal = 2.0e6;
+    let e_n = interpolate(&by_force, nominal).unwrap_or(f64::NAN);
+    let v_n = interpolate(&speed_by_force, nominal).unwrap_or(f64::NAN);
+    // Maximum: at 3 MN or at closure, whichever first.
+    let first_closed = impacts.iter().position(|i| !i.p_close.is_nan());
+    let first_3mn = impacts.iter().position(|i| i.p_max >= 3.0e6);
+    let (e_m, v_m, by) = match (first_closed, first_3mn, st_k) {
+        (Some(c), f, Some(s)) if f.is_none_or(|f| c <= f) => {
+            let upto = &impacts[..=c];
+            let by_stroke: Vec<(f64, f64)> = upto.iter().map(|i| (i.stroke_test, i.w_a)).collect();
+            let v_stroke: Vec<(f64, f64)> = upto.iter().map(|i| (i.stroke_test, i.speed)).collect();
+            let at = s * (1.0 - 1e-6);
+            (interpolate(&by_stroke, at).unwrap_or(impacts[c].w_a), interpolate(&v_stroke, at).unwrap_or(impacts[c].speed), "closure")
+        }
+        _ => (interpolate(&by_force, 3.0e6).unwrap_or(f64::NAN), interpolate(&speed_by_force, 3.0e6).unwrap_or(f64::NAN), "3 MN"),
+    };
+    let p_kd = first_closed.map_or(f64::NAN, |c| impacts[c].p_close);
+    r.figure("E_n", "nominal energy capacity E_n (W at 2 MN)", e_n, "J", "kJ", 1e-3);
+    r.figure("V_n", "nominal collision speed V_n (2 MN)", v_n, "m/s", "m/s", 1.0);
+    r.figure("E_m", &format!("maximum energy capacity E_m (at {by})"), e_m, "J", "kJ", 1e-3);
+    r.figure("V_m", &format!("maximum collision speed V_m (at {by})"), v_m, "m/s", "m/s", 1.0);
+    r.figure("P_kd", "dynamic closing force P_kd", p_kd, "N", "MN", 1e-6);
+    r.figure("impacts", "impacts", impacts.len() as f64, "", "", 1.0);
+    r.figure("balance_worst", "largest |energy balance error| (KE0 − KE − gear work)/KE0", impacts.iter().map(|i| i.balance.abs()).fold(0.0, f64::max), "", "", 1.0);
+    let mut table = Table::new("impacts", &["speed [m/s]", "P_max [N]", "St test [m]", "St reference [m]", "W_a [J]", "E_abs test [J]", "P at closure [N]", "energy balance"]);
+    for i in &impacts {
+        table.rows.push(vec![i.speed, i.p_max, i.stroke_test, i.stroke_ref, i.w_a, i.e_abs, i.p_close, i.balance]);
+    }
+    r.tables.push(table);
+    let mut trace = Table::new("force_stroke", &["speed [m/s]", "t [s]", "St test [m]", "P test [N]", "St reference [m]", "P reference [N]"]);
+    let mut loops = Plot { file: "force_stroke.png".into(), title: "Car collisions: test gear".into(), x_label: "stroke St, mm".into(), y_label: "force P, kN".into(), series: vec![] };
+    for i in &impacts {
+        trace.rows.extend(i.trace.iter().map(|x| vec![i.speed, x[0], x[1], x[2], x[3], x[4]]));
+        loops.series.push(Series { label: format!("{:.2} m/s", i.speed), points: i.trace.iter().map(|x| (x[1] * 1e3, x[2] * 1e-3)).collect(), dots: false });
+    }
+    r.traces.push(trace);
+    r.plots.push(loops);
+    r.plots.push(Plot {
+        file: "energy_force.png".into(),
+        title: "Absorbed energy against maximum force W(P_max)".into(),
+        x_label: "P_max, MN".into(),
+        y_label: "W_a, kJ".into(),
+        series: vec![Series { label: "impacts".into(), points: impacts.iter().map(|i| (i.p_max * 1e-6, i.w_a * 1e-3)).collect(), dots: true }],
+    });
+    r.plots.push(Plot {
+        file: "force_speed.png".into(),
+        title: "Maximum force against collision speed".into(),
+        x_label: "collision speed V, m/s".into(),
+        y_label: "P_max, MN".into(),
+        series: vec![Series { label: "impacts".into(), points: impacts.iter().map(|i| (i.speed, i.p_max * 1e-6)).collect(), dots: true }],
+    });
+    r.notes.push("One collision per speed: the simulation is deterministic, so the monograph's five collisions per speed interval are not repeated.".into());
+    if let Some((inputs, reference)) = rec {
+        let stop = inputs.rows.last().map_or(0.0, |x| x[0] + p.step);
+        r.crosscheck = Some(CrossCheck { model: test.model.clone(), inputs, reference, step: p.step, stop });
+    }
+    progress.update(1, 1, "done");
+    Ok(r)
+}

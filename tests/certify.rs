@@ -86,3 +86,22 @@ fn car_collision_speed_at_2_mn_matches_the_catalogue_calibration() {
     println!("V_n = {v_n:.4} m/s against the calibration's 2.78 m/s (85 t cars)");
     assert!((v_n / 2.78 - 1.0).abs() < 0.01, "V_n = {v_n}");
 }
+
+#[test]
+fn endurance_programme_scaled_down() {
+    let mut d = device("DraftGear_Sh2V_RunIn");
+    let p = certify::endurance::Endurance { scale: 0.02, ..Default::default() };
+    let r = certify::endurance::run(&mut d, &p, &()).unwrap();
+    for k in ["E_n", "loadings", "total_energy", "duration", "pauses", "P_before", "P_after", "P_change", "T_max", "T_end"] {
+        println!("{k}: {:.6e}", r.get(k).unwrap());
+    }
+    // E_n from the static loading line at 2 MN: the preset's 60 kJ.
+    assert!((r.get("E_n").unwrap() / 60e3 - 1.0).abs() < 2e-3);
+    // The energy programme: sum of the loadings' targets, each met within one step.
+    let expected = 3.0 * (60.0 * 0.25 + 24.0 * 0.5 + 4.0 * 0.85) * r.get("E_n").unwrap();
+    assert!((r.get("total_energy").unwrap() / expected - 1.0).abs() < 0.01);
+    // No block holds more than 600 kJ: pauses at least total/600 kJ - 1.
+    assert!(r.get("pauses").unwrap() >= (r.get("total_energy").unwrap() / 600e3).floor() - 1.0);
+    assert!(r.get("P_change").unwrap().abs() < 1e-6, "a gear without wear keeps its closing force");
+    assert!(r.get("T_max").unwrap() > 293.15, "the gear heats");
+}

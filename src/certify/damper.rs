@@ -1,1 +1,80 @@
-pub fn placeholder() {}
+//! The hydraulic damper bench (10.1.1) as a certification procedure: the scenario of
+//! [`crate::bench`] (P(V) and P(S) at the control rates after the bleed, hot at V2
+//! until the oil reaches 80 °C, cold from −60 °C), reported like the others.
+
+use crate::bench::{at_temperature, heated, Bench, Dut, RateResult};
+
+use super::{CrossCheck, Device, Plot, Progress, Report, Rig, Series, Table};
+
+pub fn run(device: &mut Device, bench: &Bench, progress: &dyn Progress) -> Result<Report, String> {
+    device.check_interface()?;
+    let mut r = Report::new("damper", "Hydraulic damper bench test (monograph 10.1.1)", &device.model, &device.path.display().to_string());
+    r.setting("amplitude", format!("{} mm", bench.amplitude * 1e3));
+    r.setting("bleed", format!("{} s", bench.bleed));
+    r.setting("communication step", format!("{} s", bench.step));
+    let (mut reals, mut ints) = (vec![], vec![]);
+    for (n, v) in &device.sets {
+        r.setting(&format!("parameter {n}"), v);
+        let var = device.var(n).ok_or_else(|| format!("no variable `{n}`"))?;
+        if var.kind == "Real" { reals.push((var.vr, *v)) } else { ints.push((var.vr, *v as i32)) }
+    }
+    let t_oil = device.output("T_oil").or_else(|| device.temperature().map(|t| t.0));
+    let dut = Dut { lib: device.lib.clone(), guid: device.guid.clone(), reals, ints, t_oil };
+    let mut results: Vec<RateResult> = vec![];
+    for (i, &v) in crate::bench::CONTROL_RATES.iter().enumerate() {
+        progress.update(i as u64, 6, "control rates");
+        results.push(bench.run_rate(&dut, v)?);
+    }
+    let mut labels: Vec<String> = results.iter().map(|x| format!("V = {} m/s", x.rate)).collect();
+    if let (Some(t_start), Some(_)) = (device.var("T_start").map(|v| v.vr), t_oil) {
+        progress.update(4, 6, "hot run");
+        results.push(heated(bench, &dut, 353.15)?);
+        progress.update(5, 6, "cold run");
+        results.push(at_temperature(bench, &dut, t_start, 213.15)?);
+        labels.push("V2 hot (80 degC)".into());
+        labels.push("V2 cold (-60 degC)".into());
+        let (base, hot, cold) = (&results[1], &results[4], &results[5]);
+        r.figure("hot_change", "control force change at V2, 80 degC", hot.p_extension / base.p_extension - 1.0, "", "%", 100.0);
+        r.figure("cold_change", "control force change at V2, -60 degC", cold.p_extension / base.p_extension - 1.0, "", "%", 100.0);
+    } else {
+        r.notes.push("The FMU has no oil temperature (T_oil, T_start): no hot and cold runs.".into());
+    }
+    let mut table = Table::new("control forces", &["rate [m/s]", "P extension [N]", "P compression [N]", "P(S) area [J]", "T_oil [K]"]);
+    for x in &results {
+        table.rows.push(vec![x.rate, x.p_extension, x.p_compression, x.area, x.t_oil.unwrap_or(f64::NAN)]);
+    }
+    for (x, key) in results.iter().zip(["V1", "V2", "V3", "V4"]) {
+        r.figure(&format!("P_ext_{key}"), &format!("extension force at {} m/s", x.rate), x.p_extension, "N", "kN", 1e-3);
+        r.figure(&format!("P_comp_{key}"), &format!("compression force at {} m/s", x.rate), x.p_compression, "N", "kN", 1e-3);
+        r.figure(&format!("area_{key}"), &format!("working diagram area at {} m/s", x.rate), x.area, "J", "J", 1.0);
+    }
+    r.tables.push(table);
+    let mut pv = Plot { file: "pv.png".into(), title: "Power characteristic P(V)".into(), x_label: "rate V, m/s".into(), y_label: "force P, kN (extension > 0)".into(), series: vec![] };
+    let mut ps = Plot { file: "ps.png".into(), title: "Working diagrams P(S)".into(), x_label: "stroke S, mm".into(), y_label: "force P, kN".into(), series: vec![] };
+    let mut cycles = Table::new("working_diagrams", &["run", "t [s]", "S [m]", "v [m/s]", "P [N]"]);
+    for (i, (x, label)) in results.iter().zip(&labels).enumerate() {
+        pv.series.push(Series { label: format!("{label}, extension"), points: x.pv.iter().map(|p| (p.0, p.1 * 1e-3)).collect(), dots: false });
+        pv.series.push(Series { label: format!("{label}, compression"), points: x.pv.iter().map(|p| (p.0, p.2 * 1e-3)).collect(), dots: false });
+        ps.series.push(Series { label: label.clone(), points: x.cycle.iter().map(|c| (c.1 * 1e3, c.3 * 1e-3)).collect(), dots: false });
+        cycles.rows.extend(x.cycle.iter().map(|c| vec![i as f64, c.0, c.1, c.2, c.3]));
+    }
+    pv.series.push(Series { label: "second method".into(), points: results[..4].iter().flat_map(|x| [(x.rate, x.p_extension * 1e-3), (x.rate, x.p_compression * 1e-3)]).collect(), dots: true });
+    r.plots.push(pv);
+    r.plots.push(ps);
+    r.traces.push(cycles);
+    // Cross-check: two seconds of the V2 drive from rest.
+    let mut rig = Rig::new(device, "crosscheck")?;
+    rig.record();
+    let (a, h) = (bench.amplitude, bench.step);
+    let w = crate::bench::CONTROL_RATES[1] / a;
+    let n = (2.0 / h).round() as usize;
+    for k in 0..n {
+        let t = k as f64 * h;
+        rig.step(a * (w * t).sin(), a * w * (w * t).cos(), h)?;
+    }
+    if let Some((inputs, reference)) = rig.recorded() {
+        r.crosscheck = Some(CrossCheck { model: device.model.clone(), inputs, reference, step: h, stop: n as f64 * h });
+    }
+    progress.update(6, 6, "done");
+    Ok(r)
+}

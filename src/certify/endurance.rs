@@ -1,1 +1,198 @@
+//! Endurance test (10.1.2): on a pulsator, three cycles of 3000 loadings absorbing 25 %,
+//! 1200 absorbing 50 % and 200 absorbing 85 % of the nominal energy capacity E_n
+//! (at least 250 MJ in all); the static closing force before and after (a change of at
+//! most 20 % is allowed) and the gear's temperature through the run. No more than
+//! 600 kJ go into the gear in any 30 min block: the pulsator pauses for the rest of the
+//! block, and the gear cools on its own thermal model meanwhile.
+//!
+//! A loading compresses at the pulsator rate until the area under the loading line
+//! reaches its target, then returns to q = 0 at the same rate. The run is quasi-static:
+//! the sub-step is the communication step (`h_max`, where the FMU has it).
 
+use super::static_test::{area, press_cycle, stroke_of, PressCycle};
+use super::{CrossCheck, Device, Plot, Progress, Report, Rig, Series, Table};
+
+#[derive(Clone, Debug)]
+pub struct Endurance {
+    /// (loadings, fraction of E_n) of one cycle.
+    pub programme: Vec<(usize, f64)>,
+    pub cycles: usize,
+    /// Scales the numbers of loadings (1: the full programme).
+    pub scale: f64,
+    /// Nominal energy capacity [J]; None: the static loading line's energy at 2 MN.
+    pub nominal_energy: Option<f64>,
+    /// Pulsator rate [m/s] and communication step [s].
+    pub rate: f64,
+    pub step: f64,
+    /// Energy per block [J], block [s], step while resting [s].
+    pub limit_energy: f64,
+    pub limit_window: f64,
+    pub rest_step: f64,
+    pub stroke: Option<f64>,
+}
+
+impl Default for Endurance {
+    fn default() -> Self {
+        Endurance {
+            programme: vec![(3000, 0.25), (1200, 0.50), (200, 0.85)],
+            cycles: 3,
+            scale: 1.0,
+            nominal_energy: None,
+            rate: 0.05,
+            step: 1e-2,
+            limit_energy: 600e3,
+            limit_window: 1800.0,
+            rest_step: 60.0,
+            stroke: None,
+        }
+    }
+}
+
+/// One pulsator loading to loading-line energy `target`; (energy, stroke) reached.
+fn loading(rig: &mut Rig, target: f64, st_k: f64, rate: f64, h: f64) -> Result<(f64, f64), String> {
+    let (mut q, mut w) = (0.0, 0.0);
+    let mut prev = (rig.stroke(0.0).max(0.0), -rig.last.s);
+    let limit = (3.0 * st_k / (rate * h)).ceil() as usize;
+    for _ in 0..limit {
+        // The last step is shortened to land on the target (at the present force).
+        let ahead = prev.1.max(1.0) * rate * h;
+        let dt = if w + ahead > target { (h * (target - w) / ahead).max(1e-6 * h) } else { h };
+        let s = rig.step(q, -rate, dt)?;
+        q -= rate * dt;
+        let x = rig.stroke(q);
+        w += 0.5 * (prev.1 - s.s) * (x - prev.0);
+        prev = (x, -s.s);
+        if w >= target * (1.0 - 1e-3) || x >= st_k * (1.0 - 1e-9) {
+            break;
+        }
+    }
+    let x = prev.0;
+    let n = (-q / (rate * h)).ceil().max(1.0) as usize;
+    let dq = -q / n as f64;
+    for i in 0..n {
+        rig.step(q, dq / h, h)?;
+        q = if i + 1 == n { 0.0 } else { q + dq };
+    }
+    Ok((w, x))
+}
+
+/// Rests at q = 0 for `time`.
+fn rest(rig: &mut Rig, time: f64, h: f64) -> Result<(), String> {
+    let end = rig.t + time;
+    while rig.t < end - 1e-9 {
+        let dt = h.min(end - rig.t);
+        rig.step(0.0, 0.0, dt)?;
+    }
+    Ok(())
+}
+
+/// Energy under the loading line up to force `p` (None: the line stays below it).
+fn energy_at_force(c: &PressCycle, p: f64) -> Option<f64> {
+    let i = c.loading.iter().position(|x| x.1 >= p)?;
+    if i == 0 {
+        return Some(0.0);
+    }
+    let ((x0, f0), (x1, f1)) = (c.loading[i - 1], c.loading[i]);
+    let x = x0 + (x1 - x0) * (p - f0) / (f1 - f0);
+    let mut line = c.loading[..i].to_vec();
+    line.push((x, p));
+    Some(area(&line))
+}
+
+pub fn run(device: &mut Device, p: &Endurance, progress: &dyn Progress) -> Result<Report, String> {
+    let st_k = stroke_of(device, p.stroke)?;
+    if !(p.scale > 0.0 && p.rate > 0.0 && p.step > 0.0) {
+        return Err("scale, rate and step must be > 0".into());
+    }
+    let mut r = Report::new("endurance", "Endurance test (monograph 10.1.2)", &device.model, &device.path.display().to_string());
+    super::fixture(device, &mut r, "pulsator");
+    device.set_default("h_max", p.step.min(1e-2));
+    r.setting("programme per cycle", p.programme.iter().map(|(n, f)| format!("{} x {:.0} %", ((*n as f64 * p.scale).round() as usize).max(1), f * 100.0)).collect::<Vec<_>>().join(", "));
+    r.setting("cycles", p.cycles);
+    r.setting("pulsator rate, step", format!("{} m/s, {} s", p.rate, p.step));
+    r.setting("thermal limit", format!("{} kJ per {} min", p.limit_energy * 1e-3, p.limit_window / 60.0));
+    for (n, v) in &device.sets {
+        r.setting(&format!("parameter {n}"), v);
+    }
+    let static_rate = 0.01f64.min(p.rate);
+    let mut rig = Rig::new(device, "endurance")?;
+    rig.record();
+    let before = press_cycle(&mut rig, st_k, static_rate, 1e-3)?;
+    let e_n = match p.nominal_energy {
+        Some(e) => e,
+        None => energy_at_force(&before, 2.0e6).unwrap_or_else(|| {
+            r.notes.push("The gear closes below 2 MN: E_n is its static energy capacity.".into());
+            area(&before.loading)
+        }),
+    };
+    let total_loadings: usize = p.programme.iter().map(|(n, _)| ((*n as f64 * p.scale).round() as usize).max(1)).sum::<usize>() * p.cycles;
+    let mut log = Table::new("loadings", &["time [s]", "level", "energy [J]", "stroke [m]", "total energy [J]", "temperature [K]"]);
+    let (mut total, mut block_start, mut block_energy, mut pauses, mut done, mut closed) = (0.0, rig.t, 0.0, 0usize, 0usize, 0usize);
+    let mut t_max = rig.last.temperature;
+    let mut rec = None;
+    for _ in 0..p.cycles {
+        for &(count, level) in &p.programme {
+            let target = level * e_n;
+            for _ in 0..((count as f64 * p.scale).round() as usize).max(1) {
+                if block_energy + target > p.limit_energy && block_energy > 0.0 {
+                    let wait = block_start + p.limit_window - rig.t;
+                    if wait > 0.0 {
+                        rest(&mut rig, wait, p.rest_step)?;
+                    }
+                    pauses += 1;
+                    block_start = rig.t;
+                    block_energy = 0.0;
+                }
+                let (w, x) = loading(&mut rig, target, st_k, p.rate, p.step)?;
+                closed += (x >= st_k * (1.0 - 1e-9)) as usize;
+                total += w;
+                block_energy += w;
+                done += 1;
+                t_max = t_max.max(rig.last.temperature);
+                log.rows.push(vec![rig.t, level, w, x, total, rig.last.temperature]);
+                if done == 10 {
+                    rec = rig.recorded();
+                }
+                if done % 50 == 0 {
+                    progress.update(done as u64, total_loadings as u64, "loadings");
+                }
+            }
+        }
+    }
+    let rec = rec.or_else(|| rig.recorded());
+    let after = press_cycle(&mut rig, st_k, static_rate, 1e-3)?;
+    let change = after.closing_force / before.closing_force - 1.0;
+    r.figure("E_n", "nominal energy capacity E_n used", e_n, "J", "kJ", 1e-3);
+    r.figure("loadings", "loadings", done as f64, "", "", 1.0);
+    r.figure("total_energy", "energy absorbed in all (loading lines)", total, "J", "MJ", 1e-6);
+    r.figure("duration", "test duration", rig.t, "s", "h", 1.0 / 3600.0);
+    r.figure("pauses", "cooling pauses", pauses as f64, "", "", 1.0);
+    r.figure("closed_loadings", "loadings that closed the gear", closed as f64, "", "", 1.0);
+    r.figure("P_before", "static closing force before", before.closing_force, "N", "MN", 1e-6);
+    r.figure("P_after", "static closing force after", after.closing_force, "N", "MN", 1e-6);
+    r.figure("P_change", "closing force change (allowed: 20 %)", change, "", "%", 100.0);
+    r.figure("T_max", "highest gear temperature", t_max, "K", "degC", 1.0);
+    r.figure("T_end", "gear temperature at the end", rig.last.temperature, "K", "degC", 1.0);
+    if p.scale == 1.0 && total < 250e6 {
+        r.notes.push(format!("The programme absorbed {:.1} MJ, less than the 250 MJ required: E_n is too small for this programme.", total * 1e-6));
+    }
+    r.notes.push(if change.abs() <= 0.2 { "Closing force change within the allowed 20 %.".into() } else { "Closing force change exceeds the allowed 20 %.".to_string() });
+    let pts_t: Vec<(f64, f64)> = log.rows.iter().map(|x| (x[0] / 3600.0, x[5] - 273.15)).collect();
+    let pts_e: Vec<(f64, f64)> = log.rows.iter().map(|x| (x[0] / 3600.0, x[4] * 1e-6)).collect();
+    if pts_t.iter().all(|p| p.1.is_finite()) {
+        r.plots.push(Plot { file: "temperature.png".into(), title: "Gear temperature through the endurance run".into(), x_label: "time, h".into(), y_label: "temperature, °C".into(), series: vec![Series { label: "after each loading".into(), points: pts_t, dots: false }] });
+    }
+    r.plots.push(Plot { file: "energy.png".into(), title: "Energy absorbed through the endurance run".into(), x_label: "time, h".into(), y_label: "energy, MJ".into(), series: vec![Series { label: "total".into(), points: pts_e, dots: false }] });
+    let mut chars = Plot { file: "force_stroke.png".into(), title: "Static characteristic before and after".into(), x_label: "stroke St, mm".into(), y_label: "force P, kN".into(), series: vec![] };
+    for (c, label) in [(&before, "before"), (&after, "after")] {
+        chars.series.push(Series { label: label.into(), points: c.loading.iter().chain(&c.unloading).map(|&(x, f)| (x * 1e3, f * 1e-3)).collect(), dots: false });
+    }
+    r.plots.push(chars);
+    r.traces.push(log);
+    if let Some((inputs, reference)) = rec {
+        let stop = inputs.rows.last().map_or(0.0, |x| x[0]) + p.step;
+        r.crosscheck = Some(CrossCheck { model: device.model.clone(), inputs, reference, step: p.step, stop });
+    }
+    progress.update(1, 1, "done");
+    Ok(r)
+}

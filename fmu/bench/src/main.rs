@@ -1,103 +1,240 @@
-//! The hydraulic damper bench test (10.1.1) on a packaged FMU:
-//! `cargo run --release -p railfmu-bench -- [FMU] [OUT_DIR]`
-//! (defaults: target/fmu/HydraulicDamper.fmu, target/bench/HydraulicDamper). Writes
-//! summary.csv (second method and P(S) areas), pv.csv (first method) and ps.csv
-//! (working diagrams), with the hot (80 °C) and cold (−60 °C) runs at V2 appended, and
-//! the plots pv.png (power characteristic) and ps.png (working diagrams); prints the
-//! summary.
+//! `railfmu`: the project's command. `railfmu bench <PROCEDURE> <FMU>` runs a test
+//! method of monograph chapter 10 on any FMU with the coupling interface, loaded
+//! through its C ABI like an external host, and writes a results folder: report.md,
+//! results.json, CSV files, PNG plots and the FMI Cross-Check files.
 
-use std::io::Read;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
+
+use clap::{Arg, ArgAction, ArgMatches, Command};
+use railfmu::certify::{self, Device, Progress, Report};
+use serde_json::{json, Map, Value};
 
 mod plot;
 
-use railfmu::bench::{at_temperature, heated, pv_csv, ps_csv, summary_csv, Bench, Dut};
-use railfmu::host::Library;
+const PROCEDURES: [&str; 5] = ["static", "drop-hammer", "collision", "damper", "endurance"];
+
+fn number(name: &'static str, help: &'static str) -> Arg {
+    Arg::new(name).long(name).value_name("NUMBER").value_parser(clap::value_parser!(f64)).help(help)
+}
+
+fn cli() -> Command {
+    let bench = Command::new("bench")
+        .about("Runs a certification procedure of monograph 10.1 on a packaged FMU")
+        .arg(Arg::new("procedure").required(true).value_parser(PROCEDURES).help("static | drop-hammer | collision | damper | endurance"))
+        .arg(Arg::new("fmu").required(true).value_name("FMU").value_parser(clap::value_parser!(PathBuf)).help("The FMU under test (.fmu)"))
+        .arg(Arg::new("out").short('o').long("out").value_name("DIR").value_parser(clap::value_parser!(PathBuf)).help("Results folder [default: target/bench/<procedure>-<model>]"))
+        .arg(Arg::new("set").long("set").value_name("NAME=VALUE").action(ArgAction::Append).help("Sets a parameter of the FMU under test (repeatable)"))
+        .arg(Arg::new("reference").long("reference").value_name("FMU").value_parser(clap::value_parser!(PathBuf)).help("collision: the hammer car's gear [default: DraftGear_Sh2V_RunIn.fmu next to FMU]"))
+        .arg(Arg::new("reference-set").long("reference-set").value_name("NAME=VALUE").action(ArgAction::Append).help("collision: sets a parameter of the reference gear"))
+        .arg(number("stroke", "Structural stroke St_k [m], if the FMU has no `stroke` parameter"))
+        .arg(number("step", "Communication step [s]"))
+        .arg(number("rate", "static/endurance: press or pulsator rate [m/s]"))
+        .arg(number("hold", "static: time the 1.2 MN force is held [s] (default 1800)"))
+        .arg(number("rated-energy", "drop-hammer: rated capacity as delivered E0 for the first height [J] (default 30e3)"))
+        .arg(number("hammer-mass", "collision: hammer car [kg] (default 100e3)"))
+        .arg(number("test-mass", "collision: test car [kg] (default 100e3)"))
+        .arg(number("coupler-mass", "collision: the two coupler heads [kg] (default 500)"))
+        .arg(number("v-start", "collision: first speed [m/s] (default 0.83)"))
+        .arg(number("v-step", "collision: speed step [m/s] (default 0.27)"))
+        .arg(number("p-stop", "collision: the campaign ends at this force [N] (default 3e6)"))
+        .arg(number("amplitude", "damper: drive amplitude [m] (default 0.025)"))
+        .arg(number("bleed", "damper: bleeding before recording [s] (default 30)"))
+        .arg(number("scale", "endurance: scales the numbers of loadings (default 1: 3 x (3000 + 1200 + 200))"))
+        .arg(number("nominal-energy", "endurance: nominal energy capacity E_n [J] [default: static energy at 2 MN]"))
+        .arg(Arg::new("quiet").short('q').long("quiet").action(ArgAction::SetTrue).help("No progress bar"));
+    Command::new("railfmu").about("railfmu: railway draft gears and dampers as FMI 2.0 Co-Simulation units").subcommand_required(true).subcommand(bench)
+}
 
 fn main() {
-    if let Err(e) = run() {
-        eprintln!("damper_bench: {e}");
-        std::process::exit(1);
+    let m = cli().get_matches();
+    if let Some(("bench", b)) = m.subcommand() {
+        match bench(b) {
+            Ok(dir) => println!("written to {}", dir.display()),
+            Err(e) => {
+                eprintln!("railfmu bench: {e}");
+                std::process::exit(1);
+            }
+        }
     }
 }
 
-/// What the bench needs of a packaged FMU: its GUID, its binary (extracted into `dir`)
-/// and its modelDescription.xml, from one read of the archive.
-struct Packaged {
-    guid: String,
-    so: PathBuf,
-    xml: String,
-}
+/// A progress bar on stderr (hidden when stderr is not a terminal).
+struct Bar(indicatif::ProgressBar);
 
-impl Packaged {
-    fn open(fmu: &PathBuf, dir: &std::path::Path) -> Result<Packaged, String> {
-        let f = std::fs::File::open(fmu).map_err(|e| format!("{}: {e}", fmu.display()))?;
-        let mut z = zip::ZipArchive::new(f).map_err(|e| e.to_string())?;
-        let mut xml = String::new();
-        z.by_name("modelDescription.xml").map_err(|e| e.to_string())?.read_to_string(&mut xml).map_err(|e| e.to_string())?;
-        let guid = attr(&xml, "<fmiModelDescription", "guid").ok_or("no guid")?;
-        let id = attr(&xml, "<CoSimulation", "modelIdentifier").ok_or("no modelIdentifier")?;
-        let mut bytes = Vec::new();
-        z.by_name(&format!("binaries/linux64/{id}.so")).map_err(|e| e.to_string())?.read_to_end(&mut bytes).map_err(|e| e.to_string())?;
-        std::fs::create_dir_all(dir).map_err(|e| e.to_string())?;
-        let so = dir.join(format!("{id}.so"));
-        std::fs::write(&so, bytes).map_err(|e| e.to_string())?;
-        Ok(Packaged { guid, so, xml })
-    }
-
-    /// The value reference of a variable, if the FMU has it.
-    fn vr(&self, name: &str) -> Option<u32> {
-        attr(&self.xml, &format!("name=\"{name}\""), "valueReference")?.parse().ok()
+impl Progress for Bar {
+    fn update(&self, done: u64, total: u64, message: &str) {
+        self.0.set_length(total);
+        self.0.set_position(done);
+        self.0.set_message(message.to_string());
     }
 }
 
-/// The value of attribute `key` of the first element at or after `anchor`.
-fn attr(xml: &str, anchor: &str, key: &str) -> Option<String> {
-    let rest = &xml[xml.find(anchor)?..];
-    let k = rest.find(&format!("{key}=\""))? + key.len() + 2;
-    Some(rest[k..k + rest[k..].find('"')?].to_string())
-}
-
-fn run() -> Result<(), String> {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
-    let fmu = args.first().map(PathBuf::from).unwrap_or_else(|| root.join("target/fmu/HydraulicDamper.fmu"));
-    let stem = fmu.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
-    let out = args.get(1).map(PathBuf::from).unwrap_or_else(|| root.join("target/bench").join(&stem));
-    let packaged = Packaged::open(&fmu, &out)?;
-    let t_oil = packaged.vr("T_oil");
-    let lib = Library::load(&packaged.so)?;
-    let dut = Dut { lib, guid: packaged.guid.clone(), reals: vec![], ints: vec![], t_oil };
-    let bench = Bench::default();
-    let mut results = bench.run(&dut)?;
-    // Hot (bled at V2 until the oil reaches 80 degC) and cold (out of the climatic
-    // chamber at -60 degC, the minimum for cold climates) runs at V2.
-    if let (Some(t_start), Some(_)) = (packaged.vr("T_start"), t_oil) {
-        results.push(heated(&bench, &dut, 353.15)?);
-        results.push(at_temperature(&bench, &dut, t_start, 213.15)?);
+fn apply_sets(d: &mut Device, m: &ArgMatches, key: &str) -> Result<(), String> {
+    for s in m.get_many::<String>(key).into_iter().flatten() {
+        let (n, v) = s.split_once('=').ok_or_else(|| format!("--{key} {s}: expected NAME=VALUE"))?;
+        let v: f64 = v.trim().parse().map_err(|_| format!("--{key} {s}: `{v}` is not a number"))?;
+        d.set(n.trim(), v)?;
     }
-    for (name, text) in [("summary.csv", summary_csv(&results)), ("pv.csv", pv_csv(&results)), ("ps.csv", ps_csv(&results))] {
-        std::fs::write(out.join(name), text).map_err(|e| e.to_string())?;
-    }
-    if plot::register_font() {
-        plot::power_characteristic(&results, &out.join("pv.png"))?;
-        plot::working_diagrams(&results, &out.join("ps.png"))?;
-    } else {
-        eprintln!("damper_bench: no TrueType font (install fonts-dejavu-core or set RAILFMU_FONT): no plots");
-    }
-    println!("{:>10} {:>14} {:>14} {:>12} {:>10}", "V m/s", "P ext kN", "P comp kN", "area J", "T_oil degC");
-    for r in &results {
-        let t = r.t_oil.map_or(String::new(), |t| format!("{:.1}", t - 273.15));
-        println!("{:>10} {:>14.3} {:>14.3} {:>12.2} {:>10}", r.rate, r.p_extension * 1e-3, r.p_compression * 1e-3, r.area, t);
-    }
-    if results.len() == 6 {
-        let (base, hot, cold) = (&results[1], &results[4], &results[5]);
-        println!(
-            "V2 = 0.15 m/s: extension force {:+.1} % at 80 degC, {:+.1} % at -60 degC against the run at 20 degC",
-            100.0 * (hot.p_extension / base.p_extension - 1.0),
-            100.0 * (cold.p_extension / base.p_extension - 1.0)
-        );
-    }
-    println!("written to {}", out.display());
     Ok(())
+}
+
+fn bench(m: &ArgMatches) -> Result<PathBuf, String> {
+    let procedure = m.get_one::<String>("procedure").expect("required").as_str();
+    let fmu = m.get_one::<PathBuf>("fmu").expect("required");
+    let f = |k: &str| m.get_one::<f64>(k).copied();
+    let scratch = std::env::temp_dir().join(format!("railfmu-bench-{}", std::process::id()));
+    let mut test = Device::open(fmu, &scratch)?;
+    apply_sets(&mut test, m, "set")?;
+    let out = m.get_one::<PathBuf>("out").cloned().unwrap_or_else(|| PathBuf::from("target/bench").join(format!("{procedure}-{}", test.model)));
+    let bar = indicatif::ProgressBar::new(1);
+    if m.get_flag("quiet") {
+        bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
+    }
+    bar.set_style(indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} {msg} [{elapsed}]").map_err(|e| e.to_string())?);
+    let progress = Bar(bar);
+    let mut config = Map::new();
+    let report = match procedure {
+        "static" => {
+            let mut p = certify::static_test::StaticTest { stroke: f("stroke"), ..Default::default() };
+            p.rate = f("rate").unwrap_or(p.rate);
+            p.step = f("step").unwrap_or(p.step);
+            p.hold_time = f("hold").unwrap_or(p.hold_time);
+            certify::static_test::run(&mut test, &p, &progress)?
+        }
+        "drop-hammer" => {
+            let mut p = certify::drop_hammer::DropHammer { stroke: f("stroke"), ..Default::default() };
+            p.step = f("step").unwrap_or(p.step);
+            p.rated_energy = f("rated-energy").unwrap_or(p.rated_energy);
+            certify::drop_hammer::run(&mut test, &p, &progress)?
+        }
+        "collision" => {
+            let path = match m.get_one::<PathBuf>("reference") {
+                Some(p) => p.clone(),
+                None => fmu.parent().unwrap_or(Path::new(".")).join("DraftGear_Sh2V_RunIn.fmu"),
+            };
+            if !path.exists() {
+                return Err(format!("reference gear {} not found: give --reference FMU", path.display()));
+            }
+            let mut reference = Device::open(&path, &scratch)?;
+            apply_sets(&mut reference, m, "reference-set")?;
+            let mut p = certify::collision::CarCollision { stroke: f("stroke"), ..Default::default() };
+            p.step = f("step").unwrap_or(p.step);
+            p.hammer_mass = f("hammer-mass").unwrap_or(p.hammer_mass);
+            p.test_mass = f("test-mass").unwrap_or(p.test_mass);
+            p.coupler_mass = f("coupler-mass").unwrap_or(p.coupler_mass);
+            p.v_start = f("v-start").unwrap_or(p.v_start);
+            p.v_step = f("v-step").unwrap_or(p.v_step);
+            p.p_stop = f("p-stop").unwrap_or(p.p_stop);
+            let r = certify::collision::run(&mut reference, &mut test, &p, &progress)?;
+            // What a replay needs to run the same impacts (tests/fmpy/replay_collision.py).
+            let sets = |d: &Device| Value::Object(d.sets.iter().map(|(n, v)| (n.clone(), json!(v))).collect());
+            config.insert("reference".into(), json!(std::fs::canonicalize(&path).unwrap_or(path).display().to_string()));
+            config.insert("reference_sets".into(), sets(&reference));
+            config.insert("test_sets".into(), sets(&test));
+            for (k, v) in [("hammer_mass", p.hammer_mass), ("test_mass", p.test_mass), ("coupler_mass", p.coupler_mass), ("step", p.step), ("t_max", p.t_max)] {
+                config.insert(k.into(), json!(v));
+            }
+            config.insert("stroke".into(), json!(p.stroke.or_else(|| test.structural_stroke())));
+            r
+        }
+        "damper" => {
+            let mut b = railfmu::bench::Bench::default();
+            b.step = f("step").unwrap_or(b.step);
+            b.amplitude = f("amplitude").unwrap_or(b.amplitude);
+            b.bleed = f("bleed").unwrap_or(b.bleed);
+            certify::damper::run(&mut test, &b, &progress)?
+        }
+        "endurance" => {
+            let mut p = certify::endurance::Endurance { stroke: f("stroke"), nominal_energy: f("nominal-energy"), ..Default::default() };
+            p.rate = f("rate").unwrap_or(p.rate);
+            p.step = f("step").unwrap_or(p.step);
+            p.scale = f("scale").unwrap_or(p.scale);
+            certify::endurance::run(&mut test, &p, &progress)?
+        }
+        _ => unreachable!("clap checks the procedure"),
+    };
+    progress.0.finish_and_clear();
+    let _ = std::fs::remove_dir_all(&scratch);
+    write(&report, &out, config)?;
+    print!("{}", summary(&report));
+    Ok(out)
+}
+
+/// The figures, one per line, for the terminal.
+fn summary(r: &Report) -> String {
+    let mut s = format!("{} — {}\n", r.title, r.model);
+    for f in &r.figures {
+        s.push_str(&format!("  {:<66} {:>14.6} {}\n", f.label, f.value * f.factor, f.display));
+    }
+    s
+}
+
+fn file_name(name: &str) -> String {
+    name.chars().map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '_' { c } else { '_' }).collect()
+}
+
+/// Writes the results folder.
+fn write(r: &Report, out: &Path, config: Map<String, Value>) -> Result<(), String> {
+    let e = |p: &Path, x: std::io::Error| format!("{}: {x}", p.display());
+    std::fs::create_dir_all(out).map_err(|x| e(out, x))?;
+    let put = |name: &str, text: &str| -> Result<(), String> {
+        let p = out.join(name);
+        std::fs::write(&p, text).map_err(|x| e(&p, x))
+    };
+    let mut files = vec!["report.md".to_string(), "results.json".to_string()];
+    for t in r.tables.iter().chain(&r.traces) {
+        let name = format!("{}.csv", file_name(&t.name));
+        put(&name, &t.csv())?;
+        files.push(name);
+    }
+    let plots = plot::register_font();
+    let mut report = r.clone();
+    if plots {
+        for p in &r.plots {
+            plot::render(p, &out.join(&p.file))?;
+            files.push(p.file.clone());
+        }
+    } else {
+        report.notes.push("No TrueType font found (install fonts-dejavu-core or set RAILFMU_FONT): no plots.".into());
+        report.plots.clear();
+    }
+    if let Some(x) = &r.crosscheck {
+        let dir = out.join("crosscheck");
+        std::fs::create_dir_all(&dir).map_err(|y| e(&dir, y))?;
+        let mut reference = x.reference.clone();
+        // Only the outputs the FMU has.
+        let keep: Vec<usize> = (0..reference.columns.len()).filter(|&i| reference.rows.iter().all(|row| row[i].is_finite())).collect();
+        reference.columns = keep.iter().map(|&i| reference.columns[i].clone()).collect();
+        reference.rows = reference.rows.iter().map(|row| keep.iter().map(|&i| row[i]).collect()).collect();
+        for (name, text) in [(format!("{}_in.csv", x.model), x.inputs.csv()), (format!("{}_ref.csv", x.model), reference.csv()), (format!("{}_ref.opt", x.model), x.opt())] {
+            let p = dir.join(&name);
+            std::fs::write(&p, text).map_err(|y| e(&p, y))?;
+            files.push(format!("crosscheck/{name}"));
+        }
+    }
+    put("report.md", &report.markdown())?;
+    let figures: Map<String, Value> = r
+        .figures
+        .iter()
+        .map(|f| (f.key.clone(), json!({ "value": if f.value.is_finite() { json!(f.value) } else { Value::Null }, "unit": f.unit, "label": f.label })))
+        .collect();
+    let num = |x: f64| if x.is_finite() { json!(x) } else { Value::Null };
+    let tables: Map<String, Value> = r
+        .tables
+        .iter()
+        .map(|t| (t.name.clone(), json!({ "columns": t.columns, "rows": t.rows.iter().map(|row| row.iter().map(|&x| num(x)).collect::<Vec<_>>()).collect::<Vec<_>>() })))
+        .collect();
+    let results = json!({
+        "procedure": r.procedure,
+        "title": r.title,
+        "model": r.model,
+        "fmu": r.fmu,
+        "settings": r.settings.iter().map(|(n, v)| (n.clone(), json!(v))).collect::<Map<_, _>>(),
+        "figures": figures,
+        "tables": tables,
+        "notes": report.notes,
+        "config": config,
+        "files": files,
+    });
+    put("results.json", &serde_json::to_string_pretty(&results).map_err(|x| x.to_string())?)
 }

@@ -105,3 +105,17 @@ fn endurance_programme_scaled_down() {
     assert!(r.get("P_change").unwrap().abs() < 1e-6, "a gear without wear keeps its closing force");
     assert!(r.get("T_max").unwrap() > 293.15, "the gear heats");
 }
+
+#[test]
+fn fmu_errors_end_the_procedure_with_the_fmus_message() {
+    let d = device("FrictionDraftGear");
+    let mut rig = certify::Rig::new(&d, "errors").unwrap();
+    rig.step(0.0, -0.01, 1e-3).unwrap();
+    let e = rig.step(f64::NAN, 0.0, 1e-3).unwrap_err();
+    assert!(e.contains("fmi2SetReal returned Error") && e.contains("NaN"), "{e}");
+    let e = rig.step(0.0, 0.0, -1.0).unwrap_err();
+    assert!(e.contains("fmi2DoStep"), "{e}");
+    // An FMU without the coupling interface is refused before anything runs.
+    let e = certify::Rig::new(&device("InclinedDamper"), "x").err().unwrap();
+    assert!(e.contains("missing Real input `q`") && e.contains("input `v`"), "{e}");
+}

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Runs every test: packages the FMUs, runs the Rust tests (physics, C ABI through the
-# packaged binaries, model description) and the fmpy suite against target/fmu/*.fmu.
+# packaged binaries, model description, certification bench) and the fmpy suite against
+# target/fmu/*.fmu (including the `railfmu bench` command and its fmpy replay).
 # Sets up everything it needs on a fresh machine (libclang, a Python venv in .venv
 # with the pinned packages of tests/fmpy/requirements.txt).
 set -euo pipefail
@@ -8,6 +9,7 @@ cd "$(dirname "$0")/.."
 . fmu/ensure-deps.sh
 cargo run --release -p railfmu-pack -- --no-demo
 cargo test --release --workspace
+cargo build --release -p railfmu-bench   # the railfmu command, run by the fmpy suite
 PY=${PYTHON:-python3}
 if [ ! -x .venv/bin/python ]; then
     "$PY" -m venv .venv

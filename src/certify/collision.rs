@@ -19,8 +19,9 @@
 //! x += v'·h (each body);  S_r, S_t read;  the second half kicks as the first
 //! ```
 //!
-//! An impact ends when both gears carry no force (|S| < 1 N) and the cars separate, or
-//! after `t_max`.
+//! An impact ends when the test gear's compression has been released (S > −1 N after
+//! it was loaded), or after `t_max`: the coupled cars would go on into tension, which
+//! the collision test does not measure.
 
 use super::static_test::area;
 use super::{interpolate, CrossCheck, Device, Plot, Progress, Report, Rig, Series, Table};
@@ -119,15 +120,15 @@ pub fn impact(reference: &Device, test: &Device, p: &CarCollision, st_k: Option<
                 im.p_close = -ft;
             }
         }
-        loaded |= ft.abs() >= 1.0;
-        if loaded && ft.abs() < 1.0 && fr.abs() < 1.0 && vt > vh {
+        loaded |= ft <= -1.0;
+        if loaded && ft > -1.0 {
             break;
         }
     }
     // Loading line of the test gear: up to its largest stroke.
     let top = im.trace.iter().enumerate().max_by(|a, b| a.1[1].total_cmp(&b.1[1])).map_or(0, |(i, _)| i);
     im.stroke_test = im.trace.get(top).map_or(0.0, |r| r[1]);
-    let line: Vec<(f64, f64)> = std::iter::once((rt.stroke(0.0).max(0.0).min(0.0), 0.0)).chain(im.trace[..=top.min(im.trace.len().saturating_sub(1))].iter().map(|r| (r[1], r[2]))).collect();
+    let line: Vec<(f64, f64)> = std::iter::once((0.0, 0.0)).chain(im.trace[..=top.min(im.trace.len().saturating_sub(1))].iter().map(|r| (r[1], r[2]))).collect();
     im.w_a = area(&line);
     im.e_abs = rt.last.e_abs;
     im.duration = im.trace.last().map_or(0.0, |r| r[0]);

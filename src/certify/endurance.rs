@@ -171,8 +171,8 @@ pub fn run(device: &mut Device, p: &Endurance, progress: &dyn Progress) -> Resul
     r.figure("P_before", "static closing force before", before.closing_force, "N", "MN", 1e-6);
     r.figure("P_after", "static closing force after", after.closing_force, "N", "MN", 1e-6);
     r.figure("P_change", "closing force change (allowed: 20 %)", change, "", "%", 100.0);
-    r.figure("T_max", "highest gear temperature", t_max, "K", "degC", 1.0);
-    r.figure("T_end", "gear temperature at the end", rig.last.temperature, "K", "degC", 1.0);
+    r.temperature("T_max", "highest gear temperature", t_max);
+    r.temperature("T_end", "gear temperature at the end", rig.last.temperature);
     if p.scale == 1.0 && total < 250e6 {
         r.notes.push(format!("The programme absorbed {:.1} MJ, less than the 250 MJ required: E_n is too small for this programme.", total * 1e-6));
     }

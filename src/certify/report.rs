@@ -13,6 +13,15 @@ pub struct Figure {
     /// Display unit and factor: shown as value·factor.
     pub display: &'static str,
     pub factor: f64,
+    /// Added after the factor (temperatures in degC: −273.15).
+    pub offset: f64,
+}
+
+impl Figure {
+    /// The value in its display unit.
+    pub fn shown(&self) -> f64 {
+        self.value * self.factor + self.offset
+    }
 }
 
 /// A table of numbers (CSV, and in results.json).
@@ -100,6 +109,8 @@ pub struct Report {
     pub plots: Vec<Plot>,
     pub notes: Vec<String>,
     pub crosscheck: Option<CrossCheck>,
+    /// Parameter settings of the FMU under test (for the cross-check replay).
+    pub parameters: Vec<(String, f64)>,
 }
 
 impl Report {
@@ -112,7 +123,12 @@ impl Report {
     }
 
     pub fn figure(&mut self, key: &str, label: &str, value: f64, unit: &'static str, display: &'static str, factor: f64) {
-        self.figures.push(Figure { key: key.into(), label: label.into(), value, unit, display, factor });
+        self.figures.push(Figure { key: key.into(), label: label.into(), value, unit, display, factor, offset: 0.0 });
+    }
+
+    /// A temperature [K], shown in degC.
+    pub fn temperature(&mut self, key: &str, label: &str, value: f64) {
+        self.figures.push(Figure { key: key.into(), label: label.into(), value, unit: "K", display: "degC", factor: 1.0, offset: -273.15 });
     }
 
     pub fn get(&self, key: &str) -> Option<f64> {
@@ -131,7 +147,7 @@ impl Report {
         }
         s.push_str("\n## Results\n\n| quantity | value | unit |\n|---|---|---|\n");
         for f in &self.figures {
-            let v = if f.value.is_nan() { "not reached".to_string() } else { format!("{:.4}", f.value * f.factor).trim_end_matches('0').trim_end_matches('.').to_string() };
+            let v = if f.value.is_nan() { "not reached".to_string() } else { format!("{:.4}", f.shown()).trim_end_matches('0').trim_end_matches('.').to_string() };
             s.push_str(&format!("| {} | {} | {} |\n", f.label, v, f.display));
         }
         for t in &self.tables {

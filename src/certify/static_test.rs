@@ -44,6 +44,7 @@ pub fn area(line: &[(f64, f64)]) -> f64 {
 
 /// The structural stroke from the settings or the FMU, or a named error.
 pub fn stroke_of(device: &Device, given: Option<f64>) -> Result<f64, String> {
+    device.check_interface()?;
     given
         .or_else(|| device.structural_stroke())
         .filter(|s| *s > 0.0)

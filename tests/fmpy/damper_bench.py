@@ -1,5 +1,5 @@
 """The hydraulic damper bench test (monograph 10.1.1) as an fmpy script, the same
-scenario as `cargo run --release -p railfmu-bench`:
+scenario as `target/release/railfmu bench damper FMU`:
 
     .venv/bin/python tests/fmpy/damper_bench.py [FMU] [OUT_DIR]
 

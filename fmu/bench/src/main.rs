@@ -155,6 +155,8 @@ fn bench(m: &ArgMatches) -> Result<PathBuf, String> {
     };
     progress.0.finish_and_clear();
     let _ = std::fs::remove_dir_all(&scratch);
+    let mut report = report;
+    report.parameters = test.sets.clone();
     write(&report, &out, config)?;
     print!("{}", summary(&report));
     Ok(out)
@@ -164,7 +166,7 @@ fn bench(m: &ArgMatches) -> Result<PathBuf, String> {
 fn summary(r: &Report) -> String {
     let mut s = format!("{} — {}\n", r.title, r.model);
     for f in &r.figures {
-        s.push_str(&format!("  {:<66} {:>14.6} {}\n", f.label, f.value * f.factor, f.display));
+        s.push_str(&format!("  {:<66} {:>14.6} {}\n", f.label, f.shown(), f.display));
     }
     s
 }
@@ -206,7 +208,17 @@ fn write(r: &Report, out: &Path, config: Map<String, Value>) -> Result<(), Strin
         let keep: Vec<usize> = (0..reference.columns.len()).filter(|&i| reference.rows.iter().all(|row| row[i].is_finite())).collect();
         reference.columns = keep.iter().map(|&i| reference.columns[i].clone()).collect();
         reference.rows = reference.rows.iter().map(|row| keep.iter().map(|&i| row[i]).collect()).collect();
-        for (name, text) in [(format!("{}_in.csv", x.model), x.inputs.csv()), (format!("{}_ref.csv", x.model), reference.csv()), (format!("{}_ref.opt", x.model), x.opt())] {
+        // The FMI Cross-Check files carry no parameters: the settings go in ReadMe.md.
+        let mut readme = format!("# {} cross-check: {}\n\nInputs `{}_in.csv`, reference outputs `{}_ref.csv`, options `{}_ref.opt`. ", x.model, r.title, x.model, x.model, x.model);
+        if r.parameters.is_empty() {
+            readme.push_str("All parameters at their start values.\n");
+        } else {
+            readme.push_str("Set these parameters (start values) before initialization:\n\n");
+            for (n, v) in &r.parameters {
+                readme.push_str(&format!("- `{n}` = {v:e}\n"));
+            }
+        }
+        for (name, text) in [(format!("{}_in.csv", x.model), x.inputs.csv()), (format!("{}_ref.csv", x.model), reference.csv()), (format!("{}_ref.opt", x.model), x.opt()), ("ReadMe.md".to_string(), readme)] {
             let p = dir.join(&name);
             std::fs::write(&p, text).map_err(|y| e(&p, y))?;
             files.push(format!("crosscheck/{name}"));
@@ -234,6 +246,7 @@ fn write(r: &Report, out: &Path, config: Map<String, Value>) -> Result<(), Strin
         "tables": tables,
         "notes": report.notes,
         "config": config,
+        "parameters": r.parameters.iter().map(|(n, v)| (n.clone(), json!(v))).collect::<Map<_, _>>(),
         "files": files,
     });
     put("results.json", &serde_json::to_string_pretty(&results).map_err(|x| x.to_string())?)

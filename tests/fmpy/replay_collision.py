@@ -1,0 +1,134 @@
+"""Replays a car-collision test of the Rust bench (`railfmu bench collision`) through
+fmpy, with the same master algorithm, and compares every impact.
+
+    .venv/bin/python tests/fmpy/replay_collision.py RESULTS_DIR
+
+RESULTS_DIR is the bench's results folder: its results.json names both FMUs, their
+parameter settings, the masses, the step and the impact speeds. The master (see
+src/certify/collision.rs): hammer car h, coupler heads c and test car t on a line,
+the reference gear between c (body 1) and h (body 2), the test gear between t (body 1)
+and c (body 2), velocity Verlet with the half-step velocities given to the FMUs.
+Prints the largest relative difference of P_max, both strokes and W_a; exits 1 if it
+exceeds 1e-9.
+"""
+
+import json
+import math
+import shutil
+import sys
+import tempfile
+
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Slave
+
+TOLERANCE = 1e-9
+
+
+class Gear:
+    """One FMU instance with the coupling interface, initialized with `sets`."""
+
+    def __init__(self, path, sets, name):
+        self.md = read_model_description(path)
+        self.dir = extract(path, unzipdir=tempfile.mkdtemp(prefix="railfmu-replay-"))
+        self.s = FMU2Slave(guid=self.md.guid, unzipDirectory=self.dir,
+                           modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName=name)
+        by_name = {v.name: v for v in self.md.modelVariables}
+        self.vq, self.vv, self.vs = (by_name[n].valueReference for n in ("q", "v", "S"))
+        stroke = [n for n in ("x_gear", "x_gear_1") if n in by_name and by_name[n].causality == "output"]
+        self.vx = by_name[stroke[0]].valueReference if stroke else None
+        self.s.instantiate()
+        self.s.setupExperiment(startTime=0.0)
+        self.s.enterInitializationMode()
+        for n, value in sets.items():
+            v = by_name[n]
+            if v.type == "Real":
+                self.s.setReal([v.valueReference], [value])
+            else:
+                self.s.setInteger([v.valueReference], [int(value)])
+        self.s.exitInitializationMode()
+        self.t = 0.0
+        self.force, self.x = self.read()
+
+    def read(self):
+        vrs = [self.vs] + ([self.vx] if self.vx is not None else [])
+        out = self.s.getReal(vrs)
+        return out[0], (out[1] if self.vx is not None else math.nan)
+
+    def step(self, q, v, h):
+        self.s.setReal([self.vq, self.vv], [q, v])
+        self.s.doStep(currentCommunicationPoint=self.t, communicationStepSize=h)
+        self.t += h
+        self.force, self.x = self.read()
+        return self.force
+
+    def stroke(self, q):
+        """The gear's own stroke output, else the coupling compression -q."""
+        return -q if math.isnan(self.x) else self.x
+
+    def close(self):
+        self.s.terminate()
+        self.s.freeInstance()
+        shutil.rmtree(self.dir, ignore_errors=True)
+
+
+def impact(cfg, test_fmu, speed):
+    """One impact: (P_max, stroke test, stroke reference, W_a)."""
+    ref = Gear(cfg["reference"], cfg["reference_sets"], "reference")
+    test = Gear(test_fmu, cfg["test_sets"], "test")
+    mh, mc, mt, h = cfg["hammer_mass"], cfg["coupler_mass"], cfg["test_mass"], cfg["step"]
+    xh = xc = xt = 0.0
+    vh, vc, vt = speed, 0.0, 0.0
+    fr, ft = ref.force, test.force
+    p_max, stroke_ref, trace, loaded = 0.0, 0.0, [], False
+    for _ in range(math.ceil(cfg["t_max"] / h)):
+        vh2 = vh + fr / mh * (0.5 * h)
+        vc2 = vc + (ft - fr) / mc * (0.5 * h)
+        vt2 = vt + (-ft / mt) * (0.5 * h)
+        fr = ref.step(xc - xh, vc2 - vh2, h)
+        ft = test.step(xt - xc, vt2 - vc2, h)
+        xh += vh2 * h
+        xc += vc2 * h
+        xt += vt2 * h
+        vh = vh2 + fr / mh * (0.5 * h)
+        vc = vc2 + (ft - fr) / mc * (0.5 * h)
+        vt = vt2 + (-ft / mt) * (0.5 * h)
+        x_t, x_r = test.stroke(xt - xc), ref.stroke(xc - xh)
+        trace.append((x_t, -ft))
+        p_max = max(p_max, -ft)
+        stroke_ref = max(stroke_ref, x_r)
+        loaded = loaded or ft <= -1.0
+        if loaded and ft > -1.0:
+            break
+    # The loading line up to the largest stroke (the last one, if it repeats).
+    top = max(range(len(trace)), key=lambda i: (trace[i][0], i))
+    line = [(0.0, 0.0)] + trace[: top + 1]
+    w_a = abs(sum(0.5 * (a[1] + b[1]) * (b[0] - a[0]) for a, b in zip(line, line[1:])))
+    ref.close()
+    test.close()
+    return p_max, trace[top][0], stroke_ref, w_a
+
+
+def replay(results_dir):
+    """Replays every impact; returns (largest relative difference, rows)."""
+    with open(f"{results_dir}/results.json") as f:
+        results = json.load(f)
+    cfg, table = results["config"], results["tables"]["impacts"]
+    cols = table["columns"]
+    idx = [cols.index(c) for c in ("P_max [N]", "St test [m]", "St reference [m]", "W_a [J]")]
+    worst, rows = 0.0, []
+    for row in table["rows"]:
+        speed = row[cols.index("speed [m/s]")]
+        mine = impact(cfg, results["fmu"], speed)
+        theirs = [row[i] for i in idx]
+        diff = max(abs(a - b) / max(abs(b), 1e-30) for a, b in zip(mine, theirs))
+        worst = max(worst, diff)
+        rows.append((speed, mine, theirs, diff))
+    return worst, rows
+
+
+if __name__ == "__main__":
+    worst, rows = replay(sys.argv[1] if len(sys.argv) > 1 else "target/bench/collision-DraftGear_Sh2V_RunIn")
+    for speed, mine, theirs, diff in rows:
+        print(f"{speed:5.2f} m/s: P_max {mine[0] / 1e3:10.3f} kN (bench {theirs[0] / 1e3:10.3f}), W_a {mine[3] / 1e3:8.3f} kJ, rel. diff {diff:.1e}")
+    print(f"largest relative difference {worst:.2e} (tolerance {TOLERANCE:.0e})")
+    sys.exit(0 if worst <= TOLERANCE else 1)

@@ -1,0 +1,105 @@
+"""The certification bench (`railfmu bench`, monograph 10.1) run as a user would, its
+results folders, its FMI Cross-Check files replayed by fmpy, and the fmpy replay of a
+car-collision test."""
+
+import json
+import os
+import subprocess
+
+import numpy as np
+import pytest
+from fmpy import simulate_fmu
+
+from conftest import ROOT, fmu_path
+from replay_collision import TOLERANCE, replay
+
+BINARY = os.path.join(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"), "release", "railfmu")
+PNG = b"\x89PNG\r\n\x1a\n"
+
+
+def bench(*args, timeout=300):
+    if not os.path.exists(BINARY):
+        pytest.fail(f"{BINARY} missing: run `cargo build --release -p railfmu-bench` first")
+    return subprocess.run([BINARY, "bench", *map(str, args), "--quiet"], capture_output=True, text=True, timeout=timeout)
+
+
+def test_collision_replayed_through_fmpy_agrees_to_1e9(tmp_path):
+    out = tmp_path / "collision"
+    r = bench("collision", fmu_path("DraftGear_Sh2V_RunIn"), "-o", out, "--v-start", 1.0, "--v-step", 0.5, "--p-stop", 2.2e6)
+    assert r.returncode == 0, r.stderr
+    worst, rows = replay(out)
+    print(f"{len(rows)} impacts replayed, largest relative difference {worst:.1e}")
+    assert len(rows) >= 5 and worst <= TOLERANCE
+
+
+@pytest.mark.parametrize("procedure,model,extra,plots", [
+    ("static", "DraftGear_Sh2V_RunIn", ["--hold", 20], ["force_stroke.png"]),
+    ("drop-hammer", "DraftGear_Sh2V_AsDelivered", [], ["force_stroke.png", "energy_force.png"]),
+    ("collision", "DraftGear_PMK110A_RunIn", ["--v-step", 0.55], ["force_stroke.png", "energy_force.png", "force_speed.png"]),
+    ("damper", "HydraulicDamper", ["--bleed", 2], ["pv.png", "ps.png"]),
+    ("endurance", "DraftGear_Sh2V_RunIn", ["--scale", 0.005], ["temperature.png", "energy.png", "force_stroke.png"]),
+])
+def test_each_procedure_writes_its_results_folder(tmp_path, procedure, model, extra, plots):
+    out = tmp_path / procedure
+    r = bench(procedure, fmu_path(model), "-o", out, *extra)
+    assert r.returncode == 0, r.stderr
+    results = json.loads((out / "results.json").read_text())
+    assert results["procedure"] == procedure and results["model"] == model
+    assert results["figures"] and all(f["unit"] is not None for f in results["figures"].values())
+    assert (out / "report.md").read_text().startswith("# ")
+    for p in plots:
+        assert (out / p).read_bytes()[:8] == PNG, p
+    for f in results["files"]:
+        assert (out / f).exists(), f
+    for suffix in ("_in.csv", "_ref.csv", "_ref.opt"):
+        assert (out / "crosscheck" / f"{model}{suffix}").exists()
+
+
+def test_crosscheck_files_replay_in_fmpy(tmp_path):
+    """Another tool replaying <Model>_in.csv with the ReadMe's parameters reproduces
+    <Model>_ref.csv."""
+    out = tmp_path / "static"
+    model = "DraftGear_Sh2V_RunIn"
+    r = bench("static", fmu_path(model), "-o", out, "--hold", 10)
+    assert r.returncode == 0, r.stderr
+    xc = out / "crosscheck"
+    opt = dict(line.split(",") for line in (xc / f"{model}_ref.opt").read_text().split())
+    inputs = np.genfromtxt(xc / f"{model}_in.csv", delimiter=",", names=True, deletechars="")
+    ref = np.genfromtxt(xc / f"{model}_ref.csv", delimiter=",", names=True, deletechars="")
+    params = json.loads((out / "results.json").read_text())["parameters"]
+    assert "k_k" in params and f"`k_k` = " in (xc / "ReadMe.md").read_text()
+    res = simulate_fmu(str(fmu_path(model)), start_time=0.0, stop_time=float(opt["StopTime"]), step_size=float(opt["StepSize"]), output_interval=float(opt["StepSize"]),
+                       start_values={k: (int(v) if k == "n_gears" else v) for k, v in params.items()}, input=inputs, output=["S"])
+    # fmpy records the start point too; the reference holds the end of each step. fmpy
+    # samples a step's outputs after setting the next step's inputs (the FMU refreshes
+    # its outputs for the new velocity), which differs from the reference by a few
+    # newtons at the four reversals of the press.
+    s = np.interp(ref["time"], res["time"], res["S"])
+    scale = np.max(np.abs(ref["S"]))
+    err = np.max(np.abs(s - ref["S"])) / scale
+    print(f"{len(ref)} points, largest difference {err:.1e} of the peak force {scale / 1e3:.1f} kN")
+    assert err < 1e-4
+
+
+def test_rejects_an_fmu_without_the_coupling_interface(tmp_path):
+    r = bench("static", fmu_path("InclinedDamper"), "-o", tmp_path / "x", timeout=60)
+    assert r.returncode == 1
+    assert "does not follow the coupling interface" in r.stderr and "input `q`" in r.stderr and "input `v`" in r.stderr, r.stderr
+
+
+@pytest.mark.parametrize("args,message", [
+    (["--set", "eta=1.5"], "eta = 1.5"),
+    (["--set", "no_such=1"], "no variable `no_such`"),
+    (["--set", "S=1"], "`S` is an output, not a parameter"),
+    (["--rate", 0.2], "rate = 0.2"),
+])
+def test_bad_settings_are_named(tmp_path, args, message):
+    r = bench("static", fmu_path("DraftGear_Sh2V_RunIn"), "-o", tmp_path / "x", *args, timeout=60)
+    assert r.returncode == 1 and message in r.stderr, r.stderr
+
+
+def test_never_hangs_on_a_device_that_never_closes(tmp_path):
+    # A stroke the gear cannot reach (its own is 90 mm): the press stops after three
+    # times the given stroke and says so.
+    r = bench("static", fmu_path("DraftGear_Sh2V_RunIn"), "-o", tmp_path / "x", "--stroke", 0.5, timeout=120)
+    assert r.returncode == 1 and "did not reach its structural stroke" in r.stderr, r.stderr

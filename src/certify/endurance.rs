@@ -9,7 +9,7 @@
 //! reaches its target, then returns to q = 0 at the same rate. The run is quasi-static:
 //! the sub-step is the communication step (`h_max`, where the FMU has it).
 
-use super::static_test::{area, press_cycle, stroke_of, PressCycle};
+use super::static_test::{area, press_cycle, stroke_of, unload_to_zero, PressCycle};
 use super::{CrossCheck, Device, Plot, Progress, Report, Rig, Series, Table};
 
 #[derive(Clone, Debug)]
@@ -66,14 +66,8 @@ fn loading(rig: &mut Rig, target: f64, st_k: f64, rate: f64, h: f64) -> Result<(
             break;
         }
     }
-    let x = prev.0;
-    let n = (-q / (rate * h)).ceil().max(1.0) as usize;
-    let dq = -q / n as f64;
-    for i in 0..n {
-        rig.step(q, dq / h, h)?;
-        q = if i + 1 == n { 0.0 } else { q + dq };
-    }
-    Ok((w, x))
+    unload_to_zero(rig, q, rate, h)?;
+    Ok((w, prev.0))
 }
 
 /// Rests at q = 0 for `time`.

@@ -153,7 +153,8 @@ fn hold(rig: &mut Rig, force: f64, time: f64, rate: f64, h: f64, st_k: f64) -> R
     Ok(Some((change, trace)))
 }
 
-fn unload_to_zero(rig: &mut Rig, q: f64, rate: f64, h: f64) -> Result<(), String> {
+/// Back from q to 0 at `rate` (the line not kept).
+pub fn unload_to_zero(rig: &mut Rig, q: f64, rate: f64, h: f64) -> Result<(), String> {
     let mut c = PressCycle::default();
     unload(rig, &mut c, q, rate, h)
 }

@@ -195,7 +195,7 @@ pub fn run(device: &mut Device, p: &DropHammer, progress: &dyn Progress) -> Resu
         t += p.interval;
     }
     let worst = all.iter().map(|d| d.balance.abs()).fold(0.0, f64::max);
-    r.figure("H_close", "closing drop height H (as delivered)", closing.height, "m", "m", 1.0);
+    r.figure("H_close", "closing drop height H (energy capacity series)", closing.height, "m", "m", 1.0);
     r.figure("E0", "energy capacity as delivered E0 = (H + St_k)·G", closing.energy, "J", "kJ", 1e-3);
     r.figure("P_close", "force of the closing drop", closing.p_max, "N", "MN", 1e-6);
     r.figure("W_a_close", "energy absorbed in the closing drop (area under loading)", closing.w_a, "J", "kJ", 1e-3);

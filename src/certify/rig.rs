@@ -56,10 +56,10 @@ impl Rig {
         if let Some((v, _)) = device.temperature() {
             optional.push((v, 3));
         }
-        let _ = (Q, V, S); // the interface's names, looked up in the description
         let mut rig = Rig {
             slave,
             t: 0.0,
+            // Value references as the description gives them (ours: the table's).
             vq: vr("q").unwrap_or(Q as u32),
             vv: vr("v").unwrap_or(V as u32),
             vs: vr("S").unwrap_or(S as u32),

@@ -3,6 +3,7 @@
 //! through its C ABI like an external host, and writes a results folder: report.md,
 //! results.json, CSV files, PNG plots and the FMI Cross-Check files.
 
+use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
 use clap::{Arg, ArgAction, ArgMatches, Command};
@@ -49,7 +50,10 @@ fn main() {
     let m = cli().get_matches();
     if let Some(("bench", b)) = m.subcommand() {
         match bench(b) {
-            Ok(dir) => println!("written to {}", dir.display()),
+            // A closed pipe (`| head`) is not an error of the bench.
+            Ok(dir) => {
+                let _ = writeln!(std::io::stdout(), "written to {}", dir.display());
+            }
             Err(e) => {
                 eprintln!("railfmu bench: {e}");
                 std::process::exit(1);
@@ -158,7 +162,7 @@ fn bench(m: &ArgMatches) -> Result<PathBuf, String> {
     let mut report = report;
     report.parameters = test.sets.clone();
     write(&report, &out, config)?;
-    print!("{}", summary(&report));
+    let _ = write!(std::io::stdout(), "{}", summary(&report));
     Ok(out)
 }
 
@@ -166,7 +170,11 @@ fn bench(m: &ArgMatches) -> Result<PathBuf, String> {
 fn summary(r: &Report) -> String {
     let mut s = format!("{} — {}\n", r.title, r.model);
     for f in &r.figures {
-        s.push_str(&format!("  {:<66} {:>14.6} {}\n", f.label, f.shown(), f.display));
+        if f.value.is_nan() {
+            s.push_str(&format!("  {:<66} {:>14}\n", f.label, "not reached"));
+        } else {
+            s.push_str(&format!("  {:<66} {:>14.6} {}\n", f.label, f.shown(), f.display));
+        }
     }
     s
 }

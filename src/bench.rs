@@ -16,7 +16,6 @@ use std::fmt::Write as _;
 use std::sync::Arc;
 
 use crate::coupling::{Q, S, V};
-use crate::fmi::log::Status;
 use crate::host::{Library, Slave};
 
 /// The control rates of Table 10.1 [m/s].
@@ -71,14 +70,6 @@ pub struct RateResult {
     pub t_oil: Option<f64>,
 }
 
-fn ok(st: Status, s: &Slave, what: &str) -> Result<(), String> {
-    if st <= Status::Warning {
-        Ok(())
-    } else {
-        Err(format!("{what}: {st:?}: {}", s.messages().join(" | ")))
-    }
-}
-
 impl Bench {
     /// Runs one control rate on a fresh instance with the given parameters.
     pub fn run_rate(&self, dut: &Dut, rate: f64) -> Result<RateResult, String> {
@@ -95,12 +86,14 @@ impl Bench {
         let mut k = 0;
         while k < n_bleed + n_cycle {
             let (q, v) = (a * (w * t).sin(), a * w * (w * t).cos());
-            ok(s.set_real(&[Q as u32, V as u32], &[q, v])?, &s, "fmi2SetReal")?;
-            ok(s.do_step(t, h)?, &s, "fmi2DoStep")?;
+            let st = s.set_real(&[Q as u32, V as u32], &[q, v])?;
+            s.check(st, "fmi2SetReal")?;
+            let st = s.do_step(t, h)?;
+            s.check(st, "fmi2DoStep")?;
             t += h;
             if k >= n_bleed {
                 let (st, out) = s.get_real(&[S as u32])?;
-                ok(st, &s, "fmi2GetReal")?;
+                s.check(st, "fmi2GetReal")?;
                 cycle.push((t, a * (w * t).sin(), a * w * (w * t).cos(), out[0]));
             }
             k += 1;

@@ -123,6 +123,16 @@ impl Slave {
         messages(&self.name)
     }
 
+    /// Ok for fmi2OK and fmi2Warning; else an error naming the call, the status and
+    /// what the instance logged.
+    pub fn check(&self, st: Status, what: &str) -> Result<(), String> {
+        if st <= Status::Warning {
+            Ok(())
+        } else {
+            Err(format!("{what} returned {st:?}: {}", self.messages().join(" | ")))
+        }
+    }
+
     pub fn setup(&mut self, start: f64, stop: Option<f64>) -> Result<Status, String> {
         let g = f!(self, fmi2SetupExperiment)?;
         // SAFETY: `c` is a live instance of this library.
@@ -250,22 +260,20 @@ impl Slave {
     /// Instantiate → setup → set parameters → initialize: ready to step from t = 0.
     pub fn ready(lib: &Arc<Library>, name: &str, guid: &str, reals: &[(u32, f64)], ints: &[(u32, i32)]) -> Result<Slave, String> {
         let mut s = Slave::instantiate(lib, name, guid, None, false)?;
-        let ok = |st: Status, what: &str, s: &Slave| {
-            if st <= Status::Warning {
-                Ok(())
-            } else {
-                Err(format!("{what} returned {st:?}: {}", s.messages().join(" | ")))
-            }
-        };
-        ok(s.setup(0.0, None)?, "fmi2SetupExperiment", &s)?;
-        ok(s.enter_initialization()?, "fmi2EnterInitializationMode", &s)?;
+        let st = s.setup(0.0, None)?;
+        s.check(st, "fmi2SetupExperiment")?;
+        let st = s.enter_initialization()?;
+        s.check(st, "fmi2EnterInitializationMode")?;
         for &(vr, v) in reals {
-            ok(s.set_real(&[vr], &[v])?, "fmi2SetReal", &s)?;
+            let st = s.set_real(&[vr], &[v])?;
+            s.check(st, "fmi2SetReal")?;
         }
         for &(vr, v) in ints {
-            ok(s.set_integer(&[vr], &[v])?, "fmi2SetInteger", &s)?;
+            let st = s.set_integer(&[vr], &[v])?;
+            s.check(st, "fmi2SetInteger")?;
         }
-        ok(s.exit_initialization()?, "fmi2ExitInitializationMode", &s)?;
+        let st = s.exit_initialization()?;
+        s.check(st, "fmi2ExitInitializationMode")?;
         Ok(s)
     }
 }
@@ -312,18 +320,11 @@ pub struct Collision {
 pub fn collision(slave: &mut Slave, m1: f64, m2: f64, speed: f64, h: f64, t_max: f64) -> Result<Collision, String> {
     use crate::coupling::{E_ABS, E_STORED, Q, S, V};
     let (q_vr, v_vr) = (Q as u32, V as u32);
-    let check = |st: Status, s: &Slave, what: &str| {
-        if st <= Status::Warning {
-            Ok(())
-        } else {
-            Err(format!("{what}: {st:?}: {}", s.messages().join(" | ")))
-        }
-    };
     let (mut x1, mut x2, mut v1, mut v2) = (0.0f64, 0.0f64, 0.0f64, speed);
     let kinetic = |v1: f64, v2: f64| 0.5 * m1 * v1 * v1 + 0.5 * m2 * v2 * v2;
     let kinetic_before = kinetic(v1, v2);
     let (st, out) = slave.get_real(&[S as u32])?;
-    check(st, slave, "fmi2GetReal")?;
+    slave.check(st, "fmi2GetReal")?;
     let mut force = out[0];
     let (mut t, mut steps, mut peak, mut max_c) = (0.0, 0usize, 0.0f64, 0.0f64);
     let mut was_compressed = false;
@@ -332,10 +333,11 @@ pub fn collision(slave: &mut Slave, m1: f64, m2: f64, speed: f64, h: f64, t_max:
         let v1h = v1 - force / m1 * 0.5 * h;
         let v2h = v2 + force / m2 * 0.5 * h;
         let st = slave.set_real(&[q_vr, v_vr], &[x1 - x2, v1h - v2h])?;
-        check(st, slave, "fmi2SetReal")?;
-        check(slave.do_step(t, h)?, slave, "fmi2DoStep")?;
+        slave.check(st, "fmi2SetReal")?;
+        let st = slave.do_step(t, h)?;
+        slave.check(st, "fmi2DoStep")?;
         let (st, out) = slave.get_real(&[S as u32])?;
-        check(st, slave, "fmi2GetReal")?;
+        slave.check(st, "fmi2GetReal")?;
         force = out[0];
         x1 += v1h * h;
         x2 += v2h * h;
@@ -351,7 +353,7 @@ pub fn collision(slave: &mut Slave, m1: f64, m2: f64, speed: f64, h: f64, t_max:
         }
     }
     let (st, e) = slave.get_real(&[E_ABS as u32, E_STORED as u32])?;
-    check(st, slave, "fmi2GetReal")?;
+    slave.check(st, "fmi2GetReal")?;
     Ok(Collision {
         peak_force: peak,
         max_compression: max_c,

@@ -3,7 +3,6 @@
 //! every communication point recorded for the FMI Cross-Check files.
 
 use crate::coupling::{Q, S, V};
-use crate::fmi::log::Status;
 use crate::host::Slave;
 
 use super::{Device, Table};
@@ -31,14 +30,6 @@ pub struct Rig {
     optional: Vec<(u32, usize)>,
     record: Option<(Table, Table)>,
     pub last: Sample,
-}
-
-fn check(st: Status, s: &Slave, what: &str) -> Result<(), String> {
-    if st <= Status::Warning {
-        Ok(())
-    } else {
-        Err(format!("{what} returned {st:?}: {}", s.messages().join(" | ")))
-    }
 }
 
 impl Rig {
@@ -87,7 +78,7 @@ impl Rig {
         let mut vrs = vec![self.vs];
         vrs.extend(self.optional.iter().map(|o| o.0));
         let (st, out) = self.slave.get_real(&vrs)?;
-        check(st, &self.slave, "fmi2GetReal")?;
+        self.slave.check(st, "fmi2GetReal")?;
         let mut extra = [f64::NAN; 4];
         for (k, (_, i)) in self.optional.iter().enumerate() {
             extra[*i] = out[k + 1];
@@ -101,9 +92,9 @@ impl Rig {
             inputs.rows.push(vec![self.t, q, v]);
         }
         let st = self.slave.set_real(&[self.vq, self.vv], &[q, v])?;
-        check(st, &self.slave, "fmi2SetReal")?;
+        self.slave.check(st, "fmi2SetReal")?;
         let st = self.slave.do_step(self.t, h)?;
-        check(st, &self.slave, &format!("fmi2DoStep at t = {} s", self.t))?;
+        self.slave.check(st, &format!("fmi2DoStep at t = {} s", self.t))?;
         self.t += h;
         self.last = self.read()?;
         if let Some((_, outputs)) = &mut self.record {

@@ -12,11 +12,8 @@
 //!
 //! Forces follow the monograph's sign: P > 0 resists extension, P < 0 compression.
 
-use std::fmt::Write as _;
-use std::sync::Arc;
-
+use crate::certify::Device;
 use crate::coupling::{Q, S, V};
-use crate::host::{Library, Slave};
 
 /// The control rates of Table 10.1 [m/s].
 pub const CONTROL_RATES: [f64; 4] = [0.075, 0.15, 0.3, 0.6];
@@ -43,16 +40,6 @@ impl Default for Bench {
     }
 }
 
-/// The damper under test: its binary, GUID, parameter settings and the value reference
-/// of its oil temperature, if it has one.
-pub struct Dut {
-    pub lib: Arc<Library>,
-    pub guid: String,
-    pub reals: Vec<(u32, f64)>,
-    pub ints: Vec<(u32, i32)>,
-    pub t_oil: Option<u32>,
-}
-
 /// The recorded cycle at one control rate.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RateResult {
@@ -71,9 +58,10 @@ pub struct RateResult {
 }
 
 impl Bench {
-    /// Runs one control rate on a fresh instance with the given parameters.
-    pub fn run_rate(&self, dut: &Dut, rate: f64) -> Result<RateResult, String> {
-        let mut s = Slave::ready(&dut.lib, &format!("bench-{rate}"), &dut.guid, &dut.reals, &dut.ints)?;
+    /// Runs one control rate on a fresh instance of the damper with its settings.
+    pub fn run_rate(&self, dut: &Device, rate: f64) -> Result<RateResult, String> {
+        let mut s = dut.instance(&format!("bench-{rate}"))?;
+        let t_oil_vr = oil_temperature(dut);
         let (a, h) = (self.amplitude, self.step);
         let w = rate / a;
         let period = 2.0 * std::f64::consts::PI / w;
@@ -98,14 +86,14 @@ impl Bench {
             }
             k += 1;
             if k == n_bleed {
-                if let (Some(target), Some(vr)) = (self.heat_to, dut.t_oil) {
+                if let (Some(target), Some(vr)) = (self.heat_to, t_oil_vr) {
                     if s.get_real(&[vr])?.1[0] < target && t < 7200.0 {
                         n_bleed += n_cycle;
                     }
                 }
             }
         }
-        let t_oil = match dut.t_oil {
+        let t_oil = match t_oil_vr {
             Some(vr) => Some(s.get_real(&[vr])?.1[0]),
             None => None,
         };
@@ -137,56 +125,25 @@ impl Bench {
         Ok(RateResult { rate, cycle, p_extension, p_compression, area, pv, t_oil })
     }
 
-    /// Runs every control rate.
-    pub fn run(&self, dut: &Dut) -> Result<Vec<RateResult>, String> {
-        CONTROL_RATES.iter().map(|&v| self.run_rate(dut, v)).collect()
-    }
 }
 
 /// The hot test of 10.1.1: bleeding at V2 = 0.15 m/s until the oil has reached
 /// `temperature`, then one recorded cycle.
-pub fn heated(bench: &Bench, dut: &Dut, temperature: f64) -> Result<RateResult, String> {
+pub fn heated(bench: &Bench, dut: &Device, temperature: f64) -> Result<RateResult, String> {
     Bench { heat_to: Some(temperature), ..bench.clone() }.run_rate(dut, CONTROL_RATES[1])
 }
 
 /// The cold test of 10.1.1 (and any other start temperature): the damper comes out of
 /// the climatic chamber at `temperature` and is tested at V2 without bleeding. The FMU
-/// must have `T_start` (value reference `t_start`).
-pub fn at_temperature(bench: &Bench, dut: &Dut, t_start: u32, temperature: f64) -> Result<RateResult, String> {
-    let mut hot = Dut { lib: dut.lib.clone(), guid: dut.guid.clone(), reals: dut.reals.clone(), ints: dut.ints.clone(), t_oil: dut.t_oil };
-    hot.reals.retain(|(vr, _)| *vr != t_start);
-    hot.reals.push((t_start, temperature));
+/// must have the parameter `T_start`.
+pub fn at_temperature(bench: &Bench, dut: &Device, temperature: f64) -> Result<RateResult, String> {
+    let mut cold = dut.clone();
+    cold.set("T_start", temperature)?;
     // No bleed: the damper is tested as it comes out of the oven or the climatic chamber.
-    Bench { bleed: 0.0, ..bench.clone() }.run_rate(&hot, CONTROL_RATES[1])
+    Bench { bleed: 0.0, ..bench.clone() }.run_rate(&cold, CONTROL_RATES[1])
 }
 
-/// CSV of the second-method power characteristic and the diagram areas.
-pub fn summary_csv(results: &[RateResult]) -> String {
-    let mut s = String::from("\"rate [m/s]\",\"P extension [N]\",\"P compression [N]\",\"P(S) area [J]\",\"T_oil [K]\"\n");
-    for r in results {
-        let _ = writeln!(s, "{},{},{},{},{}", r.rate, r.p_extension, r.p_compression, r.area, r.t_oil.map_or(String::new(), |t| t.to_string()));
-    }
-    s
-}
-
-/// CSV of the first-method power characteristic P(V), all rates.
-pub fn pv_csv(results: &[RateResult]) -> String {
-    let mut s = String::from("\"control rate [m/s]\",\"|v| [m/s]\",\"P extension [N]\",\"P compression [N]\"\n");
-    for r in results {
-        for (v, pe, pc) in &r.pv {
-            let _ = writeln!(s, "{},{},{},{}", r.rate, v, pe, pc);
-        }
-    }
-    s
-}
-
-/// CSV of the working diagrams P(S), all rates.
-pub fn ps_csv(results: &[RateResult]) -> String {
-    let mut s = String::from("\"control rate [m/s]\",\"t [s]\",\"S [m]\",\"v [m/s]\",\"P [N]\"\n");
-    for r in results {
-        for (t, x, v, p) in &r.cycle {
-            let _ = writeln!(s, "{},{},{},{},{}", r.rate, t, x, v, p);
-        }
-    }
-    s
+/// The damper's oil temperature output: `T_oil`, else its first temperature output.
+pub fn oil_temperature(dut: &Device) -> Option<u32> {
+    dut.output("T_oil").or_else(|| dut.temperature().map(|t| t.0))
 }

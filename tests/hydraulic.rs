@@ -146,19 +146,15 @@ mod common;
 
 #[test]
 fn bench_10_1_1_through_the_packaged_fmu() {
-    use railfmu::bench::{Bench, Dut, CONTROL_RATES};
+    use railfmu::bench::{Bench, CONTROL_RATES};
     let meta = &hf::DAMPER_META;
-    let lib = common::load(meta);
-    let vr = |n: &str| meta.vr(n).unwrap();
+    let scratch = std::env::temp_dir().join(format!("railfmu-tests-{}", std::process::id()));
+    let mut dut = railfmu::certify::Device::open(&common::fmu_path(meta.model_identifier), &scratch).unwrap();
     // Stiff fixings and beta held constant: the bench must then see beta*V^2 and the
     // cycle energy (8/3)*beta*a^3*w^2 of the quadratic law.
-    let dut = Dut {
-        lib,
-        guid: meta.guid(),
-        reals: vec![(vr("k_k"), 1e9), (vr("beta_c"), 1.2e5), (vr("beta_e"), 0.8e5)],
-        ints: vec![(vr("beta_follows_T"), 0)],
-        t_oil: Some(vr("T_oil")),
-    };
+    for (n, v) in [("k_k", 1e9), ("beta_c", 1.2e5), ("beta_e", 0.8e5), ("beta_follows_T", 0.0)] {
+        dut.set(n, v).unwrap();
+    }
     let bench = Bench { bleed: 2.0, ..Bench::default() };
     let s_bench: Vec<_> = CONTROL_RATES.iter().map(|&v| bench.run_rate(&dut, v).unwrap()).collect();
     for r in &s_bench {

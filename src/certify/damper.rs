@@ -2,7 +2,7 @@
 //! [`crate::bench`] (P(V) and P(S) at the control rates after the bleed, hot at V2
 //! until the oil reaches 80 °C, cold from −60 °C), reported like the others.
 
-use crate::bench::{at_temperature, heated, Bench, Dut, RateResult};
+use crate::bench::{at_temperature, heated, oil_temperature, Bench, RateResult};
 
 use super::{CrossCheck, Device, Plot, Progress, Report, Rig, Series, Table};
 
@@ -12,25 +12,21 @@ pub fn run(device: &mut Device, bench: &Bench, progress: &dyn Progress) -> Resul
     r.setting("amplitude", format!("{} mm", bench.amplitude * 1e3));
     r.setting("bleed", format!("{} s", bench.bleed));
     r.setting("communication step", format!("{} s", bench.step));
-    let (mut reals, mut ints) = (vec![], vec![]);
     for (n, v) in &device.sets {
         r.setting(&format!("parameter {n}"), v);
-        let var = device.var(n).ok_or_else(|| format!("no variable `{n}`"))?;
-        if var.kind == "Real" { reals.push((var.vr, *v)) } else { ints.push((var.vr, *v as i32)) }
     }
-    let t_oil = device.output("T_oil").or_else(|| device.temperature().map(|t| t.0));
-    let dut = Dut { lib: device.lib.clone(), guid: device.guid.clone(), reals, ints, t_oil };
+    let t_oil = oil_temperature(device);
     let mut results: Vec<RateResult> = vec![];
     for (i, &v) in crate::bench::CONTROL_RATES.iter().enumerate() {
         progress.update(i as u64, 6, "control rates");
-        results.push(bench.run_rate(&dut, v)?);
+        results.push(bench.run_rate(device, v)?);
     }
     let mut labels: Vec<String> = results.iter().map(|x| format!("V = {} m/s", x.rate)).collect();
-    if let (Some(t_start), Some(_)) = (device.var("T_start").map(|v| v.vr), t_oil) {
+    if let (Some(_), Some(_)) = (device.var("T_start"), t_oil) {
         progress.update(4, 6, "hot run");
-        results.push(heated(bench, &dut, 353.15)?);
+        results.push(heated(bench, device, 353.15)?);
         progress.update(5, 6, "cold run");
-        results.push(at_temperature(bench, &dut, t_start, 213.15)?);
+        results.push(at_temperature(bench, device, 213.15)?);
         labels.push("V2 hot (80 degC)".into());
         labels.push("V2 cold (-60 degC)".into());
         let (base, hot, cold) = (&results[1], &results[4], &results[5]);

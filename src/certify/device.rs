@@ -22,6 +22,7 @@ pub struct VarInfo {
 }
 
 /// A packaged FMU, loaded.
+#[derive(Clone)]
 pub struct Device {
     pub path: PathBuf,
     pub model: String,

@@ -2,12 +2,9 @@
 
 mod common;
 
-use railfmu::certify::{self, Device};
+use railfmu::certify;
 
-fn device(id: &str) -> Device {
-    let scratch = std::env::temp_dir().join(format!("railfmu-certify-{}", std::process::id()));
-    Device::open(&common::fmu_path(id), &scratch).expect("the packaged FMU opens")
-}
+use common::device;
 
 #[test]
 fn static_test_of_a_linear_friction_gear_gives_the_closed_form_figures() {

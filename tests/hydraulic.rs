@@ -148,8 +148,7 @@ mod common;
 fn bench_10_1_1_through_the_packaged_fmu() {
     use railfmu::bench::{Bench, CONTROL_RATES};
     let meta = &hf::DAMPER_META;
-    let scratch = std::env::temp_dir().join(format!("railfmu-tests-{}", std::process::id()));
-    let mut dut = railfmu::certify::Device::open(&common::fmu_path(meta.model_identifier), &scratch).unwrap();
+    let mut dut = common::device(meta.model_identifier);
     // Stiff fixings and beta held constant: the bench must then see beta*V^2 and the
     // cycle energy (8/3)*beta*a^3*w^2 of the quadratic law.
     for (n, v) in [("k_k", 1e9), ("beta_c", 1.2e5), ("beta_e", 0.8e5), ("beta_follows_T", 0.0)] {

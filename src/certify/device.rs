@@ -28,6 +28,8 @@ pub struct Device {
     pub model: String,
     pub guid: String,
     pub vars: Vec<VarInfo>,
+    /// The extracted binary, and the library loaded from it.
+    pub binary: PathBuf,
     pub lib: Arc<Library>,
     /// Parameter settings applied to every instance: (name, value).
     pub sets: Vec<(String, f64)>,
@@ -69,7 +71,7 @@ impl Device {
             std::fs::rename(&tmp, &so).map_err(|e| format!("{}: {e}", so.display()))?;
         }
         let lib = Library::load(&so)?;
-        Ok(Device { path: fmu.to_path_buf(), model, guid, vars, lib, sets: vec![] })
+        Ok(Device { path: fmu.to_path_buf(), model, guid, vars, binary: so, lib, sets: vec![] })
     }
 
     pub fn var(&self, name: &str) -> Option<&VarInfo> {

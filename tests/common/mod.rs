@@ -6,6 +6,7 @@ use std::io::Read;
 use std::path::PathBuf;
 use std::sync::Arc;
 
+use railfmu::certify::Device;
 use railfmu::fmi::meta::ModelMeta;
 use railfmu::host::Library;
 
@@ -31,22 +32,19 @@ pub fn fmu_member(id: &str, member: &str) -> Vec<u8> {
     bytes
 }
 
-/// Extracts the binary of a packaged FMU into a per-process temp dir and loads it.
+/// A packaged FMU opened as a host would (binary extracted into a per-process temp
+/// dir, model description read), by model identifier.
+pub fn device(id: &str) -> Device {
+    let scratch = std::env::temp_dir().join(format!("railfmu-tests-{}", std::process::id()));
+    Device::open(&fmu_path(id), &scratch).unwrap_or_else(|e| panic!("{e}; run `cargo run --release -p railfmu-pack` first"))
+}
+
+/// The packaged binary of `meta`, loaded.
 pub fn load(meta: &ModelMeta) -> Arc<Library> {
-    Library::load(&extracted_binary(meta)).expect("the packaged binary loads")
+    device(meta.model_identifier).lib
 }
 
 /// Path of the binary extracted from the packaged FMU.
 pub fn extracted_binary(meta: &ModelMeta) -> PathBuf {
-    let id = meta.model_identifier;
-    let bytes = fmu_member(id, &format!("binaries/linux64/{id}.so"));
-    let dir = std::env::temp_dir().join(format!("railfmu-tests-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let so = dir.join(format!("{id}.so"));
-    if !so.exists() {
-        let tmp = dir.join(format!("{id}.so.{:?}", std::thread::current().id()));
-        std::fs::write(&tmp, bytes).unwrap();
-        std::fs::rename(&tmp, &so).unwrap();
-    }
-    so
+    device(meta.model_identifier).binary
 }

@@ -128,7 +128,7 @@ pub fn impact(reference: &Device, test: &Device, p: &CarCollision, st_k: Option<
     // Loading line of the test gear: up to its largest stroke.
     let top = im.trace.iter().enumerate().max_by(|a, b| a.1[1].total_cmp(&b.1[1])).map_or(0, |(i, _)| i);
     im.stroke_test = im.trace.get(top).map_or(0.0, |r| r[1]);
-    let line: Vec<(f64, f64)> = std::iter::once((0.0, 0.0)).chain(im.trace[..=top.min(im.trace.len().saturating_sub(1))].iter().map(|r| (r[1], r[2]))).collect();
+    let line: Vec<(f64, f64)> = std::iter::once((0.0, 0.0)).chain(im.trace.iter().take(top + 1).map(|r| (r[1], r[2]))).collect();
     im.w_a = area(&line);
     im.e_abs = rt.last.e_abs;
     im.duration = im.trace.last().map_or(0.0, |r| r[0]);

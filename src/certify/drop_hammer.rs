@@ -138,12 +138,14 @@ pub fn run(device: &mut Device, p: &DropHammer, progress: &dyn Progress) -> Resu
     let guard = 200usize;
     // Energy capacity as delivered.
     let mut h = (p.h0_factor * p.rated_energy / p.weight - st_k).max(p.increment);
-    let mut delivered = vec![];
+    let (mut delivered, mut rec) = (vec![], None);
     for i in 0..guard {
         progress.update(i as u64, guard as u64, "capacity as delivered");
-        let (d, _) = drop_once(device, p, st_k, h, false)?;
+        // Each drop recorded: the closing one gives the cross-check files.
+        let (d, recorded) = drop_once(device, p, st_k, h, true)?;
         let closed = d.closed;
         delivered.push(d);
+        rec = recorded;
         if closed {
             break;
         }
@@ -153,7 +155,6 @@ pub fn run(device: &mut Device, p: &DropHammer, progress: &dyn Progress) -> Resu
     if !closing.closed {
         return Err(format!("the gear did not close from heights up to {h:.2} m"));
     }
-    let (_, rec) = drop_once(device, p, st_k, closing.height, true)?;
     // Running-in cycles.
     let mut cycles: Vec<Vec<Drop>> = vec![];
     let mut capacities: Vec<f64> = vec![];

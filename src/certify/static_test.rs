@@ -75,7 +75,8 @@ pub fn press_cycle(rig: &mut Rig, st_k: f64, rate: f64, h: f64) -> Result<PressC
             };
             c.closing_force = p;
             c.loading.push((st_k, p));
-            unload(rig, &mut c, q, rate, h)?;
+            c.unloading.push((st_k, p));
+            c.unloading.extend(unload_to_zero(rig, q, rate, h)?);
             return Ok(c);
         }
         c.loading.push((x, -s.s));
@@ -83,17 +84,17 @@ pub fn press_cycle(rig: &mut Rig, st_k: f64, rate: f64, h: f64) -> Result<PressC
     Err(format!("the gear did not reach its structural stroke {st_k} m within {} m of press travel", 3.0 * st_k))
 }
 
-/// Back from q to 0 at `rate`, recording the unloading line.
-fn unload(rig: &mut Rig, c: &mut PressCycle, mut q: f64, rate: f64, h: f64) -> Result<(), String> {
+/// Back from q to 0 at `rate`; the (stroke, force) points passed on the way.
+pub fn unload_to_zero(rig: &mut Rig, mut q: f64, rate: f64, h: f64) -> Result<Vec<(f64, f64)>, String> {
     let n = (-q / (rate * h)).ceil().max(1.0) as usize;
     let dq = -q / n as f64;
-    c.unloading.push(*c.loading.last().unwrap_or(&(0.0, 0.0)));
+    let mut line = Vec::with_capacity(n);
     for i in 0..n {
         let s = rig.step(q, dq / h, h)?;
         q = if i + 1 == n { 0.0 } else { q + dq };
-        c.unloading.push((rig.stroke(q).max(0.0), -s.s));
+        line.push((rig.stroke(q).max(0.0), -s.s));
     }
-    Ok(())
+    Ok(line)
 }
 
 /// Initial force P0: the force where the loading line turns from the steep start onto
@@ -153,11 +154,6 @@ fn hold(rig: &mut Rig, force: f64, time: f64, rate: f64, h: f64, st_k: f64) -> R
     Ok(Some((change, trace)))
 }
 
-/// Back from q to 0 at `rate` (the line not kept).
-pub fn unload_to_zero(rig: &mut Rig, q: f64, rate: f64, h: f64) -> Result<(), String> {
-    let mut c = PressCycle::default();
-    unload(rig, &mut c, q, rate, h)
-}
 
 /// Runs the static test. Where the FMU has them, element k is made a rigid press
 /// fixture (`k_k`) and the sub-step is the communication step (`h_max`), unless set.

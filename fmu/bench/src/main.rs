@@ -97,7 +97,7 @@ fn bench(m: &ArgMatches) -> Result<PathBuf, String> {
     bar.set_style(indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} {msg} [{elapsed}]").map_err(|e| e.to_string())?);
     let progress = Bar(bar);
     let mut config = Map::new();
-    let report = match procedure {
+    let mut report = match procedure {
         "static" => {
             let mut p = certify::static_test::StaticTest { stroke: f("stroke"), ..Default::default() };
             p.rate = f("rate").unwrap_or(p.rate);
@@ -159,9 +159,8 @@ fn bench(m: &ArgMatches) -> Result<PathBuf, String> {
     };
     progress.0.finish_and_clear();
     let _ = std::fs::remove_dir_all(&scratch);
-    let mut report = report;
     report.parameters = test.sets.clone();
-    write(&report, &out, config)?;
+    write(&mut report, &out, config)?;
     let _ = write!(std::io::stdout(), "{}", summary(&report));
     Ok(out)
 }
@@ -183,8 +182,9 @@ fn file_name(name: &str) -> String {
     name.chars().map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '_' { c } else { '_' }).collect()
 }
 
-/// Writes the results folder.
-fn write(r: &Report, out: &Path, config: Map<String, Value>) -> Result<(), String> {
+/// Writes the results folder; notes in `r` what could not be written (the plots
+/// without a font).
+fn write(r: &mut Report, out: &Path, config: Map<String, Value>) -> Result<(), String> {
     let e = |p: &Path, x: std::io::Error| format!("{}: {x}", p.display());
     std::fs::create_dir_all(out).map_err(|x| e(out, x))?;
     let put = |name: &str, text: &str| -> Result<(), String> {
@@ -198,15 +198,14 @@ fn write(r: &Report, out: &Path, config: Map<String, Value>) -> Result<(), Strin
         files.push(name);
     }
     let plots = plot::register_font();
-    let mut report = r.clone();
     if plots {
         for p in &r.plots {
             plot::render(p, &out.join(&p.file))?;
             files.push(p.file.clone());
         }
     } else {
-        report.notes.push("No TrueType font found (install fonts-dejavu-core or set RAILFMU_FONT): no plots.".into());
-        report.plots.clear();
+        r.notes.push("No TrueType font found (install fonts-dejavu-core or set RAILFMU_FONT): no plots.".into());
+        r.plots.clear();
     }
     if let Some(x) = &r.crosscheck {
         let dir = out.join("crosscheck");
@@ -232,7 +231,7 @@ fn write(r: &Report, out: &Path, config: Map<String, Value>) -> Result<(), Strin
             files.push(format!("crosscheck/{name}"));
         }
     }
-    put("report.md", &report.markdown())?;
+    put("report.md", &r.markdown())?;
     let figures: Map<String, Value> = r
         .figures
         .iter()
@@ -252,7 +251,7 @@ fn write(r: &Report, out: &Path, config: Map<String, Value>) -> Result<(), Strin
         "settings": r.settings.iter().map(|(n, v)| (n.clone(), json!(v))).collect::<Map<_, _>>(),
         "figures": figures,
         "tables": tables,
-        "notes": report.notes,
+        "notes": r.notes,
         "config": config,
         "parameters": r.parameters.iter().map(|(n, v)| (n.clone(), json!(v))).collect::<Map<_, _>>(),
         "files": files,

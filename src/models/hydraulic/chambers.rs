@@ -220,11 +220,10 @@ impl Member {
         // (4.3) with the plunger at x: S = k*·(u − x), S_0 = (S + S_{N+1})/(1 ± κ_0).
         let s0_of = |x: f64| (k * (u - x) + self.rear_after(x, dt).1) / friction;
         let mut next = vec![0.0; self.q.len()];
-        let counts: Vec<f64> = self.p.chambers.iter().map(|c| c.count).collect();
         // Chamber O's volume balance, decreasing in x; ≥ −x, so positive for x < 0.
         let balance = |x: f64, s0: f64, next: &mut [f64]| -> f64 {
             self.chambers_after(s0, dt, next);
-            next.iter().zip(&counts).map(|(q, a)| a * q).sum::<f64>() - x
+            next.iter().zip(&self.p.chambers).map(|(q, c)| c.count * q).sum::<f64>() - x
         };
         // Where chamber O's pressure vanishes (S_0 = 0): u without an after-plunger
         // chamber, else between u and the chamber's content.

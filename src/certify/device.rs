@@ -78,23 +78,19 @@ impl Device {
         self.vars.iter().find(|v| v.name == name)
     }
 
-    /// Fails with every missing piece of the coupling interface named.
-    pub fn check_interface(&self) -> Result<(), String> {
+    /// The value references of q, v and S; fails with every missing piece of the
+    /// coupling interface named.
+    pub fn check_interface(&self) -> Result<[u32; 3], String> {
+        let found = |(n, c, _): &(&str, &str, &str)| self.var(n).filter(|v| v.causality == *c && v.kind == "Real").map(|v| v.vr);
+        if let [Some(q), Some(v), Some(s)] = REQUIRED.map(|r| found(&r)) {
+            return Ok([q, v, s]);
+        }
         let missing: Vec<String> = REQUIRED
             .iter()
-            .filter(|(n, c, _)| !self.var(n).is_some_and(|v| v.causality == *c && v.kind == "Real"))
+            .filter(|r| found(r).is_none())
             .map(|(n, c, what)| format!("{c} `{n}` ({what})"))
             .collect();
-        if missing.is_empty() {
-            Ok(())
-        } else {
-            Err(format!(
-                "{} ({}) does not follow the coupling interface: missing Real {}",
-                self.path.display(),
-                self.model,
-                missing.join(", ")
-            ))
-        }
+        Err(format!("{} ({}) does not follow the coupling interface: missing Real {}", self.path.display(), self.model, missing.join(", ")))
     }
 
     /// Sets parameter `name` for every instance; fails for unknown names and for

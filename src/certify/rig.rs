@@ -2,7 +2,6 @@
 //! status checked (an error ends the procedure with the FMU's messages), and optionally
 //! every communication point recorded for the FMI Cross-Check files.
 
-use crate::coupling::{Q, S, V};
 use crate::host::Slave;
 
 use super::{Device, Table};
@@ -35,9 +34,8 @@ pub struct Rig {
 impl Rig {
     /// A fresh instance of `device` (its coupling interface checked).
     pub fn new(device: &Device, name: &str) -> Result<Rig, String> {
-        device.check_interface()?;
+        let [vq, vv, vs] = device.check_interface()?;
         let slave = device.instance(name)?;
-        let vr = |n: &str| device.var(n).map(|v| v.vr);
         let mut optional = vec![];
         for (i, names) in [&["E_abs"][..], &["E_stored"], &["x_gear", "x_gear_1"]].iter().enumerate() {
             if let Some((v, _)) = device.output_of(names) {
@@ -50,10 +48,9 @@ impl Rig {
         let mut rig = Rig {
             slave,
             t: 0.0,
-            // Value references as the description gives them (ours: the table's).
-            vq: vr("q").unwrap_or(Q as u32),
-            vv: vr("v").unwrap_or(V as u32),
-            vs: vr("S").unwrap_or(S as u32),
+            vq,
+            vv,
+            vs,
             optional,
             record: None,
             last: Sample { s: 0.0, e_abs: f64::NAN, e_stored: f64::NAN, x_gear: f64::NAN, temperature: f64::NAN },

@@ -6,10 +6,12 @@
 //! `--no-demo`.
 
 use std::fs;
-use std::io::{Read, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::Command;
+use std::sync::Arc;
 
+use railfmu::certify::Device;
 use railfmu::host::{collision, Collision, Library, Slave};
 use railfmu::models::friction_gear::catalogue::{evaluate, table_html, FITTED, SPECS};
 use railfmu::models::{catalogue, FmuEntry};
@@ -41,9 +43,8 @@ fn build(root: &Path, entries: &[FmuEntry]) -> Result<(), String> {
     st.success().then_some(()).ok_or_else(|| format!("cargo build failed: {st}"))
 }
 
-fn run_demo(lib_path: &Path, e: &FmuEntry) -> Result<Collision, String> {
-    let lib = Library::load(lib_path)?;
-    let mut s = Slave::ready(&lib, "demo", &e.meta.guid(), &[], &[])?;
+fn run_demo(lib: &Arc<Library>, e: &FmuEntry) -> Result<Collision, String> {
+    let mut s = Slave::ready(lib, "demo", &e.meta.guid(), &[], &[])?;
     collision(&mut s, DEMO_MASS, DEMO_MASS, DEMO_SPEED, DEMO_STEP, 2.0)
 }
 
@@ -88,18 +89,6 @@ fn write_fmu(path: &Path, id: &str, xml: &str, so: &[u8], docs: &str) -> Result<
 }
 
 /// Extracts the binary from a packaged archive, as a host would.
-fn extract_binary(fmu: &Path, id: &str, dir: &Path) -> Result<PathBuf, String> {
-    let f = fs::File::open(fmu).map_err(|e| e.to_string())?;
-    let mut z = zip::ZipArchive::new(f).map_err(|e| e.to_string())?;
-    let mut entry = z.by_name(&format!("binaries/linux64/{id}.so")).map_err(|e| e.to_string())?;
-    let mut bytes = Vec::new();
-    entry.read_to_end(&mut bytes).map_err(|e| e.to_string())?;
-    fs::create_dir_all(dir).map_err(|e| e.to_string())?;
-    let out = dir.join(format!("{id}.so"));
-    fs::write(&out, bytes).map_err(|e| e.to_string())?;
-    Ok(out)
-}
-
 fn main() {
     if let Err(e) = run() {
         eprintln!("railfmu-pack: {e}");
@@ -129,7 +118,7 @@ fn run() -> Result<(), String> {
         let xml = model_description_xml(e.meta);
         // The collision demo needs the one-directional coupling interface.
         let mut extra = if railfmu::coupling::has_interface(e.meta) {
-            example_html(&run_demo(&so_path, e).map_err(|err| format!("{id}: worked example failed: {err}"))?)
+            example_html(&run_demo(&Library::load(&so_path)?, e).map_err(|err| format!("{id}: worked example failed: {err}"))?)
         } else {
             String::new()
         };
@@ -156,8 +145,8 @@ fn run() -> Result<(), String> {
     println!("{:<30} {:>12} {:>14} {:>10} {:>10} {:>12}", "FMU", "peak |S| kN", "max -q mm", "KE0 kJ", "E_abs kJ", "v_sep m/s");
     let tmp = std::env::temp_dir().join(format!("railfmu-demo-{}", std::process::id()));
     for (e, fmu) in entries.iter().zip(&built).filter(|(e, _)| railfmu::coupling::has_interface(e.meta)) {
-        let so = extract_binary(fmu, e.meta.model_identifier, &tmp)?;
-        let c = run_demo(&so, e)?;
+        // The demo runs the packaged archive, opened as a host would.
+        let c = run_demo(&Device::open(fmu, &tmp)?.lib, e)?;
         println!(
             "{:<30} {:>12.1} {:>14.1} {:>10.2} {:>10.2} {:>12.3}",
             e.meta.model_identifier,

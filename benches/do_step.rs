@@ -1,5 +1,6 @@
 //! Cost of one `fmi2DoStep` through the C ABI of the packaged binaries, in a native
-//! loop, for the friction draft gear and for the trivial SpringDamper FMU.
+//! loop, for the friction draft gear, the hydraulic damper and multi-chamber member,
+//! and the trivial SpringDamper FMU (the ratios are to it).
 //! Run: `cargo bench --bench do_step` (after packaging).
 
 #[path = "../tests/common/mod.rs"]
@@ -10,6 +11,7 @@ use std::time::Instant;
 use railfmu::coupling::{Q, V};
 use railfmu::fmi::meta::ModelMeta;
 use railfmu::host::Slave;
+use railfmu::models::hydraulic::fmu::{member, DAMPER_META};
 use railfmu::models::{friction_gear, spring_damper};
 
 /// Median over 5 runs of the time per step [ns] of `n` doSteps of length `h` while
@@ -40,19 +42,14 @@ fn per_step(meta: &ModelMeta, h: f64, n: usize, with_io: bool) -> f64 {
 }
 
 fn main() {
-    println!("{:<20} {:>10} {:>16} {:>22}", "FMU", "h", "doStep ns", "set+doStep+get ns");
+    println!("{:<20} {:>10} {:>16} {:>22} {:>14}", "FMU", "h", "doStep ns", "set+doStep+get ns", "ratio (I/O)");
     for h in [1e-5, 1e-3] {
         let n = if h < 1e-4 { 200_000 } else { 20_000 };
-        let mut gear = 0.0;
-        for meta in [&friction_gear::META, &spring_damper::META] {
+        let trivial = per_step(&spring_damper::META, h, n, true);
+        for meta in [&friction_gear::META, &DAMPER_META, &member::META, &spring_damper::META] {
             let bare = per_step(meta, h, n, false);
-            let io = per_step(meta, h, n, true);
-            println!("{:<20} {:>10} {:>16.1} {:>22.1}", meta.model_identifier, h, bare, io);
-            if meta.model_identifier == "FrictionDraftGear" {
-                gear = io;
-            } else {
-                println!("{:<20} {:>10} ratio gear / trivial (with I/O): {:.1}", "", h, gear / io);
-            }
+            let io = if std::ptr::eq(meta, &spring_damper::META) { trivial } else { per_step(meta, h, n, true) };
+            println!("{:<20} {:>10} {:>16.1} {:>22.1} {:>14.1}", meta.model_identifier, h, bare, io, io / trivial);
         }
     }
 }

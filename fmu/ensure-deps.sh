@@ -1,22 +1,38 @@
-# Sourced by fmu/build.sh and tests/run.sh: makes sure the one system library the
-# build needs is there. fmi-sys generates its FMI 2.0 bindings with bindgen, which
-# needs libclang; on Debian/Ubuntu it is the libclang-dev package.
+# Sourced by fmu/build.sh and tests/run.sh: makes sure the system packages the build
+# needs are there, installing them with apt-get when run as root.
+#   libclang-dev        fmi-sys generates its FMI 2.0 bindings with bindgen, which loads
+#                       libclang at build time (through clang-sys)
+#   fonts-dejavu-core   optional: the bench's PNG plots label their axes with DejaVu Sans
+#   python3-venv        only when python3 cannot make a venv (the test command's fmpy venv)
+
+# What clang-sys loads: libclang.so, libclang-<version>.so or libclang.so.<version>, in
+# LIBCLANG_PATH or the usual library folders. LLVM's libclang-cpp.so.<version> (present on
+# fresh images) is a different library and does not count.
 have_libclang() {
-    [ -n "${LIBCLANG_PATH:-}" ] && return 0
-    ls /usr/lib/llvm-*/lib/libclang*.so* /usr/lib/x86_64-linux-gnu/libclang*.so* >/dev/null 2>&1
+    local dirs=(/usr/lib/llvm-*/lib /usr/lib/x86_64-linux-gnu /usr/lib64 /usr/lib /usr/local/lib)
+    [ -n "${LIBCLANG_PATH:-}" ] && dirs=("$LIBCLANG_PATH" "${dirs[@]}")
+    local d f
+    for d in "${dirs[@]}"; do
+        for f in "$d"/libclang.so "$d"/libclang-*.so "$d"/libclang.so.*; do
+            [ -e "$f" ] && return 0
+        done
+    done
+    return 1
 }
+can_apt() { command -v apt-get >/dev/null 2>&1 && [ "$(id -u)" = 0 ]; }
+
 if ! have_libclang; then
-    if command -v apt-get >/dev/null 2>&1 && [ "$(id -u)" = 0 ]; then
+    if can_apt; then
         echo "installing libclang-dev (needed by fmi-sys/bindgen)..."
-        apt-get update -qq && apt-get install -y -qq libclang-dev >/dev/null
-    else
-        echo "libclang is missing: install libclang-dev (Debian/Ubuntu) or set LIBCLANG_PATH" >&2
+        apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq libclang-dev >/dev/null
+    fi
+    if ! have_libclang; then
+        echo "libclang (libclang.so) is missing and could not be installed: install libclang-dev" \
+            "(Debian/Ubuntu, as root) or set LIBCLANG_PATH to the folder holding libclang.so" >&2
         exit 1
     fi
 fi
-# The bench's PNG plots label their axes with DejaVu Sans (optional: no plots without it).
-if [ ! -f /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf ] && [ -z "${RAILFMU_FONT:-}" ] \
-    && command -v apt-get >/dev/null 2>&1 && [ "$(id -u)" = 0 ]; then
-    apt-get install -y -qq fonts-dejavu-core >/dev/null 2>&1 || true
+if [ ! -f /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf ] && [ -z "${RAILFMU_FONT:-}" ] && can_apt; then
+    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq fonts-dejavu-core >/dev/null 2>&1 || true
 fi
 command -v cargo >/dev/null 2>&1 || { echo "cargo is missing: install Rust (https://rustup.rs)" >&2; exit 1; }

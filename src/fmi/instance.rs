@@ -48,6 +48,7 @@ pub struct Snapshot<M> {
     inputs_dirty: bool,
     values: Vec<f64>,
     model: Option<M>,
+    expected: Option<Vec<f64>>,
 }
 
 pub struct Instance<M: CouplingModel> {
@@ -59,10 +60,19 @@ pub struct Instance<M: CouplingModel> {
     time: f64,
     stop_time: Option<f64>,
     last_step: f64,
-    /// Inputs were set since the outputs were last computed.
+    /// Inputs were set since the model last moved to them (in `fmi2DoStep`).
     inputs_dirty: bool,
+    /// Parameters, inputs, and the outputs at the model's state (the last
+    /// communication point, or initialization).
     values: Vec<f64>,
     model: Option<M>,
+    /// The outputs at the inputs set since the last step, computed on a copy of the
+    /// model: reading outputs never changes the state (cleared by every set of an input).
+    preview: Option<Vec<f64>>,
+    /// Where each rate-driven input is expected at the next communication point,
+    /// `q + v·h` of the last step; a host whose `q` departs from it is warned once.
+    expected: Option<Vec<f64>>,
+    consistency_warned: bool,
     /// Value references of the inputs, and for each input the index (within the
     /// inputs) of its rate input, if any.
     inputs: Vec<usize>,
@@ -92,6 +102,9 @@ impl<M: CouplingModel> Instance<M> {
             inputs_dirty: false,
             values: m.variables.iter().map(|v| v.start).collect(),
             model: None,
+            preview: None,
+            expected: None,
+            consistency_warned: false,
             inputs,
             rates,
         }
@@ -171,6 +184,8 @@ impl<M: CouplingModel> Instance<M> {
         model.write_outputs(&mut self.values);
         self.model = Some(model);
         self.inputs_dirty = false;
+        self.preview = None;
+        self.expected = None;
         self.last_step = 0.0;
         self.phase = Phase::StepComplete;
         Ok(())
@@ -196,6 +211,9 @@ impl<M: CouplingModel> Instance<M> {
         self.stop_time = None;
         self.last_step = 0.0;
         self.inputs_dirty = false;
+        self.preview = None;
+        self.expected = None;
+        self.consistency_warned = false;
         Ok(())
     }
 
@@ -212,14 +230,28 @@ impl<M: CouplingModel> Instance<M> {
         }
     }
 
-    /// Brings outputs up to date with inputs set since the last computation: the new
-    /// inputs are applied at the current instant (an instantaneous displacement).
-    fn refresh_outputs(&mut self) {
-        if let (true, Some(model)) = (self.inputs_dirty, self.model.as_mut()) {
-            let u: Vec<f64> = self.inputs.iter().map(|&i| self.values[i]).collect();
-            model.substep(&u, 0.0);
-            model.write_outputs(&mut self.values);
-            self.inputs_dirty = false;
+    fn current_inputs(&self) -> Vec<f64> {
+        self.inputs.iter().map(|&i| self.values[i]).collect()
+    }
+
+    /// The value table to read outputs from. With inputs set since the last step, the
+    /// outputs are those of the state at the communication point moved to the new
+    /// inputs as an instantaneous displacement, computed on a copy of the model: a
+    /// pure function of (state, inputs), so a host may set and get any number of times
+    /// (iterations, finite-difference probes) before `fmi2DoStep` without effect.
+    fn readable_values(&mut self) -> &[f64] {
+        if self.inputs_dirty && self.preview.is_none() {
+            if let Some(model) = &self.model {
+                let mut probe = model.clone();
+                probe.substep(&self.current_inputs(), 0.0);
+                let mut values = self.values.clone();
+                probe.write_outputs(&mut values);
+                self.preview = Some(values);
+            }
+        }
+        match &self.preview {
+            Some(p) if self.inputs_dirty => p,
+            _ => &self.values,
         }
     }
 
@@ -234,11 +266,10 @@ impl<M: CouplingModel> Instance<M> {
             if let Ok(model) = self.build_model() {
                 model.write_outputs(&mut self.values);
             }
-        } else {
-            self.refresh_outputs();
         }
+        let values = self.readable_values();
         for (o, i) in out.iter_mut().zip(idx) {
-            *o = self.values[i];
+            *o = values[i];
         }
         Ok(())
     }
@@ -272,8 +303,9 @@ impl<M: CouplingModel> Instance<M> {
         }
         for (&vr, &x) in vrs.iter().zip(vals) {
             let i = vr as usize;
-            if self.values[i] != x && m.variables[i].causality == Causality::Input {
+            if self.values[i].to_bits() != x.to_bits() && m.variables[i].causality == Causality::Input {
                 self.inputs_dirty = true;
+                self.preview = None;
             }
             self.values[i] = x;
         }
@@ -292,10 +324,11 @@ impl<M: CouplingModel> Instance<M> {
                 self.time
             ));
         }
+        let u0 = self.current_inputs();
+        let inconsistent = self.departure_from_expected(&u0);
         let Some(model) = self.model.as_mut() else {
             return Err(Failure { status: Status::Fatal, message: "no model in step mode (internal error)".into() });
         };
-        let u0: Vec<f64> = self.inputs.iter().map(|&i| self.values[i]).collect();
         model.substep(&u0, 0.0);
         // Equal sub-steps no longer than the model's bound: the same grid for one long
         // step as for many short ones, so results do not depend on the host's step.
@@ -317,11 +350,42 @@ impl<M: CouplingModel> Instance<M> {
         self.time = current + h;
         self.last_step = h;
         self.inputs_dirty = false;
+        self.preview = None;
+        self.expected = Some(u);
+        if let Some(text) = inconsistent {
+            if !self.consistency_warned {
+                self.consistency_warned = true;
+                self.logger.log(Status::Warning, Category::Warning, &format!("fmi2DoStep at t = {current} s: {text}"));
+            }
+        }
         for e in events {
             let (status, category) = if e.warning { (Status::Warning, Category::Warning) } else { (Status::Ok, Category::Events) };
             self.logger.log(status, category, &format!("t = {:.6} s: {}", self.time, e.text));
         }
         Ok(())
+    }
+
+    /// A rate-driven input (q) set at this communication point far from where the last
+    /// step took it (q + v·h): the host does not keep v = dq/dt, and the FMU jumps.
+    fn departure_from_expected(&self, u: &[f64]) -> Option<String> {
+        let expected = self.expected.as_ref()?;
+        for (j, r) in self.rates.iter().enumerate() {
+            let Some(r) = *r else { continue };
+            let gap = (u[j] - expected[j]).abs();
+            // Host integrators differ from q + v·h by O(a·h²): tolerate 1 nm plus 10 % of
+            // the last step's travel; a host that leaves v unset misses by all of it.
+            let travel = (expected[r] * self.last_step).abs();
+            if gap > 1e-9 + 0.1 * travel {
+                let name = self.meta.variables[self.inputs[j]].name;
+                let rate = self.meta.variables[self.inputs[r]].name;
+                return Some(format!(
+                    "{name} = {} set here, but the last step moved {name} with {rate} to {}: \
+set {rate} = d{name}/dt with {name} at every communication point, otherwise {name} jumps here (warned once)",
+                    u[j], expected[j]
+                ));
+            }
+        }
+        None
     }
 
     pub fn last_successful_time(&self) -> f64 {
@@ -338,6 +402,7 @@ impl<M: CouplingModel> Instance<M> {
             inputs_dirty: self.inputs_dirty,
             values: self.values.clone(),
             model: self.model.clone(),
+            expected: self.expected.clone(),
         }
     }
 
@@ -348,6 +413,8 @@ impl<M: CouplingModel> Instance<M> {
         self.inputs_dirty = s.inputs_dirty;
         self.values.clone_from(&s.values);
         self.model.clone_from(&s.model);
+        self.expected.clone_from(&s.expected);
+        self.preview = None;
     }
 
     pub fn serialize(&self, s: &Snapshot<M>) -> Vec<u8> {
@@ -390,6 +457,6 @@ impl<M: CouplingModel> Instance<M> {
             m.load_state(rest).or_else(|e| error(format!("FMU state rejected: {e}")))?;
             Some(m)
         };
-        Ok(Snapshot { phase, time: head[1], last_step: head[2], inputs_dirty: head[3] != 0.0, values, model })
+        Ok(Snapshot { phase, time: head[1], last_step: head[2], inputs_dirty: head[3] != 0.0, values, model, expected: None })
     }
 }

@@ -67,19 +67,30 @@ impl Logger {
         }
     }
 
-    /// `fmi2SetDebugLogging`: no categories means all of them.
+    /// `fmi2SetDebugLogging` as FMI 2.0 defines it: `on` with no categories logs every
+    /// category; `on` with categories logs only the listed ones; off with no categories
+    /// silences the debug categories (events, calls); off with categories silences the
+    /// listed ones.
+    /// Errors are never silenced: a rejected call always says why.
     pub fn set(&mut self, on: bool, categories: &[String]) -> Result<(), String> {
-        if categories.is_empty() {
-            self.enabled = [on; LOG_CATEGORIES.len()];
-            return Ok(());
-        }
+        let mut listed = [false; LOG_CATEGORIES.len()];
         for c in categories {
             let i = LOG_CATEGORIES.iter().position(|k| k.name == c).ok_or_else(|| {
                 let known: Vec<&str> = LOG_CATEGORIES.iter().map(|k| k.name).collect();
                 format!("unknown log category \"{c}\" (declared: {})", known.join(", "))
             })?;
-            self.enabled[i] = on;
+            listed[i] = true;
         }
+        for (i, enabled) in self.enabled.iter_mut().enumerate() {
+            *enabled = match (on, categories.is_empty()) {
+                (true, true) => true,
+                (true, false) => listed[i],
+                // as at fmi2Instantiate with loggingOn = false: errors and warnings only
+                (false, true) => i <= Category::Warning as usize,
+                (false, false) => *enabled && !listed[i],
+            };
+        }
+        self.enabled[Category::Error as usize] = true;
         Ok(())
     }
 

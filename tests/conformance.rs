@@ -1,0 +1,252 @@
+//! The generic conformance suite: every FMU the catalogue lists, through its packaged
+//! binary and the C ABI, with no per-model code. A model's own tests cover its physics.
+//!
+//! What every FMU must show here:
+//! * reading outputs is side-effect free: any set/get sequence at one communication
+//!   point, then the final inputs and `fmi2DoStep`, equals setting the final inputs and
+//!   stepping, bit for bit;
+//! * along a random path, `W = E_abs + E_stored` to 1e-9 of the energy scale and `E_abs`
+//!   never decreases;
+//! * 64 instances on 64 threads give the bit-identical results of a sequential run;
+//! * a host whose `q` departs from `q + v·h` gets one warning.
+
+mod common;
+
+use std::sync::Arc;
+
+use railfmu::fmi::log::Status;
+use railfmu::fmi::meta::{Causality, ModelMeta, VarType};
+use railfmu::host::{Library, Slave};
+use railfmu::models::catalogue;
+
+/// The FMUs of the catalogue with their loaded binaries (one load per binary).
+fn fmus() -> Vec<(&'static ModelMeta, Arc<Library>)> {
+    catalogue().into_iter().map(|e| (e.meta, common::load(e.meta))).collect()
+}
+
+/// A deterministic generator (SplitMix64): the paths are the same on every run.
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    }
+    /// Uniform in [a, b).
+    fn range(&mut self, a: f64, b: f64) -> f64 {
+        a + (b - a) * self.next()
+    }
+}
+
+/// The inputs of a model as (displacement, rate) value-reference pairs.
+fn input_pairs(meta: &ModelMeta) -> Vec<(u32, u32)> {
+    meta.variables
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.causality == Causality::Input)
+        .filter_map(|(i, v)| v.rate.map(|r| (i as u32, meta.vr(r).expect("rate input exists"))))
+        .collect()
+}
+
+fn outputs(meta: &ModelMeta, ty: VarType) -> Vec<u32> {
+    (0..meta.variables.len() as u32)
+        .filter(|&i| {
+            let v = &meta.variables[i as usize];
+            v.causality == Causality::Output && v.ty == ty
+        })
+        .collect()
+}
+
+/// A random consistent path: per displacement input, piecewise-constant rates held for
+/// 5...60 ms, |rate| ≤ 0.8 m/s, displacements kept within ±0.14 m (past the strokes of
+/// the gears, so closures and stops happen). Row k holds the inputs at t = k·h.
+fn random_path(meta: &ModelMeta, seed: u64, steps: usize, h: f64) -> Vec<Vec<(u32, f64)>> {
+    let pairs = input_pairs(meta);
+    let mut rng = Rng(seed);
+    let mut state: Vec<(f64, f64, f64)> = pairs.iter().map(|_| (0.0, 0.0, 0.0)).collect(); // q, v, hold left
+    let mut rows = Vec::with_capacity(steps);
+    for _ in 0..steps {
+        let mut row = Vec::new();
+        for (p, s) in pairs.iter().zip(state.iter_mut()) {
+            if s.2 <= 0.0 {
+                s.1 = rng.range(-0.8, 0.8);
+                s.2 = rng.range(0.005, 0.06);
+            }
+            if (s.0 > 0.14 && s.1 > 0.0) || (s.0 < -0.14 && s.1 < 0.0) {
+                s.1 = -s.1;
+            }
+            row.push((p.0, s.0));
+            row.push((p.1, s.1));
+            s.0 += s.1 * h;
+            s.2 -= h;
+        }
+        rows.push(row);
+    }
+    rows
+}
+
+fn set_row(s: &mut Slave, row: &[(u32, f64)]) {
+    let (vr, val): (Vec<u32>, Vec<f64>) = row.iter().copied().unzip();
+    let st = s.set_real(&vr, &val).unwrap();
+    assert!(st <= Status::Warning, "{}: fmi2SetReal {st:?}: {:?}", s.name, s.messages());
+}
+
+/// All outputs (Reals, then Integers as f64 bit patterns) after the host's reads.
+fn read_all(s: &mut Slave, meta: &ModelMeta) -> Vec<u64> {
+    let (st, r) = s.get_real(&outputs(meta, VarType::Real)).unwrap();
+    assert_eq!(st, Status::Ok, "{}: {:?}", s.name, s.messages());
+    let (st, i) = s.get_integer(&outputs(meta, VarType::Integer)).unwrap();
+    assert_eq!(st, Status::Ok, "{}: {:?}", s.name, s.messages());
+    r.iter().map(|x| x.to_bits()).chain(i.iter().map(|&x| x as u64)).collect()
+}
+
+/// Runs `path` and returns the outputs after every step. With `probe`, before each
+/// step the host sets random inputs and reads every output a few times, as masters
+/// iterating at one point or probing derivatives by finite differences do.
+fn run(meta: &ModelMeta, lib: &Arc<Library>, name: &str, path: &[Vec<(u32, f64)>], h: f64, probe: Option<u64>) -> Vec<Vec<u64>> {
+    run_logged(meta, lib, name, path, h, probe).0
+}
+
+/// [`run`], also returning what the instance logged.
+fn run_logged(meta: &ModelMeta, lib: &Arc<Library>, name: &str, path: &[Vec<(u32, f64)>], h: f64, probe: Option<u64>) -> (Vec<Vec<u64>>, Vec<String>) {
+    let mut s = Slave::ready(lib, name, &meta.guid(), &[], &[]).unwrap_or_else(|e| panic!("{e}"));
+    let mut rng = probe.map(Rng);
+    let mut out = Vec::with_capacity(path.len());
+    for (k, row) in path.iter().enumerate() {
+        if let Some(rng) = rng.as_mut() {
+            for _ in 0..3 {
+                let scrambled: Vec<(u32, f64)> = row.iter().map(|&(vr, x)| (vr, x + rng.range(-0.03, 0.03))).collect();
+                set_row(&mut s, &scrambled);
+                read_all(&mut s, meta);
+            }
+            set_row(&mut s, row);
+            read_all(&mut s, meta);
+        } else {
+            set_row(&mut s, row);
+        }
+        let st = s.do_step(k as f64 * h, h).unwrap();
+        assert!(st <= Status::Warning, "{name}: fmi2DoStep {st:?} at step {k}: {:?}", s.messages());
+        out.push(read_all(&mut s, meta));
+    }
+    (out, s.messages())
+}
+
+#[test]
+fn reading_outputs_never_changes_the_state() {
+    let h = 1e-3;
+    for (meta, lib) in fmus() {
+        let path = random_path(meta, 7, 300, h);
+        let plain = run(meta, &lib, &format!("pure-plain-{}", meta.model_identifier), &path, h, None);
+        let probed = run(meta, &lib, &format!("pure-probed-{}", meta.model_identifier), &path, h, Some(99));
+        for (k, (a, b)) in plain.iter().zip(&probed).enumerate() {
+            assert_eq!(a, b, "{}: outputs after step {k} differ when the host reads outputs before stepping", meta.model_identifier);
+        }
+    }
+}
+
+#[test]
+fn a_get_after_set_is_the_feedthrough_and_the_step_agrees() {
+    // The force read right after setting q is the one the next step starts from.
+    let h = 1e-3;
+    for (meta, lib) in fmus() {
+        let path = random_path(meta, 3, 50, h);
+        let mut a = Slave::ready(&lib, &format!("ft-{}", meta.model_identifier), &meta.guid(), &[], &[]).unwrap();
+        let mut b = Slave::ready(&lib, &format!("ft2-{}", meta.model_identifier), &meta.guid(), &[], &[]).unwrap();
+        for (k, row) in path.iter().enumerate() {
+            set_row(&mut a, row);
+            set_row(&mut b, row);
+            let first = read_all(&mut a, meta);
+            assert_eq!(first, read_all(&mut a, meta), "{}: two reads differ", meta.model_identifier);
+            assert_eq!(a.do_step(k as f64 * h, h).unwrap(), b.do_step(k as f64 * h, h).unwrap());
+            assert_eq!(read_all(&mut a, meta), read_all(&mut b, meta), "{}", meta.model_identifier);
+        }
+    }
+}
+
+/// Value reference of an output by name.
+fn vr(meta: &ModelMeta, name: &str) -> u32 {
+    meta.vr(name).unwrap_or_else(|| panic!("{} has no {name}", meta.model_identifier))
+}
+
+#[test]
+fn energy_balance_holds_and_absorbed_energy_never_decreases_on_random_paths() {
+    let h = 1e-3;
+    for (meta, lib) in fmus() {
+        let [w, e_abs, e_st] = ["W", "E_abs", "E_stored"].map(|n| vr(meta, n));
+        for seed in [1, 2] {
+            let path = random_path(meta, seed, 2000, h);
+            let mut s = Slave::ready(&lib, &format!("energy-{}-{seed}", meta.model_identifier), &meta.guid(), &[], &[]).unwrap();
+            let (mut last_abs, mut scale, mut worst, mut worst_drop) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+            for (k, row) in path.iter().enumerate() {
+                set_row(&mut s, row);
+                assert!(s.do_step(k as f64 * h, h).unwrap() <= Status::Warning, "{:?}", s.messages());
+                let (_, e) = s.get_real(&[w, e_abs, e_st]).unwrap();
+                scale = scale.max(e[0].abs()).max(e[1].abs()).max(e[2].abs());
+                worst = worst.max((e[0] - e[1] - e[2]).abs());
+                worst_drop = worst_drop.max(last_abs - e[1]);
+                last_abs = e[1];
+            }
+            assert!(scale > 1.0, "{}: the path did no work ({scale} J)", meta.model_identifier);
+            assert!(worst <= 1e-9 * scale, "{} seed {seed}: |W - E_abs - E_stored| = {worst:e} J of {scale:e} J", meta.model_identifier);
+            assert!(worst_drop <= 0.0, "{} seed {seed}: E_abs decreased by {worst_drop:e} J in one step", meta.model_identifier);
+        }
+    }
+}
+
+#[test]
+fn sixty_four_threads_give_the_sequential_results() {
+    let h = 1e-3;
+    let all = fmus();
+    let jobs: Vec<(usize, u64)> = (0..64).map(|i| (i % all.len(), 100 + i as u64)).collect();
+    let sequential: Vec<Vec<Vec<u64>>> = jobs
+        .iter()
+        .map(|&(f, seed)| {
+            let (meta, lib) = &all[f];
+            run(meta, lib, &format!("seq-{seed}"), &random_path(meta, seed, 200, h), h, None)
+        })
+        .collect();
+    let parallel: Vec<Vec<Vec<u64>>> = std::thread::scope(|scope| {
+        let handles: Vec<_> = jobs
+            .iter()
+            .map(|&(f, seed)| {
+                let (meta, lib) = (all[f].0, all[f].1.clone());
+                scope.spawn(move || run(meta, &lib, &format!("par-{seed}"), &random_path(meta, seed, 200, h), h, None))
+            })
+            .collect();
+        handles.into_iter().map(|t| t.join().expect("thread")).collect()
+    });
+    for (i, (a, b)) in sequential.iter().zip(&parallel).enumerate() {
+        assert_eq!(a, b, "thread {i} ({}) differs from the sequential run", all[jobs[i].0].0.model_identifier);
+    }
+}
+
+#[test]
+fn a_host_that_leaves_the_rate_unset_is_warned_once() {
+    let h = 1e-3;
+    for (meta, lib) in fmus() {
+        let name = format!("rate-{}", meta.model_identifier);
+        let mut s = Slave::ready(&lib, &name, &meta.guid(), &[], &[]).unwrap();
+        let (q, _) = input_pairs(meta)[0];
+        let mut statuses = vec![];
+        for k in 0..20 {
+            // q moves at 0.1 m/s but v stays 0
+            assert_eq!(s.set_real(&[q], &[-1e-4 * k as f64]).unwrap(), Status::Ok);
+            statuses.push(s.do_step(k as f64 * h, h).unwrap());
+        }
+        assert!(statuses.iter().all(|&st| st <= Status::Warning));
+        let warned: Vec<String> = s.messages().into_iter().filter(|m| m.contains("warned once")).collect();
+        assert_eq!(warned.len(), 1, "{name}: {:?}", s.messages());
+        let q_name = meta.variables[q as usize].name;
+        assert!(warned[0].contains(q_name), "{}", warned[0]);
+    }
+    // A consistent host is never warned.
+    for (meta, lib) in fmus().into_iter().take(3) {
+        let path = random_path(meta, 5, 300, h);
+        let name = format!("consistent-{}", meta.model_identifier);
+        let (_, log) = run_logged(meta, &lib, &name, &path, h, None);
+        assert!(!log.iter().any(|m| m.contains("warned once")), "{name}: {log:?}");
+    }
+}

@@ -40,6 +40,8 @@ const fn input(name: &'static str, unit: &'static str, display: &'static str, ra
         description,
         rate,
         feedthrough: false,
+        depends_on: None,
+        enumeration: None,
     }
 }
 
@@ -85,7 +87,40 @@ communication point. Output <code>S</code> [N] is positive in tension and acts a
 and compression, <code>S(-q) = -S(q)</code>. Energy outputs: <code>W = &int;S&middot;v dt</code> (work done on the \
 element), <code>E_abs</code> (dissipated), <code>E_stored</code> (elastic), with <code>W = E_abs + E_stored</code>, and \
 <code>P_diss</code> (dissipated power). These seven variables have value references 0-6 and the same names, units and \
-meaning in every railfmu FMU.</p>";
+meaning in every one-directional railfmu FMU (every FMU with the inputs <code>q</code> and <code>v</code>).</p>";
+
+/// The interface section of a documentation page: the common one-directional interface
+/// where the model has it, otherwise the model's own inputs and outputs from its table.
+pub fn interface_html(meta: &crate::fmi::meta::ModelMeta) -> String {
+    if has_interface(meta) {
+        return INTERFACE_HTML.to_string();
+    }
+    use crate::fmi::meta::Causality;
+    let list = |c: Causality| -> String {
+        let items: Vec<String> = meta
+            .variables
+            .iter()
+            .enumerate()
+            .filter(|(_, v)| v.causality == c)
+            .map(|(vr, v)| format!("<code>{}</code> (vr {vr})", v.name))
+            .collect();
+        items.join(", ")
+    };
+    let rates: Vec<String> = meta
+        .variables
+        .iter()
+        .filter_map(|v| v.rate.map(|r| format!("<code>{}</code> moves as <code>{0} + {r}&middot;&tau;</code>", v.name)))
+        .collect();
+    format!(
+        "<p>This FMU acts in more than one direction and does <b>not</b> have the one-directional interface of the other \
+railfmu FMUs (<code>q</code>, <code>v</code>, <code>S</code> at value references 0-2): wire it by the names and value references \
+below. Inputs: {}. Within a communication step {}, so the host sets every displacement and its rate at every \
+communication point. Outputs: {}. The energy outputs keep <code>W = E_abs + E_stored</code>.</p>",
+        list(Causality::Input),
+        rates.join("; "),
+        list(Causality::Output)
+    )
+}
 
 /// Whether a model carries this interface (a one-directional coupling FMU).
 pub fn has_interface(meta: &crate::fmi::meta::ModelMeta) -> bool {

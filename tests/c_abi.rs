@@ -237,8 +237,12 @@ fn car_collision_conserves_energy_and_does_not_depend_on_the_step() {
         eprintln!("steps {}: KE0 {:.1} J, KE1 {:.1} J, E_abs {:.1} J, E_stored {:.1} J, balance error {:.2e}", c.steps, c.kinetic_before, c.kinetic_after, c.absorbed, c.stored, err);
         assert!((c.kinetic_before - c.kinetic_after - c.absorbed).abs() <= 5e-3 * c.kinetic_before);
         if c.steps > 10_000 {
-            // At 10 us the host and the FMU see the same sub-steps: the balance is exact.
-            assert!(err < 1e-6, "balance error {err}");
+            // At 10 us the host and the FMU see the same sub-steps. The FMU's W is the
+            // exact work along its path; the host's Verlet energy is the trapezoid rule on
+            // the same forces, which errs at the branch changes inside a sub-step, and
+            // reads element k's dashpot as the trapezoid rather than backward Euler's own
+            // beta_k*rate^2*dt: measured 1.5e-6 of the kinetic energy.
+            assert!(err < 5e-6, "balance error {err}");
         }
     }
     let df = (coarse.peak_force - fine.peak_force).abs() / fine.peak_force;

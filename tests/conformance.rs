@@ -189,6 +189,7 @@ fn energy_balance_holds_and_absorbed_energy_never_decreases_on_random_paths() {
                 worst_drop = worst_drop.max(last_abs - e[1]);
                 last_abs = e[1];
             }
+            eprintln!("{} seed {seed}: balance {:.1e} of {scale:.3e} J, largest E_abs drop {worst_drop:.1e} J", meta.model_identifier, worst / scale);
             assert!(scale > 1.0, "{}: the path did no work ({scale} J)", meta.model_identifier);
             assert!(worst <= 1e-9 * scale, "{} seed {seed}: |W - E_abs - E_stored| = {worst:e} J of {scale:e} J", meta.model_identifier);
             assert!(worst_drop <= 0.0, "{} seed {seed}: E_abs decreased by {worst_drop:e} J in one step", meta.model_identifier);
@@ -248,5 +249,38 @@ fn a_host_that_leaves_the_rate_unset_is_warned_once() {
         let name = format!("consistent-{}", meta.model_identifier);
         let (_, log) = run_logged(meta, &lib, &name, &path, h, None);
         assert!(!log.iter().any(|m| m.contains("warned once")), "{name}: {log:?}");
+    }
+}
+
+#[test]
+fn outputs_declared_independent_of_an_input_do_not_follow_it() {
+    // <ModelStructure> lists for each output the inputs it follows at the same instant;
+    // an input left out must not move that output when set between steps.
+    let h = 1e-3;
+    for (meta, lib) in fmus() {
+        let path = random_path(meta, 11, 120, h);
+        let mut s = Slave::ready(&lib, &format!("deps-{}", meta.model_identifier), &meta.guid(), &[], &[]).unwrap();
+        let reals = outputs(meta, VarType::Real);
+        let inputs: Vec<u32> = meta.inputs().map(|i| i as u32).collect();
+        for (k, row) in path.iter().enumerate() {
+            set_row(&mut s, row);
+            if k % 20 == 19 {
+                let (_, base) = s.get_real(&reals).unwrap();
+                for &x in &inputs {
+                    let value = row.iter().find(|(vr, _)| *vr == x).map(|r| r.1).unwrap();
+                    assert_eq!(s.set_real(&[x], &[value + 2e-3]).unwrap(), Status::Ok);
+                    let (_, moved) = s.get_real(&reals).unwrap();
+                    let x_name = meta.variables[x as usize].name;
+                    for ((o, a), b) in reals.iter().zip(&base).zip(&moved) {
+                        let out = &meta.variables[*o as usize];
+                        if !out.depends_on_input(x_name) {
+                            assert_eq!(a.to_bits(), b.to_bits(), "{}: {} is declared independent of {x_name} but moved", meta.model_identifier, out.name);
+                        }
+                    }
+                    set_row(&mut s, row);
+                }
+            }
+            assert!(s.do_step(k as f64 * h, h).unwrap() <= Status::Warning);
+        }
     }
 }

@@ -9,7 +9,7 @@ use railfmu::fmi::log::Status;
 use railfmu::fmi::meta::{unit, Causality, VarType};
 use railfmu::host::Slave;
 use railfmu::models::catalogue;
-use railfmu_model_description::{documentation_html, model_description_xml};
+use railfmu_model_description::{documentation_html, model_description_xml, model_description_xml_at};
 
 /// (name, valueReference, causality, start) of every ScalarVariable, and the GUID.
 fn parse(xml: &str) -> (String, Vec<(String, u32, String, Option<f64>)>) {
@@ -53,8 +53,11 @@ fn packaged_xml_is_the_generated_one_and_matches_the_binary() {
         let m = e.meta;
         m.self_check().unwrap();
         let id = m.model_identifier;
-        let xml = model_description_xml(m);
         let packaged = String::from_utf8(common::fmu_member(id, "modelDescription.xml")).unwrap();
+        // The same text but for the time of generation, which the packer chose.
+        let at = packaged.split("generationDateAndTime=\"").nth(1).and_then(|r| r.split('"').next()).expect("generationDateAndTime");
+        assert!(at.len() == 20 && at.ends_with('Z'), "{id}: generationDateAndTime {at}");
+        let xml = model_description_xml_at(m, at);
         assert_eq!(packaged, xml, "{id}: packaged XML differs from the generator's: repack");
         let (guid, vars) = parse(&xml);
         assert_eq!(guid, m.guid());
@@ -103,10 +106,24 @@ fn display_units_convert_to_the_monographs_units() {
     assert!((conv("K", "degC", 353.15) - 80.0).abs() < 1e-12);
     assert_eq!(conv("Pa", "MPa", 1.0e8), 100.0);
     assert_eq!(conv("N/m", "MN/m", 1.0e8), 100.0);
-    // And the XML declares them so.
+    // And the XML declares them so, and only the units and display units it uses.
     let xml = model_description_xml(&railfmu::models::friction_gear::META);
-    for needle in [r#"<DisplayUnit name="mm" factor="1000"/>"#, r#"<DisplayUnit name="degC" factor="1" offset="-273.15"/>"#, r#"<DisplayUnit name="MPa" factor="0.000001"/>"#] {
+    for needle in [r#"<DisplayUnit name="mm" factor="1000"/>"#, r#"<DisplayUnit name="degC" factor="1" offset="-273.15"/>"#] {
         assert!(xml.contains(needle), "missing {needle}");
+    }
+    assert!(!xml.contains(r#"<Unit name="Pa">"#), "the friction gear has no pressure");
+    for e in catalogue() {
+        let xml = model_description_xml(e.meta);
+        let units: Vec<&str> = xml.split("<Unit name=\"").skip(1).filter_map(|r| r.split('"').next()).collect();
+        for u in units {
+            assert!(e.meta.variables.iter().any(|v| v.unit == u), "{}: unit {u} declared but unused", e.meta.model_identifier);
+        }
+        for v in e.meta.variables.iter().filter(|v| v.ty == VarType::Real) {
+            assert!(!v.unit.is_empty(), "{}: {} has no unit", e.meta.model_identifier, v.name);
+        }
+        for key in ["author", "version", "copyright", "license", "generationDateAndTime"] {
+            assert!(xml.contains(&format!(" {key}=\"")), "{}: no {key}", e.meta.model_identifier);
+        }
     }
 }
 

@@ -1,4 +1,4 @@
-use railfmu::coupling::INTERFACE_HTML;
+use railfmu::coupling::interface_html;
 use railfmu::fmi::meta::{Causality, ModelMeta, VarType, GENERATOR};
 
 /// Escapes text for HTML.
@@ -28,7 +28,7 @@ td,th{{border:1px solid #999;padding:2px 6px;font-size:90%}}</style></head><body
         h.push_str(&format!("<tr><td>{}</td><td>{}</td></tr>\n", esc(eq), what));
     }
     h.push_str("</table>\n<h2>Coupling interface and sign convention</h2>\n");
-    h.push_str(INTERFACE_HTML);
+    h.push_str(&interface_html(meta));
     h.push_str("\n<h2>Variables</h2>\n<p>All values in SI units; the display unit is the monograph's.</p>\n<table><tr><th>vr</th><th>name</th><th>causality</th><th>type</th><th>unit</th><th>display</th><th>min</th><th>max</th><th>default</th><th>description</th></tr>\n");
     for (vr, v) in meta.variables.iter().enumerate() {
         let default = if v.causality == Causality::Output { "calculated".to_string() } else { format!("{}", v.start) };

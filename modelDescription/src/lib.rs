@@ -6,4 +6,4 @@ mod docs;
 mod xml;
 
 pub use docs::documentation_html;
-pub use xml::model_description_xml;
+pub use xml::{generation_time, model_description_xml, model_description_xml_at};

@@ -1,6 +1,6 @@
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
 use quick_xml::Writer;
-use railfmu::fmi::meta::{Causality, ModelMeta, VarType, GENERATOR, LOG_CATEGORIES, UNITS};
+use railfmu::fmi::meta::{Causality, Enumeration, ModelMeta, VarType, AUTHOR, COPYRIGHT, GENERATOR, LICENSE, LOG_CATEGORIES, UNITS, VERSION};
 
 type W = Writer<Vec<u8>>;
 
@@ -29,8 +29,36 @@ fn close(w: &mut W, name: &str) {
     w.write_event(Event::End(BytesEnd::new(name))).expect("writing to a Vec cannot fail");
 }
 
-/// The complete `modelDescription.xml` of one FMU (FMI 2.0, Co-Simulation only).
+/// The generation time for `generationDateAndTime`: `SOURCE_DATE_EPOCH` (seconds since
+/// 1970, for reproducible builds) when set, else now; xs:dateTime in UTC.
+pub fn generation_time() -> String {
+    let now = std::env::var("SOURCE_DATE_EPOCH")
+        .ok()
+        .and_then(|s| s.trim().parse::<u64>().ok())
+        .map(|s| std::time::UNIX_EPOCH + std::time::Duration::from_secs(s))
+        .unwrap_or_else(std::time::SystemTime::now);
+    humantime::format_rfc3339_seconds(now).to_string()
+}
+
+/// The enumeration types the variables of `meta` use, each once, in order of use.
+fn enumerations(meta: &ModelMeta) -> Vec<&'static Enumeration> {
+    let mut out: Vec<&'static Enumeration> = Vec::new();
+    for e in meta.variables.iter().filter_map(|v| v.enumeration) {
+        if !out.iter().any(|o| o.name == e.name) {
+            out.push(e);
+        }
+    }
+    out
+}
+
+/// The complete `modelDescription.xml` of one FMU (FMI 2.0, Co-Simulation only),
+/// generated now.
 pub fn model_description_xml(meta: &ModelMeta) -> String {
+    model_description_xml_at(meta, &generation_time())
+}
+
+/// [`model_description_xml`] with the given `generationDateAndTime`.
+pub fn model_description_xml_at(meta: &ModelMeta, generated: &str) -> String {
     let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
     w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None))).expect("Vec");
     open(
@@ -41,7 +69,12 @@ pub fn model_description_xml(meta: &ModelMeta) -> String {
             ("modelName", meta.model_name.into()),
             ("guid", meta.guid()),
             ("description", meta.description.into()),
+            ("author", AUTHOR.into()),
+            ("version", VERSION.into()),
+            ("copyright", COPYRIGHT.into()),
+            ("license", LICENSE.into()),
             ("generationTool", GENERATOR.into()),
+            ("generationDateAndTime", generated.into()),
             ("variableNamingConvention", "flat".into()),
             ("numberOfEventIndicators", "0".into()),
         ],
@@ -65,7 +98,8 @@ pub fn model_description_xml(meta: &ModelMeta) -> String {
         ],
     );
     open(&mut w, "UnitDefinitions", &[]);
-    for u in UNITS {
+    // Only the units this FMU's variables use.
+    for u in UNITS.iter().filter(|u| meta.variables.iter().any(|v| v.unit == u.name)) {
         open(&mut w, "Unit", &[("name", u.name.into())]);
         let mut base = Vec::new();
         for (k, e) in [("kg", u.kg), ("m", u.m), ("s", u.s), ("K", u.k)] {
@@ -74,7 +108,7 @@ pub fn model_description_xml(meta: &ModelMeta) -> String {
             }
         }
         empty(&mut w, "BaseUnit", &base);
-        for d in u.display {
+        for d in u.display.iter().filter(|d| meta.variables.iter().any(|v| v.unit == u.name && v.display_unit == d.name)) {
             let mut a = vec![("name", d.name.to_string()), ("factor", num(d.factor))];
             if d.offset != 0.0 {
                 a.push(("offset", num(d.offset)));
@@ -84,6 +118,20 @@ pub fn model_description_xml(meta: &ModelMeta) -> String {
         close(&mut w, "Unit");
     }
     close(&mut w, "UnitDefinitions");
+    let types = enumerations(meta);
+    if !types.is_empty() {
+        open(&mut w, "TypeDefinitions", &[]);
+        for e in &types {
+            open(&mut w, "SimpleType", &[("name", e.name.into())]);
+            open(&mut w, "Enumeration", &[]);
+            for (value, (name, description)) in e.items.iter().enumerate() {
+                empty(&mut w, "Item", &[("name", name.to_string()), ("value", value.to_string()), ("description", description.to_string())]);
+            }
+            close(&mut w, "Enumeration");
+            close(&mut w, "SimpleType");
+        }
+        close(&mut w, "TypeDefinitions");
+    }
     open(&mut w, "LogCategories", &[]);
     for c in LOG_CATEGORIES {
         empty(&mut w, "Category", &[("name", c.name.into()), ("description", c.description.into())]);
@@ -132,14 +180,21 @@ pub fn model_description_xml(meta: &ModelMeta) -> String {
         if v.causality != Causality::Output {
             t.push(("start", fmt(v.start)));
         }
-        empty(&mut w, if v.ty == VarType::Integer { "Integer" } else { "Real" }, &t);
+        let element = match (v.ty, v.enumeration) {
+            (_, Some(e)) => {
+                t.insert(0, ("declaredType", e.name.to_string()));
+                "Enumeration"
+            }
+            (VarType::Integer, None) => "Integer",
+            (VarType::Real, None) => "Real",
+        };
+        empty(&mut w, element, &t);
         close(&mut w, "ScalarVariable");
     }
     close(&mut w, "ModelVariables");
 
     // ModelStructure: indices are 1-based positions in ModelVariables.
     let index = |vr: usize| (vr + 1).to_string();
-    let inputs: Vec<String> = meta.inputs().map(index).collect();
     let knowns: Vec<String> = meta
         .variables
         .iter()
@@ -150,7 +205,8 @@ pub fn model_description_xml(meta: &ModelMeta) -> String {
     open(&mut w, "ModelStructure", &[]);
     open(&mut w, "Outputs", &[]);
     for (vr, v) in meta.variables.iter().enumerate().filter(|(_, v)| v.causality == Causality::Output) {
-        let deps = if v.feedthrough { inputs.join(" ") } else { String::new() };
+        let deps: Vec<String> = meta.inputs().filter(|&i| v.depends_on_input(meta.variables[i].name)).map(index).collect();
+        let deps = deps.join(" ");
         empty(&mut w, "Unknown", &[("index", index(vr)), ("dependencies", deps)]);
     }
     close(&mut w, "Outputs");

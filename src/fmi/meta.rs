@@ -52,6 +52,30 @@ pub struct Variable {
     /// For outputs: whether the value depends on the inputs at the same instant
     /// (direct feedthrough), which is what `<ModelStructure>` declares.
     pub feedthrough: bool,
+    /// With `feedthrough`: the inputs it depends on, by name, when not all of them.
+    pub depends_on: Option<&'static [&'static str]>,
+    /// For an Integer that codes named states: its enumeration type (declared in
+    /// `<TypeDefinitions>`, served through `fmi2GetInteger`).
+    pub enumeration: Option<&'static Enumeration>,
+}
+
+/// An FMI 2.0 enumeration type: items numbered 0, 1, 2, ... in order.
+#[derive(Clone, Copy, Debug)]
+pub struct Enumeration {
+    pub name: &'static str,
+    /// (item name, description) in value order.
+    pub items: &'static [(&'static str, &'static str)],
+}
+
+/// The unit of dimensionless Real variables.
+pub const DIMENSIONLESS: &str = "1";
+
+const fn real_unit(unit: &'static str) -> &'static str {
+    if unit.is_empty() {
+        DIMENSIONLESS
+    } else {
+        unit
+    }
 }
 
 impl Variable {
@@ -72,11 +96,13 @@ impl Variable {
             start,
             min: Some(min),
             max: Some(max),
-            unit,
+            unit: real_unit(unit),
             display_unit,
             description,
             rate: None,
             feedthrough: false,
+            depends_on: None,
+            enumeration: None,
         }
     }
 
@@ -94,6 +120,8 @@ impl Variable {
             description,
             rate: None,
             feedthrough: false,
+            depends_on: None,
+            enumeration: None,
         }
     }
 
@@ -113,11 +141,13 @@ impl Variable {
             start: 0.0,
             min,
             max: None,
-            unit,
+            unit: real_unit(unit),
             display_unit,
             description,
             rate: None,
             feedthrough,
+            depends_on: None,
+            enumeration: None,
         }
     }
 
@@ -135,7 +165,29 @@ impl Variable {
             description,
             rate: None,
             feedthrough: true,
+            depends_on: None,
+            enumeration: None,
         }
+    }
+
+    /// An output coded by `e`'s items (0 .. items.len() - 1), declared as an Enumeration.
+    pub const fn enumeration_output(name: &'static str, e: &'static Enumeration, description: &'static str) -> Self {
+        let mut v = Variable::integer_output(name, 0, e.items.len() as i32 - 1, description);
+        v.enumeration = Some(e);
+        v
+    }
+
+    /// The same output, depending at the same instant on `inputs` only (none: `&[]`).
+    pub const fn depending_on(self, inputs: &'static [&'static str]) -> Self {
+        let mut v = self;
+        v.feedthrough = !inputs.is_empty();
+        v.depends_on = Some(inputs);
+        v
+    }
+
+    /// Whether this output depends on input `name` at the same instant.
+    pub fn depends_on_input(&self, name: &str) -> bool {
+        self.feedthrough && self.depends_on.is_none_or(|d| d.contains(&name))
     }
 
     /// Check a value for this variable against its type and bounds; the message names both.
@@ -189,7 +241,7 @@ const fn du(name: &'static str, factor: f64) -> DisplayUnit {
 /// and nowhere else.
 pub const UNITS: &[Unit] = &[
     Unit { name: "m", kg: 0, m: 1, s: 0, k: 0, display: &[du("mm", 1e3)] },
-    Unit { name: "m/s", kg: 0, m: 1, s: -1, k: 0, display: &[du("km/h", 3.6)] },
+    Unit { name: "m/s", kg: 0, m: 1, s: -1, k: 0, display: &[] },
     Unit { name: "N", kg: 1, m: 1, s: -2, k: 0, display: &[du("kN", 1e-3), du("MN", 1e-6)] },
     Unit { name: "N/m", kg: 1, m: 0, s: -2, k: 0, display: &[du("kN/mm", 1e-6), du("MN/m", 1e-6)] },
     Unit { name: "N.s/m", kg: 1, m: 0, s: -1, k: 0, display: &[du("kN.s/m", 1e-3)] },
@@ -212,6 +264,7 @@ pub const UNITS: &[Unit] = &[
     Unit { name: "m2/s", kg: 0, m: 2, s: -1, k: 0, display: &[du("mm2/s", 1e6)] },
     Unit { name: "kg/m3", kg: 1, m: -3, s: 0, k: 0, display: &[] },
     Unit { name: "1/K", kg: 0, m: 0, s: 0, k: -1, display: &[] },
+    Unit { name: DIMENSIONLESS, kg: 0, m: 0, s: 0, k: 0, display: &[] },
 ];
 
 /// Looks a unit up by name.
@@ -256,7 +309,9 @@ pub struct ModelMeta {
     pub model_name: &'static str,
     pub description: &'static str,
     pub variables: &'static [Variable],
-    /// Default experiment: stop time and communication step size [s].
+    /// Default experiment: stop time and communication step size [s]. Every railfmu FMU
+    /// uses 1 s and 1 ms (one collision, or a few damper cycles at 1-10 Hz), so that
+    /// a host's default run of any of them is alike.
     pub default_stop_time: f64,
     pub default_step_size: f64,
     pub docs: ModelDocs,
@@ -264,6 +319,12 @@ pub struct ModelMeta {
 
 /// Version of the generator and of the FMI layer; part of the GUID.
 pub const GENERATOR: &str = concat!("railfmu ", env!("CARGO_PKG_VERSION"));
+
+/// Who made the FMUs and under what terms (`<fmiModelDescription>`'s attributes).
+pub const AUTHOR: &str = "railfmu developers";
+pub const VERSION: &str = env!("CARGO_PKG_VERSION");
+pub const LICENSE: &str = "MIT OR Apache-2.0";
+pub const COPYRIGHT: &str = "Copyright (c) 2026 railfmu developers";
 
 impl ModelMeta {
     /// Value reference of a variable by name.
@@ -294,7 +355,7 @@ impl ModelMeta {
         );
         for v in self.variables {
             text.push_str(&format!(
-                "{}|{:?}|{:?}|{:e}|{:?}|{:?}|{}|{}|{}|{:?}|{}\n",
+                "{}|{:?}|{:?}|{:e}|{:?}|{:?}|{}|{}|{}|{:?}|{}|{:?}|{:?}\n",
                 v.name,
                 v.ty,
                 v.causality,
@@ -305,7 +366,9 @@ impl ModelMeta {
                 v.display_unit,
                 v.description,
                 v.rate,
-                v.feedthrough
+                v.feedthrough,
+                v.depends_on,
+                v.enumeration.map(|e| (e.name, e.items))
             ));
         }
         let h = fnv1a_128(text.as_bytes()).to_be_bytes();
@@ -334,6 +397,14 @@ impl ModelMeta {
                 if !rv.is_some_and(|rv| rv.causality == Causality::Input) {
                     return Err(format!("{}: rate {} of {} is not an input", self.model_identifier, r, v.name));
                 }
+            }
+            if let Some(d) = v.depends_on {
+                if let Some(x) = d.iter().find(|x| !self.vr(x).is_some_and(|i| self.variables[i as usize].causality == Causality::Input)) {
+                    return Err(format!("{}: {} depends on {x}, which is not an input", self.model_identifier, v.name));
+                }
+            }
+            if v.ty == VarType::Real && v.unit.is_empty() {
+                return Err(format!("{}: Real {} has no unit (\"1\" if dimensionless)", self.model_identifier, v.name));
             }
             if v.description.is_empty() {
                 return Err(format!("{}: {} has no description", self.model_identifier, v.name));

@@ -9,10 +9,19 @@ use crate::fmi::CouplingModel;
 pub const K: usize = 7;
 pub const C: usize = 8;
 
-const VARIABLES: [Variable; 9] = coupling::table(&[
-    Variable::parameter("k", 1.0e7, 0.0, 1e13, "N/m", "MN/m", "Stiffness k of the spring"),
-    Variable::parameter("c", 1.0e4, 0.0, 1e10, "N.s/m", "kN.s/m", "Viscous coefficient c of the damper"),
-]);
+const VARIABLES: [Variable; 9] = {
+    let mut v = coupling::table(&[
+        Variable::parameter("k", 1.0e7, 0.0, 1e13, "N/m", "MN/m", "Stiffness k of the spring"),
+        Variable::parameter("c", 1.0e4, 0.0, 1e10, "N.s/m", "kN.s/m", "Viscous coefficient c of the damper"),
+    ]);
+    // What follows the inputs at the same instant: the spring's energy follows q, the
+    // damper's power follows v, and nothing is dissipated in no time.
+    v[coupling::W] = v[coupling::W].depending_on(&["q"]);
+    v[coupling::E_ABS] = v[coupling::E_ABS].depending_on(&[]);
+    v[coupling::P_DISS] = v[coupling::P_DISS].depending_on(&["v"]);
+    v[coupling::E_STORED] = v[coupling::E_STORED].depending_on(&["q"]);
+    v
+};
 
 pub static META: ModelMeta = ModelMeta {
     model_identifier: "SpringDamper",
@@ -58,7 +67,9 @@ impl CouplingModel for SpringDamper {
         if values[K] <= 0.0 {
             return Err(format!("k = {} N/m: must be > 0", values[K]));
         }
-        Ok(SpringDamper { k: values[K], c: values[C], q: values[coupling::Q], v: values[coupling::V], work: 0.0, absorbed: 0.0 })
+        let q0 = values[coupling::Q];
+        // W starts at the energy stored by the start displacement, so W = E_abs + E_stored.
+        Ok(SpringDamper { k: values[K], c: values[C], q: q0, v: values[coupling::V], work: 0.5 * values[K] * q0 * q0, absorbed: 0.0 })
     }
 
     fn max_substep(&self) -> f64 {

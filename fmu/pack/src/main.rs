@@ -15,7 +15,7 @@ use railfmu::certify::Device;
 use railfmu::host::{collision, Collision, Library, Slave};
 use railfmu::models::friction_gear::catalogue::{evaluate, table_html, FITTED, SPECS};
 use railfmu::models::{catalogue, FmuEntry};
-use railfmu_model_description::{documentation_html, model_description_xml};
+use railfmu_model_description::{documentation_html, generation_time, model_description_xml_at};
 
 /// The demo scenario: two 100 t cars, the hammer car at 1.5 m/s, 1 ms steps.
 const DEMO_MASS: f64 = 100e3;
@@ -101,6 +101,7 @@ fn run() -> Result<(), String> {
     let root = workspace_root();
     let target = target_dir(&root);
     let entries = catalogue();
+    let generated = generation_time();
     for e in &entries {
         e.meta.self_check()?;
     }
@@ -115,7 +116,7 @@ fn run() -> Result<(), String> {
         let id = e.meta.model_identifier;
         let so_path = target.join("release").join(format!("lib{}.so", e.binary));
         let so = fs::read(&so_path).map_err(|err| format!("{}: {err} (was it built?)", so_path.display()))?;
-        let xml = model_description_xml(e.meta);
+        let xml = model_description_xml_at(e.meta, &generated);
         // The collision demo needs the one-directional coupling interface.
         let mut extra = if railfmu::coupling::has_interface(e.meta) {
             example_html(&run_demo(&Library::load(&so_path)?, e).map_err(|err| format!("{id}: worked example failed: {err}"))?)

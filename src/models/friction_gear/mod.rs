@@ -44,7 +44,7 @@ const VARIABLES: [Variable; 26] = coupling::table(&[
     Variable::output("Q_ambient", "J", "kJ", None, true, "Heat given off by all gear housings to ambient since the start"),
     Variable::output("x_gear", "m", "mm", Some(0.0), true, "Compression of each gear (0 ... stroke), same in tension and compression"),
     Variable::output("q_k", "m", "mm", None, true, "Deformation of the structure element k (car structure and fixtures), signed like q"),
-    Variable::integer_output("branch", 0, 4, "Branch of the characteristic: 0 gap/unloaded, 1 loading, 2 unloading, 3 stuck (dead zone, slope k_b), 4 closed"),
+    Variable::enumeration_output("branch", &physics::BRANCH_TYPE, "Branch of the characteristic: 0 gap/unloaded, 1 loading, 2 unloading, 3 stuck (dead zone, slope k_b), 4 closed"),
     Variable::parameter("S_0l", SH2V_S0, 0.0, 1e8, "N", "kN", "Initial force S_0l of the loading branch S_l = S_0l + k_gear*x (2.7)"),
     Variable::parameter("k_gear", SH2V_K, 0.0, 1e12, "N/m", "MN/m", "Loading stiffness k of one gear alone; with element k in series the loading slope is (2.8)"),
     Variable::parameter("eta", 0.8, 0.0, 0.999, "", "", "Irreversible energy absorption coefficient eta (2.5): unloading branch S_u = (1-eta)*S_l (2.6)"),

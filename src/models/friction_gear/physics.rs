@@ -86,6 +86,18 @@ pub enum Branch {
     Closed = 4,
 }
 
+/// The `branch` outputs' enumeration type, item i being the branch of code i.
+pub const BRANCH_TYPE: crate::fmi::meta::Enumeration = crate::fmi::meta::Enumeration {
+    name: "railfmu.FrictionGearBranch",
+    items: &[
+        ("gap", "Inside the slack or unloaded at rest: no force"),
+        ("loading", "Sliding inwards on the loading branch S_l"),
+        ("unloading", "Sliding outwards on the unloading branch S_u"),
+        ("stuck", "Wedges stuck: the dead zone between the branches (slope k_b)"),
+        ("closed", "Full closure: stroke used up, force through element k"),
+    ],
+};
+
 impl Branch {
     pub fn from_code(c: f64) -> Option<Branch> {
         [Branch::Gap, Branch::Loading, Branch::Unloading, Branch::Stuck, Branch::Closed]
@@ -238,8 +250,11 @@ pub struct Coupling {
     s: f64,
     /// Last input q [m].
     q: f64,
-    /// Work done on the coupling ∫S dq [J].
+    /// Work done on the coupling ∫S dq [J], summed exactly along each sub-step's path
+    /// as the stored energy's change plus what was dissipated.
     work: f64,
+    /// The elastic energy at the end of the last sub-step [J] (a cache of [`Coupling::stored`]).
+    stored_last: f64,
     /// Viscous dissipation in element k [J].
     viscous: f64,
     /// Residual (plastic) deformation of element k on the tension [0] and compression
@@ -291,21 +306,24 @@ impl Coupling {
             s: 0.0,
             q: 0.0,
             work: 0.0,
+            stored_last: 0.0,
             viscous: 0.0,
             residual: [0.0; 2],
             plastic_work: 0.0,
             power: 0.0,
         };
         // Start from the unloaded gears at q0: the initial displacement is applied as a
-        // quasi-static preload, and its work is not counted as if done by the host.
+        // quasi-static preload before the start: its friction is not counted, and W starts
+        // at the energy it leaves behind, so that W = E_abs + E_stored from the start.
         c.move_to(q0, 0.0);
-        c.work = 0.0;
         c.viscous = 0.0;
         for g in &mut c.sets {
             g.friction = 0.0;
             g.jumps = 0;
             g.housing = ThermalNode::new(t_start);
         }
+        c.stored_last = c.stored();
+        c.work = c.stored_last + c.plastic_work;
         c
     }
 
@@ -650,9 +668,15 @@ impl Coupling {
         }
         // Plastic work of element k: the force times the growth of the residual.
         let plastic: f64 = (0..2).map(|i| 0.5 * (s_old.abs() + self.s.abs()) * (self.residual[i] - residual_old[i])).sum();
-        // Viscous work of element k by the trapezoid rule, like the work W itself, so
-        // that W = E_abs + E_stored holds to rounding along any piece of a path.
-        let viscous = self.p.beta_k * 0.5 * (rate_old + self.rate_k) * (self.q_k - q_k_old);
+        // Viscous work of element k: in backward Euler q_k moves at rate_k through the
+        // sub-step, so the dashpot takes β_k·rate_k²·dt ≥ 0. In no time it keeps its
+        // force β_k·rate_old over the jump of q_k.
+        let viscous = if dt > 0.0 {
+            self.p.beta_k * self.rate_k * self.rate_k * dt
+        } else {
+            self.p.beta_k * rate_old * (self.q_k - q_k_old)
+        };
+        // The trapezoid estimate of the work, for the balance of a snap (below) only.
         let work = 0.5 * (s_old + self.s) * (q - q_old);
         let any_jump = self.sets.iter().any(|g| g.jumps != g.before.2);
         // Friction heat of one gear of each set: the slip formula along its path.
@@ -681,7 +705,6 @@ impl Coupling {
                 g.slip = total * weight(g, set) / sum / set.count;
             }
         }
-        self.work += work;
         self.viscous += viscous;
         self.plastic_work += plastic;
         self.q = q;
@@ -693,6 +716,12 @@ impl Coupling {
             // element k is dissipated in the car structure, not in the gears.
             g.housing.step(&set.thermal, g.slip, dt);
         }
+        // The work along the sub-step's path: exact where the path has a kink inside the
+        // sub-step (a branch change), where the trapezoid rule is not; so W = E_abs +
+        // E_stored holds to rounding on every path.
+        let stored = self.stored();
+        self.work += (stored - self.stored_last) + friction_all + viscous + plastic;
+        self.stored_last = stored;
         if dt > 0.0 {
             self.power = (friction_all + viscous + plastic) / dt;
         }
@@ -746,6 +775,7 @@ impl Coupling {
         self.sets = sets;
         (self.sigma, self.q_k, self.rate_k, self.s, self.q, self.work, self.viscous, self.power) = (s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7]);
         (self.residual, self.plastic_work) = ([s[8], s[9]], s[10]);
+        self.stored_last = self.stored();
         Ok(())
     }
 }

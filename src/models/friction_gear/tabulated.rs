@@ -4,7 +4,7 @@
 use super::curve::Curve;
 use super::gear::GearLaw;
 use super::fmu::{GearCoupling, Layout};
-use super::physics::{Coupling, CouplingParams, GearSet, Plastic};
+use super::physics::{self, Coupling, CouplingParams, GearSet, Plastic};
 use crate::coupling;
 use crate::fmi::meta::{ModelDocs, ModelMeta, Variable};
 use crate::thermal::ThermalParams;
@@ -200,7 +200,7 @@ pub const fn variables(d: &GearData) -> [Variable; N_VARS] {
     v[T_HOUSING] = Variable::output("T_housing", "K", "degC", Some(0.0), true, "Lumped housing temperature of each gear, heated by its friction work");
     v[Q_AMBIENT] = Variable::output("Q_ambient", "J", "kJ", None, true, "Heat given off by all gear housings to ambient since the start");
     v[X_GEAR] = Variable::output("x_gear", "m", "mm", Some(0.0), true, "Compression of each gear (0 ... stroke), same in tension and compression");
-    v[BRANCH] = Variable::integer_output("branch", 0, 4, "Branch of the characteristic: 0 gap/unloaded, 1 loading, 2 unloading, 3 stuck (dead zone, slope k_b), 4 closed");
+    v[BRANCH] = Variable::enumeration_output("branch", &physics::BRANCH_TYPE, "Branch of the characteristic: 0 gap/unloaded, 1 loading, 2 unloading, 3 stuck (dead zone, slope k_b), 4 closed");
     coupling_outputs(&mut v, Q_K, JUMPS, DELTA_S_C);
     write_block(&mut v, GEAR, &SINGLE, d);
     coupling_parameters(&mut v, K_K, d);
@@ -255,8 +255,8 @@ pub mod pair {
         v[Q_AMBIENT] = Variable::output("Q_ambient", "J", "kJ", None, true, "Heat given off by both gear housings to ambient since the start");
         v[X_GEAR_1] = Variable::output("x_gear_1", "m", "mm", Some(0.0), true, "Compression of gear 1 (0 ... its stroke)");
         v[X_GEAR_2] = Variable::output("x_gear_2", "m", "mm", Some(0.0), true, "Compression of gear 2 (0 ... its stroke)");
-        v[BRANCH_1] = Variable::integer_output("branch_1", 0, 4, "Branch of gear 1: 0 gap/unloaded, 1 loading, 2 unloading, 3 stuck, 4 closed");
-        v[BRANCH_2] = Variable::integer_output("branch_2", 0, 4, "Branch of gear 2: 0 gap/unloaded, 1 loading, 2 unloading, 3 stuck, 4 closed");
+        v[BRANCH_1] = Variable::enumeration_output("branch_1", &physics::BRANCH_TYPE, "Branch of gear 1: 0 gap/unloaded, 1 loading, 2 unloading, 3 stuck, 4 closed");
+        v[BRANCH_2] = Variable::enumeration_output("branch_2", &physics::BRANCH_TYPE, "Branch of gear 2: 0 gap/unloaded, 1 loading, 2 unloading, 3 stuck, 4 closed");
         coupling_outputs(&mut v, Q_K, JUMPS, DELTA_S_C);
         write_block(&mut v, GEAR_1_AT, &GEAR_1, g1);
         write_block(&mut v, GEAR_2_AT, &GEAR_2, g2);

@@ -221,7 +221,7 @@ pub mod inclined {
     pub const N_VARS: usize = OIL_AT + OIL_N;
 
     const fn input(name: &'static str, unit: &'static str, display: &'static str, rate: Option<&'static str>, description: &'static str) -> Variable {
-        Variable { name, ty: VarType::Real, causality: Causality::Input, start: 0.0, min: None, max: None, unit, display_unit: display, description, rate, feedthrough: false }
+        Variable { name, ty: VarType::Real, causality: Causality::Input, start: 0.0, min: None, max: None, unit, display_unit: display, description, rate, feedthrough: false, depends_on: None, enumeration: None }
     }
 
     const fn variables() -> [Variable; N_VARS] {
@@ -253,7 +253,7 @@ pub mod inclined {
         model_name: "railfmu.InclinedDamper",
         description: "Inclined hydraulic damper acting in two directions (monograph 4.36)-(4.37), with element k and oil temperature",
         variables: &VARS,
-        default_stop_time: 10.0,
+        default_stop_time: 1.0,
         default_step_size: 1e-3,
         docs: ModelDocs {
             summary: "Hydraulic damper mounted at an angle between bogie and car body: the vertical and lateral relative motions (Delta, delta) \

@@ -27,14 +27,22 @@ pub const E_STORED: usize = 6;
 /// First value reference free for model-specific variables.
 pub const FIRST_MODEL_VR: usize = 7;
 
-const fn input(name: &'static str, unit: &'static str, display: &'static str, rate: Option<&'static str>, description: &'static str) -> Variable {
+/// The range every displacement input accepts [m]: far beyond any coupling's travel,
+/// and small enough that no force or energy overflows.
+pub const DISPLACEMENT_LIMIT: f64 = 100.0;
+/// The range every rate input accepts [m/s].
+pub const RATE_LIMIT: f64 = 1000.0;
+
+/// A displacement input (with its rate) or a rate input, within the limits above.
+pub const fn input(name: &'static str, unit: &'static str, display: &'static str, rate: Option<&'static str>, description: &'static str) -> Variable {
+    let limit = if rate.is_some() { DISPLACEMENT_LIMIT } else { RATE_LIMIT };
     Variable {
         name,
         ty: VarType::Real,
         causality: Causality::Input,
         start: 0.0,
-        min: None,
-        max: None,
+        min: Some(-limit),
+        max: Some(limit),
         unit,
         display_unit: display,
         description,

@@ -342,8 +342,7 @@ pub unsafe fn set_fmu_state<M: CouplingModel>(c: fmi2Component, state: fmi2FMUst
                 .as_ref()
                 .ok_or_else(|| Failure { status: Status::Error, message: "FMUstate is NULL".into() })?;
             i.require("fmi2SetFMUstate", &[Phase::Instantiated, Phase::InitializationMode, Phase::StepComplete, Phase::Terminated])?;
-            i.restore(s);
-            Ok(())
+            i.restore(s)
         })
     }
 }

@@ -35,6 +35,16 @@ pub struct Failure {
 
 pub type Outcome<T> = Result<T, Failure>;
 
+/// Most internal sub-steps one `fmi2DoStep` may take (about a second of computing for
+/// the costliest model): a longer step is refused with a message, never a hang.
+pub const MAX_SUBSTEPS: f64 = 1e7;
+
+/// Shortest communication step [s]: far below every time scale of the models, and
+/// long enough that rates such as β/dt stay finite.
+pub const MIN_STEP: f64 = 1e-12;
+/// Longest communication step [s] (about 12 days): no energy integral overflows.
+pub const MAX_STEP: f64 = 1e6;
+
 fn error<T>(message: impl Into<String>) -> Outcome<T> {
     Err(Failure { status: Status::Error, message: message.into() })
 }
@@ -42,6 +52,8 @@ fn error<T>(message: impl Into<String>) -> Outcome<T> {
 /// Everything `fmi2GetFMUstate` captures.
 #[derive(Clone)]
 pub struct Snapshot<M> {
+    /// The variant (FMU) whose instance made it: only such instances take it.
+    meta: &'static ModelMeta,
     phase: Phase,
     time: f64,
     last_step: f64,
@@ -314,8 +326,8 @@ impl<M: CouplingModel> Instance<M> {
 
     pub fn do_step(&mut self, current: f64, h: f64) -> Outcome<()> {
         self.require("fmi2DoStep", &[Phase::StepComplete])?;
-        if !(h.is_finite() && h > 0.0) {
-            return error(format!("communicationStepSize = {h}: it must be a finite positive time"));
+        if !(MIN_STEP..=MAX_STEP).contains(&h) {
+            return error(format!("communicationStepSize = {h}: it must be a time from {MIN_STEP:e} s to {MAX_STEP:e} s"));
         }
         let tol = 1e-9 * self.time.abs().max(1.0);
         if !current.is_finite() || (current - self.time).abs() > tol {
@@ -334,6 +346,13 @@ impl<M: CouplingModel> Instance<M> {
         // step as for many short ones, so results do not depend on the host's step.
         // (the small tolerance keeps h = 100·h_max at 100 sub-steps despite rounding)
         let n = (h / model.max_substep() * (1.0 - 1e-12)).ceil().max(1.0);
+        if n > MAX_SUBSTEPS || !(current + h).is_finite() {
+            return error(format!(
+                "communicationStepSize = {h} s would take {n:e} internal sub-steps of at most {} s (limit {MAX_SUBSTEPS:e} per \
+fmi2DoStep, so that every call returns in bounded time): split the step, or raise h_max where the FMU has it",
+                model.max_substep()
+            ));
+        }
         let dt = h / n;
         let mut u = u0.clone();
         for k in 1..=(n as u64) {
@@ -396,6 +415,7 @@ set {rate} = d{name}/dt with {name} at every communication point, otherwise {nam
 
     pub fn snapshot(&self) -> Snapshot<M> {
         Snapshot {
+            meta: self.meta,
             phase: self.phase,
             time: self.time,
             last_step: self.last_step,
@@ -406,7 +426,14 @@ set {rate} = d{name}/dt with {name} at every communication point, otherwise {nam
         }
     }
 
-    pub fn restore(&mut self, s: &Snapshot<M>) {
+    /// Sets a state made by an instance of the same FMU (another variant's is refused).
+    pub fn restore(&mut self, s: &Snapshot<M>) -> Outcome<()> {
+        if !std::ptr::eq(s.meta, self.meta) {
+            return error(format!(
+                "the FMU state was made by {}, not by {}: it cannot be set here",
+                s.meta.model_identifier, self.meta.model_identifier
+            ));
+        }
         self.phase = s.phase;
         self.time = s.time;
         self.last_step = s.last_step;
@@ -415,6 +442,7 @@ set {rate} = d{name}/dt with {name} at every communication point, otherwise {nam
         self.model.clone_from(&s.model);
         self.expected.clone_from(&s.expected);
         self.preview = None;
+        Ok(())
     }
 
     pub fn serialize(&self, s: &Snapshot<M>) -> Vec<u8> {
@@ -457,6 +485,6 @@ set {rate} = d{name}/dt with {name} at every communication point, otherwise {nam
             m.load_state(rest).or_else(|e| error(format!("FMU state rejected: {e}")))?;
             Some(m)
         };
-        Ok(Snapshot { phase, time: head[1], last_step: head[2], inputs_dirty: head[3] != 0.0, values, model, expected: None })
+        Ok(Snapshot { meta: self.meta, phase, time: head[1], last_step: head[2], inputs_dirty: head[3] != 0.0, values, model, expected: None })
     }
 }

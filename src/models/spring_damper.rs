@@ -11,7 +11,7 @@ pub const C: usize = 8;
 
 const VARIABLES: [Variable; 9] = {
     let mut v = coupling::table(&[
-        Variable::parameter("k", 1.0e7, 0.0, 1e13, "N/m", "MN/m", "Stiffness k of the spring"),
+        Variable::parameter("k", 1.0e7, 1.0, 1e13, "N/m", "MN/m", "Stiffness k of the spring"),
         Variable::parameter("c", 1.0e4, 0.0, 1e10, "N.s/m", "kN.s/m", "Viscous coefficient c of the damper"),
     ]);
     // What follows the inputs at the same instant: the spring's energy follows q, the

@@ -103,7 +103,7 @@ const fn write_block<const N: usize>(vars: &mut [Variable; N], at: usize, n: &Bl
     vars[at + B_ETA] = Variable::parameter(n.eta, d.eta, 0.0, 0.999, "", "", "Irreversible energy absorption coefficient eta: S_u = (1-eta)*S_l (2.6) when n_points_u = 0");
     vars[at + B_N_POINTS_U] = Variable::integer_parameter(n.n_points_u, d.n_u as i32, 0, MAX_POINTS as i32, "Junction points of an own unloading branch (2.10); 0: S_u = (1-eta)*S_l");
     vars[at + B_K_B] = Variable::parameter(n.k_b, d.k_b, 0.0, 1e13, "N/m", "MN/m", "Transition stiffness k_b (k_bc for rubber-metal gears) of the stuck branch (2.2)");
-    vars[at + B_C_HOUSING] = Variable::parameter(n.c_housing, d.c_housing, 0.0, 1e9, "J/K", "kJ/K", "Heat capacity of one gear housing");
+    vars[at + B_C_HOUSING] = Variable::parameter(n.c_housing, d.c_housing, 1.0, 1e9, "J/K", "kJ/K", "Heat capacity of one gear housing");
     vars[at + B_G_HOUSING] = Variable::parameter(n.g_housing, d.g_housing, 0.0, 1e7, "W/K", "", "Heat-transfer conductance from one gear housing to ambient");
 }
 
@@ -181,7 +181,7 @@ fn read_plastic(values: &[f64], s_s: usize, k_ks: usize, k_k: f64) -> Result<Opt
 
 /// Parameters of element k, the slack and the run, written from value reference `at`.
 const fn coupling_parameters<const N: usize>(v: &mut [Variable; N], at: usize, d: &GearData) {
-    v[at] = Variable::parameter("k_k", d.k_k, 0.0, 1e13, "N/m", "MN/m", "Stiffness k_k of the structure element k in series (I.4)-(I.5)");
+    v[at] = Variable::parameter("k_k", d.k_k, 1.0, 1e13, "N/m", "MN/m", "Stiffness k_k of the structure element k in series (I.4)-(I.5)");
     v[at + 1] = Variable::parameter("beta_k", d.beta_k, 0.0, 1e9, "N.s/m", "kN.s/m", "Viscous coefficient beta_k of the structure element k (I.5)");
     v[at + 2] = Variable::parameter("gap", d.gap, 0.0, 0.5, "m", "mm", "Total coupler slack delta: no force while |q| <= delta/2 (I.2)-(I.3), symmetric");
     v[at + 3] = Variable::parameter("S_s", NO_YIELD, 0.0, NO_YIELD, "N", "MN", "Elastic limit S_s of element k (I.6)-(I.8); 1e10 N (the default) means it never yields");

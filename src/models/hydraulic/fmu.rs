@@ -5,7 +5,7 @@ use super::damper::{Damper, DamperParams, Ports};
 use super::oil::{Oil, AMG10};
 use super::orifice::Port;
 use crate::coupling;
-use crate::fmi::meta::{Causality, ModelDocs, ModelMeta, VarType, Variable};
+use crate::fmi::meta::{ModelDocs, ModelMeta, Variable};
 use crate::fmi::CouplingModel;
 use crate::thermal::ThermalParams;
 
@@ -16,15 +16,15 @@ const fn oil_block<const N: usize>(v: &mut [Variable; N], at: usize) {
     v[at + 1] = Variable::parameter("beta_e", 1.0e5, 0.0, 1e10, "N.s2/m2", "kN.s2/m2", "Resistance coefficient beta in extension at T_ref (4.35)");
     v[at + 2] = Variable::parameter("T_ref", 293.15, 150.0, 500.0, "K", "degC", "Oil temperature at which beta_c and beta_e are given");
     v[at + 3] = Variable::integer_parameter("beta_follows_T", 1, 0, 1, "1: beta follows the oil temperature through rho(T) (and nu(T) with ports); 0: beta held at its T_ref value");
-    v[at + 4] = Variable::parameter("k_k", 5.0e6, 0.0, 1e12, "N/m", "MN/m", "Stiffness k_k of the structure element k in series (4.4)-(4.6): fixings, rubber bushes");
+    v[at + 4] = Variable::parameter("k_k", 5.0e6, 1.0, 1e12, "N/m", "MN/m", "Stiffness k_k of the structure element k in series (4.4)-(4.6): fixings, rubber bushes");
     v[at + 5] = Variable::parameter("nu_1_T", AMG10.nu_1.0, 150.0, 500.0, "K", "degC", "Oil: temperature of the first viscosity point (AMG-10: 50 degC, GOST 6794-75)");
-    v[at + 6] = Variable::parameter("nu_1", AMG10.nu_1.1, 0.0, 1.0, "m2/s", "mm2/s", "Oil: kinematic viscosity at nu_1_T (AMG-10: 10 mm2/s)");
+    v[at + 6] = Variable::parameter("nu_1", AMG10.nu_1.1, 1e-9, 1.0, "m2/s", "mm2/s", "Oil: kinematic viscosity at nu_1_T (AMG-10: 10 mm2/s)");
     v[at + 7] = Variable::parameter("nu_2_T", AMG10.nu_2.0, 150.0, 500.0, "K", "degC", "Oil: temperature of the second viscosity point (AMG-10: -50 degC)");
-    v[at + 8] = Variable::parameter("nu_2", AMG10.nu_2.1, 0.0, 1.0, "m2/s", "mm2/s", "Oil: kinematic viscosity at nu_2_T (AMG-10: 1250 mm2/s)");
+    v[at + 8] = Variable::parameter("nu_2", AMG10.nu_2.1, 1e-9, 1.0, "m2/s", "mm2/s", "Oil: kinematic viscosity at nu_2_T (AMG-10: 1250 mm2/s)");
     v[at + 9] = Variable::parameter("rho_ref", AMG10.rho_ref, 100.0, 3000.0, "kg/m3", "", "Oil: density at rho_T_ref (AMG-10: 850 kg/m3 at 20 degC)");
     v[at + 10] = Variable::parameter("rho_T_ref", AMG10.t_ref, 150.0, 500.0, "K", "degC", "Oil: temperature of rho_ref");
     v[at + 11] = Variable::parameter("expansion", AMG10.expansion, 0.0, 0.01, "1/K", "", "Oil: volumetric thermal expansion coefficient (8.5e-4 1/K chosen for a mineral oil)");
-    v[at + 12] = Variable::parameter("C_oil", 3.2e3, 0.0, 1e8, "J/K", "kJ/K", "Heat capacity of oil and housing (about 0.5 kg of oil and 5 kg of steel)");
+    v[at + 12] = Variable::parameter("C_oil", 3.2e3, 1.0, 1e8, "J/K", "kJ/K", "Heat capacity of oil and housing (about 0.5 kg of oil and 5 kg of steel)");
     v[at + 13] = Variable::parameter("alpha", 2.0, 0.0, 1e6, "W/K", "", "Heat-transfer coefficient alpha to ambient (4.39)");
     v[at + 14] = Variable::parameter("T_ambient", 293.15, 150.0, 500.0, "K", "degC", "Ambient temperature t_ext (4.41)");
     v[at + 15] = Variable::parameter("T_start", 293.15, 150.0, 1000.0, "K", "degC", "Oil temperature at the start");
@@ -220,9 +220,7 @@ pub mod inclined {
     pub const OIL_AT: usize = 16;
     pub const N_VARS: usize = OIL_AT + OIL_N;
 
-    const fn input(name: &'static str, unit: &'static str, display: &'static str, rate: Option<&'static str>, description: &'static str) -> Variable {
-        Variable { name, ty: VarType::Real, causality: Causality::Input, start: 0.0, min: None, max: None, unit, display_unit: display, description, rate, feedthrough: false, depends_on: None, enumeration: None }
-    }
+    use crate::coupling::input;
 
     const fn variables() -> [Variable; N_VARS] {
         let mut v = [coupling::INTERFACE[0]; N_VARS];
@@ -400,7 +398,7 @@ pub mod member {
         v[Q_1] = Variable::output("q_1", "m", "mm", Some(0.0), true, "Reduced piston displacement in the chambers of type 1 (4.23)");
         v[Q_2] = Variable::output("q_2", "m", "mm", Some(0.0), true, "Reduced piston displacement in the chambers of type 2");
         v[K_SERIES] = Variable::output("k_series", "N/m", "MN/m", Some(0.0), true, "Series stiffness k* of element k and the liquid column (4.26)");
-        v[K_K] = Variable::parameter("k_k", 1e9, 0.0, 1e13, "N/m", "MN/m", "Stiffness k_k of the structure element k (4.4)-(4.6)");
+        v[K_K] = Variable::parameter("k_k", 1e9, 1.0, 1e13, "N/m", "MN/m", "Stiffness k_k of the structure element k (4.4)-(4.6)");
         v[PLUNGER_AREA] = Variable::parameter("plunger_area", 0.01, 0.0, 1.0, "m2", "cm2", "Plunger area F0 (4.3)");
         v[LIQUID_LENGTH] = Variable::parameter("liquid_length", 0.05, 0.0, 10.0, "m", "mm", "Liquid column length l of chamber O (4.26)");
         v[ADIABATIC] = Variable::integer_parameter("adiabatic", 1, 0, 1, "Liquid modulus: 1 adiabatic (4.17), impacts; 0 isothermal (4.15), slow loading");
@@ -408,7 +406,7 @@ pub mod member {
         v[KAPPA_0] = Variable::parameter("kappa_0", 0.02, 0.0, 0.9, "", "", "Plunger seal friction coefficient kappa_0 (4.3)");
         chamber_block(&mut v, CHAMBER_1, &NAMES[0], 1, 2e5, 0.06, 0, 2e4);
         chamber_block(&mut v, CHAMBER_2, &NAMES[1], 0, 5e5, 0.04, 1, 5e4);
-        v[C_OIL] = Variable::parameter("C_oil", 1e4, 0.0, 1e8, "J/K", "kJ/K", "Heat capacity of oil and housing");
+        v[C_OIL] = Variable::parameter("C_oil", 1e4, 1.0, 1e8, "J/K", "kJ/K", "Heat capacity of oil and housing");
         v[ALPHA] = Variable::parameter("alpha", 5.0, 0.0, 1e6, "W/K", "", "Heat-transfer coefficient to ambient");
         v[T_AMBIENT] = Variable::parameter("T_ambient", 293.15, 150.0, 500.0, "K", "degC", "Ambient temperature");
         v[T_START] = Variable::parameter("T_start", 293.15, 150.0, 1000.0, "K", "degC", "Oil temperature at the start");

@@ -232,7 +232,7 @@ pub fn run(reference: &mut Device, test: &mut Device, p: &CarCollision, progress
     });
     r.notes.push("One collision per speed: the simulation is deterministic, so the monograph's five collisions per speed interval are not repeated.".into());
     if let Some((inputs, reference)) = rec {
-        let stop = inputs.rows.last().map_or(0.0, |x| x[0] + p.step);
+        let stop = inputs.rows.last().map_or(0.0, |x| x[0]);
         r.crosscheck = Some(CrossCheck { model: test.model.clone(), inputs, reference, step: p.step, stop });
     }
     progress.update(1, 1, "done");

@@ -230,7 +230,7 @@ pub fn run(device: &mut Device, p: &DropHammer, progress: &dyn Progress) -> Resu
     }
     r.notes.push("Each drop starts from a gear at rest at its start temperature: the model's wear and heating between drops are not carried over.".into());
     if let Some((inputs, reference)) = rec {
-        let stop = inputs.rows.last().map_or(0.0, |x| x[0] + p.step);
+        let stop = inputs.rows.last().map_or(0.0, |x| x[0]);
         r.crosscheck = Some(CrossCheck { model: device.model.clone(), inputs, reference, step: p.step, stop });
     }
     progress.update(1, 1, "done");

@@ -70,6 +70,25 @@ fn loading(rig: &mut Rig, target: f64, st_k: f64, rate: f64, h: f64) -> Result<(
     Ok((w, prev.0))
 }
 
+/// The cross-check run: three pulsator loadings of a fresh instance to 60 % of the
+/// stroke and back, at the pulsator rate on a fixed step (the programme itself lands on
+/// its energy targets with shortened steps, which a fixed-step replay cannot follow).
+fn crosscheck_run(device: &Device, st_k: f64, rate: f64, h: f64) -> Result<Option<(Table, Table)>, String> {
+    let mut rig = Rig::new(device, "crosscheck")?;
+    rig.record();
+    let n = (0.6 * st_k / (rate * h)).ceil() as usize;
+    let mut q = 0.0;
+    for _ in 0..3 {
+        for v in [-rate, rate] {
+            for _ in 0..n {
+                rig.step(q, v, h)?;
+                q += v * h;
+            }
+        }
+    }
+    Ok(rig.recorded())
+}
+
 /// Rests at q = 0 for `time`.
 fn rest(rig: &mut Rig, time: f64, h: f64) -> Result<(), String> {
     let end = rig.t + time;
@@ -110,7 +129,6 @@ pub fn run(device: &mut Device, p: &Endurance, progress: &dyn Progress) -> Resul
     }
     let static_rate = 0.01f64.min(p.rate);
     let mut rig = Rig::new(device, "endurance")?;
-    rig.record();
     let before = press_cycle(&mut rig, st_k, static_rate, 1e-3)?;
     let e_n = match p.nominal_energy {
         Some(e) => e,
@@ -123,7 +141,6 @@ pub fn run(device: &mut Device, p: &Endurance, progress: &dyn Progress) -> Resul
     let mut log = Table::new("loadings", &["time [s]", "level", "energy [J]", "stroke [m]", "total energy [J]", "temperature [K]"]);
     let (mut total, mut block_start, mut block_energy, mut pauses, mut done, mut closed) = (0.0, rig.t, 0.0, 0usize, 0usize, 0usize);
     let mut t_max = rig.last.temperature;
-    let mut rec = None;
     for _ in 0..p.cycles {
         for &(count, level) in &p.programme {
             let target = level * e_n;
@@ -144,16 +161,12 @@ pub fn run(device: &mut Device, p: &Endurance, progress: &dyn Progress) -> Resul
                 done += 1;
                 t_max = t_max.max(rig.last.temperature);
                 log.rows.push(vec![rig.t, level, w, x, total, rig.last.temperature]);
-                if done == 10 {
-                    rec = rig.recorded();
-                }
                 if done % 50 == 0 {
                     progress.update(done as u64, total_loadings as u64, "loadings");
                 }
             }
         }
     }
-    let rec = rec.or_else(|| rig.recorded());
     let after = press_cycle(&mut rig, st_k, static_rate, 1e-3)?;
     let change = after.closing_force / before.closing_force - 1.0;
     r.figure("E_n", "nominal energy capacity E_n used", e_n, "J", "kJ", 1e-3);
@@ -183,8 +196,8 @@ pub fn run(device: &mut Device, p: &Endurance, progress: &dyn Progress) -> Resul
     }
     r.plots.push(chars);
     r.traces.push(log);
-    if let Some((inputs, reference)) = rec {
-        let stop = inputs.rows.last().map_or(0.0, |x| x[0]) + p.step;
+    if let Some((inputs, reference)) = crosscheck_run(device, st_k, p.rate, p.step)? {
+        let stop = inputs.rows.last().map_or(0.0, |x| x[0]);
         r.crosscheck = Some(CrossCheck { model: device.model.clone(), inputs, reference, step: p.step, stop });
     }
     progress.update(1, 1, "done");

@@ -87,7 +87,8 @@ pub struct CrossCheck {
 
 impl CrossCheck {
     pub fn opt(&self) -> String {
-        format!("StartTime,0.0\nStopTime,{:e}\nStepSize,{:e}\nRelTol,1e-6\n", self.stop, self.step)
+        let start = self.inputs.rows.first().map_or(0.0, |r| r[0]);
+        format!("StartTime,{start:e}\nStopTime,{:e}\nStepSize,{:e}\nRelTol,1e-6\n", self.stop, self.step)
     }
 }
 

@@ -28,6 +28,8 @@ pub struct Rig {
     /// (vr, index in Sample) of the optional outputs read every step.
     optional: Vec<(u32, usize)>,
     record: Option<(Table, Table)>,
+    /// The inputs and size of the last step, for the recording's last row.
+    last_step: (f64, f64, f64),
     pub last: Sample,
 }
 
@@ -53,6 +55,7 @@ impl Rig {
             vs,
             optional,
             record: None,
+            last_step: (0.0, 0.0, 0.0),
             last: Sample { s: 0.0, e_abs: f64::NAN, e_stored: f64::NAN, x_gear: f64::NAN, temperature: f64::NAN },
         };
         rig.last = rig.read()?;
@@ -66,9 +69,18 @@ impl Rig {
         self.record = Some((inputs, outputs));
     }
 
-    /// The recorded (inputs, outputs).
+    /// The recorded (inputs, outputs), as the FMI Cross-Check rules lay them out: one
+    /// row per communication point from the first (StartTime) to the last (StopTime),
+    /// the same time points in both. The outputs of StartTime are those at the first
+    /// inputs, every later point's those right after the step that ends there (as
+    /// fmpy's `simulate_fmu` samples them).
     pub fn recorded(&mut self) -> Option<(Table, Table)> {
-        self.record.take()
+        let (mut inputs, outputs) = self.record.take()?;
+        if !inputs.rows.is_empty() {
+            let (q, v, h) = self.last_step;
+            inputs.rows.push(vec![self.t, q + v * h, v]);
+        }
+        Some((inputs, outputs))
     }
 
     fn read(&mut self) -> Result<Sample, String> {
@@ -90,9 +102,17 @@ impl Rig {
         }
         let st = self.slave.set_real(&[self.vq, self.vv], &[q, v])?;
         self.slave.check(st, "fmi2SetReal")?;
+        if self.record.as_ref().is_some_and(|(_, outputs)| outputs.rows.is_empty()) {
+            // StartTime's row: the outputs at the first inputs (reading changes nothing).
+            let l = self.read()?;
+            if let Some((_, outputs)) = &mut self.record {
+                outputs.rows.push(vec![self.t, l.s, l.e_abs, l.e_stored]);
+            }
+        }
         let st = self.slave.do_step(self.t, h)?;
         self.slave.check(st, &format!("fmi2DoStep at t = {} s", self.t))?;
         self.t += h;
+        self.last_step = (q, v, h);
         self.last = self.read()?;
         if let Some((_, outputs)) = &mut self.record {
             let l = self.last;

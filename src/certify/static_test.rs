@@ -214,7 +214,7 @@ pub fn run(device: &mut Device, p: &StaticTest, progress: &dyn Progress) -> Resu
         r.traces.push(t);
     }
     r.plots.push(plot);
-    let stop = inputs.rows.last().map_or(0.0, |x| x[0] + p.step);
+    let stop = inputs.rows.last().map_or(0.0, |x| x[0]);
     r.crosscheck = Some(super::CrossCheck { model: device.model.clone(), inputs, reference, step: p.step, stop });
     progress.update(p.cycles as u64 + 1, p.cycles as u64 + 1, "done");
     Ok(r)

@@ -8,7 +8,7 @@ import subprocess
 
 import numpy as np
 import pytest
-from fmpy import simulate_fmu
+from fmpy import read_model_description, simulate_fmu
 
 from conftest import ROOT, fmu_path
 from replay_collision import TOLERANCE, replay
@@ -55,29 +55,38 @@ def test_each_procedure_writes_its_results_folder(tmp_path, procedure, model, ex
         assert (out / "crosscheck" / f"{model}{suffix}").exists()
 
 
-def test_crosscheck_files_replay_in_fmpy(tmp_path):
-    """Another tool replaying <Model>_in.csv with the ReadMe's parameters reproduces
-    <Model>_ref.csv."""
-    out = tmp_path / "static"
-    model = "DraftGear_Sh2V_RunIn"
-    r = bench("static", fmu_path(model), "-o", out, "--hold", 10)
+@pytest.mark.parametrize("procedure,model,extra", [
+    ("static", "DraftGear_Sh2V_RunIn", ["--hold", 10]),
+    ("drop-hammer", "DraftGear_Sh2V_AsDelivered", []),
+    ("collision", "DraftGear_PMK110A_RunIn", ["--v-step", 0.55]),
+    ("damper", "HydraulicDamper", ["--bleed", 2]),
+    ("endurance", "DraftGear_Sh2V_RunIn", ["--scale", 0.005]),
+])
+def test_crosscheck_files_replay_in_fmpy(tmp_path, procedure, model, extra):
+    """Another tool replaying <Model>_in.csv from StartTime with the .opt step size and the
+    ReadMe's parameters reproduces <Model>_ref.csv, point for point (the Cross-Check
+    rules: both files on the same time points, from StartTime to StopTime)."""
+    out = tmp_path / procedure
+    r = bench(procedure, fmu_path(model), "-o", out, *extra)
     assert r.returncode == 0, r.stderr
     xc = out / "crosscheck"
     opt = dict(line.split(",") for line in (xc / f"{model}_ref.opt").read_text().split())
     inputs = np.genfromtxt(xc / f"{model}_in.csv", delimiter=",", names=True, deletechars="")
     ref = np.genfromtxt(xc / f"{model}_ref.csv", delimiter=",", names=True, deletechars="")
+    assert np.array_equal(inputs["time"], ref["time"]), "the same time points in _in.csv and _ref.csv"
+    start, stop, step = float(opt["StartTime"]), float(opt["StopTime"]), float(opt["StepSize"])
+    assert ref["time"][0] == start and abs(ref["time"][-1] - stop) <= 1e-9 * max(1.0, stop)
     params = json.loads((out / "results.json").read_text())["parameters"]
-    assert "k_k" in params and f"`k_k` = " in (xc / "ReadMe.md").read_text()
-    res = simulate_fmu(str(fmu_path(model)), start_time=0.0, stop_time=float(opt["StopTime"]), step_size=float(opt["StepSize"]), output_interval=float(opt["StepSize"]),
-                       start_values={k: (int(v) if k == "n_gears" else v) for k, v in params.items()}, input=inputs, output=["S"])
-    # fmpy records the start point too; the reference holds the end of each step. fmpy
-    # samples a step's outputs after setting the next step's inputs (the FMU refreshes
-    # its outputs for the new velocity), which differs from the reference by a few
-    # newtons at the four reversals of the press.
-    s = np.interp(ref["time"], res["time"], res["S"])
+    for k in params:
+        assert f"`{k}` = " in (xc / "ReadMe.md").read_text()
+    md = read_model_description(str(fmu_path(model)))
+    ints = {v.name for v in md.modelVariables if v.type in ("Integer", "Enumeration")}
+    res = simulate_fmu(str(fmu_path(model)), start_time=start, stop_time=stop, step_size=step, output_interval=step,
+                       start_values={k: (int(v) if k in ints else v) for k, v in params.items()}, input=inputs, output=["S"])
+    assert len(res) == len(ref), f"fmpy gave {len(res)} points, the reference has {len(ref)}"
     scale = np.max(np.abs(ref["S"]))
-    err = np.max(np.abs(s - ref["S"])) / scale
-    print(f"{len(ref)} points, largest difference {err:.1e} of the peak force {scale / 1e3:.1f} kN")
+    err = np.max(np.abs(res["S"] - ref["S"])) / scale
+    print(f"{procedure}: {len(ref)} points, largest difference {err:.1e} of the peak force {scale / 1e3:.1f} kN")
     assert err < 1e-4
 
 

@@ -20,7 +20,7 @@ fn per_step(meta: &ModelMeta, h: f64, n: usize, with_io: bool) -> f64 {
     let lib = common::load(meta);
     let mut runs = vec![];
     for r in 0..5 {
-        let mut s = Slave::ready(&lib, &format!("bench-{}-{r}", meta.model_identifier), &meta.guid(), &[], &[]).unwrap();
+        let mut s = Slave::ready(&lib, &format!("bench-{}-{r}", meta.model_identifier), &[], &[]).unwrap();
         let w = std::f64::consts::PI;
         let t0 = Instant::now();
         let mut t = 0.0;

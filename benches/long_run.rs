@@ -71,7 +71,7 @@ fn friction_gear(cycles: usize) -> bool {
     let meta: &ModelMeta = &fg::META;
     let lib = common::load(meta);
     // A coarser internal step than the default (1e-4 s): the run is about drift, not detail.
-    let s = Slave::ready(&lib, "long-gear", &meta.guid(), &[(fg::H_MAX as u32, 1e-4)], &[]).unwrap();
+    let s = Slave::ready(&lib, "long-gear", &[(fg::H_MAX as u32, 1e-4)], &[]).unwrap();
     let mut d = Driver { s, t: 0.0, q: 0.0, steps: 0 };
     let mut rng = Rng(42);
     let mut costs = Vec::with_capacity(cycles / 1000 + 1);
@@ -104,7 +104,7 @@ fn friction_gear(cycles: usize) -> bool {
 fn hydraulic_damper(steps: usize) -> bool {
     let meta: &ModelMeta = &DAMPER_META;
     let lib = common::load(meta);
-    let s = Slave::ready(&lib, "long-damper", &meta.guid(), &[], &[]).unwrap();
+    let s = Slave::ready(&lib, "long-damper", &[], &[]).unwrap();
     let mut d = Driver { s, t: 0.0, q: 0.0, steps: 0 };
     let mut rng = Rng(7);
     let (h, mut v, mut hold) = (1e-3, 0.0, 0usize);

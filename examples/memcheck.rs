@@ -23,12 +23,11 @@ fn ok(st: Status, what: &str) {
 fn main() {
     let cycles: usize = std::env::args().nth(1).and_then(|a| a.parse().ok()).unwrap_or(100);
     let fmu_dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target/fmu");
-    let scratch = std::env::temp_dir().join(format!("railfmu-memcheck-{}", std::process::id()));
     // One FMU per binary (family): the catalogue's first entry of each.
     let mut seen = BTreeSet::new();
     for e in catalogue().into_iter().filter(|e| seen.insert(e.binary)) {
         let id = e.meta.model_identifier;
-        let device = Device::open(&fmu_dir.join(format!("{id}.fmu")), &scratch).unwrap_or_else(|e| panic!("{e}"));
+        let device = Device::open(&fmu_dir.join(format!("{id}.fmu"))).unwrap_or_else(|e| panic!("{e}"));
         let inputs: Vec<u32> = e.meta.inputs().map(|i| i as u32).collect();
         for k in 0..cycles {
             let mut s = device.instance(&format!("mem-{id}-{k}")).unwrap();
@@ -46,12 +45,12 @@ fn main() {
             ok(st, "fmi2SerializeFMUstate");
             let (st, copy) = s.deserialize(&bytes).unwrap();
             ok(st, "fmi2DeSerializeFMUstate");
+            let copy = copy.expect("a state");
             // A mangled buffer is refused, and leaves nothing behind.
             let mut bad = bytes.clone();
             bad[bytes.len() / 2] ^= 0x10;
             let (st, refused) = s.deserialize(&bad).unwrap();
-            assert_eq!(st, Status::Error);
-            drop(refused);
+            assert!(st == Status::Error && refused.is_none());
             ok(s.set_state(&copy).unwrap(), "fmi2SetFMUstate (deserialized)");
             ok(s.free_state(copy).unwrap(), "fmi2FreeFMUstate");
             ok(s.free_state(state).unwrap(), "fmi2FreeFMUstate");
@@ -65,5 +64,4 @@ fn main() {
         }
         println!("{id}: {cycles} cycles");
     }
-    let _ = std::fs::remove_dir_all(&scratch);
 }

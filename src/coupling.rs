@@ -60,7 +60,8 @@ pub const INTERFACE: [Variable; 7] = [
     Variable::output("S", "N", "kN", None, true, "Coupling force, positive in tension: acts as -S on body 1 and +S on body 2; power into the element is S*v"),
     Variable::output("W", "J", "kJ", None, true, "Work done on the coupling by the bodies, integral of S*v dt"),
     Variable::output("E_abs", "J", "kJ", Some(0.0), true, "Energy absorbed (dissipated) in the coupling since the start"),
-    Variable::output("P_diss", "W", "kW", Some(0.0), true, "Dissipated power at the end of the last step"),
+    // Power of the last sub-step of positive length: an instantaneous displacement has none.
+    Variable::output("P_diss", "W", "kW", Some(0.0), true, "Dissipated power at the end of the last step").depending_on(&[]),
     Variable::output("E_stored", "J", "kJ", Some(0.0), true, "Elastic energy still stored in the coupling (W = E_abs + E_stored)"),
 ];
 

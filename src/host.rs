@@ -1,36 +1,55 @@
-//! A minimal FMI 2.0 Co-Simulation importer: loads an FMU's shared library with
-//! `libloading` (through `fmi-sys`'s binding) and drives it exactly as an external
-//! host would. Used by the demo, the Rust tests and the benchmarks.
+//! The project's FMI 2.0 Co-Simulation importer, on rust-fmi's `fmi` crate: opens a
+//! packaged FMU (or a model description and binary about to be packaged), instantiates
+//! it and drives it exactly as an external host would. Used by the packer's demo, the
+//! tests, the benchmarks and the certification procedures.
+//!
+//! What `fmi` 0.8 lacks, and this thin layer adds:
+//! * statuses as [`Status`] with the messages the instance logged (`fmi` returns a
+//!   `Result` without text; the text reaches the `log` crate, captured here by instance);
+//! * `Send` instances (FMI allows any thread as long as calls do not overlap);
+//! * instantiation with a chosen GUID or resource location, for tests of refusals
+//!   ([`raw_instantiate`], through `fmi`'s raw binding);
+//! * `fmi2FreeFMUstate`: `fmi` keeps every state until the instance is freed, so
+//!   [`Slave::free_state`] only lets go of the handle (the C ABI's own free is exercised by
+//!   the fuzz driver).
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex, OnceLock};
 
-use fmi_sys::fmi2::{self, Fmi2Binding};
+use fmi::fmi2::import::Fmi2Import;
+use fmi::fmi2::instance::{CoSimulation, Common, FmuState, InstanceCS};
+use fmi::fmi2::{Fmi2Error, Fmi2Res};
+use fmi::traits::{FmiImport, FmiStatus};
 
 use crate::fmi::log::Status;
 
-fn status(code: fmi2::fmi2Status) -> Status {
-    match code {
-        fmi2::fmi2Status_fmi2OK => Status::Ok,
-        fmi2::fmi2Status_fmi2Warning => Status::Warning,
-        fmi2::fmi2Status_fmi2Discard => Status::Discard,
-        fmi2::fmi2Status_fmi2Error => Status::Error,
-        _ => Status::Fatal,
+fn status(r: Result<Fmi2Res, Fmi2Error>) -> Status {
+    match r {
+        Ok(Fmi2Res::OK) => Status::Ok,
+        Ok(Fmi2Res::Warning) => Status::Warning,
+        Ok(_) => Status::Discard, // fmi2Pending: never returned by a synchronous FMU
+        Err(Fmi2Error::Discard) => Status::Discard,
+        Err(Fmi2Error::Error) => Status::Error,
+        Err(_) => Status::Fatal,
     }
 }
 
-/// Messages the FMUs sent to the host logger, by instance name. `fmi-sys`'s C handler
-/// formats the printf-style call and hands it to the `log` crate, whose logger is
-/// process-wide; this is the importer's side only, never the FMU's.
+/// Messages the FMUs sent to the host logger, by instance name. `fmi`'s callbacks hand
+/// them to the `log` crate, whose logger is process-wide; this is the importer's side
+/// only, never the FMU's.
 static MESSAGES: Mutex<Vec<(String, String)>> = Mutex::new(Vec::new());
 
 struct Capture;
 
 impl log::Log for Capture {
-    fn enabled(&self, _: &log::Metadata) -> bool {
-        true
+    fn enabled(&self, m: &log::Metadata) -> bool {
+        // The FMUs' messages only (`fmi` logs its own progress under its module path).
+        !m.target().starts_with("fmi")
     }
     fn log(&self, r: &log::Record) {
+        if r.module_path() != Some("logger") {
+            return;
+        }
         let line = format!("[{}] {}", r.level(), r.args());
         if let Ok(mut m) = MESSAGES.lock() {
             m.push((r.target().to_string(), line));
@@ -48,74 +67,116 @@ fn install_capture() {
     });
 }
 
-/// A loaded FMU binary.
+/// An imported FMU: its files extracted by `fmi` into a folder it owns (removed when the
+/// last handle goes), its model description read.
 pub struct Library {
-    b: Fmi2Binding,
+    import: Fmi2Import,
+    model_identifier: String,
 }
 
 impl Library {
-    /// Loads `lib<Id>.so` or `binaries/linux64/<Id>.so`; fails if any of the 34
-    /// functions is missing.
-    pub fn load(path: &Path) -> Result<Arc<Library>, String> {
-        // SAFETY: loading a shared library runs its initializers; the FMUs we load are
-        // Rust cdylibs without global constructors.
-        let b = unsafe { Fmi2Binding::new(path) }.map_err(|e| format!("cannot load {}: {e}", path.display()))?;
-        Ok(Arc::new(Library { b }))
+    /// Opens a packaged `.fmu` archive.
+    pub fn open(fmu: &Path) -> Result<Arc<Library>, String> {
+        let import: Fmi2Import = fmi::import::from_path(fmu).map_err(|e| format!("cannot import {}: {e}", fmu.display()))?;
+        Library::wrap(import, &fmu.display().to_string())
+    }
+
+    /// An FMU not packaged yet: its model description and its shared library, laid out as
+    /// an extracted archive (the packer's demo runs before the archive exists).
+    pub fn from_parts(model_description: &str, binary: &Path) -> Result<Arc<Library>, String> {
+        let what = binary.display().to_string();
+        let dir = tempfile::Builder::new().prefix("railfmu-import").tempdir().map_err(|e| format!("{what}: {e}"))?;
+        let id = model_identifier(model_description).ok_or_else(|| format!("{what}: no modelIdentifier in the model description"))?;
+        let bin = dir.path().join("binaries").join("linux64");
+        std::fs::create_dir_all(&bin).map_err(|e| format!("{}: {e}", bin.display()))?;
+        std::fs::copy(binary, bin.join(format!("{id}.so"))).map_err(|e| format!("{what}: {e}"))?;
+        std::fs::write(dir.path().join("modelDescription.xml"), model_description).map_err(|e| format!("{what}: {e}"))?;
+        let import = Fmi2Import::new(dir, model_description).map_err(|e| format!("cannot import {what}: {e}"))?;
+        Library::wrap(import, &what)
+    }
+
+    fn wrap(import: Fmi2Import, what: &str) -> Result<Arc<Library>, String> {
+        let cs = import.model_description().co_simulation.as_ref().ok_or_else(|| format!("{what}: not a Co-Simulation FMU"))?;
+        let model_identifier = cs.model_identifier.clone();
+        Ok(Arc::new(Library { import, model_identifier }))
+    }
+
+    pub fn guid(&self) -> &str {
+        &self.import.model_description().guid
+    }
+
+    pub fn model_identifier(&self) -> &str {
+        &self.model_identifier
+    }
+
+    /// The extracted shared library.
+    pub fn binary(&self) -> Result<PathBuf, String> {
+        let relative = self.import.shared_lib_path(&self.model_identifier).map_err(|e| e.to_string())?;
+        Ok(self.import.archive_path().join(relative))
     }
 }
 
-macro_rules! f {
-    ($s:expr, $name:ident) => {
-        $s.lib.b.$name.as_ref().map_err(|e| format!("{}: {e}", stringify!($name)))
+/// `fmi2Instantiate` with a chosen GUID and resource location, then `fmi2FreeInstance`:
+/// what `fmi` cannot do (it passes the model description's GUID and its own folder).
+/// For tests of the FMU's refusals; the error holds what the FMU logged.
+pub fn raw_instantiate(lib: &Library, name: &str, guid: &str, resources: Option<&str>) -> Result<(), String> {
+    install_capture();
+    let b = lib.import.binding(&lib.model_identifier).map_err(|e| e.to_string())?;
+    let functions = fmi::fmi2::binding::fmi2CallbackFunctions {
+        logger: Some(fmi::fmi2::binding::logger::callback_logger_handler),
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: std::ptr::null_mut(),
     };
+    let cname = std::ffi::CString::new(name).map_err(|e| e.to_string())?;
+    let cguid = std::ffi::CString::new(guid).map_err(|e| e.to_string())?;
+    let cres = resources.map(std::ffi::CString::new).transpose().map_err(|e| e.to_string())?;
+    // SAFETY: all strings are NUL-terminated and outlive the call; `functions` is a
+    // valid struct for the duration of the call (the FMU copies it).
+    let c = unsafe {
+        b.fmi2Instantiate(
+            cname.as_ptr(),
+            fmi::fmi2::binding::fmi2Type_fmi2CoSimulation,
+            cguid.as_ptr(),
+            cres.as_ref().map_or(std::ptr::null(), |s| s.as_ptr()),
+            &functions,
+            0,
+            0,
+        )
+    };
+    if c.is_null() {
+        return Err(format!("fmi2Instantiate returned NULL: {}", messages(name).join(" | ")));
+    }
+    // SAFETY: `c` was just made by this library and is freed once.
+    unsafe { b.fmi2FreeInstance(c) };
+    Ok(())
 }
 
-/// One instance of an FMU. Freed on drop.
+/// One instance of an FMU. Freed on drop (with the states it still holds).
 pub struct Slave {
-    lib: Arc<Library>,
-    c: fmi2::fmi2Component,
+    inst: InstanceCS,
+    _lib: Arc<Library>,
     pub name: String,
 }
 
 // SAFETY: an FMU instance is a heap object owned by this handle; FMI allows any thread
-// to call it as long as calls do not overlap, which `&mut self`/ownership ensures.
+// to call it as long as calls do not overlap, which `&mut self`/ownership ensures. The
+// `fmi` instance is not `Send` only because it holds raw pointers.
 unsafe impl Send for Slave {}
 
-/// An FMU state handle owned by the host.
-pub struct State(fmi2::fmi2FMUstate);
+/// An FMU state handle of one instance.
+pub struct State(FmuState);
 
 impl Slave {
-    /// `fmi2Instantiate` as a Co-Simulation slave.
-    pub fn instantiate(lib: &Arc<Library>, name: &str, guid: &str, resources: Option<&str>, logging_on: bool) -> Result<Slave, String> {
+    /// `fmi2Instantiate` as a Co-Simulation slave, with the model description's GUID.
+    pub fn instantiate(lib: &Arc<Library>, name: &str, logging_on: bool) -> Result<Slave, String> {
         install_capture();
-        let functions = fmi2::fmi2CallbackFunctions {
-            logger: Some(fmi2::logger::callback_logger_handler),
-            allocateMemory: None,
-            freeMemory: None,
-            stepFinished: None,
-            componentEnvironment: std::ptr::null_mut(),
-        };
-        let cname = std::ffi::CString::new(name).map_err(|e| e.to_string())?;
-        let cguid = std::ffi::CString::new(guid).map_err(|e| e.to_string())?;
-        let cres = resources.map(std::ffi::CString::new).transpose().map_err(|e| e.to_string())?;
-        let inst = lib.b.fmi2Instantiate.as_ref().map_err(|e| e.to_string())?;
-        // SAFETY: all strings are NUL-terminated and outlive the call; `functions` is
-        // a valid struct for the duration of the call (the FMU copies it).
-        let c = unsafe {
-            inst(
-                cname.as_ptr(),
-                fmi2::fmi2Type_fmi2CoSimulation,
-                cguid.as_ptr(),
-                cres.as_ref().map_or(std::ptr::null(), |s| s.as_ptr()),
-                &functions,
-                0,
-                logging_on as i32,
-            )
-        };
-        if c.is_null() {
-            return Err(format!("fmi2Instantiate returned NULL: {}", messages(name).join(" | ")));
-        }
-        Ok(Slave { lib: lib.clone(), c, name: name.to_string() })
+        let inst = lib
+            .import
+            .instantiate_cs(name, false, logging_on)
+            .map_err(|e| format!("fmi2Instantiate failed ({e}): {}", messages(name).join(" | ")))?;
+        Ok(Slave { inst, _lib: lib.clone(), name: name.to_string() })
     }
 
     /// Messages logged by this instance so far.
@@ -134,132 +195,96 @@ impl Slave {
     }
 
     pub fn setup(&mut self, start: f64, stop: Option<f64>) -> Result<Status, String> {
-        let g = f!(self, fmi2SetupExperiment)?;
-        // SAFETY: `c` is a live instance of this library.
-        Ok(status(unsafe { g(self.c, 0, 0.0, start, stop.is_some() as i32, stop.unwrap_or(0.0)) }))
+        Ok(status(self.inst.setup_experiment(None, start, stop)))
     }
 
     pub fn enter_initialization(&mut self) -> Result<Status, String> {
-        let g = f!(self, fmi2EnterInitializationMode)?;
-        // SAFETY: `c` is a live instance of this library.
-        Ok(status(unsafe { g(self.c) }))
+        Ok(status(Common::enter_initialization_mode(&mut self.inst)))
     }
 
     pub fn exit_initialization(&mut self) -> Result<Status, String> {
-        let g = f!(self, fmi2ExitInitializationMode)?;
-        // SAFETY: `c` is a live instance of this library.
-        Ok(status(unsafe { g(self.c) }))
+        Ok(status(Common::exit_initialization_mode(&mut self.inst)))
     }
 
     pub fn terminate(&mut self) -> Result<Status, String> {
-        let g = f!(self, fmi2Terminate)?;
-        // SAFETY: `c` is a live instance of this library.
-        Ok(status(unsafe { g(self.c) }))
+        Ok(status(Common::terminate(&mut self.inst)))
     }
 
     pub fn reset(&mut self) -> Result<Status, String> {
-        let g = f!(self, fmi2Reset)?;
-        // SAFETY: `c` is a live instance of this library.
-        Ok(status(unsafe { g(self.c) }))
+        Ok(status(Common::reset(&mut self.inst)))
     }
 
     pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Result<Status, String> {
-        let g = f!(self, fmi2SetDebugLogging)?;
-        let owned: Vec<std::ffi::CString> = categories.iter().map(|c| std::ffi::CString::new(*c).unwrap_or_default()).collect();
-        let ptrs: Vec<*const std::ffi::c_char> = owned.iter().map(|c| c.as_ptr()).collect();
-        // SAFETY: `ptrs` holds `len` valid C strings that outlive the call.
-        Ok(status(unsafe { g(self.c, on as i32, ptrs.len(), ptrs.as_ptr()) }))
+        Ok(status(Common::set_debug_logging(&mut self.inst, on, categories)))
     }
 
     pub fn set_real(&mut self, vr: &[u32], v: &[f64]) -> Result<Status, String> {
         assert_eq!(vr.len(), v.len());
-        let g = f!(self, fmi2SetReal)?;
-        // SAFETY: both arrays hold `len` elements.
-        Ok(status(unsafe { g(self.c, vr.as_ptr(), vr.len(), v.as_ptr()) }))
+        Ok(status(self.inst.set_real(vr, v)))
     }
 
     pub fn set_integer(&mut self, vr: &[u32], v: &[i32]) -> Result<Status, String> {
         assert_eq!(vr.len(), v.len());
-        let g = f!(self, fmi2SetInteger)?;
-        // SAFETY: both arrays hold `len` elements.
-        Ok(status(unsafe { g(self.c, vr.as_ptr(), vr.len(), v.as_ptr()) }))
+        Ok(status(self.inst.set_integer(vr, v)))
     }
 
     /// `fmi2GetReal`; the status is returned with the values.
     pub fn get_real(&mut self, vr: &[u32]) -> Result<(Status, Vec<f64>), String> {
-        let g = f!(self, fmi2GetReal)?;
         let mut out = vec![f64::NAN; vr.len()];
-        // SAFETY: both arrays hold `len` elements.
-        let s = status(unsafe { g(self.c, vr.as_ptr(), vr.len(), out.as_mut_ptr()) });
+        let s = status(self.inst.get_real(vr, &mut out));
         Ok((s, out))
     }
 
     pub fn get_integer(&mut self, vr: &[u32]) -> Result<(Status, Vec<i32>), String> {
-        let g = f!(self, fmi2GetInteger)?;
         let mut out = vec![i32::MIN; vr.len()];
-        // SAFETY: both arrays hold `len` elements.
-        let s = status(unsafe { g(self.c, vr.as_ptr(), vr.len(), out.as_mut_ptr()) });
+        let s = status(self.inst.get_integer(vr, &mut out));
         Ok((s, out))
     }
 
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<Status, String> {
-        let g = f!(self, fmi2DoStep)?;
-        // SAFETY: `c` is a live instance of this library.
-        Ok(status(unsafe { g(self.c, t, h, 1) }))
+        Ok(status(self.inst.do_step(t, h, true)))
     }
 
+    /// `fmi2GetFMUstate`, into `reuse` where given.
     pub fn get_state(&mut self, reuse: Option<State>) -> Result<(Status, State), String> {
-        let g = f!(self, fmi2GetFMUstate)?;
-        let mut s = reuse.map_or(std::ptr::null_mut(), |r| {
-            let p = r.0;
-            std::mem::forget(r);
-            p
-        });
-        // SAFETY: `s` is NULL or a state of this instance's library.
-        let st = status(unsafe { g(self.c, &mut s) });
-        Ok((st, State(s)))
+        match reuse {
+            Some(s) => Ok((status(self.inst.update_fmu_state(&s.0).ok()), s)),
+            None => self.inst.get_fmu_state().map(|s| (Status::Ok, State(s))).map_err(|e| self.failed("fmi2GetFMUstate", e)),
+        }
     }
 
     pub fn set_state(&mut self, s: &State) -> Result<Status, String> {
-        let g = f!(self, fmi2SetFMUstate)?;
-        // SAFETY: `s` was made by this library.
-        Ok(status(unsafe { g(self.c, s.0) }))
+        Ok(status(self.inst.set_fmu_state(&s.0).ok()))
     }
 
+    /// Lets go of the handle; `fmi` frees the state with the instance.
     pub fn free_state(&mut self, s: State) -> Result<Status, String> {
-        let g = f!(self, fmi2FreeFMUstate)?;
-        let mut p = s.0;
-        std::mem::forget(s);
-        // SAFETY: `p` was made by this library and is freed once.
-        Ok(status(unsafe { g(self.c, &mut p) }))
+        drop(s);
+        Ok(Status::Ok)
     }
 
     pub fn serialize(&mut self, s: &State) -> Result<(Status, Vec<u8>), String> {
-        let size_of = f!(self, fmi2SerializedFMUstateSize)?;
-        let ser = f!(self, fmi2SerializeFMUstate)?;
-        let mut n = 0usize;
-        // SAFETY: `s` was made by this library; `n` is a valid out pointer.
-        let st = status(unsafe { size_of(self.c, s.0, &mut n) });
-        if st != Status::Ok {
-            return Ok((st, Vec::new()));
+        match self.inst.serialize_fmu_state(&s.0) {
+            Ok(bytes) => Ok((Status::Ok, bytes)),
+            Err(e) => Ok((status(Err(e)), Vec::new())),
         }
-        let mut buf = vec![0u8; n];
-        // SAFETY: `buf` holds `n` bytes.
-        let st = status(unsafe { ser(self.c, s.0, buf.as_mut_ptr() as *mut fmi2::fmi2Byte, n) });
-        Ok((st, buf))
     }
 
-    pub fn deserialize(&mut self, bytes: &[u8]) -> Result<(Status, State), String> {
-        let de = f!(self, fmi2DeSerializeFMUstate)?;
-        let mut s: fmi2::fmi2FMUstate = std::ptr::null_mut();
-        // SAFETY: `bytes` holds `len` bytes; `s` is a valid out pointer.
-        let st = status(unsafe { de(self.c, bytes.as_ptr() as *const fmi2::fmi2Byte, bytes.len(), &mut s) });
-        Ok((st, State(s)))
+    /// `fmi2DeSerializeFMUstate`: the state, or the status of the refusal.
+    pub fn deserialize(&mut self, bytes: &[u8]) -> Result<(Status, Option<State>), String> {
+        match self.inst.deserialize_fmu_state(bytes) {
+            Ok(s) => Ok((Status::Ok, Some(State(s)))),
+            Err(e) => Ok((status(Err(e)), None)),
+        }
+    }
+
+    fn failed(&self, what: &str, e: Fmi2Error) -> String {
+        format!("{what} returned {e:?}: {}", self.messages().join(" | "))
     }
 
     /// Instantiate → setup → set parameters → initialize: ready to step from t = 0.
-    pub fn ready(lib: &Arc<Library>, name: &str, guid: &str, reals: &[(u32, f64)], ints: &[(u32, i32)]) -> Result<Slave, String> {
-        let mut s = Slave::instantiate(lib, name, guid, None, false)?;
+    pub fn ready(lib: &Arc<Library>, name: &str, reals: &[(u32, f64)], ints: &[(u32, i32)]) -> Result<Slave, String> {
+        let mut s = Slave::instantiate(lib, name, false)?;
         let st = s.setup(0.0, None)?;
         s.check(st, "fmi2SetupExperiment")?;
         let st = s.enter_initialization()?;
@@ -278,20 +303,19 @@ impl Slave {
     }
 }
 
-impl Drop for Slave {
-    fn drop(&mut self) {
-        if let Ok(g) = self.lib.b.fmi2FreeInstance.as_ref() {
-            // SAFETY: `c` is live and freed exactly once, here.
-            unsafe { g(self.c) }
-        }
-    }
-}
-
 fn messages(name: &str) -> Vec<String> {
     MESSAGES
         .lock()
         .map(|m| m.iter().filter(|(n, _)| n == name).map(|(_, l)| l.clone()).collect())
         .unwrap_or_default()
+}
+
+/// The `modelIdentifier` of a model description's `<CoSimulation>`.
+fn model_identifier(xml: &str) -> Option<String> {
+    let at = xml.find("<CoSimulation")?;
+    let rest = &xml[at..];
+    let v = rest.split("modelIdentifier=\"").nth(1)?;
+    v.split('"').next().map(str::to_string)
 }
 
 /// Result of [`collision`].

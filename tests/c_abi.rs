@@ -14,7 +14,7 @@ fn guid() -> String {
 }
 
 fn ready(name: &str) -> Slave {
-    Slave::ready(&common::load(&META), name, &guid(), &[], &[]).expect("instantiates and initializes")
+    Slave::ready(&common::load(&META), name, &[], &[]).expect("instantiates and initializes")
 }
 
 /// Drives q = -A(1 - cos ωt) for `steps` steps of `h` from the instance's time `t0`,
@@ -57,8 +57,9 @@ const FMI2_CS_FUNCTIONS: [&str; 34] = [
 
 #[test]
 fn exports_all_34_functions_and_checks_the_guid() {
-    let lib = common::load(&META);
-    let so = common::extracted_binary(&META);
+    // The device owns the extracted folder: keep it while the binary is looked at.
+    let device = common::device(META.model_identifier);
+    let (lib, so) = (device.lib.clone(), device.binary.clone());
     // SAFETY: loading our own FMU binary (no global constructors); symbols only looked up.
     let raw = unsafe { libloading::Library::new(&so) }.unwrap();
     for name in FMI2_CS_FUNCTIONS {
@@ -66,11 +67,11 @@ fn exports_all_34_functions_and_checks_the_guid() {
         let sym = unsafe { raw.get::<unsafe extern "C" fn()>(name.as_bytes()) };
         assert!(sym.is_ok(), "{name} is not exported");
     }
-    let e = Slave::instantiate(&lib, "wrong-guid", "{00000000-0000-0000-0000-000000000000}", None, false).err().unwrap();
+    let e = railfmu::host::raw_instantiate(&lib, "wrong-guid", "{00000000-0000-0000-0000-000000000000}", None).err().unwrap();
     assert!(e.contains("does not match"), "{e}");
     // Resource locations are URIs: both forms, percent-escapes.
     for uri in ["file:///tmp/rail%20fmu/resources", "file:/tmp/x"] {
-        assert!(Slave::instantiate(&lib, "uri", &guid(), Some(uri), false).is_ok());
+        assert!(railfmu::host::raw_instantiate(&lib, "uri", &guid(), Some(uri)).is_ok());
     }
 }
 
@@ -91,6 +92,7 @@ fn fmu_state_restores_bit_for_bit_and_survives_serialization() {
     let mut other = ready("state-other");
     let (st, restored) = other.deserialize(&bytes).unwrap();
     assert_eq!(st, Status::Ok);
+    let restored = restored.expect("a state");
     assert_eq!(other.set_state(&restored).unwrap(), Status::Ok);
     let third = run(&mut other, 0.5, 500, h);
     assert_eq!(bits(&first), bits(&third), "deserialized state: identical outputs");
@@ -113,7 +115,7 @@ fn bad_state_buffers_are_rejected_and_the_instance_goes_on() {
     bad.push(("corrupted", corrupted));
     // A state of another model.
     let lib = common::load(&spring_damper::META);
-    let mut sd = Slave::ready(&lib, "foreign-source", &spring_damper::META.guid(), &[], &[]).unwrap();
+    let mut sd = Slave::ready(&lib, "foreign-source", &[], &[]).unwrap();
     let (_, sd_state) = sd.get_state(None).unwrap();
     let (_, foreign) = sd.serialize(&sd_state).unwrap();
     bad.push(("foreign", foreign));
@@ -140,7 +142,7 @@ fn rejected(s: &Slave, st: Status, culprit: &str) {
 #[test]
 fn bad_inputs_and_calls_are_rejected_with_named_errors() {
     let lib = common::load(&META);
-    let mut s = Slave::instantiate(&lib, "bad-input", &guid(), None, false).unwrap();
+    let mut s = Slave::instantiate(&lib, "bad-input", false).unwrap();
     // Out of sequence: stepping before initialization.
     let st = s.do_step(0.0, 1e-3).unwrap();
     rejected(&s, st, "fmi2DoStep");
@@ -208,7 +210,7 @@ fn eight_threads_give_the_sequential_results() {
     let handles: Vec<_> = speeds
         .iter()
         .map(|&v| {
-            let mut s = Slave::ready(&lib, &format!("par-{v}"), &guid(), &[], &[]).unwrap();
+            let mut s = Slave::ready(&lib, &format!("par-{v}"), &[], &[]).unwrap();
             std::thread::spawn(move || collision(&mut s, 80e3, 100e3, v, 1e-4, 2.0).unwrap())
         })
         .collect();

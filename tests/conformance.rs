@@ -112,7 +112,7 @@ fn run(meta: &ModelMeta, lib: &Arc<Library>, name: &str, path: &[Vec<(u32, f64)>
 
 /// [`run`], also returning what the instance logged.
 fn run_logged(meta: &ModelMeta, lib: &Arc<Library>, name: &str, path: &[Vec<(u32, f64)>], h: f64, probe: Option<u64>) -> (Vec<Vec<u64>>, Vec<String>) {
-    let mut s = Slave::ready(lib, name, &meta.guid(), &[], &[]).unwrap_or_else(|e| panic!("{e}"));
+    let mut s = Slave::ready(lib, name, &[], &[]).unwrap_or_else(|e| panic!("{e}"));
     let mut rng = probe.map(Rng);
     let mut out = Vec::with_capacity(path.len());
     for (k, row) in path.iter().enumerate() {
@@ -153,8 +153,8 @@ fn a_get_after_set_is_the_feedthrough_and_the_step_agrees() {
     let h = 1e-3;
     for (meta, lib) in fmus() {
         let path = random_path(meta, 3, 50, h);
-        let mut a = Slave::ready(&lib, &format!("ft-{}", meta.model_identifier), &meta.guid(), &[], &[]).unwrap();
-        let mut b = Slave::ready(&lib, &format!("ft2-{}", meta.model_identifier), &meta.guid(), &[], &[]).unwrap();
+        let mut a = Slave::ready(&lib, &format!("ft-{}", meta.model_identifier), &[], &[]).unwrap();
+        let mut b = Slave::ready(&lib, &format!("ft2-{}", meta.model_identifier), &[], &[]).unwrap();
         for (k, row) in path.iter().enumerate() {
             set_row(&mut a, row);
             set_row(&mut b, row);
@@ -178,7 +178,7 @@ fn energy_balance_holds_and_absorbed_energy_never_decreases_on_random_paths() {
         let [w, e_abs, e_st] = ["W", "E_abs", "E_stored"].map(|n| vr(meta, n));
         for seed in [1, 2] {
             let path = random_path(meta, seed, 2000, h);
-            let mut s = Slave::ready(&lib, &format!("energy-{}-{seed}", meta.model_identifier), &meta.guid(), &[], &[]).unwrap();
+            let mut s = Slave::ready(&lib, &format!("energy-{}-{seed}", meta.model_identifier), &[], &[]).unwrap();
             let (mut last_abs, mut scale, mut worst, mut worst_drop) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
             for (k, row) in path.iter().enumerate() {
                 set_row(&mut s, row);
@@ -229,7 +229,7 @@ fn a_host_that_leaves_the_rate_unset_is_warned_once() {
     let h = 1e-3;
     for (meta, lib) in fmus() {
         let name = format!("rate-{}", meta.model_identifier);
-        let mut s = Slave::ready(&lib, &name, &meta.guid(), &[], &[]).unwrap();
+        let mut s = Slave::ready(&lib, &name, &[], &[]).unwrap();
         let (q, _) = input_pairs(meta)[0];
         let mut statuses = vec![];
         for k in 0..20 {
@@ -259,7 +259,7 @@ fn outputs_declared_independent_of_an_input_do_not_follow_it() {
     let h = 1e-3;
     for (meta, lib) in fmus() {
         let path = random_path(meta, 11, 120, h);
-        let mut s = Slave::ready(&lib, &format!("deps-{}", meta.model_identifier), &meta.guid(), &[], &[]).unwrap();
+        let mut s = Slave::ready(&lib, &format!("deps-{}", meta.model_identifier), &[], &[]).unwrap();
         let reals = outputs(meta, VarType::Real);
         let inputs: Vec<u32> = meta.inputs().map(|i| i as u32).collect();
         for (k, row) in path.iter().enumerate() {
@@ -270,10 +270,11 @@ fn outputs_declared_independent_of_an_input_do_not_follow_it() {
                     let value = row.iter().find(|(vr, _)| *vr == x).map(|r| r.1).unwrap();
                     assert_eq!(s.set_real(&[x], &[value + 2e-3]).unwrap(), Status::Ok);
                     let (_, moved) = s.get_real(&reals).unwrap();
-                    let x_name = meta.variables[x as usize].name;
+                    let x_var = &meta.variables[x as usize];
+                    let x_name = x_var.name;
                     for ((o, a), b) in reals.iter().zip(&base).zip(&moved) {
                         let out = &meta.variables[*o as usize];
-                        if !out.depends_on_input(x_name) {
+                        if !out.depends_on_input(x_var) {
                             assert_eq!(a.to_bits(), b.to_bits(), "{}: {} is declared independent of {x_name} but moved", meta.model_identifier, out.name);
                         }
                     }

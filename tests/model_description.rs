@@ -64,7 +64,8 @@ fn packaged_xml_is_the_generated_one_and_matches_the_binary() {
         assert_eq!(vars.len(), m.variables.len());
         // The binary accepts this GUID and serves these start values at these references.
         let lib = common::load(m);
-        let mut s = Slave::instantiate(&lib, &format!("md-{id}"), &guid, None, false).unwrap();
+        assert_eq!(lib.guid(), guid);
+        let mut s = Slave::instantiate(&lib, &format!("md-{id}"), false).unwrap();
         assert_eq!(s.setup(0.0, None).unwrap(), Status::Ok);
         assert_eq!(s.enter_initialization().unwrap(), Status::Ok);
         for ((name, vr, causality, start), v) in vars.iter().zip(m.variables) {
@@ -125,6 +126,23 @@ fn display_units_convert_to_the_monographs_units() {
             assert!(xml.contains(&format!(" {key}=\"")), "{}: no {key}", e.meta.model_identifier);
         }
     }
+}
+
+#[test]
+fn outputs_declare_the_inputs_they_follow_at_the_same_instant() {
+    // ModelStructure indices are 1-based: q = 1, v = 2; S = 3, P_diss = 6.
+    let unknown = |xml: &str, index: usize| -> String {
+        let outputs = xml.split("<Outputs>").nth(1).unwrap().split("</Outputs>").next().unwrap();
+        let tag = outputs.split("<Unknown").find(|u| u.contains(&format!("index=\"{index}\""))).unwrap().to_string();
+        tag.split("dependencies=\"").nth(1).unwrap().split('"').next().unwrap().to_string()
+    };
+    let gear = model_description_xml(&railfmu::models::friction_gear::META);
+    assert_eq!(unknown(&gear, 3), "1", "a gear's force follows q, not v, at the same instant");
+    assert_eq!(unknown(&gear, 6), "", "no power in no time");
+    let spring = model_description_xml(&railfmu::models::spring_damper::META);
+    assert_eq!(unknown(&spring, 3), "1 2", "S = k*q + c*v");
+    assert_eq!(unknown(&spring, 5), "", "E_abs: nothing is dissipated in no time");
+    assert_eq!(unknown(&spring, 6), "2", "P_diss = c*v^2");
 }
 
 #[test]

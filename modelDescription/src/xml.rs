@@ -205,7 +205,7 @@ pub fn model_description_xml_at(meta: &ModelMeta, generated: &str) -> String {
     open(&mut w, "ModelStructure", &[]);
     open(&mut w, "Outputs", &[]);
     for (vr, v) in meta.variables.iter().enumerate().filter(|(_, v)| v.causality == Causality::Output) {
-        let deps: Vec<String> = meta.inputs().filter(|&i| v.depends_on_input(meta.variables[i].name)).map(index).collect();
+        let deps: Vec<String> = meta.inputs().filter(|&i| v.depends_on_input(&meta.variables[i])).map(index).collect();
         let deps = deps.join(" ");
         empty(&mut w, "Unknown", &[("index", index(vr)), ("dependencies", deps)]);
     }

@@ -43,8 +43,8 @@ const REQUIRED: [(&str, &str, &str); 3] = [
 ];
 
 impl Device {
-    /// Opens `fmu`, extracting its binary into `scratch`.
-    pub fn open(fmu: &Path, scratch: &Path) -> Result<Device, String> {
+    /// Opens `fmu` (the importer extracts it into a folder of its own).
+    pub fn open(fmu: &Path) -> Result<Device, String> {
         let name = fmu.display().to_string();
         let f = std::fs::File::open(fmu).map_err(|e| format!("{name}: {e}"))?;
         let mut z = zip::ZipArchive::new(f).map_err(|e| format!("{name}: not an FMU archive ({e})"))?;
@@ -53,25 +53,15 @@ impl Device {
             .map_err(|e| format!("{name}: no modelDescription.xml ({e})"))?
             .read_to_string(&mut xml)
             .map_err(|e| format!("{name}: {e}"))?;
+        // The importer's own reading of the description is lossy (no units, bounds or
+        // enumeration items): the bench reads what it needs itself.
         let (model, guid, vars) = parse(&xml).map_err(|e| format!("{name}: modelDescription.xml: {e}"))?;
-        let member = format!("binaries/linux64/{model}.so");
-        let mut bytes = Vec::new();
-        z.by_name(&member)
-            .map_err(|e| format!("{name}: no {member} ({e}): the bench runs linux64 binaries"))?
-            .read_to_end(&mut bytes)
-            .map_err(|e| format!("{name}: {e}"))?;
-        std::fs::create_dir_all(scratch).map_err(|e| format!("{}: {e}", scratch.display()))?;
-        // One file per archive and process, so that two devices of the same model
-        // identifier (a catalogue preset and its reference) do not clash.
-        let so = scratch.join(format!("{model}-{}-{}.so", crate::hash::fnv1a_64(name.as_bytes()), std::process::id()));
-        if !so.exists() {
-            // Written aside and renamed, so that a concurrent open never loads a part.
-            let tmp = so.with_extension(format!("{:?}.part", std::thread::current().id()).replace(['(', ')'], ""));
-            std::fs::write(&tmp, bytes).map_err(|e| format!("{}: {e}", tmp.display()))?;
-            std::fs::rename(&tmp, &so).map_err(|e| format!("{}: {e}", so.display()))?;
+        let lib = Library::open(fmu)?;
+        let binary = lib.binary()?;
+        if !binary.exists() {
+            return Err(format!("{name}: no binaries/linux64/{model}.so: the bench runs linux64 binaries"));
         }
-        let lib = Library::load(&so)?;
-        Ok(Device { path: fmu.to_path_buf(), model, guid, vars, binary: so, lib, sets: vec![] })
+        Ok(Device { path: fmu.to_path_buf(), model, guid, vars, binary, lib, sets: vec![] })
     }
 
     pub fn var(&self, name: &str) -> Option<&VarInfo> {
@@ -158,7 +148,7 @@ impl Device {
                 k => return Err(format!("{}: cannot set `{n}` of type {k}", self.model)),
             }
         }
-        Slave::ready(&self.lib, name, &self.guid, &reals, &ints).map_err(|e| format!("{}: {e}", self.model))
+        Slave::ready(&self.lib, name, &reals, &ints).map_err(|e| format!("{}: {e}", self.model))
     }
 }
 

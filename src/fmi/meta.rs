@@ -50,9 +50,11 @@ pub struct Variable {
     /// communication step the layer moves such inputs as `q(t+τ) = q + v·τ`.
     pub rate: Option<&'static str>,
     /// For outputs: whether the value depends on the inputs at the same instant
-    /// (direct feedthrough), which is what `<ModelStructure>` declares.
+    /// (direct feedthrough), which is what `<ModelStructure>` declares. By default an
+    /// output follows the displacement inputs only: the layer applies new inputs between
+    /// steps as an instantaneous displacement, in which rates act on nothing.
     pub feedthrough: bool,
-    /// With `feedthrough`: the inputs it depends on, by name, when not all of them.
+    /// With `feedthrough`: the inputs it depends on, by name, where not the default.
     pub depends_on: Option<&'static [&'static str]>,
     /// For an Integer that codes named states: its enumeration type (declared in
     /// `<TypeDefinitions>`, served through `fmi2GetInteger`).
@@ -185,9 +187,9 @@ impl Variable {
         v
     }
 
-    /// Whether this output depends on input `name` at the same instant.
-    pub fn depends_on_input(&self, name: &str) -> bool {
-        self.feedthrough && self.depends_on.is_none_or(|d| d.contains(&name))
+    /// Whether this output depends on `input` at the same instant.
+    pub fn depends_on_input(&self, input: &Variable) -> bool {
+        self.feedthrough && self.depends_on.map_or(input.rate.is_some(), |d| d.contains(&input.name))
     }
 
     /// Check a value for this variable against its type and bounds; the message names both.

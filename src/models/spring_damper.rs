@@ -16,6 +16,7 @@ const VARIABLES: [Variable; 9] = {
     ]);
     // What follows the inputs at the same instant: the spring's energy follows q, the
     // damper's power follows v, and nothing is dissipated in no time.
+    v[coupling::S] = v[coupling::S].depending_on(&["q", "v"]);
     v[coupling::W] = v[coupling::W].depending_on(&["q"]);
     v[coupling::E_ABS] = v[coupling::E_ABS].depending_on(&[]);
     v[coupling::P_DISS] = v[coupling::P_DISS].depending_on(&["v"]);

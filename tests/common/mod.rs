@@ -35,16 +35,10 @@ pub fn fmu_member(id: &str, member: &str) -> Vec<u8> {
 /// A packaged FMU opened as a host would (binary extracted into a per-process temp
 /// dir, model description read), by model identifier.
 pub fn device(id: &str) -> Device {
-    let scratch = std::env::temp_dir().join(format!("railfmu-tests-{}", std::process::id()));
-    Device::open(&fmu_path(id), &scratch).unwrap_or_else(|e| panic!("{e}; run `cargo run --release -p railfmu-pack` first"))
+    Device::open(&fmu_path(id)).unwrap_or_else(|e| panic!("{e}; run `cargo run --release -p railfmu-pack` first"))
 }
 
 /// The packaged binary of `meta`, loaded.
 pub fn load(meta: &ModelMeta) -> Arc<Library> {
     device(meta.model_identifier).lib
-}
-
-/// Path of the binary extracted from the packaged FMU.
-pub fn extracted_binary(meta: &ModelMeta) -> PathBuf {
-    device(meta.model_identifier).binary
 }

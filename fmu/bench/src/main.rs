@@ -86,8 +86,7 @@ fn bench(m: &ArgMatches) -> Result<PathBuf, String> {
     let procedure = m.get_one::<String>("procedure").expect("required").as_str();
     let fmu = m.get_one::<PathBuf>("fmu").expect("required");
     let f = |k: &str| m.get_one::<f64>(k).copied();
-    let scratch = std::env::temp_dir().join(format!("railfmu-bench-{}", std::process::id()));
-    let mut test = Device::open(fmu, &scratch)?;
+    let mut test = Device::open(fmu)?;
     apply_sets(&mut test, m, "set")?;
     let out = m.get_one::<PathBuf>("out").cloned().unwrap_or_else(|| PathBuf::from("target/bench").join(format!("{procedure}-{}", test.model)));
     let bar = indicatif::ProgressBar::new(1);
@@ -119,7 +118,7 @@ fn bench(m: &ArgMatches) -> Result<PathBuf, String> {
             if !path.exists() {
                 return Err(format!("reference gear {} not found: give --reference FMU", path.display()));
             }
-            let mut reference = Device::open(&path, &scratch)?;
+            let mut reference = Device::open(&path)?;
             apply_sets(&mut reference, m, "reference-set")?;
             let mut p = certify::collision::CarCollision { stroke: f("stroke"), ..Default::default() };
             p.step = f("step").unwrap_or(p.step);
@@ -158,7 +157,6 @@ fn bench(m: &ArgMatches) -> Result<PathBuf, String> {
         _ => unreachable!("clap checks the procedure"),
     };
     progress.0.finish_and_clear();
-    let _ = std::fs::remove_dir_all(&scratch);
     report.parameters = test.sets.clone();
     write(&mut report, &out, config)?;
     let _ = write!(std::io::stdout(), "{}", summary(&report));

@@ -43,8 +43,8 @@ fn build(root: &Path, entries: &[FmuEntry]) -> Result<(), String> {
     st.success().then_some(()).ok_or_else(|| format!("cargo build failed: {st}"))
 }
 
-fn run_demo(lib: &Arc<Library>, e: &FmuEntry) -> Result<Collision, String> {
-    let mut s = Slave::ready(lib, "demo", &e.meta.guid(), &[], &[])?;
+fn run_demo(lib: &Arc<Library>) -> Result<Collision, String> {
+    let mut s = Slave::ready(lib, "demo", &[], &[])?;
     collision(&mut s, DEMO_MASS, DEMO_MASS, DEMO_SPEED, DEMO_STEP, 2.0)
 }
 
@@ -119,7 +119,7 @@ fn run() -> Result<(), String> {
         let xml = model_description_xml_at(e.meta, &generated);
         // The collision demo needs the one-directional coupling interface.
         let mut extra = if railfmu::coupling::has_interface(e.meta) {
-            example_html(&run_demo(&Library::load(&so_path)?, e).map_err(|err| format!("{id}: worked example failed: {err}"))?)
+            example_html(&run_demo(&Library::from_parts(&xml, &so_path)?).map_err(|err| format!("{id}: worked example failed: {err}"))?)
         } else {
             String::new()
         };
@@ -144,10 +144,9 @@ fn run() -> Result<(), String> {
         DEMO_SPEED
     );
     println!("{:<30} {:>12} {:>14} {:>10} {:>10} {:>12}", "FMU", "peak |S| kN", "max -q mm", "KE0 kJ", "E_abs kJ", "v_sep m/s");
-    let tmp = std::env::temp_dir().join(format!("railfmu-demo-{}", std::process::id()));
     for (e, fmu) in entries.iter().zip(&built).filter(|(e, _)| railfmu::coupling::has_interface(e.meta)) {
         // The demo runs the packaged archive, opened as a host would.
-        let c = run_demo(&Device::open(fmu, &tmp)?.lib, e)?;
+        let c = run_demo(&Device::open(fmu)?.lib)?;
         println!(
             "{:<30} {:>12.1} {:>14.1} {:>10.2} {:>10.2} {:>12.3}",
             e.meta.model_identifier,
@@ -158,6 +157,5 @@ fn run() -> Result<(), String> {
             c.separation_speed
         );
     }
-    let _ = fs::remove_dir_all(&tmp);
     Ok(())
 }

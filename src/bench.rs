@@ -124,7 +124,6 @@ impl Bench {
             .collect();
         Ok(RateResult { rate, cycle, p_extension, p_compression, area, pv, t_oil })
     }
-
 }
 
 /// The hot test of 10.1.1: bleeding at V2 = 0.15 m/s until the oil has reached

@@ -34,7 +34,13 @@ pub const DISPLACEMENT_LIMIT: f64 = 100.0;
 pub const RATE_LIMIT: f64 = 1000.0;
 
 /// A displacement input (with its rate) or a rate input, within the limits above.
-pub const fn input(name: &'static str, unit: &'static str, display: &'static str, rate: Option<&'static str>, description: &'static str) -> Variable {
+pub const fn input(
+    name: &'static str,
+    unit: &'static str,
+    display: &'static str,
+    rate: Option<&'static str>,
+    description: &'static str,
+) -> Variable {
     let limit = if rate.is_some() { DISPLACEMENT_LIMIT } else { RATE_LIMIT };
     Variable {
         name,
@@ -55,9 +61,22 @@ pub const fn input(name: &'static str, unit: &'static str, display: &'static str
 
 /// The common variables, in value-reference order; a model's table starts with them.
 pub const INTERFACE: [Variable; 7] = [
-    input("q", "m", "mm", Some("v"), "Relative displacement q = x1 - x2 of the coupled bodies (positive = extension/tension, negative = compression)"),
+    input(
+        "q",
+        "m",
+        "mm",
+        Some("v"),
+        "Relative displacement q = x1 - x2 of the coupled bodies (positive = extension/tension, negative = compression)",
+    ),
     input("v", "m/s", "", None, "Relative velocity v = dq/dt = v1 - v2; within a step q moves as q + v*tau"),
-    Variable::output("S", "N", "kN", None, true, "Coupling force, positive in tension: acts as -S on body 1 and +S on body 2; power into the element is S*v"),
+    Variable::output(
+        "S",
+        "N",
+        "kN",
+        None,
+        true,
+        "Coupling force, positive in tension: acts as -S on body 1 and +S on body 2; power into the element is S*v",
+    ),
     Variable::output("W", "J", "kJ", None, true, "Work done on the coupling by the bodies, integral of S*v dt"),
     Variable::output("E_abs", "J", "kJ", Some(0.0), true, "Energy absorbed (dissipated) in the coupling since the start"),
     // Power of the last sub-step of positive length: an instantaneous displacement has none.
@@ -133,5 +152,6 @@ communication point. Outputs: {}. The energy outputs keep <code>W = E_abs + E_st
 
 /// Whether a model carries this interface (a one-directional coupling FMU).
 pub fn has_interface(meta: &crate::fmi::meta::ModelMeta) -> bool {
-    meta.variables.len() >= INTERFACE.len() && meta.variables.iter().zip(INTERFACE.iter()).all(|(a, b)| a.name == b.name && a.causality == b.causality)
+    meta.variables.len() >= INTERFACE.len()
+        && meta.variables.iter().zip(INTERFACE.iter()).all(|(a, b)| a.name == b.name && a.causality == b.causality)
 }

@@ -259,7 +259,7 @@ impl Slave {
 
     /// Lets go of the handle; `fmi` frees the state with the instance.
     pub fn free_state(&mut self, s: State) -> Result<Status, String> {
-        drop(s);
+        let State(_) = s;
         Ok(Status::Ok)
     }
 
@@ -304,10 +304,7 @@ impl Slave {
 }
 
 fn messages(name: &str) -> Vec<String> {
-    MESSAGES
-        .lock()
-        .map(|m| m.iter().filter(|(n, _)| n == name).map(|(_, l)| l.clone()).collect())
-        .unwrap_or_default()
+    MESSAGES.lock().map(|m| m.iter().filter(|(n, _)| n == name).map(|(_, l)| l.clone()).collect()).unwrap_or_default()
 }
 
 /// The `modelIdentifier` of a model description's `<CoSimulation>`.

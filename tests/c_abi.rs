@@ -46,13 +46,40 @@ fn bits(rows: &[Vec<f64>]) -> Vec<Vec<u64>> {
 }
 
 const FMI2_CS_FUNCTIONS: [&str; 34] = [
-    "fmi2GetTypesPlatform", "fmi2GetVersion", "fmi2SetDebugLogging", "fmi2Instantiate", "fmi2FreeInstance",
-    "fmi2SetupExperiment", "fmi2EnterInitializationMode", "fmi2ExitInitializationMode", "fmi2Terminate", "fmi2Reset",
-    "fmi2GetReal", "fmi2GetInteger", "fmi2GetBoolean", "fmi2GetString", "fmi2SetReal", "fmi2SetInteger",
-    "fmi2SetBoolean", "fmi2SetString", "fmi2GetFMUstate", "fmi2SetFMUstate", "fmi2FreeFMUstate",
-    "fmi2SerializedFMUstateSize", "fmi2SerializeFMUstate", "fmi2DeSerializeFMUstate", "fmi2GetDirectionalDerivative",
-    "fmi2SetRealInputDerivatives", "fmi2GetRealOutputDerivatives", "fmi2DoStep", "fmi2CancelStep", "fmi2GetStatus",
-    "fmi2GetRealStatus", "fmi2GetIntegerStatus", "fmi2GetBooleanStatus", "fmi2GetStringStatus",
+    "fmi2GetTypesPlatform",
+    "fmi2GetVersion",
+    "fmi2SetDebugLogging",
+    "fmi2Instantiate",
+    "fmi2FreeInstance",
+    "fmi2SetupExperiment",
+    "fmi2EnterInitializationMode",
+    "fmi2ExitInitializationMode",
+    "fmi2Terminate",
+    "fmi2Reset",
+    "fmi2GetReal",
+    "fmi2GetInteger",
+    "fmi2GetBoolean",
+    "fmi2GetString",
+    "fmi2SetReal",
+    "fmi2SetInteger",
+    "fmi2SetBoolean",
+    "fmi2SetString",
+    "fmi2GetFMUstate",
+    "fmi2SetFMUstate",
+    "fmi2FreeFMUstate",
+    "fmi2SerializedFMUstateSize",
+    "fmi2SerializeFMUstate",
+    "fmi2DeSerializeFMUstate",
+    "fmi2GetDirectionalDerivative",
+    "fmi2SetRealInputDerivatives",
+    "fmi2GetRealOutputDerivatives",
+    "fmi2DoStep",
+    "fmi2CancelStep",
+    "fmi2GetStatus",
+    "fmi2GetRealStatus",
+    "fmi2GetIntegerStatus",
+    "fmi2GetBooleanStatus",
+    "fmi2GetStringStatus",
 ];
 
 #[test]
@@ -202,10 +229,8 @@ fn bad_inputs_and_calls_are_rejected_with_named_errors() {
 #[test]
 fn eight_threads_give_the_sequential_results() {
     let speeds: Vec<f64> = (0..8).map(|i| 0.5 + 0.3 * i as f64).collect();
-    let sequential: Vec<_> = speeds
-        .iter()
-        .map(|&v| collision(&mut ready(&format!("seq-{v}")), 80e3, 100e3, v, 1e-4, 2.0).unwrap())
-        .collect();
+    let sequential: Vec<_> =
+        speeds.iter().map(|&v| collision(&mut ready(&format!("seq-{v}")), 80e3, 100e3, v, 1e-4, 2.0).unwrap()).collect();
     let lib = common::load(&META);
     let handles: Vec<_> = speeds
         .iter()
@@ -236,7 +261,10 @@ fn car_collision_conserves_energy_and_does_not_depend_on_the_step() {
     for c in [&coarse, &fine] {
         let balance = c.kinetic_after + c.absorbed + c.stored;
         let err = (c.kinetic_before - balance).abs() / c.kinetic_before;
-        eprintln!("steps {}: KE0 {:.1} J, KE1 {:.1} J, E_abs {:.1} J, E_stored {:.1} J, balance error {:.2e}", c.steps, c.kinetic_before, c.kinetic_after, c.absorbed, c.stored, err);
+        eprintln!(
+            "steps {}: KE0 {:.1} J, KE1 {:.1} J, E_abs {:.1} J, E_stored {:.1} J, balance error {:.2e}",
+            c.steps, c.kinetic_before, c.kinetic_after, c.absorbed, c.stored, err
+        );
         assert!((c.kinetic_before - c.kinetic_after - c.absorbed).abs() <= 5e-3 * c.kinetic_before);
         if c.steps > 10_000 {
             // At 10 us the host and the FMU see the same sub-steps. The FMU's W is the
@@ -249,7 +277,13 @@ fn car_collision_conserves_energy_and_does_not_depend_on_the_step() {
     }
     let df = (coarse.peak_force - fine.peak_force).abs() / fine.peak_force;
     let dq = (coarse.max_compression - fine.max_compression).abs() / fine.max_compression;
-    eprintln!("1 ms vs 10 us: peak force {:.1} / {:.1} kN ({df:.2e}), max compression {:.2} / {:.2} mm ({dq:.2e})", coarse.peak_force * 1e-3, fine.peak_force * 1e-3, coarse.max_compression * 1e3, fine.max_compression * 1e3);
+    eprintln!(
+        "1 ms vs 10 us: peak force {:.1} / {:.1} kN ({df:.2e}), max compression {:.2} / {:.2} mm ({dq:.2e})",
+        coarse.peak_force * 1e-3,
+        fine.peak_force * 1e-3,
+        coarse.max_compression * 1e3,
+        fine.max_compression * 1e3
+    );
     assert!(df < 0.01 && dq < 0.01);
 }
 

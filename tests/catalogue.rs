@@ -35,7 +35,14 @@ fn every_preset_meets_its_statements() {
 fn grasping(k_k: f64, beta_k: f64) -> CouplingParams {
     let loading = Curve::new(vec![(0.0, 1e5), (0.03, 1.0e6), (0.04, 0.7e6), (0.09, 1.8e6)]).unwrap();
     let unloading = loading.scaled(0.2);
-    CouplingParams::single(GearLaw::new(loading, unloading, 2e9).unwrap(), 1.0, k_k, beta_k, 0.0, ThermalParams { capacity: 6e4, conductance: 8.0, ambient: 293.15 })
+    CouplingParams::single(
+        GearLaw::new(loading, unloading, 2e9).unwrap(),
+        1.0,
+        k_k,
+        beta_k,
+        0.0,
+        ThermalParams { capacity: 6e4, conductance: 8.0, ambient: 293.15 },
+    )
 }
 
 #[test]
@@ -84,7 +91,14 @@ fn grasp_release_drops_the_force_by_the_table_step_2_9() {
 fn own_unloading_table_2_10_is_followed() {
     let loading = Curve::linear(1e5, 2e7, 0.08);
     let unloading = Curve::new(vec![(0.0, 0.0), (0.04, 2e5), (0.08, 6e5)]).unwrap();
-    let p = CouplingParams::single(GearLaw::new(loading, unloading.clone(), 2e9).unwrap(), 1.0, 1e8, 0.0, 0.0, ThermalParams { capacity: 6e4, conductance: 8.0, ambient: 293.15 });
+    let p = CouplingParams::single(
+        GearLaw::new(loading, unloading.clone(), 2e9).unwrap(),
+        1.0,
+        1e8,
+        0.0,
+        0.0,
+        ThermalParams { capacity: 6e4, conductance: 8.0, ambient: 293.15 },
+    );
     let mut c = Coupling::new(p, 0.0, 293.15);
     let mut q = 0.0;
     while c.gear_compression() < 0.07 {
@@ -113,7 +127,15 @@ fn grasp_release_in_a_collision_does_not_depend_on_the_step() {
         (i.peak_force, i.max_gear, c.jumps())
     };
     let (a, b) = (run(1e-3), run(1e-5));
-    eprintln!("1 ms: peak {:.1} kN, x_max {:.2} mm, {} releases; 10 us: {:.1} kN, {:.2} mm, {}", a.0 * 1e-3, a.1 * 1e3, a.2, b.0 * 1e-3, b.1 * 1e3, b.2);
+    eprintln!(
+        "1 ms: peak {:.1} kN, x_max {:.2} mm, {} releases; 10 us: {:.1} kN, {:.2} mm, {}",
+        a.0 * 1e-3,
+        a.1 * 1e3,
+        a.2,
+        b.0 * 1e-3,
+        b.1 * 1e3,
+        b.2
+    );
     assert!(a.2 == 1 && b.2 == 1, "one release per junction, no chatter: {a:?} {b:?}");
     assert!((a.0 - b.0).abs() < 0.01 * b.0 && (a.1 - b.1).abs() < 0.01 * b.1);
 }

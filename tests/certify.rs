@@ -31,17 +31,18 @@ fn drop_hammer_energy_bookkeeping_closes() {
     let mut d = device("DraftGear_Sh2V_AsDelivered");
     let p = certify::drop_hammer::DropHammer { max_cycles: 3, ..Default::default() };
     let r = certify::drop_hammer::run(&mut d, &p, &()).unwrap();
-    for k in ["H_close", "E0", "P_close", "balance_close", "balance_worst", "cycles", "run_in_after", "E_cycle", "drops", "duration", "pauses"] {
+    for k in
+        ["H_close", "E0", "P_close", "balance_close", "balance_worst", "cycles", "run_in_after", "E_cycle", "drops", "duration", "pauses"]
+    {
         println!("{k}: {:.6e}", r.get(k).unwrap());
     }
     // E = (H + St)·G against the FMU's absorbed and stored energies.
     assert!(r.get("balance_worst").unwrap() < 5e-3);
     // As delivered, the preset's 25 kJ: the closing drop lies within one 0.02 m step above it.
     let e0 = r.get("E0").unwrap();
-    assert!(e0 >= 25e3 * 0.995 && e0 <= 25e3 + 0.02 * 126.2e3 * 1.01, "E0 = {e0}");
+    assert!((25e3 * 0.995..=25e3 + 0.02 * 126.2e3 * 1.01).contains(&e0), "E0 = {e0}");
     assert_eq!(r.get("run_in_after"), Some(3.0), "a gear without wear is run in after three cycles");
 }
-
 
 fn collision(id: &str, masses: f64, k_k: Option<f64>) -> certify::Report {
     let (mut reference, mut test) = (device("DraftGear_Sh2V_RunIn"), device(id));

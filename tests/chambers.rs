@@ -116,7 +116,14 @@ fn the_after_plunger_chamber_4_34_resists_extension_with_beta_v_squared() {
             m.move_to(-u, dt);
             // Heat only grows, up to the first-order error of the reversal sub-step
             // (measured 2e-5 J of 112 J at 0.15 m/s).
-            assert!(m.dissipated() >= heat - 1e-6 * heat, "heat only grows: {} -> {} at u = {u}, S = {}, S_N+1 = {}", heat, m.dissipated(), m.force(), m.rear_force());
+            assert!(
+                m.dissipated() >= heat - 1e-6 * heat,
+                "heat only grows: {} -> {} at u = {u}, S = {}, S_N+1 = {}",
+                heat,
+                m.dissipated(),
+                m.force(),
+                m.rear_force()
+            );
             heat = m.dissipated();
         }
         // The compressed liquid (strain ε = S/(E·F0), 0.9 % at 0.6 m/s) leaves faster

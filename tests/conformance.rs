@@ -111,7 +111,14 @@ fn run(meta: &ModelMeta, lib: &Arc<Library>, name: &str, path: &[Vec<(u32, f64)>
 }
 
 /// [`run`], also returning what the instance logged.
-fn run_logged(meta: &ModelMeta, lib: &Arc<Library>, name: &str, path: &[Vec<(u32, f64)>], h: f64, probe: Option<u64>) -> (Vec<Vec<u64>>, Vec<String>) {
+fn run_logged(
+    meta: &ModelMeta,
+    lib: &Arc<Library>,
+    name: &str,
+    path: &[Vec<(u32, f64)>],
+    h: f64,
+    probe: Option<u64>,
+) -> (Vec<Vec<u64>>, Vec<String>) {
     let mut s = Slave::ready(lib, name, &[], &[]).unwrap_or_else(|e| panic!("{e}"));
     let mut rng = probe.map(Rng);
     let mut out = Vec::with_capacity(path.len());
@@ -189,7 +196,11 @@ fn energy_balance_holds_and_absorbed_energy_never_decreases_on_random_paths() {
                 worst_drop = worst_drop.max(last_abs - e[1]);
                 last_abs = e[1];
             }
-            eprintln!("{} seed {seed}: balance {:.1e} of {scale:.3e} J, largest E_abs drop {worst_drop:.1e} J", meta.model_identifier, worst / scale);
+            eprintln!(
+                "{} seed {seed}: balance {:.1e} of {scale:.3e} J, largest E_abs drop {worst_drop:.1e} J",
+                meta.model_identifier,
+                worst / scale
+            );
             assert!(scale > 1.0, "{}: the path did no work ({scale} J)", meta.model_identifier);
             assert!(worst <= 1e-9 * scale, "{} seed {seed}: |W - E_abs - E_stored| = {worst:e} J of {scale:e} J", meta.model_identifier);
             assert!(worst_drop <= 0.0, "{} seed {seed}: E_abs decreased by {worst_drop:e} J in one step", meta.model_identifier);
@@ -275,7 +286,13 @@ fn outputs_declared_independent_of_an_input_do_not_follow_it() {
                     for ((o, a), b) in reals.iter().zip(&base).zip(&moved) {
                         let out = &meta.variables[*o as usize];
                         if !out.depends_on_input(x_var) {
-                            assert_eq!(a.to_bits(), b.to_bits(), "{}: {} is declared independent of {x_name} but moved", meta.model_identifier, out.name);
+                            assert_eq!(
+                                a.to_bits(),
+                                b.to_bits(),
+                                "{}: {} is declared independent of {x_name} but moved",
+                                meta.model_identifier,
+                                out.name
+                            );
                         }
                     }
                     set_row(&mut s, row);

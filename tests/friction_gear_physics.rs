@@ -122,7 +122,7 @@ fn partial_cycle_reverses_on_the_stuck_branch_of_stiffness_k_b() {
     let stuck: Vec<_> = samples[rev..].iter().take_while(|s| s.3 == Branch::Stuck).collect();
     assert!(stuck.len() > 10, "stuck segment has {} samples", stuck.len());
     let (a, b) = (stuck[0], stuck[stuck.len() - 1]);
-    let slope = (a.1 - b.1) / (a.2 - b.2) * -1.0;
+    let slope = -((a.1 - b.1) / (a.2 - b.2));
     eprintln!("stuck slope {slope:.6e} N/m vs k_b {:.6e} (rel {:.1e})", g.k_b, (slope / g.k_b - 1.0).abs());
     assert!((slope - g.k_b).abs() <= 1e-3 * g.k_b, "stuck slope {slope} vs k_b {}", g.k_b);
     // It ends where it meets the unloading branch, and continues on it.

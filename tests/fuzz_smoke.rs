@@ -28,7 +28,8 @@ fn random_input(seed: &mut u64) -> Vec<u8> {
 
 fn smoke<M: CouplingModel>(family: &str) {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/corpus").join(family);
-    let mut corpus: Vec<_> = std::fs::read_dir(&dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display())).flatten().map(|e| e.path()).collect();
+    let mut corpus: Vec<_> =
+        std::fs::read_dir(&dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display())).flatten().map(|e| e.path()).collect();
     corpus.sort();
     assert!(!corpus.is_empty(), "no corpus for {family}");
     for path in &corpus {

@@ -135,7 +135,13 @@ fn compressibility_approximations_4_15_4_17_against_4_13_4_16() {
     let t = 20.0;
     let (iso_100, ad_100) = (err(eps_iso_approx(100.0, t), eps_iso(100.0, t)), err(eps_ad_approx(100.0, t), eps_ad(100.0, t)));
     let (iso_10, ad_10) = (err(eps_iso_approx(9.81, t), eps_iso(9.81, t)), err(eps_ad_approx(9.81, t), eps_ad(9.81, t)));
-    eprintln!("(4.15) error {:+.1} % at 100 MPa, {:+.2} % at 9.81 MPa; (4.17) {:+.1} % at 100 MPa, {:+.2} % at 9.81 MPa", 100.0 * iso_100, 100.0 * iso_10, 100.0 * ad_100, 100.0 * ad_10);
+    eprintln!(
+        "(4.15) error {:+.1} % at 100 MPa, {:+.2} % at 9.81 MPa; (4.17) {:+.1} % at 100 MPa, {:+.2} % at 9.81 MPa",
+        100.0 * iso_100,
+        100.0 * iso_10,
+        100.0 * ad_100,
+        100.0 * ad_10
+    );
     assert!((e_iso(0.0, t) - 1319.3).abs() < 0.1 && (e_ad(0.0, t) - 1678.1).abs() < 0.1);
     assert!(iso_10.abs() < 0.03 && ad_10.abs() < 0.04);
     assert!(iso_100 > 0.3 && ad_100 > 0.3, "the 3 % claim does not hold at 100 MPa");
@@ -160,7 +166,10 @@ fn bench_10_1_1_through_the_packaged_fmu() {
         let (pe, pc) = (0.8e5 * r.rate * r.rate, -1.2e5 * r.rate * r.rate);
         let w = r.rate / bench.amplitude;
         let area = 4.0 / 3.0 * (0.8e5 + 1.2e5) * bench.amplitude.powi(3) * w * w;
-        eprintln!("V {}: P {:.1} / {:.1} N (beta V^2: {pe:.1} / {pc:.1}), area {:.2} J ({area:.2})", r.rate, r.p_extension, r.p_compression, r.area);
+        eprintln!(
+            "V {}: P {:.1} / {:.1} N (beta V^2: {pe:.1} / {pc:.1}), area {:.2} J ({area:.2})",
+            r.rate, r.p_extension, r.p_compression, r.area
+        );
         assert!((r.p_extension - pe).abs() < 0.01 * pe && (r.p_compression - pc).abs() < 0.01 * pc.abs());
         assert!((r.area - area).abs() < 0.01 * area);
         // First method: the mean force rises with the rate in both strokes.

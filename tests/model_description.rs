@@ -12,7 +12,9 @@ use railfmu::models::catalogue;
 use railfmu_model_description::{documentation_html, model_description_xml, model_description_xml_at};
 
 /// (name, valueReference, causality, start) of every ScalarVariable, and the GUID.
-fn parse(xml: &str) -> (String, Vec<(String, u32, String, Option<f64>)>) {
+type ScalarVariable = (String, u32, String, Option<f64>);
+
+fn parse(xml: &str) -> (String, Vec<ScalarVariable>) {
     let mut r = Reader::from_str(xml);
     let (mut guid, mut vars) = (String::new(), vec![]);
     loop {
@@ -20,10 +22,7 @@ fn parse(xml: &str) -> (String, Vec<(String, u32, String, Option<f64>)>) {
             Event::Eof => break,
             Event::Start(e) | Event::Empty(e) => {
                 let attr = |k: &str| {
-                    e.attributes()
-                        .flatten()
-                        .find(|a| a.key.as_ref() == k.as_bytes())
-                        .map(|a| a.unescape_value().unwrap().into_owned())
+                    e.attributes().flatten().find(|a| a.key.as_ref() == k.as_bytes()).map(|a| a.unescape_value().unwrap().into_owned())
                 };
                 match e.name().as_ref() {
                     b"fmiModelDescription" => guid = attr("guid").unwrap(),

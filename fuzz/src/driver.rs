@@ -201,7 +201,8 @@ pub fn drive<M: CouplingModel>(data: &[u8]) {
             2 => {
                 let (tol, start, stop_defined, stop) = (input.real(), input.real(), input.u8() as i32 % 2, input.real());
                 // SAFETY: a live component; scalar arguments.
-                let st = w.checked(slot, "fmi2SetupExperiment", |c| unsafe { abi::setup_experiment::<M>(c, 1, tol, start, stop_defined, stop) });
+                let st =
+                    w.checked(slot, "fmi2SetupExperiment", |c| unsafe { abi::setup_experiment::<M>(c, 1, tol, start, stop_defined, stop) });
                 if st == fmi2Status_fmi2OK {
                     if let Some(s) = w.slots[slot].as_mut() {
                         s.time = start;
@@ -226,7 +227,7 @@ pub fn drive<M: CouplingModel>(data: &[u8]) {
                 let n = (input.u8() % 4) as usize;
                 let owned: Vec<CString> = (0..n).map(|_| CString::new(names[input.u8() as usize % names.len()]).unwrap()).collect();
                 let ptrs: Vec<*const c_char> = owned.iter().map(|c| c.as_ptr()).collect();
-                let (on, null) = (input.u8() as i32 % 2, input.u8() % 8 == 0 && n > 0);
+                let (on, null) = (input.u8() as i32 % 2, input.u8().is_multiple_of(8) && n > 0);
                 let p = if null { std::ptr::null() } else { ptrs.as_ptr() };
                 // SAFETY: `p` is NULL or holds `n` valid C strings that outlive the call.
                 w.checked(slot, "fmi2SetDebugLogging", |c| unsafe { abi::set_debug_logging::<M>(c, on, n, p) });
@@ -256,7 +257,9 @@ pub fn drive<M: CouplingModel>(data: &[u8]) {
                 // Mostly inputs (what hosts set), sometimes anything.
                 let n = (input.u8() % 4) as usize;
                 let inputs: Vec<u32> = meta.inputs().map(|i| i as u32).collect();
-                let vrs: Vec<u32> = (0..n).map(|_| if input.u8() % 4 == 0 { input.vr(n_vars) } else { inputs[input.u8() as usize % inputs.len()] }).collect();
+                let vrs: Vec<u32> = (0..n)
+                    .map(|_| if input.u8().is_multiple_of(4) { input.vr(n_vars) } else { inputs[input.u8() as usize % inputs.len()] })
+                    .collect();
                 let vals: Vec<f64> = (0..n).map(|_| input.real()).collect();
                 trace(&format!("set {vrs:?} = {vals:?}"));
                 // SAFETY: both arrays hold `n` elements.
@@ -264,8 +267,17 @@ pub fn drive<M: CouplingModel>(data: &[u8]) {
             }
             13 => {
                 let n = (input.u8() % 3) as usize;
-                let params: Vec<u32> = (0..n_vars as u32).filter(|&i| meta.variables[i as usize].causality == Causality::Parameter).collect();
-                let vrs: Vec<u32> = (0..n).map(|_| if input.u8() % 2 == 0 || params.is_empty() { input.vr(n_vars) } else { params[input.u8() as usize % params.len()] }).collect();
+                let params: Vec<u32> =
+                    (0..n_vars as u32).filter(|&i| meta.variables[i as usize].causality == Causality::Parameter).collect();
+                let vrs: Vec<u32> = (0..n)
+                    .map(|_| {
+                        if input.u8().is_multiple_of(2) || params.is_empty() {
+                            input.vr(n_vars)
+                        } else {
+                            params[input.u8() as usize % params.len()]
+                        }
+                    })
+                    .collect();
                 let vals: Vec<f64> = (0..n).map(|_| input.real()).collect();
                 trace(&format!("set parameters {vrs:?} = {vals:?}"));
                 // SAFETY: both arrays hold `n` elements.
@@ -285,7 +297,7 @@ pub fn drive<M: CouplingModel>(data: &[u8]) {
             }
             16 | 34 => {
                 // Get a new state or overwrite an old one.
-                let reuse = input.u8() % 2 == 0;
+                let reuse = input.u8().is_multiple_of(2);
                 let Some(s) = w.slots[slot].as_mut() else { continue };
                 let mut st: fmi2FMUstate = if reuse { s.states.pop().unwrap_or(std::ptr::null_mut()) } else { std::ptr::null_mut() };
                 // SAFETY: `st` is NULL or a live state of this instance.
@@ -321,7 +333,9 @@ pub fn drive<M: CouplingModel>(data: &[u8]) {
                     };
                     let mut buf = vec![0u8; give];
                     // SAFETY: `buf` holds `give` bytes.
-                    let status = w.checked(slot, "fmi2SerializeFMUstate", |c| unsafe { abi::serialize::<M>(c, st, buf.as_mut_ptr() as *mut fmi2Byte, give) });
+                    let status = w.checked(slot, "fmi2SerializeFMUstate", |c| unsafe {
+                        abi::serialize::<M>(c, st, buf.as_mut_ptr() as *mut fmi2Byte, give)
+                    });
                     if status == fmi2Status_fmi2OK {
                         buf.truncate(size);
                         w.buffers.push(buf);
@@ -353,15 +367,17 @@ pub fn drive<M: CouplingModel>(data: &[u8]) {
                 }
                 let mut st: fmi2FMUstate = std::ptr::null_mut();
                 // SAFETY: `bytes` holds its length; `st` is a valid out pointer.
-                w.checked(slot, "fmi2DeSerializeFMUstate", |c| unsafe { abi::deserialize::<M>(c, bytes.as_ptr() as *const fmi2Byte, bytes.len(), &mut st) });
+                w.checked(slot, "fmi2DeSerializeFMUstate", |c| unsafe {
+                    abi::deserialize::<M>(c, bytes.as_ptr() as *const fmi2Byte, bytes.len(), &mut st)
+                });
                 if !st.is_null() {
                     w.slots[slot].as_mut().unwrap().states.push(st);
                 }
             }
-            22 | 23 | 24 | 25 | 26 => {
+            22..=26 => {
                 // A step: usually from the current time with a sensible size.
                 let Some(s) = w.slots[slot].as_ref() else { continue };
-                let t = if input.u8() % 6 == 0 { input.real() } else { s.time };
+                let t = if input.u8().is_multiple_of(6) { input.real() } else { s.time };
                 let h = match input.u8() % 8 {
                     0 => input.real(),
                     1 => 1e-5 * (1 + input.u8() as i32) as f64,
@@ -372,10 +388,15 @@ pub fn drive<M: CouplingModel>(data: &[u8]) {
                 // SAFETY: scalar arguments.
                 let status = w.checked(slot, "fmi2DoStep", |c| unsafe { abi::do_step::<M>(c, t, h, 1) });
                 if status <= fmi2Status_fmi2Warning {
-                    let outs: Vec<u32> = (0..n_vars as u32).filter(|&i| meta.variables[i as usize].causality == Causality::Output && meta.variables[i as usize].ty == VarType::Real).collect();
+                    let outs: Vec<u32> = (0..n_vars as u32)
+                        .filter(|&i| {
+                            meta.variables[i as usize].causality == Causality::Output && meta.variables[i as usize].ty == VarType::Real
+                        })
+                        .collect();
                     let mut out = vec![0.0; outs.len()];
                     // SAFETY: both arrays hold `outs.len()` elements.
-                    let st = w.checked(slot, "fmi2GetReal", |c| unsafe { abi::get_real::<M>(c, outs.as_ptr(), outs.len(), out.as_mut_ptr()) });
+                    let st =
+                        w.checked(slot, "fmi2GetReal", |c| unsafe { abi::get_real::<M>(c, outs.as_ptr(), outs.len(), out.as_mut_ptr()) });
                     if st == fmi2Status_fmi2OK {
                         for (vr, x) in outs.iter().zip(&out) {
                             assert!(x.is_finite(), "after fmi2DoStep({t}, {h}) output {} = {x}", meta.variables[*vr as usize].name);
@@ -439,16 +460,24 @@ fn instantiate<M: CouplingModel>(w: &mut World, input: &mut Input, slot: usize, 
         2 => Some(String::from_utf8_lossy(&input.bytes(8)).replace('\0', "")),
         _ => Some("file:/tmp".to_string()),
     };
-    let ty = if input.u8() % 8 == 0 { fmi2Type_fmi2ModelExchange } else { fmi2Type_fmi2CoSimulation };
+    let ty = if input.u8().is_multiple_of(8) { fmi2Type_fmi2ModelExchange } else { fmi2Type_fmi2CoSimulation };
     let logging = input.u8() as i32 % 2;
-    let no_callbacks = input.u8() % 16 == 0;
+    let no_callbacks = input.u8().is_multiple_of(16);
     let (cname, cguid) = (CString::new(name.clone()).unwrap(), CString::new(guid).unwrap());
     let cres = resources.map(|r| CString::new(r).unwrap());
     let functions: *const fmi2CallbackFunctions = if no_callbacks { std::ptr::null() } else { &*w.callbacks };
     // SAFETY: every string is NUL-terminated and outlives the call; `functions` is NULL
     // or a valid struct (the FMU copies it).
     let c = unsafe {
-        abi::instantiate::<M>(cname.as_ptr(), ty, cguid.as_ptr(), cres.as_ref().map_or(std::ptr::null(), |r| r.as_ptr()), functions, 0, logging)
+        abi::instantiate::<M>(
+            cname.as_ptr(),
+            ty,
+            cguid.as_ptr(),
+            cres.as_ref().map_or(std::ptr::null(), |r| r.as_ptr()),
+            functions,
+            0,
+            logging,
+        )
     };
     if !c.is_null() {
         w.slots[slot] = Some(Slot { c, meta, name, logs: !no_callbacks, states: Vec::new(), time: 0.0 });

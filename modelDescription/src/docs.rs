@@ -23,7 +23,10 @@ td,th{{border:1px solid #999;padding:2px 6px;font-size:90%}}</style></head><body
         esc(meta.model_identifier),
         d.summary
     ));
-    h.push_str(&format!("<h2>Source</h2><p>{}</p>\n<h2>Equations implemented</h2><table><tr><th>Monograph</th><th>Implementation</th></tr>\n", d.source));
+    h.push_str(&format!(
+        "<h2>Source</h2><p>{}</p>\n<h2>Equations implemented</h2><table><tr><th>Monograph</th><th>Implementation</th></tr>\n",
+        d.source
+    ));
     for (eq, what) in d.equations {
         h.push_str(&format!("<tr><td>{}</td><td>{}</td></tr>\n", esc(eq), what));
     }

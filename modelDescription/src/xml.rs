@@ -1,6 +1,8 @@
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
 use quick_xml::Writer;
-use railfmu::fmi::meta::{Causality, Enumeration, ModelMeta, VarType, AUTHOR, COPYRIGHT, GENERATOR, LICENSE, LOG_CATEGORIES, UNITS, VERSION};
+use railfmu::fmi::meta::{
+    Causality, Enumeration, ModelMeta, VarType, AUTHOR, COPYRIGHT, GENERATOR, LICENSE, LOG_CATEGORIES, UNITS, VERSION,
+};
 
 type W = Writer<Vec<u8>>;
 
@@ -125,7 +127,11 @@ pub fn model_description_xml_at(meta: &ModelMeta, generated: &str) -> String {
             open(&mut w, "SimpleType", &[("name", e.name.into())]);
             open(&mut w, "Enumeration", &[]);
             for (value, (name, description)) in e.items.iter().enumerate() {
-                empty(&mut w, "Item", &[("name", name.to_string()), ("value", value.to_string()), ("description", description.to_string())]);
+                empty(
+                    &mut w,
+                    "Item",
+                    &[("name", name.to_string()), ("value", value.to_string()), ("description", description.to_string())],
+                );
             }
             close(&mut w, "Enumeration");
             close(&mut w, "SimpleType");
@@ -195,13 +201,8 @@ pub fn model_description_xml_at(meta: &ModelMeta, generated: &str) -> String {
 
     // ModelStructure: indices are 1-based positions in ModelVariables.
     let index = |vr: usize| (vr + 1).to_string();
-    let knowns: Vec<String> = meta
-        .variables
-        .iter()
-        .enumerate()
-        .filter(|(_, v)| v.causality != Causality::Output)
-        .map(|(i, _)| index(i))
-        .collect();
+    let knowns: Vec<String> =
+        meta.variables.iter().enumerate().filter(|(_, v)| v.causality != Causality::Output).map(|(i, _)| index(i)).collect();
     open(&mut w, "ModelStructure", &[]);
     open(&mut w, "Outputs", &[]);
     for (vr, v) in meta.variables.iter().enumerate().filter(|(_, v)| v.causality == Causality::Output) {

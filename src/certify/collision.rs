@@ -83,7 +83,14 @@ pub struct Impact {
 }
 
 /// Runs one impact at `speed` on fresh instances of both gears.
-pub fn impact(reference: &Device, test: &Device, p: &CarCollision, st_k: Option<f64>, speed: f64, record: bool) -> Result<(Impact, Option<(Table, Table)>), String> {
+pub fn impact(
+    reference: &Device,
+    test: &Device,
+    p: &CarCollision,
+    st_k: Option<f64>,
+    speed: f64,
+    record: bool,
+) -> Result<(Impact, Option<(Table, Table)>), String> {
     let mut rr = Rig::new(reference, "reference")?;
     let mut rt = Rig::new(test, "test")?;
     if record {
@@ -202,17 +209,38 @@ pub fn run(reference: &mut Device, test: &mut Device, p: &CarCollision, progress
     r.figure("V_m", &format!("maximum collision speed V_m (at {by})"), v_m, "m/s", "m/s", 1.0);
     r.figure("P_kd", "dynamic closing force P_kd", p_kd, "N", "MN", 1e-6);
     r.figure("impacts", "impacts", impacts.len() as f64, "", "", 1.0);
-    r.figure("balance_worst", "largest |energy balance error| (KE0 − KE − gear work)/KE0", impacts.iter().map(|i| i.balance.abs()).fold(0.0, f64::max), "", "", 1.0);
-    let mut table = Table::new("impacts", &["speed [m/s]", "P_max [N]", "St test [m]", "St reference [m]", "W_a [J]", "E_abs test [J]", "P at closure [N]", "energy balance"]);
+    r.figure(
+        "balance_worst",
+        "largest |energy balance error| (KE0 − KE − gear work)/KE0",
+        impacts.iter().map(|i| i.balance.abs()).fold(0.0, f64::max),
+        "",
+        "",
+        1.0,
+    );
+    let mut table = Table::new(
+        "impacts",
+        &["speed [m/s]", "P_max [N]", "St test [m]", "St reference [m]", "W_a [J]", "E_abs test [J]", "P at closure [N]", "energy balance"],
+    );
     for i in &impacts {
         table.rows.push(vec![i.speed, i.p_max, i.stroke_test, i.stroke_ref, i.w_a, i.e_abs, i.p_close, i.balance]);
     }
     r.tables.push(table);
-    let mut trace = Table::new("force_stroke", &["speed [m/s]", "t [s]", "St test [m]", "P test [N]", "St reference [m]", "P reference [N]"]);
-    let mut loops = Plot { file: "force_stroke.png".into(), title: "Car collisions: test gear".into(), x_label: "stroke St, mm".into(), y_label: "force P, kN".into(), series: vec![] };
+    let mut trace =
+        Table::new("force_stroke", &["speed [m/s]", "t [s]", "St test [m]", "P test [N]", "St reference [m]", "P reference [N]"]);
+    let mut loops = Plot {
+        file: "force_stroke.png".into(),
+        title: "Car collisions: test gear".into(),
+        x_label: "stroke St, mm".into(),
+        y_label: "force P, kN".into(),
+        series: vec![],
+    };
     for i in &impacts {
         trace.rows.extend(i.trace.iter().map(|x| vec![i.speed, x[0], x[1], x[2], x[3], x[4]]));
-        loops.series.push(Series { label: format!("{:.2} m/s", i.speed), points: i.trace.iter().map(|x| (x[1] * 1e3, x[2] * 1e-3)).collect(), dots: false });
+        loops.series.push(Series {
+            label: format!("{:.2} m/s", i.speed),
+            points: i.trace.iter().map(|x| (x[1] * 1e3, x[2] * 1e-3)).collect(),
+            dots: false,
+        });
     }
     r.traces.push(trace);
     r.plots.push(loops);
@@ -221,7 +249,11 @@ pub fn run(reference: &mut Device, test: &mut Device, p: &CarCollision, progress
         title: "Absorbed energy against maximum force W(P_max)".into(),
         x_label: "P_max, MN".into(),
         y_label: "W_a, kJ".into(),
-        series: vec![Series { label: "impacts".into(), points: impacts.iter().map(|i| (i.p_max * 1e-6, i.w_a * 1e-3)).collect(), dots: true }],
+        series: vec![Series {
+            label: "impacts".into(),
+            points: impacts.iter().map(|i| (i.p_max * 1e-6, i.w_a * 1e-3)).collect(),
+            dots: true,
+        }],
     });
     r.plots.push(Plot {
         file: "force_speed.png".into(),
@@ -230,7 +262,10 @@ pub fn run(reference: &mut Device, test: &mut Device, p: &CarCollision, progress
         y_label: "P_max, MN".into(),
         series: vec![Series { label: "impacts".into(), points: impacts.iter().map(|i| (i.speed, i.p_max * 1e-6)).collect(), dots: true }],
     });
-    r.notes.push("One collision per speed: the simulation is deterministic, so the monograph's five collisions per speed interval are not repeated.".into());
+    r.notes.push(
+        "One collision per speed: the simulation is deterministic, so the monograph's five collisions per speed interval are not repeated."
+            .into(),
+    );
     if let Some((inputs, reference)) = rec {
         let stop = inputs.rows.last().map_or(0.0, |x| x[0]);
         r.crosscheck = Some(CrossCheck { model: test.model.clone(), inputs, reference, step: p.step, stop });

@@ -45,18 +45,42 @@ pub fn run(device: &mut Device, bench: &Bench, progress: &dyn Progress) -> Resul
         r.figure(&format!("area_{key}"), &format!("working diagram area at {} m/s", x.rate), x.area, "J", "J", 1.0);
     }
     r.tables.push(table);
-    let mut pv = Plot { file: "pv.png".into(), title: "Power characteristic P(V)".into(), x_label: "rate V, m/s".into(), y_label: "force P, kN (extension > 0)".into(), series: vec![] };
-    let mut ps = Plot { file: "ps.png".into(), title: "Working diagrams P(S)".into(), x_label: "stroke S, mm".into(), y_label: "force P, kN".into(), series: vec![] };
+    let mut pv = Plot {
+        file: "pv.png".into(),
+        title: "Power characteristic P(V)".into(),
+        x_label: "rate V, m/s".into(),
+        y_label: "force P, kN (extension > 0)".into(),
+        series: vec![],
+    };
+    let mut ps = Plot {
+        file: "ps.png".into(),
+        title: "Working diagrams P(S)".into(),
+        x_label: "stroke S, mm".into(),
+        y_label: "force P, kN".into(),
+        series: vec![],
+    };
     let mut cycles = Table::new("working_diagrams", &["run", "t [s]", "S [m]", "v [m/s]", "P [N]"]);
     let mut first = Table::new("power_characteristic", &["run", "|v| [m/s]", "P extension [N]", "P compression [N]"]);
     for (i, (x, label)) in results.iter().zip(&labels).enumerate() {
-        pv.series.push(Series { label: format!("{label}, extension"), points: x.pv.iter().map(|p| (p.0, p.1 * 1e-3)).collect(), dots: false });
-        pv.series.push(Series { label: format!("{label}, compression"), points: x.pv.iter().map(|p| (p.0, p.2 * 1e-3)).collect(), dots: false });
+        pv.series.push(Series {
+            label: format!("{label}, extension"),
+            points: x.pv.iter().map(|p| (p.0, p.1 * 1e-3)).collect(),
+            dots: false,
+        });
+        pv.series.push(Series {
+            label: format!("{label}, compression"),
+            points: x.pv.iter().map(|p| (p.0, p.2 * 1e-3)).collect(),
+            dots: false,
+        });
         ps.series.push(Series { label: label.clone(), points: x.cycle.iter().map(|c| (c.1 * 1e3, c.3 * 1e-3)).collect(), dots: false });
         cycles.rows.extend(x.cycle.iter().map(|c| vec![i as f64, c.0, c.1, c.2, c.3]));
         first.rows.extend(x.pv.iter().map(|p| vec![i as f64, p.0, p.1, p.2]));
     }
-    pv.series.push(Series { label: "second method".into(), points: results[..4].iter().flat_map(|x| [(x.rate, x.p_extension * 1e-3), (x.rate, x.p_compression * 1e-3)]).collect(), dots: true });
+    pv.series.push(Series {
+        label: "second method".into(),
+        points: results[..4].iter().flat_map(|x| [(x.rate, x.p_extension * 1e-3), (x.rate, x.p_compression * 1e-3)]).collect(),
+        dots: true,
+    });
     r.plots.push(pv);
     r.plots.push(ps);
     r.traces.push(first);

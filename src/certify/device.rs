@@ -75,11 +75,8 @@ impl Device {
         if let [Some(q), Some(v), Some(s)] = REQUIRED.map(|r| found(&r)) {
             return Ok([q, v, s]);
         }
-        let missing: Vec<String> = REQUIRED
-            .iter()
-            .filter(|r| found(r).is_none())
-            .map(|(n, c, what)| format!("{c} `{n}` ({what})"))
-            .collect();
+        let missing: Vec<String> =
+            REQUIRED.iter().filter(|r| found(r).is_none()).map(|(n, c, what)| format!("{c} `{n}` ({what})")).collect();
         Err(format!("{} ({}) does not follow the coupling interface: missing Real {}", self.path.display(), self.model, missing.join(", ")))
     }
 

@@ -208,27 +208,51 @@ pub fn run(device: &mut Device, p: &DropHammer, progress: &dyn Progress) -> Resu
     r.figure("drops", "drops in all", all.len() as f64, "", "", 1.0);
     r.figure("duration", "test duration with the thermal-limit pauses", t, "s", "h", 1.0 / 3600.0);
     r.figure("pauses", "cooling pauses (600 kJ per 30 min)", pauses as f64, "", "", 1.0);
-    let mut table = Table::new("drops", &["phase (0 as delivered, n running-in cycle)", "H [m]", "St [m]", "P_max [N]", "W_a [J]", "E [J]", "closed"]);
+    let mut table =
+        Table::new("drops", &["phase (0 as delivered, n running-in cycle)", "H [m]", "St [m]", "P_max [N]", "W_a [J]", "E [J]", "closed"]);
     for (phase, drops) in std::iter::once(&delivered).chain(cycles.iter()).enumerate() {
         for d in drops {
             table.rows.push(vec![phase as f64, d.height, d.stroke, d.p_max, d.w_a, d.energy, d.closed as u8 as f64]);
         }
     }
-    r.tables.push(Table { name: "running-in cycles".into(), columns: vec!["cycle".into(), "capacity E [J]".into()], rows: capacities.iter().enumerate().map(|(i, c)| vec![(i + 1) as f64, *c]).collect() });
+    r.tables.push(Table {
+        name: "running-in cycles".into(),
+        columns: vec!["cycle".into(), "capacity E [J]".into()],
+        rows: capacities.iter().enumerate().map(|(i, c)| vec![(i + 1) as f64, *c]).collect(),
+    });
     r.traces.push(table);
     let mut loops = Table::new("force_stroke", &["H [m]", "stroke [m]", "force [N]"]);
-    let mut plot = Plot { file: "force_stroke.png".into(), title: "Drop-hammer impacts, as delivered".into(), x_label: "stroke St, mm".into(), y_label: "force P, kN".into(), series: vec![] };
+    let mut plot = Plot {
+        file: "force_stroke.png".into(),
+        title: "Drop-hammer impacts, as delivered".into(),
+        x_label: "stroke St, mm".into(),
+        y_label: "force P, kN".into(),
+        series: vec![],
+    };
     for d in &delivered {
         loops.rows.extend(d.line.iter().map(|&(x, f)| vec![d.height, x, f]));
-        plot.series.push(Series { label: format!("H = {:.2} m", d.height), points: d.line.iter().map(|&(x, f)| (x * 1e3, f * 1e-3)).collect(), dots: false });
+        plot.series.push(Series {
+            label: format!("H = {:.2} m", d.height),
+            points: d.line.iter().map(|&(x, f)| (x * 1e3, f * 1e-3)).collect(),
+            dots: false,
+        });
     }
     r.traces.push(loops);
     r.plots.push(plot);
     if let Some(last) = cycles.last() {
         let pts = last.iter().map(|d| (d.p_max * 1e-6, d.w_a * 1e-3)).collect();
-        r.plots.push(Plot { file: "energy_force.png".into(), title: "Absorbed energy against maximum force, last running-in cycle".into(), x_label: "P_max, MN".into(), y_label: "W_a, kJ".into(), series: vec![Series { label: "drops".into(), points: pts, dots: true }] });
+        r.plots.push(Plot {
+            file: "energy_force.png".into(),
+            title: "Absorbed energy against maximum force, last running-in cycle".into(),
+            x_label: "P_max, MN".into(),
+            y_label: "W_a, kJ".into(),
+            series: vec![Series { label: "drops".into(), points: pts, dots: true }],
+        });
     }
-    r.notes.push("Each drop starts from a gear at rest at its start temperature: the model's wear and heating between drops are not carried over.".into());
+    r.notes.push(
+        "Each drop starts from a gear at rest at its start temperature: the model's wear and heating between drops are not carried over."
+            .into(),
+    );
     if let Some((inputs, reference)) = rec {
         let stop = inputs.rows.last().map_or(0.0, |x| x[0]);
         r.crosscheck = Some(CrossCheck { model: device.model.clone(), inputs, reference, step: p.step, stop });

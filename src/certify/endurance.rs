@@ -120,7 +120,14 @@ pub fn run(device: &mut Device, p: &Endurance, progress: &dyn Progress) -> Resul
     let mut r = Report::new("endurance", "Endurance test (monograph 10.1.2)", &device.model, &device.path.display().to_string());
     super::fixture(device, &mut r, "pulsator");
     device.set_default("h_max", p.step.min(1e-2));
-    r.setting("programme per cycle", p.programme.iter().map(|(n, f)| format!("{} x {:.0} %", ((*n as f64 * p.scale).round() as usize).max(1), f * 100.0)).collect::<Vec<_>>().join(", "));
+    r.setting(
+        "programme per cycle",
+        p.programme
+            .iter()
+            .map(|(n, f)| format!("{} x {:.0} %", ((*n as f64 * p.scale).round() as usize).max(1), f * 100.0))
+            .collect::<Vec<_>>()
+            .join(", "),
+    );
     r.setting("cycles", p.cycles);
     r.setting("pulsator rate, step", format!("{} m/s, {} s", p.rate, p.step));
     r.setting("thermal limit", format!("{} kJ per {} min", p.limit_energy * 1e-3, p.limit_window / 60.0));
@@ -181,18 +188,47 @@ pub fn run(device: &mut Device, p: &Endurance, progress: &dyn Progress) -> Resul
     r.temperature("T_max", "highest gear temperature", t_max);
     r.temperature("T_end", "gear temperature at the end", rig.last.temperature);
     if p.scale == 1.0 && total < 250e6 {
-        r.notes.push(format!("The programme absorbed {:.1} MJ, less than the 250 MJ required: E_n is too small for this programme.", total * 1e-6));
+        r.notes.push(format!(
+            "The programme absorbed {:.1} MJ, less than the 250 MJ required: E_n is too small for this programme.",
+            total * 1e-6
+        ));
     }
-    r.notes.push(if change.abs() <= 0.2 { "Closing force change within the allowed 20 %.".into() } else { "Closing force change exceeds the allowed 20 %.".to_string() });
+    r.notes.push(if change.abs() <= 0.2 {
+        "Closing force change within the allowed 20 %.".into()
+    } else {
+        "Closing force change exceeds the allowed 20 %.".to_string()
+    });
     let pts_t: Vec<(f64, f64)> = log.rows.iter().map(|x| (x[0] / 3600.0, x[5] - 273.15)).collect();
     let pts_e: Vec<(f64, f64)> = log.rows.iter().map(|x| (x[0] / 3600.0, x[4] * 1e-6)).collect();
     if pts_t.iter().all(|p| p.1.is_finite()) {
-        r.plots.push(Plot { file: "temperature.png".into(), title: "Gear temperature through the endurance run".into(), x_label: "time, h".into(), y_label: "temperature, °C".into(), series: vec![Series { label: "after each loading".into(), points: pts_t, dots: false }] });
+        r.plots.push(Plot {
+            file: "temperature.png".into(),
+            title: "Gear temperature through the endurance run".into(),
+            x_label: "time, h".into(),
+            y_label: "temperature, °C".into(),
+            series: vec![Series { label: "after each loading".into(), points: pts_t, dots: false }],
+        });
     }
-    r.plots.push(Plot { file: "energy.png".into(), title: "Energy absorbed through the endurance run".into(), x_label: "time, h".into(), y_label: "energy, MJ".into(), series: vec![Series { label: "total".into(), points: pts_e, dots: false }] });
-    let mut chars = Plot { file: "force_stroke.png".into(), title: "Static characteristic before and after".into(), x_label: "stroke St, mm".into(), y_label: "force P, kN".into(), series: vec![] };
+    r.plots.push(Plot {
+        file: "energy.png".into(),
+        title: "Energy absorbed through the endurance run".into(),
+        x_label: "time, h".into(),
+        y_label: "energy, MJ".into(),
+        series: vec![Series { label: "total".into(), points: pts_e, dots: false }],
+    });
+    let mut chars = Plot {
+        file: "force_stroke.png".into(),
+        title: "Static characteristic before and after".into(),
+        x_label: "stroke St, mm".into(),
+        y_label: "force P, kN".into(),
+        series: vec![],
+    };
     for (c, label) in [(&before, "before"), (&after, "after")] {
-        chars.series.push(Series { label: label.into(), points: c.loading.iter().chain(&c.unloading).map(|&(x, f)| (x * 1e3, f * 1e-3)).collect(), dots: false });
+        chars.series.push(Series {
+            label: label.into(),
+            points: c.loading.iter().chain(&c.unloading).map(|&(x, f)| (x * 1e3, f * 1e-3)).collect(),
+            dots: false,
+        });
     }
     r.plots.push(chars);
     r.traces.push(log);

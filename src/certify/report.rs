@@ -148,13 +148,20 @@ impl Report {
         }
         s.push_str("\n## Results\n\n| quantity | value | unit |\n|---|---|---|\n");
         for f in &self.figures {
-            let v = if f.value.is_nan() { "not reached".to_string() } else { format!("{:.4}", f.shown()).trim_end_matches('0').trim_end_matches('.').to_string() };
+            let v = if f.value.is_nan() {
+                "not reached".to_string()
+            } else {
+                format!("{:.4}", f.shown()).trim_end_matches('0').trim_end_matches('.').to_string()
+            };
             s.push_str(&format!("| {} | {} | {} |\n", f.label, v, f.display));
         }
         for t in &self.tables {
             s.push_str(&format!("\n### {}\n\n| {} |\n|{}\n", t.name, t.columns.join(" | "), "---|".repeat(t.columns.len())));
             for r in &t.rows {
-                s.push_str(&format!("| {} |\n", r.iter().map(|x| if x.is_nan() { "-".into() } else { format!("{x:.5}") }).collect::<Vec<_>>().join(" | ")));
+                s.push_str(&format!(
+                    "| {} |\n",
+                    r.iter().map(|x| if x.is_nan() { "-".into() } else { format!("{x:.5}") }).collect::<Vec<_>>().join(" | ")
+                ));
             }
         }
         if !self.plots.is_empty() {

@@ -45,10 +45,9 @@ pub fn area(line: &[(f64, f64)]) -> f64 {
 /// The structural stroke from the settings or the FMU, or a named error.
 pub fn stroke_of(device: &Device, given: Option<f64>) -> Result<f64, String> {
     device.check_interface()?;
-    given
-        .or_else(|| device.structural_stroke())
-        .filter(|s| *s > 0.0)
-        .ok_or_else(|| format!("{}: no structural stroke in the FMU's parameters (`stroke` or `x_<n_points>`): give --stroke", device.model))
+    given.or_else(|| device.structural_stroke()).filter(|s| *s > 0.0).ok_or_else(|| {
+        format!("{}: no structural stroke in the FMU's parameters (`stroke` or `x_<n_points>`): give --stroke", device.model)
+    })
 }
 
 /// Compresses from q = 0 at `rate` until the gear stroke reaches `st_k`, then returns
@@ -69,7 +68,11 @@ pub fn press_cycle(rig: &mut Rig, st_k: f64, rate: f64, h: f64) -> Result<PressC
             let n = c.loading.len();
             let p = if n >= 2 {
                 let ((x1, p1), (x2, p2)) = (c.loading[n - 2], c.loading[n - 1]);
-                if x2 > x1 { p2 + (p2 - p1) / (x2 - x1) * (st_k - x2) } else { p2 }
+                if x2 > x1 {
+                    p2 + (p2 - p1) / (x2 - x1) * (st_k - x2)
+                } else {
+                    p2
+                }
             } else {
                 -s.s
             };
@@ -101,7 +104,8 @@ pub fn unload_to_zero(rig: &mut Rig, mut q: f64, rate: f64, h: f64) -> Result<Ve
 /// the working branch (the first point after which the slope falls below three times
 /// the median slope of the line between 10 % and 90 % of the stroke).
 pub fn initial_force(loading: &[(f64, f64)], st_k: f64) -> f64 {
-    let slopes: Vec<(f64, f64)> = loading.windows(2).filter(|w| w[1].0 > w[0].0).map(|w| (w[1].0, (w[1].1 - w[0].1) / (w[1].0 - w[0].0))).collect();
+    let slopes: Vec<(f64, f64)> =
+        loading.windows(2).filter(|w| w[1].0 > w[0].0).map(|w| (w[1].0, (w[1].1 - w[0].1) / (w[1].0 - w[0].0))).collect();
     let mut mid: Vec<f64> = slopes.iter().filter(|s| s.0 > 0.1 * st_k && s.0 < 0.9 * st_k).map(|s| s.1).collect();
     if mid.is_empty() {
         return f64::NAN;
@@ -154,7 +158,6 @@ fn hold(rig: &mut Rig, force: f64, time: f64, rate: f64, h: f64, st_k: f64) -> R
     Ok(Some((change, trace)))
 }
 
-
 /// Runs the static test. Where the FMU has them, element k is made a rigid press
 /// fixture (`k_k`) and the sub-step is the communication step (`h_max`), unless set.
 pub fn run(device: &mut Device, p: &StaticTest, progress: &dyn Progress) -> Result<Report, String> {
@@ -199,7 +202,13 @@ pub fn run(device: &mut Device, p: &StaticTest, progress: &dyn Progress) -> Resu
         }
     }
     let mut diagram = Table::new("power_characteristic", &["cycle", "branch (0 loading, 1 unloading)", "stroke [m]", "force [N]"]);
-    let mut plot = Plot { file: "force_stroke.png".into(), title: "Static power characteristic".into(), x_label: "stroke St, mm".into(), y_label: "force P, kN".into(), series: vec![] };
+    let mut plot = Plot {
+        file: "force_stroke.png".into(),
+        title: "Static power characteristic".into(),
+        x_label: "stroke St, mm".into(),
+        y_label: "force P, kN".into(),
+        series: vec![],
+    };
     for (i, c) in cycles.iter().enumerate() {
         for (b, line) in [&c.loading, &c.unloading].into_iter().enumerate() {
             for &(x, f) in line {

@@ -30,11 +30,7 @@ fn panic_text(p: &(dyn std::any::Any + Send)) -> String {
 /// # Safety
 /// `c` must be NULL or a component returned by [`instantiate`] for the same model and
 /// not yet freed, and no other call may use it at the same time (FMI host contract).
-pub unsafe fn call<M: CouplingModel>(
-    c: fmi2Component,
-    function: &str,
-    f: impl FnOnce(&mut Instance<M>) -> Outcome<()>,
-) -> fmi2Status {
+pub unsafe fn call<M: CouplingModel>(c: fmi2Component, function: &str, f: impl FnOnce(&mut Instance<M>) -> Outcome<()>) -> fmi2Status {
     if c.is_null() {
         return ERROR;
     }
@@ -262,7 +258,12 @@ pub unsafe fn get_real<M: CouplingModel>(c: fmi2Component, vr: *const fmi2ValueR
 
 /// # Safety
 /// See [`call`]; the arrays must hold `n` elements.
-pub unsafe fn get_integer<M: CouplingModel>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *mut fmi2Integer) -> fmi2Status {
+pub unsafe fn get_integer<M: CouplingModel>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    value: *mut fmi2Integer,
+) -> fmi2Status {
     // SAFETY: per contract.
     unsafe {
         call::<M>(c, "fmi2GetInteger", |i| {
@@ -286,7 +287,12 @@ pub unsafe fn set_real<M: CouplingModel>(c: fmi2Component, vr: *const fmi2ValueR
 
 /// # Safety
 /// See [`call`]; the arrays must hold `n` elements.
-pub unsafe fn set_integer<M: CouplingModel>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *const fmi2Integer) -> fmi2Status {
+pub unsafe fn set_integer<M: CouplingModel>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    value: *const fmi2Integer,
+) -> fmi2Status {
     // SAFETY: per contract.
     unsafe {
         call::<M>(c, "fmi2SetInteger", |i| {
@@ -300,7 +306,12 @@ pub unsafe fn set_integer<M: CouplingModel>(c: fmi2Component, vr: *const fmi2Val
 ///
 /// # Safety
 /// See [`call`]; `vr` must hold `n` elements.
-pub unsafe fn no_variables_of_type<M: CouplingModel>(c: fmi2Component, function: &'static str, vr: *const fmi2ValueReference, n: usize) -> fmi2Status {
+pub unsafe fn no_variables_of_type<M: CouplingModel>(
+    c: fmi2Component,
+    function: &'static str,
+    vr: *const fmi2ValueReference,
+    n: usize,
+) -> fmi2Status {
     // SAFETY: per contract.
     unsafe {
         call::<M>(c, function, |i| match slice(vr, n)?.first() {
@@ -402,7 +413,12 @@ pub unsafe fn serialize<M: CouplingModel>(c: fmi2Component, state: fmi2FMUstate,
 
 /// # Safety
 /// See [`call`]; `buffer` must hold `size` bytes, `state` must be a valid handle pointer.
-pub unsafe fn deserialize<M: CouplingModel>(c: fmi2Component, buffer: *const fmi2Byte, size: usize, state: *mut fmi2FMUstate) -> fmi2Status {
+pub unsafe fn deserialize<M: CouplingModel>(
+    c: fmi2Component,
+    buffer: *const fmi2Byte,
+    size: usize,
+    state: *mut fmi2FMUstate,
+) -> fmi2Status {
     // SAFETY: per contract.
     unsafe {
         call::<M>(c, "fmi2DeSerializeFMUstate", |i| {
@@ -547,7 +563,8 @@ mod tests {
         let guid = std::ffi::CString::new(META.guid()).unwrap();
         // SAFETY: valid C strings, NULL callbacks (no logger), a component used once.
         unsafe {
-            let c = instantiate::<Panicky>(c"p".as_ptr(), fmi2Type_fmi2CoSimulation, guid.as_ptr(), std::ptr::null(), std::ptr::null(), 0, 0);
+            let c =
+                instantiate::<Panicky>(c"p".as_ptr(), fmi2Type_fmi2CoSimulation, guid.as_ptr(), std::ptr::null(), std::ptr::null(), 0, 0);
             assert!(!c.is_null());
             assert_eq!(enter_initialization_mode::<Panicky>(c), OK);
             assert_eq!(exit_initialization_mode::<Panicky>(c), OK);

@@ -23,7 +23,12 @@ macro_rules! export_fmu {
                 abi::get_version()
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetDebugLogging(c: fmi2Component, on: fmi2Boolean, n: usize, cats: *const fmi2String) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2SetDebugLogging(
+                c: fmi2Component,
+                on: fmi2Boolean,
+                n: usize,
+                cats: *const fmi2String,
+            ) -> fmi2Status {
                 // SAFETY: arguments forwarded under the FMI host contract.
                 unsafe { abi::set_debug_logging::<M>(c, on, n, cats) }
             }
@@ -78,42 +83,82 @@ macro_rules! export_fmu {
                 unsafe { abi::reset::<M>(c) }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetReal(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *mut fmi2Real) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2GetReal(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                n: usize,
+                v: *mut fmi2Real,
+            ) -> fmi2Status {
                 // SAFETY: arguments forwarded under the FMI host contract.
                 unsafe { abi::get_real::<M>(c, vr, n, v) }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetInteger(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *mut fmi2Integer) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2GetInteger(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                n: usize,
+                v: *mut fmi2Integer,
+            ) -> fmi2Status {
                 // SAFETY: arguments forwarded under the FMI host contract.
                 unsafe { abi::get_integer::<M>(c, vr, n, v) }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetBoolean(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, _v: *mut fmi2Boolean) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2GetBoolean(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                n: usize,
+                _v: *mut fmi2Boolean,
+            ) -> fmi2Status {
                 // SAFETY: arguments forwarded under the FMI host contract.
                 unsafe { abi::no_variables_of_type::<M>(c, "fmi2GetBoolean", vr, n) }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetString(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, _v: *mut fmi2String) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2GetString(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                n: usize,
+                _v: *mut fmi2String,
+            ) -> fmi2Status {
                 // SAFETY: arguments forwarded under the FMI host contract.
                 unsafe { abi::no_variables_of_type::<M>(c, "fmi2GetString", vr, n) }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetReal(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *const fmi2Real) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2SetReal(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                n: usize,
+                v: *const fmi2Real,
+            ) -> fmi2Status {
                 // SAFETY: arguments forwarded under the FMI host contract.
                 unsafe { abi::set_real::<M>(c, vr, n, v) }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetInteger(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *const fmi2Integer) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2SetInteger(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                n: usize,
+                v: *const fmi2Integer,
+            ) -> fmi2Status {
                 // SAFETY: arguments forwarded under the FMI host contract.
                 unsafe { abi::set_integer::<M>(c, vr, n, v) }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetBoolean(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, _v: *const fmi2Boolean) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2SetBoolean(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                n: usize,
+                _v: *const fmi2Boolean,
+            ) -> fmi2Status {
                 // SAFETY: arguments forwarded under the FMI host contract.
                 unsafe { abi::no_variables_of_type::<M>(c, "fmi2SetBoolean", vr, n) }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetString(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, _v: *const fmi2String) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2SetString(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                n: usize,
+                _v: *const fmi2String,
+            ) -> fmi2Status {
                 // SAFETY: arguments forwarded under the FMI host contract.
                 unsafe { abi::no_variables_of_type::<M>(c, "fmi2SetString", vr, n) }
             }
@@ -138,12 +183,22 @@ macro_rules! export_fmu {
                 unsafe { abi::serialized_size::<M>(c, s, size) }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2SerializeFMUstate(c: fmi2Component, s: fmi2FMUstate, buf: *mut fmi2Byte, size: usize) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2SerializeFMUstate(
+                c: fmi2Component,
+                s: fmi2FMUstate,
+                buf: *mut fmi2Byte,
+                size: usize,
+            ) -> fmi2Status {
                 // SAFETY: arguments forwarded under the FMI host contract.
                 unsafe { abi::serialize::<M>(c, s, buf, size) }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2DeSerializeFMUstate(c: fmi2Component, buf: *const fmi2Byte, size: usize, s: *mut fmi2FMUstate) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
+                c: fmi2Component,
+                buf: *const fmi2Byte,
+                size: usize,
+                s: *mut fmi2FMUstate,
+            ) -> fmi2Status {
                 // SAFETY: arguments forwarded under the FMI host contract.
                 unsafe { abi::deserialize::<M>(c, buf, size, s) }
             }
@@ -169,7 +224,9 @@ macro_rules! export_fmu {
                 _v: *const fmi2Real,
             ) -> fmi2Status {
                 // SAFETY: arguments forwarded under the FMI host contract.
-                unsafe { abi::not_provided::<M>(c, "fmi2SetRealInputDerivatives", "canInterpolateInputs is false: set the rate inputs instead") }
+                unsafe {
+                    abi::not_provided::<M>(c, "fmi2SetRealInputDerivatives", "canInterpolateInputs is false: set the rate inputs instead")
+                }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(

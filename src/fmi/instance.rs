@@ -21,9 +21,7 @@ pub enum Phase {
 
 impl Phase {
     fn from_code(c: f64) -> Option<Phase> {
-        [Phase::Instantiated, Phase::InitializationMode, Phase::StepComplete, Phase::Terminated]
-            .into_iter()
-            .find(|p| *p as i32 as f64 == c)
+        [Phase::Instantiated, Phase::InitializationMode, Phase::StepComplete, Phase::Terminated].into_iter().find(|p| *p as i32 as f64 == c)
     }
 }
 
@@ -95,14 +93,8 @@ impl<M: CouplingModel> Instance<M> {
     pub fn new(meta: &'static ModelMeta, logger: Logger, resource_dir: Option<PathBuf>) -> Self {
         let m = meta;
         let inputs: Vec<usize> = m.inputs().collect();
-        let rates = inputs
-            .iter()
-            .map(|&i| {
-                m.variables[i]
-                    .rate
-                    .and_then(|r| inputs.iter().position(|&j| m.variables[j].name == r))
-            })
-            .collect();
+        let rates =
+            inputs.iter().map(|&i| m.variables[i].rate.and_then(|r| inputs.iter().position(|&j| m.variables[j].name == r))).collect();
         Instance {
             logger,
             meta,
@@ -149,11 +141,7 @@ impl<M: CouplingModel> Instance<M> {
             Ok(())
         } else {
             let names: Vec<String> = allowed.iter().map(|p| format!("{p:?}")).collect();
-            error(format!(
-                "illegal call of {function} in state {:?} (allowed in: {})",
-                self.phase,
-                names.join(", ")
-            ))
+            error(format!("illegal call of {function} in state {:?} (allowed in: {})", self.phase, names.join(", ")))
         }
     }
 
@@ -211,10 +199,7 @@ impl<M: CouplingModel> Instance<M> {
 
     /// Back to the state right after `fmi2Instantiate`: start values, time 0, no model.
     pub fn reset(&mut self) -> Outcome<()> {
-        self.require(
-            "fmi2Reset",
-            &[Phase::Instantiated, Phase::InitializationMode, Phase::StepComplete, Phase::Terminated],
-        )?;
+        self.require("fmi2Reset", &[Phase::Instantiated, Phase::InitializationMode, Phase::StepComplete, Phase::Terminated])?;
         let fresh_values = self.meta.variables.iter().map(|v| v.start).collect();
         self.values = fresh_values;
         self.model = None;
@@ -232,11 +217,9 @@ impl<M: CouplingModel> Instance<M> {
     fn check_vr(&self, vr: u32, ty: VarType) -> Outcome<usize> {
         let m = self.meta;
         match m.variable(vr) {
-            None => error(format!(
-                "unknown value reference {vr} ({} has value references 0..{})",
-                m.model_identifier,
-                m.variables.len() - 1
-            )),
+            None => {
+                error(format!("unknown value reference {vr} ({} has value references 0..{})", m.model_identifier, m.variables.len() - 1))
+            }
             Some(v) if v.ty != ty => error(format!("value reference {vr} ({}) is {:?}, not {ty:?}", v.name, v.ty)),
             Some(_) => Ok(vr as usize),
         }
@@ -296,10 +279,7 @@ impl<M: CouplingModel> Instance<M> {
             match (var.causality, self.phase) {
                 (Causality::Output, _) => return error(format!("{} is an output and cannot be set", var.name)),
                 (Causality::Parameter, Phase::StepComplete) => {
-                    return error(format!(
-                        "{} is a fixed parameter: set it before fmi2ExitInitializationMode",
-                        var.name
-                    ))
+                    return error(format!("{} is a fixed parameter: set it before fmi2ExitInitializationMode", var.name))
                 }
                 _ => {}
             }
@@ -331,10 +311,7 @@ impl<M: CouplingModel> Instance<M> {
         }
         let tol = 1e-9 * self.time.abs().max(1.0);
         if !current.is_finite() || (current - self.time).abs() > tol {
-            return error(format!(
-                "currentCommunicationPoint = {current} but the FMU is at t = {}",
-                self.time
-            ));
+            return error(format!("currentCommunicationPoint = {current} but the FMU is at t = {}", self.time));
         }
         let u0 = self.current_inputs();
         let inconsistent = self.departure_from_expected(&u0);
@@ -485,6 +462,15 @@ set {rate} = d{name}/dt with {name} at every communication point, otherwise {nam
             m.load_state(rest).or_else(|e| error(format!("FMU state rejected: {e}")))?;
             Some(m)
         };
-        Ok(Snapshot { meta: self.meta, phase, time: head[1], last_step: head[2], inputs_dirty: head[3] != 0.0, values, model, expected: None })
+        Ok(Snapshot {
+            meta: self.meta,
+            phase,
+            time: head[1],
+            last_step: head[2],
+            inputs_dirty: head[3] != 0.0,
+            values,
+            model,
+            expected: None,
+        })
     }
 }

@@ -59,12 +59,7 @@ impl Logger {
         let mut enabled = [logging_on; LOG_CATEGORIES.len()];
         enabled[Category::Error as usize] = true;
         enabled[Category::Warning as usize] = true;
-        Logger {
-            callback,
-            environment,
-            instance_name: CString::new(instance_name.replace('\0', " ")).unwrap_or_default(),
-            enabled,
-        }
+        Logger { callback, environment, instance_name: CString::new(instance_name.replace('\0', " ")).unwrap_or_default(), enabled }
     }
 
     /// `fmi2SetDebugLogging` as FMI 2.0 defines it: `on` with no categories logs every
@@ -111,14 +106,7 @@ impl Logger {
         // argument is a valid NUL-terminated C string that lives across the call, and
         // the format "%s" consumes exactly the one variadic argument passed.
         unsafe {
-            callback(
-                self.environment,
-                self.instance_name.as_ptr(),
-                status.to_fmi(),
-                cat.as_ptr(),
-                c"%s".as_ptr(),
-                text.as_ptr(),
-            );
+            callback(self.environment, self.instance_name.as_ptr(), status.to_fmi(), cat.as_ptr(), c"%s".as_ptr(), text.as_ptr());
         }
     }
 }

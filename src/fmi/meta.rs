@@ -251,14 +251,7 @@ pub const UNITS: &[Unit] = &[
     Unit { name: "W", kg: 1, m: 2, s: -3, k: 0, display: &[du("kW", 1e-3)] },
     Unit { name: "J/K", kg: 1, m: 2, s: -2, k: -1, display: &[du("kJ/K", 1e-3)] },
     Unit { name: "W/K", kg: 1, m: 2, s: -3, k: -1, display: &[] },
-    Unit {
-        name: "K",
-        kg: 0,
-        m: 0,
-        s: 0,
-        k: 1,
-        display: &[DisplayUnit { name: "degC", factor: 1.0, offset: -273.15 }],
-    },
+    Unit { name: "K", kg: 0, m: 0, s: 0, k: 1, display: &[DisplayUnit { name: "degC", factor: 1.0, offset: -273.15 }] },
     Unit { name: "Pa", kg: 1, m: -1, s: -2, k: 0, display: &[du("MPa", 1e-6), du("bar", 1e-5)] },
     Unit { name: "s", kg: 0, m: 0, s: 1, k: 0, display: &[du("ms", 1e3)] },
     Unit { name: "N.s2/m2", kg: 1, m: -1, s: 0, k: 0, display: &[du("kN.s2/m2", 1e-3)] },
@@ -348,12 +341,7 @@ impl ModelMeta {
     pub fn guid(&self) -> String {
         let mut text = format!(
             "{}|{}|{}|{}|{}|{}\n",
-            GENERATOR,
-            self.model_identifier,
-            self.model_name,
-            self.description,
-            self.default_stop_time,
-            self.default_step_size
+            GENERATOR, self.model_identifier, self.model_name, self.description, self.default_stop_time, self.default_step_size
         );
         for v in self.variables {
             text.push_str(&format!(

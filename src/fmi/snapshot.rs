@@ -41,10 +41,7 @@ pub fn decode(guid: &str, bytes: &[u8]) -> Result<Vec<f64>, String> {
     let glen = u32::from_le_bytes(r.take(4)?.try_into().unwrap_or_default()) as usize;
     let g = r.take(glen)?;
     if g != guid.as_bytes() {
-        return Err(format!(
-            "FMU state belongs to another model (GUID {}, expected {guid})",
-            String::from_utf8_lossy(g)
-        ));
+        return Err(format!("FMU state belongs to another model (GUID {}, expected {guid})", String::from_utf8_lossy(g)));
     }
     let count = u64::from_le_bytes(r.take(8)?.try_into().unwrap_or_default()) as usize;
     let expected = r.pos.checked_add(count.checked_mul(8).ok_or("length overflow")?).and_then(|n| n.checked_add(8));

@@ -5,9 +5,7 @@ use std::path::PathBuf;
 /// Decodes a `file:` URI into a path: accepts `file:///p`, `file://localhost/p` and
 /// `file:/p`, and percent-escapes (`%20`, UTF-8 sequences such as `%C3%A9`).
 pub fn file_uri_to_path(uri: &str) -> Result<PathBuf, String> {
-    let rest = uri
-        .strip_prefix("file:")
-        .ok_or_else(|| format!("resource location \"{uri}\" is not a file: URI"))?;
+    let rest = uri.strip_prefix("file:").ok_or_else(|| format!("resource location \"{uri}\" is not a file: URI"))?;
     let path = if let Some(authority_and_path) = rest.strip_prefix("//") {
         let (authority, path) = authority_and_path.split_at(authority_and_path.find('/').unwrap_or(authority_and_path.len()));
         if !(authority.is_empty() || authority.eq_ignore_ascii_case("localhost")) {

@@ -11,9 +11,7 @@ use railfmu::fmi::meta::ModelMeta;
 use railfmu::host::Library;
 
 pub fn target_dir() -> PathBuf {
-    std::env::var_os("CARGO_TARGET_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target"))
+    std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target"))
 }
 
 pub fn fmu_path(id: &str) -> PathBuf {
@@ -23,8 +21,8 @@ pub fn fmu_path(id: &str) -> PathBuf {
 /// Reads one member of a packaged FMU.
 pub fn fmu_member(id: &str, member: &str) -> Vec<u8> {
     let path = fmu_path(id);
-    let f = std::fs::File::open(&path)
-        .unwrap_or_else(|e| panic!("{}: {e}; run `cargo run --release -p railfmu-pack` first", path.display()));
+    let f =
+        std::fs::File::open(&path).unwrap_or_else(|e| panic!("{}: {e}; run `cargo run --release -p railfmu-pack` first", path.display()));
     let mut z = zip::ZipArchive::new(f).expect("a zip archive");
     let mut m = z.by_name(member).unwrap_or_else(|e| panic!("{id}.fmu has no {member}: {e}"));
     let mut bytes = Vec::new();

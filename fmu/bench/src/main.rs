@@ -23,10 +23,35 @@ fn cli() -> Command {
         .about("Runs a certification procedure of monograph 10.1 on a packaged FMU")
         .arg(Arg::new("procedure").required(true).value_parser(PROCEDURES).help("static | drop-hammer | collision | damper | endurance"))
         .arg(Arg::new("fmu").required(true).value_name("FMU").value_parser(clap::value_parser!(PathBuf)).help("The FMU under test (.fmu)"))
-        .arg(Arg::new("out").short('o').long("out").value_name("DIR").value_parser(clap::value_parser!(PathBuf)).help("Results folder [default: target/bench/<procedure>-<model>]"))
-        .arg(Arg::new("set").long("set").value_name("NAME=VALUE").action(ArgAction::Append).help("Sets a parameter of the FMU under test (repeatable)"))
-        .arg(Arg::new("reference").long("reference").value_name("FMU").value_parser(clap::value_parser!(PathBuf)).help("collision: the hammer car's gear [default: DraftGear_Sh2V_RunIn.fmu next to FMU]"))
-        .arg(Arg::new("reference-set").long("reference-set").value_name("NAME=VALUE").action(ArgAction::Append).help("collision: sets a parameter of the reference gear"))
+        .arg(
+            Arg::new("out")
+                .short('o')
+                .long("out")
+                .value_name("DIR")
+                .value_parser(clap::value_parser!(PathBuf))
+                .help("Results folder [default: target/bench/<procedure>-<model>]"),
+        )
+        .arg(
+            Arg::new("set")
+                .long("set")
+                .value_name("NAME=VALUE")
+                .action(ArgAction::Append)
+                .help("Sets a parameter of the FMU under test (repeatable)"),
+        )
+        .arg(
+            Arg::new("reference")
+                .long("reference")
+                .value_name("FMU")
+                .value_parser(clap::value_parser!(PathBuf))
+                .help("collision: the hammer car's gear [default: DraftGear_Sh2V_RunIn.fmu next to FMU]"),
+        )
+        .arg(
+            Arg::new("reference-set")
+                .long("reference-set")
+                .value_name("NAME=VALUE")
+                .action(ArgAction::Append)
+                .help("collision: sets a parameter of the reference gear"),
+        )
         .arg(number("stroke", "Structural stroke St_k [m], if the FMU has no `stroke` parameter"))
         .arg(number("step", "Communication step [s]"))
         .arg(number("rate", "static/endurance: press or pulsator rate [m/s]"))
@@ -43,7 +68,10 @@ fn cli() -> Command {
         .arg(number("scale", "endurance: scales the numbers of loadings (default 1: 3 x (3000 + 1200 + 200))"))
         .arg(number("nominal-energy", "endurance: nominal energy capacity E_n [J] [default: static energy at 2 MN]"))
         .arg(Arg::new("quiet").short('q').long("quiet").action(ArgAction::SetTrue).help("No progress bar"));
-    Command::new("railfmu").about("railfmu: railway draft gears and dampers as FMI 2.0 Co-Simulation units").subcommand_required(true).subcommand(bench)
+    Command::new("railfmu")
+        .about("railfmu: railway draft gears and dampers as FMI 2.0 Co-Simulation units")
+        .subcommand_required(true)
+        .subcommand(bench)
 }
 
 fn main() {
@@ -88,7 +116,8 @@ fn bench(m: &ArgMatches) -> Result<PathBuf, String> {
     let f = |k: &str| m.get_one::<f64>(k).copied();
     let mut test = Device::open(fmu)?;
     apply_sets(&mut test, m, "set")?;
-    let out = m.get_one::<PathBuf>("out").cloned().unwrap_or_else(|| PathBuf::from("target/bench").join(format!("{procedure}-{}", test.model)));
+    let out =
+        m.get_one::<PathBuf>("out").cloned().unwrap_or_else(|| PathBuf::from("target/bench").join(format!("{procedure}-{}", test.model)));
     let bar = indicatif::ProgressBar::new(1);
     if m.get_flag("quiet") {
         bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
@@ -134,7 +163,13 @@ fn bench(m: &ArgMatches) -> Result<PathBuf, String> {
             config.insert("reference".into(), json!(std::fs::canonicalize(&path).unwrap_or(path).display().to_string()));
             config.insert("reference_sets".into(), sets(&reference));
             config.insert("test_sets".into(), sets(&test));
-            for (k, v) in [("hammer_mass", p.hammer_mass), ("test_mass", p.test_mass), ("coupler_mass", p.coupler_mass), ("step", p.step), ("t_max", p.t_max)] {
+            for (k, v) in [
+                ("hammer_mass", p.hammer_mass),
+                ("test_mass", p.test_mass),
+                ("coupler_mass", p.coupler_mass),
+                ("step", p.step),
+                ("t_max", p.t_max),
+            ] {
                 config.insert(k.into(), json!(v));
             }
             config.insert("stroke".into(), json!(p.stroke.or_else(|| test.structural_stroke())));
@@ -214,7 +249,10 @@ fn write(r: &mut Report, out: &Path, config: Map<String, Value>) -> Result<(), S
         reference.columns = keep.iter().map(|&i| reference.columns[i].clone()).collect();
         reference.rows = reference.rows.iter().map(|row| keep.iter().map(|&i| row[i]).collect()).collect();
         // The FMI Cross-Check files carry no parameters: the settings go in ReadMe.md.
-        let mut readme = format!("# {} cross-check: {}\n\nInputs `{}_in.csv`, reference outputs `{}_ref.csv`, options `{}_ref.opt`. ", x.model, r.title, x.model, x.model, x.model);
+        let mut readme = format!(
+            "# {} cross-check: {}\n\nInputs `{}_in.csv`, reference outputs `{}_ref.csv`, options `{}_ref.opt`. ",
+            x.model, r.title, x.model, x.model, x.model
+        );
         if r.parameters.is_empty() {
             readme.push_str("All parameters at their start values.\n");
         } else {
@@ -223,7 +261,12 @@ fn write(r: &mut Report, out: &Path, config: Map<String, Value>) -> Result<(), S
                 readme.push_str(&format!("- `{n}` = {v:e}\n"));
             }
         }
-        for (name, text) in [(format!("{}_in.csv", x.model), x.inputs.csv()), (format!("{}_ref.csv", x.model), reference.csv()), (format!("{}_ref.opt", x.model), x.opt()), ("ReadMe.md".to_string(), readme)] {
+        for (name, text) in [
+            (format!("{}_in.csv", x.model), x.inputs.csv()),
+            (format!("{}_ref.csv", x.model), reference.csv()),
+            (format!("{}_ref.opt", x.model), x.opt()),
+            ("ReadMe.md".to_string(), readme),
+        ] {
             let p = dir.join(&name);
             std::fs::write(&p, text).map_err(|y| e(&p, y))?;
             files.push(format!("crosscheck/{name}"));
@@ -233,7 +276,12 @@ fn write(r: &mut Report, out: &Path, config: Map<String, Value>) -> Result<(), S
     let figures: Map<String, Value> = r
         .figures
         .iter()
-        .map(|f| (f.key.clone(), json!({ "value": if f.value.is_finite() { json!(f.value) } else { Value::Null }, "unit": f.unit, "label": f.label })))
+        .map(|f| {
+            (
+                f.key.clone(),
+                json!({ "value": if f.value.is_finite() { json!(f.value) } else { Value::Null }, "unit": f.unit, "label": f.label }),
+            )
+        })
         .collect();
     let num = |x: f64| if x.is_finite() { json!(x) } else { Value::Null };
     let tables: Map<String, Value> = r

@@ -87,7 +87,10 @@ mod tests {
             title: "test".into(),
             x_label: "x".into(),
             y_label: "y".into(),
-            series: vec![Series { label: "sine".into(), points: line, dots: false }, Series { label: "dots".into(), points: vec![(1.0, 0.5), (50.0, -0.5)], dots: true }],
+            series: vec![
+                Series { label: "sine".into(), points: line, dots: false },
+                Series { label: "dots".into(), points: vec![(1.0, 0.5), (50.0, -0.5)], dots: true },
+            ],
         };
         let dir = std::env::temp_dir().join(format!("railfmu-plot-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();

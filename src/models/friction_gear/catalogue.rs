@@ -664,7 +664,11 @@ pub fn evaluate(s: &Spec, d: &GearData) -> Vec<Row> {
                 Claim::ClosesAbove { mass, speed } => {
                     let v = closing_speed(&p, mass);
                     let holds = v >= speed;
-                    (format!("closes above {speed:.2} m/s"), format!("closes at {v:.3} m/s"), if holds { None } else { Some(v / speed - 1.0) })
+                    (
+                        format!("closes above {speed:.2} m/s"),
+                        format!("closes at {v:.3} m/s"),
+                        if holds { None } else { Some(v / speed - 1.0) },
+                    )
                 }
                 Claim::InitialForce { force } => {
                     let f = c.eval(0.0);
@@ -672,7 +676,11 @@ pub fn evaluate(s: &Spec, d: &GearData) -> Vec<Row> {
                 }
                 Claim::MaxStaticForce { force } => {
                     let f = c.eval(stroke);
-                    (format!("at most {:.2} MN", force * 1e-6), format!("{:.3} MN", f * 1e-6), if f <= force { None } else { Some(f / force - 1.0) })
+                    (
+                        format!("at most {:.2} MN", force * 1e-6),
+                        format!("{:.3} MN", f * 1e-6),
+                        if f <= force { None } else { Some(f / force - 1.0) },
+                    )
                 }
                 Claim::FinalForce { force } => {
                     let f = c.eval(stroke);
@@ -770,7 +778,8 @@ pub const PAIR_IDS: [&str; N_PRESETS] = [
 const PAIR_SUMMARY: &str = "Car-collision test coupling (10.1): gear 1 is the catalogue gear under test on the test car, \
 gear 2 a run-in Sh-2-V on the hammer car, with the coupler slack and the structure element k in series. Both gears \
 carry one force, each on its own hysteresis branch; every parameter of both gears can be set.";
-const PAIR_CHOICES: &str = "Gear 1: the preset of the same name (see its calibration); gear 2: the run-in Sh-2-V preset; k_k and beta_k of gear 1's preset.";
+const PAIR_CHOICES: &str =
+    "Gear 1: the preset of the same name (see its calibration); gear 2: the run-in Sh-2-V preset; k_k and beta_k of gear 1's preset.";
 
 static PAIR_VARS: [[Variable; pair::N_VARS]; N_PRESETS] = {
     let mut a = [[INTERFACE[0]; pair::N_VARS]; N_PRESETS];
@@ -901,8 +910,12 @@ pub fn claims_json() -> String {
             .statements
             .iter()
             .filter_map(|st| match st.claim {
-                Claim::Capacity { force, energy } => Some(format!("{{\"kind\": \"capacity\", \"force\": {force:?}, \"energy\": {energy:?}, \"line\": {}}}", st.line)),
-                Claim::ClosureEnergy { energy } => Some(format!("{{\"kind\": \"closure_energy\", \"energy\": {energy:?}, \"line\": {}}}", st.line)),
+                Claim::Capacity { force, energy } => {
+                    Some(format!("{{\"kind\": \"capacity\", \"force\": {force:?}, \"energy\": {energy:?}, \"line\": {}}}", st.line))
+                }
+                Claim::ClosureEnergy { energy } => {
+                    Some(format!("{{\"kind\": \"closure_energy\", \"energy\": {energy:?}, \"line\": {}}}", st.line))
+                }
                 Claim::Collision { mass, speed, force } => Some(format!(
                     "{{\"kind\": \"collision\", \"mass\": {mass:?}, \"speed\": {speed:?}, \"force\": {force:?}, \"line\": {}}}",
                     st.line

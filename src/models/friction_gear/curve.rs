@@ -16,7 +16,8 @@ impl Curve {
             return Err(format!("the first junction point must be at x = 0, got {}", pts[0].0));
         }
         for (i, w) in pts.windows(2).enumerate() {
-            if !(w[1].0 > w[0].0) {
+            // (also refuses NaN)
+            if w[1].0.partial_cmp(&w[0].0) != Some(std::cmp::Ordering::Greater) {
                 return Err(format!("junction x values must increase: x_{} = {} after x_{} = {}", i + 1, w[1].0, i, w[0].0));
             }
         }

@@ -117,7 +117,11 @@ impl<L: Layout> CouplingModel for GearCoupling<L> {
         for (i, (a, b)) in was.0.iter().zip(&now.0).enumerate() {
             if a != b {
                 let gear = if now.0.len() > 1 { format!("gear {}: ", i + 1) } else { String::new() };
-                ev.push(Event::info(format!("{gear}branch {a:?} -> {b:?} at S = {:.3} kN, x_gear = {:.3} mm", c.force() * 1e-3, c.sets[i].x * 1e3)));
+                ev.push(Event::info(format!(
+                    "{gear}branch {a:?} -> {b:?} at S = {:.3} kN, x_gear = {:.3} mm",
+                    c.force() * 1e-3,
+                    c.sets[i].x * 1e3
+                )));
             }
         }
         if now.1 != was.1 {

@@ -12,8 +12,8 @@ use crate::coupling;
 use crate::fmi::meta::{ModelDocs, ModelMeta, Variable};
 use crate::thermal::ThermalParams;
 use curve::Curve;
-use gear::GearLaw;
 use fmu::{GearCoupling, Layout};
+use gear::GearLaw;
 use physics::{Coupling, CouplingParams};
 
 // Model-specific value references (after the common interface 0..=6).
@@ -44,21 +44,63 @@ const VARIABLES: [Variable; 26] = coupling::table(&[
     Variable::output("Q_ambient", "J", "kJ", None, true, "Heat given off by all gear housings to ambient since the start"),
     Variable::output("x_gear", "m", "mm", Some(0.0), true, "Compression of each gear (0 ... stroke), same in tension and compression"),
     Variable::output("q_k", "m", "mm", None, true, "Deformation of the structure element k (car structure and fixtures), signed like q"),
-    Variable::enumeration_output("branch", &physics::BRANCH_TYPE, "Branch of the characteristic: 0 gap/unloaded, 1 loading, 2 unloading, 3 stuck (dead zone, slope k_b), 4 closed"),
+    Variable::enumeration_output(
+        "branch",
+        &physics::BRANCH_TYPE,
+        "Branch of the characteristic: 0 gap/unloaded, 1 loading, 2 unloading, 3 stuck (dead zone, slope k_b), 4 closed",
+    ),
     Variable::parameter("S_0l", SH2V_S0, 0.0, 1e8, "N", "kN", "Initial force S_0l of the loading branch S_l = S_0l + k_gear*x (2.7)"),
-    Variable::parameter("k_gear", SH2V_K, 1.0, 1e12, "N/m", "MN/m", "Loading stiffness k of one gear alone; with element k in series the loading slope is (2.8)"),
-    Variable::parameter("eta", 0.8, 0.0, 0.999, "", "", "Irreversible energy absorption coefficient eta (2.5): unloading branch S_u = (1-eta)*S_l (2.6)"),
+    Variable::parameter(
+        "k_gear",
+        SH2V_K,
+        1.0,
+        1e12,
+        "N/m",
+        "MN/m",
+        "Loading stiffness k of one gear alone; with element k in series the loading slope is (2.8)",
+    ),
+    Variable::parameter(
+        "eta",
+        0.8,
+        0.0,
+        0.999,
+        "",
+        "",
+        "Irreversible energy absorption coefficient eta (2.5): unloading branch S_u = (1-eta)*S_l (2.6)",
+    ),
     Variable::parameter("stroke", SH2V_STROKE, 1e-4, 1.0, "m", "mm", "Stroke Delta of one gear: full closure beyond it"),
-    Variable::parameter("k_b", SH2V.k_b, 0.0, 1e13, "N/m", "MN/m", "Transition stiffness k_b of the stuck branch between loading and unloading (2.2); must exceed k_gear"),
+    Variable::parameter(
+        "k_b",
+        SH2V.k_b,
+        0.0,
+        1e13,
+        "N/m",
+        "MN/m",
+        "Transition stiffness k_b of the stuck branch between loading and unloading (2.2); must exceed k_gear",
+    ),
     Variable::parameter("k_k", SH2V.k_k, 1.0, 1e13, "N/m", "MN/m", "Stiffness k_k of the structure element k in series (I.4)-(I.5)"),
     Variable::parameter("beta_k", 5.0e4, 0.0, 1e9, "N.s/m", "kN.s/m", "Viscous coefficient beta_k of the structure element k (I.5)"),
     Variable::parameter("gap", 0.0, 0.0, 0.5, "m", "mm", "Total coupler slack delta: no force while |q| <= delta/2 (I.2)-(I.3), symmetric"),
-    Variable::integer_parameter("n_gears", 2, 1, 8, "Number a of identical gears in series: 1 car against a rigid stop, 2 two cars each with its gear (I.2)"),
+    Variable::integer_parameter(
+        "n_gears",
+        2,
+        1,
+        8,
+        "Number a of identical gears in series: 1 car against a rigid stop, 2 two cars each with its gear (I.2)",
+    ),
     Variable::parameter("C_housing", 6.0e4, 1.0, 1e9, "J/K", "kJ/K", "Heat capacity of one gear housing (about 130 kg of steel)"),
     Variable::parameter("G_housing", 8.0, 0.0, 1e7, "W/K", "", "Heat-transfer conductance from one gear housing to ambient"),
     Variable::parameter("T_ambient", 293.15, 150.0, 500.0, "K", "degC", "Ambient temperature"),
     Variable::parameter("T_start", 293.15, 150.0, 1000.0, "K", "degC", "Housing temperature at the start"),
-    Variable::parameter("h_max", 1e-5, 1e-7, 1e-2, "s", "ms", "Largest internal sub-step; communication steps are split into equal sub-steps no longer than this"),
+    Variable::parameter(
+        "h_max",
+        1e-5,
+        1e-7,
+        1e-2,
+        "s",
+        "ms",
+        "Largest internal sub-step; communication steps are split into equal sub-steps no longer than this",
+    ),
 ]);
 
 pub const DEFAULTS_DOC: &str = "<p>The defaults are the run-in Sh-2-V preset of the catalogue \

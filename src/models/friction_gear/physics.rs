@@ -100,9 +100,7 @@ pub const BRANCH_TYPE: crate::fmi::meta::Enumeration = crate::fmi::meta::Enumera
 
 impl Branch {
     pub fn from_code(c: f64) -> Option<Branch> {
-        [Branch::Gap, Branch::Loading, Branch::Unloading, Branch::Stuck, Branch::Closed]
-            .into_iter()
-            .find(|b| *b as i32 as f64 == c)
+        [Branch::Gap, Branch::Loading, Branch::Unloading, Branch::Stuck, Branch::Closed].into_iter().find(|b| *b as i32 as f64 == c)
     }
 }
 
@@ -374,13 +372,8 @@ impl Coupling {
 
     /// Elastic energy still stored in the gears and element k [J].
     pub fn stored(&self) -> f64 {
-        let gears: f64 = self
-            .p
-            .gears
-            .iter()
-            .zip(&self.sets)
-            .map(|(set, g)| set.count * set.law.stored_energy(g.y, set.law.k_b * (g.x - g.y)))
-            .sum();
+        let gears: f64 =
+            self.p.gears.iter().zip(&self.sets).map(|(set, g)| set.count * set.law.stored_energy(g.y, set.law.k_b * (g.x - g.y))).sum();
         gears + 0.5 * self.p.k_k * self.q_k * self.q_k
     }
 
@@ -439,7 +432,8 @@ impl Coupling {
                 paths.push(plastic_path(pl, self.p.k_k, self.residual[self.side()]));
             }
             // The lowest force at which a gear lets go of a grasp (2.9).
-            let cap = paths.iter().filter(|p| matches!(p.end, End::Jump { .. })).map(|p| p.v.last().unwrap().1).fold(f64::INFINITY, f64::min);
+            let cap =
+                paths.iter().filter(|p| matches!(p.end, End::Jump { .. })).map(|p| p.v.last().unwrap().1).fold(f64::INFINITY, f64::min);
             // Force levels where some gear's path turns.
             let mut levels: Vec<f64> = paths.iter().flat_map(|p| p.v.iter().map(|v| v.1)).filter(|&f| f > 0.0 && f <= cap).collect();
             levels.push(0.0);
@@ -523,7 +517,11 @@ impl Coupling {
                     } else {
                         let m = (fb - fa) / (xb - xa);
                         let x = (line.kk * line.w - line.c - fa + m * xa) / (m + a * line.kk);
-                        if up { x.clamp(xa, xb) } else { x.clamp(xb, xa) }
+                        if up {
+                            x.clamp(xa, xb)
+                        } else {
+                            x.clamp(xb, xa)
+                        }
                     };
                     let f = if xb == xa { fb } else { fa + (fb - fa) / (xb - xa) * (x - xa) };
                     found = Some((x, f, piece));
@@ -671,11 +669,8 @@ impl Coupling {
         // Viscous work of element k: in backward Euler q_k moves at rate_k through the
         // sub-step, so the dashpot takes β_k·rate_k²·dt ≥ 0. In no time it keeps its
         // force β_k·rate_old over the jump of q_k.
-        let viscous = if dt > 0.0 {
-            self.p.beta_k * self.rate_k * self.rate_k * dt
-        } else {
-            self.p.beta_k * rate_old * (self.q_k - q_k_old)
-        };
+        let viscous =
+            if dt > 0.0 { self.p.beta_k * self.rate_k * self.rate_k * dt } else { self.p.beta_k * rate_old * (self.q_k - q_k_old) };
         // The trapezoid estimate of the work, for the balance of a snap (below) only.
         let work = 0.5 * (s_old + self.s) * (q - q_old);
         let any_jump = self.sets.iter().any(|g| g.jumps != g.before.2);
@@ -773,7 +768,8 @@ impl Coupling {
             g.housing = ThermalNode::restored(c[5], c[6]);
         }
         self.sets = sets;
-        (self.sigma, self.q_k, self.rate_k, self.s, self.q, self.work, self.viscous, self.power) = (s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7]);
+        (self.sigma, self.q_k, self.rate_k, self.s, self.q, self.work, self.viscous, self.power) =
+            (s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7]);
         (self.residual, self.plastic_work) = ([s[8], s[9]], s[10]);
         self.stored_last = self.stored();
         Ok(())

@@ -2,8 +2,8 @@
 //! one binary serving every catalogue preset (chapter 1) as its own FMU.
 
 use super::curve::Curve;
-use super::gear::GearLaw;
 use super::fmu::{GearCoupling, Layout};
+use super::gear::GearLaw;
 use super::physics::{self, Coupling, CouplingParams, GearSet, Plastic};
 use crate::coupling;
 use crate::fmi::meta::{ModelDocs, ModelMeta, Variable};
@@ -48,9 +48,18 @@ pub struct BlockNames {
 macro_rules! numbered {
     ($p:literal, $q:literal) => {
         [
-            concat!($p, $q, "1"), concat!($p, $q, "2"), concat!($p, $q, "3"), concat!($p, $q, "4"),
-            concat!($p, $q, "5"), concat!($p, $q, "6"), concat!($p, $q, "7"), concat!($p, $q, "8"),
-            concat!($p, $q, "9"), concat!($p, $q, "10"), concat!($p, $q, "11"), concat!($p, $q, "12"),
+            concat!($p, $q, "1"),
+            concat!($p, $q, "2"),
+            concat!($p, $q, "3"),
+            concat!($p, $q, "4"),
+            concat!($p, $q, "5"),
+            concat!($p, $q, "6"),
+            concat!($p, $q, "7"),
+            concat!($p, $q, "8"),
+            concat!($p, $q, "9"),
+            concat!($p, $q, "10"),
+            concat!($p, $q, "11"),
+            concat!($p, $q, "12"),
         ]
     };
 }
@@ -91,20 +100,67 @@ pub const BLOCK: usize = B_G_HOUSING + 1;
 
 /// Writes a gear's parameter block at value reference `at` of `vars`.
 const fn write_block<const N: usize>(vars: &mut [Variable; N], at: usize, n: &BlockNames, d: &GearData) {
-    vars[at + B_N_POINTS] = Variable::integer_parameter(n.n_points, d.n as i32, 2, MAX_POINTS as i32, "Number of junction points (x_j, S_j) of the loading branch used (2.9); x_1 = 0, the last x is the stroke");
+    vars[at + B_N_POINTS] = Variable::integer_parameter(
+        n.n_points,
+        d.n as i32,
+        2,
+        MAX_POINTS as i32,
+        "Number of junction points (x_j, S_j) of the loading branch used (2.9); x_1 = 0, the last x is the stroke",
+    );
     let mut j = 0;
     while j < MAX_POINTS {
-        vars[at + B_X_1 + j] = Variable::parameter(n.x[j], d.loading[j].0, 0.0, 1.0, "m", "mm", "Loading branch junction point: gear compression x_j (2.9)");
-        vars[at + B_S_1 + j] = Variable::parameter(n.s[j], d.loading[j].1, 0.0, 1e8, "N", "kN", "Loading branch junction point: force S_lj (2.9); a lower S_l,j+1 is a grasp release");
-        vars[at + B_XU_1 + j] = Variable::parameter(n.xu[j], d.unloading[j].0, 0.0, 1.0, "m", "mm", "Own unloading branch junction point: gear compression (2.10)");
-        vars[at + B_SU_1 + j] = Variable::parameter(n.su[j], d.unloading[j].1, 0.0, 1e8, "N", "kN", "Own unloading branch junction point: force (2.10)");
+        vars[at + B_X_1 + j] =
+            Variable::parameter(n.x[j], d.loading[j].0, 0.0, 1.0, "m", "mm", "Loading branch junction point: gear compression x_j (2.9)");
+        vars[at + B_S_1 + j] = Variable::parameter(
+            n.s[j],
+            d.loading[j].1,
+            0.0,
+            1e8,
+            "N",
+            "kN",
+            "Loading branch junction point: force S_lj (2.9); a lower S_l,j+1 is a grasp release",
+        );
+        vars[at + B_XU_1 + j] = Variable::parameter(
+            n.xu[j],
+            d.unloading[j].0,
+            0.0,
+            1.0,
+            "m",
+            "mm",
+            "Own unloading branch junction point: gear compression (2.10)",
+        );
+        vars[at + B_SU_1 + j] =
+            Variable::parameter(n.su[j], d.unloading[j].1, 0.0, 1e8, "N", "kN", "Own unloading branch junction point: force (2.10)");
         j += 1;
     }
-    vars[at + B_ETA] = Variable::parameter(n.eta, d.eta, 0.0, 0.999, "", "", "Irreversible energy absorption coefficient eta: S_u = (1-eta)*S_l (2.6) when n_points_u = 0");
-    vars[at + B_N_POINTS_U] = Variable::integer_parameter(n.n_points_u, d.n_u as i32, 0, MAX_POINTS as i32, "Junction points of an own unloading branch (2.10); 0: S_u = (1-eta)*S_l");
-    vars[at + B_K_B] = Variable::parameter(n.k_b, d.k_b, 0.0, 1e13, "N/m", "MN/m", "Transition stiffness k_b (k_bc for rubber-metal gears) of the stuck branch (2.2)");
+    vars[at + B_ETA] = Variable::parameter(
+        n.eta,
+        d.eta,
+        0.0,
+        0.999,
+        "",
+        "",
+        "Irreversible energy absorption coefficient eta: S_u = (1-eta)*S_l (2.6) when n_points_u = 0",
+    );
+    vars[at + B_N_POINTS_U] = Variable::integer_parameter(
+        n.n_points_u,
+        d.n_u as i32,
+        0,
+        MAX_POINTS as i32,
+        "Junction points of an own unloading branch (2.10); 0: S_u = (1-eta)*S_l",
+    );
+    vars[at + B_K_B] = Variable::parameter(
+        n.k_b,
+        d.k_b,
+        0.0,
+        1e13,
+        "N/m",
+        "MN/m",
+        "Transition stiffness k_b (k_bc for rubber-metal gears) of the stuck branch (2.2)",
+    );
     vars[at + B_C_HOUSING] = Variable::parameter(n.c_housing, d.c_housing, 1.0, 1e9, "J/K", "kJ/K", "Heat capacity of one gear housing");
-    vars[at + B_G_HOUSING] = Variable::parameter(n.g_housing, d.g_housing, 0.0, 1e7, "W/K", "", "Heat-transfer conductance from one gear housing to ambient");
+    vars[at + B_G_HOUSING] =
+        Variable::parameter(n.g_housing, d.g_housing, 0.0, 1e7, "W/K", "", "Heat-transfer conductance from one gear housing to ambient");
 }
 
 /// Reads a gear's parameter block at value reference `at`.
@@ -155,10 +211,36 @@ pub const NO_YIELD: f64 = 1e10;
 
 /// Outputs shared by both layouts, written at their value references.
 const fn coupling_outputs<const N: usize>(v: &mut [Variable; N], q_k: usize, jumps: usize, delta_s: usize) {
-    v[q_k] = Variable::output("q_k", "m", "mm", None, true, "Elastic deformation of the structure element k (car structure and fixtures), signed like q");
-    v[jumps] = Variable::integer_output("n_jumps", 0, i32::MAX, "Grasp releases so far: jumps over descending segments of the loading tables (2.9)");
-    v[delta_s] = Variable::output("delta_s_c", "m", "mm", Some(0.0), true, "Residual (plastic) deformation of element k on the compression side (I.6)-(I.8): widens the free play");
-    v[delta_s + 1] = Variable::output("delta_s_t", "m", "mm", Some(0.0), true, "Residual (plastic) deformation of element k on the tension side (I.6)-(I.8): widens the free play");
+    v[q_k] = Variable::output(
+        "q_k",
+        "m",
+        "mm",
+        None,
+        true,
+        "Elastic deformation of the structure element k (car structure and fixtures), signed like q",
+    );
+    v[jumps] = Variable::integer_output(
+        "n_jumps",
+        0,
+        i32::MAX,
+        "Grasp releases so far: jumps over descending segments of the loading tables (2.9)",
+    );
+    v[delta_s] = Variable::output(
+        "delta_s_c",
+        "m",
+        "mm",
+        Some(0.0),
+        true,
+        "Residual (plastic) deformation of element k on the compression side (I.6)-(I.8): widens the free play",
+    );
+    v[delta_s + 1] = Variable::output(
+        "delta_s_t",
+        "m",
+        "mm",
+        Some(0.0),
+        true,
+        "Residual (plastic) deformation of element k on the tension side (I.6)-(I.8): widens the free play",
+    );
 }
 
 /// Writes the residual deformations.
@@ -182,29 +264,74 @@ fn read_plastic(values: &[f64], s_s: usize, k_ks: usize, k_k: f64) -> Result<Opt
 /// Parameters of element k, the slack and the run, written from value reference `at`.
 const fn coupling_parameters<const N: usize>(v: &mut [Variable; N], at: usize, d: &GearData) {
     v[at] = Variable::parameter("k_k", d.k_k, 1.0, 1e13, "N/m", "MN/m", "Stiffness k_k of the structure element k in series (I.4)-(I.5)");
-    v[at + 1] = Variable::parameter("beta_k", d.beta_k, 0.0, 1e9, "N.s/m", "kN.s/m", "Viscous coefficient beta_k of the structure element k (I.5)");
-    v[at + 2] = Variable::parameter("gap", d.gap, 0.0, 0.5, "m", "mm", "Total coupler slack delta: no force while |q| <= delta/2 (I.2)-(I.3), symmetric");
-    v[at + 3] = Variable::parameter("S_s", NO_YIELD, 0.0, NO_YIELD, "N", "MN", "Elastic limit S_s of element k (I.6)-(I.8); 1e10 N (the default) means it never yields");
-    v[at + 4] = Variable::parameter("k_ks", 0.1 * d.k_k, 0.0, 1e13, "N/m", "MN/m", "Stiffness k_ks of element k beyond its elastic limit (I.6)-(I.8), below k_k");
+    v[at + 1] =
+        Variable::parameter("beta_k", d.beta_k, 0.0, 1e9, "N.s/m", "kN.s/m", "Viscous coefficient beta_k of the structure element k (I.5)");
+    v[at + 2] = Variable::parameter(
+        "gap",
+        d.gap,
+        0.0,
+        0.5,
+        "m",
+        "mm",
+        "Total coupler slack delta: no force while |q| <= delta/2 (I.2)-(I.3), symmetric",
+    );
+    v[at + 3] = Variable::parameter(
+        "S_s",
+        NO_YIELD,
+        0.0,
+        NO_YIELD,
+        "N",
+        "MN",
+        "Elastic limit S_s of element k (I.6)-(I.8); 1e10 N (the default) means it never yields",
+    );
+    v[at + 4] = Variable::parameter(
+        "k_ks",
+        0.1 * d.k_k,
+        0.0,
+        1e13,
+        "N/m",
+        "MN/m",
+        "Stiffness k_ks of element k beyond its elastic limit (I.6)-(I.8), below k_k",
+    );
 }
 
 const fn run_parameters<const N: usize>(v: &mut [Variable; N], at: usize) {
     v[at] = Variable::parameter("T_ambient", 293.15, 150.0, 500.0, "K", "degC", "Ambient temperature");
     v[at + 1] = Variable::parameter("T_start", 293.15, 150.0, 1000.0, "K", "degC", "Housing temperature at the start");
-    v[at + 2] = Variable::parameter("h_max", 1e-5, 1e-7, 1e-2, "s", "ms", "Largest internal sub-step; communication steps are split into equal sub-steps no longer than this");
+    v[at + 2] = Variable::parameter(
+        "h_max",
+        1e-5,
+        1e-7,
+        1e-2,
+        "s",
+        "ms",
+        "Largest internal sub-step; communication steps are split into equal sub-steps no longer than this",
+    );
 }
 
 /// The variable table of a preset (all presets share the layout, not the start values).
 pub const fn variables(d: &GearData) -> [Variable; N_VARS] {
     let mut v = coupling::table::<N_VARS>(&[coupling::INTERFACE[0]; N_VARS - 7]);
-    v[T_HOUSING] = Variable::output("T_housing", "K", "degC", Some(0.0), true, "Lumped housing temperature of each gear, heated by its friction work");
+    v[T_HOUSING] =
+        Variable::output("T_housing", "K", "degC", Some(0.0), true, "Lumped housing temperature of each gear, heated by its friction work");
     v[Q_AMBIENT] = Variable::output("Q_ambient", "J", "kJ", None, true, "Heat given off by all gear housings to ambient since the start");
-    v[X_GEAR] = Variable::output("x_gear", "m", "mm", Some(0.0), true, "Compression of each gear (0 ... stroke), same in tension and compression");
-    v[BRANCH] = Variable::enumeration_output("branch", &physics::BRANCH_TYPE, "Branch of the characteristic: 0 gap/unloaded, 1 loading, 2 unloading, 3 stuck (dead zone, slope k_b), 4 closed");
+    v[X_GEAR] =
+        Variable::output("x_gear", "m", "mm", Some(0.0), true, "Compression of each gear (0 ... stroke), same in tension and compression");
+    v[BRANCH] = Variable::enumeration_output(
+        "branch",
+        &physics::BRANCH_TYPE,
+        "Branch of the characteristic: 0 gap/unloaded, 1 loading, 2 unloading, 3 stuck (dead zone, slope k_b), 4 closed",
+    );
     coupling_outputs(&mut v, Q_K, JUMPS, DELTA_S_C);
     write_block(&mut v, GEAR, &SINGLE, d);
     coupling_parameters(&mut v, K_K, d);
-    v[N_GEARS] = Variable::integer_parameter("n_gears", d.n_gears, 1, 8, "Number a of identical gears in series: 1 car against a rigid stop, 2 two cars each with its gear (I.2)");
+    v[N_GEARS] = Variable::integer_parameter(
+        "n_gears",
+        d.n_gears,
+        1,
+        8,
+        "Number a of identical gears in series: 1 car against a rigid stop, 2 two cars each with its gear (I.2)",
+    );
     run_parameters(&mut v, T_AMBIENT);
     v
 }
@@ -252,11 +379,20 @@ pub mod pair {
         let mut v = coupling::table::<N_VARS>(&[coupling::INTERFACE[0]; N_VARS - 7]);
         v[T_HOUSING_1] = Variable::output("T_housing_1", "K", "degC", Some(0.0), true, "Housing temperature of gear 1");
         v[T_HOUSING_2] = Variable::output("T_housing_2", "K", "degC", Some(0.0), true, "Housing temperature of gear 2");
-        v[Q_AMBIENT] = Variable::output("Q_ambient", "J", "kJ", None, true, "Heat given off by both gear housings to ambient since the start");
+        v[Q_AMBIENT] =
+            Variable::output("Q_ambient", "J", "kJ", None, true, "Heat given off by both gear housings to ambient since the start");
         v[X_GEAR_1] = Variable::output("x_gear_1", "m", "mm", Some(0.0), true, "Compression of gear 1 (0 ... its stroke)");
         v[X_GEAR_2] = Variable::output("x_gear_2", "m", "mm", Some(0.0), true, "Compression of gear 2 (0 ... its stroke)");
-        v[BRANCH_1] = Variable::enumeration_output("branch_1", &physics::BRANCH_TYPE, "Branch of gear 1: 0 gap/unloaded, 1 loading, 2 unloading, 3 stuck, 4 closed");
-        v[BRANCH_2] = Variable::enumeration_output("branch_2", &physics::BRANCH_TYPE, "Branch of gear 2: 0 gap/unloaded, 1 loading, 2 unloading, 3 stuck, 4 closed");
+        v[BRANCH_1] = Variable::enumeration_output(
+            "branch_1",
+            &physics::BRANCH_TYPE,
+            "Branch of gear 1: 0 gap/unloaded, 1 loading, 2 unloading, 3 stuck, 4 closed",
+        );
+        v[BRANCH_2] = Variable::enumeration_output(
+            "branch_2",
+            &physics::BRANCH_TYPE,
+            "Branch of gear 2: 0 gap/unloaded, 1 loading, 2 unloading, 3 stuck, 4 closed",
+        );
         coupling_outputs(&mut v, Q_K, JUMPS, DELTA_S_C);
         write_block(&mut v, GEAR_1_AT, &GEAR_1, g1);
         write_block(&mut v, GEAR_2_AT, &GEAR_2, g2);

@@ -138,7 +138,20 @@ impl Member {
         let n = p.chambers.len();
         let k = p.k_series(t_start);
         let e_f0 = p.modulus(t_start) * p.plunger_area;
-        Member { p, q: vec![0.0; n], k, e_f0, rear: 0.0, rear_force: 0.0, s: 0.0, u: 0.0, work: 0.0, dissipated: 0.0, power: 0.0, oil: ThermalNode::new(t_start) }
+        Member {
+            p,
+            q: vec![0.0; n],
+            k,
+            e_f0,
+            rear: 0.0,
+            rear_force: 0.0,
+            s: 0.0,
+            u: 0.0,
+            work: 0.0,
+            dissipated: 0.0,
+            power: 0.0,
+            oil: ThermalNode::new(t_start),
+        }
     }
 
     /// Coupling force (the project's sign: compression negative).
@@ -215,7 +228,13 @@ impl Member {
             return;
         }
         let k = self.k;
-        let sgn = if u > self.u { 1.0 } else if u < self.u { -1.0 } else { 0.0 };
+        let sgn = if u > self.u {
+            1.0
+        } else if u < self.u {
+            -1.0
+        } else {
+            0.0
+        };
         let friction = 1.0 + self.p.kappa_0 * sgn;
         // (4.3) with the plunger at x: S = k*·(u − x), S_0 = (S + S_{N+1})/(1 ± κ_0).
         let s0_of = |x: f64| (k * (u - x) + self.rear_after(x, dt).1) / friction;
@@ -227,11 +246,7 @@ impl Member {
         };
         // Where chamber O's pressure vanishes (S_0 = 0): u without an after-plunger
         // chamber, else between u and the chamber's content.
-        let x_free = if self.p.rear_beta.is_some() && self.rear > u {
-            bisect(u, self.rear, |x| s0_of(x) > 0.0)
-        } else {
-            u
-        };
+        let x_free = if self.p.rear_beta.is_some() && self.rear > u { bisect(u, self.rear, |x| s0_of(x) > 0.0) } else { u };
         let x = if balance(x_free, 0.0, &mut next) >= 0.0 {
             x_free // lifted off: the chambers' pistons are ahead of the plunger
         } else {
@@ -258,7 +273,17 @@ impl Member {
     }
 
     pub fn save(&self) -> Vec<f64> {
-        let mut v = vec![self.s, self.u, self.work, self.dissipated, self.power, self.oil.temperature, self.oil.heat_lost, self.rear, self.rear_force];
+        let mut v = vec![
+            self.s,
+            self.u,
+            self.work,
+            self.dissipated,
+            self.power,
+            self.oil.temperature,
+            self.oil.heat_lost,
+            self.rear,
+            self.rear_force,
+        ];
         v.extend(&self.q);
         v
     }

@@ -12,19 +12,84 @@ use crate::thermal::ThermalParams;
 /// Parameters every hydraulic damper FMU shares, from value reference `at`: β, the
 /// oil and its node, the run.
 const fn oil_block<const N: usize>(v: &mut [Variable; N], at: usize) {
-    v[at] = Variable::parameter("beta_c", 1.0e5, 0.0, 1e10, "N.s2/m2", "kN.s2/m2", "Resistance coefficient beta in compression at T_ref: S = beta*v*|v| (4.35)");
-    v[at + 1] = Variable::parameter("beta_e", 1.0e5, 0.0, 1e10, "N.s2/m2", "kN.s2/m2", "Resistance coefficient beta in extension at T_ref (4.35)");
+    v[at] = Variable::parameter(
+        "beta_c",
+        1.0e5,
+        0.0,
+        1e10,
+        "N.s2/m2",
+        "kN.s2/m2",
+        "Resistance coefficient beta in compression at T_ref: S = beta*v*|v| (4.35)",
+    );
+    v[at + 1] =
+        Variable::parameter("beta_e", 1.0e5, 0.0, 1e10, "N.s2/m2", "kN.s2/m2", "Resistance coefficient beta in extension at T_ref (4.35)");
     v[at + 2] = Variable::parameter("T_ref", 293.15, 150.0, 500.0, "K", "degC", "Oil temperature at which beta_c and beta_e are given");
-    v[at + 3] = Variable::integer_parameter("beta_follows_T", 1, 0, 1, "1: beta follows the oil temperature through rho(T) (and nu(T) with ports); 0: beta held at its T_ref value");
-    v[at + 4] = Variable::parameter("k_k", 5.0e6, 1.0, 1e12, "N/m", "MN/m", "Stiffness k_k of the structure element k in series (4.4)-(4.6): fixings, rubber bushes");
-    v[at + 5] = Variable::parameter("nu_1_T", AMG10.nu_1.0, 150.0, 500.0, "K", "degC", "Oil: temperature of the first viscosity point (AMG-10: 50 degC, GOST 6794-75)");
-    v[at + 6] = Variable::parameter("nu_1", AMG10.nu_1.1, 1e-9, 1.0, "m2/s", "mm2/s", "Oil: kinematic viscosity at nu_1_T (AMG-10: 10 mm2/s)");
-    v[at + 7] = Variable::parameter("nu_2_T", AMG10.nu_2.0, 150.0, 500.0, "K", "degC", "Oil: temperature of the second viscosity point (AMG-10: -50 degC)");
-    v[at + 8] = Variable::parameter("nu_2", AMG10.nu_2.1, 1e-9, 1.0, "m2/s", "mm2/s", "Oil: kinematic viscosity at nu_2_T (AMG-10: 1250 mm2/s)");
-    v[at + 9] = Variable::parameter("rho_ref", AMG10.rho_ref, 100.0, 3000.0, "kg/m3", "", "Oil: density at rho_T_ref (AMG-10: 850 kg/m3 at 20 degC)");
+    v[at + 3] = Variable::integer_parameter(
+        "beta_follows_T",
+        1,
+        0,
+        1,
+        "1: beta follows the oil temperature through rho(T) (and nu(T) with ports); 0: beta held at its T_ref value",
+    );
+    v[at + 4] = Variable::parameter(
+        "k_k",
+        5.0e6,
+        1.0,
+        1e12,
+        "N/m",
+        "MN/m",
+        "Stiffness k_k of the structure element k in series (4.4)-(4.6): fixings, rubber bushes",
+    );
+    v[at + 5] = Variable::parameter(
+        "nu_1_T",
+        AMG10.nu_1.0,
+        150.0,
+        500.0,
+        "K",
+        "degC",
+        "Oil: temperature of the first viscosity point (AMG-10: 50 degC, GOST 6794-75)",
+    );
+    v[at + 6] =
+        Variable::parameter("nu_1", AMG10.nu_1.1, 1e-9, 1.0, "m2/s", "mm2/s", "Oil: kinematic viscosity at nu_1_T (AMG-10: 10 mm2/s)");
+    v[at + 7] = Variable::parameter(
+        "nu_2_T",
+        AMG10.nu_2.0,
+        150.0,
+        500.0,
+        "K",
+        "degC",
+        "Oil: temperature of the second viscosity point (AMG-10: -50 degC)",
+    );
+    v[at + 8] =
+        Variable::parameter("nu_2", AMG10.nu_2.1, 1e-9, 1.0, "m2/s", "mm2/s", "Oil: kinematic viscosity at nu_2_T (AMG-10: 1250 mm2/s)");
+    v[at + 9] = Variable::parameter(
+        "rho_ref",
+        AMG10.rho_ref,
+        100.0,
+        3000.0,
+        "kg/m3",
+        "",
+        "Oil: density at rho_T_ref (AMG-10: 850 kg/m3 at 20 degC)",
+    );
     v[at + 10] = Variable::parameter("rho_T_ref", AMG10.t_ref, 150.0, 500.0, "K", "degC", "Oil: temperature of rho_ref");
-    v[at + 11] = Variable::parameter("expansion", AMG10.expansion, 0.0, 0.01, "1/K", "", "Oil: volumetric thermal expansion coefficient (8.5e-4 1/K chosen for a mineral oil)");
-    v[at + 12] = Variable::parameter("C_oil", 3.2e3, 1.0, 1e8, "J/K", "kJ/K", "Heat capacity of oil and housing (about 0.5 kg of oil and 5 kg of steel)");
+    v[at + 11] = Variable::parameter(
+        "expansion",
+        AMG10.expansion,
+        0.0,
+        0.01,
+        "1/K",
+        "",
+        "Oil: volumetric thermal expansion coefficient (8.5e-4 1/K chosen for a mineral oil)",
+    );
+    v[at + 12] = Variable::parameter(
+        "C_oil",
+        3.2e3,
+        1.0,
+        1e8,
+        "J/K",
+        "kJ/K",
+        "Heat capacity of oil and housing (about 0.5 kg of oil and 5 kg of steel)",
+    );
     v[at + 13] = Variable::parameter("alpha", 2.0, 0.0, 1e6, "W/K", "", "Heat-transfer coefficient alpha to ambient (4.39)");
     v[at + 14] = Variable::parameter("T_ambient", 293.15, 150.0, 500.0, "K", "degC", "Ambient temperature t_ext (4.41)");
     v[at + 15] = Variable::parameter("T_start", 293.15, 150.0, 1000.0, "K", "degC", "Oil temperature at the start");
@@ -94,11 +159,27 @@ const fn damper_variables() -> [Variable; N_VARS] {
     v[Q_AMBIENT] = Variable::output("Q_ambient", "J", "kJ", None, true, "Heat given off to ambient since the start");
     v[Q_D] = Variable::output("q_d", "m", "mm", None, true, "Plunger stroke of the damper, signed like q");
     v[Q_K] = Variable::output("q_k", "m", "mm", None, true, "Deformation of the structure element k in series (4.6)");
-    v[BETA] = Variable::output("beta", "N.s2/m2", "kN.s2/m2", Some(0.0), true, "Current resistance coefficient beta in the direction of the force");
-    v[PLUNGER_AREA] = Variable::parameter("plunger_area", 0.0, 0.0, 1.0, "m2", "cm2", "Plunger area F0 for beta from the ports by (4.28); 0: beta_c and beta_e are given");
+    v[BETA] = Variable::output(
+        "beta",
+        "N.s2/m2",
+        "kN.s2/m2",
+        Some(0.0),
+        true,
+        "Current resistance coefficient beta in the direction of the force",
+    );
+    v[PLUNGER_AREA] = Variable::parameter(
+        "plunger_area",
+        0.0,
+        0.0,
+        1.0,
+        "m2",
+        "cm2",
+        "Plunger area F0 for beta from the ports by (4.28); 0: beta_c and beta_e are given",
+    );
     v[PORT_C] = Variable::parameter("port_area_c", 5e-6, 0.0, 1.0, "m2", "mm2", "Throttling port area in compression (4.28)");
     v[PORT_E] = Variable::parameter("port_area_e", 5e-6, 0.0, 1.0, "m2", "mm2", "Throttling port area in extension (4.28)");
-    v[PORT_KIND] = Variable::integer_parameter("port_kind", 0, 0, 1, "0: thin-wall diaphragm, xi by (4.31)-(4.33); 1: nozzle, xi by (4.30)");
+    v[PORT_KIND] =
+        Variable::integer_parameter("port_kind", 0, 0, 1, "0: thin-wall diaphragm, xi by (4.31)-(4.33); 1: nozzle, xi by (4.30)");
     v[PORT_L_OVER_D] = Variable::parameter("port_l_over_d", 2.0, 0.0, 1000.0, "", "", "Nozzle length over hydraulic diameter (4.30)");
     v[PORT_D_H] = Variable::parameter("port_d_h", 2.5e-3, 0.0, 1.0, "m", "mm", "Hydraulic diameter of the port (Reynolds number)");
     v[LAMBDA] = Variable::parameter("lambda", 0.03, 0.0, 1.0, "", "", "Wall friction coefficient lambda of a nozzle (4.30)");
@@ -224,12 +305,25 @@ pub mod inclined {
 
     const fn variables() -> [Variable; N_VARS] {
         let mut v = [coupling::INTERFACE[0]; N_VARS];
-        v[Q_Z] = input("Delta", "m", "mm", Some("Delta_dot"), "Relative displacement Delta of the fixing points along Z (vertical) from the initial position (4.36)");
+        v[Q_Z] = input(
+            "Delta",
+            "m",
+            "mm",
+            Some("Delta_dot"),
+            "Relative displacement Delta of the fixing points along Z (vertical) from the initial position (4.36)",
+        );
         v[V_Z] = input("Delta_dot", "m/s", "", None, "Its rate; within a step Delta moves as Delta + Delta_dot*tau");
         v[Q_Y] = input("delta", "m", "mm", Some("delta_dot"), "Relative displacement delta along Y (lateral) (4.36)");
         v[V_Y] = input("delta_dot", "m/s", "", None, "Its rate");
         v[S] = Variable::output("S", "N", "kN", None, true, "Axial damper force, positive in tension (extension); -S_g of (4.36)");
-        v[S_Z] = Variable::output("S_z", "N", "kN", None, true, "Its projection on Z (4.37): power into the damper is S_z*Delta_dot + S_y*delta_dot");
+        v[S_Z] = Variable::output(
+            "S_z",
+            "N",
+            "kN",
+            None,
+            true,
+            "Its projection on Z (4.37): power into the damper is S_z*Delta_dot + S_y*delta_dot",
+        );
         v[S_Y] = Variable::output("S_y", "N", "kN", None, true, "Its projection on Y (4.37)");
         v[W] = Variable::output("W", "J", "kJ", None, true, "Work done on the damper");
         v[E_ABS] = Variable::output("E_abs", "J", "kJ", Some(0.0), true, "Energy dissipated");
@@ -254,7 +348,8 @@ pub mod inclined {
         default_stop_time: 1.0,
         default_step_size: 1e-3,
         docs: ModelDocs {
-            summary: "Hydraulic damper mounted at an angle between bogie and car body: the vertical and lateral relative motions (Delta, delta) \
+            summary:
+                "Hydraulic damper mounted at an angle between bogie and car body: the vertical and lateral relative motions (Delta, delta) \
 change its length L = sqrt((h0+Delta)^2 + (d0+delta)^2); the quadratic damper with element k acts along its axis and its force is \
 projected back on Z and Y, coupling the two oscillations.",
             source: "Manashkin, Myamlin, Prikhodko (2007), chapter 4 (lines 1370-1390).",
@@ -265,7 +360,8 @@ projected back on Z and Y, coupling the two oscillations.",
             ],
             defaults: "<ul><li><b>h0</b> = 0.4 m, <b>d0</b> = 0.3 m: a damper inclined at 37 degrees from the vertical (chosen).</li>\
 <li>Damper and oil as HydraulicDamper.</li></ul>",
-            example: "Vertical motion alone (delta = 0) drives the damper by the cosine of its inclination and produces a lateral force S_y.",
+            example:
+                "Vertical motion alone (delta = 0) drives the damper by the cosine of its inclination and produces a lateral force S_y.",
         },
     };
 
@@ -379,15 +475,41 @@ pub mod member {
         ["n_2", "beta_2", "stroke_2", "kappa_2", "return_2", "S_R0_2", "k_R_2", "l_gas_2", "n_gas_2"],
     ];
 
-    const fn chamber_block(v: &mut [Variable; N_VARS], at: usize, n: &[&'static str; CHAMBER], count: i32, beta: f64, stroke: f64, kind: i32, s0: f64) {
+    /// The defaults of one chamber type.
+    struct ChamberDefaults {
+        count: i32,
+        beta: f64,
+        stroke: f64,
+        kind: i32,
+        s0: f64,
+    }
+
+    const fn chamber_block(v: &mut [Variable; N_VARS], at: usize, n: &[&'static str; CHAMBER], d: ChamberDefaults) {
+        let ChamberDefaults { count, beta, stroke, kind, s0 } = d;
         v[at] = Variable::integer_parameter(n[0], count, 0, 16, "Number a_i of identical chambers of this type (0: none) (4.6)");
-        v[at + 1] = Variable::parameter(n[1], beta, 1.0, 1e12, "N.s2/m2", "kN.s2/m2", "Resistance coefficient beta_i of the channel into the chamber (4.27)-(4.28), reduced to the plunger");
-        v[at + 2] = Variable::parameter(n[2], stroke, 0.0, 1.0, "m", "mm", "Stroke Delta_i of the chamber's piston, reduced (4.23), (4.27)");
+        v[at + 1] = Variable::parameter(
+            n[1],
+            beta,
+            1.0,
+            1e12,
+            "N.s2/m2",
+            "kN.s2/m2",
+            "Resistance coefficient beta_i of the channel into the chamber (4.27)-(4.28), reduced to the plunger",
+        );
+        v[at + 2] =
+            Variable::parameter(n[2], stroke, 0.0, 1.0, "m", "mm", "Stroke Delta_i of the chamber's piston, reduced (4.23), (4.27)");
         v[at + 3] = Variable::parameter(n[3], 0.02, 0.0, 0.9, "", "", "Seal friction coefficient kappa_i (4.27)");
-        v[at + 4] = Variable::integer_parameter(n[4], kind, 0, 1, "Return mechanism: 0 linear spring S_R0 + k_R*q; 1 gas S_R0*(l_gas/(l_gas - q))^n_gas (5.6)");
+        v[at + 4] = Variable::integer_parameter(
+            n[4],
+            kind,
+            0,
+            1,
+            "Return mechanism: 0 linear spring S_R0 + k_R*q; 1 gas S_R0*(l_gas/(l_gas - q))^n_gas (5.6)",
+        );
         v[at + 5] = Variable::parameter(n[5], s0, 0.0, 1e8, "N", "kN", "Initial (reduced) return force S_R0");
         v[at + 6] = Variable::parameter(n[6], 1e6, 0.0, 1e12, "N/m", "MN/m", "Spring stiffness k_R (return 0)");
-        v[at + 7] = Variable::parameter(n[7], 0.2, 0.0, 100.0, "m", "mm", "Reduced gas column length V_0/F_0 (return 1); must exceed the stroke");
+        v[at + 7] =
+            Variable::parameter(n[7], 0.2, 0.0, 100.0, "m", "mm", "Reduced gas column length V_0/F_0 (return 1); must exceed the stroke");
         v[at + 8] = Variable::parameter(n[8], 1.3, 1.0, 2.0, "", "", "Polytropic index n (return 1): 1 isothermal, 1.4 adiabatic");
     }
 
@@ -397,22 +519,37 @@ pub mod member {
         v[Q_AMBIENT] = Variable::output("Q_ambient", "J", "kJ", None, true, "Heat given off to ambient");
         v[Q_1] = Variable::output("q_1", "m", "mm", Some(0.0), true, "Reduced piston displacement in the chambers of type 1 (4.23)");
         v[Q_2] = Variable::output("q_2", "m", "mm", Some(0.0), true, "Reduced piston displacement in the chambers of type 2");
-        v[K_SERIES] = Variable::output("k_series", "N/m", "MN/m", Some(0.0), true, "Series stiffness k* of element k and the liquid column (4.26)");
+        v[K_SERIES] =
+            Variable::output("k_series", "N/m", "MN/m", Some(0.0), true, "Series stiffness k* of element k and the liquid column (4.26)");
         v[K_K] = Variable::parameter("k_k", 1e9, 1.0, 1e13, "N/m", "MN/m", "Stiffness k_k of the structure element k (4.4)-(4.6)");
         v[PLUNGER_AREA] = Variable::parameter("plunger_area", 0.01, 0.0, 1.0, "m2", "cm2", "Plunger area F0 (4.3)");
         v[LIQUID_LENGTH] = Variable::parameter("liquid_length", 0.05, 0.0, 10.0, "m", "mm", "Liquid column length l of chamber O (4.26)");
-        v[ADIABATIC] = Variable::integer_parameter("adiabatic", 1, 0, 1, "Liquid modulus: 1 adiabatic (4.17), impacts; 0 isothermal (4.15), slow loading");
-        v[MEAN_PRESSURE] = Variable::parameter("mean_pressure", 10e6, 0.0, 1e9, "Pa", "MPa", "Expected mean pressure for the liquid modulus (4.25)");
+        v[ADIABATIC] = Variable::integer_parameter(
+            "adiabatic",
+            1,
+            0,
+            1,
+            "Liquid modulus: 1 adiabatic (4.17), impacts; 0 isothermal (4.15), slow loading",
+        );
+        v[MEAN_PRESSURE] =
+            Variable::parameter("mean_pressure", 10e6, 0.0, 1e9, "Pa", "MPa", "Expected mean pressure for the liquid modulus (4.25)");
         v[KAPPA_0] = Variable::parameter("kappa_0", 0.02, 0.0, 0.9, "", "", "Plunger seal friction coefficient kappa_0 (4.3)");
-        chamber_block(&mut v, CHAMBER_1, &NAMES[0], 1, 2e5, 0.06, 0, 2e4);
-        chamber_block(&mut v, CHAMBER_2, &NAMES[1], 0, 5e5, 0.04, 1, 5e4);
+        chamber_block(&mut v, CHAMBER_1, &NAMES[0], ChamberDefaults { count: 1, beta: 2e5, stroke: 0.06, kind: 0, s0: 2e4 });
+        chamber_block(&mut v, CHAMBER_2, &NAMES[1], ChamberDefaults { count: 0, beta: 5e5, stroke: 0.04, kind: 1, s0: 5e4 });
         v[C_OIL] = Variable::parameter("C_oil", 1e4, 1.0, 1e8, "J/K", "kJ/K", "Heat capacity of oil and housing");
         v[ALPHA] = Variable::parameter("alpha", 5.0, 0.0, 1e6, "W/K", "", "Heat-transfer coefficient to ambient");
         v[T_AMBIENT] = Variable::parameter("T_ambient", 293.15, 150.0, 500.0, "K", "degC", "Ambient temperature");
         v[T_START] = Variable::parameter("T_start", 293.15, 150.0, 1000.0, "K", "degC", "Oil temperature at the start");
         v[H_MAX] = Variable::parameter("h_max", 1e-5, 1e-7, 1e-2, "s", "ms", "Largest internal sub-step");
-        v[BETA_REAR] = Variable::parameter("beta_rear", 0.0, 0.0, 1e12, "N.s2/m2", "kN.s2/m2",
-            "Resistance coefficient of the after-plunger chamber's outflow (4.34), reduced; 0: no after-plunger chamber");
+        v[BETA_REAR] = Variable::parameter(
+            "beta_rear",
+            0.0,
+            0.0,
+            1e12,
+            "N.s2/m2",
+            "kN.s2/m2",
+            "Resistance coefficient of the after-plunger chamber's outflow (4.34), reduced; 0: no after-plunger chamber",
+        );
         v[S_REAR] = Variable::output("S_rear", "N", "kN", Some(0.0), true, "Force S_N+1 of the compressed after-plunger chamber (4.34)");
         v
     }
@@ -456,7 +593,13 @@ return spring brings the piston back after the car has stopped.",
                 Return::Spring { s0: values[at + 5], k: values[at + 6] }
             } else {
                 if values[at + 7] <= values[at + 2] {
-                    return Err(format!("{} = {} m: must exceed {} = {} m (the gas column cannot close)", n[7], values[at + 7], n[2], values[at + 2]));
+                    return Err(format!(
+                        "{} = {} m: must exceed {} = {} m (the gas column cannot close)",
+                        n[7],
+                        values[at + 7],
+                        n[2],
+                        values[at + 2]
+                    ));
                 }
                 Return::Gas { s0: values[at + 5], l: values[at + 7], n: values[at + 8] }
             };

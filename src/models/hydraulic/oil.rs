@@ -22,13 +22,7 @@ pub struct Oil {
 }
 
 /// AMG-10 by GOST 6794-75 (see the module documentation).
-pub const AMG10: Oil = Oil {
-    nu_1: (323.15, 10e-6),
-    nu_2: (223.15, 1250e-6),
-    rho_ref: 850.0,
-    t_ref: 293.15,
-    expansion: 8.5e-4,
-};
+pub const AMG10: Oil = Oil { nu_1: (323.15, 10e-6), nu_2: (223.15, 1250e-6), rho_ref: 850.0, t_ref: 293.15, expansion: 8.5e-4 };
 
 impl Oil {
     fn walther(nu: f64) -> f64 {

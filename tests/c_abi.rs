@@ -45,43 +45,6 @@ fn bits(rows: &[Vec<f64>]) -> Vec<Vec<u64>> {
     rows.iter().map(|r| r.iter().map(|x| x.to_bits()).collect()).collect()
 }
 
-const FMI2_CS_FUNCTIONS: [&str; 34] = [
-    "fmi2GetTypesPlatform",
-    "fmi2GetVersion",
-    "fmi2SetDebugLogging",
-    "fmi2Instantiate",
-    "fmi2FreeInstance",
-    "fmi2SetupExperiment",
-    "fmi2EnterInitializationMode",
-    "fmi2ExitInitializationMode",
-    "fmi2Terminate",
-    "fmi2Reset",
-    "fmi2GetReal",
-    "fmi2GetInteger",
-    "fmi2GetBoolean",
-    "fmi2GetString",
-    "fmi2SetReal",
-    "fmi2SetInteger",
-    "fmi2SetBoolean",
-    "fmi2SetString",
-    "fmi2GetFMUstate",
-    "fmi2SetFMUstate",
-    "fmi2FreeFMUstate",
-    "fmi2SerializedFMUstateSize",
-    "fmi2SerializeFMUstate",
-    "fmi2DeSerializeFMUstate",
-    "fmi2GetDirectionalDerivative",
-    "fmi2SetRealInputDerivatives",
-    "fmi2GetRealOutputDerivatives",
-    "fmi2DoStep",
-    "fmi2CancelStep",
-    "fmi2GetStatus",
-    "fmi2GetRealStatus",
-    "fmi2GetIntegerStatus",
-    "fmi2GetBooleanStatus",
-    "fmi2GetStringStatus",
-];
-
 #[test]
 fn exports_all_34_functions_and_checks_the_guid() {
     // The device owns the extracted folder: keep it while the binary is looked at.
@@ -89,7 +52,7 @@ fn exports_all_34_functions_and_checks_the_guid() {
     let (lib, so) = (device.lib.clone(), device.binary.clone());
     // SAFETY: loading our own FMU binary (no global constructors); symbols only looked up.
     let raw = unsafe { libloading::Library::new(&so) }.unwrap();
-    for name in FMI2_CS_FUNCTIONS {
+    for name in common::suite::FMI2_CS_FUNCTIONS {
         // SAFETY: only the presence of the symbol is checked; it is never called.
         let sym = unsafe { raw.get::<unsafe extern "C" fn()>(name.as_bytes()) };
         assert!(sym.is_ok(), "{name} is not exported");

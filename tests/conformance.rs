@@ -14,131 +14,15 @@ mod common;
 
 use std::sync::Arc;
 
+use common::suite::*;
 use railfmu::fmi::log::Status;
-use railfmu::fmi::meta::{Causality, ModelMeta, VarType};
+use railfmu::fmi::meta::{ModelMeta, VarType};
 use railfmu::host::{Library, Slave};
 use railfmu::models::catalogue;
 
 /// The FMUs of the catalogue with their loaded binaries (one load per binary).
 fn fmus() -> Vec<(&'static ModelMeta, Arc<Library>)> {
     catalogue().into_iter().map(|e| (e.meta, common::load(e.meta))).collect()
-}
-
-/// A deterministic generator (SplitMix64): the paths are the same on every run.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-    /// Uniform in [a, b).
-    fn range(&mut self, a: f64, b: f64) -> f64 {
-        a + (b - a) * self.next()
-    }
-}
-
-/// The inputs of a model as (displacement, rate) value-reference pairs.
-fn input_pairs(meta: &ModelMeta) -> Vec<(u32, u32)> {
-    meta.variables
-        .iter()
-        .enumerate()
-        .filter(|(_, v)| v.causality == Causality::Input)
-        .filter_map(|(i, v)| v.rate.map(|r| (i as u32, meta.vr(r).expect("rate input exists"))))
-        .collect()
-}
-
-fn outputs(meta: &ModelMeta, ty: VarType) -> Vec<u32> {
-    (0..meta.variables.len() as u32)
-        .filter(|&i| {
-            let v = &meta.variables[i as usize];
-            v.causality == Causality::Output && v.ty == ty
-        })
-        .collect()
-}
-
-/// A random consistent path: per displacement input, piecewise-constant rates held for
-/// 5...60 ms, |rate| ≤ 0.8 m/s, displacements kept within ±0.14 m (past the strokes of
-/// the gears, so closures and stops happen). Row k holds the inputs at t = k·h.
-fn random_path(meta: &ModelMeta, seed: u64, steps: usize, h: f64) -> Vec<Vec<(u32, f64)>> {
-    let pairs = input_pairs(meta);
-    let mut rng = Rng(seed);
-    let mut state: Vec<(f64, f64, f64)> = pairs.iter().map(|_| (0.0, 0.0, 0.0)).collect(); // q, v, hold left
-    let mut rows = Vec::with_capacity(steps);
-    for _ in 0..steps {
-        let mut row = Vec::new();
-        for (p, s) in pairs.iter().zip(state.iter_mut()) {
-            if s.2 <= 0.0 {
-                s.1 = rng.range(-0.8, 0.8);
-                s.2 = rng.range(0.005, 0.06);
-            }
-            if (s.0 > 0.14 && s.1 > 0.0) || (s.0 < -0.14 && s.1 < 0.0) {
-                s.1 = -s.1;
-            }
-            row.push((p.0, s.0));
-            row.push((p.1, s.1));
-            s.0 += s.1 * h;
-            s.2 -= h;
-        }
-        rows.push(row);
-    }
-    rows
-}
-
-fn set_row(s: &mut Slave, row: &[(u32, f64)]) {
-    let (vr, val): (Vec<u32>, Vec<f64>) = row.iter().copied().unzip();
-    let st = s.set_real(&vr, &val).unwrap();
-    assert!(st <= Status::Warning, "{}: fmi2SetReal {st:?}: {:?}", s.name, s.messages());
-}
-
-/// All outputs (Reals, then Integers as f64 bit patterns) after the host's reads.
-fn read_all(s: &mut Slave, meta: &ModelMeta) -> Vec<u64> {
-    let (st, r) = s.get_real(&outputs(meta, VarType::Real)).unwrap();
-    assert_eq!(st, Status::Ok, "{}: {:?}", s.name, s.messages());
-    let (st, i) = s.get_integer(&outputs(meta, VarType::Integer)).unwrap();
-    assert_eq!(st, Status::Ok, "{}: {:?}", s.name, s.messages());
-    r.iter().map(|x| x.to_bits()).chain(i.iter().map(|&x| x as u64)).collect()
-}
-
-/// Runs `path` and returns the outputs after every step. With `probe`, before each
-/// step the host sets random inputs and reads every output a few times, as masters
-/// iterating at one point or probing derivatives by finite differences do.
-fn run(meta: &ModelMeta, lib: &Arc<Library>, name: &str, path: &[Vec<(u32, f64)>], h: f64, probe: Option<u64>) -> Vec<Vec<u64>> {
-    run_logged(meta, lib, name, path, h, probe).0
-}
-
-/// [`run`], also returning what the instance logged.
-fn run_logged(
-    meta: &ModelMeta,
-    lib: &Arc<Library>,
-    name: &str,
-    path: &[Vec<(u32, f64)>],
-    h: f64,
-    probe: Option<u64>,
-) -> (Vec<Vec<u64>>, Vec<String>) {
-    let mut s = Slave::ready(lib, name, &[], &[]).unwrap_or_else(|e| panic!("{e}"));
-    let mut rng = probe.map(Rng);
-    let mut out = Vec::with_capacity(path.len());
-    for (k, row) in path.iter().enumerate() {
-        if let Some(rng) = rng.as_mut() {
-            for _ in 0..3 {
-                let scrambled: Vec<(u32, f64)> = row.iter().map(|&(vr, x)| (vr, x + rng.range(-0.03, 0.03))).collect();
-                set_row(&mut s, &scrambled);
-                read_all(&mut s, meta);
-            }
-            set_row(&mut s, row);
-            read_all(&mut s, meta);
-        } else {
-            set_row(&mut s, row);
-        }
-        let st = s.do_step(k as f64 * h, h).unwrap();
-        assert!(st <= Status::Warning, "{name}: fmi2DoStep {st:?} at step {k}: {:?}", s.messages());
-        out.push(read_all(&mut s, meta));
-    }
-    (out, s.messages())
 }
 
 #[test]
@@ -300,5 +184,65 @@ fn outputs_declared_independent_of_an_input_do_not_follow_it() {
             }
             assert!(s.do_step(k as f64 * h, h).unwrap() <= Status::Warning);
         }
+    }
+}
+
+/// One FMU per binary (the catalogue presets of one binary share their code).
+fn one_per_binary() -> Vec<(&'static ModelMeta, Arc<Library>)> {
+    let mut seen = std::collections::BTreeSet::new();
+    catalogue().into_iter().filter(|e| seen.insert(e.binary)).map(|e| (e.meta, common::load(e.meta))).collect()
+}
+
+#[test]
+fn every_binary_exports_the_34_functions() {
+    for (meta, lib) in one_per_binary() {
+        exports_all_functions(&lib).unwrap_or_else(|e| panic!("{}: {e}", meta.model_identifier));
+    }
+}
+
+#[test]
+fn states_round_trip_bit_for_bit() {
+    for (meta, lib) in fmus() {
+        state_round_trip(meta, &lib).unwrap_or_else(|e| panic!("{e}"));
+    }
+}
+
+#[test]
+fn garbage_and_foreign_states_are_refused() {
+    // A foreign state: one of SpringDamper (or, for SpringDamper, of the friction gear).
+    let foreign_of = |meta: &ModelMeta| {
+        let other = if meta.model_identifier == "SpringDamper" {
+            &railfmu::models::friction_gear::META
+        } else {
+            &railfmu::models::spring_damper::META
+        };
+        let mut s = Slave::ready(&common::load(other), "foreign-source", &[], &[]).unwrap();
+        let (_, st) = s.get_state(None).unwrap();
+        s.serialize(&st).unwrap().1
+    };
+    for (meta, lib) in fmus() {
+        refuses_bad_states(meta, &lib, &foreign_of(meta)).unwrap_or_else(|e| panic!("{e}"));
+    }
+}
+
+#[test]
+fn every_class_of_bad_input_is_named() {
+    for (meta, lib) in fmus() {
+        names_bad_inputs(meta, &lib).unwrap_or_else(|e| panic!("{e}"));
+    }
+}
+
+#[test]
+fn reset_gives_a_fresh_instance() {
+    for (meta, lib) in fmus() {
+        reset_is_fresh(meta, &lib).unwrap_or_else(|e| panic!("{e}"));
+    }
+}
+
+#[test]
+fn results_do_not_depend_on_the_host_step() {
+    for (meta, lib) in one_per_binary() {
+        let (df, de) = step_independent(meta, &lib, 1e-3).unwrap_or_else(|e| panic!("{e}"));
+        eprintln!("{}: 1 ms against 10 us: peak force {df:.1e}, absorbed energy {de:.1e}", meta.model_identifier);
     }
 }

@@ -8,6 +8,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 . fmu/ensure-deps.sh
 cargo run --release -p railfmu-pack -- --no-demo
+cargo build --release -p fmu-broken-state   # the broken model of tests/broken_model.rs
 cargo test --release --workspace
 cargo build --release -p railfmu-bench   # the railfmu command, run by the fmpy suite
 PY=${PYTHON:-python3}

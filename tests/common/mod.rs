@@ -2,6 +2,8 @@
 //! `target/fmu/` (built by `cargo run --release -p railfmu-pack`), as a host would.
 #![allow(dead_code)]
 
+pub mod suite;
+
 use std::io::Read;
 use std::path::PathBuf;
 use std::sync::Arc;

@@ -1,6 +1,6 @@
 //! Cost of one `fmi2DoStep` through the C ABI of the packaged binaries, in a native
-//! loop, for the friction draft gear, the hydraulic damper and multi-chamber member,
-//! and the trivial SpringDamper FMU (the ratios are to it).
+//! loop, for one FMU of every binary of the catalogue (every family), as ratios to the
+//! trivial SpringDamper FMU.
 //! Run: `cargo bench --bench do_step` (after packaging).
 
 #[path = "../tests/common/mod.rs"]
@@ -8,16 +8,16 @@ mod common;
 
 use std::time::Instant;
 
-use railfmu::coupling::{Q, V};
 use railfmu::fmi::meta::ModelMeta;
 use railfmu::host::Slave;
-use railfmu::models::hydraulic::fmu::{member, DAMPER_META};
-use railfmu::models::{friction_gear, spring_damper};
+use railfmu::models::{catalogue, spring_damper};
 
 /// Median over 5 runs of the time per step [ns] of `n` doSteps of length `h` while
 /// q follows a cycle of ±0.15 m at 0.5 Hz (the gear slides, sticks and unloads).
 fn per_step(meta: &ModelMeta, h: f64, n: usize, with_io: bool) -> f64 {
     let lib = common::load(meta);
+    let pairs = common::suite::input_pairs(meta);
+    let force = meta.vr("S").expect("every FMU has S");
     let mut runs = vec![];
     for r in 0..5 {
         let mut s = Slave::ready(&lib, &format!("bench-{}-{r}", meta.model_identifier), &[], &[]).unwrap();
@@ -27,11 +27,14 @@ fn per_step(meta: &ModelMeta, h: f64, n: usize, with_io: bool) -> f64 {
         for _ in 0..n {
             if with_io {
                 let q = -0.15 * (w * t).sin().abs();
-                s.set_real(&[Q as u32, V as u32], &[q, -0.15 * w * (w * t).cos() * (w * t).sin().signum()]).unwrap();
+                let v = -0.15 * w * (w * t).cos() * (w * t).sin().signum();
+                for &(vq, vv) in &pairs {
+                    s.set_real(&[vq, vv], &[q, v]).unwrap();
+                }
             }
             s.do_step(t, h).unwrap();
             if with_io {
-                std::hint::black_box(s.get_real(&[2]).unwrap());
+                std::hint::black_box(s.get_real(&[force]).unwrap());
             }
             t += h;
         }
@@ -46,7 +49,8 @@ fn main() {
     for h in [1e-5, 1e-3] {
         let n = if h < 1e-4 { 200_000 } else { 20_000 };
         let trivial = per_step(&spring_damper::META, h, n, true);
-        for meta in [&friction_gear::META, &DAMPER_META, &member::META, &spring_damper::META] {
+        let mut seen = std::collections::BTreeSet::new();
+        for meta in catalogue().into_iter().filter(|e| seen.insert(e.binary)).map(|e| e.meta) {
             let bare = per_step(meta, h, n, false);
             let io = if std::ptr::eq(meta, &spring_damper::META) { trivial } else { per_step(meta, h, n, true) };
             println!("{:<20} {:>10} {:>16.1} {:>22.1} {:>14.1}", meta.model_identifier, h, bare, io, io / trivial);

@@ -3,7 +3,7 @@ mutates from (instantiate, initialize, set inputs and step, get/set/serialize st
 deserialize mangled buffers, reset, terminate). Run from the repository root."""
 import os, random, struct
 
-TARGETS = ["friction_single", "tabulated", "pair", "hydraulic_damper", "inclined_damper", "hydraulic_member", "spring_damper"]
+TARGETS = ["friction_draft_gear", "draft_gear", "draft_gear_pair", "hydraulic_damper", "inclined_damper", "hydraulic_member", "spring_damper", "maxwell_element"]
 
 
 def real(x):  # the driver's "realistic" class: a signed i32 times 1e-9

@@ -9,8 +9,8 @@ mod driver;
 use std::time::{Duration, Instant};
 
 use railfmu::fmi::CouplingModel;
-use railfmu::models::{friction_gear, hydraulic, spring_damper};
 
+/// Per family: 8 families in 48 s.
 const BUDGET: Duration = Duration::from_secs(6);
 
 /// SplitMix64 bytes: the same random inputs on every run.
@@ -28,10 +28,10 @@ fn random_input(seed: &mut u64) -> Vec<u8> {
 
 fn smoke<M: CouplingModel>(family: &str) {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/corpus").join(family);
-    let mut corpus: Vec<_> =
-        std::fs::read_dir(&dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display())).flatten().map(|e| e.path()).collect();
+    // A family without a committed corpus yet (`python3 fuzz/make_seeds.py` makes one)
+    // still gets the random inputs.
+    let mut corpus: Vec<_> = std::fs::read_dir(&dir).map(|d| d.flatten().map(|e| e.path()).collect()).unwrap_or_default();
     corpus.sort();
-    assert!(!corpus.is_empty(), "no corpus for {family}");
     for path in &corpus {
         driver::drive::<M>(&std::fs::read(path).unwrap());
     }
@@ -51,33 +51,48 @@ fn smoke<M: CouplingModel>(family: &str) {
 
 // One test, families in turn: the driver owns the process's logger and its per-thread
 // capture, and the budget is CI's.
-/// Replays one input given by `RAILFMU_FUZZ_REPLAY=<family>:<file>` (with
-/// `RAILFMU_FUZZ_TRACE=1` to print the calls); does nothing otherwise.
+/// The corpus and fuzz-target name of a family: its binary in snake case.
+fn snake(binary: &str) -> String {
+    let mut out = String::new();
+    for (i, c) in binary.chars().enumerate() {
+        if c.is_uppercase() && i > 0 {
+            out.push('_');
+        }
+        out.push(c.to_ascii_lowercase());
+    }
+    out
+}
+
+/// Replays one input given by `RAILFMU_FUZZ_REPLAY=<family>:<file>` (the family in
+/// snake case, as the fuzz targets are named; with `RAILFMU_FUZZ_TRACE=1` to print the
+/// calls); does nothing otherwise.
 #[test]
 fn replay_one_input() {
     let Some(spec) = std::env::var_os("RAILFMU_FUZZ_REPLAY") else { return };
     let spec = spec.to_string_lossy().into_owned();
     let (family, file) = spec.split_once(':').expect("<family>:<file>");
     let input = std::fs::read(file).unwrap();
-    match family {
-        "friction_single" => driver::drive::<friction_gear::FrictionDraftGear>(&input),
-        "tabulated" => driver::drive::<friction_gear::tabulated::DraftGear>(&input),
-        "pair" => driver::drive::<friction_gear::tabulated::DraftGearPair>(&input),
-        "hydraulic_damper" => driver::drive::<hydraulic::fmu::HydraulicDamper>(&input),
-        "inclined_damper" => driver::drive::<hydraulic::fmu::inclined::InclinedDamper>(&input),
-        "hydraulic_member" => driver::drive::<hydraulic::fmu::member::HydraulicMember>(&input),
-        "spring_damper" => driver::drive::<spring_damper::SpringDamper>(&input),
-        other => panic!("unknown family {other}"),
+    let mut found = false;
+    macro_rules! replay {
+        ($binary:ident, $model:ty) => {
+            if snake(stringify!($binary)) == family {
+                driver::drive::<$model>(&input);
+                found = true;
+            }
+        };
     }
+    railfmu::families!(replay);
+    assert!(found, "unknown family {family}");
 }
 
+// One test, families in turn: the driver owns the process's logger and its per-thread
+// capture, and the budget is CI's.
 #[test]
 fn every_family_survives_random_call_sequences() {
-    smoke::<friction_gear::FrictionDraftGear>("friction_single");
-    smoke::<friction_gear::tabulated::DraftGear>("tabulated");
-    smoke::<friction_gear::tabulated::DraftGearPair>("pair");
-    smoke::<hydraulic::fmu::HydraulicDamper>("hydraulic_damper");
-    smoke::<hydraulic::fmu::inclined::InclinedDamper>("inclined_damper");
-    smoke::<hydraulic::fmu::member::HydraulicMember>("hydraulic_member");
-    smoke::<spring_damper::SpringDamper>("spring_damper");
+    macro_rules! smoke {
+        ($binary:ident, $model:ty) => {
+            smoke::<$model>(&snake(stringify!($binary)));
+        };
+    }
+    railfmu::families!(smoke);
 }

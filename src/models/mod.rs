@@ -1,35 +1,53 @@
-//! Physics models, one module per model family, each with its FMU metadata table.
+//! Physics models, one module per model family, each with its FMU metadata table, and
+//! the one registration of every family ([`families!`]).
 
 pub mod friction_gear;
 pub mod hydraulic;
+pub mod maxwell;
 pub mod spring_damper;
 
 use crate::fmi::meta::ModelMeta;
+use crate::fmi::CouplingModel;
 
-/// One packaged FMU: its metadata, the cargo package of its cdylib and the library's
-/// name (one binary may serve several FMUs, e.g. the presets of a catalogue).
+/// Every model family, once: `(binary, type)`, the binary being the `[lib] name` of its
+/// cdylib crate in `fmu/` (that crate's `src/lib.rs` is `railfmu::export_fmu!(type);`).
+/// `families!(m)` applies the macro `m!(Binary, Type)` to each, so the catalogue, the
+/// packer, the conformance suite, the fuzz smoke run, the memory check and the
+/// benchmarks all follow from this list.
+#[macro_export]
+macro_rules! families {
+    ($apply:ident) => {
+        $apply!(FrictionDraftGear, $crate::models::friction_gear::FrictionDraftGear);
+        $apply!(SpringDamper, $crate::models::spring_damper::SpringDamper);
+        $apply!(MaxwellElement, $crate::models::maxwell::MaxwellElement);
+        $apply!(HydraulicDamper, $crate::models::hydraulic::fmu::HydraulicDamper);
+        $apply!(InclinedDamper, $crate::models::hydraulic::fmu::inclined::InclinedDamper);
+        $apply!(HydraulicMember, $crate::models::hydraulic::fmu::member::HydraulicMember);
+        $apply!(DraftGear, $crate::models::friction_gear::tabulated::DraftGear);
+        $apply!(DraftGearPair, $crate::models::friction_gear::tabulated::DraftGearPair);
+    };
+}
+
+/// One packaged FMU: its metadata and the library's name (one binary may serve several
+/// FMUs, e.g. the presets of a catalogue, told apart by GUID).
 pub struct FmuEntry {
     pub meta: &'static ModelMeta,
-    /// Cargo package that builds `lib<binary>.so`.
-    pub package: &'static str,
+    /// The cdylib `lib<binary>.so` that serves it.
     pub binary: &'static str,
 }
 
-/// Every FMU the packer builds, in build order.
+fn entries<M: CouplingModel>(binary: &'static str) -> impl Iterator<Item = FmuEntry> {
+    M::variants().iter().map(move |&meta| FmuEntry { meta, binary })
+}
+
+/// Every FMU the packer builds, in the order of [`families!`].
 pub fn catalogue() -> Vec<FmuEntry> {
-    let mut all = vec![
-        FmuEntry { meta: &friction_gear::META, package: "fmu-friction-draft-gear", binary: "FrictionDraftGear" },
-        FmuEntry { meta: &spring_damper::META, package: "fmu-spring-damper", binary: "SpringDamper" },
-        FmuEntry { meta: &hydraulic::fmu::DAMPER_META, package: "fmu-hydraulic-damper", binary: "HydraulicDamper" },
-        FmuEntry { meta: &hydraulic::fmu::inclined::META, package: "fmu-inclined-damper", binary: "InclinedDamper" },
-        FmuEntry { meta: &hydraulic::fmu::member::META, package: "fmu-hydraulic-member", binary: "HydraulicMember" },
-    ];
-    // One binary, one FMU per catalogue preset.
-    for &meta in friction_gear::catalogue::VARIANTS.iter() {
-        all.push(FmuEntry { meta, package: "fmu-draft-gear", binary: "DraftGear" });
+    let mut all = Vec::new();
+    macro_rules! add {
+        ($binary:ident, $model:ty) => {
+            all.extend(entries::<$model>(stringify!($binary)));
+        };
     }
-    for &meta in friction_gear::catalogue::PAIR_VARIANTS.iter() {
-        all.push(FmuEntry { meta, package: "fmu-draft-gear-pair", binary: "DraftGearPair" });
-    }
+    families!(add);
     all
 }

@@ -13,8 +13,8 @@ use std::sync::Arc;
 
 use railfmu::certify::Device;
 use railfmu::host::{collision, Collision, Library, Slave};
+use railfmu::models::catalogue;
 use railfmu::models::friction_gear::catalogue::{evaluate, table_html, FITTED, SPECS};
-use railfmu::models::{catalogue, FmuEntry};
 use railfmu_model_description::{documentation_html, generation_time, model_description_xml_at};
 
 /// The demo scenario: two 100 t cars, the hammer car at 1.5 m/s, 1 ms steps.
@@ -30,16 +30,14 @@ fn target_dir(root: &Path) -> PathBuf {
     std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| root.join("target"))
 }
 
-fn build(root: &Path, entries: &[FmuEntry]) -> Result<(), String> {
+/// Builds every cdylib of the workspace (each family's crate in `fmu/`) in one go.
+fn build(root: &Path) -> Result<(), String> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    let mut cmd = Command::new(cargo);
-    cmd.current_dir(root).args(["build", "--release"]);
-    let mut packages: Vec<&str> = entries.iter().map(|e| e.package).collect();
-    packages.dedup();
-    for p in packages {
-        cmd.args(["-p", p]);
-    }
-    let st = cmd.status().map_err(|e| format!("cannot run cargo: {e}"))?;
+    let st = Command::new(cargo)
+        .current_dir(root)
+        .args(["build", "--release", "--workspace", "--lib", "--exclude", "fmu-broken-state"])
+        .status()
+        .map_err(|e| format!("cannot run cargo: {e}"))?;
     st.success().then_some(()).ok_or_else(|| format!("cargo build failed: {st}"))
 }
 
@@ -106,7 +104,7 @@ fn run() -> Result<(), String> {
         e.meta.self_check()?;
     }
     if !args.iter().any(|a| a == "--no-build") {
-        build(&root, &entries)?;
+        build(&root)?;
     }
     let out_dir = target.join("fmu");
     fs::create_dir_all(&out_dir).map_err(|e| e.to_string())?;
@@ -115,7 +113,15 @@ fn run() -> Result<(), String> {
     for e in &entries {
         let id = e.meta.model_identifier;
         let so_path = target.join("release").join(format!("lib{}.so", e.binary));
-        let so = fs::read(&so_path).map_err(|err| format!("{}: {err} (was it built?)", so_path.display()))?;
+        let so = fs::read(&so_path).map_err(|err| {
+            format!(
+                "{}: {err}: no crate builds lib{}.so; add fmu/<name>/ with [lib] name = \"{}\", crate-type = [\"cdylib\"] and \
+`railfmu::export_fmu!(<type>);` (see fmu/spring_damper)",
+                so_path.display(),
+                e.binary,
+                e.binary
+            )
+        })?;
         let xml = model_description_xml_at(e.meta, &generated);
         // The collision demo needs the one-directional coupling interface.
         let mut extra = if railfmu::coupling::has_interface(e.meta) {

@@ -329,6 +329,8 @@ pub struct Collision {
     pub stored: f64,
     /// Relative speed of separation at the end [m/s].
     pub separation_speed: f64,
+    /// Whether the cars came apart (q back to 0 after the compression) within `t_max`.
+    pub separated: bool,
     pub duration: f64,
     pub steps: usize,
 }
@@ -348,7 +350,7 @@ pub fn collision(slave: &mut Slave, m1: f64, m2: f64, speed: f64, h: f64, t_max:
     slave.check(st, "fmi2GetReal")?;
     let mut force = out[0];
     let (mut t, mut steps, mut peak, mut max_c) = (0.0, 0usize, 0.0f64, 0.0f64);
-    let mut was_compressed = false;
+    let (mut was_compressed, mut separated) = (false, false);
     while t < t_max - 0.5 * h {
         // Half kick with the force at the start of the step (−S on body 1, +S on body 2).
         let v1h = v1 - force / m1 * 0.5 * h;
@@ -370,6 +372,7 @@ pub fn collision(slave: &mut Slave, m1: f64, m2: f64, speed: f64, h: f64, t_max:
         max_c = max_c.max(x2 - x1);
         was_compressed |= x1 - x2 < 0.0;
         if was_compressed && x1 - x2 >= 0.0 {
+            separated = true;
             break;
         }
     }
@@ -383,6 +386,7 @@ pub fn collision(slave: &mut Slave, m1: f64, m2: f64, speed: f64, h: f64, t_max:
         absorbed: e[0],
         stored: e[1],
         separation_speed: v1 - v2,
+        separated,
         duration: t,
         steps,
     })

@@ -7,7 +7,6 @@
 //! * [`host`]: a minimal FMI 2.0 importer (libloading) for tests, demo and bench;
 //! * [`certify`]: the test methods of chapter 10 on any FMU with the coupling interface.
 
-pub mod bench;
 pub mod certify;
 pub mod coupling;
 pub mod fmi;
@@ -15,5 +14,6 @@ pub mod hash;
 pub mod host;
 pub mod models;
 pub mod thermal;
+pub mod units;
 
 pub use fmi_sys;

@@ -152,7 +152,7 @@ mod common;
 
 #[test]
 fn bench_10_1_1_through_the_packaged_fmu() {
-    use railfmu::bench::{Bench, CONTROL_RATES};
+    use railfmu::certify::damper_rig::{Bench, CONTROL_RATES};
     let meta = &hf::DAMPER_META;
     let mut dut = common::device(meta.model_identifier);
     // Stiff fixings and beta held constant: the bench must then see beta*V^2 and the

@@ -6,9 +6,10 @@ mod common;
 use quick_xml::events::Event;
 use quick_xml::Reader;
 use railfmu::fmi::log::Status;
-use railfmu::fmi::meta::{unit, Causality, VarType};
+use railfmu::fmi::meta::{Causality, VarType};
 use railfmu::host::Slave;
 use railfmu::models::catalogue;
+use railfmu::units::unit;
 use railfmu_model_description::{documentation_html, model_description_xml, model_description_xml_at};
 
 /// (name, valueReference, causality, start) of every ScalarVariable, and the GUID.

@@ -1,4 +1,4 @@
-//! Random FMI 2.0 call sequences on railfmu::models::friction_gear::tabulated::DraftGearPair.
+//! Random FMI 2.0 call sequences on railfmu::models::friction_gear::presets::DraftGearPair.
 #![no_main]
 
-libfuzzer_sys::fuzz_target!(|data: &[u8]| railfmu_fuzz::drive::<railfmu::models::friction_gear::tabulated::DraftGearPair>(data));
+libfuzzer_sys::fuzz_target!(|data: &[u8]| railfmu_fuzz::drive::<railfmu::models::friction_gear::presets::DraftGearPair>(data));

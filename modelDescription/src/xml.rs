@@ -1,8 +1,6 @@
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
 use quick_xml::Writer;
-use railfmu::fmi::meta::{
-    Causality, Enumeration, ModelMeta, VarType, AUTHOR, COPYRIGHT, GENERATOR, LICENSE, LOG_CATEGORIES, UNITS, VERSION,
-};
+use railfmu::fmi::meta::{Causality, Enumeration, ModelMeta, VarType, AUTHOR, COPYRIGHT, GENERATOR, LICENSE, LOG_CATEGORIES, VERSION};
 
 type W = Writer<Vec<u8>>;
 
@@ -101,7 +99,7 @@ pub fn model_description_xml_at(meta: &ModelMeta, generated: &str) -> String {
     );
     open(&mut w, "UnitDefinitions", &[]);
     // Only the units this FMU's variables use.
-    for u in UNITS.iter().filter(|u| meta.variables.iter().any(|v| v.unit == u.name)) {
+    for u in meta.units.iter().filter(|u| meta.variables.iter().any(|v| v.unit == u.name)) {
         open(&mut w, "Unit", &[("name", u.name.into())]);
         let mut base = Vec::new();
         for (k, e) in [("kg", u.kg), ("m", u.m), ("s", u.s), ("K", u.k)] {

@@ -1,8 +1,8 @@
 //! The hydraulic damper bench (10.1.1) as a certification procedure: the scenario of
-//! [`crate::bench`] (P(V) and P(S) at the control rates after the bleed, hot at V2
+//! [`super::damper_rig`] (P(V) and P(S) at the control rates after the bleed, hot at V2
 //! until the oil reaches 80 °C, cold from −60 °C), reported like the others.
 
-use crate::bench::{at_temperature, heated, oil_temperature, Bench, RateResult};
+use super::damper_rig::{at_temperature, heated, oil_temperature, Bench, RateResult};
 
 use super::{CrossCheck, Device, Plot, Progress, Report, Rig, Series, Table};
 
@@ -17,7 +17,7 @@ pub fn run(device: &mut Device, bench: &Bench, progress: &dyn Progress) -> Resul
     }
     let t_oil = oil_temperature(device);
     let mut results: Vec<RateResult> = vec![];
-    for (i, &v) in crate::bench::CONTROL_RATES.iter().enumerate() {
+    for (i, &v) in super::damper_rig::CONTROL_RATES.iter().enumerate() {
         progress.update(i as u64, 6, "control rates");
         results.push(bench.run_rate(device, v)?);
     }
@@ -90,7 +90,7 @@ pub fn run(device: &mut Device, bench: &Bench, progress: &dyn Progress) -> Resul
     let mut rig = Rig::new(device, "crosscheck")?;
     rig.record();
     let (a, h) = (bench.amplitude, bench.step);
-    let w = crate::bench::CONTROL_RATES[1] / a;
+    let w = super::damper_rig::CONTROL_RATES[1] / a;
     let n = (2.0 / h).round() as usize;
     for k in 0..n {
         let t = k as f64 * h;

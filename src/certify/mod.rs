@@ -10,6 +10,7 @@
 
 pub mod collision;
 pub mod damper;
+pub mod damper_rig;
 mod device;
 pub mod drop_hammer;
 pub mod endurance;

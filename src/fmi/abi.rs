@@ -528,9 +528,10 @@ mod tests {
         model_name: "Panicky",
         description: "panics in every step",
         variables: &VARS,
+        units: crate::units::RAILWAY,
         default_stop_time: 1.0,
         default_step_size: 1e-3,
-        docs: ModelDocs { summary: "", source: "", equations: &[], defaults: "", example: "" },
+        docs: ModelDocs { summary: "", source: "", equations: &[], defaults: "", example: "", computed: None },
     };
 
     impl CouplingModel for Panicky {

@@ -35,7 +35,7 @@ pub type Outcome<T> = Result<T, Failure>;
 
 /// Most internal sub-steps one `fmi2DoStep` may take (about a second of computing for
 /// the costliest model): a longer step is refused with a message, never a hang.
-pub const MAX_SUBSTEPS: f64 = 1e7;
+pub const MAX_SUBSTEPS: f64 = 1e6;
 
 /// Shortest communication step [s]: far below every time scale of the models, and
 /// long enough that rates such as β/dt stay finite.

@@ -42,7 +42,8 @@ pub struct Variable {
     pub start: f64,
     pub min: Option<f64>,
     pub max: Option<f64>,
-    /// Name of a unit in [`UNITS`] ("" for dimensionless and Integer variables).
+    /// Name of a unit in the model's [`ModelMeta::units`] ("1" for dimensionless Reals,
+    /// "" for Integers).
     pub unit: &'static str,
     pub display_unit: &'static str,
     pub description: &'static str,
@@ -235,38 +236,6 @@ pub struct Unit {
     pub display: &'static [DisplayUnit],
 }
 
-const fn du(name: &'static str, factor: f64) -> DisplayUnit {
-    DisplayUnit { name, factor, offset: 0.0 }
-}
-
-/// Every unit any railfmu model may use. Conversions to the monograph's units live here
-/// and nowhere else.
-pub const UNITS: &[Unit] = &[
-    Unit { name: "m", kg: 0, m: 1, s: 0, k: 0, display: &[du("mm", 1e3)] },
-    Unit { name: "m/s", kg: 0, m: 1, s: -1, k: 0, display: &[] },
-    Unit { name: "N", kg: 1, m: 1, s: -2, k: 0, display: &[du("kN", 1e-3), du("MN", 1e-6)] },
-    Unit { name: "N/m", kg: 1, m: 0, s: -2, k: 0, display: &[du("kN/mm", 1e-6), du("MN/m", 1e-6)] },
-    Unit { name: "N.s/m", kg: 1, m: 0, s: -1, k: 0, display: &[du("kN.s/m", 1e-3)] },
-    Unit { name: "J", kg: 1, m: 2, s: -2, k: 0, display: &[du("kJ", 1e-3), du("MJ", 1e-6)] },
-    Unit { name: "W", kg: 1, m: 2, s: -3, k: 0, display: &[du("kW", 1e-3)] },
-    Unit { name: "J/K", kg: 1, m: 2, s: -2, k: -1, display: &[du("kJ/K", 1e-3)] },
-    Unit { name: "W/K", kg: 1, m: 2, s: -3, k: -1, display: &[] },
-    Unit { name: "K", kg: 0, m: 0, s: 0, k: 1, display: &[DisplayUnit { name: "degC", factor: 1.0, offset: -273.15 }] },
-    Unit { name: "Pa", kg: 1, m: -1, s: -2, k: 0, display: &[du("MPa", 1e-6), du("bar", 1e-5)] },
-    Unit { name: "s", kg: 0, m: 0, s: 1, k: 0, display: &[du("ms", 1e3)] },
-    Unit { name: "N.s2/m2", kg: 1, m: -1, s: 0, k: 0, display: &[du("kN.s2/m2", 1e-3)] },
-    Unit { name: "m2", kg: 0, m: 2, s: 0, k: 0, display: &[du("cm2", 1e4), du("mm2", 1e6)] },
-    Unit { name: "m2/s", kg: 0, m: 2, s: -1, k: 0, display: &[du("mm2/s", 1e6)] },
-    Unit { name: "kg/m3", kg: 1, m: -3, s: 0, k: 0, display: &[] },
-    Unit { name: "1/K", kg: 0, m: 0, s: 0, k: -1, display: &[] },
-    Unit { name: DIMENSIONLESS, kg: 0, m: 0, s: 0, k: 0, display: &[] },
-];
-
-/// Looks a unit up by name.
-pub fn unit(name: &str) -> Option<&'static Unit> {
-    UNITS.iter().find(|u| u.name == name)
-}
-
 /// A log category declared in `<LogCategories>`.
 #[derive(Clone, Copy, Debug)]
 pub struct LogCategory {
@@ -278,7 +247,7 @@ pub struct LogCategory {
 pub const LOG_CATEGORIES: &[LogCategory] = &[
     LogCategory { name: "logStatusError", description: "Errors: bad parameters, bad inputs, illegal calls" },
     LogCategory { name: "logStatusWarning", description: "Warnings: values accepted but unusual" },
-    LogCategory { name: "logEvents", description: "Branch changes of the hysteresis (loading, unloading, stuck, closed)" },
+    LogCategory { name: "logEvents", description: "Discrete events of the model (e.g. branch changes of a characteristic)" },
     LogCategory { name: "logCalls", description: "Every FMI function call (verbose)" },
 ];
 
@@ -295,6 +264,9 @@ pub struct ModelDocs {
     pub defaults: &'static str,
     /// A worked example (HTML allowed).
     pub example: &'static str,
+    /// HTML the packer computes for the page by running the model's own code (e.g. a
+    /// preset's calibration against the monograph); `None` for most models.
+    pub computed: Option<fn(&ModelMeta) -> String>,
 }
 
 /// Everything that describes one FMU.
@@ -304,6 +276,9 @@ pub struct ModelMeta {
     pub model_name: &'static str,
     pub description: &'static str,
     pub variables: &'static [Variable],
+    /// The units (with their display units) the variables name: the models' table
+    /// ([`crate::units::RAILWAY`]) or one of a model's own.
+    pub units: &'static [Unit],
     /// Default experiment: stop time and communication step size [s]. Every railfmu FMU
     /// uses 1 s and 1 ms (one collision, or a few damper cycles at 1-10 Hz), so that
     /// a host's default run of any of them is alike.
@@ -322,6 +297,11 @@ pub const LICENSE: &str = "MIT OR Apache-2.0";
 pub const COPYRIGHT: &str = "Copyright (c) 2026 railfmu developers";
 
 impl ModelMeta {
+    /// A unit of [`ModelMeta::units`] by name.
+    pub fn unit(&self, name: &str) -> Option<&'static Unit> {
+        self.units.iter().find(|u| u.name == name)
+    }
+
     /// Value reference of a variable by name.
     pub fn vr(&self, name: &str) -> Option<u32> {
         self.variables.iter().position(|v| v.name == name).map(|i| i as u32)
@@ -361,6 +341,9 @@ impl ModelMeta {
                 v.enumeration.map(|e| (e.name, e.items))
             ));
         }
+        for u in self.units.iter().filter(|u| self.variables.iter().any(|v| v.unit == u.name)) {
+            text.push_str(&format!("{:?}\n", u));
+        }
         let h = fnv1a_128(text.as_bytes()).to_be_bytes();
         let hex: String = h.iter().map(|b| format!("{b:02x}")).collect();
         format!("{{{}-{}-{}-{}-{}}}", &hex[0..8], &hex[8..12], &hex[12..16], &hex[16..20], &hex[20..32])
@@ -374,7 +357,7 @@ impl ModelMeta {
                 return Err(format!("{}: variable name {} used twice", self.model_identifier, v.name));
             }
             if !v.unit.is_empty() {
-                let u = unit(v.unit).ok_or_else(|| format!("{}: unknown unit {}", v.name, v.unit))?;
+                let u = self.unit(v.unit).ok_or_else(|| format!("{}: unknown unit {}", v.name, v.unit))?;
                 if !v.display_unit.is_empty() && !u.display.iter().any(|d| d.name == v.display_unit) {
                     return Err(format!("{}: display unit {} is not defined for {}", v.name, v.display_unit, v.unit));
                 }

@@ -22,6 +22,7 @@ pub static META: ModelMeta = ModelMeta {
     model_name: "railfmu.MaxwellElement",
     description: "Linear spring in series with a linear dashpot (Maxwell element), solved exactly over each step",
     variables: &VARIABLES,
+    units: crate::units::RAILWAY,
     default_stop_time: 1.0,
     default_step_size: 1e-3,
     docs: ModelDocs {
@@ -38,6 +39,7 @@ E_stored = S^2/(2k), P_diss = S^2/c, E_abs its integral (exact).",
 coupling and its car structure.</li></ul>",
         example: "Two 100 t cars at 1.5 m/s through the element: the spring takes the impact and the dashpot lets it creep; \
 the table gives the figures of the packer's run.",
+        computed: None,
     },
 };
 

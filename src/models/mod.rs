@@ -23,8 +23,8 @@ macro_rules! families {
         $apply!(HydraulicDamper, $crate::models::hydraulic::fmu::HydraulicDamper);
         $apply!(InclinedDamper, $crate::models::hydraulic::fmu::inclined::InclinedDamper);
         $apply!(HydraulicMember, $crate::models::hydraulic::fmu::member::HydraulicMember);
-        $apply!(DraftGear, $crate::models::friction_gear::tabulated::DraftGear);
-        $apply!(DraftGearPair, $crate::models::friction_gear::tabulated::DraftGearPair);
+        $apply!(DraftGear, $crate::models::friction_gear::presets::DraftGear);
+        $apply!(DraftGearPair, $crate::models::friction_gear::presets::DraftGearPair);
     };
 }
 

@@ -29,6 +29,7 @@ pub static META: ModelMeta = ModelMeta {
     model_name: "railfmu.SpringDamper",
     description: "Linear spring and viscous damper in parallel, S = k*q + c*v: the trivial reference FMU",
     variables: &VARIABLES,
+    units: crate::units::RAILWAY,
     default_stop_time: 1.0,
     default_step_size: 1e-3,
     docs: ModelDocs {
@@ -38,6 +39,7 @@ interface as every railfmu FMU and serves as the trivial reference when measurin
         equations: &[("(I.5)", "S = k*q + c*v, E_stored = k*q^2/2, P_diss = c*v^2.")],
         defaults: "<ul><li><b>k</b> = 10 MN/m, <b>c</b> = 10 kN s/m: round numbers of the order of a draft gear coupling.</li></ul>",
         example: "A 50 t body on the element, released from q = 10 mm: it oscillates at sqrt(k/m) = 14.1 rad/s with damping ratio c/(2 sqrt(k m)) = 0.7 %.",
+        computed: None,
     },
 };
 

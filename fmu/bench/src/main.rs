@@ -176,7 +176,7 @@ fn bench(m: &ArgMatches) -> Result<PathBuf, String> {
             r
         }
         "damper" => {
-            let mut b = railfmu::bench::Bench::default();
+            let mut b = railfmu::certify::damper_rig::Bench::default();
             b.step = f("step").unwrap_or(b.step);
             b.amplitude = f("amplitude").unwrap_or(b.amplitude);
             b.bleed = f("bleed").unwrap_or(b.bleed);

@@ -2,4 +2,4 @@
 //! (one FMU per preset, told apart by GUID).
 #![allow(non_snake_case)]
 
-railfmu::export_fmu!(railfmu::models::friction_gear::tabulated::DraftGear);
+railfmu::export_fmu!(railfmu::models::friction_gear::presets::DraftGear);

@@ -2,4 +2,4 @@
 //! catalogue gear under test, told apart by GUID).
 #![allow(non_snake_case)]
 
-railfmu::export_fmu!(railfmu::models::friction_gear::tabulated::DraftGearPair);
+railfmu::export_fmu!(railfmu::models::friction_gear::presets::DraftGearPair);

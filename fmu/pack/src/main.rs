@@ -14,7 +14,6 @@ use std::sync::Arc;
 use railfmu::certify::Device;
 use railfmu::host::{collision, Collision, Library, Slave};
 use railfmu::models::catalogue;
-use railfmu::models::friction_gear::catalogue::{evaluate, table_html, FITTED, SPECS};
 use railfmu_model_description::{documentation_html, generation_time, model_description_xml_at};
 
 /// The demo scenario: two 100 t cars, the hammer car at 1.5 m/s, 1 ms steps.
@@ -54,7 +53,7 @@ fn example_html(c: &Collision) -> String {
 <tr><td>maximum coupling compression -q</td><td>{:.1} mm</td></tr>\
 <tr><td>kinetic energy before / after</td><td>{:.2} kJ / {:.2} kJ</td></tr>\
 <tr><td>absorbed energy E_abs</td><td>{:.2} kJ</td></tr>\
-<tr><td>separation speed</td><td>{:.3} m/s after {:.3} s</td></tr></table>",
+<tr><td>{}</td><td>{:.3} m/s after {:.3} s</td></tr></table>",
         DEMO_MASS * 1e-3,
         DEMO_SPEED,
         c.peak_force * 1e-3,
@@ -62,6 +61,7 @@ fn example_html(c: &Collision) -> String {
         c.kinetic_before * 1e-3,
         c.kinetic_after * 1e-3,
         c.absorbed * 1e-3,
+        if c.separated { "separation speed" } else { "not separated at the end of the run; relative speed" },
         c.separation_speed,
         c.duration
     )
@@ -130,8 +130,8 @@ fn run() -> Result<(), String> {
             String::new()
         };
         // Catalogue presets carry their calibration against the monograph.
-        if let Some(i) = SPECS.iter().position(|s| s.id == id) {
-            extra.push_str(&table_html(&SPECS[i], &evaluate(&SPECS[i], &FITTED[i])));
+        if let Some(computed) = e.meta.docs.computed {
+            extra.push_str(&computed(e.meta));
         }
         let docs = documentation_html(e.meta, &extra);
         let fmu_path = out_dir.join(format!("{id}.fmu"));

@@ -698,6 +698,17 @@ pub fn evaluate(s: &Spec, d: &GearData) -> Vec<Row> {
 }
 
 /// The calibration table of one preset as HTML rows (for its documentation page).
+/// A preset's documentation: the common text, and its calibration table computed at
+/// packaging.
+const fn preset_docs(summary: &'static str, defaults: &'static str) -> crate::fmi::meta::ModelDocs {
+    crate::fmi::meta::ModelDocs { computed: Some(calibration_html), ..docs(summary, defaults) }
+}
+
+/// The calibration table of a preset (empty for the two-gear FMUs).
+fn calibration_html(meta: &ModelMeta) -> String {
+    SPECS.iter().zip(&FITTED).find(|(s, _)| s.id == meta.model_identifier).map_or(String::new(), |(s, d)| table_html(s, &evaluate(s, d)))
+}
+
 pub fn table_html(s: &Spec, rows: &[Row]) -> String {
     let mut h = format!("<h3>Calibration of {}</h3><table><tr><th>monograph statement</th><th>line</th><th>stated</th><th>preset gives</th><th>error</th></tr>", s.name);
     for r in rows {
@@ -717,9 +728,10 @@ const PLACEHOLDER: ModelMeta = ModelMeta {
     model_name: "",
     description: "",
     variables: &[],
+    units: crate::units::RAILWAY,
     default_stop_time: 1.0,
     default_step_size: 1e-3,
-    docs: docs("", ""),
+    docs: preset_docs("", ""),
 };
 
 static VARS: [[Variable; N_VARS]; N_PRESETS] = {
@@ -741,9 +753,10 @@ static METAS: [ModelMeta; N_PRESETS] = {
             model_name: SPECS[i].name,
             description: SPECS[i].summary,
             variables: &VARS[i],
+            units: crate::units::RAILWAY,
             default_stop_time: 1.0,
             default_step_size: 1e-3,
-            docs: docs(SPECS[i].summary, SPECS[i].choices),
+            docs: preset_docs(SPECS[i].summary, SPECS[i].choices),
         };
         i += 1;
     }
@@ -800,9 +813,10 @@ static PAIR_METAS: [ModelMeta; N_PRESETS] = {
             model_name: PAIR_IDS[i],
             description: PAIR_SUMMARY,
             variables: &PAIR_VARS[i],
+            units: crate::units::RAILWAY,
             default_stop_time: 1.0,
             default_step_size: 1e-3,
-            docs: docs(PAIR_SUMMARY, PAIR_CHOICES),
+            docs: preset_docs(PAIR_SUMMARY, PAIR_CHOICES),
         };
         i += 1;
     }

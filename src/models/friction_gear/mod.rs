@@ -6,6 +6,7 @@ pub mod curve;
 pub mod fmu;
 pub mod gear;
 pub mod physics;
+pub mod presets;
 pub mod tabulated;
 
 use crate::coupling;
@@ -139,6 +140,7 @@ chapter 2 (lines 903-1039) and the Introduction (lines 55-120); Sh-2-V data from
 and v = v1 - v2 at every step, reads S, and applies -S to car 1 and +S to car 2. With the defaults the force peaks \
 and the table below, computed by the packer through this model with its default parameters, gives the peak force, \
 the maximum gear compression, the absorbed energy and the separation speed.",
+    computed: None,
 };
 
 pub static META: ModelMeta = ModelMeta {
@@ -146,6 +148,7 @@ pub static META: ModelMeta = ModelMeta {
     model_name: "railfmu.FrictionDraftGear",
     description: "Friction draft gear coupling (monograph ch. 2): elasto-friction hysteresis, closure, gears in series, slack, structure element k, housing temperature",
     variables: &VARIABLES,
+    units: crate::units::RAILWAY,
     default_stop_time: 1.0,
     default_step_size: 1e-3,
     docs: DOCS,

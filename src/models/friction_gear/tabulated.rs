@@ -2,11 +2,10 @@
 //! one binary serving every catalogue preset (chapter 1) as its own FMU.
 
 use super::curve::Curve;
-use super::fmu::{GearCoupling, Layout};
 use super::gear::GearLaw;
 use super::physics::{self, Coupling, CouplingParams, GearSet, Plastic};
 use crate::coupling;
-use crate::fmi::meta::{ModelDocs, ModelMeta, Variable};
+use crate::fmi::meta::{ModelDocs, Variable};
 use crate::thermal::ThermalParams;
 
 /// Largest number of junction points of a table.
@@ -412,61 +411,38 @@ pub mod pair {
     }
 }
 
-/// The one-gear-type catalogue layout.
-#[derive(Clone, Copy, Debug)]
-pub struct Single;
-
-impl Layout for Single {
-    fn variants() -> &'static [&'static ModelMeta] {
-        &super::catalogue::VARIANTS
-    }
-    fn params(values: &[f64]) -> Result<CouplingParams, String> {
-        params(values)
-    }
-    fn run(values: &[f64]) -> (f64, f64) {
-        (values[T_START], values[H_MAX])
-    }
-    fn write(c: &Coupling, values: &mut [f64]) {
-        super::fmu::write_one_type(c, values);
-        values[JUMPS] = c.jumps().min(i32::MAX as u64) as f64;
-        write_residual(c, values, DELTA_S_C);
-    }
+/// The one-gear-type layout's start temperature and sub-step bound.
+pub fn run_single(values: &[f64]) -> (f64, f64) {
+    (values[T_START], values[H_MAX])
 }
 
-/// The two-gear layout.
-#[derive(Clone, Copy, Debug)]
-pub struct Pair;
-
-impl Layout for Pair {
-    fn variants() -> &'static [&'static ModelMeta] {
-        &super::catalogue::PAIR_VARIANTS
-    }
-    fn params(values: &[f64]) -> Result<CouplingParams, String> {
-        pair::params(values)
-    }
-    fn run(values: &[f64]) -> (f64, f64) {
-        (values[pair::T_START], values[pair::H_MAX])
-    }
-    fn write(c: &Coupling, values: &mut [f64]) {
-        use pair::*;
-        let (g1, g2) = (&c.sets[0], &c.sets[1]);
-        values[T_HOUSING_1] = g1.housing.temperature;
-        values[T_HOUSING_2] = g2.housing.temperature;
-        values[Q_AMBIENT] = g1.housing.heat_lost + g2.housing.heat_lost;
-        values[X_GEAR_1] = g1.x;
-        values[X_GEAR_2] = g2.x;
-        values[Q_K] = c.structure_deformation();
-        values[BRANCH_1] = g1.branch as i32 as f64;
-        values[BRANCH_2] = g2.branch as i32 as f64;
-        values[JUMPS] = c.jumps().min(i32::MAX as u64) as f64;
-        write_residual(c, values, DELTA_S_C);
-    }
+/// Writes the one-gear-type layout's outputs.
+pub fn write_single(c: &Coupling, values: &mut [f64]) {
+    super::fmu::write_one_type(c, values);
+    values[JUMPS] = c.jumps().min(i32::MAX as u64) as f64;
+    write_residual(c, values, DELTA_S_C);
 }
 
-/// `DraftGear_*` FMUs: one gear type, tabulated characteristics.
-pub type DraftGear = GearCoupling<Single>;
-/// `DraftGearPair_*` FMUs: two different gears in one coupling.
-pub type DraftGearPair = GearCoupling<Pair>;
+/// The two-gear layout's start temperature and sub-step bound.
+pub fn run_pair(values: &[f64]) -> (f64, f64) {
+    (values[pair::T_START], values[pair::H_MAX])
+}
+
+/// Writes the two-gear layout's outputs.
+pub fn write_pair(c: &Coupling, values: &mut [f64]) {
+    use pair::*;
+    let (g1, g2) = (&c.sets[0], &c.sets[1]);
+    values[T_HOUSING_1] = g1.housing.temperature;
+    values[T_HOUSING_2] = g2.housing.temperature;
+    values[Q_AMBIENT] = g1.housing.heat_lost + g2.housing.heat_lost;
+    values[X_GEAR_1] = g1.x;
+    values[X_GEAR_2] = g2.x;
+    values[Q_K] = c.structure_deformation();
+    values[BRANCH_1] = g1.branch as i32 as f64;
+    values[BRANCH_2] = g2.branch as i32 as f64;
+    values[JUMPS] = c.jumps().min(i32::MAX as u64) as f64;
+    write_residual(c, values, DELTA_S_C);
+}
 
 /// Documentation common to every preset; the preset adds its own summary and table.
 pub const fn docs(summary: &'static str, defaults: &'static str) -> ModelDocs {
@@ -483,5 +459,6 @@ pub const fn docs(summary: &'static str, defaults: &'static str) -> ModelDocs {
         ],
         defaults,
         example: "Two cars of the preset's collision statement (or 2 x 100 t) collide; see the calibration table for the preset's figures against the monograph.",
+        computed: None,
     }
 }

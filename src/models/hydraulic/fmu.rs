@@ -194,6 +194,7 @@ pub static DAMPER_META: ModelMeta = ModelMeta {
     model_name: "railfmu.HydraulicDamper",
     description: "Quadratic hydraulic damper (monograph 4.35) in series with the structure element k, with oil temperature (4.38)-(4.41)",
     variables: &DAMPER_VARS,
+    units: crate::units::RAILWAY,
     default_stop_time: 10.0,
     default_step_size: 1e-3,
     docs: ModelDocs {
@@ -213,6 +214,7 @@ dissipated power and cools to ambient; beta follows the oil through its density,
 reaches about 80 degC under the 0.15 m/s bench drive.</li><li>Oil: AMG-10 by GOST 6794-75.</li></ul>",
         example: "Drive q = a*sin(w*t) with v = a*w*cos(w*t); after the transient of element k the force follows beta*v*|v|, and the oil warms by \
 4*beta*w^3*a^3/(3*pi*alpha) (4.40) at steady state.",
+        computed: None,
     },
 };
 
@@ -345,6 +347,7 @@ pub mod inclined {
         model_name: "railfmu.InclinedDamper",
         description: "Inclined hydraulic damper acting in two directions (monograph 4.36)-(4.37), with element k and oil temperature",
         variables: &VARS,
+        units: crate::units::RAILWAY,
         default_stop_time: 1.0,
         default_step_size: 1e-3,
         docs: ModelDocs {
@@ -362,6 +365,7 @@ projected back on Z and Y, coupling the two oscillations.",
 <li>Damper and oil as HydraulicDamper.</li></ul>",
             example:
                 "Vertical motion alone (delta = 0) drives the damper by the cosine of its inclination and produces a lateral force S_y.",
+            computed: None,
         },
     };
 
@@ -561,6 +565,7 @@ pub mod member {
         model_name: "railfmu.HydraulicMember",
         description: "General multi-chamber hydraulic member (monograph 4.3-4.27): plunger, channels, chambers with return mechanisms, stops and seal friction",
         variables: &VARS,
+        units: crate::units::RAILWAY,
         default_stop_time: 1.0,
         default_step_size: 1e-3,
         docs: ModelDocs {
@@ -579,6 +584,7 @@ compression (q &lt; 0); it lifts off when the chambers' pistons are ahead of the
 is there with n_2 = 0 (off). All chosen to show the model, not a catalogued absorber.</li></ul>",
             example: "A car running at 1 m/s into a stop through the member: the force rises with beta*v^2 while the chamber fills, then the \
 return spring brings the piston back after the car has stopped.",
+            computed: None,
         },
     };
 

@@ -1,5 +1,6 @@
-//! Hydraulic damper bench test (monograph 10.1.1), run on any packaged damper FMU with
-//! the coupling interface, through its C ABI like an external bench host.
+//! The hydraulic damper bench test (monograph 10.1.1), the drive and the measurement
+//! on any packaged damper FMU with the coupling interface, through its C ABI like an
+//! external bench host. The procedure that reports it is [`super::damper`].
 //!
 //! The fixing heads move harmonically, q = a·sin(ω t), with the velocity amplitude at
 //! each control rate V (ω = V/a). After the 30 s bleed, one cycle is recorded:
@@ -12,7 +13,7 @@
 //!
 //! Forces follow the monograph's sign: P > 0 resists extension, P < 0 compression.
 
-use crate::certify::Device;
+use super::Device;
 use crate::coupling::{Q, S, V};
 
 /// The control rates of Table 10.1 [m/s].

@@ -1,0 +1,52 @@
+//! The catalogue FMUs: the tabulated layouts of [`super::tabulated`] with the presets of
+//! [`super::catalogue`] as their variants (one binary, one FMU per preset, told apart
+//! by GUID). Apart from both so that neither depends on the other.
+
+use super::catalogue::{PAIR_VARIANTS, VARIANTS};
+use super::fmu::{GearCoupling, Layout};
+use super::physics::{Coupling, CouplingParams};
+use super::tabulated::{self, pair};
+use crate::fmi::meta::ModelMeta;
+
+/// The one-gear-type catalogue layout.
+#[derive(Clone, Copy, Debug)]
+pub struct Single;
+
+impl Layout for Single {
+    fn variants() -> &'static [&'static ModelMeta] {
+        &VARIANTS
+    }
+    fn params(values: &[f64]) -> Result<CouplingParams, String> {
+        tabulated::params(values)
+    }
+    fn run(values: &[f64]) -> (f64, f64) {
+        tabulated::run_single(values)
+    }
+    fn write(c: &Coupling, values: &mut [f64]) {
+        tabulated::write_single(c, values)
+    }
+}
+
+/// The two-gear layout.
+#[derive(Clone, Copy, Debug)]
+pub struct Pair;
+
+impl Layout for Pair {
+    fn variants() -> &'static [&'static ModelMeta] {
+        &PAIR_VARIANTS
+    }
+    fn params(values: &[f64]) -> Result<CouplingParams, String> {
+        pair::params(values)
+    }
+    fn run(values: &[f64]) -> (f64, f64) {
+        tabulated::run_pair(values)
+    }
+    fn write(c: &Coupling, values: &mut [f64]) {
+        tabulated::write_pair(c, values)
+    }
+}
+
+/// `DraftGear_*` FMUs: one gear type, tabulated characteristics.
+pub type DraftGear = GearCoupling<Single>;
+/// `DraftGearPair_*` FMUs: two different gears in one coupling.
+pub type DraftGearPair = GearCoupling<Pair>;

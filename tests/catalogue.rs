@@ -13,7 +13,7 @@ fn catalogue_is_current() {
     assert_eq!(fitted.as_slice(), FITTED.as_slice(), "re-run `cargo run --release -p railfmu-calibrate`");
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
     let read = |p: &str| std::fs::read_to_string(root.join(p)).unwrap();
-    assert_eq!(read("src/models/friction_gear/catalogue_fitted.rs"), fitted_source(&fitted));
+    assert_eq!(read("src/models/friction_gear/catalogue/fitted.rs"), fitted_source(&fitted));
     assert_eq!(read("fmu/CALIBRATION.md"), calibration_markdown(&fitted));
     assert_eq!(read("fmu/catalogue_claims.json"), claims_json());
 }

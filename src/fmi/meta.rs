@@ -62,6 +62,35 @@ pub struct Variable {
     pub enumeration: Option<&'static Enumeration>,
 }
 
+/// The value reference of the variable `name` in `table`, resolved at compile time:
+/// `const K: usize = vr_of(&VARIABLES, "k");` ties a model's constants to its table's
+/// order (a name that is not there stops the build).
+pub const fn vr_of(table: &[Variable], name: &str) -> usize {
+    let mut i = 0;
+    while i < table.len() {
+        if str_eq(table[i].name, name) {
+            return i;
+        }
+        i += 1;
+    }
+    panic!("vr_of: no variable of that name in the table")
+}
+
+const fn str_eq(a: &str, b: &str) -> bool {
+    let (a, b) = (a.as_bytes(), b.as_bytes());
+    if a.len() != b.len() {
+        return false;
+    }
+    let mut i = 0;
+    while i < a.len() {
+        if a[i] != b[i] {
+            return false;
+        }
+        i += 1;
+    }
+    true
+}
+
 /// An FMI 2.0 enumeration type: items numbered 0, 1, 2, ... in order.
 #[derive(Clone, Copy, Debug)]
 pub struct Enumeration {

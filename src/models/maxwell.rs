@@ -4,7 +4,7 @@
 //! simplest coupling with an internal state and a relaxation time τ = c/k.
 
 use crate::coupling;
-use crate::fmi::meta::{ModelDocs, ModelMeta, Variable};
+use crate::fmi::meta::{vr_of, ModelDocs, ModelMeta, Variable};
 use crate::fmi::CouplingModel;
 
 const VARIABLES: [Variable; 10] = coupling::table(&[
@@ -13,9 +13,9 @@ const VARIABLES: [Variable; 10] = coupling::table(&[
     Variable::parameter("k", 1.0e7, 1.0, 1e13, "N/m", "MN/m", "Stiffness k of the spring"),
     Variable::parameter("c", 1.0e5, 1.0, 1e12, "N.s/m", "kN.s/m", "Viscous coefficient c of the dashpot"),
 ]);
-const Q_C: usize = coupling::FIRST_MODEL_VR;
-const K: usize = Q_C + 1;
-const C: usize = Q_C + 2;
+const Q_C: usize = vr_of(&VARIABLES, "q_c");
+const K: usize = vr_of(&VARIABLES, "k");
+const C: usize = vr_of(&VARIABLES, "c");
 
 pub static META: ModelMeta = ModelMeta {
     model_identifier: "MaxwellElement",

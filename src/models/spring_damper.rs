@@ -3,11 +3,11 @@
 //! check that the layer serves any model through the same coupling interface.
 
 use crate::coupling;
-use crate::fmi::meta::{ModelDocs, ModelMeta, Variable};
+use crate::fmi::meta::{vr_of, ModelDocs, ModelMeta, Variable};
 use crate::fmi::CouplingModel;
 
-pub const K: usize = 7;
-pub const C: usize = 8;
+pub const K: usize = vr_of(&VARIABLES, "k");
+pub const C: usize = vr_of(&VARIABLES, "c");
 
 const VARIABLES: [Variable; 9] = {
     let mut v = coupling::table(&[

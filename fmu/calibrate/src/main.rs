@@ -1,5 +1,5 @@
 //! `cargo run --release -p railfmu-calibrate`: fits every catalogue preset to the
-//! monograph's statements, writes `src/models/friction_gear/catalogue_fitted.rs` and
+//! monograph's statements, writes `src/models/friction_gear/catalogue/fitted.rs` and
 //! `fmu/CALIBRATION.md` (and `fmu/catalogue_claims.json` for the fmpy suite), and prints the worst error of each preset.
 
 use std::path::Path;
@@ -18,7 +18,7 @@ fn main() {
             }
         }
     }
-    std::fs::write(root.join("src/models/friction_gear/catalogue_fitted.rs"), fitted_source(&fitted)).expect("write fitted presets");
+    std::fs::write(root.join("src/models/friction_gear/catalogue/fitted.rs"), fitted_source(&fitted)).expect("write fitted presets");
     std::fs::write(root.join("fmu/CALIBRATION.md"), calibration_markdown(&fitted)).expect("write calibration table");
     std::fs::write(root.join("fmu/catalogue_claims.json"), claims_json()).expect("write claims");
     println!("{:<32} {:>12}", "preset", "worst error");

@@ -10,35 +10,44 @@ pub mod presets;
 pub mod tabulated;
 
 use crate::coupling;
-use crate::fmi::meta::{ModelDocs, ModelMeta, Variable};
+use crate::fmi::meta::{vr_of, ModelDocs, ModelMeta, Variable};
 use crate::thermal::ThermalParams;
 use curve::Curve;
 use fmu::{GearCoupling, Layout};
 use gear::GearLaw;
 use physics::{Coupling, CouplingParams};
 
-// Model-specific value references (after the common interface 0..=6).
+// Model-specific value references, resolved by name in the table.
 pub use fmu::{BRANCH, Q_AMBIENT, Q_K, T_HOUSING, X_GEAR};
-pub const S_0L: usize = 12;
-pub const K_GEAR: usize = 13;
-pub const ETA: usize = 14;
-pub const STROKE: usize = 15;
-pub const K_B: usize = 16;
-pub const K_K: usize = 17;
-pub const BETA_K: usize = 18;
-pub const GAP: usize = 19;
-pub const N_GEARS: usize = 20;
-pub const C_HOUSING: usize = 21;
-pub const G_HOUSING: usize = 22;
-pub const T_AMBIENT: usize = 23;
-pub const T_START: usize = 24;
-pub const H_MAX: usize = 25;
+pub const S_0L: usize = vr_of(&VARIABLES, "S_0l");
+pub const K_GEAR: usize = vr_of(&VARIABLES, "k_gear");
+pub const ETA: usize = vr_of(&VARIABLES, "eta");
+pub const STROKE: usize = vr_of(&VARIABLES, "stroke");
+pub const K_B: usize = vr_of(&VARIABLES, "k_b");
+pub const K_K: usize = vr_of(&VARIABLES, "k_k");
+pub const BETA_K: usize = vr_of(&VARIABLES, "beta_k");
+pub const GAP: usize = vr_of(&VARIABLES, "gap");
+pub const N_GEARS: usize = vr_of(&VARIABLES, "n_gears");
+pub const C_HOUSING: usize = vr_of(&VARIABLES, "C_housing");
+pub const G_HOUSING: usize = vr_of(&VARIABLES, "G_housing");
+pub const T_AMBIENT: usize = vr_of(&VARIABLES, "T_ambient");
+pub const T_START: usize = vr_of(&VARIABLES, "T_start");
+pub const H_MAX: usize = vr_of(&VARIABLES, "h_max");
 
 /// Defaults: the fitted run-in Sh-2-V of the catalogue (derivation in [`DEFAULTS_DOC`]).
 const SH2V: tabulated::GearData = catalogue::FITTED[catalogue::index("DraftGear_Sh2V_RunIn")];
 pub const SH2V_STROKE: f64 = SH2V.loading[SH2V.n - 1].0;
 pub const SH2V_S0: f64 = SH2V.loading[0].1;
 pub const SH2V_K: f64 = (SH2V.loading[1].1 - SH2V.loading[0].1) / SH2V.loading[1].0;
+
+// The outputs the one-gear-type layouts share sit where `fmu` writes them.
+const _: () = assert!(
+    vr_of(&VARIABLES, "T_housing") == fmu::T_HOUSING
+        && vr_of(&VARIABLES, "Q_ambient") == fmu::Q_AMBIENT
+        && vr_of(&VARIABLES, "x_gear") == fmu::X_GEAR
+        && vr_of(&VARIABLES, "q_k") == fmu::Q_K
+        && vr_of(&VARIABLES, "branch") == fmu::BRANCH
+);
 
 const VARIABLES: [Variable; 26] = coupling::table(&[
     Variable::output("T_housing", "K", "degC", Some(0.0), true, "Lumped housing temperature of each gear, heated by its friction work"),

@@ -1,0 +1,239 @@
+//! The catalogue of real draft gears (monograph chapter 1) as presets of `DraftGear`.
+//!
+//! Each preset is a [`Spec`]: what the monograph states about the gear (with its line),
+//! and what we choose where it is silent. [`fit`] turns a spec into parameters without
+//! hand tuning: the loading table from the stated energy capacities (closed form), the
+//! structure stiffness k_k from a stated collision (bisection on simulated collisions).
+//! `cargo run -p railfmu-calibrate` writes the fitted numbers into
+//! `catalogue/fitted.rs` and the calibration table into `fmu/CALIBRATION.md`; a test
+//! re-runs the fit and checks both are current.
+
+use super::curve::Curve;
+use super::physics::{two_car_collision, Coupling, CouplingParams};
+use super::tabulated::{docs, pair, variables, GearData, MAX_POINTS, N_VARS};
+use crate::coupling::INTERFACE;
+use crate::fmi::meta::{ModelMeta, Variable};
+
+/// How the loading branch is built from the monograph's figures.
+#[derive(Clone, Copy, Debug)]
+pub enum Shape {
+    /// Friction gear: S_l through (0, s0) and the points where the area under it
+    /// reaches each stated (force, energy capacity); the last segment extended to the
+    /// stroke.
+    Capacities { s0: f64, at: &'static [(f64, f64)] },
+    /// Straight line from s0 whose area to the stroke (closure) is `energy`
+    /// (energy capacity as delivered, drop-hammer test 10.1: E0 at closure).
+    ClosureEnergy { s0: f64, energy: f64 },
+    /// Rubber-metal gear: S = s0 + (S_max − s0)(x/Δ)^n in 12 points, S_max from the
+    /// completeness factor φ = E/(S_max·Δ), n so that the table's area is E.
+    PowerLaw { s0: f64, energy: f64, fullness: f64 },
+    /// Given junctions; the last one's x (the stroke) solved for the energy to closure.
+    Stages { pts: &'static [(f64, f64)], energy: f64 },
+}
+
+/// Something the monograph says about a gear, to check the preset against.
+#[derive(Clone, Copy, Debug)]
+pub enum Claim {
+    /// Quasi-static energy capacity (area under the loading line) up to a force [N, J].
+    Capacity { force: f64, energy: f64 },
+    /// Energy capacity at closure [J] (as delivered: drop-hammer E0).
+    ClosureEnergy { energy: f64 },
+    /// Two cars of `mass` [kg] each, one at `speed` [m/s] against the other at rest,
+    /// reach `force` [N].
+    Collision { mass: f64, speed: f64, force: f64 },
+    /// Two cars of `mass` at `speed`: the gears do not close yet.
+    ClosesAbove { mass: f64, speed: f64 },
+    /// Initial force of the loading branch [N].
+    InitialForce { force: f64 },
+    /// Force at full quasi-static stroke does not exceed this [N].
+    MaxStaticForce { force: f64 },
+    /// Force at full stroke (final force) [N].
+    FinalForce { force: f64 },
+    /// Completeness factor E(Δ)/(S_l(Δ)·Δ).
+    Fullness { value: f64 },
+    /// Irreversible absorption coefficient η.
+    Eta { value: f64 },
+}
+
+/// One statement with where it stands.
+#[derive(Clone, Copy, Debug)]
+pub struct Statement {
+    pub claim: Claim,
+    pub line: u32,
+    pub text: &'static str,
+}
+
+/// Everything that defines a preset before fitting.
+#[derive(Clone, Copy, Debug)]
+pub struct Spec {
+    pub id: &'static str,
+    pub name: &'static str,
+    pub summary: &'static str,
+    /// What we chose where the monograph is silent, and why (HTML).
+    pub choices: &'static str,
+    pub stroke: f64,
+    pub shape: Shape,
+    pub eta: f64,
+    pub k_b: f64,
+    /// Fit k_k to this claim (a Collision); otherwise use `k_k`.
+    pub fit_k_k: Option<Claim>,
+    pub k_k: f64,
+    pub c_housing: f64,
+    pub statements: &'static [Statement],
+}
+
+const fn st(claim: Claim, line: u32, text: &'static str) -> Statement {
+    Statement { claim, line, text }
+}
+
+/// Defaults where the monograph gives nothing (see each spec's `choices`).
+const S0_FRICTION: f64 = 100e3;
+const ETA_FRICTION: f64 = 0.8;
+const K_B_FRICTION: f64 = 5.0e9;
+const K_B_RUBBER: f64 = 1.0e9;
+const K_K_DEFAULT: f64 = 1.0e8;
+const C_HOUSING: f64 = 6.0e4;
+const COMMON_CHOICES: &str = "Initial force 100 kN where not stated; eta = 0.8 for hexagon friction gears (75-90 % of the energy becomes heat, line 345); k_b = 5 GN/m (friction) or k_bc = 1 GN/m (rubber); the last loading segment is extended linearly to the stroke; heat capacity 60 kJ/K per gear. k_k stands for the structure of the test cars (and cargo); where a collision is stated it is fitted to it, otherwise 100 MN/m.";
+
+/// A preset's documentation: the common text, and its calibration table computed at
+/// packaging.
+const fn preset_docs(summary: &'static str, defaults: &'static str) -> crate::fmi::meta::ModelDocs {
+    crate::fmi::meta::ModelDocs { computed: Some(calibration_html), ..docs(summary, defaults) }
+}
+
+/// The calibration table of a preset (empty for the two-gear FMUs).
+fn calibration_html(meta: &ModelMeta) -> String {
+    SPECS.iter().zip(&FITTED).find(|(s, _)| s.id == meta.model_identifier).map_or(String::new(), |(s, d)| table_html(s, &evaluate(s, d)))
+}
+
+include!("fitted.rs");
+
+const N_PRESETS: usize = SPECS.len();
+
+const PLACEHOLDER: ModelMeta = ModelMeta {
+    model_identifier: "",
+    model_name: "",
+    description: "",
+    variables: &[],
+    units: crate::units::RAILWAY,
+    default_stop_time: 1.0,
+    default_step_size: 1e-3,
+    docs: preset_docs("", ""),
+};
+
+static VARS: [[Variable; N_VARS]; N_PRESETS] = {
+    let mut a = [[INTERFACE[0]; N_VARS]; N_PRESETS];
+    let mut i = 0;
+    while i < N_PRESETS {
+        a[i] = variables(&FITTED[i]);
+        i += 1;
+    }
+    a
+};
+
+static METAS: [ModelMeta; N_PRESETS] = {
+    let mut a = [PLACEHOLDER; N_PRESETS];
+    let mut i = 0;
+    while i < N_PRESETS {
+        a[i] = ModelMeta {
+            model_identifier: SPECS[i].id,
+            model_name: SPECS[i].name,
+            description: SPECS[i].summary,
+            variables: &VARS[i],
+            units: crate::units::RAILWAY,
+            default_stop_time: 1.0,
+            default_step_size: 1e-3,
+            docs: preset_docs(SPECS[i].summary, SPECS[i].choices),
+        };
+        i += 1;
+    }
+    a
+};
+
+/// Two-gear couplings for the car-collision test (10.1): the preset's gear on the test
+/// car (gear 1) against a run-in Sh-2-V on the hammer car (gear 2), in [`SPECS`] order.
+pub const PAIR_IDS: [&str; N_PRESETS] = [
+    "DraftGearPair_Sh1TM_RunIn",
+    "DraftGearPair_Sh1TM_AsDelivered",
+    "DraftGearPair_Sh2V_RunIn",
+    "DraftGearPair_Sh2V_AsDelivered",
+    "DraftGearPair_Sh2T_RunIn",
+    "DraftGearPair_Sh2T_AsDelivered",
+    "DraftGearPair_TsNIIN6",
+    "DraftGearPair_PMK110A_RunIn",
+    "DraftGearPair_PMK110A_AsDelivered",
+    "DraftGearPair_PMKP110",
+    "DraftGearPair_Sh6TO4_RunIn",
+    "DraftGearPair_Sh6TO4_AsDelivered",
+    "DraftGearPair_PF4_RunIn",
+    "DraftGearPair_PF4_AsDelivered",
+    "DraftGearPair_R2P_Static",
+    "DraftGearPair_R2P_Dynamic",
+    "DraftGearPair_R5P_Static",
+    "DraftGearPair_R5P_Dynamic",
+    "DraftGearPair_RF431CF_Static",
+    "DraftGearPair_RF431CF_Dynamic",
+];
+
+const PAIR_SUMMARY: &str = "Car-collision test coupling (10.1): gear 1 is the catalogue gear under test on the test car, \
+gear 2 a run-in Sh-2-V on the hammer car, with the coupler slack and the structure element k in series. Both gears \
+carry one force, each on its own hysteresis branch; every parameter of both gears can be set.";
+const PAIR_CHOICES: &str =
+    "Gear 1: the preset of the same name (see its calibration); gear 2: the run-in Sh-2-V preset; k_k and beta_k of gear 1's preset.";
+
+static PAIR_VARS: [[Variable; pair::N_VARS]; N_PRESETS] = {
+    let mut a = [[INTERFACE[0]; pair::N_VARS]; N_PRESETS];
+    let mut i = 0;
+    while i < N_PRESETS {
+        a[i] = pair::variables(&FITTED[i], &FITTED[index("DraftGear_Sh2V_RunIn")]);
+        i += 1;
+    }
+    a
+};
+
+static PAIR_METAS: [ModelMeta; N_PRESETS] = {
+    let mut a = [PLACEHOLDER; N_PRESETS];
+    let mut i = 0;
+    while i < N_PRESETS {
+        a[i] = ModelMeta {
+            model_identifier: PAIR_IDS[i],
+            model_name: PAIR_IDS[i],
+            description: PAIR_SUMMARY,
+            variables: &PAIR_VARS[i],
+            units: crate::units::RAILWAY,
+            default_stop_time: 1.0,
+            default_step_size: 1e-3,
+            docs: preset_docs(PAIR_SUMMARY, PAIR_CHOICES),
+        };
+        i += 1;
+    }
+    a
+};
+
+/// The metadata of every two-gear coupling, in [`SPECS`] order.
+pub static PAIR_VARIANTS: [&ModelMeta; N_PRESETS] = {
+    let mut a = [&PAIR_METAS[0]; N_PRESETS];
+    let mut i = 0;
+    while i < N_PRESETS {
+        a[i] = &PAIR_METAS[i];
+        i += 1;
+    }
+    a
+};
+
+/// The metadata of every preset, in [`SPECS`] order.
+pub static VARIANTS: [&ModelMeta; N_PRESETS] = {
+    let mut a = [&METAS[0]; N_PRESETS];
+    let mut i = 0;
+    while i < N_PRESETS {
+        a[i] = &METAS[i];
+        i += 1;
+    }
+    a
+};
+
+mod fit;
+mod specs;
+
+pub use fit::*;
+pub use specs::{index, SPECS};

@@ -1,0 +1,246 @@
+//! Solving the series condition (2.11) exactly: each gear set's piecewise-linear path,
+//! element k's plastic part, and the crossing with the series line.
+
+use super::*;
+
+/// The plastic part of element k as one more element in series: rigid below the
+/// current yield force S_s* = S_s + H·δ_s, flowing with dδ_s = dF/H above it, never back;
+/// H = k_k·k_ks/(k_k − k_ks) makes the elastic-plastic chain's slope k_ks.
+fn plastic_path(p: &Plastic, k_k: f64, residual: f64) -> GearPath {
+    let h = k_k * p.k_ks / (k_k - p.k_ks);
+    let yield_force = p.s_s + h * residual;
+    let far = 1e13;
+    let x_far = if h > 0.0 { residual + (far - yield_force) / h } else { residual + 1e3 };
+    let f_far = if h > 0.0 { far } else { yield_force };
+    GearPath {
+        v: vec![(residual, 0.0), (residual, yield_force), (x_far, f_far)],
+        pieces: vec![Piece::Stuck(residual), Piece::Loading],
+        end: End::Closure,
+    }
+}
+
+impl Coupling {
+    /// Each gear set's response over all forces from its state.
+    pub(super) fn paths(&self) -> Vec<GearPath> {
+        self.p
+            .gears
+            .iter()
+            .zip(&self.sets)
+            .map(|(set, g)| {
+                let mut v = vec![(g.x, set.law.k_b * (g.x - g.y))];
+                let mut pieces = vec![];
+                set.law.walk_down(g.x, g.y, |_, b, piece| {
+                    v.push(b);
+                    pieces.push(piece);
+                    false
+                });
+                v.reverse();
+                pieces.reverse();
+                let end = set.law.walk_up(g.x, g.y, |_, b, piece| {
+                    v.push(b);
+                    pieces.push(piece);
+                    false
+                });
+                // Rounding puts vertices a hair off the levels they share (a gear sitting on
+                // a flat branch): snap them, and keep the path monotone.
+                for k in 1..v.len() {
+                    let (x0, f0) = v[k - 1];
+                    let (x1, f1) = &mut v[k];
+                    if (*f1 - f0).abs() <= 1e-9 * f0.abs().max(1.0) || *f1 < f0 {
+                        *f1 = f0;
+                    }
+                    *x1 = x1.max(x0);
+                }
+                GearPath { v, pieces, end: end.unwrap_or(End::Closure) }
+            })
+            .collect()
+    }
+
+    /// Exact series solution (2.11) in the σ frame; false when the force would change
+    /// sign (all gears are back at rest and must load from the other side). Each gear's
+    /// compression is a non-decreasing function of the common force, so is their sum
+    /// X(F), while the series line gives a decreasing F(X): one crossing, found piece by
+    /// piece. Grasp releases move a gear on the way.
+    pub(super) fn solve(&mut self, line: &Series) -> bool {
+        if self.sets.len() == 1 && self.p.plastic.is_none() {
+            return self.solve_one(line);
+        }
+        let mut counts: Vec<f64> = self.p.gears.iter().map(|g| g.count).collect();
+        if self.p.plastic.is_some() {
+            counts.push(1.0);
+        }
+        loop {
+            let mut paths = self.paths();
+            if let Some(pl) = &self.p.plastic {
+                paths.push(plastic_path(pl, self.p.k_k, self.residual[self.side()]));
+            }
+            // The lowest force at which a gear lets go of a grasp (2.9).
+            let cap =
+                paths.iter().filter(|p| matches!(p.end, End::Jump { .. })).map(|p| p.v.last().unwrap().1).fold(f64::INFINITY, f64::min);
+            // Force levels where some gear's path turns.
+            let mut levels: Vec<f64> = paths.iter().flat_map(|p| p.v.iter().map(|v| v.1)).filter(|&f| f > 0.0 && f <= cap).collect();
+            levels.push(0.0);
+            levels.sort_by(f64::total_cmp);
+            levels.dedup();
+            // The coupling's path X(F) = Σ a_i x_i(F), each vertex with every gear's x.
+            let mut verts: Vec<(f64, f64, Vec<f64>)> = vec![];
+            for &f in &levels {
+                let spots: Option<Vec<(f64, f64)>> = paths.iter().map(|p| p.at(f).map(|(l, h, _)| (l, h))).collect();
+                let Some(spots) = spots else { break };
+                let sum = |pick: fn(&(f64, f64)) -> f64| -> f64 { spots.iter().zip(&counts).map(|(s, n)| n * pick(s)).sum() };
+                let (lo, hi) = (sum(|s| s.0), sum(|s| s.1));
+                verts.push((lo, f, spots.iter().map(|s| s.0).collect()));
+                if hi != lo {
+                    verts.push((hi, f, spots.iter().map(|s| s.1).collect()));
+                }
+            }
+            if line.force(verts[0].0) < 0.0 {
+                return false;
+            }
+            let crossing = verts.windows(2).find_map(|w| {
+                let ((xa, fa, _), (xb, fb, _)) = (&w[0], &w[1]);
+                let (xa, fa, xb, fb) = (*xa, *fa, *xb, *fb);
+                if line.force(xb) > fb {
+                    return None;
+                }
+                // Position along the piece: by compression where it moves, by force where
+                // it is vertical (a gear at closure or at its stop).
+                let t = if xb != xa {
+                    let m = (fb - fa) / (xb - xa);
+                    let x = ((line.kk * line.w - line.c - fa + m * xa) / (m + line.kk)).clamp(xa, xb);
+                    (x - xa) / (xb - xa)
+                } else {
+                    ((line.force(xa) - fa) / (fb - fa)).clamp(0.0, 1.0)
+                };
+                Some((w[0].clone(), w[1].clone(), t))
+            });
+            if let Some((a, b, t)) = crossing {
+                self.place(&paths, &a, &b, t);
+                return true;
+            }
+            let (x_end, f_end, xs_end) = verts.last().unwrap().clone();
+            if cap.is_finite() && f_end >= cap {
+                // The weakest grasp gives first: that gear jumps to its next junction.
+                for ((p, set), g) in paths.iter().zip(&self.p.gears).zip(self.sets.iter_mut()) {
+                    if let End::Jump { x, f } = p.end {
+                        if p.v.last().unwrap().1 <= cap {
+                            g.x = x;
+                            g.y = x - f / set.law.k_b;
+                            g.jumps += 1;
+                        }
+                    }
+                }
+                continue;
+            }
+            // Every gear closed: only element k deforms further.
+            let f = line.force(x_end).max(f_end);
+            let end = (x_end, f_end, xs_end);
+            self.place(&paths, &end, &(x_end, f, end.2.clone()), 1.0);
+            return true;
+        }
+    }
+
+    /// [`Coupling::solve`] for one gear set (the common case), walking only the path
+    /// in the direction of motion and stopping at the crossing: the same result
+    /// without building the whole response (a test checks both agree).
+    pub(super) fn solve_one(&mut self, line: &Series) -> bool {
+        let set = &self.p.gears[0];
+        let (law, a, kb) = (&set.law, set.count, set.law.k_b);
+        let g = &mut self.sets[0];
+        loop {
+            let up = line.force(a * g.x) >= kb * (g.x - g.y);
+            let mut found = None;
+            let mut last_piece = Piece::Stuck(g.y);
+            let visit = |(xa, fa): (f64, f64), (xb, fb): (f64, f64), piece| {
+                last_piece = piece;
+                let beyond = if up { line.force(a * xb) > fb } else { line.force(a * xb) < fb };
+                if !beyond {
+                    let x = if xb == xa {
+                        xa
+                    } else {
+                        let m = (fb - fa) / (xb - xa);
+                        let x = (line.kk * line.w - line.c - fa + m * xa) / (m + a * line.kk);
+                        if up {
+                            x.clamp(xa, xb)
+                        } else {
+                            x.clamp(xb, xa)
+                        }
+                    };
+                    let f = if xb == xa { fb } else { fa + (fb - fa) / (xb - xa) * (x - xa) };
+                    found = Some((x, f, piece));
+                }
+                found.is_some()
+            };
+            let end = if up { law.walk_up(g.x, g.y, visit) } else { law.walk_down(g.x, g.y, visit) };
+            if let Some((x, f, piece)) = found {
+                let (y, branch) = match piece {
+                    Piece::Stuck(y) => (y, Branch::Stuck),
+                    Piece::Loading => ((x - f / kb).max(0.0), Branch::Loading),
+                    Piece::Unloading => ((x - f / kb).max(0.0), Branch::Unloading),
+                };
+                (g.x, g.y) = (x, y);
+                g.branch = if f == 0.0 && x == 0.0 { Branch::Gap } else { branch };
+                return true;
+            }
+            match end.unwrap_or(End::Rest) {
+                End::Closure => {
+                    let d = law.stroke();
+                    g.y = match last_piece {
+                        Piece::Stuck(y) => y,
+                        _ => d - law.loading.eval(d) / kb,
+                    };
+                    g.x = d;
+                    g.branch = Branch::Closed;
+                    return true;
+                }
+                End::Jump { x, f } => {
+                    // The wedges let go (2.9): at the grasp junction their threshold is
+                    // now the post-release level; the next pass slides the gear on at
+                    // it. The energy this releases is counted by the caller's balance.
+                    g.x = x;
+                    g.y = x - f / kb;
+                    g.jumps += 1;
+                }
+                End::Rest => return false,
+            }
+        }
+    }
+
+    /// Puts every gear at fraction `t` of the coupling's path piece from `a` to `b`
+    /// (total compression, force, each gear's compression).
+    pub(super) fn place(&mut self, paths: &[GearPath], a: &(f64, f64, Vec<f64>), b: &(f64, f64, Vec<f64>), t: f64) {
+        let f = a.1 + t * (b.1 - a.1);
+        if self.p.plastic.is_some() {
+            // The plastic element is the last path: its compression is the residual.
+            let i = paths.len() - 1;
+            let side = self.side();
+            self.residual[side] = self.residual[side].max(a.2[i] + t * (b.2[i] - a.2[i]));
+        }
+        let f_mid = 0.5 * (a.1 + b.1);
+        for (i, ((p, set), g)) in paths.iter().zip(&self.p.gears).zip(self.sets.iter_mut()).enumerate() {
+            let kb = set.law.k_b;
+            let x = a.2[i] + t * (b.2[i] - a.2[i]);
+            // The kind of the gear's piece on this stretch of the coupling's path.
+            let piece = p.at(f_mid).and_then(|s| s.2);
+            let y = match piece {
+                Some(Piece::Stuck(y)) => y,
+                Some(_) => (x - f / kb).max(0.0),
+                None => {
+                    // Beyond the end of a closure: the slip where the path reached the stroke.
+                    let l = *p.v.last().unwrap();
+                    (l.0 - l.1 / kb).max(0.0)
+                }
+            };
+            let closed = x >= set.law.stroke() && f > kb * (x - y) * (1.0 + 1e-12) + 1e-9;
+            g.x = x;
+            g.y = y;
+            g.branch = match piece {
+                _ if closed => Branch::Closed,
+                _ if f == 0.0 && x == 0.0 => Branch::Gap,
+                Some(Piece::Loading) => Branch::Loading,
+                Some(Piece::Unloading) => Branch::Unloading,
+                _ => Branch::Stuck,
+            };
+        }
+    }
+}

@@ -1,0 +1,58 @@
+//! The coupling's dynamic state as plain numbers, for FMU states.
+
+use super::*;
+
+impl Coupling {
+    /// The dynamic state as plain numbers (for FMU states).
+    pub fn save(&self) -> Vec<f64> {
+        let mut v = vec![
+            self.sigma,
+            self.q_k,
+            self.rate_k,
+            self.s,
+            self.q,
+            self.work,
+            self.viscous,
+            self.power,
+            self.residual[0],
+            self.residual[1],
+            self.plastic_work,
+        ];
+        for g in &self.sets {
+            v.extend([g.x, g.y, g.branch as i32 as f64, g.friction, g.jumps as f64, g.housing.temperature, g.housing.heat_lost]);
+        }
+        v
+    }
+
+    /// Restores [`Coupling::save`]'s numbers; rejects impossible states.
+    pub fn load(&mut self, s: &[f64]) -> Result<(), String> {
+        let n = 11 + 7 * self.sets.len();
+        if s.len() != n {
+            return Err(format!("expected {n} state values, got {}", s.len()));
+        }
+        if s.iter().any(|v| !v.is_finite()) {
+            return Err("state holds a non-finite value".into());
+        }
+        if s[0].abs() != 1.0 {
+            return Err("state outside the model's domain (direction)".into());
+        }
+        let mut sets = self.sets.clone();
+        if s[8] < 0.0 || s[9] < 0.0 || s[10] < 0.0 {
+            return Err("state outside the model's domain (residual deformation)".into());
+        }
+        for ((g, set), c) in sets.iter_mut().zip(&self.p.gears).zip(s[11..].chunks(7)) {
+            let branch = Branch::from_code(c[2]).ok_or("state holds an unknown branch code")?;
+            if !(0.0..=set.law.stroke()).contains(&c[0]) || c[1] < 0.0 || c[1] > c[0] + 1e-12 || c[4] < 0.0 || c[5] <= 0.0 {
+                return Err("state outside the model's domain".into());
+            }
+            (g.x, g.y, g.branch, g.friction, g.jumps) = (c[0], c[1], branch, c[3], c[4] as u64);
+            g.housing = ThermalNode::restored(c[5], c[6]);
+        }
+        self.sets = sets;
+        (self.sigma, self.q_k, self.rate_k, self.s, self.q, self.work, self.viscous, self.power) =
+            (s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7]);
+        (self.residual, self.plastic_work) = ([s[8], s[9]], s[10]);
+        self.stored_last = self.stored();
+        Ok(())
+    }
+}

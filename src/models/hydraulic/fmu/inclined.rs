@@ -1,0 +1,162 @@
+//! The `InclinedDamper` FMU: the quadratic damper mounted at an angle, driven by the
+//! vertical and lateral motions (4.36)-(4.37).
+
+use super::*;
+
+pub const Q_Z: usize = 0;
+pub const V_Z: usize = 1;
+pub const Q_Y: usize = 2;
+pub const V_Y: usize = 3;
+pub const S: usize = 4;
+pub const S_Z: usize = 5;
+pub const S_Y: usize = 6;
+pub const W: usize = 7;
+pub const E_ABS: usize = 8;
+pub const P_DISS: usize = 9;
+pub const E_STORED: usize = 10;
+pub const T_OIL: usize = 11;
+pub const Q_AMBIENT: usize = 12;
+pub const LENGTH: usize = 13;
+pub const H0: usize = 14;
+pub const D0: usize = 15;
+pub const OIL_AT: usize = 16;
+pub const N_VARS: usize = OIL_AT + OIL_N;
+
+use crate::coupling::input;
+
+const fn variables() -> [Variable; N_VARS] {
+    let mut v = [coupling::INTERFACE[0]; N_VARS];
+    v[Q_Z] = input(
+        "Delta",
+        "m",
+        "mm",
+        Some("Delta_dot"),
+        "Relative displacement Delta of the fixing points along Z (vertical) from the initial position (4.36)",
+    );
+    v[V_Z] = input("Delta_dot", "m/s", "", None, "Its rate; within a step Delta moves as Delta + Delta_dot*tau");
+    v[Q_Y] = input("delta", "m", "mm", Some("delta_dot"), "Relative displacement delta along Y (lateral) (4.36)");
+    v[V_Y] = input("delta_dot", "m/s", "", None, "Its rate");
+    v[S] = Variable::output("S", "N", "kN", None, true, "Axial damper force, positive in tension (extension); -S_g of (4.36)");
+    v[S_Z] = Variable::output(
+        "S_z",
+        "N",
+        "kN",
+        None,
+        true,
+        "Its projection on Z (4.37): power into the damper is S_z*Delta_dot + S_y*delta_dot",
+    );
+    v[S_Y] = Variable::output("S_y", "N", "kN", None, true, "Its projection on Y (4.37)");
+    v[W] = Variable::output("W", "J", "kJ", None, true, "Work done on the damper");
+    v[E_ABS] = Variable::output("E_abs", "J", "kJ", Some(0.0), true, "Energy dissipated");
+    v[P_DISS] = Variable::output("P_diss", "W", "kW", Some(0.0), true, "Dissipated power");
+    v[E_STORED] = Variable::output("E_stored", "J", "kJ", Some(0.0), true, "Elastic energy in element k");
+    v[T_OIL] = Variable::output("T_oil", "K", "degC", Some(0.0), true, "Oil temperature (4.39)-(4.41)");
+    v[Q_AMBIENT] = Variable::output("Q_ambient", "J", "kJ", None, true, "Heat given off to ambient");
+    v[LENGTH] = Variable::output("L", "m", "mm", Some(0.0), true, "Distance between the fixing points");
+    v[H0] = Variable::parameter("h0", 0.4, 0.0, 10.0, "m", "mm", "Initial distance of the fixing points along Z (4.36)");
+    v[D0] = Variable::parameter("d0", 0.3, 0.0, 10.0, "m", "mm", "Initial distance of the fixing points along Y (4.36)");
+    oil_block(&mut v, OIL_AT);
+    v
+}
+
+static VARS: [Variable; N_VARS] = variables();
+
+pub static META: ModelMeta = ModelMeta {
+    model_identifier: "InclinedDamper",
+    model_name: "railfmu.InclinedDamper",
+    description: "Inclined hydraulic damper acting in two directions (monograph 4.36)-(4.37), with element k and oil temperature",
+    variables: &VARS,
+    units: crate::units::RAILWAY,
+    default_stop_time: 1.0,
+    default_step_size: 1e-3,
+    docs: ModelDocs {
+        summary:
+            "Hydraulic damper mounted at an angle between bogie and car body: the vertical and lateral relative motions (Delta, delta) \
+change its length L = sqrt((h0+Delta)^2 + (d0+delta)^2); the quadratic damper with element k acts along its axis and its force is \
+projected back on Z and Y, coupling the two oscillations.",
+        source: "Manashkin, Myamlin, Prikhodko (2007), chapter 4 (lines 1370-1390).",
+        equations: &[
+            ("(4.36)", "Axial rate L' = ((h0+Delta)*Delta' + (d0+delta)*delta')/L; axial force beta*L'*|L'| through element k."),
+            ("(4.37)", "S_z = S*(h0+Delta)/L, S_y = S*(d0+delta)/L."),
+            ("(4.38)-(4.41)", "Oil temperature as in HydraulicDamper."),
+        ],
+        defaults: "<ul><li><b>h0</b> = 0.4 m, <b>d0</b> = 0.3 m: a damper inclined at 37 degrees from the vertical (chosen).</li>\
+<li>Damper and oil as HydraulicDamper.</li></ul>",
+        example: "Vertical motion alone (delta = 0) drives the damper by the cosine of its inclination and produces a lateral force S_y.",
+        computed: None,
+    },
+};
+
+/// The `InclinedDamper` FMU model: the damper on its axial coordinate L − L0.
+#[derive(Clone, Debug)]
+pub struct InclinedDamper {
+    d: Damper,
+    h0: f64,
+    d0: f64,
+    h_max: f64,
+    /// Last (h0 + Delta, d0 + delta).
+    arm: (f64, f64),
+}
+
+impl InclinedDamper {
+    fn length(&self, dz: f64, dy: f64) -> f64 {
+        (self.h0 + dz).hypot(self.d0 + dy)
+    }
+}
+
+impl CouplingModel for InclinedDamper {
+    fn variants() -> &'static [&'static ModelMeta] {
+        static VARIANTS: [&ModelMeta; 1] = [&META];
+        &VARIANTS
+    }
+    fn new(values: &[f64]) -> Result<Self, String> {
+        let (p, t_start, h_max) = read_oil(values, OIL_AT, None)?;
+        let (h0, d0) = (values[H0], values[D0]);
+        if h0.hypot(d0) <= 0.0 {
+            return Err(format!("h0 = {h0} m, d0 = {d0} m: the fixing points must not coincide"));
+        }
+        let mut m = InclinedDamper { d: Damper::new(p, 0.0, t_start), h0, d0, h_max, arm: (h0, d0) };
+        let l0 = m.length(0.0, 0.0);
+        let q0 = m.length(values[Q_Z], values[Q_Y]) - l0;
+        m.d = Damper::new(m.d.p, q0, t_start);
+        m.arm = (h0 + values[Q_Z], d0 + values[Q_Y]);
+        Ok(m)
+    }
+    fn max_substep(&self) -> f64 {
+        self.h_max
+    }
+    fn substep(&mut self, inputs: &[f64], dt: f64) {
+        let (dz, dy) = (inputs[0], inputs[2]);
+        let q = self.length(dz, dy) - self.h0.hypot(self.d0);
+        self.arm = (self.h0 + dz, self.d0 + dy);
+        self.d.move_to(q, dt);
+    }
+    fn write_outputs(&self, values: &mut [f64]) {
+        let d = &self.d;
+        let l = self.arm.0.hypot(self.arm.1);
+        values[S] = d.force();
+        values[S_Z] = d.force() * self.arm.0 / l;
+        values[S_Y] = d.force() * self.arm.1 / l;
+        values[W] = d.work();
+        values[E_ABS] = d.dissipated();
+        values[P_DISS] = d.power();
+        values[E_STORED] = d.stored();
+        values[T_OIL] = d.oil.temperature;
+        values[Q_AMBIENT] = d.oil.heat_lost;
+        values[LENGTH] = l;
+    }
+    fn save_state(&self) -> Vec<f64> {
+        let mut s = self.d.save();
+        s.extend([self.arm.0, self.arm.1]);
+        s
+    }
+    fn load_state(&mut self, state: &[f64]) -> Result<(), String> {
+        let (damper, arm) = state.split_at(state.len().saturating_sub(2));
+        if arm.len() != 2 {
+            return Err("state too short".into());
+        }
+        self.d.load(damper)?;
+        self.arm = (arm[0], arm[1]);
+        Ok(())
+    }
+}

@@ -1,0 +1,226 @@
+//! The `HydraulicMember` FMU: the general multi-chamber member (4.3)-(4.34).
+
+use super::*;
+use crate::models::hydraulic::chambers::{Chamber, Member, MemberParams, Return};
+
+pub const T_OIL: usize = 7;
+pub const Q_AMBIENT: usize = 8;
+pub const Q_1: usize = 9;
+pub const Q_2: usize = 10;
+pub const K_SERIES: usize = 11;
+pub const K_K: usize = 12;
+pub const PLUNGER_AREA: usize = 13;
+pub const LIQUID_LENGTH: usize = 14;
+pub const ADIABATIC: usize = 15;
+pub const MEAN_PRESSURE: usize = 16;
+pub const KAPPA_0: usize = 17;
+/// Chamber blocks: count, beta, stroke, kappa, return kind, S_R0, k_R, l_gas, n_gas.
+pub const CHAMBER_1: usize = 18;
+pub const CHAMBER: usize = 9;
+pub const CHAMBER_2: usize = CHAMBER_1 + CHAMBER;
+pub const C_OIL: usize = CHAMBER_2 + CHAMBER;
+pub const ALPHA: usize = C_OIL + 1;
+pub const T_AMBIENT: usize = C_OIL + 2;
+pub const T_START: usize = C_OIL + 3;
+pub const H_MAX: usize = C_OIL + 4;
+pub const BETA_REAR: usize = H_MAX + 1;
+pub const S_REAR: usize = H_MAX + 2;
+pub const N_VARS: usize = H_MAX + 3;
+
+const NAMES: [[&str; CHAMBER]; 2] = [
+    ["n_1", "beta_1", "stroke_1", "kappa_1", "return_1", "S_R0_1", "k_R_1", "l_gas_1", "n_gas_1"],
+    ["n_2", "beta_2", "stroke_2", "kappa_2", "return_2", "S_R0_2", "k_R_2", "l_gas_2", "n_gas_2"],
+];
+
+/// The defaults of one chamber type.
+struct ChamberDefaults {
+    count: i32,
+    beta: f64,
+    stroke: f64,
+    kind: i32,
+    s0: f64,
+}
+
+const fn chamber_block(v: &mut [Variable; N_VARS], at: usize, n: &[&'static str; CHAMBER], d: ChamberDefaults) {
+    let ChamberDefaults { count, beta, stroke, kind, s0 } = d;
+    v[at] = Variable::integer_parameter(n[0], count, 0, 16, "Number a_i of identical chambers of this type (0: none) (4.6)");
+    v[at + 1] = Variable::parameter(
+        n[1],
+        beta,
+        1.0,
+        1e12,
+        "N.s2/m2",
+        "kN.s2/m2",
+        "Resistance coefficient beta_i of the channel into the chamber (4.27)-(4.28), reduced to the plunger",
+    );
+    v[at + 2] = Variable::parameter(n[2], stroke, 0.0, 1.0, "m", "mm", "Stroke Delta_i of the chamber's piston, reduced (4.23), (4.27)");
+    v[at + 3] = Variable::parameter(n[3], 0.02, 0.0, 0.9, "", "", "Seal friction coefficient kappa_i (4.27)");
+    v[at + 4] = Variable::integer_parameter(
+        n[4],
+        kind,
+        0,
+        1,
+        "Return mechanism: 0 linear spring S_R0 + k_R*q; 1 gas S_R0*(l_gas/(l_gas - q))^n_gas (5.6)",
+    );
+    v[at + 5] = Variable::parameter(n[5], s0, 0.0, 1e8, "N", "kN", "Initial (reduced) return force S_R0");
+    v[at + 6] = Variable::parameter(n[6], 1e6, 0.0, 1e12, "N/m", "MN/m", "Spring stiffness k_R (return 0)");
+    v[at + 7] =
+        Variable::parameter(n[7], 0.2, 0.0, 100.0, "m", "mm", "Reduced gas column length V_0/F_0 (return 1); must exceed the stroke");
+    v[at + 8] = Variable::parameter(n[8], 1.3, 1.0, 2.0, "", "", "Polytropic index n (return 1): 1 isothermal, 1.4 adiabatic");
+}
+
+const fn variables() -> [Variable; N_VARS] {
+    let mut v = coupling::table::<N_VARS>(&[coupling::INTERFACE[0]; N_VARS - 7]);
+    v[T_OIL] = Variable::output("T_oil", "K", "degC", Some(0.0), true, "Oil temperature of the member (4.39)-(4.41)");
+    v[Q_AMBIENT] = Variable::output("Q_ambient", "J", "kJ", None, true, "Heat given off to ambient");
+    v[Q_1] = Variable::output("q_1", "m", "mm", Some(0.0), true, "Reduced piston displacement in the chambers of type 1 (4.23)");
+    v[Q_2] = Variable::output("q_2", "m", "mm", Some(0.0), true, "Reduced piston displacement in the chambers of type 2");
+    v[K_SERIES] =
+        Variable::output("k_series", "N/m", "MN/m", Some(0.0), true, "Series stiffness k* of element k and the liquid column (4.26)");
+    v[K_K] = Variable::parameter("k_k", 1e9, 1.0, 1e13, "N/m", "MN/m", "Stiffness k_k of the structure element k (4.4)-(4.6)");
+    v[PLUNGER_AREA] = Variable::parameter("plunger_area", 0.01, 0.0, 1.0, "m2", "cm2", "Plunger area F0 (4.3)");
+    v[LIQUID_LENGTH] = Variable::parameter("liquid_length", 0.05, 0.0, 10.0, "m", "mm", "Liquid column length l of chamber O (4.26)");
+    v[ADIABATIC] =
+        Variable::integer_parameter("adiabatic", 1, 0, 1, "Liquid modulus: 1 adiabatic (4.17), impacts; 0 isothermal (4.15), slow loading");
+    v[MEAN_PRESSURE] =
+        Variable::parameter("mean_pressure", 10e6, 0.0, 1e9, "Pa", "MPa", "Expected mean pressure for the liquid modulus (4.25)");
+    v[KAPPA_0] = Variable::parameter("kappa_0", 0.02, 0.0, 0.9, "", "", "Plunger seal friction coefficient kappa_0 (4.3)");
+    chamber_block(&mut v, CHAMBER_1, &NAMES[0], ChamberDefaults { count: 1, beta: 2e5, stroke: 0.06, kind: 0, s0: 2e4 });
+    chamber_block(&mut v, CHAMBER_2, &NAMES[1], ChamberDefaults { count: 0, beta: 5e5, stroke: 0.04, kind: 1, s0: 5e4 });
+    v[C_OIL] = Variable::parameter("C_oil", 1e4, 1.0, 1e8, "J/K", "kJ/K", "Heat capacity of oil and housing");
+    v[ALPHA] = Variable::parameter("alpha", 5.0, 0.0, 1e6, "W/K", "", "Heat-transfer coefficient to ambient");
+    v[T_AMBIENT] = Variable::parameter("T_ambient", 293.15, 150.0, 500.0, "K", "degC", "Ambient temperature");
+    v[T_START] = Variable::parameter("T_start", 293.15, 150.0, 1000.0, "K", "degC", "Oil temperature at the start");
+    v[H_MAX] = Variable::parameter("h_max", 1e-5, 1e-7, 1e-2, "s", "ms", "Largest internal sub-step");
+    v[BETA_REAR] = Variable::parameter(
+        "beta_rear",
+        0.0,
+        0.0,
+        1e12,
+        "N.s2/m2",
+        "kN.s2/m2",
+        "Resistance coefficient of the after-plunger chamber's outflow (4.34), reduced; 0: no after-plunger chamber",
+    );
+    v[S_REAR] = Variable::output("S_rear", "N", "kN", Some(0.0), true, "Force S_N+1 of the compressed after-plunger chamber (4.34)");
+    v
+}
+
+static VARS: [Variable; N_VARS] = variables();
+
+pub static META: ModelMeta = ModelMeta {
+    model_identifier: "HydraulicMember",
+    model_name: "railfmu.HydraulicMember",
+    description: "General multi-chamber hydraulic member (monograph 4.3-4.27): plunger, channels, chambers with return mechanisms, stops and seal friction",
+    variables: &VARS,
+    units: crate::units::RAILWAY,
+    default_stop_time: 1.0,
+    default_step_size: 1e-3,
+    docs: ModelDocs {
+        summary: "A plunger presses liquid from chamber O through throttling channels into up to two types of chambers (a_i each), each with a \
+return mechanism (spring or gas), a stroke and seal friction; the liquid column's compressibility and element k are in series. Works in \
+compression (q &lt; 0); it lifts off when the chambers' pistons are ahead of the coupling, and the return mechanisms push them back. With beta_rear &gt; 0 the after-plunger chamber (4.34) fills through a non-return valve as the plunger advances and is compressed when the plunger returns faster than its liquid can leave: the member then also resists extension, about beta_rear*v^2.",
+        source: "Manashkin, Myamlin, Prikhodko (2007), chapter 4 (lines 1155-1315); gas return in the form of (5.6).",
+        equations: &[
+            ("(4.3)", "Plunger seal friction and the after-plunger chamber: S_0 = (S + S_N+1)/(1 + kappa_0*sign(dq/dt))."),
+            ("(4.34)", "After-plunger chamber: S_N+1 = E_fl*F0*(q*/x - 1) while its liquid q* exceeds the plunger position x; outflow sqrt(S_N+1/beta_rear)."),
+            ("(4.15), (4.17), (4.25)-(4.26)", "Liquid column k_lq = E_lq*F0/l in series with element k, E_lq of AMG-10 at the mean pressure."),
+            ("(4.27)", "Chamber rates sqrt(|S_0 - S_i|/beta_i) beyond the friction band, stop conditions at 0 and Delta_i."),
+            ("(5.6)", "Gas return S_R0*(l/(l - q))^n."),
+        ],
+        defaults: "<ul><li>One chamber of 60 mm stroke, beta 200 kN s2/m2, spring return 20 kN + 1 MN/m; a second (gas) chamber type \
+is there with n_2 = 0 (off). All chosen to show the model, not a catalogued absorber.</li></ul>",
+        example: "A car running at 1 m/s into a stop through the member: the force rises with beta*v^2 while the chamber fills, then the \
+return spring brings the piston back after the car has stopped.",
+        computed: None,
+    },
+};
+
+fn read(values: &[f64]) -> Result<MemberParams, String> {
+    let mut chambers = vec![];
+    for (i, at) in [CHAMBER_1, CHAMBER_2].into_iter().enumerate() {
+        let n = &NAMES[i];
+        if values[at] == 0.0 {
+            continue;
+        }
+        let ret = if values[at + 4] == 0.0 {
+            Return::Spring { s0: values[at + 5], k: values[at + 6] }
+        } else {
+            if values[at + 7] <= values[at + 2] {
+                return Err(format!(
+                    "{} = {} m: must exceed {} = {} m (the gas column cannot close)",
+                    n[7],
+                    values[at + 7],
+                    n[2],
+                    values[at + 2]
+                ));
+            }
+            Return::Gas { s0: values[at + 5], l: values[at + 7], n: values[at + 8] }
+        };
+        chambers.push(Chamber { count: values[at], beta: values[at + 1], stroke: values[at + 2], kappa: values[at + 3], ret });
+    }
+    if chambers.is_empty() {
+        return Err("n_1 = n_2 = 0: the member needs at least one chamber".into());
+    }
+    for (name, vr) in [("k_k", K_K), ("plunger_area", PLUNGER_AREA), ("liquid_length", LIQUID_LENGTH), ("C_oil", C_OIL)] {
+        if values[vr] <= 0.0 {
+            return Err(format!("{name} = {}: must be > 0", values[vr]));
+        }
+    }
+    Ok(MemberParams {
+        chambers,
+        k_k: values[K_K],
+        plunger_area: values[PLUNGER_AREA],
+        liquid_length: values[LIQUID_LENGTH],
+        adiabatic: values[ADIABATIC] != 0.0,
+        mean_pressure: values[MEAN_PRESSURE],
+        kappa_0: values[KAPPA_0],
+        rear_beta: if values[BETA_REAR] > 0.0 { Some(values[BETA_REAR]) } else { None },
+        thermal: ThermalParams { capacity: values[C_OIL], conductance: values[ALPHA], ambient: values[T_AMBIENT] },
+    })
+}
+
+/// The `HydraulicMember` FMU model.
+#[derive(Clone, Debug)]
+pub struct HydraulicMember {
+    m: Member,
+    h_max: f64,
+    /// Which chamber types are present (for the q_1, q_2 outputs).
+    present: [bool; 2],
+}
+
+impl CouplingModel for HydraulicMember {
+    fn variants() -> &'static [&'static ModelMeta] {
+        static VARIANTS: [&ModelMeta; 1] = [&META];
+        &VARIANTS
+    }
+    fn new(values: &[f64]) -> Result<Self, String> {
+        let p = read(values)?;
+        let present = [values[CHAMBER_1] != 0.0, values[CHAMBER_2] != 0.0];
+        let mut m = Member::new(p, values[T_START]);
+        m.move_to(values[coupling::Q], 0.0);
+        Ok(HydraulicMember { m, h_max: values[H_MAX], present })
+    }
+    fn max_substep(&self) -> f64 {
+        self.h_max
+    }
+    fn substep(&mut self, inputs: &[f64], dt: f64) {
+        self.m.move_to(inputs[0], dt);
+    }
+    fn write_outputs(&self, values: &mut [f64]) {
+        let m = &self.m;
+        coupling::write_interface(values, m.force(), m.work(), m.dissipated(), m.power(), m.stored());
+        values[T_OIL] = m.oil.temperature;
+        values[Q_AMBIENT] = m.oil.heat_lost;
+        let mut qs = m.q.iter();
+        values[Q_1] = if self.present[0] { *qs.next().unwrap_or(&0.0) } else { 0.0 };
+        values[Q_2] = if self.present[1] { *qs.next().unwrap_or(&0.0) } else { 0.0 };
+        values[K_SERIES] = m.k_series();
+        values[S_REAR] = m.rear_force();
+    }
+    fn save_state(&self) -> Vec<f64> {
+        self.m.save()
+    }
+    fn load_state(&mut self, state: &[f64]) -> Result<(), String> {
+        self.m.load(state)
+    }
+}

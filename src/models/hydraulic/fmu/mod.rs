@@ -1,0 +1,287 @@
+//! `HydraulicDamper` FMU (this file) and the metadata shared by the hydraulic FMUs;
+//! `InclinedDamper` and `HydraulicMember` are in their own files.
+
+use super::damper::{Damper, DamperParams, Ports};
+use super::oil::{Oil, AMG10};
+use super::orifice::Port;
+use crate::coupling;
+use crate::fmi::meta::{ModelDocs, ModelMeta, Variable};
+use crate::fmi::CouplingModel;
+use crate::thermal::ThermalParams;
+
+/// Parameters every hydraulic damper FMU shares, from value reference `at`: β, the
+/// oil and its node, the run.
+const fn oil_block<const N: usize>(v: &mut [Variable; N], at: usize) {
+    v[at] = Variable::parameter(
+        "beta_c",
+        1.0e5,
+        0.0,
+        1e10,
+        "N.s2/m2",
+        "kN.s2/m2",
+        "Resistance coefficient beta in compression at T_ref: S = beta*v*|v| (4.35)",
+    );
+    v[at + 1] =
+        Variable::parameter("beta_e", 1.0e5, 0.0, 1e10, "N.s2/m2", "kN.s2/m2", "Resistance coefficient beta in extension at T_ref (4.35)");
+    v[at + 2] = Variable::parameter("T_ref", 293.15, 150.0, 500.0, "K", "degC", "Oil temperature at which beta_c and beta_e are given");
+    v[at + 3] = Variable::integer_parameter(
+        "beta_follows_T",
+        1,
+        0,
+        1,
+        "1: beta follows the oil temperature through rho(T) (and nu(T) with ports); 0: beta held at its T_ref value",
+    );
+    v[at + 4] = Variable::parameter(
+        "k_k",
+        5.0e6,
+        1.0,
+        1e12,
+        "N/m",
+        "MN/m",
+        "Stiffness k_k of the structure element k in series (4.4)-(4.6): fixings, rubber bushes",
+    );
+    v[at + 5] = Variable::parameter(
+        "nu_1_T",
+        AMG10.nu_1.0,
+        150.0,
+        500.0,
+        "K",
+        "degC",
+        "Oil: temperature of the first viscosity point (AMG-10: 50 degC, GOST 6794-75)",
+    );
+    v[at + 6] =
+        Variable::parameter("nu_1", AMG10.nu_1.1, 1e-9, 1.0, "m2/s", "mm2/s", "Oil: kinematic viscosity at nu_1_T (AMG-10: 10 mm2/s)");
+    v[at + 7] = Variable::parameter(
+        "nu_2_T",
+        AMG10.nu_2.0,
+        150.0,
+        500.0,
+        "K",
+        "degC",
+        "Oil: temperature of the second viscosity point (AMG-10: -50 degC)",
+    );
+    v[at + 8] =
+        Variable::parameter("nu_2", AMG10.nu_2.1, 1e-9, 1.0, "m2/s", "mm2/s", "Oil: kinematic viscosity at nu_2_T (AMG-10: 1250 mm2/s)");
+    v[at + 9] = Variable::parameter(
+        "rho_ref",
+        AMG10.rho_ref,
+        100.0,
+        3000.0,
+        "kg/m3",
+        "",
+        "Oil: density at rho_T_ref (AMG-10: 850 kg/m3 at 20 degC)",
+    );
+    v[at + 10] = Variable::parameter("rho_T_ref", AMG10.t_ref, 150.0, 500.0, "K", "degC", "Oil: temperature of rho_ref");
+    v[at + 11] = Variable::parameter(
+        "expansion",
+        AMG10.expansion,
+        0.0,
+        0.01,
+        "1/K",
+        "",
+        "Oil: volumetric thermal expansion coefficient (8.5e-4 1/K chosen for a mineral oil)",
+    );
+    v[at + 12] = Variable::parameter(
+        "C_oil",
+        3.2e3,
+        1.0,
+        1e8,
+        "J/K",
+        "kJ/K",
+        "Heat capacity of oil and housing (about 0.5 kg of oil and 5 kg of steel)",
+    );
+    v[at + 13] = Variable::parameter("alpha", 2.0, 0.0, 1e6, "W/K", "", "Heat-transfer coefficient alpha to ambient (4.39)");
+    v[at + 14] = Variable::parameter("T_ambient", 293.15, 150.0, 500.0, "K", "degC", "Ambient temperature t_ext (4.41)");
+    v[at + 15] = Variable::parameter("T_start", 293.15, 150.0, 1000.0, "K", "degC", "Oil temperature at the start");
+    v[at + 16] = Variable::parameter("h_max", 1e-4, 1e-7, 1e-2, "s", "ms", "Largest internal sub-step");
+}
+const OIL_N: usize = 17;
+
+fn read_oil(values: &[f64], at: usize, ports: Option<Ports>) -> Result<(DamperParams, f64, f64), String> {
+    for (name, off) in [("beta_c", 0), ("beta_e", 1), ("k_k", 4), ("C_oil", 12), ("nu_1", 6), ("nu_2", 8)] {
+        if values[at + off] <= 0.0 && !(ports.is_some() && off <= 1) {
+            return Err(format!("{name} = {}: must be > 0", values[at + off]));
+        }
+    }
+    if values[at + 5] == values[at + 7] {
+        return Err(format!("nu_1_T = nu_2_T = {} K: the two viscosity points must differ", values[at + 5]));
+    }
+    let oil = Oil {
+        nu_1: (values[at + 5], values[at + 6]),
+        nu_2: (values[at + 7], values[at + 8]),
+        rho_ref: values[at + 9],
+        t_ref: values[at + 10],
+        expansion: values[at + 11],
+    };
+    let p = DamperParams {
+        beta_c: values[at],
+        beta_e: values[at + 1],
+        t_ref: values[at + 2],
+        follows_temperature: values[at + 3] != 0.0,
+        ports,
+        k_k: values[at + 4],
+        oil,
+        thermal: ThermalParams { capacity: values[at + 12], conductance: values[at + 13], ambient: values[at + 14] },
+    };
+    Ok((p, values[at + 15], values[at + 16]))
+}
+
+// ---- HydraulicDamper: one direction, the common coupling interface ----
+
+pub const T_OIL: usize = 7;
+pub const Q_AMBIENT: usize = 8;
+pub const Q_D: usize = 9;
+pub const Q_K: usize = 10;
+pub const BETA: usize = 11;
+pub const PLUNGER_AREA: usize = 12;
+pub const PORT_C: usize = 13;
+pub const PORT_E: usize = 14;
+pub const PORT_KIND: usize = 15;
+pub const PORT_L_OVER_D: usize = 16;
+pub const PORT_D_H: usize = 17;
+pub const LAMBDA: usize = 18;
+pub const OIL_AT: usize = LAMBDA + 1;
+pub const BETA_C: usize = OIL_AT;
+pub const BETA_E: usize = OIL_AT + 1;
+pub const BETA_FOLLOWS_T: usize = OIL_AT + 3;
+pub const K_K: usize = OIL_AT + 4;
+pub const EXPANSION: usize = OIL_AT + 11;
+pub const C_OIL: usize = OIL_AT + 12;
+pub const ALPHA: usize = OIL_AT + 13;
+pub const T_AMBIENT: usize = OIL_AT + 14;
+pub const T_START: usize = OIL_AT + 15;
+pub const H_MAX: usize = OIL_AT + 16;
+pub const N_VARS: usize = OIL_AT + OIL_N;
+
+const fn damper_variables() -> [Variable; N_VARS] {
+    let mut v = coupling::table::<N_VARS>(&[coupling::INTERFACE[0]; N_VARS - 7]);
+    v[T_OIL] = Variable::output("T_oil", "K", "degC", Some(0.0), true, "Oil temperature t_lq = t_ext + dt (4.39)-(4.41)");
+    v[Q_AMBIENT] = Variable::output("Q_ambient", "J", "kJ", None, true, "Heat given off to ambient since the start");
+    v[Q_D] = Variable::output("q_d", "m", "mm", None, true, "Plunger stroke of the damper, signed like q");
+    v[Q_K] = Variable::output("q_k", "m", "mm", None, true, "Deformation of the structure element k in series (4.6)");
+    v[BETA] = Variable::output(
+        "beta",
+        "N.s2/m2",
+        "kN.s2/m2",
+        Some(0.0),
+        true,
+        "Current resistance coefficient beta in the direction of the force",
+    );
+    v[PLUNGER_AREA] = Variable::parameter(
+        "plunger_area",
+        0.0,
+        0.0,
+        1.0,
+        "m2",
+        "cm2",
+        "Plunger area F0 for beta from the ports by (4.28); 0: beta_c and beta_e are given",
+    );
+    v[PORT_C] = Variable::parameter("port_area_c", 5e-6, 0.0, 1.0, "m2", "mm2", "Throttling port area in compression (4.28)");
+    v[PORT_E] = Variable::parameter("port_area_e", 5e-6, 0.0, 1.0, "m2", "mm2", "Throttling port area in extension (4.28)");
+    v[PORT_KIND] =
+        Variable::integer_parameter("port_kind", 0, 0, 1, "0: thin-wall diaphragm, xi by (4.31)-(4.33); 1: nozzle, xi by (4.30)");
+    v[PORT_L_OVER_D] = Variable::parameter("port_l_over_d", 2.0, 0.0, 1000.0, "", "", "Nozzle length over hydraulic diameter (4.30)");
+    v[PORT_D_H] = Variable::parameter("port_d_h", 2.5e-3, 0.0, 1.0, "m", "mm", "Hydraulic diameter of the port (Reynolds number)");
+    v[LAMBDA] = Variable::parameter("lambda", 0.03, 0.0, 1.0, "", "", "Wall friction coefficient lambda of a nozzle (4.30)");
+    oil_block(&mut v, OIL_AT);
+    v
+}
+
+static DAMPER_VARS: [Variable; N_VARS] = damper_variables();
+
+pub static DAMPER_META: ModelMeta = ModelMeta {
+    model_identifier: "HydraulicDamper",
+    model_name: "railfmu.HydraulicDamper",
+    description: "Quadratic hydraulic damper (monograph 4.35) in series with the structure element k, with oil temperature (4.38)-(4.41)",
+    variables: &DAMPER_VARS,
+    units: crate::units::RAILWAY,
+    default_stop_time: 10.0,
+    default_step_size: 1e-3,
+    docs: ModelDocs {
+        summary: "Hydraulic oscillation damper with the quadratic law S = beta*v*|v| (separate beta in compression and extension), in series \
+with the structure element k so the force cannot jump, and the oil temperature of a lumped oil-and-housing node that is heated by the \
+dissipated power and cools to ambient; beta follows the oil through its density, or comes from the port geometry by (4.28)-(4.33).",
+        source: "Manashkin, Myamlin, Prikhodko (2007), chapter 4 (lines 1135-1412); AMG-10 properties from GOST 6794-75.",
+        equations: &[
+            ("(4.4)-(4.6)", "Element k in series: S = k_k*q_k, q_k = q - q_d."),
+            ("(4.28)", "beta = 0.5*F0^3*rho*xi/f^2 from the port when plunger_area > 0."),
+            ("(4.30)-(4.33)", "xi of nozzles and thin-wall ports against the Reynolds number of the port flow; (4.33) read with the exponent -2."),
+            ("(4.35)", "S = beta*q_d'*|q_d'|, backward Euler per sub-step in closed form."),
+            ("(4.38)-(4.41)", "Dissipated power heats the oil node (capacity C_oil), which loses alpha*(T - T_ambient)."),
+        ],
+        defaults: "<ul><li><b>beta_c = beta_e</b> = 100 kN s2/m2: 9 kN at 0.3 m/s, the order of a bogie vertical damper (chosen).</li>\
+<li><b>k_k</b> = 5 MN/m: fixings with rubber bushes (chosen).</li><li><b>C_oil</b> = 3.2 kJ/K, <b>alpha</b> = 2 W/K (chosen): the oil \
+reaches about 80 degC under the 0.15 m/s bench drive.</li><li>Oil: AMG-10 by GOST 6794-75.</li></ul>",
+        example: "Drive q = a*sin(w*t) with v = a*w*cos(w*t); after the transient of element k the force follows beta*v*|v|, and the oil warms by \
+4*beta*w^3*a^3/(3*pi*alpha) (4.40) at steady state.",
+        computed: None,
+    },
+};
+
+fn damper_params(values: &[f64]) -> Result<(DamperParams, f64, f64), String> {
+    let ports = if values[PLUNGER_AREA] > 0.0 {
+        for (name, vr) in [("port_area_c", PORT_C), ("port_area_e", PORT_E), ("port_d_h", PORT_D_H)] {
+            if values[vr] <= 0.0 {
+                return Err(format!("{name} = {}: must be > 0 when plunger_area > 0", values[vr]));
+            }
+        }
+        Some(Ports {
+            plunger_area: values[PLUNGER_AREA],
+            area_c: values[PORT_C],
+            area_e: values[PORT_E],
+            kind: if values[PORT_KIND] == 0.0 { Port::Diaphragm } else { Port::Nozzle },
+            l_over_d: values[PORT_L_OVER_D],
+            d_h: values[PORT_D_H],
+            lambda: values[LAMBDA],
+        })
+    } else {
+        None
+    };
+    read_oil(values, OIL_AT, ports)
+}
+
+/// The `HydraulicDamper` FMU model.
+#[derive(Clone, Debug)]
+pub struct HydraulicDamper {
+    d: Damper,
+    h_max: f64,
+}
+
+impl CouplingModel for HydraulicDamper {
+    fn variants() -> &'static [&'static ModelMeta] {
+        static VARIANTS: [&ModelMeta; 1] = [&DAMPER_META];
+        &VARIANTS
+    }
+    fn new(values: &[f64]) -> Result<Self, String> {
+        let (p, t_start, h_max) = damper_params(values)?;
+        Ok(HydraulicDamper { d: Damper::new(p, values[coupling::Q], t_start), h_max })
+    }
+    fn max_substep(&self) -> f64 {
+        self.h_max
+    }
+    fn substep(&mut self, inputs: &[f64], dt: f64) {
+        self.d.move_to(inputs[0], dt);
+    }
+    fn write_outputs(&self, values: &mut [f64]) {
+        let d = &self.d;
+        coupling::write_interface(values, d.force(), d.work(), d.dissipated(), d.power(), d.stored());
+        values[T_OIL] = d.oil.temperature;
+        values[Q_AMBIENT] = d.oil.heat_lost;
+        values[Q_D] = d.stroke();
+        values[Q_K] = d.structure_deformation();
+        values[BETA] = d.beta(if d.force() >= 0.0 { 1.0 } else { -1.0 });
+    }
+    fn save_state(&self) -> Vec<f64> {
+        self.d.save()
+    }
+    fn load_state(&mut self, state: &[f64]) -> Result<(), String> {
+        self.d.load(state)
+    }
+}
+
+// ---- InclinedDamper: two directions (4.36)-(4.37) ----
+
+// ---- HydraulicMember: the multi-chamber member (4.3)-(4.27), two chamber types ----
+
+pub mod inclined;
+pub mod member;

@@ -9,7 +9,7 @@ mod common;
 use std::time::Instant;
 
 use railfmu::fmi::meta::ModelMeta;
-use railfmu::host::Slave;
+use railfmu::import::Slave;
 use railfmu::models::{catalogue, spring_damper};
 
 /// Median over 5 runs of the time per step [ns] of `n` doSteps of length `h` while

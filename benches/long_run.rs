@@ -11,7 +11,7 @@ use std::time::Instant;
 
 use railfmu::coupling::{E_ABS, E_STORED, Q, S, V, W};
 use railfmu::fmi::meta::ModelMeta;
-use railfmu::host::Slave;
+use railfmu::import::Slave;
 use railfmu::models::friction_gear::{self as fg, X_GEAR};
 use railfmu::models::hydraulic::fmu::{self as hd, DAMPER_META};
 

@@ -12,7 +12,7 @@ mod broken;
 use std::path::PathBuf;
 
 use common::suite;
-use railfmu::host::Library;
+use railfmu::import::Library;
 
 #[test]
 fn the_suite_fails_on_a_model_that_does_not_restore_its_state() {

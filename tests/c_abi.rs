@@ -5,7 +5,7 @@ mod common;
 
 use railfmu::coupling::{E_ABS, Q, S, V, W};
 use railfmu::fmi::log::Status;
-use railfmu::host::{collision, Slave};
+use railfmu::import::{collision, Slave};
 use railfmu::models::friction_gear::{self as fg, META};
 use railfmu::models::spring_damper;
 
@@ -47,9 +47,9 @@ fn bits(rows: &[Vec<f64>]) -> Vec<Vec<u64>> {
 
 #[test]
 fn exports_all_34_functions_and_checks_the_guid() {
-    // The device owns the extracted folder: keep it while the binary is looked at.
-    let device = common::device(META.model_identifier);
-    let (lib, so) = (device.lib.clone(), device.binary.clone());
+    // The import owns the extracted folder: it lives while `lib` does.
+    let lib = common::load(&META);
+    let so = lib.binary().unwrap();
     // SAFETY: loading our own FMU binary (no global constructors); symbols only looked up.
     let raw = unsafe { libloading::Library::new(&so) }.unwrap();
     for name in common::suite::FMI2_CS_FUNCTIONS {
@@ -57,11 +57,11 @@ fn exports_all_34_functions_and_checks_the_guid() {
         let sym = unsafe { raw.get::<unsafe extern "C" fn()>(name.as_bytes()) };
         assert!(sym.is_ok(), "{name} is not exported");
     }
-    let e = railfmu::host::raw_instantiate(&lib, "wrong-guid", "{00000000-0000-0000-0000-000000000000}", None).err().unwrap();
+    let e = railfmu::import::raw_instantiate(&lib, "wrong-guid", "{00000000-0000-0000-0000-000000000000}", None).err().unwrap();
     assert!(e.contains("does not match"), "{e}");
     // Resource locations are URIs: both forms, percent-escapes.
     for uri in ["file:///tmp/rail%20fmu/resources", "file:/tmp/x"] {
-        assert!(railfmu::host::raw_instantiate(&lib, "uri", &guid(), Some(uri)).is_ok());
+        assert!(railfmu::import::raw_instantiate(&lib, "uri", &guid(), Some(uri)).is_ok());
     }
 }
 

@@ -17,7 +17,7 @@ use std::sync::Arc;
 use common::suite::*;
 use railfmu::fmi::log::Status;
 use railfmu::fmi::meta::{ModelMeta, VarType};
-use railfmu::host::{Library, Slave};
+use railfmu::import::{Library, Slave};
 use railfmu::models::catalogue;
 
 /// The FMUs of the catalogue with their loaded binaries (one load per binary).

@@ -4,7 +4,7 @@
 mod common;
 
 use railfmu::coupling::{E_ABS, E_STORED, Q, S, V, W};
-use railfmu::host::Slave;
+use railfmu::import::Slave;
 use railfmu::models::maxwell::META;
 
 const K: f64 = 1.0e7;

@@ -7,7 +7,7 @@ use quick_xml::events::Event;
 use quick_xml::Reader;
 use railfmu::fmi::log::Status;
 use railfmu::fmi::meta::{Causality, VarType};
-use railfmu::host::Slave;
+use railfmu::import::Slave;
 use railfmu::models::catalogue;
 use railfmu::units::unit;
 use railfmu_model_description::{documentation_html, model_description_xml, model_description_xml_at};

@@ -8,7 +8,7 @@ use std::sync::Arc;
 
 use quick_xml::events::Event;
 
-use crate::host::{Library, Slave};
+use crate::import::{Library, Slave};
 
 /// A scalar variable as the model description declares it.
 #[derive(Clone, Debug, PartialEq)]

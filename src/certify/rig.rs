@@ -2,7 +2,7 @@
 //! status checked (an error ends the procedure with the FMU's messages), and optionally
 //! every communication point recorded for the FMI Cross-Check files.
 
-use crate::host::Slave;
+use crate::import::Slave;
 
 use super::{Device, Table};
 

@@ -10,7 +10,7 @@ use std::sync::Arc;
 
 use railfmu::certify::Device;
 use railfmu::fmi::meta::ModelMeta;
-use railfmu::host::Library;
+use railfmu::import::Library;
 
 pub fn target_dir() -> PathBuf {
     std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target"))
@@ -32,13 +32,14 @@ pub fn fmu_member(id: &str, member: &str) -> Vec<u8> {
     bytes
 }
 
-/// A packaged FMU opened as a host would (binary extracted into a per-process temp
-/// dir, model description read), by model identifier.
+/// A packaged FMU opened by the certification bench (model description read, interface
+/// checkable), by model identifier.
 pub fn device(id: &str) -> Device {
     Device::open(&fmu_path(id)).unwrap_or_else(|e| panic!("{e}; run `cargo run --release -p railfmu-pack` first"))
 }
 
-/// The packaged binary of `meta`, loaded.
+/// The packaged FMU of `meta`, imported (rust-fmi extracts it into a folder of its own
+/// that lives as long as the handle).
 pub fn load(meta: &ModelMeta) -> Arc<Library> {
-    device(meta.model_identifier).lib
+    Library::open(&fmu_path(meta.model_identifier)).unwrap_or_else(|e| panic!("{e}; run `cargo run --release -p railfmu-pack` first"))
 }

@@ -7,7 +7,7 @@ use std::sync::Arc;
 
 use railfmu::fmi::log::Status;
 use railfmu::fmi::meta::{Causality, ModelMeta, VarType};
-use railfmu::host::{Library, Slave};
+use railfmu::import::{Library, Slave};
 
 /// A deterministic generator (SplitMix64): the paths are the same on every run.
 pub struct Rng(pub u64);

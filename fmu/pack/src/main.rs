@@ -11,8 +11,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::Arc;
 
-use railfmu::certify::Device;
-use railfmu::host::{collision, Collision, Library, Slave};
+use railfmu::import::{collision, Collision, Library, Slave};
 use railfmu::models::catalogue;
 use railfmu_model_description::{documentation_html, generation_time, model_description_xml_at};
 
@@ -152,7 +151,7 @@ fn run() -> Result<(), String> {
     println!("{:<30} {:>12} {:>14} {:>10} {:>10} {:>12}", "FMU", "peak |S| kN", "max -q mm", "KE0 kJ", "E_abs kJ", "v_sep m/s");
     for (e, fmu) in entries.iter().zip(&built).filter(|(e, _)| railfmu::coupling::has_interface(e.meta)) {
         // The demo runs the packaged archive, opened as a host would.
-        let c = run_demo(&Device::open(fmu)?.lib)?;
+        let c = run_demo(&Library::open(fmu)?)?;
         println!(
             "{:<30} {:>12.1} {:>14.1} {:>10.2} {:>10.2} {:>12.3}",
             e.meta.model_identifier,

@@ -3,6 +3,20 @@
 use super::*;
 use crate::models::hydraulic::chambers::{Chamber, Member, MemberParams, Return};
 
+/// Offsets of a chamber block's parameters from its first value reference (the order in
+/// which `chamber_block` declares them and the reader takes them).
+pub mod chamber {
+    pub const COUNT: usize = 0;
+    pub const BETA: usize = 1;
+    pub const STROKE: usize = 2;
+    pub const KAPPA: usize = 3;
+    pub const RETURN: usize = 4;
+    pub const S_R0: usize = 5;
+    pub const K_R: usize = 6;
+    pub const L_GAS: usize = 7;
+    pub const N_GAS: usize = 8;
+}
+
 pub const T_OIL: usize = 7;
 pub const Q_AMBIENT: usize = 8;
 pub const Q_1: usize = 9;
@@ -43,9 +57,10 @@ struct ChamberDefaults {
 
 const fn chamber_block(v: &mut [Variable; N_VARS], at: usize, n: &[&'static str; CHAMBER], d: ChamberDefaults) {
     let ChamberDefaults { count, beta, stroke, kind, s0 } = d;
-    v[at] = Variable::integer_parameter(n[0], count, 0, 16, "Number a_i of identical chambers of this type (0: none) (4.6)");
-    v[at + 1] = Variable::parameter(
-        n[1],
+    v[at + chamber::COUNT] =
+        Variable::integer_parameter(n[chamber::COUNT], count, 0, 16, "Number a_i of identical chambers of this type (0: none) (4.6)");
+    v[at + chamber::BETA] = Variable::parameter(
+        n[chamber::BETA],
         beta,
         1.0,
         1e12,
@@ -53,20 +68,36 @@ const fn chamber_block(v: &mut [Variable; N_VARS], at: usize, n: &[&'static str;
         "kN.s2/m2",
         "Resistance coefficient beta_i of the channel into the chamber (4.27)-(4.28), reduced to the plunger",
     );
-    v[at + 2] = Variable::parameter(n[2], stroke, 0.0, 1.0, "m", "mm", "Stroke Delta_i of the chamber's piston, reduced (4.23), (4.27)");
-    v[at + 3] = Variable::parameter(n[3], 0.02, 0.0, 0.9, "", "", "Seal friction coefficient kappa_i (4.27)");
-    v[at + 4] = Variable::integer_parameter(
-        n[4],
+    v[at + chamber::STROKE] = Variable::parameter(
+        n[chamber::STROKE],
+        stroke,
+        0.0,
+        1.0,
+        "m",
+        "mm",
+        "Stroke Delta_i of the chamber's piston, reduced (4.23), (4.27)",
+    );
+    v[at + chamber::KAPPA] = Variable::parameter(n[chamber::KAPPA], 0.02, 0.0, 0.9, "", "", "Seal friction coefficient kappa_i (4.27)");
+    v[at + chamber::RETURN] = Variable::integer_parameter(
+        n[chamber::RETURN],
         kind,
         0,
         1,
         "Return mechanism: 0 linear spring S_R0 + k_R*q; 1 gas S_R0*(l_gas/(l_gas - q))^n_gas (5.6)",
     );
-    v[at + 5] = Variable::parameter(n[5], s0, 0.0, 1e8, "N", "kN", "Initial (reduced) return force S_R0");
-    v[at + 6] = Variable::parameter(n[6], 1e6, 0.0, 1e12, "N/m", "MN/m", "Spring stiffness k_R (return 0)");
-    v[at + 7] =
-        Variable::parameter(n[7], 0.2, 0.0, 100.0, "m", "mm", "Reduced gas column length V_0/F_0 (return 1); must exceed the stroke");
-    v[at + 8] = Variable::parameter(n[8], 1.3, 1.0, 2.0, "", "", "Polytropic index n (return 1): 1 isothermal, 1.4 adiabatic");
+    v[at + chamber::S_R0] = Variable::parameter(n[chamber::S_R0], s0, 0.0, 1e8, "N", "kN", "Initial (reduced) return force S_R0");
+    v[at + chamber::K_R] = Variable::parameter(n[chamber::K_R], 1e6, 0.0, 1e12, "N/m", "MN/m", "Spring stiffness k_R (return 0)");
+    v[at + chamber::L_GAS] = Variable::parameter(
+        n[chamber::L_GAS],
+        0.2,
+        0.0,
+        100.0,
+        "m",
+        "mm",
+        "Reduced gas column length V_0/F_0 (return 1); must exceed the stroke",
+    );
+    v[at + chamber::N_GAS] =
+        Variable::parameter(n[chamber::N_GAS], 1.3, 1.0, 2.0, "", "", "Polytropic index n (return 1): 1 isothermal, 1.4 adiabatic");
 }
 
 const fn variables() -> [Variable; N_VARS] {
@@ -139,24 +170,30 @@ fn read(values: &[f64]) -> Result<MemberParams, String> {
     let mut chambers = vec![];
     for (i, at) in [CHAMBER_1, CHAMBER_2].into_iter().enumerate() {
         let n = &NAMES[i];
-        if values[at] == 0.0 {
+        if values[at + chamber::COUNT] == 0.0 {
             continue;
         }
-        let ret = if values[at + 4] == 0.0 {
-            Return::Spring { s0: values[at + 5], k: values[at + 6] }
+        let ret = if values[at + chamber::RETURN] == 0.0 {
+            Return::Spring { s0: values[at + chamber::S_R0], k: values[at + chamber::K_R] }
         } else {
-            if values[at + 7] <= values[at + 2] {
+            if values[at + chamber::L_GAS] <= values[at + chamber::STROKE] {
                 return Err(format!(
                     "{} = {} m: must exceed {} = {} m (the gas column cannot close)",
-                    n[7],
-                    values[at + 7],
-                    n[2],
-                    values[at + 2]
+                    n[chamber::L_GAS],
+                    values[at + chamber::L_GAS],
+                    n[chamber::STROKE],
+                    values[at + chamber::STROKE]
                 ));
             }
-            Return::Gas { s0: values[at + 5], l: values[at + 7], n: values[at + 8] }
+            Return::Gas { s0: values[at + chamber::S_R0], l: values[at + chamber::L_GAS], n: values[at + chamber::N_GAS] }
         };
-        chambers.push(Chamber { count: values[at], beta: values[at + 1], stroke: values[at + 2], kappa: values[at + 3], ret });
+        chambers.push(Chamber {
+            count: values[at + chamber::COUNT],
+            beta: values[at + chamber::BETA],
+            stroke: values[at + chamber::STROKE],
+            kappa: values[at + chamber::KAPPA],
+            ret,
+        });
     }
     if chambers.is_empty() {
         return Err("n_1 = n_2 = 0: the member needs at least one chamber".into());

@@ -9,10 +9,32 @@ use crate::fmi::meta::{ModelDocs, ModelMeta, Variable};
 use crate::fmi::CouplingModel;
 use crate::thermal::ThermalParams;
 
+/// Offsets of the oil block's parameters from its first value reference (the order in
+/// which [`oil_block`] declares them and [`read_oil`] reads them).
+pub mod oil {
+    pub const BETA_C: usize = 0;
+    pub const BETA_E: usize = 1;
+    pub const T_REF: usize = 2;
+    pub const BETA_FOLLOWS_T: usize = 3;
+    pub const K_K: usize = 4;
+    pub const NU_1_T: usize = 5;
+    pub const NU_1: usize = 6;
+    pub const NU_2_T: usize = 7;
+    pub const NU_2: usize = 8;
+    pub const RHO_REF: usize = 9;
+    pub const RHO_T_REF: usize = 10;
+    pub const EXPANSION: usize = 11;
+    pub const C_OIL: usize = 12;
+    pub const ALPHA: usize = 13;
+    pub const T_AMBIENT: usize = 14;
+    pub const T_START: usize = 15;
+    pub const H_MAX: usize = 16;
+}
+
 /// Parameters every hydraulic damper FMU shares, from value reference `at`: β, the
 /// oil and its node, the run.
 const fn oil_block<const N: usize>(v: &mut [Variable; N], at: usize) {
-    v[at] = Variable::parameter(
+    v[at + oil::BETA_C] = Variable::parameter(
         "beta_c",
         1.0e5,
         0.0,
@@ -21,17 +43,18 @@ const fn oil_block<const N: usize>(v: &mut [Variable; N], at: usize) {
         "kN.s2/m2",
         "Resistance coefficient beta in compression at T_ref: S = beta*v*|v| (4.35)",
     );
-    v[at + 1] =
+    v[at + oil::BETA_E] =
         Variable::parameter("beta_e", 1.0e5, 0.0, 1e10, "N.s2/m2", "kN.s2/m2", "Resistance coefficient beta in extension at T_ref (4.35)");
-    v[at + 2] = Variable::parameter("T_ref", 293.15, 150.0, 500.0, "K", "degC", "Oil temperature at which beta_c and beta_e are given");
-    v[at + 3] = Variable::integer_parameter(
+    v[at + oil::T_REF] =
+        Variable::parameter("T_ref", 293.15, 150.0, 500.0, "K", "degC", "Oil temperature at which beta_c and beta_e are given");
+    v[at + oil::BETA_FOLLOWS_T] = Variable::integer_parameter(
         "beta_follows_T",
         1,
         0,
         1,
         "1: beta follows the oil temperature through rho(T) (and nu(T) with ports); 0: beta held at its T_ref value",
     );
-    v[at + 4] = Variable::parameter(
+    v[at + oil::K_K] = Variable::parameter(
         "k_k",
         5.0e6,
         1.0,
@@ -40,7 +63,7 @@ const fn oil_block<const N: usize>(v: &mut [Variable; N], at: usize) {
         "MN/m",
         "Stiffness k_k of the structure element k in series (4.4)-(4.6): fixings, rubber bushes",
     );
-    v[at + 5] = Variable::parameter(
+    v[at + oil::NU_1_T] = Variable::parameter(
         "nu_1_T",
         AMG10.nu_1.0,
         150.0,
@@ -49,9 +72,9 @@ const fn oil_block<const N: usize>(v: &mut [Variable; N], at: usize) {
         "degC",
         "Oil: temperature of the first viscosity point (AMG-10: 50 degC, GOST 6794-75)",
     );
-    v[at + 6] =
+    v[at + oil::NU_1] =
         Variable::parameter("nu_1", AMG10.nu_1.1, 1e-9, 1.0, "m2/s", "mm2/s", "Oil: kinematic viscosity at nu_1_T (AMG-10: 10 mm2/s)");
-    v[at + 7] = Variable::parameter(
+    v[at + oil::NU_2_T] = Variable::parameter(
         "nu_2_T",
         AMG10.nu_2.0,
         150.0,
@@ -60,9 +83,9 @@ const fn oil_block<const N: usize>(v: &mut [Variable; N], at: usize) {
         "degC",
         "Oil: temperature of the second viscosity point (AMG-10: -50 degC)",
     );
-    v[at + 8] =
+    v[at + oil::NU_2] =
         Variable::parameter("nu_2", AMG10.nu_2.1, 1e-9, 1.0, "m2/s", "mm2/s", "Oil: kinematic viscosity at nu_2_T (AMG-10: 1250 mm2/s)");
-    v[at + 9] = Variable::parameter(
+    v[at + oil::RHO_REF] = Variable::parameter(
         "rho_ref",
         AMG10.rho_ref,
         100.0,
@@ -71,8 +94,8 @@ const fn oil_block<const N: usize>(v: &mut [Variable; N], at: usize) {
         "",
         "Oil: density at rho_T_ref (AMG-10: 850 kg/m3 at 20 degC)",
     );
-    v[at + 10] = Variable::parameter("rho_T_ref", AMG10.t_ref, 150.0, 500.0, "K", "degC", "Oil: temperature of rho_ref");
-    v[at + 11] = Variable::parameter(
+    v[at + oil::RHO_T_REF] = Variable::parameter("rho_T_ref", AMG10.t_ref, 150.0, 500.0, "K", "degC", "Oil: temperature of rho_ref");
+    v[at + oil::EXPANSION] = Variable::parameter(
         "expansion",
         AMG10.expansion,
         0.0,
@@ -81,7 +104,7 @@ const fn oil_block<const N: usize>(v: &mut [Variable; N], at: usize) {
         "",
         "Oil: volumetric thermal expansion coefficient (8.5e-4 1/K chosen for a mineral oil)",
     );
-    v[at + 12] = Variable::parameter(
+    v[at + oil::C_OIL] = Variable::parameter(
         "C_oil",
         3.2e3,
         1.0,
@@ -90,40 +113,51 @@ const fn oil_block<const N: usize>(v: &mut [Variable; N], at: usize) {
         "kJ/K",
         "Heat capacity of oil and housing (about 0.5 kg of oil and 5 kg of steel)",
     );
-    v[at + 13] = Variable::parameter("alpha", 2.0, 0.0, 1e6, "W/K", "", "Heat-transfer coefficient alpha to ambient (4.39)");
-    v[at + 14] = Variable::parameter("T_ambient", 293.15, 150.0, 500.0, "K", "degC", "Ambient temperature t_ext (4.41)");
-    v[at + 15] = Variable::parameter("T_start", 293.15, 150.0, 1000.0, "K", "degC", "Oil temperature at the start");
-    v[at + 16] = Variable::parameter("h_max", 1e-4, 1e-7, 1e-2, "s", "ms", "Largest internal sub-step");
+    v[at + oil::ALPHA] = Variable::parameter("alpha", 2.0, 0.0, 1e6, "W/K", "", "Heat-transfer coefficient alpha to ambient (4.39)");
+    v[at + oil::T_AMBIENT] = Variable::parameter("T_ambient", 293.15, 150.0, 500.0, "K", "degC", "Ambient temperature t_ext (4.41)");
+    v[at + oil::T_START] = Variable::parameter("T_start", 293.15, 150.0, 1000.0, "K", "degC", "Oil temperature at the start");
+    v[at + oil::H_MAX] = Variable::parameter("h_max", 1e-4, 1e-7, 1e-2, "s", "ms", "Largest internal sub-step");
 }
 const OIL_N: usize = 17;
 
 fn read_oil(values: &[f64], at: usize, ports: Option<Ports>) -> Result<(DamperParams, f64, f64), String> {
-    for (name, off) in [("beta_c", 0), ("beta_e", 1), ("k_k", 4), ("C_oil", 12), ("nu_1", 6), ("nu_2", 8)] {
-        if values[at + off] <= 0.0 && !(ports.is_some() && off <= 1) {
+    for (name, off) in [
+        ("beta_c", oil::BETA_C),
+        ("beta_e", oil::BETA_E),
+        ("k_k", oil::K_K),
+        ("C_oil", oil::C_OIL),
+        ("nu_1", oil::NU_1),
+        ("nu_2", oil::NU_2),
+    ] {
+        if values[at + off] <= 0.0 && !(ports.is_some() && (off == oil::BETA_C || off == oil::BETA_E)) {
             return Err(format!("{name} = {}: must be > 0", values[at + off]));
         }
     }
-    if values[at + 5] == values[at + 7] {
-        return Err(format!("nu_1_T = nu_2_T = {} K: the two viscosity points must differ", values[at + 5]));
+    if values[at + oil::NU_1_T] == values[at + oil::NU_2_T] {
+        return Err(format!("nu_1_T = nu_2_T = {} K: the two viscosity points must differ", values[at + oil::NU_1_T]));
     }
     let oil = Oil {
-        nu_1: (values[at + 5], values[at + 6]),
-        nu_2: (values[at + 7], values[at + 8]),
-        rho_ref: values[at + 9],
-        t_ref: values[at + 10],
-        expansion: values[at + 11],
+        nu_1: (values[at + oil::NU_1_T], values[at + oil::NU_1]),
+        nu_2: (values[at + oil::NU_2_T], values[at + oil::NU_2]),
+        rho_ref: values[at + oil::RHO_REF],
+        t_ref: values[at + oil::RHO_T_REF],
+        expansion: values[at + oil::EXPANSION],
     };
     let p = DamperParams {
-        beta_c: values[at],
-        beta_e: values[at + 1],
-        t_ref: values[at + 2],
-        follows_temperature: values[at + 3] != 0.0,
+        beta_c: values[at + oil::BETA_C],
+        beta_e: values[at + oil::BETA_E],
+        t_ref: values[at + oil::T_REF],
+        follows_temperature: values[at + oil::BETA_FOLLOWS_T] != 0.0,
         ports,
-        k_k: values[at + 4],
+        k_k: values[at + oil::K_K],
         oil,
-        thermal: ThermalParams { capacity: values[at + 12], conductance: values[at + 13], ambient: values[at + 14] },
+        thermal: ThermalParams {
+            capacity: values[at + oil::C_OIL],
+            conductance: values[at + oil::ALPHA],
+            ambient: values[at + oil::T_AMBIENT],
+        },
     };
-    Ok((p, values[at + 15], values[at + 16]))
+    Ok((p, values[at + oil::T_START], values[at + oil::H_MAX]))
 }
 
 // ---- HydraulicDamper: one direction, the common coupling interface ----
@@ -142,15 +176,15 @@ pub const PORT_D_H: usize = 17;
 pub const LAMBDA: usize = 18;
 pub const OIL_AT: usize = LAMBDA + 1;
 pub const BETA_C: usize = OIL_AT;
-pub const BETA_E: usize = OIL_AT + 1;
-pub const BETA_FOLLOWS_T: usize = OIL_AT + 3;
-pub const K_K: usize = OIL_AT + 4;
-pub const EXPANSION: usize = OIL_AT + 11;
-pub const C_OIL: usize = OIL_AT + 12;
-pub const ALPHA: usize = OIL_AT + 13;
-pub const T_AMBIENT: usize = OIL_AT + 14;
-pub const T_START: usize = OIL_AT + 15;
-pub const H_MAX: usize = OIL_AT + 16;
+pub const BETA_E: usize = OIL_AT + oil::BETA_E;
+pub const BETA_FOLLOWS_T: usize = OIL_AT + oil::BETA_FOLLOWS_T;
+pub const K_K: usize = OIL_AT + oil::K_K;
+pub const EXPANSION: usize = OIL_AT + oil::EXPANSION;
+pub const C_OIL: usize = OIL_AT + oil::C_OIL;
+pub const ALPHA: usize = OIL_AT + oil::ALPHA;
+pub const T_AMBIENT: usize = OIL_AT + oil::T_AMBIENT;
+pub const T_START: usize = OIL_AT + oil::T_START;
+pub const H_MAX: usize = OIL_AT + oil::H_MAX;
 pub const N_VARS: usize = OIL_AT + OIL_N;
 
 const fn damper_variables() -> [Variable; N_VARS] {

@@ -97,13 +97,28 @@ pub const fn table<const N: usize>(extra: &[Variable]) -> [Variable; N] {
     out
 }
 
+/// The common outputs of a coupling at one instant.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Outputs {
+    /// Coupling force S [N], positive in tension.
+    pub force: f64,
+    /// Work done on the element W [J].
+    pub work: f64,
+    /// Energy dissipated E_abs [J].
+    pub absorbed: f64,
+    /// Dissipated power P_diss [W].
+    pub power: f64,
+    /// Elastic energy E_stored [J].
+    pub stored: f64,
+}
+
 /// Writes the common outputs.
-pub fn write_interface(values: &mut [f64], force: f64, work: f64, absorbed: f64, power: f64, stored: f64) {
-    values[S] = force;
-    values[W] = work;
-    values[E_ABS] = absorbed;
-    values[P_DISS] = power;
-    values[E_STORED] = stored;
+pub fn write_interface(values: &mut [f64], o: &Outputs) {
+    values[S] = o.force;
+    values[W] = o.work;
+    values[E_ABS] = o.absorbed;
+    values[P_DISS] = o.power;
+    values[E_STORED] = o.stored;
 }
 
 /// The interface as an HTML fragment for every FMU's documentation page.

@@ -14,6 +14,5 @@ pub mod hash;
 pub mod import;
 pub mod models;
 pub mod thermal;
-pub mod units;
 
 pub use fmi_sys;

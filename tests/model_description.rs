@@ -9,7 +9,7 @@ use railfmu::fmi::log::Status;
 use railfmu::fmi::meta::{Causality, VarType};
 use railfmu::import::Slave;
 use railfmu::models::catalogue;
-use railfmu::units::unit;
+use railfmu::models::units::unit;
 use railfmu_model_description::{documentation_html, model_description_xml, model_description_xml_at};
 
 /// (name, valueReference, causality, start) of every ScalarVariable, and the GUID.

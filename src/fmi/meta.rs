@@ -306,7 +306,7 @@ pub struct ModelMeta {
     pub description: &'static str,
     pub variables: &'static [Variable],
     /// The units (with their display units) the variables name: the models' table
-    /// ([`crate::units::RAILWAY`]) or one of a model's own.
+    /// ([`crate::models::units::RAILWAY`]) or one of a model's own.
     pub units: &'static [Unit],
     /// Default experiment: stop time and communication step size [s]. Every railfmu FMU
     /// uses 1 s and 1 ms (one collision, or a few damper cycles at 1-10 Hz), so that

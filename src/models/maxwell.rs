@@ -22,7 +22,7 @@ pub static META: ModelMeta = ModelMeta {
     model_name: "railfmu.MaxwellElement",
     description: "Linear spring in series with a linear dashpot (Maxwell element), solved exactly over each step",
     variables: &VARIABLES,
-    units: crate::units::RAILWAY,
+    units: crate::models::units::RAILWAY,
     default_stop_time: 1.0,
     default_step_size: 1e-3,
     docs: ModelDocs {
@@ -109,7 +109,11 @@ impl CouplingModel for MaxwellElement {
 
     fn write_outputs(&self, values: &mut [f64]) {
         let s = self.force();
-        coupling::write_interface(values, s, self.work, self.absorbed, self.power, 0.5 * s * s / self.k);
+        let stored = 0.5 * s * s / self.k;
+        coupling::write_interface(
+            values,
+            &coupling::Outputs { force: s, work: self.work, absorbed: self.absorbed, power: self.power, stored },
+        );
         values[Q_C] = self.q_c;
     }
 

@@ -5,6 +5,7 @@ pub mod friction_gear;
 pub mod hydraulic;
 pub mod maxwell;
 pub mod spring_damper;
+pub mod units;
 
 use crate::fmi::meta::ModelMeta;
 use crate::fmi::CouplingModel;

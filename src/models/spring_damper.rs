@@ -29,7 +29,7 @@ pub static META: ModelMeta = ModelMeta {
     model_name: "railfmu.SpringDamper",
     description: "Linear spring and viscous damper in parallel, S = k*q + c*v: the trivial reference FMU",
     variables: &VARIABLES,
-    units: crate::units::RAILWAY,
+    units: crate::models::units::RAILWAY,
     default_stop_time: 1.0,
     default_step_size: 1e-3,
     docs: ModelDocs {
@@ -93,7 +93,9 @@ impl CouplingModel for SpringDamper {
 
     fn write_outputs(&self, values: &mut [f64]) {
         let stored = 0.5 * self.k * self.q * self.q;
-        coupling::write_interface(values, self.force(), self.work, self.absorbed, self.c * self.v * self.v, stored);
+        let o =
+            coupling::Outputs { force: self.force(), work: self.work, absorbed: self.absorbed, power: self.c * self.v * self.v, stored };
+        coupling::write_interface(values, &o);
     }
 
     fn save_state(&self) -> Vec<f64> {

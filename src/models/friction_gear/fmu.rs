@@ -80,7 +80,8 @@ impl<L: Layout> CouplingModel for GearCoupling<L> {
 
     fn write_outputs(&self, values: &mut [f64]) {
         let c = &self.coupling;
-        coupling::write_interface(values, c.force(), c.work(), c.dissipated(), c.power(), c.stored());
+        let o = coupling::Outputs { force: c.force(), work: c.work(), absorbed: c.dissipated(), power: c.power(), stored: c.stored() };
+        coupling::write_interface(values, &o);
         L::write(c, values);
     }
 

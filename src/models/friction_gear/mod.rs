@@ -157,7 +157,7 @@ pub static META: ModelMeta = ModelMeta {
     model_name: "railfmu.FrictionDraftGear",
     description: "Friction draft gear coupling (monograph ch. 2): elasto-friction hysteresis, closure, gears in series, slack, structure element k, housing temperature",
     variables: &VARIABLES,
-    units: crate::units::RAILWAY,
+    units: crate::models::units::RAILWAY,
     default_stop_time: 1.0,
     default_step_size: 1e-3,
     docs: DOCS,

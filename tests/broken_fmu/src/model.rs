@@ -11,7 +11,7 @@ pub static META: ModelMeta = ModelMeta {
     model_name: "railfmu.tests.BrokenState",
     description: "A SpringDamper that does not restore its FMU state (a deliberately broken model)",
     variables: spring_damper::META.variables,
-    units: railfmu::units::RAILWAY,
+    units: railfmu::models::units::RAILWAY,
     default_stop_time: 1.0,
     default_step_size: 1e-3,
     docs: spring_damper::META.docs,

@@ -66,7 +66,7 @@ pub static META: ModelMeta = ModelMeta {
     model_name: "railfmu.InclinedDamper",
     description: "Inclined hydraulic damper acting in two directions (monograph 4.36)-(4.37), with element k and oil temperature",
     variables: &VARS,
-    units: crate::units::RAILWAY,
+    units: crate::models::units::RAILWAY,
     default_stop_time: 1.0,
     default_step_size: 1e-3,
     docs: ModelDocs {

@@ -143,7 +143,7 @@ pub static META: ModelMeta = ModelMeta {
     model_name: "railfmu.HydraulicMember",
     description: "General multi-chamber hydraulic member (monograph 4.3-4.27): plunger, channels, chambers with return mechanisms, stops and seal friction",
     variables: &VARS,
-    units: crate::units::RAILWAY,
+    units: crate::models::units::RAILWAY,
     default_stop_time: 1.0,
     default_step_size: 1e-3,
     docs: ModelDocs {
@@ -245,7 +245,8 @@ impl CouplingModel for HydraulicMember {
     }
     fn write_outputs(&self, values: &mut [f64]) {
         let m = &self.m;
-        coupling::write_interface(values, m.force(), m.work(), m.dissipated(), m.power(), m.stored());
+        let o = coupling::Outputs { force: m.force(), work: m.work(), absorbed: m.dissipated(), power: m.power(), stored: m.stored() };
+        coupling::write_interface(values, &o);
         values[T_OIL] = m.oil.temperature;
         values[Q_AMBIENT] = m.oil.heat_lost;
         let mut qs = m.q.iter();

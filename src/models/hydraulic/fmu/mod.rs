@@ -228,7 +228,7 @@ pub static DAMPER_META: ModelMeta = ModelMeta {
     model_name: "railfmu.HydraulicDamper",
     description: "Quadratic hydraulic damper (monograph 4.35) in series with the structure element k, with oil temperature (4.38)-(4.41)",
     variables: &DAMPER_VARS,
-    units: crate::units::RAILWAY,
+    units: crate::models::units::RAILWAY,
     default_stop_time: 10.0,
     default_step_size: 1e-3,
     docs: ModelDocs {
@@ -298,7 +298,8 @@ impl CouplingModel for HydraulicDamper {
     }
     fn write_outputs(&self, values: &mut [f64]) {
         let d = &self.d;
-        coupling::write_interface(values, d.force(), d.work(), d.dissipated(), d.power(), d.stored());
+        let o = coupling::Outputs { force: d.force(), work: d.work(), absorbed: d.dissipated(), power: d.power(), stored: d.stored() };
+        coupling::write_interface(values, &o);
         values[T_OIL] = d.oil.temperature;
         values[Q_AMBIENT] = d.oil.heat_lost;
         values[Q_D] = d.stroke();

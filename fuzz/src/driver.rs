@@ -122,8 +122,11 @@ struct World {
     calls: u64,
 }
 
-/// Calls whose answer took longer than this are reported as hangs by the smoke run.
-pub const CALL_LIMIT: Duration = Duration::from_secs(10);
+/// Calls whose answer took longer than this (wall time) are reported as hangs. The FMU
+/// bounds every call by its work (at most 1e6 sub-steps, about a second of computing for
+/// the costliest model); the margin is for sanitizer builds on a loaded machine, where a
+/// second of computing has been seen to take 18 s.
+pub const CALL_LIMIT: Duration = Duration::from_secs(60);
 
 /// With `RAILFMU_FUZZ_TRACE` set, the calls are printed (to replay a finding).
 fn trace(what: &str) {

@@ -11,7 +11,7 @@ static META: ModelMeta = ModelMeta {
     model_name: "Panicky",
     description: "panics in every step",
     variables: &VARS,
-    units: crate::models::units::RAILWAY,
+    units: &[],
     default_stop_time: 1.0,
     default_step_size: 1e-3,
     docs: ModelDocs { summary: "", source: "", equations: &[], defaults: "", example: "", computed: None },

@@ -5,7 +5,7 @@ use super::curve::Curve;
 use super::gear::GearLaw;
 use super::physics::{self, Coupling, CouplingParams, GearSet, Plastic};
 use crate::coupling;
-use crate::fmi::meta::{ModelDocs, Variable};
+use crate::fmi::meta::{vr_of, ModelDocs, Variable};
 use crate::thermal::ThermalParams;
 
 /// Largest number of junction points of a table.
@@ -182,7 +182,8 @@ fn read_block(values: &[f64], at: usize, n: &BlockNames, ambient: f64) -> Result
     Ok(GearSet { law, count: 1.0, thermal })
 }
 
-// The one-gear-type layout: value references after the common interface (0..=6).
+// The one-gear-type layout: value references after the common interface (0..=6), each
+// checked by name against the table at compile time (below).
 pub use super::fmu::{BRANCH, Q_AMBIENT, Q_K, T_HOUSING, X_GEAR};
 pub const JUMPS: usize = 12;
 pub const DELTA_S_C: usize = 13;
@@ -309,6 +310,48 @@ const fn run_parameters<const N: usize>(v: &mut [Variable; N], at: usize) {
 }
 
 /// The variable table of a preset (all presets share the layout, not the start values).
+/// A layout filled with zeros: the tables of every preset have its names in its order,
+/// so the value references above are checked against it at compile time.
+const SAMPLE: GearData = GearData {
+    loading: [(0.0, 0.0); MAX_POINTS],
+    n: 0,
+    eta: 0.0,
+    unloading: [(0.0, 0.0); MAX_POINTS],
+    n_u: 0,
+    k_b: 0.0,
+    k_k: 0.0,
+    beta_k: 0.0,
+    gap: 0.0,
+    n_gears: 1,
+    c_housing: 0.0,
+    g_housing: 0.0,
+};
+const SINGLE_LAYOUT: [Variable; N_VARS] = variables(&SAMPLE);
+const _: () = assert!(
+    vr_of(&SINGLE_LAYOUT, "T_housing") == T_HOUSING
+        && vr_of(&SINGLE_LAYOUT, "Q_ambient") == Q_AMBIENT
+        && vr_of(&SINGLE_LAYOUT, "x_gear") == X_GEAR
+        && vr_of(&SINGLE_LAYOUT, "q_k") == Q_K
+        && vr_of(&SINGLE_LAYOUT, "branch") == BRANCH
+        && vr_of(&SINGLE_LAYOUT, "n_jumps") == JUMPS
+        && vr_of(&SINGLE_LAYOUT, "delta_s_c") == DELTA_S_C
+        && vr_of(&SINGLE_LAYOUT, "delta_s_t") == DELTA_S_T
+        && vr_of(&SINGLE_LAYOUT, "n_points") == GEAR
+        && vr_of(&SINGLE_LAYOUT, "n_points") == N_POINTS
+        && vr_of(&SINGLE_LAYOUT, "eta") == ETA
+        && vr_of(&SINGLE_LAYOUT, "k_b") == K_B
+        && vr_of(&SINGLE_LAYOUT, "C_housing") == C_HOUSING
+        && vr_of(&SINGLE_LAYOUT, "k_k") == K_K
+        && vr_of(&SINGLE_LAYOUT, "beta_k") == BETA_K
+        && vr_of(&SINGLE_LAYOUT, "gap") == GAP
+        && vr_of(&SINGLE_LAYOUT, "S_s") == S_S
+        && vr_of(&SINGLE_LAYOUT, "k_ks") == K_KS
+        && vr_of(&SINGLE_LAYOUT, "n_gears") == N_GEARS
+        && vr_of(&SINGLE_LAYOUT, "T_ambient") == T_AMBIENT
+        && vr_of(&SINGLE_LAYOUT, "T_start") == T_START
+        && vr_of(&SINGLE_LAYOUT, "h_max") == H_MAX
+);
+
 pub const fn variables(d: &GearData) -> [Variable; N_VARS] {
     let mut v = coupling::table::<N_VARS>(&[coupling::INTERFACE[0]; N_VARS - 7]);
     v[T_HOUSING] =
@@ -374,6 +417,33 @@ pub mod pair {
 
     /// Variables of a coupling of gear `g1` (on body 1's side, say the test car) and
     /// gear `g2` (body 2's side, the hammer car), each one gear.
+    // Evaluated at compile time only, for the check below: never materialised.
+    #[allow(clippy::large_const_arrays)]
+    const PAIR_LAYOUT: [Variable; N_VARS] = variables(&super::SAMPLE, &super::SAMPLE);
+    const _: () = assert!(
+        vr_of(&PAIR_LAYOUT, "T_housing_1") == T_HOUSING_1
+            && vr_of(&PAIR_LAYOUT, "T_housing_2") == T_HOUSING_2
+            && vr_of(&PAIR_LAYOUT, "Q_ambient") == Q_AMBIENT
+            && vr_of(&PAIR_LAYOUT, "x_gear_1") == X_GEAR_1
+            && vr_of(&PAIR_LAYOUT, "x_gear_2") == X_GEAR_2
+            && vr_of(&PAIR_LAYOUT, "q_k") == Q_K
+            && vr_of(&PAIR_LAYOUT, "branch_1") == BRANCH_1
+            && vr_of(&PAIR_LAYOUT, "branch_2") == BRANCH_2
+            && vr_of(&PAIR_LAYOUT, "n_jumps") == JUMPS
+            && vr_of(&PAIR_LAYOUT, "delta_s_c") == DELTA_S_C
+            && vr_of(&PAIR_LAYOUT, "delta_s_t") == DELTA_S_T
+            && vr_of(&PAIR_LAYOUT, "g1_n_points") == GEAR_1_AT
+            && vr_of(&PAIR_LAYOUT, "g2_n_points") == GEAR_2_AT
+            && vr_of(&PAIR_LAYOUT, "k_k") == K_K
+            && vr_of(&PAIR_LAYOUT, "beta_k") == BETA_K
+            && vr_of(&PAIR_LAYOUT, "gap") == GAP
+            && vr_of(&PAIR_LAYOUT, "S_s") == S_S
+            && vr_of(&PAIR_LAYOUT, "k_ks") == K_KS
+            && vr_of(&PAIR_LAYOUT, "T_ambient") == T_AMBIENT
+            && vr_of(&PAIR_LAYOUT, "T_start") == T_START
+            && vr_of(&PAIR_LAYOUT, "h_max") == H_MAX
+    );
+
     pub const fn variables(g1: &GearData, g2: &GearData) -> [Variable; N_VARS] {
         let mut v = coupling::table::<N_VARS>(&[coupling::INTERFACE[0]; N_VARS - 7]);
         v[T_HOUSING_1] = Variable::output("T_housing_1", "K", "degC", Some(0.0), true, "Housing temperature of gear 1");

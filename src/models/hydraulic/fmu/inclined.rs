@@ -3,63 +3,80 @@
 
 use super::*;
 
-pub const Q_Z: usize = 0;
-pub const V_Z: usize = 1;
-pub const Q_Y: usize = 2;
-pub const V_Y: usize = 3;
-pub const S: usize = 4;
-pub const S_Z: usize = 5;
-pub const S_Y: usize = 6;
-pub const W: usize = 7;
-pub const E_ABS: usize = 8;
-pub const P_DISS: usize = 9;
-pub const E_STORED: usize = 10;
-pub const T_OIL: usize = 11;
-pub const Q_AMBIENT: usize = 12;
-pub const LENGTH: usize = 13;
-pub const H0: usize = 14;
-pub const D0: usize = 15;
-pub const OIL_AT: usize = 16;
-pub const N_VARS: usize = OIL_AT + OIL_N;
+pub const Q_Z: usize = vr_of(&TABLE, "Delta");
+pub const V_Z: usize = vr_of(&TABLE, "Delta_dot");
+pub const Q_Y: usize = vr_of(&TABLE, "delta");
+pub const V_Y: usize = vr_of(&TABLE, "delta_dot");
+pub const S: usize = vr_of(&TABLE, "S");
+pub const S_Z: usize = vr_of(&TABLE, "S_z");
+pub const S_Y: usize = vr_of(&TABLE, "S_y");
+pub const W: usize = vr_of(&TABLE, "W");
+pub const E_ABS: usize = vr_of(&TABLE, "E_abs");
+pub const P_DISS: usize = vr_of(&TABLE, "P_diss");
+pub const E_STORED: usize = vr_of(&TABLE, "E_stored");
+pub const T_OIL: usize = vr_of(&TABLE, "T_oil");
+pub const Q_AMBIENT: usize = vr_of(&TABLE, "Q_ambient");
+pub const LENGTH: usize = vr_of(&TABLE, "L");
+pub const H0: usize = vr_of(&TABLE, "h0");
+pub const D0: usize = vr_of(&TABLE, "d0");
+pub const OIL_AT: usize = vr_of(&TABLE, "beta_c");
+pub const N_VARS: usize = 33;
 
 use crate::coupling::input;
 
 const fn variables() -> [Variable; N_VARS] {
     let mut v = [coupling::INTERFACE[0]; N_VARS];
-    v[Q_Z] = input(
-        "Delta",
-        "m",
-        "mm",
-        Some("Delta_dot"),
-        "Relative displacement Delta of the fixing points along Z (vertical) from the initial position (4.36)",
+    let mut at = 0;
+    put(
+        &mut v,
+        &mut at,
+        input(
+            "Delta",
+            "m",
+            "mm",
+            Some("Delta_dot"),
+            "Relative displacement Delta of the fixing points along Z (vertical) from the initial position (4.36)",
+        ),
     );
-    v[V_Z] = input("Delta_dot", "m/s", "", None, "Its rate; within a step Delta moves as Delta + Delta_dot*tau");
-    v[Q_Y] = input("delta", "m", "mm", Some("delta_dot"), "Relative displacement delta along Y (lateral) (4.36)");
-    v[V_Y] = input("delta_dot", "m/s", "", None, "Its rate");
-    v[S] = Variable::output("S", "N", "kN", None, true, "Axial damper force, positive in tension (extension); -S_g of (4.36)");
-    v[S_Z] = Variable::output(
-        "S_z",
-        "N",
-        "kN",
-        None,
-        true,
-        "Its projection on Z (4.37): power into the damper is S_z*Delta_dot + S_y*delta_dot",
+    put(&mut v, &mut at, input("Delta_dot", "m/s", "", None, "Its rate; within a step Delta moves as Delta + Delta_dot*tau"));
+    put(&mut v, &mut at, input("delta", "m", "mm", Some("delta_dot"), "Relative displacement delta along Y (lateral) (4.36)"));
+    put(&mut v, &mut at, input("delta_dot", "m/s", "", None, "Its rate"));
+    put(
+        &mut v,
+        &mut at,
+        Variable::output("S", "N", "kN", None, true, "Axial damper force, positive in tension (extension); -S_g of (4.36)"),
     );
-    v[S_Y] = Variable::output("S_y", "N", "kN", None, true, "Its projection on Y (4.37)");
-    v[W] = Variable::output("W", "J", "kJ", None, true, "Work done on the damper");
-    v[E_ABS] = Variable::output("E_abs", "J", "kJ", Some(0.0), true, "Energy dissipated");
-    v[P_DISS] = Variable::output("P_diss", "W", "kW", Some(0.0), true, "Dissipated power");
-    v[E_STORED] = Variable::output("E_stored", "J", "kJ", Some(0.0), true, "Elastic energy in element k");
-    v[T_OIL] = Variable::output("T_oil", "K", "degC", Some(0.0), true, "Oil temperature (4.39)-(4.41)");
-    v[Q_AMBIENT] = Variable::output("Q_ambient", "J", "kJ", None, true, "Heat given off to ambient");
-    v[LENGTH] = Variable::output("L", "m", "mm", Some(0.0), true, "Distance between the fixing points");
-    v[H0] = Variable::parameter("h0", 0.4, 0.0, 10.0, "m", "mm", "Initial distance of the fixing points along Z (4.36)");
-    v[D0] = Variable::parameter("d0", 0.3, 0.0, 10.0, "m", "mm", "Initial distance of the fixing points along Y (4.36)");
-    oil_block(&mut v, OIL_AT);
+    put(
+        &mut v,
+        &mut at,
+        Variable::output(
+            "S_z",
+            "N",
+            "kN",
+            None,
+            true,
+            "Its projection on Z (4.37): power into the damper is S_z*Delta_dot + S_y*delta_dot",
+        ),
+    );
+    put(&mut v, &mut at, Variable::output("S_y", "N", "kN", None, true, "Its projection on Y (4.37)"));
+    put(&mut v, &mut at, Variable::output("W", "J", "kJ", None, true, "Work done on the damper"));
+    put(&mut v, &mut at, Variable::output("E_abs", "J", "kJ", Some(0.0), true, "Energy dissipated"));
+    put(&mut v, &mut at, Variable::output("P_diss", "W", "kW", Some(0.0), true, "Dissipated power"));
+    put(&mut v, &mut at, Variable::output("E_stored", "J", "kJ", Some(0.0), true, "Elastic energy in element k"));
+    put(&mut v, &mut at, Variable::output("T_oil", "K", "degC", Some(0.0), true, "Oil temperature (4.39)-(4.41)"));
+    put(&mut v, &mut at, Variable::output("Q_ambient", "J", "kJ", None, true, "Heat given off to ambient"));
+    put(&mut v, &mut at, Variable::output("L", "m", "mm", Some(0.0), true, "Distance between the fixing points"));
+    put(&mut v, &mut at, Variable::parameter("h0", 0.4, 0.0, 10.0, "m", "mm", "Initial distance of the fixing points along Z (4.36)"));
+    put(&mut v, &mut at, Variable::parameter("d0", 0.3, 0.0, 10.0, "m", "mm", "Initial distance of the fixing points along Y (4.36)"));
+    oil_block(&mut v, at);
+    at += OIL_N;
+    assert!(at == N_VARS, "the table holds N_VARS variables");
     v
 }
 
-static VARS: [Variable; N_VARS] = variables();
+/// The table, as a constant so that the value references above resolve in it.
+const TABLE: [Variable; N_VARS] = variables();
+static VARS: [Variable; N_VARS] = TABLE;
 
 pub static META: ModelMeta = ModelMeta {
     model_identifier: "InclinedDamper",

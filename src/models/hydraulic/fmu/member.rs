@@ -17,29 +17,29 @@ pub mod chamber {
     pub const N_GAS: usize = 8;
 }
 
-pub const T_OIL: usize = 7;
-pub const Q_AMBIENT: usize = 8;
-pub const Q_1: usize = 9;
-pub const Q_2: usize = 10;
-pub const K_SERIES: usize = 11;
-pub const K_K: usize = 12;
-pub const PLUNGER_AREA: usize = 13;
-pub const LIQUID_LENGTH: usize = 14;
-pub const ADIABATIC: usize = 15;
-pub const MEAN_PRESSURE: usize = 16;
-pub const KAPPA_0: usize = 17;
+pub const T_OIL: usize = vr_of(&TABLE, "T_oil");
+pub const Q_AMBIENT: usize = vr_of(&TABLE, "Q_ambient");
+pub const Q_1: usize = vr_of(&TABLE, "q_1");
+pub const Q_2: usize = vr_of(&TABLE, "q_2");
+pub const K_SERIES: usize = vr_of(&TABLE, "k_series");
+pub const K_K: usize = vr_of(&TABLE, "k_k");
+pub const PLUNGER_AREA: usize = vr_of(&TABLE, "plunger_area");
+pub const LIQUID_LENGTH: usize = vr_of(&TABLE, "liquid_length");
+pub const ADIABATIC: usize = vr_of(&TABLE, "adiabatic");
+pub const MEAN_PRESSURE: usize = vr_of(&TABLE, "mean_pressure");
+pub const KAPPA_0: usize = vr_of(&TABLE, "kappa_0");
 /// Chamber blocks: count, beta, stroke, kappa, return kind, S_R0, k_R, l_gas, n_gas.
-pub const CHAMBER_1: usize = 18;
+pub const CHAMBER_1: usize = vr_of(&TABLE, "n_1");
 pub const CHAMBER: usize = 9;
-pub const CHAMBER_2: usize = CHAMBER_1 + CHAMBER;
-pub const C_OIL: usize = CHAMBER_2 + CHAMBER;
-pub const ALPHA: usize = C_OIL + 1;
-pub const T_AMBIENT: usize = C_OIL + 2;
-pub const T_START: usize = C_OIL + 3;
-pub const H_MAX: usize = C_OIL + 4;
-pub const BETA_REAR: usize = H_MAX + 1;
-pub const S_REAR: usize = H_MAX + 2;
-pub const N_VARS: usize = H_MAX + 3;
+pub const CHAMBER_2: usize = vr_of(&TABLE, "n_2");
+pub const C_OIL: usize = vr_of(&TABLE, "C_oil");
+pub const ALPHA: usize = vr_of(&TABLE, "alpha");
+pub const T_AMBIENT: usize = vr_of(&TABLE, "T_ambient");
+pub const T_START: usize = vr_of(&TABLE, "T_start");
+pub const H_MAX: usize = vr_of(&TABLE, "h_max");
+pub const BETA_REAR: usize = vr_of(&TABLE, "beta_rear");
+pub const S_REAR: usize = vr_of(&TABLE, "S_rear");
+pub const N_VARS: usize = 43;
 
 const NAMES: [[&str; CHAMBER]; 2] = [
     ["n_1", "beta_1", "stroke_1", "kappa_1", "return_1", "S_R0_1", "k_R_1", "l_gas_1", "n_gas_1"],
@@ -102,41 +102,68 @@ const fn chamber_block(v: &mut [Variable; N_VARS], at: usize, n: &[&'static str;
 
 const fn variables() -> [Variable; N_VARS] {
     let mut v = coupling::table::<N_VARS>(&[coupling::INTERFACE[0]; N_VARS - 7]);
-    v[T_OIL] = Variable::output("T_oil", "K", "degC", Some(0.0), true, "Oil temperature of the member (4.39)-(4.41)");
-    v[Q_AMBIENT] = Variable::output("Q_ambient", "J", "kJ", None, true, "Heat given off to ambient");
-    v[Q_1] = Variable::output("q_1", "m", "mm", Some(0.0), true, "Reduced piston displacement in the chambers of type 1 (4.23)");
-    v[Q_2] = Variable::output("q_2", "m", "mm", Some(0.0), true, "Reduced piston displacement in the chambers of type 2");
-    v[K_SERIES] =
-        Variable::output("k_series", "N/m", "MN/m", Some(0.0), true, "Series stiffness k* of element k and the liquid column (4.26)");
-    v[K_K] = Variable::parameter("k_k", 1e9, 1.0, 1e13, "N/m", "MN/m", "Stiffness k_k of the structure element k (4.4)-(4.6)");
-    v[PLUNGER_AREA] = Variable::parameter("plunger_area", 0.01, 0.0, 1.0, "m2", "cm2", "Plunger area F0 (4.3)");
-    v[LIQUID_LENGTH] = Variable::parameter("liquid_length", 0.05, 0.0, 10.0, "m", "mm", "Liquid column length l of chamber O (4.26)");
-    v[ADIABATIC] =
-        Variable::integer_parameter("adiabatic", 1, 0, 1, "Liquid modulus: 1 adiabatic (4.17), impacts; 0 isothermal (4.15), slow loading");
-    v[MEAN_PRESSURE] =
-        Variable::parameter("mean_pressure", 10e6, 0.0, 1e9, "Pa", "MPa", "Expected mean pressure for the liquid modulus (4.25)");
-    v[KAPPA_0] = Variable::parameter("kappa_0", 0.02, 0.0, 0.9, "", "", "Plunger seal friction coefficient kappa_0 (4.3)");
-    chamber_block(&mut v, CHAMBER_1, &NAMES[0], ChamberDefaults { count: 1, beta: 2e5, stroke: 0.06, kind: 0, s0: 2e4 });
-    chamber_block(&mut v, CHAMBER_2, &NAMES[1], ChamberDefaults { count: 0, beta: 5e5, stroke: 0.04, kind: 1, s0: 5e4 });
-    v[C_OIL] = Variable::parameter("C_oil", 1e4, 1.0, 1e8, "J/K", "kJ/K", "Heat capacity of oil and housing");
-    v[ALPHA] = Variable::parameter("alpha", 5.0, 0.0, 1e6, "W/K", "", "Heat-transfer coefficient to ambient");
-    v[T_AMBIENT] = Variable::parameter("T_ambient", 293.15, 150.0, 500.0, "K", "degC", "Ambient temperature");
-    v[T_START] = Variable::parameter("T_start", 293.15, 150.0, 1000.0, "K", "degC", "Oil temperature at the start");
-    v[H_MAX] = Variable::parameter("h_max", 1e-5, 1e-7, 1e-2, "s", "ms", "Largest internal sub-step");
-    v[BETA_REAR] = Variable::parameter(
-        "beta_rear",
-        0.0,
-        0.0,
-        1e12,
-        "N.s2/m2",
-        "kN.s2/m2",
-        "Resistance coefficient of the after-plunger chamber's outflow (4.34), reduced; 0: no after-plunger chamber",
+    let mut at = coupling::FIRST_MODEL_VR;
+    put(&mut v, &mut at, Variable::output("T_oil", "K", "degC", Some(0.0), true, "Oil temperature of the member (4.39)-(4.41)"));
+    put(&mut v, &mut at, Variable::output("Q_ambient", "J", "kJ", None, true, "Heat given off to ambient"));
+    put(
+        &mut v,
+        &mut at,
+        Variable::output("q_1", "m", "mm", Some(0.0), true, "Reduced piston displacement in the chambers of type 1 (4.23)"),
     );
-    v[S_REAR] = Variable::output("S_rear", "N", "kN", Some(0.0), true, "Force S_N+1 of the compressed after-plunger chamber (4.34)");
+    put(&mut v, &mut at, Variable::output("q_2", "m", "mm", Some(0.0), true, "Reduced piston displacement in the chambers of type 2"));
+    put(
+        &mut v,
+        &mut at,
+        Variable::output("k_series", "N/m", "MN/m", Some(0.0), true, "Series stiffness k* of element k and the liquid column (4.26)"),
+    );
+    put(&mut v, &mut at, Variable::parameter("k_k", 1e9, 1.0, 1e13, "N/m", "MN/m", "Stiffness k_k of the structure element k (4.4)-(4.6)"));
+    put(&mut v, &mut at, Variable::parameter("plunger_area", 0.01, 0.0, 1.0, "m2", "cm2", "Plunger area F0 (4.3)"));
+    put(&mut v, &mut at, Variable::parameter("liquid_length", 0.05, 0.0, 10.0, "m", "mm", "Liquid column length l of chamber O (4.26)"));
+    put(
+        &mut v,
+        &mut at,
+        Variable::integer_parameter("adiabatic", 1, 0, 1, "Liquid modulus: 1 adiabatic (4.17), impacts; 0 isothermal (4.15), slow loading"),
+    );
+    put(
+        &mut v,
+        &mut at,
+        Variable::parameter("mean_pressure", 10e6, 0.0, 1e9, "Pa", "MPa", "Expected mean pressure for the liquid modulus (4.25)"),
+    );
+    put(&mut v, &mut at, Variable::parameter("kappa_0", 0.02, 0.0, 0.9, "", "", "Plunger seal friction coefficient kappa_0 (4.3)"));
+    chamber_block(&mut v, at, &NAMES[0], ChamberDefaults { count: 1, beta: 2e5, stroke: 0.06, kind: 0, s0: 2e4 });
+    at += CHAMBER;
+    chamber_block(&mut v, at, &NAMES[1], ChamberDefaults { count: 0, beta: 5e5, stroke: 0.04, kind: 1, s0: 5e4 });
+    at += CHAMBER;
+    put(&mut v, &mut at, Variable::parameter("C_oil", 1e4, 1.0, 1e8, "J/K", "kJ/K", "Heat capacity of oil and housing"));
+    put(&mut v, &mut at, Variable::parameter("alpha", 5.0, 0.0, 1e6, "W/K", "", "Heat-transfer coefficient to ambient"));
+    put(&mut v, &mut at, Variable::parameter("T_ambient", 293.15, 150.0, 500.0, "K", "degC", "Ambient temperature"));
+    put(&mut v, &mut at, Variable::parameter("T_start", 293.15, 150.0, 1000.0, "K", "degC", "Oil temperature at the start"));
+    put(&mut v, &mut at, Variable::parameter("h_max", 1e-5, 1e-7, 1e-2, "s", "ms", "Largest internal sub-step"));
+    put(
+        &mut v,
+        &mut at,
+        Variable::parameter(
+            "beta_rear",
+            0.0,
+            0.0,
+            1e12,
+            "N.s2/m2",
+            "kN.s2/m2",
+            "Resistance coefficient of the after-plunger chamber's outflow (4.34), reduced; 0: no after-plunger chamber",
+        ),
+    );
+    put(
+        &mut v,
+        &mut at,
+        Variable::output("S_rear", "N", "kN", Some(0.0), true, "Force S_N+1 of the compressed after-plunger chamber (4.34)"),
+    );
+    assert!(at == N_VARS, "the table holds N_VARS variables");
     v
 }
 
-static VARS: [Variable; N_VARS] = variables();
+/// The table, as a constant so that the value references above resolve in it.
+const TABLE: [Variable; N_VARS] = variables();
+static VARS: [Variable; N_VARS] = TABLE;
 
 pub static META: ModelMeta = ModelMeta {
     model_identifier: "HydraulicMember",

@@ -5,7 +5,7 @@ use super::damper::{Damper, DamperParams, Ports};
 use super::oil::{Oil, AMG10};
 use super::orifice::Port;
 use crate::coupling;
-use crate::fmi::meta::{ModelDocs, ModelMeta, Variable};
+use crate::fmi::meta::{vr_of, ModelDocs, ModelMeta, Variable};
 use crate::fmi::CouplingModel;
 use crate::thermal::ThermalParams;
 
@@ -29,6 +29,13 @@ pub mod oil {
     pub const T_AMBIENT: usize = 14;
     pub const T_START: usize = 15;
     pub const H_MAX: usize = 16;
+}
+
+/// Appends `x` to a table under construction at `*at` (the tables are built in order;
+/// every value reference is then resolved by name with [`vr_of`]).
+const fn put<const N: usize>(v: &mut [Variable; N], at: &mut usize, x: Variable) {
+    v[*at] = x;
+    *at += 1;
 }
 
 /// Parameters every hydraulic damper FMU shares, from value reference `at`: β, the
@@ -162,19 +169,19 @@ fn read_oil(values: &[f64], at: usize, ports: Option<Ports>) -> Result<(DamperPa
 
 // ---- HydraulicDamper: one direction, the common coupling interface ----
 
-pub const T_OIL: usize = 7;
-pub const Q_AMBIENT: usize = 8;
-pub const Q_D: usize = 9;
-pub const Q_K: usize = 10;
-pub const BETA: usize = 11;
-pub const PLUNGER_AREA: usize = 12;
-pub const PORT_C: usize = 13;
-pub const PORT_E: usize = 14;
-pub const PORT_KIND: usize = 15;
-pub const PORT_L_OVER_D: usize = 16;
-pub const PORT_D_H: usize = 17;
-pub const LAMBDA: usize = 18;
-pub const OIL_AT: usize = LAMBDA + 1;
+pub const T_OIL: usize = vr_of(&DAMPER_TABLE, "T_oil");
+pub const Q_AMBIENT: usize = vr_of(&DAMPER_TABLE, "Q_ambient");
+pub const Q_D: usize = vr_of(&DAMPER_TABLE, "q_d");
+pub const Q_K: usize = vr_of(&DAMPER_TABLE, "q_k");
+pub const BETA: usize = vr_of(&DAMPER_TABLE, "beta");
+pub const PLUNGER_AREA: usize = vr_of(&DAMPER_TABLE, "plunger_area");
+pub const PORT_C: usize = vr_of(&DAMPER_TABLE, "port_area_c");
+pub const PORT_E: usize = vr_of(&DAMPER_TABLE, "port_area_e");
+pub const PORT_KIND: usize = vr_of(&DAMPER_TABLE, "port_kind");
+pub const PORT_L_OVER_D: usize = vr_of(&DAMPER_TABLE, "port_l_over_d");
+pub const PORT_D_H: usize = vr_of(&DAMPER_TABLE, "port_d_h");
+pub const LAMBDA: usize = vr_of(&DAMPER_TABLE, "lambda");
+pub const OIL_AT: usize = vr_of(&DAMPER_TABLE, "beta_c");
 pub const BETA_C: usize = OIL_AT;
 pub const BETA_E: usize = OIL_AT + oil::BETA_E;
 pub const BETA_FOLLOWS_T: usize = OIL_AT + oil::BETA_FOLLOWS_T;
@@ -185,43 +192,59 @@ pub const ALPHA: usize = OIL_AT + oil::ALPHA;
 pub const T_AMBIENT: usize = OIL_AT + oil::T_AMBIENT;
 pub const T_START: usize = OIL_AT + oil::T_START;
 pub const H_MAX: usize = OIL_AT + oil::H_MAX;
-pub const N_VARS: usize = OIL_AT + OIL_N;
+pub const N_VARS: usize = 36;
 
 const fn damper_variables() -> [Variable; N_VARS] {
     let mut v = coupling::table::<N_VARS>(&[coupling::INTERFACE[0]; N_VARS - 7]);
-    v[T_OIL] = Variable::output("T_oil", "K", "degC", Some(0.0), true, "Oil temperature t_lq = t_ext + dt (4.39)-(4.41)");
-    v[Q_AMBIENT] = Variable::output("Q_ambient", "J", "kJ", None, true, "Heat given off to ambient since the start");
-    v[Q_D] = Variable::output("q_d", "m", "mm", None, true, "Plunger stroke of the damper, signed like q");
-    v[Q_K] = Variable::output("q_k", "m", "mm", None, true, "Deformation of the structure element k in series (4.6)");
-    v[BETA] = Variable::output(
-        "beta",
-        "N.s2/m2",
-        "kN.s2/m2",
-        Some(0.0),
-        true,
-        "Current resistance coefficient beta in the direction of the force",
+    let mut at = coupling::FIRST_MODEL_VR;
+    put(&mut v, &mut at, Variable::output("T_oil", "K", "degC", Some(0.0), true, "Oil temperature t_lq = t_ext + dt (4.39)-(4.41)"));
+    put(&mut v, &mut at, Variable::output("Q_ambient", "J", "kJ", None, true, "Heat given off to ambient since the start"));
+    put(&mut v, &mut at, Variable::output("q_d", "m", "mm", None, true, "Plunger stroke of the damper, signed like q"));
+    put(&mut v, &mut at, Variable::output("q_k", "m", "mm", None, true, "Deformation of the structure element k in series (4.6)"));
+    put(
+        &mut v,
+        &mut at,
+        Variable::output(
+            "beta",
+            "N.s2/m2",
+            "kN.s2/m2",
+            Some(0.0),
+            true,
+            "Current resistance coefficient beta in the direction of the force",
+        ),
     );
-    v[PLUNGER_AREA] = Variable::parameter(
-        "plunger_area",
-        0.0,
-        0.0,
-        1.0,
-        "m2",
-        "cm2",
-        "Plunger area F0 for beta from the ports by (4.28); 0: beta_c and beta_e are given",
+    put(
+        &mut v,
+        &mut at,
+        Variable::parameter(
+            "plunger_area",
+            0.0,
+            0.0,
+            1.0,
+            "m2",
+            "cm2",
+            "Plunger area F0 for beta from the ports by (4.28); 0: beta_c and beta_e are given",
+        ),
     );
-    v[PORT_C] = Variable::parameter("port_area_c", 5e-6, 0.0, 1.0, "m2", "mm2", "Throttling port area in compression (4.28)");
-    v[PORT_E] = Variable::parameter("port_area_e", 5e-6, 0.0, 1.0, "m2", "mm2", "Throttling port area in extension (4.28)");
-    v[PORT_KIND] =
-        Variable::integer_parameter("port_kind", 0, 0, 1, "0: thin-wall diaphragm, xi by (4.31)-(4.33); 1: nozzle, xi by (4.30)");
-    v[PORT_L_OVER_D] = Variable::parameter("port_l_over_d", 2.0, 0.0, 1000.0, "", "", "Nozzle length over hydraulic diameter (4.30)");
-    v[PORT_D_H] = Variable::parameter("port_d_h", 2.5e-3, 0.0, 1.0, "m", "mm", "Hydraulic diameter of the port (Reynolds number)");
-    v[LAMBDA] = Variable::parameter("lambda", 0.03, 0.0, 1.0, "", "", "Wall friction coefficient lambda of a nozzle (4.30)");
-    oil_block(&mut v, OIL_AT);
+    put(&mut v, &mut at, Variable::parameter("port_area_c", 5e-6, 0.0, 1.0, "m2", "mm2", "Throttling port area in compression (4.28)"));
+    put(&mut v, &mut at, Variable::parameter("port_area_e", 5e-6, 0.0, 1.0, "m2", "mm2", "Throttling port area in extension (4.28)"));
+    put(
+        &mut v,
+        &mut at,
+        Variable::integer_parameter("port_kind", 0, 0, 1, "0: thin-wall diaphragm, xi by (4.31)-(4.33); 1: nozzle, xi by (4.30)"),
+    );
+    put(&mut v, &mut at, Variable::parameter("port_l_over_d", 2.0, 0.0, 1000.0, "", "", "Nozzle length over hydraulic diameter (4.30)"));
+    put(&mut v, &mut at, Variable::parameter("port_d_h", 2.5e-3, 0.0, 1.0, "m", "mm", "Hydraulic diameter of the port (Reynolds number)"));
+    put(&mut v, &mut at, Variable::parameter("lambda", 0.03, 0.0, 1.0, "", "", "Wall friction coefficient lambda of a nozzle (4.30)"));
+    oil_block(&mut v, at);
+    at += OIL_N;
+    assert!(at == N_VARS, "the table holds N_VARS variables");
     v
 }
 
-static DAMPER_VARS: [Variable; N_VARS] = damper_variables();
+/// The table, as a constant so that the value references above resolve in it.
+const DAMPER_TABLE: [Variable; N_VARS] = damper_variables();
+static DAMPER_VARS: [Variable; N_VARS] = DAMPER_TABLE;
 
 pub static DAMPER_META: ModelMeta = ModelMeta {
     model_identifier: "HydraulicDamper",

@@ -309,7 +309,7 @@ pub fn calibration_markdown(fitted: &[GearData]) -> String {
     let mut md = String::from(
         "# Draft-gear catalogue: calibration against the monograph\n\n\
 Written by `cargo run --release -p railfmu-calibrate`; the test `catalogue_is_current` checks it is current.\n\
-Each preset is fitted without hand tuning (`src/models/friction_gear/catalogue.rs`): the loading line through the\n\
+Each preset is fitted without hand tuning (`src/models/friction_gear/catalogue/`): the loading line through the\n\
 stated energy capacities in closed form, and the structure stiffness k_k by bisection on simulated collisions of\n\
 two cars of the stated mass. Energy capacity is the area under the quasi-static loading line up to the force\n\
 (10.1, line 2688); collision speeds come from collisions of two equal cars, one at rest, both with the preset's gear.\n\n",

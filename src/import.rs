@@ -72,6 +72,10 @@ fn install_capture() {
 pub struct Library {
     import: Fmi2Import,
     model_identifier: String,
+    /// One binding held open for the life of the import: `fmi` opens the shared library
+    /// again for every instance and closes it with the instance, which would otherwise
+    /// unmap and map it again between instances.
+    _resident: fmi::fmi2::binding::Fmi2Binding,
 }
 
 impl Library {
@@ -98,7 +102,8 @@ impl Library {
     fn wrap(import: Fmi2Import, what: &str) -> Result<Arc<Library>, String> {
         let cs = import.model_description().co_simulation.as_ref().ok_or_else(|| format!("{what}: not a Co-Simulation FMU"))?;
         let model_identifier = cs.model_identifier.clone();
-        Ok(Arc::new(Library { import, model_identifier }))
+        let resident = import.binding(&model_identifier).map_err(|e| format!("{what}: {e}"))?;
+        Ok(Arc::new(Library { import, model_identifier, _resident: resident }))
     }
 
     pub fn guid(&self) -> &str {

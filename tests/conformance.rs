@@ -246,3 +246,32 @@ fn results_do_not_depend_on_the_host_step() {
         eprintln!("{}: 1 ms against 10 us: peak force {df:.1e}, absorbed energy {de:.1e}", meta.model_identifier);
     }
 }
+
+#[test]
+fn debug_logging_logs_only_the_listed_categories() {
+    // FMI 2.0: fmi2SetDebugLogging(on, n > 0, categories) logs only those categories.
+    let calls = |msgs: &[String]| msgs.iter().filter(|m| m.contains("(state ")).count();
+    for (meta, lib) in one_per_binary() {
+        let name = format!("logging-{}", meta.model_identifier);
+        let mut s = Slave::instantiate(&lib, &name, true).unwrap(); // loggingOn: every category
+        s.setup(0.0, None).unwrap();
+        let before = calls(&s.messages());
+        assert!(before > 0, "{name}: logCalls is on with loggingOn = true");
+        assert_eq!(s.set_debug_logging(true, &["logStatusError"]).unwrap(), Status::Ok);
+        let after_set = calls(&s.messages());
+        s.enter_initialization().unwrap();
+        s.exit_initialization().unwrap();
+        s.do_step(0.0, 1e-3).unwrap();
+        assert_eq!(calls(&s.messages()), after_set, "{name}: logCalls messages after listing only logStatusError");
+        // Errors are still reported.
+        let st = s.do_step(0.0, -1.0).unwrap();
+        assert_eq!(st, Status::Error);
+        assert!(s.messages().last().unwrap().contains("communicationStepSize"));
+        // Listing logCalls brings them back; an unknown category is refused by name.
+        assert_eq!(s.set_debug_logging(true, &["logCalls"]).unwrap(), Status::Ok);
+        s.do_step(1e-3, 1e-3).unwrap();
+        assert!(calls(&s.messages()) > after_set, "{name}: logCalls listed");
+        assert_eq!(s.set_debug_logging(true, &["logNothing"]).unwrap(), Status::Error);
+        assert!(s.messages().last().unwrap().contains("logNothing"));
+    }
+}

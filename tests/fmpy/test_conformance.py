@@ -123,24 +123,22 @@ def test_energy_balance_on_a_random_path(model):
 def test_eight_threads_give_the_sequential_results(model):
     f = Fmu(model)
     runs = [path(f, 20 + i, 100) for i in range(8)]
-
-    def run(r):
-        s = f.slave()
-        out = drive(f, s, r)
-        s.freeInstance()
-        return out
-
-    sequential = [run(r) for r in runs]
+    # Instances are made in this thread: fmpy changes the working directory while it
+    # loads a binary, which is not thread-safe. The threads only drive them.
+    slaves = [f.slave() for _ in range(16)]
+    sequential = [drive(f, slaves[i], r) for i, r in enumerate(runs)]
     parallel = [None] * 8
 
     def work(i):
-        parallel[i] = run(runs[i])
+        parallel[i] = drive(f, slaves[8 + i], runs[i])
 
     threads = [threading.Thread(target=work, args=(i,)) for i in range(8)]
     for t in threads:
         t.start()
     for t in threads:
         t.join()
+    for s in slaves:
+        s.freeInstance()
     assert parallel == sequential
     f.cleanup()
 

@@ -9,22 +9,12 @@ mod common;
 
 use std::time::Instant;
 
+use common::suite::Rng;
 use railfmu::coupling::{E_ABS, E_STORED, Q, S, V, W};
 use railfmu::fmi::meta::ModelMeta;
 use railfmu::import::Slave;
 use railfmu::models::friction_gear::{self as fg, X_GEAR};
 use railfmu::models::hydraulic::fmu::{self as hd, DAMPER_META};
-
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
 
 fn energies(s: &mut Slave) -> [f64; 4] {
     let (_, e) = s.get_real(&[W as u32, E_ABS as u32, E_STORED as u32, S as u32]).unwrap();

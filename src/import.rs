@@ -90,12 +90,15 @@ impl Library {
     pub fn from_parts(model_description: &str, binary: &Path) -> Result<Arc<Library>, String> {
         let what = binary.display().to_string();
         let dir = tempfile::Builder::new().prefix("railfmu-import").tempdir().map_err(|e| format!("{what}: {e}"))?;
-        let id = model_identifier(model_description).ok_or_else(|| format!("{what}: no modelIdentifier in the model description"))?;
-        let bin = dir.path().join("binaries").join("linux64");
-        std::fs::create_dir_all(&bin).map_err(|e| format!("{}: {e}", bin.display()))?;
-        std::fs::copy(binary, bin.join(format!("{id}.so"))).map_err(|e| format!("{what}: {e}"))?;
         std::fs::write(dir.path().join("modelDescription.xml"), model_description).map_err(|e| format!("{what}: {e}"))?;
+        // `fmi` reads the description (and the model identifier); the binary goes where
+        // it looks for it before anything loads it.
         let import = Fmi2Import::new(dir, model_description).map_err(|e| format!("cannot import {what}: {e}"))?;
+        let cs = import.model_description().co_simulation.as_ref().ok_or_else(|| format!("{what}: not a Co-Simulation FMU"))?;
+        let so = import.archive_path().join(import.shared_lib_path(&cs.model_identifier).map_err(|e| e.to_string())?);
+        let bin = so.parent().ok_or_else(|| format!("{}: no folder", so.display()))?;
+        std::fs::create_dir_all(bin).map_err(|e| format!("{}: {e}", bin.display()))?;
+        std::fs::copy(binary, &so).map_err(|e| format!("{what}: {e}"))?;
         Library::wrap(import, &what)
     }
 
@@ -310,14 +313,6 @@ impl Slave {
 
 fn messages(name: &str) -> Vec<String> {
     MESSAGES.lock().map(|m| m.iter().filter(|(n, _)| n == name).map(|(_, l)| l.clone()).collect()).unwrap_or_default()
-}
-
-/// The `modelIdentifier` of a model description's `<CoSimulation>`.
-fn model_identifier(xml: &str) -> Option<String> {
-    let at = xml.find("<CoSimulation")?;
-    let rest = &xml[at..];
-    let v = rest.split("modelIdentifier=\"").nth(1)?;
-    v.split('"').next().map(str::to_string)
 }
 
 /// Result of [`collision`].

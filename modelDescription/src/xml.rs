@@ -99,7 +99,7 @@ pub fn model_description_xml_at(meta: &ModelMeta, generated: &str) -> String {
     );
     open(&mut w, "UnitDefinitions", &[]);
     // Only the units this FMU's variables use.
-    for u in meta.units.iter().filter(|u| meta.variables.iter().any(|v| v.unit == u.name)) {
+    for u in meta.used_units() {
         open(&mut w, "Unit", &[("name", u.name.into())]);
         let mut base = Vec::new();
         for (k, e) in [("kg", u.kg), ("m", u.m), ("s", u.s), ("K", u.k)] {

@@ -76,7 +76,8 @@ pub const fn vr_of(table: &[Variable], name: &str) -> usize {
     panic!("vr_of: no variable of that name in the table")
 }
 
-const fn str_eq(a: &str, b: &str) -> bool {
+/// String equality usable in constants.
+pub const fn str_eq(a: &str, b: &str) -> bool {
     let (a, b) = (a.as_bytes(), b.as_bytes());
     if a.len() != b.len() {
         return false;
@@ -326,6 +327,11 @@ pub const LICENSE: &str = "MIT OR Apache-2.0";
 pub const COPYRIGHT: &str = "Copyright (c) 2026 railfmu developers";
 
 impl ModelMeta {
+    /// The units of [`ModelMeta::units`] that the variables name, in table order.
+    pub fn used_units(&self) -> impl Iterator<Item = &'static Unit> + '_ {
+        self.units.iter().filter(|u| self.variables.iter().any(|v| v.unit == u.name))
+    }
+
     /// A unit of [`ModelMeta::units`] by name.
     pub fn unit(&self, name: &str) -> Option<&'static Unit> {
         self.units.iter().find(|u| u.name == name)
@@ -370,7 +376,7 @@ impl ModelMeta {
                 v.enumeration.map(|e| (e.name, e.items))
             ));
         }
-        for u in self.units.iter().filter(|u| self.variables.iter().any(|v| v.unit == u.name)) {
+        for u in self.used_units() {
             text.push_str(&format!("{:?}\n", u));
         }
         let h = fnv1a_128(text.as_bytes()).to_be_bytes();

@@ -334,15 +334,8 @@ pub const SPECS: [Spec; 20] = [
 pub const fn index(id: &str) -> usize {
     let mut i = 0;
     while i < SPECS.len() {
-        let (a, b) = (SPECS[i].id.as_bytes(), id.as_bytes());
-        if a.len() == b.len() {
-            let mut k = 0;
-            while k < a.len() && a[k] == b[k] {
-                k += 1;
-            }
-            if k == a.len() {
-                return i;
-            }
+        if crate::fmi::meta::str_eq(SPECS[i].id, id) {
+            return i;
         }
         i += 1;
     }

@@ -10,7 +10,7 @@ use std::time::Instant;
 
 use railfmu::fmi::meta::ModelMeta;
 use railfmu::import::Slave;
-use railfmu::models::{catalogue, spring_damper};
+use railfmu::models::{one_per_binary, spring_damper};
 
 /// Median over 5 runs of the time per step [ns] of `n` doSteps of length `h` while
 /// q follows a cycle of ±0.15 m at 0.5 Hz (the gear slides, sticks and unloads).
@@ -49,8 +49,7 @@ fn main() {
     for h in [1e-5, 1e-3] {
         let n = if h < 1e-4 { 200_000 } else { 20_000 };
         let trivial = per_step(&spring_damper::META, h, n, true);
-        let mut seen = std::collections::BTreeSet::new();
-        for meta in catalogue().into_iter().filter(|e| seen.insert(e.binary)).map(|e| e.meta) {
+        for meta in one_per_binary().into_iter().map(|e| e.meta) {
             let bare = per_step(meta, h, n, false);
             let io = if std::ptr::eq(meta, &spring_damper::META) { trivial } else { per_step(meta, h, n, true) };
             println!("{:<20} {:>10} {:>16.1} {:>22.1} {:>14.1}", meta.model_identifier, h, bare, io, io / trivial);

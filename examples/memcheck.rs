@@ -9,12 +9,11 @@
 //! ```
 //! (`bash tests/memcheck.sh` does both.) Needs the packaged FMUs in `target/fmu/`.
 
-use std::collections::BTreeSet;
 use std::path::PathBuf;
 
 use railfmu::certify::Device;
 use railfmu::fmi::log::Status;
-use railfmu::models::catalogue;
+use railfmu::models::one_per_binary;
 
 fn ok(st: Status, what: &str) {
     assert!(st <= Status::Warning, "{what}: {st:?}");
@@ -23,9 +22,8 @@ fn ok(st: Status, what: &str) {
 fn main() {
     let cycles: usize = std::env::args().nth(1).and_then(|a| a.parse().ok()).unwrap_or(100);
     let fmu_dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target/fmu");
-    // One FMU per binary (family): the catalogue's first entry of each.
-    let mut seen = BTreeSet::new();
-    for e in catalogue().into_iter().filter(|e| seen.insert(e.binary)) {
+    // One FMU per binary (family).
+    for e in one_per_binary() {
         let id = e.meta.model_identifier;
         let device = Device::open(&fmu_dir.join(format!("{id}.fmu"))).unwrap_or_else(|e| panic!("{e}"));
         let inputs: Vec<u32> = e.meta.inputs().map(|i| i as u32).collect();

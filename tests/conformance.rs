@@ -189,8 +189,7 @@ fn outputs_declared_independent_of_an_input_do_not_follow_it() {
 
 /// One FMU per binary (the catalogue presets of one binary share their code).
 fn one_per_binary() -> Vec<(&'static ModelMeta, Arc<Library>)> {
-    let mut seen = std::collections::BTreeSet::new();
-    catalogue().into_iter().filter(|e| seen.insert(e.binary)).map(|e| (e.meta, common::load(e.meta))).collect()
+    railfmu::models::one_per_binary().into_iter().map(|e| (e.meta, common::load(e.meta))).collect()
 }
 
 #[test]

@@ -41,6 +41,12 @@ fn entries<M: CouplingModel>(binary: &'static str) -> impl Iterator<Item = FmuEn
     M::variants().iter().map(move |&meta| FmuEntry { meta, binary })
 }
 
+/// The first FMU of each binary (its presets share the code): one per family.
+pub fn one_per_binary() -> Vec<FmuEntry> {
+    let mut seen = std::collections::BTreeSet::new();
+    catalogue().into_iter().filter(|e| seen.insert(e.binary)).collect()
+}
+
 /// Every FMU the packer builds, in the order of [`families!`].
 pub fn catalogue() -> Vec<FmuEntry> {
     let mut all = Vec::new();

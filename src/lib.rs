@@ -10,6 +10,7 @@
 pub mod certify;
 pub mod coupling;
 pub mod fmi;
+pub mod gas;
 pub mod hash;
 pub mod import;
 pub mod models;

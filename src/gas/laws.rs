@@ -1,0 +1,391 @@
+//! Equations of state of the gas in a chamber, each a small type behind [`GasLaw`]:
+//! the ideal gas, Table 5.1 of nitrogen (7.1), the approximation (8.40), and the
+//! Van der Waals / second Dieterici equations (7.2). [`Law`] holds any of them by value
+//! so that a chamber's parameters stay plain data.
+
+use super::nitrogen::{self, Monotone, R};
+use std::fmt;
+
+/// Why a gas state cannot be evaluated.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum GasError {
+    /// The volume is down to the co-volume of the molecules, V ≤ ν·b.
+    Covolume { volume: f64, covolume: f64 },
+    /// A state that is no gas at all (non-positive moles, volume or temperature).
+    Domain { moles: f64, volume: f64, temperature: f64 },
+}
+
+impl fmt::Display for GasError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            GasError::Covolume { volume, covolume } => {
+                write!(f, "gas volume {volume:.4e} m3 down to the co-volume nu*b = {covolume:.4e} m3 of its molecules")
+            }
+            GasError::Domain { moles, volume, temperature } => {
+                write!(f, "no gas state with nu = {moles} mol, V = {volume} m3, T = {temperature} K")
+            }
+        }
+    }
+}
+
+/// Range of pressure [Pa] and temperature [K] over which a law's data hold.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Range {
+    pub p: (f64, f64),
+    pub t: (f64, f64),
+}
+
+impl Range {
+    pub fn covers(&self, p: f64, t: f64) -> bool {
+        (self.p.0..=self.p.1).contains(&p) && (self.t.0..=self.t.1).contains(&t)
+    }
+}
+
+/// An equation of state p(ν, V, T).
+pub trait GasLaw {
+    /// Pressure [Pa] of `n` moles in the volume `v` [m³] at the temperature `t` [K].
+    fn pressure(&self, n: f64, v: f64, t: f64) -> Result<f64, GasError>;
+    /// (∂p/∂T) at constant volume [Pa/K]: with the molar heat capacity C_v it gives the
+    /// isentrope dT/dV = −T·(∂p/∂T)_V/(ν·C_v), of which (7.8) is the case of (7.2).
+    fn dp_dt(&self, n: f64, v: f64, t: f64) -> Result<f64, GasError>;
+    /// Moles that fill the volume `v` at pressure `p` and temperature `t` (the filling of
+    /// the chamber, line 1710: ν = ρ₀(p₀, T₀)·V₀/μ).
+    fn moles(&self, p: f64, v: f64, t: f64) -> Result<f64, GasError>;
+    /// Co-volume b per mole [m³/mol] (0 for the z-laws and the ideal gas).
+    fn covolume(&self) -> f64 {
+        0.0
+    }
+    /// Where the law's data hold; `None`: everywhere above the co-volume.
+    fn range(&self) -> Option<Range> {
+        None
+    }
+    fn name(&self) -> &'static str;
+}
+
+fn check(n: f64, v: f64, t: f64) -> Result<(), GasError> {
+    if n > 0.0 && v > 0.0 && t > 0.0 && n.is_finite() && v.is_finite() && t.is_finite() {
+        Ok(())
+    } else {
+        Err(GasError::Domain { moles: n, volume: v, temperature: t })
+    }
+}
+
+/// The ideal gas pV = νRT.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Ideal;
+
+impl GasLaw for Ideal {
+    fn pressure(&self, n: f64, v: f64, t: f64) -> Result<f64, GasError> {
+        check(n, v, t)?;
+        Ok(n * R * t / v)
+    }
+    fn dp_dt(&self, n: f64, v: f64, t: f64) -> Result<f64, GasError> {
+        check(n, v, t)?;
+        Ok(n * R / v)
+    }
+    fn moles(&self, p: f64, v: f64, t: f64) -> Result<f64, GasError> {
+        Ok(p * v / (R * t))
+    }
+    fn name(&self) -> &'static str {
+        "ideal gas"
+    }
+}
+
+/// (7.2): [p + a(ν/V)^d]·(V − νb) = νRT, Van der Waals for d = 2, the second Dieterici
+/// equation for d = 5/3.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Cubic {
+    pub a: f64,
+    pub b: f64,
+    pub d: f64,
+}
+
+/// Van der Waals with the monograph's nitrogen constants.
+pub const VAN_DER_WAALS_N2: Cubic = Cubic { a: nitrogen::A_2, b: nitrogen::B_2, d: 2.0 };
+/// The second Dieterici equation with the monograph's nitrogen constants.
+pub const DIETERICI_N2: Cubic = Cubic { a: nitrogen::A_53, b: nitrogen::B_53, d: 5.0 / 3.0 };
+
+impl Cubic {
+    /// The attraction term a·(ν/V)^d [Pa].
+    pub fn attraction(&self, n: f64, v: f64) -> f64 {
+        self.a * (n / v).powf(self.d)
+    }
+}
+
+impl GasLaw for Cubic {
+    fn pressure(&self, n: f64, v: f64, t: f64) -> Result<f64, GasError> {
+        check(n, v, t)?;
+        let free = v - n * self.b;
+        if free <= 0.0 {
+            return Err(GasError::Covolume { volume: v, covolume: n * self.b });
+        }
+        Ok(n * R * t / free - self.attraction(n, v))
+    }
+    fn dp_dt(&self, n: f64, v: f64, t: f64) -> Result<f64, GasError> {
+        check(n, v, t)?;
+        let free = v - n * self.b;
+        if free <= 0.0 {
+            return Err(GasError::Covolume { volume: v, covolume: n * self.b });
+        }
+        Ok(n * R / free)
+    }
+    fn moles(&self, p: f64, v: f64, t: f64) -> Result<f64, GasError> {
+        // p(ν) rises from 0 to ∞ on (0, V/b) above the critical temperature; Newton from
+        // the ideal-gas value, kept inside the bracket by bisection.
+        let (mut lo, mut hi) = (0.0, v / self.b);
+        let mut n = (p * v / (R * t)).min(0.5 * hi);
+        for _ in 0..200 {
+            let f = self.pressure(n, v, t).map(|x| x - p).unwrap_or(f64::INFINITY);
+            if f > 0.0 {
+                hi = n
+            } else {
+                lo = n
+            }
+            let free = v - n * self.b;
+            let df = R * t * v / (free * free) - self.d * self.a * n.powf(self.d - 1.0) / v.powf(self.d);
+            let next = n - f / df;
+            let next = if next > lo && next < hi && df > 0.0 { next } else { 0.5 * (lo + hi) };
+            if (next - n).abs() <= 1e-15 * n {
+                return Ok(next);
+            }
+            n = next;
+        }
+        Ok(n)
+    }
+    fn covolume(&self) -> f64 {
+        self.b
+    }
+    fn name(&self) -> &'static str {
+        if self.d == 2.0 {
+            "Van der Waals"
+        } else {
+            "second Dieterici"
+        }
+    }
+}
+
+/// A compressibility factor z(p, T) with its partial derivatives.
+pub trait Compressibility {
+    /// (z, ∂z/∂p, ∂z/∂T) at pressure `p` [Pa] and temperature `t` [K].
+    fn z(&self, p: f64, t: f64) -> (f64, f64, f64);
+}
+
+/// (7.1) pV = z(p, T)·νRT for any compressibility: the pressure is implicit, found by
+/// a safeguarded Newton iteration on g(p) = p − z(p, T)·νRT/V, which rises with p.
+fn z_pressure(law: &impl Compressibility, n: f64, v: f64, t: f64) -> Result<f64, GasError> {
+    check(n, v, t)?;
+    let c = n * R * t / v;
+    let (mut lo, mut hi) = (0.0, f64::INFINITY);
+    let mut p = c * law.z(c, t).0;
+    for _ in 0..100 {
+        let (z, z_p, _) = law.z(p, t);
+        let g = p - z * c;
+        if g > 0.0 {
+            hi = p
+        } else {
+            lo = p
+        }
+        let dg = 1.0 - z_p * c;
+        let mut next = if dg > 0.0 { p - g / dg } else { f64::NAN };
+        if !(next > lo && next < hi) {
+            next = if hi.is_finite() { 0.5 * (lo + hi) } else { 2.0 * p.max(c) };
+        }
+        if (next - p).abs() <= 1e-13 * p.max(1.0) {
+            return Ok(next);
+        }
+        p = next;
+    }
+    Ok(p)
+}
+
+/// (∂p/∂T)_V of (7.1), from differentiating p = z(p, T)·νRT/V.
+fn z_dp_dt(law: &impl Compressibility, n: f64, v: f64, t: f64) -> Result<f64, GasError> {
+    let p = z_pressure(law, n, v, t)?;
+    let c = n * R * t / v;
+    let (z, z_p, z_t) = law.z(p, t);
+    Ok((z_t * c + z * c / t) / (1.0 - z_p * c))
+}
+
+/// Table 5.1 of nitrogen, −50...+50 °C, 0...100 MPa: monotone cubic in p through each
+/// column (exact at the nodes), linear in T between the columns. Outside the table it
+/// continues linearly along the end slopes (the FMUs warn once when a chamber leaves it).
+#[derive(Clone, Debug, PartialEq)]
+pub struct TabulatedNitrogen {
+    columns: [Monotone<13>; 3],
+}
+
+impl Default for TabulatedNitrogen {
+    fn default() -> Self {
+        let p = nitrogen::TABLE_5_1_P.map(|x| x * 1e6);
+        TabulatedNitrogen { columns: nitrogen::TABLE_5_1_Z.map(|col| Monotone::new(p, col)) }
+    }
+}
+
+impl TabulatedNitrogen {
+    /// The printed value (pV in Amagat units) at `p` [Pa], `t` [K], with ∂/∂p and ∂/∂T.
+    pub fn amagat(&self, p: f64, t: f64) -> (f64, f64, f64) {
+        let ts = nitrogen::TABLE_5_1_T;
+        let i = if t <= ts[1] { 0 } else { 1 };
+        let w = (t - ts[i]) / (ts[i + 1] - ts[i]);
+        let (a, da) = self.columns[i].eval(p);
+        let (b, db) = self.columns[i + 1].eval(p);
+        ((1.0 - w) * a + w * b, (1.0 - w) * da + w * db, (b - a) / (ts[i + 1] - ts[i]))
+    }
+}
+
+impl Compressibility for TabulatedNitrogen {
+    fn z(&self, p: f64, t: f64) -> (f64, f64, f64) {
+        // z = Z·T_A/(Z_0·T) (the reading in `nitrogen`).
+        let s = nitrogen::AMAGAT_T / nitrogen::AMAGAT_Z0;
+        let (zz, zz_p, zz_t) = self.amagat(p, t);
+        (zz * s / t, zz_p * s / t, (zz_t - zz / t) * s / t)
+    }
+}
+
+impl GasLaw for TabulatedNitrogen {
+    fn pressure(&self, n: f64, v: f64, t: f64) -> Result<f64, GasError> {
+        z_pressure(self, n, v, t)
+    }
+    fn dp_dt(&self, n: f64, v: f64, t: f64) -> Result<f64, GasError> {
+        z_dp_dt(self, n, v, t)
+    }
+    fn moles(&self, p: f64, v: f64, t: f64) -> Result<f64, GasError> {
+        Ok(p * v / (self.z(p, t).0 * R * t))
+    }
+    fn range(&self) -> Option<Range> {
+        Some(Range { p: (0.0, 100e6), t: (nitrogen::TABLE_5_1_T[0], nitrogen::TABLE_5_1_T[2]) })
+    }
+    fn name(&self) -> &'static str {
+        "nitrogen table 5.1"
+    }
+}
+
+/// (8.40): z(p_r, T_r) of the generalized compressibility chart, with the reduced
+/// pressure and temperature of nitrogen. As printed, the Heaviside factor σ₀(5 − p_r)
+/// drops the last term at p_r = 5, so z jumps there by 0.327·e^(−0.7·T_r) (8 % at
+/// T_r = 2); the pressure of a chamber then stays at 5·p_c over the volumes the jump
+/// spans (the root of (7.1) sits on the jump).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ApproximatedZ {
+    pub t_c: f64,
+    pub p_c: f64,
+}
+
+/// (8.40) for nitrogen.
+pub const APPROXIMATED_N2: ApproximatedZ = ApproximatedZ { t_c: nitrogen::T_C, p_c: nitrogen::P_C };
+
+impl ApproximatedZ {
+    /// (8.40) in reduced variables.
+    pub fn reduced(&self, pr: f64, tr: f64) -> f64 {
+        let e = (-0.7 * tr).exp();
+        let step = if pr <= 5.0 { 1.0 } else { 0.0 };
+        1.0 - 1.16 * e + (0.012 + 0.16 * e) * pr + (0.27 + 0.057 * (pr - 4.0).powi(2)) * e * step
+    }
+}
+
+impl Compressibility for ApproximatedZ {
+    fn z(&self, p: f64, t: f64) -> (f64, f64, f64) {
+        let (pr, tr) = (p / self.p_c, t / self.t_c);
+        let e = (-0.7 * tr).exp();
+        let step = if pr <= 5.0 { 1.0 } else { 0.0 };
+        let bracket = 0.27 + 0.057 * (pr - 4.0).powi(2);
+        let z = self.reduced(pr, tr);
+        let z_pr = 0.012 + 0.16 * e + 0.114 * (pr - 4.0) * e * step;
+        let z_tr = -0.7 * e * (-1.16 + 0.16 * pr + bracket * step);
+        (z, z_pr / self.p_c, z_tr / self.t_c)
+    }
+}
+
+impl GasLaw for ApproximatedZ {
+    fn pressure(&self, n: f64, v: f64, t: f64) -> Result<f64, GasError> {
+        z_pressure(self, n, v, t)
+    }
+    fn dp_dt(&self, n: f64, v: f64, t: f64) -> Result<f64, GasError> {
+        z_dp_dt(self, n, v, t)
+    }
+    fn moles(&self, p: f64, v: f64, t: f64) -> Result<f64, GasError> {
+        Ok(p * v / (self.z(p, t).0 * R * t))
+    }
+    fn range(&self) -> Option<Range> {
+        // "within 0 ≤ p_r ≤ 40 and 1.8 ≤ T_r ≤ 6.0" (line 2110).
+        Some(Range { p: (0.0, 40.0 * self.p_c), t: (1.8 * self.t_c, 6.0 * self.t_c) })
+    }
+    fn name(&self) -> &'static str {
+        "approximation (8.40)"
+    }
+}
+
+/// Any of the laws, by value: the choice a chamber's parameters make.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Law {
+    Ideal(Ideal),
+    Table(Box<TabulatedNitrogen>),
+    Approximated(ApproximatedZ),
+    Cubic(Cubic),
+}
+
+impl Law {
+    /// The law of the FMU parameter `gas_law`: 0 ideal, 1 Table 5.1, 2 (8.40),
+    /// 3 Van der Waals, 4 second Dieterici.
+    pub fn from_code(code: i64) -> Option<Law> {
+        Some(match code {
+            0 => Law::Ideal(Ideal),
+            1 => Law::Table(Box::default()),
+            2 => Law::Approximated(APPROXIMATED_N2),
+            3 => Law::Cubic(VAN_DER_WAALS_N2),
+            4 => Law::Cubic(DIETERICI_N2),
+            _ => return None,
+        })
+    }
+
+    pub fn as_law(&self) -> &dyn GasLaw {
+        match self {
+            Law::Ideal(l) => l,
+            Law::Table(l) => l.as_ref(),
+            Law::Approximated(l) => l,
+            Law::Cubic(l) => l,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn laws() -> Vec<Law> {
+        (0..5).map(|c| Law::from_code(c).unwrap()).collect()
+    }
+
+    #[test]
+    fn moles_and_pressure_are_inverse() {
+        for law in laws() {
+            let l = law.as_law();
+            for (p, t) in [(1e6, 250.0), (5e6, 273.15), (40e6, 300.0), (90e6, 320.0)] {
+                let n = l.moles(p, 3e-3, t).unwrap();
+                let back = l.pressure(n, 3e-3, t).unwrap();
+                assert!((back / p - 1.0).abs() < 1e-10, "{}: {p} -> {back}", l.name());
+            }
+        }
+    }
+
+    #[test]
+    fn dp_dt_is_the_derivative_of_the_pressure() {
+        for law in laws() {
+            let l = law.as_law();
+            for (n, t) in [(5.0, 250.0), (8.0, 300.0), (20.0, 310.0)] {
+                let v = 2e-3;
+                let h = 1e-3;
+                let fd = (l.pressure(n, v, t + h).unwrap() - l.pressure(n, v, t - h).unwrap()) / (2.0 * h);
+                let d = l.dp_dt(n, v, t).unwrap();
+                assert!((d / fd - 1.0).abs() < 1e-5, "{}: {d} vs {fd}", l.name());
+            }
+        }
+    }
+
+    #[test]
+    fn covolume_is_an_error_naming_both_volumes() {
+        let e = VAN_DER_WAALS_N2.pressure(10.0, 10.0 * nitrogen::B_2, 300.0).unwrap_err();
+        assert!(matches!(e, GasError::Covolume { .. }));
+        assert!(e.to_string().contains("co-volume"));
+    }
+}

@@ -1,0 +1,442 @@
+//! Chapter 5 and 8 tables reproduced from the gas laws of `railfmu::gas`: Tables 5.2
+//! and 5.3 (GA-500 high-pressure chamber), Table 5.4 (polytropic index from tests) and
+//! Table 8.1 (the approximation (8.40)). Each column has the tolerance stated beside it;
+//! entries the laws cannot reproduce are asserted at the difference measured, and the
+//! comment says why.
+
+use railfmu::gas::laws::{GasLaw, TabulatedNitrogen, DIETERICI_N2, VAN_DER_WAALS_N2, APPROXIMATED_N2};
+use railfmu::gas::polytropic::{isothermal_force, polytropic_index, pressure_at, ClosedForm, IndexFromTest};
+use railfmu::gas::nitrogen;
+
+/// The GA-500 high-pressure chamber of lines 1486-1487: r = 8.57 1/m, the area from the
+/// pretension 142 kN at 5 MPa (line 1557), filled at 0 °C (the temperature at which
+/// the 9 MPa table's S_R(0) = 25.6·10⁻² MN is the filling pressure).
+const R2: f64 = 8.57;
+const AREA: f64 = 0.142e6 / 5e6;
+const T_FILL: f64 = 273.15;
+const Q: [f64; 6] = [0.0, 0.04, 0.08, 0.09, 0.095, 0.10];
+const NA: f64 = f64::NAN;
+
+/// One temperature block of Table 5.2/5.3 as printed (NaN: "-").
+struct Block {
+    t: f64,
+    a2: f64,
+    a53: f64,
+    s_r: [f64; 6],
+    d1: [f64; 6],
+    d2: [f64; 6],
+    d53: [f64; 6],
+    n_u: f64,
+    dn_u: [f64; 6],
+    s_a: [f64; 6],
+    n_a: f64,
+    dn_a: [f64; 6],
+}
+
+fn table_5_2() -> [Block; 3] {
+    [
+        Block {
+            t: 223.0,
+            a2: 208.0,
+            a53: 239.0,
+            s_r: [11.4, 16.0, 34.0, 48.0, 63.0, 95.0],
+            d1: [0.0, 8.0, 7.0, 4.0, -8.0, -16.0],
+            d2: [0.0, 4.0, -4.0, 0.0, 9.0, 54.0],
+            d53: [0.0, 3.0, -6.0, -9.0, -14.0, -20.0],
+            n_u: 1.09,
+            dn_u: [0.0, 13.0, 18.0, 19.0, 13.0, 0.0],
+            s_a: [11.4, 21.0, 66.0, 116.0, 172.0, 300.0],
+            n_a: 1.61,
+            dn_a: [0.0, 7.0, 11.0, 6.0, 0.0, -13.0],
+        },
+        Block {
+            t: 273.0,
+            a2: 167.0,
+            a53: 192.0,
+            s_r: [14.0, 23.0, 47.0, 69.0, 91.0, 136.0],
+            d1: [0.0, -2.0, -4.0, -10.0, -16.0, -27.0],
+            d2: [0.0, -9.0, -6.0, -3.0, 5.0, 45.0],
+            d53: [0.0, -9.0, -11.0, -14.0, -19.0, -23.0],
+            n_u: 1.16,
+            dn_u: [0.0, 0.0, 16.0, 14.0, 10.0, 0.0],
+            s_a: [14.0, 26.0, 83.0, 145.0, 215.0, NA],
+            n_a: 1.62,
+            // printed "9 7" in one cell at q = 8 and nothing at q = 9: read 9 and 7.
+            dn_a: [0.0, 8.0, 9.0, 7.0, 0.0, NA],
+        },
+        Block {
+            t: 323.0,
+            a2: 138.0,
+            a53: 158.0,
+            s_r: [17.2, 27.0, 58.0, 86.0, 114.0, 170.0],
+            d1: [0.0, -3.0, -6.0, -13.0, -19.0, -29.0],
+            d2: [0.0, -4.0, 0.0, 1.0, 11.0, 49.0],
+            d53: [0.0, -5.0, -9.0, -13.0, -17.0, -20.0],
+            n_u: 1.18,
+            dn_u: [0.0, 5.0, 16.0, 14.0, 10.0, 0.0],
+            s_a: [17.2, 32.0, 101.0, 176.0, 261.0, NA],
+            n_a: 1.58,
+            dn_a: [0.0, 4.0, 6.0, 0.0, -6.0, NA],
+        },
+    ]
+}
+
+fn table_5_3() -> [Block; 3] {
+    [
+        Block {
+            t: 223.0,
+            a2: 229.0,
+            a53: 319.0,
+            s_r: [19.6, 29.0, 68.0, 114.0, 200.0, NA],
+            d1: [0.0, 3.0, -9.0, -25.0, -47.0, NA],
+            d2: [0.0, 0.0, 10.0, 65.0, 202.0, NA],
+            d53: [0.0, 0.0, -12.0, -20.0, -35.0, NA],
+            n_u: 1.38,
+            dn_u: [0.0, 21.0, 42.0, 32.0, 0.0, NA],
+            s_a: [19.6, 37.0, 136.0, 270.0, NA, NA],
+            n_a: 1.72,
+            dn_a: [0.0, 9.0, 5.0, -8.0, NA, NA],
+        },
+        Block {
+            t: 273.0,
+            a2: 252.0,
+            a53: 244.0,
+            s_r: [25.6, 37.0, 99.0, 168.0, 284.0, NA],
+            d1: [0.0, 5.0, -18.0, -33.0, -51.0, NA],
+            d2: [0.0, 5.0, 9.0, 54.0, NA, NA],
+            d53: [0.0, 3.0, -15.0, -23.0, -25.0, NA],
+            n_u: 1.32,
+            dn_u: [0.0, 0.0, 19.0, 7.0, -17.0, NA],
+            s_a: [25.6, 49.0, 177.0, 350.0, NA, NA],
+            n_a: 1.71,
+            // printed "7 5" at q = 4: the first of the two.
+            dn_a: [0.0, 7.0, 5.0, -8.0, NA, NA],
+        },
+        Block {
+            t: 323.0,
+            a2: 205.0,
+            a53: 200.0,
+            s_r: [31.4, 49.0, 129.0, 220.0, NA, NA],
+            d1: [0.0, -2.0, -22.0, -38.0, NA, NA],
+            d2: [0.0, 0.0, 8.0, 49.0, NA, NA],
+            d53: [0.0, -2.0, -17.0, -25.0, NA, NA],
+            n_u: 1.32,
+            dn_u: [0.0, 12.0, 12.0, 0.0, NA, NA],
+            s_a: [31.4, 60.0, 217.0, NA, NA, NA],
+            n_a: 1.67,
+            dn_a: [0.0, 5.0, 0.0, NA, NA, NA],
+        },
+    ]
+}
+
+/// Everything a block's columns are computed from, for one filling pressure.
+struct Computed {
+    a2: f64,
+    a53: f64,
+    s_r: [f64; 6],
+    d1: [f64; 6],
+    d2: [f64; 6],
+    d53: [f64; 6],
+    s_a: [f64; 6],
+    n_u: f64,
+    dn_u: [f64; 6],
+    n_a: f64,
+    dn_a: [f64; 6],
+}
+
+fn pct(x: f64, reference: f64) -> f64 {
+    100.0 * (x / reference - 1.0)
+}
+
+/// The point of (5.7): the largest stroke printed, with its δ_n (0 where the table puts
+/// the crossing there, as in every block of Table 5.2).
+fn crossing(dn: &[f64; 6]) -> usize {
+    (1..6).rev().find(|&i| !dn[i].is_nan()).unwrap()
+}
+
+fn compute(p0: f64, b: &Block) -> Computed {
+    let table = TabulatedNitrogen::default();
+    let t = b.t + 0.15;
+    let v0 = AREA / R2;
+    let p0t = pressure_at(&table, p0, T_FILL, t).unwrap();
+    let n = table.moles(p0t, v0, t).unwrap();
+    let vdw = ClosedForm::new(&VAN_DER_WAALS_N2, n, v0, p0t, AREA, 1.0);
+    let die = ClosedForm::new(&DIETERICI_N2, n, v0, p0t, AREA, 1.0);
+    let die_a = ClosedForm::new(&DIETERICI_N2, n, v0, p0t, AREA, nitrogen::K_ADIABATIC);
+    let s_r = Q.map(|q| isothermal_force(&table, p0t, t, AREA, R2, q).unwrap());
+    let ideal = Q.map(|q| AREA * p0t / (1.0 - R2 * q));
+    let rel = |f: &ClosedForm| -> [f64; 6] {
+        let mut out = [NA; 6];
+        for i in 0..6 {
+            out[i] = f.force(Q[i]).map_or(NA, |s| pct(s, s_r[i]));
+        }
+        out
+    };
+    let s_a = Q.map(|q| die_a.force(q).unwrap_or(NA));
+    // (5.7) through the point the table's δ_n puts the approximation at (its crossing
+    // where δ_n = 0), S₀m = the curve's S(0): checks n against the δ_n column.
+    let (iu, ia) = (crossing(&b.dn_u), crossing(&b.dn_a));
+    let n_u = polytropic_index(s_r[0], R2, Q[iu], s_r[iu] * (1.0 + b.dn_u[iu] / 100.0));
+    let n_a = polytropic_index(s_a[0], R2, Q[ia], s_a[ia] * (1.0 + b.dn_a[ia] / 100.0));
+    let mut d1 = [0.0; 6];
+    let mut dn_u = [0.0; 6];
+    let mut dn_a = [0.0; 6];
+    for i in 0..6 {
+        d1[i] = pct(ideal[i], s_r[i]);
+        dn_u[i] = pct(s_r[0] * (1.0 - R2 * Q[i]).powf(-n_u), s_r[i]);
+        dn_a[i] = pct(s_a[0] * (1.0 - R2 * Q[i]).powf(-n_a), s_a[i]);
+    }
+    Computed {
+        a2: 1e3 * VAN_DER_WAALS_N2.a / p0t * (n / v0).powi(2),
+        a53: 1e3 * DIETERICI_N2.a / p0t * (n / v0).powf(5.0 / 3.0),
+        s_r: s_r.map(|s| s * 1e-4),
+        d1,
+        d2: rel(&vdw),
+        d53: rel(&die),
+        s_a: s_a.map(|s| s * 1e-4),
+        n_u,
+        dn_u,
+        n_a,
+        dn_a,
+    }
+}
+
+/// An entry the laws do not reproduce within its column's tolerance: where, and the
+/// difference computed − printed measured (asserted to ±0.5 so that a change shows).
+struct Exception {
+    t: f64,
+    q: f64,
+    column: &'static str,
+    measured: f64,
+}
+
+/// Checks one column against its printed values: |computed − printed| ≤ `tol` (points
+/// of %, or relative when `relative`), except the listed entries.
+#[allow(clippy::too_many_arguments)]
+fn check(table: &str, t: f64, column: &'static str, computed: &[f64; 6], printed: &[f64; 6], tol: f64, relative: bool, exceptions: &[Exception]) {
+    for i in 0..6 {
+        if printed[i].is_nan() {
+            continue;
+        }
+        let diff = if relative { computed[i] / printed[i] - 1.0 } else { computed[i] - printed[i] };
+        if let Some(e) = exceptions.iter().find(|e| e.t == t && e.q == Q[i] && e.column == column) {
+            assert!((diff - e.measured).abs() < 0.5, "Table {table}, T = {t}, q = {}, {column}: difference {diff:.2}, measured {}", Q[i], e.measured);
+        } else {
+            assert!(diff.abs() <= tol, "Table {table}, T = {t}, q = {}, {column}: computed {:.3}, printed {}", Q[i], computed[i], printed[i]);
+        }
+    }
+}
+
+/// Tolerances of one table: S_R and S_a relative, the δ columns in points of %, n absolute.
+struct Tolerances {
+    s_r: f64,
+    d1: f64,
+    d2: f64,
+    d53: f64,
+    dn: f64,
+    s_a: f64,
+    n: f64,
+}
+
+fn verify(table: &str, p0: f64, blocks: &[Block; 3], tol: &Tolerances, exceptions: &[Exception]) {
+    for (t, c) in report(table, p0, blocks).iter().zip(blocks) {
+        let (t, b) = (*t, c);
+        let c = compute(p0, b);
+        check(table, t, "S_R", &c.s_r, &b.s_r, tol.s_r, true, exceptions);
+        check(table, t, "d1", &c.d1, &b.d1, tol.d1, false, exceptions);
+        check(table, t, "d2", &c.d2, &b.d2, tol.d2, false, exceptions);
+        check(table, t, "d5/3", &c.d53, &b.d53, tol.d53, false, exceptions);
+        check(table, t, "dn_u", &c.dn_u, &b.dn_u, tol.dn, false, exceptions);
+        check(table, t, "S_a", &c.s_a, &b.s_a, tol.s_a, true, exceptions);
+        check(table, t, "dn_a", &c.dn_a, &b.dn_a, tol.dn, false, exceptions);
+        assert!((c.n_u - b.n_u).abs() <= tol.n, "Table {table}, T = {t}: n_u {:.3}, printed {}", c.n_u, b.n_u);
+        assert!((c.n_a - b.n_a).abs() <= tol.n, "Table {table}, T = {t}: n_a {:.3}, printed {}", c.n_a, b.n_a);
+    }
+}
+
+fn report(name: &str, p0: f64, blocks: &[Block; 3]) -> Vec<f64> {
+    let mut out = vec![];
+    for b in blocks {
+        let c = compute(p0, b);
+        println!("{name} T = {} K: A2 {:.0} ({}), A5/3 {:.0} ({}), n_u {:.3} ({}), n_a {:.3} ({})", b.t, c.a2, b.a2, c.a53, b.a53, c.n_u, b.n_u, c.n_a, b.n_a);
+        for (label, cc, pp) in [("S_R", &c.s_r, &b.s_r), ("d1", &c.d1, &b.d1), ("d2", &c.d2, &b.d2), ("d5/3", &c.d53, &b.d53), ("dn_u", &c.dn_u, &b.dn_u), ("S_a", &c.s_a, &b.s_a), ("dn_a", &c.dn_a, &b.dn_a)] {
+            let row: Vec<String> = cc.iter().zip(pp.iter()).map(|(x, y)| format!("{x:7.1}/{y:<6}")).collect();
+            println!("  {label:5} {}", row.join(" "));
+        }
+        out.push(b.t);
+    }
+    out
+}
+
+/// Table 5.2, p₀ = 5 MPa. Reproduced: S_R within 7 % (the 2-digit entries; S_R(0) at
+/// −50 °C is 11.2 against 11.4: filled at 0 °C, Table 5.1 gives 3.94 MPa at −50 °C),
+/// δ₁ within 6.5 points, δ₅/₃ within 7.5 (the printed S_R at 0 °C, 4 cm is 6 % above
+/// Table 5.1's, which shifts every δ of that row), n within 0.045 and δ_n within 8.
+/// Not reproduced: the table's Van der Waals and Dieterici columns use more gas than
+/// Table 5.1 puts in the chamber: its A₂ = 167·10⁻³ at 0 °C and the text's ν·b₂ =
+/// 318 cm³ (line 1495) mean ν = 8.24 mol, where 5 MPa at 0 °C in V₀ = 3.31 L is 7.41 mol
+/// by Table 5.1 (7.30 mol ideal). With the larger ν the attraction and co-volume terms
+/// grow: δ₂ at full stroke 45-54 % printed against 22-28 % here, S_a up to 9 % higher.
+#[test]
+fn table_5_2_restoring_force_at_5_mpa() {
+    let tol = Tolerances { s_r: 0.07, d1: 6.5, d2: 9.0, d53: 7.5, dn: 8.0, s_a: 0.10, n: 0.045 };
+    let ex = [
+        Exception { t: 223.0, q: 0.10, column: "d2", measured: -26.3 },
+        Exception { t: 273.0, q: 0.10, column: "d2", measured: -21.1 },
+        Exception { t: 323.0, q: 0.10, column: "d2", measured: -26.7 },
+    ];
+    verify("5.2", 5e6, &table_5_2(), &tol, &ex);
+    // The printed A_d are 18-23 % above Table 5.1's gas (the ν above).
+    for b in table_5_2() {
+        let c = compute(5e6, &b);
+        for (mine, printed) in [(c.a2, b.a2), (c.a53, b.a53)] {
+            let ratio = printed / mine;
+            assert!((1.17..1.24).contains(&ratio), "T = {}: A printed {printed}, computed {mine:.1}", b.t);
+        }
+    }
+}
+
+/// Table 5.3, p₀ = 9 MPa: here the gas of Table 5.1 is the table's (A_d within 4 %
+/// except A₂ at −50 °C, printed 229 where the trend A ∝ 1/p₀T of its neighbours and of
+/// A₅/₃ gives 317). Reproduced: S_R within 7 %, S_a within 2 %, δ₁ within 6.5 points,
+/// δ₂ within 8.5, δ₅/₃ within 6, n within 0.03, δ_n within 8.
+/// Not reproduced: δ₂ at −50 °C, 9 and 9.5 cm (the Van der Waals force near its
+/// co-volume, where the printed A₂ is the outlier above), and δ₅/₃ at 0 °C, 9.5 cm:
+/// printed −25 %, computed −35.3 %, where the same entry is −35 % at −50 °C and
+/// the printed S_R and S_a of the row agree with the computed ones; δ_n^u at 0 °C, 4 cm:
+/// printed 0 where n_u = 1.32 through the 9.5 cm point gives 12.6 % (the printed row
+/// 0, 0, 19, 7, −17 fits no single n).
+#[test]
+fn table_5_3_restoring_force_at_9_mpa() {
+    let tol = Tolerances { s_r: 0.07, d1: 6.5, d2: 8.5, d53: 6.0, dn: 8.0, s_a: 0.02, n: 0.03 };
+    let ex = [
+        Exception { t: 223.0, q: 0.09, column: "d2", measured: -12.3 },
+        Exception { t: 223.0, q: 0.095, column: "d2", measured: -32.2 },
+        Exception { t: 273.0, q: 0.095, column: "d5/3", measured: -10.3 },
+        Exception { t: 273.0, q: 0.04, column: "dn_u", measured: 12.6 },
+    ];
+    verify("5.3", 9e6, &table_5_3(), &tol, &ex);
+    for b in table_5_3() {
+        let c = compute(9e6, &b);
+        assert!((c.a53 / b.a53 - 1.0).abs() < 0.04, "T = {}: A5/3 {:.1} vs {}", b.t, c.a53, b.a53);
+        if b.t != 223.0 {
+            assert!((c.a2 / b.a2 - 1.0).abs() < 0.04, "T = {}: A2 {:.1} vs {}", b.t, c.a2, b.a2);
+        }
+    }
+}
+
+/// Table 5.4: (test, q_m [mm], S(q_m) [MN], printed n_a).
+const TABLE_5_4: [(u32, f64, f64, f64); 12] = [
+    (61, 103.0, 1.3, 1.8),
+    (58, 103.0, 1.3, 1.8),
+    (51, 103.0, 1.2, 1.75),
+    (87, 94.0, 1.0, 1.95),
+    (98, 98.0, 1.3, 2.03),
+    (97, 102.0, 1.65, 2.07),
+    (138, 110.0, 1.45, 1.6),
+    (139, 112.0, 1.76, 1.7),
+    (157, 107.0, 1.03, 1.45),
+    (173, 116.0, 1.5, 1.44),
+    (176, 119.0, 1.02, 1.44),
+    (178, 119.0, 2.26, 1.53),
+];
+
+/// Table 5.4 by (5.8)-(5.9) with the constants of lines 1557-1577: κ = 0.1, Δ₁ = 20 mm,
+/// S_R2(0) = 142 kN, r₂ = 8.57 1/m. Eleven of twelve within 0.05 of the printed index
+/// (seven within 0.015). Test 176 is not: its printed q_m = 119 mm and S = 1.02 MN give
+/// n = 1.05, not 1.44; with the 1.44 of test 173 the force would be 1.6 MN, so the
+/// printed force is the likely misprint (test 178 at the same stroke has 2.26 MN).
+#[test]
+fn table_5_4_polytropic_index_from_tests() {
+    let f = IndexFromTest { kappa: 0.1, delta_1: 0.02, s20: 142e3, r2: R2 };
+    let mut computed = vec![];
+    for (test, q, s, printed) in TABLE_5_4 {
+        let n = f.index(q * 1e-3, s * 1e6);
+        println!("test {test}: n = {n:.3} (printed {printed})");
+        let known = [(176, 1.052)];
+        match known.iter().find(|k| k.0 == test) {
+            Some(&(_, measured)) => assert!((n - measured).abs() < 0.01, "test {test}: n = {n:.3}, measured {measured}"),
+            None => assert!((n - printed).abs() < 0.05, "test {test}: n = {n:.3}, printed {printed}"),
+        }
+        computed.push(n);
+    }
+    // "n₂ = 1.71 ± 0.23": the mean and spread of the printed column.
+    let printed: Vec<f64> = TABLE_5_4.iter().map(|r| r.3).collect();
+    let mean = printed.iter().sum::<f64>() / 12.0;
+    let sd = (printed.iter().map(|n| (n - mean).powi(2)).sum::<f64>() / 11.0).sqrt();
+    assert!((mean - 1.71).abs() < 0.005 && (sd - 0.23).abs() < 0.02, "mean {mean:.3} sd {sd:.3}");
+}
+
+/// Table 8.1 rows (T_r, p_r, z, z_appr, δ %) as printed where the OCR keeps them in
+/// place; the rows of the T_r = 2.5 block at p_r = 4 and 6 are scrambled and left out.
+/// The block labels 3.5 and 4.0 are misplaced in the print: the p_r = 20...40 rows
+/// belong to T_r = 4.0 (only there does (8.40) give their z_appr).
+const TABLE_8_1: [(f64, f64, f64, f64, f64); 33] = [
+    (1.8, 2.0, 0.94, 0.93, -1.1),
+    (1.8, 4.0, 0.92, 0.98, 6.5),
+    (1.8, 6.0, 0.96, 1.02, 6.3),
+    (1.8, 8.0, 1.06, 1.13, 6.6),
+    (1.8, 10.0, 1.17, 1.24, 6.0),
+    (1.8, 20.0, 1.73, 1.82, 5.2),
+    (1.8, 30.0, 2.28, 2.39, 4.8),
+    (1.8, 40.0, 2.81, 2.96, 5.3),
+    (2.0, 0.0, 1.00, 1.01, 1.0),
+    (2.0, 1.0, 0.98, 0.96, -2.0),
+    (2.0, 2.0, 0.97, 0.94, -3.1),
+    (2.0, 4.0, 0.96, 0.99, 3.1),
+    (2.0, 6.0, 1.01, 1.02, 1.0),
+    (2.0, 8.0, 1.08, 1.13, 4.6),
+    (2.0, 10.0, 1.17, 1.23, 5.1),
+    (2.0, 20.0, 1.67, 1.74, 4.2),
+    (2.0, 30.0, 2.16, 2.26, 4.6),
+    (2.0, 40.0, 2.63, 2.77, 5.3),
+    (2.5, 1.0, 1.00, 0.97, -3.0),
+    (2.5, 2.0, 1.01, 0.97, -4.0),
+    (2.5, 8.0, 1.13, 1.12, -0.9),
+    (2.5, 10.0, 1.17, 1.20, 2.6),
+    (2.5, 20.0, 1.57, 1.59, 1.2),
+    (2.5, 30.0, 1.96, 1.99, 1.5),
+    (3.5, 0.0, 1.00, 1.00, 0.0),
+    (3.5, 1.0, 1.03, 0.99, -3.9),
+    (3.5, 2.0, 1.03, 0.99, -4.0),
+    (3.5, 4.0, 1.06, 1.03, -3.0),
+    (3.5, 6.0, 1.11, 1.08, -2.7),
+    (3.5, 8.0, 1.15, 1.13, -1.7),
+    (3.5, 10.0, 1.19, 1.15, -3.4),
+    (4.0, 20.0, 1.41, 1.36, -3.5),
+    (4.0, 30.0, 1.64, 1.58, -3.7),
+];
+
+/// (8.40) against Table 8.1's z_appr: within 0.0085 (two printed decimals; 29 of 31 within
+/// 0.0065) except T_r = 3.5 at p_r = 6 and 8, where the printed 1.08 and 1.13 are 0.025
+/// above what (8.40) gives (1.055, 1.106): the differences are asserted. The printed δ is (z_appr − z)/z of the printed
+/// columns within 0.7 points throughout.
+#[test]
+fn table_8_1_approximation_8_40() {
+    let known: [(f64, f64, f64); 2] = [(3.5, 6.0, -0.0253), (3.5, 8.0, -0.0236)];
+    for (tr, pr, z, z_appr, delta) in TABLE_8_1 {
+        let c = APPROXIMATED_N2.reduced(pr, tr);
+        println!("T_r {tr} p_r {pr}: (8.40) {c:.4}, printed {z_appr}");
+        match known.iter().find(|k| k.0 == tr && k.1 == pr) {
+            Some(k) => assert!((c - z_appr - k.2).abs() < 0.001, "T_r {tr}, p_r {pr}: {c:.4} vs {z_appr}"),
+            None => assert!((c - z_appr).abs() <= 0.0085, "T_r {tr}, p_r {pr}: (8.40) = {c:.4}, printed {z_appr}"),
+        }
+        assert!((100.0 * (z_appr / z - 1.0) - delta).abs() < 0.7, "T_r {tr}, p_r {pr}: printed delta {delta}");
+    }
+}
+
+/// Table 8.1's chart values of z at T_r = 1.8 and 2.0 (227 K and 252 K) lie inside
+/// Table 5.1: with the Amagat reading of Table 5.1 the two sources agree within 2.5 %
+/// up to p_r = 20 (68 MPa), the chart's own accuracy; without it (the printed entry taken
+/// as z) they would differ by the factor T/273.15, 17 % at 227 K.
+#[test]
+fn table_8_1_chart_agrees_with_table_5_1() {
+    let table = TabulatedNitrogen::default();
+    use railfmu::gas::laws::Compressibility;
+    for (tr, pr, z, _, _) in TABLE_8_1.iter().copied().filter(|r| r.0 <= 2.0 && r.1 <= 20.0) {
+        let (p, t) = (pr * nitrogen::P_C, tr * nitrogen::T_C);
+        let mine = table.z(p, t).0;
+        println!("T_r {tr} p_r {pr}: Table 5.1 z = {mine:.3}, Table 8.1 z = {z}");
+        assert!((mine / z - 1.0).abs() < 0.025, "T_r {tr}, p_r {pr}: {mine:.3} vs {z}");
+    }
+}

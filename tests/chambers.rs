@@ -13,6 +13,7 @@ fn member(chambers: Vec<Chamber>, kappa_0: f64) -> Member {
         mean_pressure: 10e6,
         kappa_0,
         rear_beta: None,
+        k_liquid: None,
         thermal: ThermalParams { capacity: 1e4, conductance: 5.0, ambient: 293.15 },
     };
     Member::new(p, 293.15)
@@ -21,7 +22,7 @@ fn member(chambers: Vec<Chamber>, kappa_0: f64) -> Member {
 #[test]
 fn one_chamber_with_a_spring_and_a_fixed_port_is_the_quadratic_damper() {
     let ret = Return::Spring { s0: 0.0, k: 1e4 };
-    let mut m = member(vec![Chamber { count: 1.0, beta: 1e5, stroke: 1.0, kappa: 0.0, ret }], 0.0);
+    let mut m = member(vec![Chamber { count: 1.0, beta: 1e5, stroke: 1.0, kappa: 0.0, ret, profile: None }], 0.0);
     for v in [0.075, 0.15, 0.3, 0.6] {
         let mut mm = m.clone();
         let dt = 1e-5;
@@ -38,8 +39,8 @@ fn one_chamber_with_a_spring_and_a_fixed_port_is_the_quadratic_damper() {
 #[test]
 fn pistons_stay_between_their_stops_4_27() {
     let chambers = vec![
-        Chamber { count: 2.0, beta: 2e5, stroke: 0.02, kappa: 0.05, ret: Return::Spring { s0: 2e4, k: 1e6 } },
-        Chamber { count: 1.0, beta: 5e5, stroke: 0.04, kappa: 0.02, ret: Return::Gas { s0: 5e4, l: 0.2, n: 1.3 } },
+        Chamber { count: 2.0, beta: 2e5, stroke: 0.02, kappa: 0.05, ret: Return::Spring { s0: 2e4, k: 1e6 }, profile: None },
+        Chamber { count: 1.0, beta: 5e5, stroke: 0.04, kappa: 0.02, ret: Return::Gas { s0: 5e4, l: 0.2, n: 1.3 }, profile: None },
     ];
     let mut m = member(chambers, 0.03);
     let dt = 1e-5;
@@ -86,7 +87,7 @@ fn pistons_stay_between_their_stops_4_27() {
 /// √(S_R/β) = 0.012 m/s) lags behind the plunger and chamber O stays unloaded.
 fn double_acting(rear_beta: f64) -> Member {
     let ret = Return::Spring { s0: 10.0, k: 100.0 };
-    let mut m = member(vec![Chamber { count: 1.0, beta: 1e5, stroke: 1.0, kappa: 0.0, ret }], 0.0);
+    let mut m = member(vec![Chamber { count: 1.0, beta: 1e5, stroke: 1.0, kappa: 0.0, ret, profile: None }], 0.0);
     m.p.rear_beta = Some(rear_beta);
     m
 }

@@ -344,7 +344,7 @@ const TABLE_5_4: [(u32, f64, f64, f64); 12] = [
 /// Table 5.4 by (5.8)-(5.9) with the constants of lines 1557-1577: κ = 0.1, Δ₁ = 20 mm,
 /// S_R2(0) = 142 kN, r₂ = 8.57 1/m. Eleven of twelve within 0.05 of the printed index
 /// (seven within 0.015). Test 176 is not: its printed q_m = 119 mm and S = 1.02 MN give
-/// n = 1.05, not 1.44; with the 1.44 of test 173 the force would be 1.6 MN, so the
+/// n = 1.05, not 1.44; n = 1.44 at that stroke needs a force of 2.0 MN, so the
 /// printed force is the likely misprint (test 178 at the same stroke has 2.26 MN).
 #[test]
 fn table_5_4_polytropic_index_from_tests() {

@@ -341,6 +341,9 @@ fmi2DoStep, so that every call returns in bounded time): split the step, or rais
             }
             model.substep(&u, dt);
         }
+        if let Some(why) = model.failure() {
+            return error(format!("fmi2DoStep from t = {current} s: {why}"));
+        }
         model.write_outputs(&mut self.values);
         let events = model.take_events();
         self.time = current + h;

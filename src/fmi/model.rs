@@ -42,6 +42,12 @@ pub trait CouplingModel: Clone + Send + 'static {
     fn take_events(&mut self) -> Vec<Event> {
         Vec::new()
     }
+
+    /// A state the model cannot go on from (e.g. a gas chamber compressed to its
+    /// co-volume): `fmi2DoStep` returns fmi2Error with this message.
+    fn failure(&self) -> Option<String> {
+        None
+    }
 }
 
 /// A discrete event of a model, for the log.

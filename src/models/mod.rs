@@ -3,6 +3,7 @@
 
 pub mod friction_gear;
 pub mod hydraulic;
+pub mod hydro_gas;
 pub mod maxwell;
 pub mod spring_damper;
 pub mod units;
@@ -26,6 +27,7 @@ macro_rules! families {
         $apply!(HydraulicMember, $crate::models::hydraulic::fmu::member::HydraulicMember);
         $apply!(DraftGear, $crate::models::friction_gear::presets::DraftGear);
         $apply!(DraftGearPair, $crate::models::friction_gear::presets::DraftGearPair);
+        $apply!(HydroGasGear, $crate::models::hydro_gas::HydroGasGear);
     };
 }
 

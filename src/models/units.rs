@@ -28,6 +28,10 @@ pub const RAILWAY: &[Unit] = &[
     Unit { name: "m2/s", kg: 0, m: 2, s: -1, k: 0, display: &[du("mm2/s", 1e6)] },
     Unit { name: "kg/m3", kg: 1, m: -3, s: 0, k: 0, display: &[] },
     Unit { name: "1/K", kg: 0, m: 0, s: 0, k: -1, display: &[] },
+    Unit { name: "1/m", kg: 0, m: -1, s: 0, k: 0, display: &[] },
+    // The coefficients of (6.6), beta = c0 + c1*q + c7*q^7.
+    Unit { name: "N.s2/m3", kg: 1, m: -2, s: 0, k: 0, display: &[] },
+    Unit { name: "N.s2/m9", kg: 1, m: -8, s: 0, k: 0, display: &[] },
     Unit { name: DIMENSIONLESS, kg: 0, m: 0, s: 0, k: 0, display: &[] },
 ];
 

@@ -32,37 +32,61 @@
 //! return mechanisms push the pistons back.
 
 use super::compressibility;
+use crate::gas::{GasSpec, GasState};
 use crate::thermal::{ThermalNode, ThermalParams};
 
 /// A chamber's return mechanism.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum Return {
     /// S_R = s0 + k·q.
     Spring { s0: f64, k: f64 },
     /// S_R = s0·(l/(l − q))^n: a gas column of reduced length l, polytropic index n.
     Gas { s0: f64, l: f64, n: f64 },
+    /// A gas chamber with its temperature as a state (chapter 7), any gas law: the
+    /// reduced force F0·p (5.1) at the volume V = V₀ − F0·q. Its state lives in the member.
+    RealGas(Box<GasSpec>),
 }
 
 impl Return {
+    /// Force of a stateless return mechanism (a real-gas chamber's comes from its state).
     pub fn force(&self, q: f64) -> f64 {
-        match *self {
+        match self {
             Return::Spring { s0, k } => s0 + k * q,
-            Return::Gas { s0, l, n } => s0 * (l / (l - q)).powf(n),
+            Return::Gas { s0, l, n } => s0 * (l / (l - q)).powf(*n),
+            Return::RealGas(_) => f64::NAN,
         }
     }
 
-    /// Energy stored from q = 0 to q.
+    /// Energy stored from q = 0 to q (a real-gas chamber's: see `Member::stored`).
     pub fn energy(&self, q: f64) -> f64 {
         match *self {
             Return::Spring { s0, k } => s0 * q + 0.5 * k * q * q,
             Return::Gas { s0, l, n } if (n - 1.0).abs() < 1e-12 => -s0 * l * (1.0 - q / l).ln(),
             Return::Gas { s0, l, n } => s0 * l / (n - 1.0) * ((l / (l - q)).powf(n - 1.0) - 1.0),
+            Return::RealGas(_) => 0.0,
         }
     }
 }
 
-/// One chamber type (a_i identical chambers).
+/// (6.6): a channel resistance that depends on the plunger position x and on the flow's
+/// direction, β = c₀ + c₁·x + c₇·x⁷ [N·s²/m²] with one set of coefficients for the flow
+/// into the chamber (loading) and one for the flow out of it.
 #[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BetaProfile {
+    pub loading: [f64; 3],
+    pub unloading: [f64; 3],
+}
+
+impl BetaProfile {
+    pub fn beta(&self, x: f64, filling: bool) -> f64 {
+        let [c0, c1, c7] = if filling { self.loading } else { self.unloading };
+        let x = x.max(0.0);
+        c0 + c1 * x + c7 * x.powi(7)
+    }
+}
+
+/// One chamber type (a_i identical chambers).
+#[derive(Clone, Debug, PartialEq)]
 pub struct Chamber {
     pub count: f64,
     /// Resistance coefficient β_i of its channel (4.28) [N·s²/m²].
@@ -72,6 +96,8 @@ pub struct Chamber {
     /// Seal friction coefficient κ_i.
     pub kappa: f64,
     pub ret: Return,
+    /// A position- and direction-dependent resistance (6.6) in place of `beta`.
+    pub profile: Option<BetaProfile>,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -90,13 +116,15 @@ pub struct MemberParams {
     /// Resistance coefficient β_{N+1} of the after-plunger chamber's outflow (4.34),
     /// reduced to the plunger; `None`: no such chamber.
     pub rear_beta: Option<f64>,
+    /// The liquid column's stiffness k_lq given directly (6.1) instead of E_lq·F0/l.
+    pub k_liquid: Option<f64>,
     pub thermal: ThermalParams,
 }
 
 impl MemberParams {
     /// Series stiffness k* of element k and the liquid column at oil temperature `t`.
     pub fn k_series(&self, t: f64) -> f64 {
-        let k_lq = self.modulus(t) * self.plunger_area / self.liquid_length;
+        let k_lq = self.k_liquid.unwrap_or_else(|| self.modulus(t) * self.plunger_area / self.liquid_length);
         self.k_k * k_lq / (self.k_k + k_lq)
     }
 
@@ -131,6 +159,11 @@ pub struct Member {
     dissipated: f64,
     power: f64,
     pub oil: ThermalNode,
+    /// State of each real-gas chamber (`None` for the other return mechanisms).
+    pub gas: Vec<Option<GasState>>,
+    /// The first gas state the laws could not evaluate (a chamber at its co-volume):
+    /// the member stops there and says why.
+    pub failure: Option<String>,
 }
 
 impl Member {
@@ -138,6 +171,7 @@ impl Member {
         let n = p.chambers.len();
         let k = p.k_series(t_start);
         let e_f0 = p.modulus(t_start) * p.plunger_area;
+        let gas = p.chambers.iter().map(|c| if let Return::RealGas(g) = &c.ret { Some(g.start()) } else { None }).collect();
         Member {
             p,
             q: vec![0.0; n],
@@ -151,7 +185,34 @@ impl Member {
             dissipated: 0.0,
             power: 0.0,
             oil: ThermalNode::new(t_start),
+            gas,
+            failure: None,
         }
+    }
+
+    /// Whether a chamber holds a real gas with its own state.
+    pub fn has_real_gas(&self) -> bool {
+        self.gas.iter().any(Option::is_some)
+    }
+
+    /// Return force S_Ri of chamber `i` at its present state.
+    fn return_force(&self, i: usize) -> f64 {
+        match (&self.p.chambers[i].ret, &self.gas[i]) {
+            (Return::RealGas(_), Some(s)) => self.p.plunger_area * s.pressure.max(0.0),
+            (r, _) => r.force(self.q[i]),
+        }
+    }
+
+    /// The work the real-gas chambers return on release (their stored energy), and
+    /// the error if a state cannot be evaluated.
+    fn gas_stored(&self) -> Result<f64, String> {
+        let mut sum = 0.0;
+        for (c, s) in self.p.chambers.iter().zip(&self.gas) {
+            if let (Return::RealGas(g), Some(s)) = (&c.ret, s) {
+                sum += c.count * g.returnable_work(s.volume, s.temperature).map_err(|e| e.to_string())?;
+            }
+        }
+        Ok(sum)
     }
 
     /// Coupling force (the project's sign: compression negative).
@@ -165,8 +226,15 @@ impl Member {
     pub fn work(&self) -> f64 {
         self.work
     }
+    /// Energy absorbed: with real-gas chambers W − E_stored (throttling, seal friction
+    /// and what the gas's heat exchange took from the work it can return), else the sum
+    /// of the sub-steps' dissipation.
     pub fn dissipated(&self) -> f64 {
-        self.dissipated
+        if self.has_real_gas() {
+            self.work - self.stored()
+        } else {
+            self.dissipated
+        }
     }
     pub fn power(&self) -> f64 {
         self.power
@@ -183,6 +251,11 @@ impl Member {
     /// Elastic energy: element k and liquid, the return mechanisms and the compressed
     /// after-plunger liquid (½·E·ε²·F0·x = ½·S_{N+1}²·x/(E·F0)).
     pub fn stored(&self) -> f64 {
+        self.stored_mechanical() + self.gas_stored().unwrap_or(f64::NAN)
+    }
+
+    /// Stored energy except the real-gas chambers': cheap, for every sub-step.
+    fn stored_mechanical(&self) -> f64 {
         let k = self.k;
         let chambers: f64 = self.p.chambers.iter().zip(&self.q).map(|(c, &q)| c.count * (c.ret.energy(q) - c.ret.energy(0.0))).sum();
         let rear = 0.5 * self.rear_force * self.rear_force * self.plunger().max(0.0) / self.e_f0;
@@ -205,14 +278,15 @@ impl Member {
         (x + a * z * z, beta * z * z)
     }
 
-    /// Chamber displacements at the end of a sub-step for plunger-side force `s0`.
-    fn chambers_after(&self, s0: f64, dt: f64, out: &mut [f64]) {
-        for ((c, &q), o) in self.p.chambers.iter().zip(&self.q).zip(out.iter_mut()) {
-            let sr = c.ret.force(q);
+    /// Chamber displacements at the end of a sub-step for plunger-side force `s0`, the
+    /// return forces `sr` at the start of the sub-step and the plunger at `x`.
+    fn chambers_after(&self, s0: f64, x: f64, sr: &[f64], dt: f64, out: &mut [f64]) {
+        for (((c, &q), o), &sr) in self.p.chambers.iter().zip(&self.q).zip(out.iter_mut()).zip(sr) {
+            let beta = |filling: bool| c.profile.map_or(c.beta, |p| p.beta(x, filling));
             let rate = if s0 > sr * (1.0 + c.kappa) {
-                ((s0 - sr * (1.0 + c.kappa)) / c.beta).sqrt()
+                ((s0 - sr * (1.0 + c.kappa)) / beta(true)).sqrt()
             } else if s0 < sr * (1.0 - c.kappa) {
-                -((sr * (1.0 - c.kappa) - s0) / c.beta).sqrt()
+                -((sr * (1.0 - c.kappa) - s0) / beta(false)).sqrt()
             } else {
                 0.0
             };
@@ -224,9 +298,10 @@ impl Member {
     /// Moves to coupling input `q` over `dt` seconds.
     pub fn move_to(&mut self, q: f64, dt: f64) {
         let u = -q;
-        if dt == 0.0 && u == self.u {
+        if (dt == 0.0 && u == self.u) || self.failure.is_some() {
             return;
         }
+        let sr: Vec<f64> = (0..self.q.len()).map(|i| self.return_force(i)).collect();
         let k = self.k;
         let sgn = if u > self.u {
             1.0
@@ -241,7 +316,7 @@ impl Member {
         let mut next = vec![0.0; self.q.len()];
         // Chamber O's volume balance, decreasing in x; ≥ −x, so positive for x < 0.
         let balance = |x: f64, s0: f64, next: &mut [f64]| -> f64 {
-            self.chambers_after(s0, dt, next);
+            self.chambers_after(s0, x, &sr, dt, next);
             next.iter().zip(&self.p.chambers).map(|(q, c)| c.count * q).sum::<f64>() - x
         };
         // Where chamber O's pressure vanishes (S_0 = 0): u without an after-plunger
@@ -257,19 +332,38 @@ impl Member {
         let (rear, rear_force) = self.rear_after(x, dt);
         let s_new = k * (u - x);
         let work = 0.5 * (self.s + s_new) * (u - self.u);
-        let stored_old = self.stored();
-        self.q = next;
+        let stored_old = self.stored_mechanical();
+        let q_old = std::mem::replace(&mut self.q, next);
         (self.rear, self.rear_force) = (rear, rear_force);
         self.s = s_new;
         self.u = u;
-        // Throttling and seal friction: what the work did not store.
-        let heat = work - (self.stored() - stored_old);
+        // The real-gas chambers: work done on the gas (trapezoid of F0·p over the piston's
+        // travel), then the new gas states (chapter 7) with the oil as their wall.
+        let (mut on_gas, mut gas_heat) = (0.0, 0.0);
+        let t_wall = self.oil.temperature;
+        for i in 0..self.q.len() {
+            let (Return::RealGas(g), Some(state)) = (&self.p.chambers[i].ret, self.gas[i].as_mut()) else { continue };
+            let c = &self.p.chambers[i];
+            let dq = self.q[i] - q_old[i];
+            // (7.12): the seal friction of the chamber's piston heats its gas.
+            let friction = c.kappa * sr[i] * dq.abs();
+            let lost_before = state.heat_to_wall;
+            if let Err(e) = g.step(state, g.v0 - self.p.plunger_area * self.q[i], dt, t_wall, friction) {
+                self.failure = Some(format!("gas chamber {}: {e}", i + 1));
+                return;
+            }
+            on_gas += c.count * (0.5 * (sr[i] + self.p.plunger_area * state.pressure) * dq - friction);
+            gas_heat += c.count * (state.heat_to_wall - lost_before);
+        }
+        // Throttling and seal friction: what the work did not store or give to the gas;
+        // the oil also takes the heat the gas gives its wall.
+        let heat = work - (self.stored_mechanical() - stored_old) - on_gas;
         self.work += work;
         self.dissipated += heat;
         if dt > 0.0 {
-            self.power = heat / dt;
+            self.power = (heat + gas_heat) / dt;
         }
-        self.oil.step(&self.p.thermal, heat, dt);
+        self.oil.step(&self.p.thermal, heat + gas_heat, dt);
     }
 
     pub fn save(&self) -> Vec<f64> {
@@ -285,14 +379,24 @@ impl Member {
             self.rear_force,
         ];
         v.extend(&self.q);
+        for s in self.gas.iter().flatten() {
+            v.extend([s.volume, s.temperature, s.pressure, s.heat_to_wall]);
+        }
         v
     }
 
     pub fn load(&mut self, s: &[f64]) -> Result<(), String> {
         const FIXED: usize = 9;
-        if s.len() != FIXED + self.q.len() {
-            return Err(format!("expected {} state values, got {}", FIXED + self.q.len(), s.len()));
+        let n_gas = self.gas.iter().flatten().count();
+        let expected = FIXED + self.q.len() + 4 * n_gas;
+        if s.len() != expected {
+            return Err(format!("expected {expected} state values, got {}", s.len()));
         }
+        let gas_values = &s[FIXED + self.q.len()..];
+        if gas_values.chunks(4).any(|g| g[0] <= 0.0 || g[1] <= 0.0 || g[2] < 0.0) {
+            return Err("state outside the model's domain (gas volume, temperature or pressure)".into());
+        }
+        let s = &s[..FIXED + self.q.len()];
         if s.iter().any(|x| !x.is_finite()) || s[5] <= 0.0 || s[7] < 0.0 || s[8] < 0.0 {
             return Err("state outside the model's domain".into());
         }
@@ -305,6 +409,10 @@ impl Member {
         (self.s, self.u, self.work, self.dissipated, self.power) = (s[0], s[1], s[2], s[3], s[4]);
         (self.rear, self.rear_force) = (s[7], s[8]);
         self.oil = ThermalNode::restored(s[5], s[6]);
+        for (state, g) in self.gas.iter_mut().flatten().zip(gas_values.chunks(4)) {
+            *state = GasState { volume: g[0], temperature: g[1], pressure: g[2], heat_to_wall: g[3] };
+        }
+        self.failure = None;
         Ok(())
     }
 }

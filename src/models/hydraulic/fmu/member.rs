@@ -220,6 +220,7 @@ fn read(values: &[f64]) -> Result<MemberParams, String> {
             stroke: values[at + chamber::STROKE],
             kappa: values[at + chamber::KAPPA],
             ret,
+            profile: None,
         });
     }
     if chambers.is_empty() {
@@ -239,6 +240,7 @@ fn read(values: &[f64]) -> Result<MemberParams, String> {
         mean_pressure: values[MEAN_PRESSURE],
         kappa_0: values[KAPPA_0],
         rear_beta: if values[BETA_REAR] > 0.0 { Some(values[BETA_REAR]) } else { None },
+        k_liquid: None,
         thermal: ThermalParams { capacity: values[C_OIL], conductance: values[ALPHA], ambient: values[T_AMBIENT] },
     })
 }

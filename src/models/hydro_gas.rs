@@ -1,0 +1,376 @@
+//! `HydroGasGear_GA500`: the GA-500 hydro-gas draft gear of chapter 6, (6.1)-(6.6), as
+//! a configuration of the general multi-chamber member (4.3)-(4.27) with real-gas
+//! chambers whose temperatures are states (chapter 7).
+//!
+//! The plunger (area F0, seal friction κ₀) presses the liquid (stiffness k_lq, (6.1))
+//! into the low-pressure chamber 1 (gas behind a floating piston, stroke Δ₁ = 20 mm
+//! reduced, channel β₁) and the high-pressure chamber 2 (stroke 100 mm, channel β₂(q₀)
+//! of (6.6), higher on the way out than in). `n_gears` identical gears act in series
+//! in the coupling, as the gears of two cars do.
+//!
+//! Parameter choices where the monograph is ambiguous (each also in the variable's
+//! description):
+//! * S₂₀: chapter 6's list prints "S₂₀ = 35 kN" next to S₁₀ = 35 kN (line 1651), but the
+//!   gears it was compared with (Table 5.4) had 5 MPa in the high-pressure chamber,
+//!   "the pretension force should be equal to 142 kN" (line 1557), and (5.8) with
+//!   142 kN reproduces Table 5.4 (tests/gas_tables.rs). Here p₀₂ = 5 MPa, so F0 =
+//!   142 kN/5 MPa = 0.0284 m², r₂ = 8.57 1/m from the drawings (line 1558; the list's
+//!   8.3 went with the polytropic n₂ = 1.5 fitted to tests).
+//! * S₁₀ = 35 kN (p₀₁ = 1.23 MPa), r₁ = 37.6 1/m, β₁ = 10 MN·s²/m² (printed "MNs²/m":
+//!   β of (4.27) is in N·s²/m²), k_lq = 320 MN/m (printed k_f), κ₀ = 0.1, κ₁ = κ₂ = 0.
+//! * (6.6) is read in the chamber's flow direction: the loading coefficients while the
+//!   chamber fills, the unloading ones while it empties (the monograph: by sign q̇₀).
+//! * Heat exchange (7.11): α_g = h·A with h ≈ 150 W/(m²K) and the wall areas of the two
+//!   chambers (0.13 m² and 0.045 m² for cylinders twice as long as wide): 20 and 7 W/K.
+//!   The wall is the oil and housing node (C = 50 kJ/K: about 100 kg of steel and 3 l of
+//!   oil), which loses heat to the car (ambient) through α = 10 W/K.
+
+use crate::coupling;
+use crate::fmi::meta::{vr_of, ModelDocs, ModelMeta, Variable};
+use crate::fmi::{CouplingModel, Event};
+use crate::gas::{GasSpec, Law, Thermal};
+use crate::models::hydraulic::chambers::{BetaProfile, Chamber, Member, MemberParams, Return};
+use crate::thermal::ThermalParams;
+
+const fn par(name: &'static str, start: f64, min: f64, max: f64, unit: &'static str, display: &'static str, d: &'static str) -> Variable {
+    Variable::parameter(name, start, min, max, unit, display, d)
+}
+
+const fn out(name: &'static str, unit: &'static str, display: &'static str, min: Option<f64>, d: &'static str) -> Variable {
+    Variable::output(name, unit, display, min, true, d)
+}
+
+const N_VARS: usize = 48;
+
+const VARIABLES: [Variable; N_VARS] = coupling::table(&[
+    out("q_0", "m", "mm", Some(0.0), "Plunger displacement q_0 of one gear (6.1), positive in compression"),
+    out("q_1", "m", "mm", Some(0.0), "Reduced piston displacement q_1 of the low-pressure gas chamber (6.2)"),
+    out("q_2", "m", "mm", Some(0.0), "Reduced piston displacement q_2 of the high-pressure gas chamber (6.3)"),
+    out("p_gas_1", "Pa", "MPa", Some(0.0), "Gas pressure in the low-pressure chamber 1"),
+    out("T_gas_1", "K", "degC", Some(0.0), "Gas temperature in the low-pressure chamber 1 (7.17)"),
+    out("p_gas_2", "Pa", "MPa", Some(0.0), "Gas pressure in the high-pressure chamber 2"),
+    out("T_gas_2", "K", "degC", Some(0.0), "Gas temperature in the high-pressure chamber 2 (7.17)"),
+    out("T_oil", "K", "degC", Some(0.0), "Temperature of the oil and housing: the gas chambers' wall"),
+    out("Q_ambient", "J", "kJ", None, "Heat given off to the car (ambient) by all gears"),
+    Variable::integer_parameter("n_gears", 2, 1, 4, "Identical gears in series in the coupling (2: the gears of two cars)"),
+    par("plunger_area", 0.0284, 1e-4, 1.0, "m2", "cm2", "Plunger area F0 (142 kN at 5 MPa, line 1557)"),
+    par("k_liquid", 320e6, 1e5, 1e12, "N/m", "MN/m", "Liquid stiffness k_lq (6.1) (k_f = 320 MN/m, line 1651)"),
+    par("k_k", 1e12, 1e5, 1e13, "N/m", "MN/m", "Structure element k in series (default stiff: (6.1) has the liquid only)"),
+    par("kappa_0", 0.1, 0.0, 0.9, "", "", "Plunger seal friction kappa_0 (6.1) (0.1, line 1651)"),
+    par("p0_1", 1.232e6, 1e4, 50e6, "Pa", "MPa", "Filling pressure of chamber 1 at T_fill (S_10 = 35 kN / F0)"),
+    par("r_1", 37.6, 0.1, 1e3, "1/m", "", "r_1 = F0/V_10 of chamber 1 (6.4) (37.6 1/m, line 1651)"),
+    par("stroke_1", 0.02, 1e-4, 0.5, "m", "mm", "Reduced stroke Delta_1 of piston 1 to its stops (20 mm, line 1573)"),
+    par("beta_1", 1e7, 1.0, 1e12, "N.s2/m2", "kN.s2/m2", "Channel resistance beta_1 into chamber 1 (10 MN s2/m2, line 1651)"),
+    par("kappa_1", 0.0, 0.0, 0.9, "", "", "Seal friction kappa_1 of piston 1 (0, line 1651)"),
+    par("n_1", 1.4, 1.0, 3.0, "", "", "Polytropic index n_1 of chamber 1 (thermal = 2) (1.4, line 1651)"),
+    par("alpha_gas_1", 7.0, 0.0, 1e5, "W/K", "", "Heat exchange alpha_g of gas 1 with the wall (7.11) (estimate: 150 W/m2K x 0.045 m2)"),
+    par("p0_2", 5e6, 1e4, 50e6, "Pa", "MPa", "Filling pressure of chamber 2 at T_fill (5 MPa, line 1556)"),
+    par("r_2", 8.57, 0.1, 1e3, "1/m", "", "r_2 = F0/V_20 of chamber 2 (8.57 1/m from the drawings, line 1558)"),
+    par("stroke_2", 0.10, 1e-4, 0.5, "m", "mm", "Reduced stroke of piston 2 (100 mm, line 1556)"),
+    par("kappa_2", 0.0, 0.0, 0.9, "", "", "Seal friction kappa_2 of piston 2 (0, line 1651)"),
+    par("n_2", 1.5, 1.0, 3.0, "", "", "Polytropic index n_2 of chamber 2 (thermal = 2) (1.5, line 1651)"),
+    par("alpha_gas_2", 20.0, 0.0, 1e5, "W/K", "", "Heat exchange alpha_g of gas 2 with the wall (7.11) (estimate: 150 W/m2K x 0.13 m2)"),
+    par("beta_2_in_0", 0.64e6, 0.0, 1e12, "N.s2/m2", "kN.s2/m2", "(6.6) loading: beta_2 = c0 + c1*q_0 + c7*q_0^7, c0"),
+    par("beta_2_in_1", 6.65e6, 0.0, 1e12, "N.s2/m3", "", "(6.6) loading: c1"),
+    par("beta_2_in_7", 67.5e11, 0.0, 1e20, "N.s2/m9", "", "(6.6) loading: c7 (67.5e5 MN s2/m9)"),
+    par("beta_2_out_0", 0.1e6, 0.0, 1e12, "N.s2/m2", "kN.s2/m2", "(6.6) unloading: c0"),
+    par("beta_2_out_1", 1.1e6, 0.0, 1e12, "N.s2/m3", "", "(6.6) unloading: c1"),
+    par("beta_2_out_7", 760e11, 0.0, 1e20, "N.s2/m9", "", "(6.6) unloading: c7 (760e5 MN s2/m9)"),
+    Variable::integer_parameter(
+        "gas_law",
+        1,
+        0,
+        4,
+        "Gas law of both chambers: 0 ideal, 1 nitrogen Table 5.1 (7.1), 2 approximation (8.40), 3 Van der Waals, 4 Dieterici (7.2)",
+    ),
+    Variable::integer_parameter(
+        "thermal",
+        3,
+        0,
+        3,
+        "Thermal mode of both chambers: 0 adiabatic, 1 isothermal, 2 polytropic n_i (5.6), 3 heat exchange (7.9)-(7.17)",
+    ),
+    par("T_fill", 293.15, 223.15, 400.0, "K", "degC", "Temperature at which the chambers were filled to p0_1, p0_2"),
+    par("C_oil", 5e4, 1.0, 1e8, "J/K", "kJ/K", "Heat capacity of oil and housing of one gear (about 100 kg of steel, 3 l of oil)"),
+    par("alpha", 10.0, 0.0, 1e6, "W/K", "", "Heat transfer of one gear's housing to the car (ambient)"),
+    par("T_ambient", 293.15, 150.0, 500.0, "K", "degC", "Ambient (car) temperature"),
+    par("T_start", 293.15, 223.15, 400.0, "K", "degC", "Temperature of oil and gas at the start"),
+    par("h_max", 5e-5, 1e-7, 1e-2, "s", "ms", "Largest internal sub-step"),
+]);
+
+const Q_0: usize = vr_of(&VARIABLES, "q_0");
+const Q_1: usize = vr_of(&VARIABLES, "q_1");
+const Q_2: usize = vr_of(&VARIABLES, "q_2");
+const P_GAS_1: usize = vr_of(&VARIABLES, "p_gas_1");
+const T_GAS_1: usize = vr_of(&VARIABLES, "T_gas_1");
+const P_GAS_2: usize = vr_of(&VARIABLES, "p_gas_2");
+const T_GAS_2: usize = vr_of(&VARIABLES, "T_gas_2");
+const T_OIL: usize = vr_of(&VARIABLES, "T_oil");
+const Q_AMBIENT: usize = vr_of(&VARIABLES, "Q_ambient");
+const N_GEARS: usize = vr_of(&VARIABLES, "n_gears");
+const AREA: usize = vr_of(&VARIABLES, "plunger_area");
+const K_LIQUID: usize = vr_of(&VARIABLES, "k_liquid");
+const K_K: usize = vr_of(&VARIABLES, "k_k");
+const KAPPA_0: usize = vr_of(&VARIABLES, "kappa_0");
+const GAS_LAW: usize = vr_of(&VARIABLES, "gas_law");
+const THERMAL: usize = vr_of(&VARIABLES, "thermal");
+const T_FILL: usize = vr_of(&VARIABLES, "T_fill");
+const C_OIL: usize = vr_of(&VARIABLES, "C_oil");
+const ALPHA: usize = vr_of(&VARIABLES, "alpha");
+const T_AMBIENT: usize = vr_of(&VARIABLES, "T_ambient");
+const T_START: usize = vr_of(&VARIABLES, "T_start");
+const H_MAX: usize = vr_of(&VARIABLES, "h_max");
+
+/// The value references of one gas chamber's parameters.
+struct ChamberVrs {
+    p0: usize,
+    r: usize,
+    stroke: usize,
+    kappa: usize,
+    n: usize,
+    alpha: usize,
+}
+
+const CHAMBERS: [ChamberVrs; 2] = [
+    ChamberVrs {
+        p0: vr_of(&VARIABLES, "p0_1"),
+        r: vr_of(&VARIABLES, "r_1"),
+        stroke: vr_of(&VARIABLES, "stroke_1"),
+        kappa: vr_of(&VARIABLES, "kappa_1"),
+        n: vr_of(&VARIABLES, "n_1"),
+        alpha: vr_of(&VARIABLES, "alpha_gas_1"),
+    },
+    ChamberVrs {
+        p0: vr_of(&VARIABLES, "p0_2"),
+        r: vr_of(&VARIABLES, "r_2"),
+        stroke: vr_of(&VARIABLES, "stroke_2"),
+        kappa: vr_of(&VARIABLES, "kappa_2"),
+        n: vr_of(&VARIABLES, "n_2"),
+        alpha: vr_of(&VARIABLES, "alpha_gas_2"),
+    },
+];
+const BETA_1: usize = vr_of(&VARIABLES, "beta_1");
+const BETA_2_IN: usize = vr_of(&VARIABLES, "beta_2_in_0");
+const BETA_2_OUT: usize = vr_of(&VARIABLES, "beta_2_out_0");
+
+pub static META: ModelMeta = ModelMeta {
+    model_identifier: "HydroGasGear_GA500",
+    model_name: "railfmu.HydroGasGear_GA500",
+    description: "GA-500 hydro-gas draft gear (monograph chapter 6) with real-gas chambers and their temperatures (chapters 5, 7)",
+    variables: &VARIABLES,
+    units: crate::models::units::RAILWAY,
+    default_stop_time: 2.0,
+    default_step_size: 1e-3,
+    docs: ModelDocs {
+        summary: "The plunger presses AMG-10 oil through jet nozzles into a low-pressure gas chamber (floating piston, 20 mm to its \
+stops) and, through the profiled grooves of the rod, into the high-pressure chamber, whose resistance beta_2(q_0) rises with the \
+stroke and is far higher on the way back (6.6): the gear returns slowly, the second weakness chapter 6 names. Each gas chamber has \
+its own temperature and pressure: nitrogen by Table 5.1 by default, heated by compression and exchanging heat with the oil and housing, \
+which exchange heat with the car. Works in compression (q &lt; 0); n_gears gears in series.",
+        source: "Manashkin, Myamlin, Prikhodko (2007), chapter 6 (lines 1589-1671), gas laws and heat exchange of chapters 5 and 7; \
+built on the multi-chamber member of chapter 4.",
+        equations: &[
+            ("(6.1)", "S_0 = |S|/(1 + kappa_0*sign(dq_0/dt)); q_0 = q_1 + q_2 + S_0/k_lq (k_lq in series with element k)."),
+            ("(6.2)-(6.3), (4.27)", "dq_i/dt = sqrt(|S_0 - S_i|/beta_i)*sign(S_0 - S_i) beyond the band S_Ri*(1 -/+ kappa_i), pistons held at 0 and Delta_i."),
+            ("(5.1), (6.4)", "S_Ri = F0*p_i, the gas volume V_i = V_i0*(1 - r_i*q_i), r_i = F0/V_i0."),
+            ("(6.6)", "beta_2(q_0) = 0.64 + 6.65*q_0 + 67.5e5*q_0^7 MN s2/m2 filling, 0.1 + 1.1*q_0 + 760e5*q_0^7 emptying."),
+            ("(7.1), (7.2), Table 5.1", "p_i from the chosen law at (nu_i, V_i, T_i); nu_i from the filling p0_i at T_fill."),
+            ("(7.8)-(7.10)", "First approximation on the isentrope: dT/dV = -T*(dp/dT)_V/(nu*C_v), C_v = 5R/2 (k = 1.4)."),
+            ("(7.11)-(7.17)", "Heat to the wall -alpha_g*(T_a/2 + T/2 - T_oil)*dt, seal friction kappa_i*S_Ri*|dq_i|; T = T_a + dQ/(nu*C_v)."),
+            ("energy", "E_stored = elastic energy of liquid and element k + the work each gas returns expanding isentropically to its rest \
+volume (isothermally in mode 1, along the polytrope in mode 2); E_abs = W - E_stored: throttling, seal friction, and what the gas's \
+heat exchange took from the work it can return. The heat the gas gives off goes to the oil, and with the throttling heat from there to the car (Q_ambient)."),
+        ],
+        defaults: "<ul><li>F0 = 0.0284 m2, p0_2 = 5 MPa, r_2 = 8.57 1/m: the tested gears of Table 5.4 (lines 1556-1558; chapter 6's \
+list prints S_20 = 35 kN, which contradicts them, see the module documentation).</li><li>S_10 = 35 kN, r_1 = 37.6 1/m, beta_1 = 10 \
+MN s2/m2, k_lq = 320 MN/m, kappa_0 = 0.1, (6.6): chapter 6's parameter list (line 1651).</li><li>alpha_gas = 150 W/(m2 K) times the \
+chamber wall areas; C_oil and alpha: estimates for the housing, documented with each variable.</li></ul>",
+        example: "Two 100 t cars at 1.5 m/s through the coupling of two gears: the gas of chamber 2 heats by some tens of kelvin during the \
+compression, the gear holds most of the energy in the gas, then returns slowly through the high unloading resistance.",
+        computed: None,
+    },
+};
+
+fn law(values: &[f64]) -> Result<Law, String> {
+    Law::from_code(values[GAS_LAW] as i64).ok_or_else(|| format!("gas_law = {}: must be 0...4", values[GAS_LAW]))
+}
+
+fn thermal(values: &[f64], c: &ChamberVrs) -> Thermal {
+    match values[THERMAL] as i64 {
+        0 => Thermal::Adiabatic,
+        1 => Thermal::Isothermal,
+        2 => Thermal::Polytropic { n: values[c.n] },
+        _ => Thermal::Exchange { alpha: values[c.alpha] },
+    }
+}
+
+/// The member of one gear.
+fn member(values: &[f64]) -> Result<Member, String> {
+    let f0 = values[AREA];
+    let (t_fill, t_start) = (values[T_FILL], values[T_START]);
+    let mut chambers = Vec::new();
+    for (i, c) in CHAMBERS.iter().enumerate() {
+        let (r, stroke) = (values[c.r], values[c.stroke]);
+        if r * stroke >= 1.0 {
+            return Err(format!(
+                "r_{n} = {r} 1/m with stroke_{n} = {stroke} m: r*stroke must be < 1 (the piston would close the gas volume)",
+                n = i + 1
+            ));
+        }
+        let v0 = f0 / r;
+        // Filled at T_fill, the gas has the moles of p0 there; its state at T_start is the
+        // same moles in the same volume (5.2).
+        let filled = GasSpec::filled(law(values)?, v0, values[c.p0], t_fill, thermal(values, c)).map_err(|e| format!("chamber {}: {e}", i + 1))?;
+        let p_start = filled
+            .law
+            .as_law()
+            .pressure(filled.moles, v0, t_start)
+            .map_err(|e| format!("chamber {} at T_start = {t_start} K: {e}", i + 1))?;
+        let mut g = filled;
+        g.t0 = t_start;
+        g.p0 = p_start;
+        if let Some(range) = g.law.as_law().range() {
+            if !range.covers(p_start, t_start) {
+                return Err(format!(
+                    "chamber {}: T_start = {t_start} K gives p = {p_start:.4e} Pa, outside the {} ({}...{} K, up to {:.3e} Pa)",
+                    i + 1,
+                    g.law.as_law().name(),
+                    range.t.0,
+                    range.t.1,
+                    range.p.1
+                ));
+            }
+        }
+        // The full stroke must stay clear of the co-volume.
+        let v_min = v0 * (1.0 - r * stroke);
+        if v_min <= g.moles * g.law.as_law().covolume() {
+            return Err(format!(
+                "chamber {}: at full stroke the gas volume {v_min:.4e} m3 is below the co-volume {:.4e} m3 of its {:.3} mol",
+                i + 1,
+                g.moles * g.law.as_law().covolume(),
+                g.moles
+            ));
+        }
+        let profile = (i == 1).then(|| BetaProfile {
+            loading: [values[BETA_2_IN], values[BETA_2_IN + 1], values[BETA_2_IN + 2]],
+            unloading: [values[BETA_2_OUT], values[BETA_2_OUT + 1], values[BETA_2_OUT + 2]],
+        });
+        if let Some(p) = profile {
+            if p.loading[0] <= 0.0 || p.unloading[0] <= 0.0 {
+                return Err(format!(
+                    "beta_2_in_0 = {}, beta_2_out_0 = {}: both must be > 0 (a channel without resistance)",
+                    p.loading[0], p.unloading[0]
+                ));
+            }
+        }
+        chambers.push(Chamber {
+            count: 1.0,
+            beta: if i == 0 { values[BETA_1] } else { values[BETA_2_IN] },
+            stroke,
+            kappa: values[c.kappa],
+            ret: Return::RealGas(Box::new(g)),
+            profile,
+        });
+    }
+    let p = MemberParams {
+        chambers,
+        k_k: values[K_K],
+        plunger_area: f0,
+        liquid_length: 1.0,
+        adiabatic: true,
+        mean_pressure: 0.0,
+        kappa_0: values[KAPPA_0],
+        rear_beta: None,
+        k_liquid: Some(values[K_LIQUID]),
+        thermal: ThermalParams { capacity: values[C_OIL], conductance: values[ALPHA], ambient: values[T_AMBIENT] },
+    };
+    Ok(Member::new(p, t_start))
+}
+
+/// The FMU model: `n_gears` identical members in series.
+#[derive(Clone, Debug)]
+pub struct HydroGasGear {
+    m: Member,
+    n: f64,
+    h_max: f64,
+    /// Each chamber warns once when it leaves its law's data.
+    warned: [bool; 2],
+    events: Vec<Event>,
+}
+
+impl CouplingModel for HydroGasGear {
+    fn variants() -> &'static [&'static ModelMeta] {
+        static VARIANTS: [&ModelMeta; 1] = [&META];
+        &VARIANTS
+    }
+
+    fn new(values: &[f64]) -> Result<Self, String> {
+        let mut m = member(values)?;
+        let n = values[N_GEARS];
+        m.move_to(values[coupling::Q] / n, 0.0);
+        if let Some(why) = &m.failure {
+            return Err(format!("at the start displacement q = {} m: {why}", values[coupling::Q]));
+        }
+        Ok(HydroGasGear { m, n, h_max: values[H_MAX], warned: [false; 2], events: Vec::new() })
+    }
+
+    fn max_substep(&self) -> f64 {
+        self.h_max
+    }
+
+    fn substep(&mut self, inputs: &[f64], dt: f64) {
+        self.m.move_to(inputs[0] / self.n, dt);
+        for (i, state) in self.m.gas.iter().enumerate() {
+            let (Some(s), Return::RealGas(g)) = (state, &self.m.p.chambers[i].ret) else { continue };
+            if !self.warned[i] && !g.in_range(s) {
+                self.warned[i] = true;
+                self.events.push(Event::warning(format!(
+                    "gas chamber {}: p = {:.4e} Pa, T = {:.2} K leaves the data of the {}; it goes on with the law's linear \
+continuation beyond the table's edge (warned once per chamber)",
+                    i + 1,
+                    s.pressure,
+                    s.temperature,
+                    g.law.as_law().name()
+                )));
+            }
+        }
+    }
+
+    fn write_outputs(&self, values: &mut [f64]) {
+        let (m, n) = (&self.m, self.n);
+        let stored = m.stored();
+        coupling::write_interface(
+            values,
+            &coupling::Outputs { force: m.force(), work: n * m.work(), absorbed: n * (m.work() - stored), power: n * m.power(), stored: n * stored },
+        );
+        values[Q_0] = m.plunger().max(0.0);
+        values[Q_1] = m.q[0];
+        values[Q_2] = m.q[1];
+        let gas = |i: usize| m.gas[i].map_or((0.0, 0.0), |s| (s.pressure, s.temperature));
+        (values[P_GAS_1], values[T_GAS_1]) = gas(0);
+        (values[P_GAS_2], values[T_GAS_2]) = gas(1);
+        values[T_OIL] = m.oil.temperature;
+        values[Q_AMBIENT] = n * m.oil.heat_lost;
+    }
+
+    fn save_state(&self) -> Vec<f64> {
+        let mut s = self.m.save();
+        s.extend(self.warned.map(|w| if w { 1.0 } else { 0.0 }));
+        s
+    }
+
+    fn load_state(&mut self, state: &[f64]) -> Result<(), String> {
+        let Some((member, warned)) = state.split_last_chunk::<2>() else { return Err("state too short".into()) };
+        self.m.load(member)?;
+        self.warned = warned.map(|w| w != 0.0);
+        Ok(())
+    }
+
+    fn take_events(&mut self) -> Vec<Event> {
+        std::mem::take(&mut self.events)
+    }
+
+    fn failure(&self) -> Option<String> {
+        self.m.failure.clone()
+    }
+}

@@ -59,8 +59,11 @@ pub struct GasState {
     pub heat_to_wall: f64,
 }
 
-/// Steps of the RK4 isentrope per unit of |ln(V'/V)|.
+/// Steps of the RK4 isentrope per unit of |ln(V'/V)| for a state update.
 const STEPS_PER_LOG_VOLUME: f64 = 50.0;
+/// Steps per unit of |ln(V₀/V)| for the returnable work, evaluated at every output:
+/// RK4 at Δln V = 0.04 keeps the table law within 1e-4 (its kink at 0 °C, the test below).
+const WORK_STEPS_PER_LOG_VOLUME: f64 = 25.0;
 
 impl GasSpec {
     /// A chamber of volume `v0` filled to `p0` at `t0`. Errors name what is wrong.
@@ -206,7 +209,7 @@ impl GasSpec {
             }
             _ => {
                 // z-laws: the isentrope and ∫p dV together, RK4 in V.
-                let m = ((v0 / v).ln().abs() * STEPS_PER_LOG_VOLUME).ceil().max(4.0) as usize;
+                let m = ((v0 / v).ln().abs() * WORK_STEPS_PER_LOG_VOLUME).ceil().max(2.0) as usize;
                 let h = (v0 - v) / m as f64;
                 let n = self.moles;
                 let g = self.gas();
@@ -237,7 +240,7 @@ impl GasSpec {
 
     /// ∫_v^V₀ p dV by composite Simpson in ln V.
     fn quadrature(&self, v: f64, p: impl Fn(f64) -> Result<f64, GasError>) -> Result<f64, GasError> {
-        let m = 2 * ((self.v0 / v).ln().abs() * STEPS_PER_LOG_VOLUME * 0.5).ceil().max(2.0) as usize;
+        let m = 2 * ((self.v0 / v).ln().abs() * WORK_STEPS_PER_LOG_VOLUME * 0.5).ceil().max(2.0) as usize;
         let (x0, x1) = (v.ln(), self.v0.ln());
         let h = (x1 - x0) / m as f64;
         let mut sum = 0.0;

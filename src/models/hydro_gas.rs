@@ -43,7 +43,7 @@ const fn out(name: &'static str, unit: &'static str, display: &'static str, min:
 const N_VARS: usize = 48;
 
 const VARIABLES: [Variable; N_VARS] = coupling::table(&[
-    out("q_0", "m", "mm", Some(0.0), "Plunger displacement q_0 of one gear (6.1), positive in compression"),
+    out("stroke", "m", "mm", Some(0.0), "Stroke q_0 = q_1 + q_2 + S_0/k_lq of one gear from its rest position (6.1)"),
     out("q_1", "m", "mm", Some(0.0), "Reduced piston displacement q_1 of the low-pressure gas chamber (6.2)"),
     out("q_2", "m", "mm", Some(0.0), "Reduced piston displacement q_2 of the high-pressure gas chamber (6.3)"),
     out("p_gas_1", "Pa", "MPa", Some(0.0), "Gas pressure in the low-pressure chamber 1"),
@@ -98,7 +98,7 @@ const VARIABLES: [Variable; N_VARS] = coupling::table(&[
     par("h_max", 5e-5, 1e-7, 1e-2, "s", "ms", "Largest internal sub-step"),
 ]);
 
-const Q_0: usize = vr_of(&VARIABLES, "q_0");
+const STROKE: usize = vr_of(&VARIABLES, "stroke");
 const Q_1: usize = vr_of(&VARIABLES, "q_1");
 const Q_2: usize = vr_of(&VARIABLES, "q_2");
 const P_GAS_1: usize = vr_of(&VARIABLES, "p_gas_1");
@@ -343,7 +343,9 @@ continuation beyond the table's edge (warned once per chamber)",
             values,
             &coupling::Outputs { force: m.force(), work: n * m.work(), absorbed: n * (m.work() - stored), power: n * m.power(), stored: n * stored },
         );
-        values[Q_0] = m.plunger().max(0.0);
+        // (6.1): the pistons' displacements and the liquid's compression; when the coupling
+        // has come apart the plunger rides on the returning liquid.
+        values[STROKE] = m.q[0] + m.q[1] + m.force().min(0.0).abs() / m.k_series();
         values[Q_1] = m.q[0];
         values[Q_2] = m.q[1];
         let gas = |i: usize| m.gas[i].map_or((0.0, 0.0), |s| (s.pressure, s.temperature));

@@ -22,7 +22,7 @@ fn member(chambers: Vec<Chamber>, kappa_0: f64) -> Member {
 #[test]
 fn one_chamber_with_a_spring_and_a_fixed_port_is_the_quadratic_damper() {
     let ret = Return::Spring { s0: 0.0, k: 1e4 };
-    let mut m = member(vec![Chamber { count: 1.0, beta: 1e5, stroke: 1.0, kappa: 0.0, ret, profile: None }], 0.0);
+    let mut m = member(vec![Chamber { count: 1.0, beta: 1e5, stroke: 1.0, kappa: 0.0, ret: ret.clone(), profile: None }], 0.0);
     for v in [0.075, 0.15, 0.3, 0.6] {
         let mut mm = m.clone();
         let dt = 1e-5;

@@ -4,9 +4,9 @@
 //! entries the laws cannot reproduce are asserted at the difference measured, and the
 //! comment says why.
 
-use railfmu::gas::laws::{GasLaw, TabulatedNitrogen, DIETERICI_N2, VAN_DER_WAALS_N2, APPROXIMATED_N2};
-use railfmu::gas::polytropic::{isothermal_force, polytropic_index, pressure_at, ClosedForm, IndexFromTest};
+use railfmu::gas::laws::{GasLaw, TabulatedNitrogen, APPROXIMATED_N2, DIETERICI_N2, VAN_DER_WAALS_N2};
 use railfmu::gas::nitrogen;
+use railfmu::gas::polytropic::{isothermal_force, polytropic_index, pressure_at, ClosedForm, IndexFromTest};
 
 /// The GA-500 high-pressure chamber of lines 1486-1487: r = 8.57 1/m, the area from the
 /// pretension 142 kN at 5 MPa (line 1557), filled at 0 °C (the temperature at which
@@ -213,16 +213,36 @@ struct Exception {
 /// Checks one column against its printed values: |computed − printed| ≤ `tol` (points
 /// of %, or relative when `relative`), except the listed entries.
 #[allow(clippy::too_many_arguments)]
-fn check(table: &str, t: f64, column: &'static str, computed: &[f64; 6], printed: &[f64; 6], tol: f64, relative: bool, exceptions: &[Exception]) {
+fn check(
+    table: &str,
+    t: f64,
+    column: &'static str,
+    computed: &[f64; 6],
+    printed: &[f64; 6],
+    tol: f64,
+    relative: bool,
+    exceptions: &[Exception],
+) {
     for i in 0..6 {
         if printed[i].is_nan() {
             continue;
         }
         let diff = if relative { computed[i] / printed[i] - 1.0 } else { computed[i] - printed[i] };
         if let Some(e) = exceptions.iter().find(|e| e.t == t && e.q == Q[i] && e.column == column) {
-            assert!((diff - e.measured).abs() < 0.5, "Table {table}, T = {t}, q = {}, {column}: difference {diff:.2}, measured {}", Q[i], e.measured);
+            assert!(
+                (diff - e.measured).abs() < 0.5,
+                "Table {table}, T = {t}, q = {}, {column}: difference {diff:.2}, measured {}",
+                Q[i],
+                e.measured
+            );
         } else {
-            assert!(diff.abs() <= tol, "Table {table}, T = {t}, q = {}, {column}: computed {:.3}, printed {}", Q[i], computed[i], printed[i]);
+            assert!(
+                diff.abs() <= tol,
+                "Table {table}, T = {t}, q = {}, {column}: computed {:.3}, printed {}",
+                Q[i],
+                computed[i],
+                printed[i]
+            );
         }
     }
 }
@@ -258,8 +278,19 @@ fn report(name: &str, p0: f64, blocks: &[Block; 3]) -> Vec<f64> {
     let mut out = vec![];
     for b in blocks {
         let c = compute(p0, b);
-        println!("{name} T = {} K: A2 {:.0} ({}), A5/3 {:.0} ({}), n_u {:.3} ({}), n_a {:.3} ({})", b.t, c.a2, b.a2, c.a53, b.a53, c.n_u, b.n_u, c.n_a, b.n_a);
-        for (label, cc, pp) in [("S_R", &c.s_r, &b.s_r), ("d1", &c.d1, &b.d1), ("d2", &c.d2, &b.d2), ("d5/3", &c.d53, &b.d53), ("dn_u", &c.dn_u, &b.dn_u), ("S_a", &c.s_a, &b.s_a), ("dn_a", &c.dn_a, &b.dn_a)] {
+        println!(
+            "{name} T = {} K: A2 {:.0} ({}), A5/3 {:.0} ({}), n_u {:.3} ({}), n_a {:.3} ({})",
+            b.t, c.a2, b.a2, c.a53, b.a53, c.n_u, b.n_u, c.n_a, b.n_a
+        );
+        for (label, cc, pp) in [
+            ("S_R", &c.s_r, &b.s_r),
+            ("d1", &c.d1, &b.d1),
+            ("d2", &c.d2, &b.d2),
+            ("d5/3", &c.d53, &b.d53),
+            ("dn_u", &c.dn_u, &b.dn_u),
+            ("S_a", &c.s_a, &b.s_a),
+            ("dn_a", &c.dn_a, &b.dn_a),
+        ] {
             let row: Vec<String> = cc.iter().zip(pp.iter()).map(|(x, y)| format!("{x:7.1}/{y:<6}")).collect();
             println!("  {label:5} {}", row.join(" "));
         }

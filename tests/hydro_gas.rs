@@ -30,9 +30,10 @@ struct Run {
     identity: f64,
     /// E_stored at the largest stroke.
     stored_at_max: f64,
-    /// Time from the end of contact until the gear is back within 1 mm [s] (NaN: not yet).
+    /// Time from the largest stroke until the gear is back within 1 mm [s] (NaN: not
+    /// within the run), and the stroke left when the cars part (force back to 0).
     return_time: f64,
-    slave: Slave,
+    stroke_at_parting: f64,
 }
 
 /// Car 2 (mass `m2`) runs at `v0` into the standing car 1 through the coupling of two
@@ -47,7 +48,7 @@ fn collide(lib: &Arc<Library>, v0: f64, h: f64, t_end: f64, ints: &[(&str, i32)]
     let mut f = 0.0;
     let ke0 = 0.5 * m2 * v0 * v0;
     let (mut peak, mut q_max, mut stored_at_max) = (0.0f64, 0.0f64, 0.0);
-    let (mut contact_end, mut return_time) = (f64::NAN, f64::NAN);
+    let (mut contact_end, mut return_time, mut t_max, mut stroke_at_parting) = (f64::NAN, f64::NAN, 0.0, f64::NAN);
     let steps = (t_end / h).round() as usize;
     for k in 0..steps {
         let v1h = v1 - f / m1 * 0.5 * h;
@@ -61,16 +62,18 @@ fn collide(lib: &Arc<Library>, v0: f64, h: f64, t_end: f64, ints: &[(&str, i32)]
         v2 = v2h + f / m2 * 0.5 * h;
         let stroke = get(&mut s, "stroke");
         peak = peak.max(-f);
+        let t = (k + 1) as f64 * h;
         if stroke > q_max {
             q_max = stroke;
+            t_max = t;
             stored_at_max = get(&mut s, "E_stored");
         }
-        let t = (k + 1) as f64 * h;
         if peak > 0.0 && f > -1.0 && contact_end.is_nan() {
             contact_end = t;
+            stroke_at_parting = stroke;
         }
-        if !contact_end.is_nan() && return_time.is_nan() && stroke < 1e-3 {
-            return_time = t - contact_end;
+        if q_max > 2e-3 && return_time.is_nan() && stroke < 1e-3 {
+            return_time = t - t_max;
         }
     }
     let (w, e_abs, e_st) = (get(&mut s, "W"), get(&mut s, "E_abs"), get(&mut s, "E_stored"));
@@ -82,7 +85,7 @@ fn collide(lib: &Arc<Library>, v0: f64, h: f64, t_end: f64, ints: &[(&str, i32)]
         identity: (w - e_abs - e_st) / ke0,
         stored_at_max,
         return_time,
-        slave: s,
+        stroke_at_parting,
     }
 }
 
@@ -92,7 +95,13 @@ fn collision_balances_energy_and_does_not_depend_on_the_host_step() {
     let coarse = collide(&lib, 2.0, 1e-3, 0.6, &[], &[]);
     let mid = collide(&lib, 2.0, 1e-4, 0.6, &[], &[]);
     let fine = collide(&lib, 2.0, 1e-5, 0.6, &[], &[]);
-    println!("peak {:.1} / {:.1} kN, stroke {:.2} / {:.2} mm", coarse.peak_force * 1e-3, fine.peak_force * 1e-3, coarse.q_max * 1e3, fine.q_max * 1e3);
+    println!(
+        "peak {:.1} / {:.1} kN, stroke {:.2} / {:.2} mm",
+        coarse.peak_force * 1e-3,
+        fine.peak_force * 1e-3,
+        coarse.q_max * 1e3,
+        fine.q_max * 1e3
+    );
     println!("balance {:.2e} / {:.2e}, identity {:.2e} / {:.2e}", coarse.balance, fine.balance, coarse.identity, fine.identity);
     assert!((coarse.peak_force / fine.peak_force - 1.0).abs() < 5e-3);
     assert!((coarse.q_max / fine.q_max - 1.0).abs() < 5e-3);
@@ -106,19 +115,161 @@ fn collision_balances_energy_and_does_not_depend_on_the_host_step() {
     }
 }
 
+/// Table 9.3's test columns against the model with its default (chapter 6) parameters,
+/// next to the monograph's own estimates (its "Estimated" columns, from (9.10)-(9.16)).
+/// Measured: q_m −7...+9 %, S_m −18...+1 % (the estimates: q_m −8...0 %, S_m −18...+14 %).
+/// Asserted at the measured distance ±2 points, so that a change of the model shows.
 #[test]
 fn table_9_3_eight_wheel_cars() {
-    // Table 9.3, eight-wheel gondola cars: v0 [km/h], test q_m [mm], test S_m [MN].
-    let rows = [(4.2, 58.0, 0.34), (7.2, 84.0, 0.69), (9.0, 93.0, 0.93), (10.8, 101.0, 1.13), (12.8, 101.0, 1.50), (16.2, 106.0, 2.16)];
+    // v0 [km/h], test q_m [mm], test S_m [MN], measured distances [%] of q_m and S_m.
+    let rows = [
+        (4.2, 58.0, 0.34, -6.7, -16.2),
+        (7.2, 84.0, 0.69, -0.2, -17.7),
+        (9.0, 93.0, 0.93, 1.0, -13.5),
+        (10.8, 101.0, 1.13, 0.1, -3.8),
+        (12.8, 101.0, 1.50, 6.0, -3.2),
+        (16.2, 106.0, 2.16, 8.6, 1.1),
+    ];
     let lib = common::load(&META);
-    for (v_kmh, q_test, s_test) in rows {
+    for (v_kmh, q_test, s_test, dq, ds) in rows {
         let r = collide(&lib, v_kmh / 3.6, 2e-4, 0.6, &[], &[]);
+        let (eq, es) = (100.0 * (r.q_max * 1e3 / q_test - 1.0), 100.0 * (r.peak_force * 1e-6 / s_test - 1.0));
         println!(
-            "v0 {v_kmh} km/h: q_m {:.1} mm (test {q_test}, {:+.0} %), S_m {:.3} MN (test {s_test}, {:+.0} %)",
+            "v0 {v_kmh} km/h: q_m {:.1} mm (test {q_test}, {eq:+.1} %), S_m {:.3} MN (test {s_test}, {es:+.1} %)",
             r.q_max * 1e3,
-            100.0 * (r.q_max * 1e3 / q_test - 1.0),
-            r.peak_force * 1e-6,
-            100.0 * (r.peak_force * 1e-6 / s_test - 1.0)
+            r.peak_force * 1e-6
         );
+        assert!((eq - dq).abs() < 2.0 && (es - ds).abs() < 2.0, "v0 = {v_kmh}: {eq:.1} %, {es:.1} %");
+    }
+}
+
+/// Chapter 5: "at the first impact loading stage, not more than 1 per cent of energy
+/// acquired by gas during adiabatic compression is lost due to the heat exchange". The
+/// energy the gear holds at its largest stroke, with heat exchange against adiabatic.
+#[test]
+fn first_compression_loses_under_one_percent_to_heat_exchange() {
+    let lib = common::load(&META);
+    for v in [1.0, 2.0, 3.0] {
+        let exchange = collide(&lib, v, 1e-4, 0.3, &[], &[]);
+        let adiabatic = collide(&lib, v, 1e-4, 0.3, &[("thermal", 0)], &[]);
+        let loss = 1.0 - exchange.stored_at_max / adiabatic.stored_at_max;
+        println!(
+            "v0 {v} m/s: stored {:.2} kJ adiabatic, {:.2} kJ with exchange: {:.3} % lost",
+            adiabatic.stored_at_max * 1e-3,
+            exchange.stored_at_max * 1e-3,
+            100.0 * loss
+        );
+        assert!(loss > 0.0 && loss < 0.01, "v0 = {v}: {:.3} %", 100.0 * loss);
+    }
+}
+
+/// Chapter 6's second weakness: the gear returns with a delay. After a collision of two
+/// 85 t cars at 2 m/s the gears part from each other still compressed and come back to
+/// within 1 mm of rest only later; with the loading resistance of (6.6) also on the way
+/// back they return faster and part less compressed.
+#[test]
+fn the_gear_returns_with_a_delay() {
+    let lib = common::load(&META);
+    let r = collide(&lib, 2.0, 1e-3, 60.0, &[], &[("h_max", 2e-4)]);
+    let symmetric = collide(
+        &lib,
+        2.0,
+        1e-3,
+        60.0,
+        &[],
+        &[("h_max", 2e-4), ("beta_2_out_0", 0.64e6), ("beta_2_out_1", 6.65e6), ("beta_2_out_7", 67.5e11)],
+    );
+    println!(
+        "from the largest stroke back to 1 mm: {:.3} s with (6.6), {:.3} s with the loading resistance both ways; stroke when the cars part {:.1} / {:.1} mm",
+        r.return_time,
+        symmetric.return_time,
+        r.stroke_at_parting * 1e3,
+        symmetric.stroke_at_parting * 1e3
+    );
+    // Measured: 0.403 s against 0.372 s; the cars part with 16.4 mm left against 11.5 mm.
+    assert!(r.return_time > 1.05 * symmetric.return_time, "{} vs {}", r.return_time, symmetric.return_time);
+    assert!(r.stroke_at_parting > 0.01 && r.stroke_at_parting > 1.3 * symmetric.stroke_at_parting);
+}
+
+/// Chapter 7: in a long stationary state the gas tends to the isothermal state. A gear
+/// compressed fast to 60 mm and held: its gas cools to the wall, and the force falls to
+/// the isothermal gear's at the same stroke.
+#[test]
+fn held_compression_tends_to_the_isothermal_state() {
+    let lib = common::load(&META);
+    let hold = |thermal: i32| {
+        let mut s = Slave::ready(&lib, "hold", &[(vr("h_max"), 1e-3)], &[(vr("thermal"), thermal)]).unwrap();
+        let (v, h) = (-0.5, 1e-3);
+        let mut t = 0.0;
+        // 0.24 s at 0.5 m/s: 120 mm of coupling, 60 mm per gear; then held for 120 s.
+        for k in 0..240 {
+            s.set_real(&[Q as u32, V as u32], &[v * k as f64 * h, v]).unwrap();
+            s.do_step(t, h).unwrap();
+            t += h;
+        }
+        let hot = (get(&mut s, "T_gas_2"), get(&mut s, "S"));
+        for _ in 0..1200 {
+            s.set_real(&[Q as u32, V as u32], &[-0.12, 0.0]).unwrap();
+            s.do_step(t, 0.1).unwrap();
+            t += 0.1;
+        }
+        (hot, (get(&mut s, "T_gas_2"), get(&mut s, "S"), get(&mut s, "T_oil"), get(&mut s, "stroke")))
+    };
+    let (hot, cold) = hold(3);
+    let (_, iso) = hold(1);
+    println!(
+        "exchange: T_gas_2 {:.1} K -> {:.2} K (oil {:.2} K), S {:.1} -> {:.1} kN; isothermal S {:.1} kN",
+        hot.0,
+        cold.0,
+        cold.2,
+        hot.1 * 1e-3,
+        cold.1 * 1e-3,
+        iso.1 * 1e-3
+    );
+    assert!(hot.0 > cold.0 + 10.0, "the compression heated the gas");
+    assert!((cold.0 - cold.2).abs() < 0.5, "gas {} K against its wall {} K", cold.0, cold.2);
+    assert!((cold.1 / iso.1 - 1.0).abs() < 0.01, "held force {} against isothermal {}", cold.1, iso.1);
+}
+
+/// Repeated compressions warm the gas and the gear: 20 strokes of 50 mm per gear at
+/// 0.5 m/s, 20 s apart; the oil warms stroke after stroke and the gas at rest with it.
+#[test]
+fn repeated_strokes_warm_gas_and_gear() {
+    let lib = common::load(&META);
+    let mut s = Slave::ready(&lib, "strokes", &[(vr("h_max"), 2e-4)], &[]).unwrap();
+    let (h, mut t, mut q) = (1e-3, 0.0, 0.0f64);
+    let mut at_rest = vec![];
+    for _ in 0..20 {
+        at_rest.push((get(&mut s, "T_gas_2"), get(&mut s, "T_oil")));
+        for v in [-0.5, 0.5] {
+            for _ in 0..200 {
+                s.set_real(&[Q as u32, V as u32], &[q, v]).unwrap();
+                s.do_step(t, h).unwrap();
+                q += v * h;
+                t += h;
+            }
+        }
+        for _ in 0..20 {
+            s.set_real(&[Q as u32, V as u32], &[q, 0.0]).unwrap();
+            s.do_step(t, 1.0).unwrap();
+            t += 1.0;
+        }
+    }
+    println!("T_gas_2 at rest {:.2} -> {:.2} K, T_oil {:.2} -> {:.2} K", at_rest[0].0, at_rest[19].0, at_rest[0].1, at_rest[19].1);
+    assert!(at_rest.windows(2).skip(1).all(|w| w[1].1 > w[0].1), "the oil warms stroke after stroke");
+    assert!(at_rest[19].0 > at_rest[1].0 + 0.5 && at_rest[19].1 > at_rest[0].1 + 0.5);
+}
+
+/// Bad input: a named fmi2Error, never a NaN: the filling pressure outside Table 5.1's
+/// range, a start temperature outside it, a stroke that would close the gas volume.
+#[test]
+fn bad_parameters_are_named_errors() {
+    let lib = common::load(&META);
+    for (name, value, says) in [("p0_2", 150e6, "p0"), ("T_start", 380.0, "T_start"), ("r_2", 12.0, "r_2")] {
+        let e = match Slave::ready(&lib, "bad", &[(vr(name), value)], &[]) {
+            Ok(_) => panic!("{name} = {value} accepted"),
+            Err(e) => e,
+        };
+        assert!(e.contains(says), "{name} = {value}: {e}");
     }
 }

@@ -246,7 +246,13 @@ impl GasSpec {
         let mut sum = 0.0;
         for i in 0..=m {
             let x = x0 + h * i as f64;
-            let w = if i == 0 || i == m { 1.0 } else if i % 2 == 1 { 4.0 } else { 2.0 };
+            let w = if i == 0 || i == m {
+                1.0
+            } else if i % 2 == 1 {
+                4.0
+            } else {
+                2.0
+            };
             sum += w * p(x.exp())? * x.exp();
         }
         Ok(sum * h / 3.0)

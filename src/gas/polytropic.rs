@@ -39,14 +39,7 @@ pub struct ClosedForm {
 
 impl ClosedForm {
     pub fn new(gas: &Cubic, n: f64, v0: f64, p0t: f64, area: f64, k: f64) -> ClosedForm {
-        ClosedForm {
-            s0: p0t * area,
-            r1: area / (v0 - gas.b * n),
-            r2: area / v0,
-            a: gas.a / p0t * (n / v0).powf(gas.d),
-            d: gas.d,
-            k,
-        }
+        ClosedForm { s0: p0t * area, r1: area / (v0 - gas.b * n), r2: area / v0, a: gas.a / p0t * (n / v0).powf(gas.d), d: gas.d, k }
     }
 
     /// (5.5) S_R = S₀T/(1 − r₁q)^k·[1 + A·(1 − (1 − r₁q)^k/(1 − r₂q)^d)]; `None` once

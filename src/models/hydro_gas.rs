@@ -220,7 +220,8 @@ fn member(values: &[f64]) -> Result<Member, String> {
         let v0 = f0 / r;
         // Filled at T_fill, the gas has the moles of p0 there; its state at T_start is the
         // same moles in the same volume (5.2).
-        let filled = GasSpec::filled(law(values)?, v0, values[c.p0], t_fill, thermal(values, c)).map_err(|e| format!("chamber {}: {e}", i + 1))?;
+        let filled =
+            GasSpec::filled(law(values)?, v0, values[c.p0], t_fill, thermal(values, c)).map_err(|e| format!("chamber {}: {e}", i + 1))?;
         let p_start = filled
             .law
             .as_law()
@@ -341,7 +342,13 @@ continuation beyond the table's edge (warned once per chamber)",
         let stored = m.stored();
         coupling::write_interface(
             values,
-            &coupling::Outputs { force: m.force(), work: n * m.work(), absorbed: n * (m.work() - stored), power: n * m.power(), stored: n * stored },
+            &coupling::Outputs {
+                force: m.force(),
+                work: n * m.work(),
+                absorbed: n * (m.work() - stored),
+                power: n * m.power(),
+                stored: n * stored,
+            },
         );
         // (6.1): the pistons' displacements and the liquid's compression; when the coupling
         // has come apart the plunger rides on the returning liquid.

@@ -126,18 +126,29 @@ impl GasSpec {
             return Ok(t * ((v - b) / (v1 - b)).powf(super::nitrogen::K_ADIABATIC - 1.0));
         }
         let m = ((v1 / v).ln().abs() * STEPS_PER_LOG_VOLUME).ceil().max(1.0) as usize;
+        Ok(self.isentropic_path(v, t, v1, m)?.0)
+    }
+
+    /// RK4 in V along the isentrope dT/dV = −T·(∂p/∂T)_V/(ν·C_v) from (v, t) to `v1` in
+    /// `m` steps: the end temperature and ∫p dV along the way (the work returned).
+    fn isentropic_path(&self, v: f64, t: f64, v1: f64, m: usize) -> Result<(f64, f64), GasError> {
+        let (g, n) = (self.gas(), self.moles);
+        let f = |vv: f64, tt: f64| -> Result<(f64, f64), GasError> {
+            let (p, dp_dt) = g.pressure_and_dp_dt(n, vv, tt)?;
+            Ok((-tt * dp_dt / (n * C_V), p))
+        };
         let h = (v1 - v) / m as f64;
-        let f = |v: f64, t: f64| -> Result<f64, GasError> { Ok(-t * self.gas().dp_dt(self.moles, v, t)? / (self.moles * C_V)) };
-        let (mut v, mut t) = (v, t);
+        let (mut vv, mut tt, mut w) = (v, t, 0.0);
         for _ in 0..m {
-            let k1 = f(v, t)?;
-            let k2 = f(v + 0.5 * h, t + 0.5 * h * k1)?;
-            let k3 = f(v + 0.5 * h, t + 0.5 * h * k2)?;
-            let k4 = f(v + h, t + h * k3)?;
-            t += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-            v += h;
+            let k1 = f(vv, tt)?;
+            let k2 = f(vv + 0.5 * h, tt + 0.5 * h * k1.0)?;
+            let k3 = f(vv + 0.5 * h, tt + 0.5 * h * k2.0)?;
+            let k4 = f(vv + h, tt + h * k3.0)?;
+            tt += h / 6.0 * (k1.0 + 2.0 * k2.0 + 2.0 * k3.0 + k4.0);
+            w += h / 6.0 * (k1.1 + 2.0 * k2.1 + 2.0 * k3.1 + k4.1);
+            vv += h;
         }
-        Ok(t)
+        Ok((tt, w))
     }
 
     /// The chamber's temperature at the end of a step to volume `v1` over `dt`, with the
@@ -208,25 +219,9 @@ impl GasSpec {
                 Ok(self.moles * C_V * (t - t0) - attraction_energy(a, d, self.moles, v, v0))
             }
             _ => {
-                // z-laws: the isentrope and ∫p dV together, RK4 in V.
+                // z-laws: the isentrope and ∫p dV together.
                 let m = ((v0 / v).ln().abs() * WORK_STEPS_PER_LOG_VOLUME).ceil().max(2.0) as usize;
-                let h = (v0 - v) / m as f64;
-                let n = self.moles;
-                let g = self.gas();
-                let f = |vv: f64, tt: f64| -> Result<(f64, f64), GasError> {
-                    Ok((-tt * g.dp_dt(n, vv, tt)? / (n * C_V), g.pressure(n, vv, tt)?))
-                };
-                let (mut vv, mut tt, mut w) = (v, t, 0.0);
-                for _ in 0..m {
-                    let k1 = f(vv, tt)?;
-                    let k2 = f(vv + 0.5 * h, tt + 0.5 * h * k1.0)?;
-                    let k3 = f(vv + 0.5 * h, tt + 0.5 * h * k2.0)?;
-                    let k4 = f(vv + h, tt + h * k3.0)?;
-                    tt += h / 6.0 * (k1.0 + 2.0 * k2.0 + 2.0 * k3.0 + k4.0);
-                    w += h / 6.0 * (k1.1 + 2.0 * k2.1 + 2.0 * k3.1 + k4.1);
-                    vv += h;
-                }
-                Ok(w)
+                Ok(self.isentropic_path(v, t, v0, m)?.1)
             }
         }
     }

@@ -48,6 +48,10 @@ pub trait GasLaw {
     /// (∂p/∂T) at constant volume [Pa/K]: with the molar heat capacity C_v it gives the
     /// isentrope dT/dV = −T·(∂p/∂T)_V/(ν·C_v), of which (7.8) is the case of (7.2).
     fn dp_dt(&self, n: f64, v: f64, t: f64) -> Result<f64, GasError>;
+    /// The pressure and (∂p/∂T)_V together (the z-laws get both from one solve).
+    fn pressure_and_dp_dt(&self, n: f64, v: f64, t: f64) -> Result<(f64, f64), GasError> {
+        Ok((self.pressure(n, v, t)?, self.dp_dt(n, v, t)?))
+    }
     /// Moles that fill the volume `v` at pressure `p` and temperature `t` (the filling of
     /// the chamber, line 1710: ν = ρ₀(p₀, T₀)·V₀/μ).
     fn moles(&self, p: f64, v: f64, t: f64) -> Result<f64, GasError>;
@@ -164,10 +168,39 @@ impl GasLaw for Cubic {
     }
 }
 
-/// A compressibility factor z(p, T) with its partial derivatives.
+/// A compressibility factor z(p, T) with its partial derivatives: every such law is a
+/// [`GasLaw`] through (7.1) (the one implementation below).
 pub trait Compressibility {
     /// (z, ∂z/∂p, ∂z/∂T) at pressure `p` [Pa] and temperature `t` [K].
     fn z(&self, p: f64, t: f64) -> (f64, f64, f64);
+    /// Where the data of z hold.
+    fn z_range(&self) -> Range;
+    fn z_name(&self) -> &'static str;
+}
+
+impl<L: Compressibility> GasLaw for L {
+    fn pressure(&self, n: f64, v: f64, t: f64) -> Result<f64, GasError> {
+        z_pressure(self, n, v, t)
+    }
+    fn dp_dt(&self, n: f64, v: f64, t: f64) -> Result<f64, GasError> {
+        Ok(self.pressure_and_dp_dt(n, v, t)?.1)
+    }
+    fn pressure_and_dp_dt(&self, n: f64, v: f64, t: f64) -> Result<(f64, f64), GasError> {
+        // (∂p/∂T)_V from differentiating p = z(p, T)·νRT/V.
+        let p = z_pressure(self, n, v, t)?;
+        let c = n * R * t / v;
+        let (z, z_p, z_t) = self.z(p, t);
+        Ok((p, (z_t * c + z * c / t) / (1.0 - z_p * c)))
+    }
+    fn moles(&self, p: f64, v: f64, t: f64) -> Result<f64, GasError> {
+        Ok(p * v / (self.z(p, t).0 * R * t))
+    }
+    fn range(&self) -> Option<Range> {
+        Some(self.z_range())
+    }
+    fn name(&self) -> &'static str {
+        self.z_name()
+    }
 }
 
 /// (7.1) pV = z(p, T)·νRT for any compressibility: the pressure is implicit, found by
@@ -196,14 +229,6 @@ fn z_pressure(law: &impl Compressibility, n: f64, v: f64, t: f64) -> Result<f64,
         p = next;
     }
     Ok(p)
-}
-
-/// (∂p/∂T)_V of (7.1), from differentiating p = z(p, T)·νRT/V.
-fn z_dp_dt(law: &impl Compressibility, n: f64, v: f64, t: f64) -> Result<f64, GasError> {
-    let p = z_pressure(law, n, v, t)?;
-    let c = n * R * t / v;
-    let (z, z_p, z_t) = law.z(p, t);
-    Ok((z_t * c + z * c / t) / (1.0 - z_p * c))
 }
 
 /// Table 5.1 of nitrogen, −50...+50 °C, 0...100 MPa: monotone cubic in p through each
@@ -240,22 +265,10 @@ impl Compressibility for TabulatedNitrogen {
         let (zz, zz_p, zz_t) = self.amagat(p, t);
         (zz * s / t, zz_p * s / t, (zz_t - zz / t) * s / t)
     }
-}
-
-impl GasLaw for TabulatedNitrogen {
-    fn pressure(&self, n: f64, v: f64, t: f64) -> Result<f64, GasError> {
-        z_pressure(self, n, v, t)
+    fn z_range(&self) -> Range {
+        Range { p: (0.0, 100e6), t: (nitrogen::TABLE_5_1_T[0], nitrogen::TABLE_5_1_T[2]) }
     }
-    fn dp_dt(&self, n: f64, v: f64, t: f64) -> Result<f64, GasError> {
-        z_dp_dt(self, n, v, t)
-    }
-    fn moles(&self, p: f64, v: f64, t: f64) -> Result<f64, GasError> {
-        Ok(p * v / (self.z(p, t).0 * R * t))
-    }
-    fn range(&self) -> Option<Range> {
-        Some(Range { p: (0.0, 100e6), t: (nitrogen::TABLE_5_1_T[0], nitrogen::TABLE_5_1_T[2]) })
-    }
-    fn name(&self) -> &'static str {
+    fn z_name(&self) -> &'static str {
         "nitrogen table 5.1"
     }
 }
@@ -294,23 +307,11 @@ impl Compressibility for ApproximatedZ {
         let z_tr = -0.7 * e * (-1.16 + 0.16 * pr + bracket * step);
         (z, z_pr / self.p_c, z_tr / self.t_c)
     }
-}
-
-impl GasLaw for ApproximatedZ {
-    fn pressure(&self, n: f64, v: f64, t: f64) -> Result<f64, GasError> {
-        z_pressure(self, n, v, t)
-    }
-    fn dp_dt(&self, n: f64, v: f64, t: f64) -> Result<f64, GasError> {
-        z_dp_dt(self, n, v, t)
-    }
-    fn moles(&self, p: f64, v: f64, t: f64) -> Result<f64, GasError> {
-        Ok(p * v / (self.z(p, t).0 * R * t))
-    }
-    fn range(&self) -> Option<Range> {
+    fn z_range(&self) -> Range {
         // "within 0 ≤ p_r ≤ 40 and 1.8 ≤ T_r ≤ 6.0" (line 2110).
-        Some(Range { p: (0.0, 40.0 * self.p_c), t: (1.8 * self.t_c, 6.0 * self.t_c) })
+        Range { p: (0.0, 40.0 * self.p_c), t: (1.8 * self.t_c, 6.0 * self.t_c) }
     }
-    fn name(&self) -> &'static str {
+    fn z_name(&self) -> &'static str {
         "approximation (8.40)"
     }
 }

@@ -258,10 +258,13 @@ struct Tolerances {
     n: f64,
 }
 
-fn verify(table: &str, p0: f64, blocks: &[Block; 3], tol: &Tolerances, exceptions: &[Exception]) {
-    for (t, c) in report(table, p0, blocks).iter().zip(blocks) {
-        let (t, b) = (*t, c);
-        let c = compute(p0, b);
+/// Computes every block once, prints it beside the printed one, checks each column;
+/// returns the computed blocks for the table's own further checks.
+fn verify(table: &str, p0: f64, blocks: &[Block; 3], tol: &Tolerances, exceptions: &[Exception]) -> Vec<Computed> {
+    let mut out = vec![];
+    for b in blocks {
+        let (t, c) = (b.t, compute(p0, b));
+        print_block(table, b, &c);
         check(table, t, "S_R", &c.s_r, &b.s_r, tol.s_r, true, exceptions);
         check(table, t, "d1", &c.d1, &b.d1, tol.d1, false, exceptions);
         check(table, t, "d2", &c.d2, &b.d2, tol.d2, false, exceptions);
@@ -271,32 +274,29 @@ fn verify(table: &str, p0: f64, blocks: &[Block; 3], tol: &Tolerances, exception
         check(table, t, "dn_a", &c.dn_a, &b.dn_a, tol.dn, false, exceptions);
         assert!((c.n_u - b.n_u).abs() <= tol.n, "Table {table}, T = {t}: n_u {:.3}, printed {}", c.n_u, b.n_u);
         assert!((c.n_a - b.n_a).abs() <= tol.n, "Table {table}, T = {t}: n_a {:.3}, printed {}", c.n_a, b.n_a);
-    }
-}
-
-fn report(name: &str, p0: f64, blocks: &[Block; 3]) -> Vec<f64> {
-    let mut out = vec![];
-    for b in blocks {
-        let c = compute(p0, b);
-        println!(
-            "{name} T = {} K: A2 {:.0} ({}), A5/3 {:.0} ({}), n_u {:.3} ({}), n_a {:.3} ({})",
-            b.t, c.a2, b.a2, c.a53, b.a53, c.n_u, b.n_u, c.n_a, b.n_a
-        );
-        for (label, cc, pp) in [
-            ("S_R", &c.s_r, &b.s_r),
-            ("d1", &c.d1, &b.d1),
-            ("d2", &c.d2, &b.d2),
-            ("d5/3", &c.d53, &b.d53),
-            ("dn_u", &c.dn_u, &b.dn_u),
-            ("S_a", &c.s_a, &b.s_a),
-            ("dn_a", &c.dn_a, &b.dn_a),
-        ] {
-            let row: Vec<String> = cc.iter().zip(pp.iter()).map(|(x, y)| format!("{x:7.1}/{y:<6}")).collect();
-            println!("  {label:5} {}", row.join(" "));
-        }
-        out.push(b.t);
+        out.push(c);
     }
     out
+}
+
+/// One block, computed/printed, for `--nocapture`.
+fn print_block(name: &str, b: &Block, c: &Computed) {
+    println!(
+        "{name} T = {} K: A2 {:.0} ({}), A5/3 {:.0} ({}), n_u {:.3} ({}), n_a {:.3} ({})",
+        b.t, c.a2, b.a2, c.a53, b.a53, c.n_u, b.n_u, c.n_a, b.n_a
+    );
+    for (label, cc, pp) in [
+        ("S_R", &c.s_r, &b.s_r),
+        ("d1", &c.d1, &b.d1),
+        ("d2", &c.d2, &b.d2),
+        ("d5/3", &c.d53, &b.d53),
+        ("dn_u", &c.dn_u, &b.dn_u),
+        ("S_a", &c.s_a, &b.s_a),
+        ("dn_a", &c.dn_a, &b.dn_a),
+    ] {
+        let row: Vec<String> = cc.iter().zip(pp.iter()).map(|(x, y)| format!("{x:7.1}/{y:<6}")).collect();
+        println!("  {label:5} {}", row.join(" "));
+    }
 }
 
 /// Table 5.2, p₀ = 5 MPa. Reproduced: S_R within 7 % (the 2-digit entries; S_R(0) at
@@ -316,10 +316,10 @@ fn table_5_2_restoring_force_at_5_mpa() {
         Exception { t: 273.0, q: 0.10, column: "d2", measured: -21.1 },
         Exception { t: 323.0, q: 0.10, column: "d2", measured: -26.7 },
     ];
-    verify("5.2", 5e6, &table_5_2(), &tol, &ex);
-    // The printed A_d are 18-23 % above Table 5.1's gas (the ν above).
-    for b in table_5_2() {
-        let c = compute(5e6, &b);
+    let blocks = table_5_2();
+    let computed = verify("5.2", 5e6, &blocks, &tol, &ex);
+    // The printed A_d are 17-24 % above Table 5.1's gas (the ν above).
+    for (b, c) in blocks.iter().zip(&computed) {
         for (mine, printed) in [(c.a2, b.a2), (c.a53, b.a53)] {
             let ratio = printed / mine;
             assert!((1.17..1.24).contains(&ratio), "T = {}: A printed {printed}, computed {mine:.1}", b.t);
@@ -346,9 +346,9 @@ fn table_5_3_restoring_force_at_9_mpa() {
         Exception { t: 273.0, q: 0.095, column: "d5/3", measured: -10.3 },
         Exception { t: 273.0, q: 0.04, column: "dn_u", measured: 12.6 },
     ];
-    verify("5.3", 9e6, &table_5_3(), &tol, &ex);
-    for b in table_5_3() {
-        let c = compute(9e6, &b);
+    let blocks = table_5_3();
+    let computed = verify("5.3", 9e6, &blocks, &tol, &ex);
+    for (b, c) in blocks.iter().zip(&computed) {
         assert!((c.a53 / b.a53 - 1.0).abs() < 0.04, "T = {}: A5/3 {:.1} vs {}", b.t, c.a53, b.a53);
         if b.t != 223.0 {
             assert!((c.a2 / b.a2 - 1.0).abs() < 0.04, "T = {}: A2 {:.1} vs {}", b.t, c.a2, b.a2);

@@ -74,20 +74,17 @@ impl GasSpec {
         if !(v0 > 0.0 && t0 > 0.0) {
             return Err(format!("rest volume {v0} m3 and temperature {t0} K must be > 0"));
         }
-        if let Some(r) = law.as_law().range() {
-            if !r.covers(p0, t0) {
-                return Err(format!(
-                    "filling state p0 = {p0} Pa, T = {t0} K lies outside the {}: {:.3e}...{:.3e} Pa, {}...{} K",
-                    law.as_law().name(),
-                    r.p.0,
-                    r.p.1,
-                    r.t.0,
-                    r.t.1
-                ));
-            }
-        }
+        covered(&law, p0, t0).map_err(|e| format!("filling state: {e}"))?;
         let moles = law.as_law().moles(p0, v0, t0).map_err(|e| format!("filling: {e}"))?;
         Ok(GasSpec { law, moles, v0, t0, p0, thermal })
+    }
+
+    /// The same gas in the same volume at temperature `t` (5.2): the chamber's start state
+    /// when it was filled at another temperature. Errors when the law does not cover it.
+    pub fn at_temperature(self, t: f64) -> Result<GasSpec, String> {
+        let p = self.law.as_law().pressure(self.moles, self.v0, t).map_err(|e| e.to_string())?;
+        covered(&self.law, p, t)?;
+        Ok(GasSpec { t0: t, p0: p, ..self })
     }
 
     pub fn start(&self) -> GasState {
@@ -109,7 +106,8 @@ impl GasSpec {
         }
     }
 
-    fn check_volume(&self, v: f64) -> Result<(), GasError> {
+    /// Whether the volume `v` stays above the co-volume ν·b of the gas.
+    pub fn check_volume(&self, v: f64) -> Result<(), GasError> {
         let covolume = self.moles * self.gas().covolume();
         if v <= covolume || v <= 0.0 {
             Err(GasError::Covolume { volume: v, covolume })
@@ -256,6 +254,22 @@ impl GasSpec {
     /// Whether (p, T) is inside the law's data (for the once-per-chamber warning).
     pub fn in_range(&self, s: &GasState) -> bool {
         self.gas().range().is_none_or(|r| r.covers(s.pressure, s.temperature))
+    }
+}
+
+/// Whether the law's data cover (p, T); the error names the state and the range.
+fn covered(law: &Law, p: f64, t: f64) -> Result<(), String> {
+    let l = law.as_law();
+    match l.range() {
+        Some(r) if !r.covers(p, t) => Err(format!(
+            "p = {p:.4e} Pa, T = {t} K lies outside the {}: {:.3e}...{:.3e} Pa, {}...{} K",
+            l.name(),
+            r.p.0,
+            r.p.1,
+            r.t.0,
+            r.t.1
+        )),
+        _ => Ok(()),
     }
 }
 

@@ -220,38 +220,11 @@ fn member(values: &[f64]) -> Result<Member, String> {
         let v0 = f0 / r;
         // Filled at T_fill, the gas has the moles of p0 there; its state at T_start is the
         // same moles in the same volume (5.2).
-        let filled =
-            GasSpec::filled(law(values)?, v0, values[c.p0], t_fill, thermal(values, c)).map_err(|e| format!("chamber {}: {e}", i + 1))?;
-        let p_start = filled
-            .law
-            .as_law()
-            .pressure(filled.moles, v0, t_start)
-            .map_err(|e| format!("chamber {} at T_start = {t_start} K: {e}", i + 1))?;
-        let mut g = filled;
-        g.t0 = t_start;
-        g.p0 = p_start;
-        if let Some(range) = g.law.as_law().range() {
-            if !range.covers(p_start, t_start) {
-                return Err(format!(
-                    "chamber {}: T_start = {t_start} K gives p = {p_start:.4e} Pa, outside the {} ({}...{} K, up to {:.3e} Pa)",
-                    i + 1,
-                    g.law.as_law().name(),
-                    range.t.0,
-                    range.t.1,
-                    range.p.1
-                ));
-            }
-        }
+        let g = GasSpec::filled(law(values)?, v0, values[c.p0], t_fill, thermal(values, c))
+            .and_then(|g| g.at_temperature(t_start).map_err(|e| format!("at T_start = {t_start} K: {e}")))
+            .map_err(|e| format!("chamber {}: {e}", i + 1))?;
         // The full stroke must stay clear of the co-volume.
-        let v_min = v0 * (1.0 - r * stroke);
-        if v_min <= g.moles * g.law.as_law().covolume() {
-            return Err(format!(
-                "chamber {}: at full stroke the gas volume {v_min:.4e} m3 is below the co-volume {:.4e} m3 of its {:.3} mol",
-                i + 1,
-                g.moles * g.law.as_law().covolume(),
-                g.moles
-            ));
-        }
+        g.check_volume(v0 * (1.0 - r * stroke)).map_err(|e| format!("chamber {}: at full stroke the {e}", i + 1))?;
         let profile = (i == 1).then(|| BetaProfile {
             loading: [values[BETA_2_IN], values[BETA_2_IN + 1], values[BETA_2_IN + 2]],
             unloading: [values[BETA_2_OUT], values[BETA_2_OUT + 1], values[BETA_2_OUT + 2]],

@@ -341,6 +341,23 @@ pub struct Collision {
 /// step (q + v·τ). Stops when the coupling is back at q = 0 (the cars separate) or at
 /// `t_max`. Uses only the common interface (q, v, S, E_abs, E_stored).
 pub fn collision(slave: &mut Slave, m1: f64, m2: f64, speed: f64, h: f64, t_max: f64) -> Result<Collision, String> {
+    collision_observed(slave, m1, m2, speed, h, t_max, true, |_, _, _| Ok(()))
+}
+
+/// [`collision`] with `observe(slave, t, S)` called after every step (to read a
+/// model's own outputs), and, with `stop_at_separation` false, run on to `t_max` after
+/// the cars part (to see the coupling come back to rest).
+#[allow(clippy::too_many_arguments)]
+pub fn collision_observed(
+    slave: &mut Slave,
+    m1: f64,
+    m2: f64,
+    speed: f64,
+    h: f64,
+    t_max: f64,
+    stop_at_separation: bool,
+    mut observe: impl FnMut(&mut Slave, f64, f64) -> Result<(), String>,
+) -> Result<Collision, String> {
     use crate::coupling::{E_ABS, E_STORED, Q, S, V};
     let (q_vr, v_vr) = (Q as u32, V as u32);
     let (mut x1, mut x2, mut v1, mut v2) = (0.0f64, 0.0f64, 0.0f64, speed);
@@ -370,10 +387,13 @@ pub fn collision(slave: &mut Slave, m1: f64, m2: f64, speed: f64, h: f64, t_max:
         steps += 1;
         peak = peak.max(force.abs());
         max_c = max_c.max(x2 - x1);
+        observe(slave, t, force)?;
         was_compressed |= x1 - x2 < 0.0;
-        if was_compressed && x1 - x2 >= 0.0 {
+        if !separated && was_compressed && x1 - x2 >= 0.0 {
             separated = true;
-            break;
+            if stop_at_separation {
+                break;
+            }
         }
     }
     let (st, e) = slave.get_real(&[E_ABS as u32, E_STORED as u32])?;

@@ -4,8 +4,8 @@
 
 mod common;
 
-use railfmu::coupling::{Q, S, V};
-use railfmu::import::{Library, Slave};
+use railfmu::coupling::{Q, V};
+use railfmu::import::{collision_observed, Library, Slave};
 use railfmu::models::hydro_gas::META;
 use std::sync::Arc;
 
@@ -36,37 +36,22 @@ struct Run {
     stroke_at_parting: f64,
 }
 
-/// Car 2 (mass `m2`) runs at `v0` into the standing car 1 through the coupling of two
-/// gears; velocity Verlet with step `h` for `t_end` seconds (the host of
-/// `railfmu::import::collision`, kept here to read the gear's own outputs).
+/// Car 2 runs at `v0` into the standing car 1 through the coupling of two gears: the
+/// project's collision host (`railfmu::import::collision_observed`, velocity Verlet at
+/// step `h`), run on for `t_end` seconds after the cars part, reading the gear's stroke.
 fn collide(lib: &Arc<Library>, v0: f64, h: f64, t_end: f64, ints: &[(&str, i32)], reals: &[(&str, f64)]) -> Run {
-    let (m1, m2) = (CAR, CAR);
     let ints: Vec<(u32, i32)> = ints.iter().map(|(n, x)| (vr(n), *x)).collect();
     let reals: Vec<(u32, f64)> = reals.iter().map(|(n, x)| (vr(n), *x)).collect();
     let mut s = Slave::ready(lib, "collision", &reals, &ints).unwrap();
-    let (mut x1, mut x2, mut v1, mut v2) = (0.0f64, 0.0f64, 0.0f64, v0);
-    let mut f = 0.0;
-    let ke0 = 0.5 * m2 * v0 * v0;
     let (mut peak, mut q_max, mut stored_at_max) = (0.0f64, 0.0f64, 0.0);
     let (mut contact_end, mut return_time, mut t_max, mut stroke_at_parting) = (f64::NAN, f64::NAN, 0.0, f64::NAN);
-    let steps = (t_end / h).round() as usize;
-    for k in 0..steps {
-        let v1h = v1 - f / m1 * 0.5 * h;
-        let v2h = v2 + f / m2 * 0.5 * h;
-        s.set_real(&[Q as u32, V as u32], &[x1 - x2, v1h - v2h]).unwrap();
-        s.do_step(k as f64 * h, h).unwrap();
-        f = s.get_real(&[S as u32]).unwrap().1[0];
-        x1 += v1h * h;
-        x2 += v2h * h;
-        v1 = v1h - f / m1 * 0.5 * h;
-        v2 = v2h + f / m2 * 0.5 * h;
-        let stroke = get(&mut s, "stroke");
+    let observe = |s: &mut Slave, t: f64, f: f64| {
+        let stroke = get(s, "stroke");
         peak = peak.max(-f);
-        let t = (k + 1) as f64 * h;
         if stroke > q_max {
             q_max = stroke;
             t_max = t;
-            stored_at_max = get(&mut s, "E_stored");
+            stored_at_max = get(s, "E_stored");
         }
         if peak > 0.0 && f > -1.0 && contact_end.is_nan() {
             contact_end = t;
@@ -75,14 +60,16 @@ fn collide(lib: &Arc<Library>, v0: f64, h: f64, t_end: f64, ints: &[(&str, i32)]
         if q_max > 2e-3 && return_time.is_nan() && stroke < 1e-3 {
             return_time = t - t_max;
         }
-    }
-    let (w, e_abs, e_st) = (get(&mut s, "W"), get(&mut s, "E_abs"), get(&mut s, "E_stored"));
-    let ke = 0.5 * m1 * v1 * v1 + 0.5 * m2 * v2 * v2;
+        Ok(())
+    };
+    let c = collision_observed(&mut s, CAR, CAR, v0, h, t_end, false, observe).unwrap();
+    let w = get(&mut s, "W");
+    let ke0 = c.kinetic_before;
     Run {
         peak_force: peak,
         q_max,
-        balance: (ke0 - ke - w) / ke0,
-        identity: (w - e_abs - e_st) / ke0,
+        balance: (ke0 - c.kinetic_after - w) / ke0,
+        identity: (w - c.absorbed - c.stored) / ke0,
         stored_at_max,
         return_time,
         stroke_at_parting,

@@ -119,34 +119,7 @@ impl GasSpec {
     /// (7.8)-(7.10): the temperature after an isentropic change from (v, t) to `v1`.
     pub fn isentrope(&self, v: f64, t: f64, v1: f64) -> Result<f64, GasError> {
         self.check_volume(v1)?;
-        if let Law::Ideal(_) | Law::Cubic(_) = self.law {
-            let b = self.moles * self.gas().covolume();
-            return Ok(t * ((v - b) / (v1 - b)).powf(super::nitrogen::K_ADIABATIC - 1.0));
-        }
-        let m = ((v1 / v).ln().abs() * STEPS_PER_LOG_VOLUME).ceil().max(1.0) as usize;
-        Ok(self.isentropic_path(v, t, v1, m)?.0)
-    }
-
-    /// RK4 in V along the isentrope dT/dV = −T·(∂p/∂T)_V/(ν·C_v) from (v, t) to `v1` in
-    /// `m` steps: the end temperature and ∫p dV along the way (the work returned).
-    fn isentropic_path(&self, v: f64, t: f64, v1: f64, m: usize) -> Result<(f64, f64), GasError> {
-        let (g, n) = (self.gas(), self.moles);
-        let f = |vv: f64, tt: f64| -> Result<(f64, f64), GasError> {
-            let (p, dp_dt) = g.pressure_and_dp_dt(n, vv, tt)?;
-            Ok((-tt * dp_dt / (n * C_V), p))
-        };
-        let h = (v1 - v) / m as f64;
-        let (mut vv, mut tt, mut w) = (v, t, 0.0);
-        for _ in 0..m {
-            let k1 = f(vv, tt)?;
-            let k2 = f(vv + 0.5 * h, tt + 0.5 * h * k1.0)?;
-            let k3 = f(vv + 0.5 * h, tt + 0.5 * h * k2.0)?;
-            let k4 = f(vv + h, tt + h * k3.0)?;
-            tt += h / 6.0 * (k1.0 + 2.0 * k2.0 + 2.0 * k3.0 + k4.0);
-            w += h / 6.0 * (k1.1 + 2.0 * k2.1 + 2.0 * k3.1 + k4.1);
-            vv += h;
-        }
-        Ok((tt, w))
+        isentrope(&self.law, self.moles, v, t, v1)
     }
 
     /// The chamber's temperature at the end of a step to volume `v1` over `dt`, with the
@@ -197,6 +170,12 @@ impl GasSpec {
     /// Work [J] the gas returns expanding from (v, t) to the rest volume V₀ along its
     /// mode's path: the chamber's stored energy.
     pub fn returnable_work(&self, v: f64, t: f64) -> Result<f64, GasError> {
+        self.returnable_work_of(self.moles, v, t)
+    }
+
+    /// [`GasSpec::returnable_work`] for `moles` in place of the chamber's filling: the
+    /// work a chamber whose gas mass changes (chapter 8) returns with its valves shut.
+    pub fn returnable_work_of(&self, moles: f64, v: f64, t: f64) -> Result<f64, GasError> {
         let v0 = self.v0;
         match (self.thermal, &self.law) {
             (Thermal::Polytropic { n }, _) => {
@@ -205,21 +184,21 @@ impl GasSpec {
             }
             (Thermal::Isothermal, Law::Ideal(_) | Law::Cubic(_)) => {
                 let (b, a, d) = self.cubic_constants();
-                let n = self.moles;
+                let n = moles;
                 Ok(n * super::nitrogen::R * t * ((v0 - n * b) / (v - n * b)).ln() - attraction_energy(a, d, n, v, v0))
             }
-            (Thermal::Isothermal, _) => self.quadrature(v, |vv| self.gas().pressure(self.moles, vv, t)),
+            (Thermal::Isothermal, _) => self.quadrature(v, |vv| self.gas().pressure(moles, vv, t)),
             (_, Law::Ideal(_) | Law::Cubic(_)) => {
                 // Internal energy ν·C_v·T − a·ν^d/((d − 1)·V^(d−1)) of (7.2): its drop
                 // along the isentrope is the work returned.
                 let (_, a, d) = self.cubic_constants();
-                let t0 = self.isentrope(v, t, v0)?;
-                Ok(self.moles * C_V * (t - t0) - attraction_energy(a, d, self.moles, v, v0))
+                let t0 = isentrope(&self.law, moles, v, t, v0)?;
+                Ok(moles * C_V * (t - t0) - attraction_energy(a, d, moles, v, v0))
             }
             _ => {
                 // z-laws: the isentrope and ∫p dV together.
                 let m = ((v0 / v).ln().abs() * WORK_STEPS_PER_LOG_VOLUME).ceil().max(2.0) as usize;
-                Ok(self.isentropic_path(v, t, v0, m)?.1)
+                Ok(isentropic_path(self.gas(), moles, v, t, v0, m)?.1)
             }
         }
     }
@@ -255,6 +234,45 @@ impl GasSpec {
     pub fn in_range(&self, s: &GasState) -> bool {
         self.gas().range().is_none_or(|r| r.covers(s.pressure, s.temperature))
     }
+}
+
+/// (7.8)-(7.10): the temperature of `n` moles after an isentropic change from (v, t) to
+/// `v1` (closed form for the laws of (7.2), RK4 for the z-laws).
+pub fn isentrope(law: &Law, n: f64, v: f64, t: f64, v1: f64) -> Result<f64, GasError> {
+    let g = law.as_law();
+    if v1 == v && v > n * g.covolume() {
+        return Ok(t);
+    }
+    if let Law::Ideal(_) | Law::Cubic(_) = law {
+        let b = n * g.covolume();
+        if v1 <= b {
+            return Err(GasError::Covolume { volume: v1, covolume: b });
+        }
+        return Ok(t * ((v - b) / (v1 - b)).powf(super::nitrogen::K_ADIABATIC - 1.0));
+    }
+    let m = ((v1 / v).ln().abs() * STEPS_PER_LOG_VOLUME).ceil().max(1.0) as usize;
+    Ok(isentropic_path(g, n, v, t, v1, m)?.0)
+}
+
+/// RK4 in V along the isentrope dT/dV = −T·(∂p/∂T)_V/(ν·C_v) of `n` moles from (v, t) to
+/// `v1` in `m` steps: the end temperature and ∫p dV along the way (the work returned).
+fn isentropic_path(g: &dyn GasLaw, n: f64, v: f64, t: f64, v1: f64, m: usize) -> Result<(f64, f64), GasError> {
+    let f = |vv: f64, tt: f64| -> Result<(f64, f64), GasError> {
+        let (p, dp_dt) = g.pressure_and_dp_dt(n, vv, tt)?;
+        Ok((-tt * dp_dt / (n * C_V), p))
+    };
+    let h = (v1 - v) / m as f64;
+    let (mut vv, mut tt, mut w) = (v, t, 0.0);
+    for _ in 0..m {
+        let k1 = f(vv, tt)?;
+        let k2 = f(vv + 0.5 * h, tt + 0.5 * h * k1.0)?;
+        let k3 = f(vv + 0.5 * h, tt + 0.5 * h * k2.0)?;
+        let k4 = f(vv + h, tt + h * k3.0)?;
+        tt += h / 6.0 * (k1.0 + 2.0 * k2.0 + 2.0 * k3.0 + k4.0);
+        w += h / 6.0 * (k1.1 + 2.0 * k2.1 + 2.0 * k3.1 + k4.1);
+        vv += h;
+    }
+    Ok((tt, w))
 }
 
 /// Whether the law's data cover (p, T); the error names the state and the range.

@@ -55,6 +55,30 @@ pub trait GasLaw {
     /// Moles that fill the volume `v` at pressure `p` and temperature `t` (the filling of
     /// the chamber, line 1710: ν = ρ₀(p₀, T₀)·V₀/μ).
     fn moles(&self, p: f64, v: f64, t: f64) -> Result<f64, GasError>;
+    /// Internal energy of `n` moles in `v` at `t` beyond the ideal gas's n·C_v·T [J]:
+    /// U_res = −∫_V^V∞ (T·(∂p/∂T)_V − p) dV', consistent with the law's (∂U/∂V)_T. The
+    /// default integrates numerically (Simpson) up to V∞ = n·1 m³/mol (a few kPa, where every
+    /// law here is ideal to 1e-4); (7.2) and the ideal gas have closed forms.
+    fn residual_energy(&self, n: f64, v: f64, t: f64) -> Result<f64, GasError> {
+        // Simpson on a grid fixed in ln(V/ν), up to the molar volume RESIDUAL_MOLAR_VOLUME.
+        let x_top = RESIDUAL_MOLAR_VOLUME.ln();
+        let x = (v / n).ln();
+        if x >= x_top {
+            return Ok(0.0);
+        }
+        let mut failed = None;
+        let integral = fixed_grid_simpson(x, x_top, |x| {
+            let vv = n * x.exp();
+            match self.pressure_and_dp_dt(n, vv, t) {
+                Ok((p, dp_dt)) => (t * dp_dt - p) * vv,
+                Err(e) => {
+                    failed = Some(e);
+                    0.0
+                }
+            }
+        });
+        failed.map_or(Ok(-integral), Err)
+    }
     /// Co-volume b per mole [m³/mol] (0 for the z-laws and the ideal gas).
     fn covolume(&self) -> f64 {
         0.0
@@ -65,6 +89,9 @@ pub trait GasLaw {
     }
     fn name(&self) -> &'static str;
 }
+
+/// Molar volume [m³/mol] up to which [`GasLaw::residual_energy`] integrates by default.
+pub const RESIDUAL_MOLAR_VOLUME: f64 = 1.0;
 
 fn check(n: f64, v: f64, t: f64) -> Result<(), GasError> {
     if n > 0.0 && v > 0.0 && t > 0.0 && n.is_finite() && v.is_finite() && t.is_finite() {
@@ -89,6 +116,9 @@ impl GasLaw for Ideal {
     }
     fn moles(&self, p: f64, v: f64, t: f64) -> Result<f64, GasError> {
         Ok(p * v / (R * t))
+    }
+    fn residual_energy(&self, _n: f64, _v: f64, _t: f64) -> Result<f64, GasError> {
+        Ok(0.0)
     }
     fn name(&self) -> &'static str {
         "ideal gas"
@@ -156,6 +186,11 @@ impl GasLaw for Cubic {
         }
         Ok(n)
     }
+    fn residual_energy(&self, n: f64, v: f64, t: f64) -> Result<f64, GasError> {
+        // T·(∂p/∂T)_V − p = a·(ν/V)^d: U_res = −a·ν^d/((d − 1)·V^(d−1)).
+        check(n, v, t)?;
+        Ok(-self.a * n.powf(self.d) / ((self.d - 1.0) * v.powf(self.d - 1.0)))
+    }
     fn covolume(&self) -> f64 {
         self.b
     }
@@ -195,12 +230,41 @@ impl<L: Compressibility> GasLaw for L {
     fn moles(&self, p: f64, v: f64, t: f64) -> Result<f64, GasError> {
         Ok(p * v / (self.z(p, t).0 * R * t))
     }
+    fn residual_energy(&self, n: f64, v: f64, t: f64) -> Result<f64, GasError> {
+        // In (p, T): h_res = −R·T²·∫ (∂z/∂T)_p dp/p along the isotherm, u_res = h_res −
+        // (z − 1)·R·T; explicit in z, no pressure solve per node. The isotherm starts at
+        // the fixed p∞ = R·T/(1 m³/mol) ≈ 2.5 kPa (z(0, T) of the data is not exactly 1,
+        // so the integral from 0 would diverge): a function of T alone apart from the
+        // default's, which keeps (∂U/∂V)_T.
+        let p = z_pressure(self, n, v, t)?;
+        let p_low = R * t / RESIDUAL_MOLAR_VOLUME;
+        let f = |x: f64| self.z(x.exp(), t).2;
+        let integral = fixed_grid_simpson(p_low.ln(), p.ln(), f);
+        let z = self.z(p, t).0;
+        Ok(n * (-R * t * t * integral - (z - 1.0) * R * t))
+    }
     fn range(&self) -> Option<Range> {
         Some(self.z_range())
     }
     fn name(&self) -> &'static str {
         self.z_name()
     }
+}
+
+/// ∫_a^b f(x) dx by Simpson on cells of a grid fixed in x (1/8 wide), the end cells cut:
+/// the integral then moves with its ends by the integrand there alone.
+fn fixed_grid_simpson(a: f64, b: f64, mut f: impl FnMut(f64) -> f64) -> f64 {
+    const CELLS_PER_UNIT: f64 = 8.0;
+    let (lo, hi, sign) = if a <= b { (a, b, 1.0) } else { (b, a, -1.0) };
+    let mut sum = 0.0;
+    let (mut x0, mut f0) = (lo, f(lo));
+    while x0 < hi {
+        let x1 = (((x0 * CELLS_PER_UNIT).floor() + 1.0) / CELLS_PER_UNIT).min(hi);
+        let f1 = f(x1);
+        sum += (x1 - x0) / 6.0 * (f0 + 4.0 * f(0.5 * (x0 + x1)) + f1);
+        (x0, f0) = (x1, f1);
+    }
+    sign * sum
 }
 
 /// (7.1) pV = z(p, T)·νRT for any compressibility: the pressure is implicit, found by
@@ -380,6 +444,44 @@ mod tests {
                 let d = l.dp_dt(n, v, t).unwrap();
                 assert!((d / fd - 1.0).abs() < 1e-5, "{}: {d} vs {fd}", l.name());
             }
+        }
+    }
+
+    #[test]
+    fn residual_energy_has_the_laws_volume_derivative() {
+        // (∂U_res/∂V)_T = T·(∂p/∂T)_V − p for every law, the numerical default included;
+        // and the default reproduces the closed form of (7.2).
+        for law in laws() {
+            let l = law.as_law();
+            for (n, v, t) in [(5.0, 2e-3, 250.0), (10.0, 1e-3, 300.0), (15.0, 1e-3, 320.0)] {
+                let h = 1e-4 * v;
+                let fd = (l.residual_energy(n, v + h, t).unwrap() - l.residual_energy(n, v - h, t).unwrap()) / (2.0 * h);
+                let (p, dp_dt) = l.pressure_and_dp_dt(n, v, t).unwrap();
+                let want = t * dp_dt - p;
+                // The table is C¹ only: 8e-4·p at 57 MPa, 1e-5·p or less elsewhere.
+                assert!((fd - want).abs() <= 2e-3 * p, "{}: {fd} vs {want} at p = {p}", l.name());
+            }
+        }
+        struct Numeric(Cubic);
+        impl GasLaw for Numeric {
+            fn pressure(&self, n: f64, v: f64, t: f64) -> Result<f64, GasError> {
+                self.0.pressure(n, v, t)
+            }
+            fn dp_dt(&self, n: f64, v: f64, t: f64) -> Result<f64, GasError> {
+                self.0.dp_dt(n, v, t)
+            }
+            fn moles(&self, p: f64, v: f64, t: f64) -> Result<f64, GasError> {
+                self.0.moles(p, v, t)
+            }
+            fn name(&self) -> &'static str {
+                "numeric"
+            }
+        }
+        for c in [VAN_DER_WAALS_N2, DIETERICI_N2] {
+            let (exact, numeric) = (c.residual_energy(20.0, 1e-3, 300.0).unwrap(), Numeric(c).residual_energy(20.0, 1e-3, 300.0).unwrap());
+            // The closed form integrates to infinity, the default to 1 m³/mol.
+            let tail = c.residual_energy(20.0, 20.0, 300.0).unwrap();
+            assert!((numeric - (exact - tail)).abs() < 1e-4 * exact.abs(), "{numeric} vs {exact}");
         }
     }
 

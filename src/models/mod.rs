@@ -2,6 +2,7 @@
 //! the one registration of every family ([`families!`]).
 
 pub mod friction_gear;
+pub mod gas_mass_gear;
 pub mod hydraulic;
 pub mod hydro_gas;
 pub mod maxwell;
@@ -28,6 +29,7 @@ macro_rules! families {
         $apply!(DraftGear, $crate::models::friction_gear::presets::DraftGear);
         $apply!(DraftGearPair, $crate::models::friction_gear::presets::DraftGearPair);
         $apply!(HydroGasGear, $crate::models::hydro_gas::HydroGasGear);
+        $apply!(VariableGasMassGear, $crate::models::gas_mass_gear::fmu::VariableGasMassGear);
     };
 }
 

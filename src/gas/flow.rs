@@ -14,10 +14,15 @@
 //!   Saint-Venant and Wantzel's formula it reduces to (line 2054); with the density of
 //!   the receiving chamber the flow would have no maximum in σ and never choke.
 //!
+//! (8.31) takes z at "the average pressure within [p_i, p_i(t)]", the pressures the jet
+//! passes through: inlet and outlet while the flow is subsonic, inlet and throat once it
+//! is choked (with the outlet there the choked flow would still fall, by 2 % at 20 MPa,
+//! as the outlet pressure drops).
+//!
 //! The maximum over σ (the search of Figure 8.4) depends on the co-volume fraction
 //! β = b·ρ/μ only: [`critical_ratio`] finds it by golden section. For the ideal gas it is
 //! (2/(k+1))^(k/(k−1)) = 0.5283 at k = 1.4; the monograph's 0.538 (line 2066) is the
-//! value for k ≈ 1.35.
+//! value for k = 1.343.
 
 use super::laws::{GasError, GasLaw};
 use super::nitrogen::{K_ADIABATIC, R};
@@ -144,9 +149,20 @@ pub struct Channel {
 /// `from.p` through `channel`.
 pub fn molar_flow(law: &dyn GasLaw, from: Source, p_out: f64, channel: Channel) -> Result<Flow, GasError> {
     let sigma = (p_out / from.p).clamp(0.0, 1.0);
-    let b = effective_covolume(law, 0.5 * (from.p + p_out), from.t)?;
-    let jet = Jet { p: from.p, rho: from.rho, b, molar_mass: from.molar_mass };
-    let sigma_critical = critical_ratio(jet.covolume_fraction());
+    let jet_at = |p_mean: f64| -> Result<(Jet, f64), GasError> {
+        let jet = Jet { p: from.p, rho: from.rho, b: effective_covolume(law, p_mean, from.t)?, molar_mass: from.molar_mass };
+        Ok((jet, critical_ratio(jet.covolume_fraction())))
+    };
+    // (8.31) at the mean of the pressures the jet passes through: inlet and outlet, or,
+    // once choked, inlet and throat σ_cr·p (found by fixed point from the ideal gas's
+    // ratio, so that the choked flow depends on the inlet state alone, as it must).
+    let (mut jet, mut sigma_critical) = jet_at(0.5 * (from.p + p_out))?;
+    if sigma < sigma_critical {
+        sigma_critical = critical_ratio(0.0);
+        for _ in 0..4 {
+            (jet, sigma_critical) = jet_at(0.5 * from.p * (1.0 + sigma_critical))?;
+        }
+    }
     let flux = jet.flux_unchoked(sigma.max(sigma_critical));
     Ok(Flow { moles_per_s: channel.area * flux / channel.xi.sqrt() / from.molar_mass, sigma, sigma_critical })
 }

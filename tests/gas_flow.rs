@@ -4,7 +4,7 @@
 //! effective co-volume (8.31) of a known equation of state.
 
 use railfmu::gas::flow::{critical_ratio, effective_covolume, molar_flow, Channel, Jet, Source};
-use railfmu::gas::laws::{GasLaw, VAN_DER_WAALS_N2};
+use railfmu::gas::laws::VAN_DER_WAALS_N2;
 use railfmu::gas::nitrogen::{K_ADIABATIC as K, MOLAR_MASS, R};
 use railfmu::gas::Law;
 

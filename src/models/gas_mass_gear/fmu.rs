@@ -211,7 +211,7 @@ fn law(values: &[f64]) -> Result<Law, String> {
 }
 
 /// The parameters of one gear, every one checked.
-fn params(values: &[f64]) -> Result<Params, String> {
+pub fn params(values: &[f64]) -> Result<Params, String> {
     let law = law(values)?;
     let f0 = values[AREA];
     let (v1, v2) = (values[VOLUME_1], values[VOLUME_2]);

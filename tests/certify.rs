@@ -117,3 +117,24 @@ fn fmu_errors_end_the_procedure_with_the_fmus_message() {
     let e = certify::Rig::new(&device("InclinedDamper"), "x").err().unwrap();
     assert!(e.contains("missing Real input `q`") && e.contains("input `v`"), "{e}");
 }
+
+/// Chapter 6 names the GA-500's slow return as its second weakness: the collision report
+/// gives, per impact, the time from the test gear's largest stroke until it is back
+/// within 1 mm of rest (its own `x_gear`, which goes on after the cars part). Measured at
+/// 1.5 m/s: the GA-500 0.38 s, the run-in Sh-2-V friction gear 0.03 s.
+#[test]
+fn collision_report_gives_the_return_time() {
+    let reference = device("DraftGear_Sh2V_RunIn");
+    let p = certify::collision::CarCollision::default();
+    let back = |id: &str| certify::collision::impact(&reference, &device(id), &p, None, 1.5, false).unwrap().0;
+    let (gas, friction) = (back("HydroGasGear_GA500"), back("DraftGear_Sh2V_RunIn"));
+    println!(
+        "return to 1 mm: GA-500 {:.3} s (stroke {:.1} mm, impact over after {:.3} s), Sh-2-V {:.3} s",
+        gas.return_time,
+        gas.stroke_test * 1e3,
+        gas.duration,
+        friction.return_time
+    );
+    assert!(gas.return_time > 0.2 && gas.return_time < 3.0, "{}", gas.return_time);
+    assert!(friction.return_time < 0.5 * gas.return_time, "{}", friction.return_time);
+}

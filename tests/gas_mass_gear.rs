@@ -226,7 +226,7 @@ struct Run {
 
 fn collide(lib: &Arc<Library>, speed: f64, h: f64) -> Run {
     let mut s = Slave::ready(lib, "collision", &[], &[]).unwrap();
-    let stroke_vr = [vr("stroke") as u32];
+    let stroke_vr = [vr("x_gear") as u32];
     let (mut peak, mut stroke) = (0.0f64, 0.0f64);
     let c = collision_observed(&mut s, 85e3, 85e3, speed, h, 0.6, false, |s, _, f| {
         peak = peak.max(-f);

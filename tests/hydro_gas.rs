@@ -46,7 +46,7 @@ fn collide(lib: &Arc<Library>, v0: f64, h: f64, t_end: f64, ints: &[(&str, i32)]
     let (mut peak, mut q_max, mut stored_at_max) = (0.0f64, 0.0f64, 0.0);
     let (mut contact_end, mut return_time, mut t_max, mut stroke_at_parting) = (f64::NAN, f64::NAN, 0.0, f64::NAN);
     let observe = |s: &mut Slave, t: f64, f: f64| {
-        let stroke = get(s, "stroke");
+        let stroke = get(s, "x_gear");
         peak = peak.max(-f);
         if stroke > q_max {
             q_max = stroke;
@@ -200,7 +200,7 @@ fn held_compression_tends_to_the_isothermal_state() {
             s.do_step(t, 0.1).unwrap();
             t += 0.1;
         }
-        (hot, (get(&mut s, "T_gas_2"), get(&mut s, "S"), get(&mut s, "T_oil"), get(&mut s, "stroke")))
+        (hot, (get(&mut s, "T_gas_2"), get(&mut s, "S"), get(&mut s, "T_oil"), get(&mut s, "x_gear")))
     };
     let (hot, cold) = hold(3);
     let (_, iso) = hold(1);

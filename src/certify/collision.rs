@@ -21,7 +21,10 @@
 //!
 //! An impact ends when the test gear's compression has been released (S > −1 N after
 //! it was loaded), or after `t_max`: the coupled cars would go on into tension, which
-//! the collision test does not measure.
+//! the collision test does not measure. The same steps then go on until the test gear
+//! is back within 1 mm of its rest position (its `x_gear` output where it has one, else
+//! −q), for the return time of the report (the restoring delay of hydro-gas gears,
+//! chapter 6); NaN when it is not back within `t_max`.
 
 use super::static_test::area;
 use super::{interpolate, CrossCheck, Device, Plot, Progress, Report, Rig, Series, Table};
@@ -78,9 +81,16 @@ pub struct Impact {
     /// (KE0 − KE_end − work into both gears)/KE0.
     pub balance: f64,
     pub duration: f64,
+    /// Time from the test gear's largest stroke until it is back within 1 mm of its rest
+    /// position [s] (its own `x_gear` where it has one, which may lag after the cars
+    /// part, as a hydro-gas gear's does); NaN: not within `t_max`.
+    pub return_time: f64,
     /// (t, stroke test, force test, stroke ref, force ref) per step.
     pub trace: Vec<[f64; 5]>,
 }
+
+/// Within this of its rest position a gear has returned [m].
+const RETURNED: f64 = 1e-3;
 
 /// Runs one impact at `speed` on fresh instances of both gears.
 pub fn impact(
@@ -131,6 +141,30 @@ pub fn impact(
         if loaded && ft > -1.0 {
             break;
         }
+    }
+    let t_top = im.trace.iter().max_by(|a, b| a[1].total_cmp(&b[1])).map_or(0.0, |r| r[0]);
+    // After the cars part, on until the test gear is back within 1 mm (the restoring
+    // delay chapter 6 names), the same Verlet steps, outside the loading trace.
+    im.return_time = f64::NAN;
+    let mut t = im.trace.last().map_or(0.0, |r| r[0]);
+    while t < p.t_max {
+        if rt.stroke(xt - xc) <= RETURNED {
+            im.return_time = t - t_top;
+            break;
+        }
+        let vh2 = vh + fr / mh * (0.5 * h);
+        let vc2 = vc + (ft - fr) / mc * (0.5 * h);
+        let vt2 = vt + (-ft / mt) * (0.5 * h);
+        let sr = rr.step(xc - xh, vc2 - vh2, h)?;
+        let st = rt.step(xt - xc, vt2 - vc2, h)?;
+        xh += vh2 * h;
+        xc += vc2 * h;
+        xt += vt2 * h;
+        (fr, ft) = (sr.s, st.s);
+        vh = vh2 + fr / mh * (0.5 * h);
+        vc = vc2 + (ft - fr) / mc * (0.5 * h);
+        vt = vt2 + (-ft / mt) * (0.5 * h);
+        t += h;
     }
     // Loading line of the test gear: up to its largest stroke.
     let top = im.trace.iter().enumerate().max_by(|a, b| a.1[1].total_cmp(&b.1[1])).map_or(0, |(i, _)| i);
@@ -207,6 +241,16 @@ pub fn run(reference: &mut Device, test: &mut Device, p: &CarCollision, progress
     r.figure("V_n", "nominal collision speed V_n (2 MN)", v_n, "m/s", "m/s", 1.0);
     r.figure("E_m", &format!("maximum energy capacity E_m (at {by})"), e_m, "J", "kJ", 1e-3);
     r.figure("V_m", &format!("maximum collision speed V_m (at {by})"), v_m, "m/s", "m/s", 1.0);
+    // The restoring delay (chapter 6): the slowest return of the campaign.
+    let slowest = impacts.iter().map(|i| if i.return_time.is_nan() { f64::INFINITY } else { i.return_time }).fold(0.0, f64::max);
+    r.figure(
+        "t_return",
+        "longest return to within 1 mm of rest after an impact",
+        if slowest.is_finite() { slowest } else { f64::NAN },
+        "s",
+        "s",
+        1.0,
+    );
     r.figure("P_kd", "dynamic closing force P_kd", p_kd, "N", "MN", 1e-6);
     r.figure("impacts", "impacts", impacts.len() as f64, "", "", 1.0);
     r.figure(
@@ -219,10 +263,20 @@ pub fn run(reference: &mut Device, test: &mut Device, p: &CarCollision, progress
     );
     let mut table = Table::new(
         "impacts",
-        &["speed [m/s]", "P_max [N]", "St test [m]", "St reference [m]", "W_a [J]", "E_abs test [J]", "P at closure [N]", "energy balance"],
+        &[
+            "speed [m/s]",
+            "P_max [N]",
+            "St test [m]",
+            "St reference [m]",
+            "W_a [J]",
+            "E_abs test [J]",
+            "P at closure [N]",
+            "energy balance",
+            "return to 1 mm [s]",
+        ],
     );
     for i in &impacts {
-        table.rows.push(vec![i.speed, i.p_max, i.stroke_test, i.stroke_ref, i.w_a, i.e_abs, i.p_close, i.balance]);
+        table.rows.push(vec![i.speed, i.p_max, i.stroke_test, i.stroke_ref, i.w_a, i.e_abs, i.p_close, i.balance, i.return_time]);
     }
     r.tables.push(table);
     let mut trace =

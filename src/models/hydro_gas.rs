@@ -43,7 +43,7 @@ const fn out(name: &'static str, unit: &'static str, display: &'static str, min:
 const N_VARS: usize = 48;
 
 const VARIABLES: [Variable; N_VARS] = coupling::table(&[
-    out("stroke", "m", "mm", Some(0.0), "Stroke q_0 = q_1 + q_2 + S_0/k_lq of one gear from its rest position (6.1)"),
+    out("x_gear", "m", "mm", Some(0.0), "Stroke q_0 = q_1 + q_2 + S_0/k_lq of one gear from its rest position (6.1)"),
     out("q_1", "m", "mm", Some(0.0), "Reduced piston displacement q_1 of the low-pressure gas chamber (6.2)"),
     out("q_2", "m", "mm", Some(0.0), "Reduced piston displacement q_2 of the high-pressure gas chamber (6.3)"),
     out("p_gas_1", "Pa", "MPa", Some(0.0), "Gas pressure in the low-pressure chamber 1"),
@@ -98,7 +98,7 @@ const VARIABLES: [Variable; N_VARS] = coupling::table(&[
     par("h_max", 5e-5, 1e-7, 1e-2, "s", "ms", "Largest internal sub-step"),
 ]);
 
-const STROKE: usize = vr_of(&VARIABLES, "stroke");
+const STROKE: usize = vr_of(&VARIABLES, "x_gear");
 const Q_1: usize = vr_of(&VARIABLES, "q_1");
 const Q_2: usize = vr_of(&VARIABLES, "q_2");
 const P_GAS_1: usize = vr_of(&VARIABLES, "p_gas_1");

@@ -29,7 +29,13 @@ const fn out(name: &'static str, unit: &'static str, display: &'static str, min:
 const N_VARS: usize = 50;
 
 const VARIABLES: [Variable; N_VARS] = coupling::table(&[
-    out("stroke", "m", "mm", Some(0.0), "Travel x of the power piston of one gear (the working chamber's volume V_1 = V_10 - F0*x, (8.3))"),
+    out(
+        "x_gear",
+        "m",
+        "mm",
+        Some(0.0),
+        "Travel x of the power piston of one gear, closed at `stroke` (the working chamber's volume V_1 = V_10 - F0*x, (8.3))",
+    ),
     out("m_gas_1", "kg", "g", Some(0.0), "Gas mass in the working chamber 1 (8.13)"),
     out("p_gas_1", "Pa", "MPa", Some(0.0), "Gas pressure in the working chamber 1 (8.28)"),
     out("T_gas_1", "K", "degC", Some(0.0), "Gas temperature in the working chamber 1 (8.26)"),
@@ -54,7 +60,7 @@ const VARIABLES: [Variable; N_VARS] = coupling::table(&[
     out("Q_ambient", "J", "kJ", None, "Heat given off to the car (ambient) by all gears"),
     Variable::integer_parameter("n_gears", 2, 1, 4, "Identical gears in series in the coupling (2: the gears of two cars)"),
     par("plunger_area", 0.02, 1e-4, 1.0, "m2", "cm2", "Power piston area F0 (8.1) (design choice: 160 mm bore)"),
-    par("stroke_max", 0.12, 1e-3, 1.0, "m", "mm", "Stroke Delta of the power piston to closure (design choice)"),
+    par("stroke", 0.12, 1e-3, 1.0, "m", "mm", "Stroke Delta of the power piston to closure (design choice)"),
     par("k_liquid", 320e6, 1e5, 1e12, "N/m", "MN/m", "Stiffness of the liquid column (as the GA-500's k_f, line 1651)"),
     par("k_k", 1e12, 1e5, 1e13, "N/m", "MN/m", "Structure element k in series (default stiff)"),
     par("kappa_0", 0.05, 0.0, 0.9, "", "", "Seal friction of the sleeve in the housing (fluoroplastic, 0.05, line 1960)"),
@@ -113,14 +119,14 @@ const VARIABLES: [Variable; N_VARS] = coupling::table(&[
     par("alpha", 10.0, 0.0, 1e6, "W/K", "", "Heat transfer of one gear's housing to the car (ambient)"),
     par("T_ambient", 293.15, 150.0, 500.0, "K", "degC", "Ambient (car) temperature T_ext (8.18)"),
     par("T_start", 293.15, 150.0, 500.0, "K", "degC", "Temperature of gas and housing at the start"),
-    par("h_max", 5e-5, 1e-7, 1e-2, "s", "ms", "Largest internal sub-step"),
+    par("h_max", 1e-4, 1e-7, 1e-2, "s", "ms", "Largest internal sub-step (0.1 ms: a 2 m/s collision's peak force within 0.15 % of 50 us)"),
 ]);
 
 macro_rules! vr {
     ($($c:ident = $n:literal),* $(,)?) => { $(const $c: usize = vr_of(&VARIABLES, $n);)* };
 }
 vr!(
-    STROKE = "stroke",
+    X_GEAR = "x_gear",
     M_GAS_1 = "m_gas_1",
     P_GAS_1 = "p_gas_1",
     T_GAS_1 = "T_gas_1",
@@ -133,7 +139,7 @@ vr!(
     Q_AMBIENT = "Q_ambient",
     N_GEARS = "n_gears",
     AREA = "plunger_area",
-    STROKE_MAX = "stroke_max",
+    STROKE = "stroke",
     K_LIQUID = "k_liquid",
     K_K = "k_k",
     KAPPA_0 = "kappa_0",
@@ -215,10 +221,10 @@ pub fn params(values: &[f64]) -> Result<Params, String> {
     let law = law(values)?;
     let f0 = values[AREA];
     let (v1, v2) = (values[VOLUME_1], values[VOLUME_2]);
-    let stroke = values[STROKE_MAX];
+    let stroke = values[STROKE];
     if f0 * stroke >= v1 {
         return Err(format!(
-            "plunger_area*stroke_max = {} m3 must be < volume_1 = {v1} m3 (the piston would close the working chamber)",
+            "plunger_area*stroke = {} m3 must be < volume_1 = {v1} m3 (the piston would close the working chamber)",
             f0 * stroke
         ));
     }
@@ -324,7 +330,7 @@ beyond them (warned once per chamber)",
             values,
             &coupling::Outputs { force: -g.s, work: n * g.work, absorbed: n * (g.work - stored), power: n * g.power, stored: n * stored },
         );
-        values[STROKE] = g.x;
+        values[X_GEAR] = g.x;
         let [g1, g2] = g.gas;
         (values[M_GAS_1], values[P_GAS_1], values[T_GAS_1]) = (MOLAR_MASS * g1.moles, g1.pressure, g1.temperature);
         (values[M_GAS_2], values[P_GAS_2], values[T_GAS_2]) = (MOLAR_MASS * g2.moles, g2.pressure, g2.temperature);

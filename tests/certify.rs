@@ -121,7 +121,7 @@ fn fmu_errors_end_the_procedure_with_the_fmus_message() {
 /// Chapter 6 names the GA-500's slow return as its second weakness: the collision report
 /// gives, per impact, the time from the test gear's largest stroke until it is back
 /// within 1 mm of rest (its own `x_gear`, which goes on after the cars part). Measured at
-/// 1.5 m/s: the GA-500 0.38 s, the run-in Sh-2-V friction gear 0.03 s.
+/// 1.5 m/s: the GA-500 0.42 s, the run-in Sh-2-V friction gear 0.18 s (its unloading).
 #[test]
 fn collision_report_gives_the_return_time() {
     let reference = device("DraftGear_Sh2V_RunIn");

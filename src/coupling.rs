@@ -97,6 +97,25 @@ pub const fn table<const N: usize>(extra: &[Variable]) -> [Variable; N] {
     out
 }
 
+/// `E_abs` of a coupling whose net absorbed energy can fall: a gas that exchanges heat
+/// turns some of the heat of a warmer wall back into work, and a receiver gives back gas
+/// it took (chapters 7, 8). No lower bound: the conformance suites check that E_abs never
+/// decreases only where it keeps `min = 0`.
+pub const NET_ABSORBED: Variable = Variable::output(
+    "E_abs",
+    "J",
+    "kJ",
+    None,
+    true,
+    "Net energy absorbed since the start, W - E_stored: dissipation less the work that heat from a warmer wall (or gas from a receiver) gives back, so it can fall",
+);
+
+/// `table` with [`NET_ABSORBED`] in place of the interface's `E_abs`.
+pub const fn with_net_absorbed<const N: usize>(mut t: [Variable; N]) -> [Variable; N] {
+    t[E_ABS] = NET_ABSORBED;
+    t
+}
+
 /// The common outputs of a coupling at one instant.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Outputs {

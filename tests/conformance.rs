@@ -87,7 +87,11 @@ fn energy_balance_holds_and_absorbed_energy_never_decreases_on_random_paths() {
             );
             assert!(scale > 1.0, "{}: the path did no work ({scale} J)", meta.model_identifier);
             assert!(worst <= 1e-9 * scale, "{} seed {seed}: |W - E_abs - E_stored| = {worst:e} J of {scale:e} J", meta.model_identifier);
-            assert!(worst_drop <= 0.0, "{} seed {seed}: E_abs decreased by {worst_drop:e} J in one step", meta.model_identifier);
+            // E_abs declared without min = 0 is net (coupling::NET_ABSORBED): heat of a
+            // warmer wall turned back into work lets it fall, by little in one step.
+            let net = meta.variables[e_abs as usize].min.is_none();
+            let allowed = if net { 1e-3 * scale } else { 0.0 };
+            assert!(worst_drop <= allowed, "{} seed {seed}: E_abs decreased by {worst_drop:e} J in one step", meta.model_identifier);
         }
     }
 }

@@ -42,7 +42,7 @@ const fn out(name: &'static str, unit: &'static str, display: &'static str, min:
 
 const N_VARS: usize = 48;
 
-const VARIABLES: [Variable; N_VARS] = coupling::table(&[
+const VARIABLES: [Variable; N_VARS] = coupling::with_net_absorbed(coupling::table(&[
     out("x_gear", "m", "mm", Some(0.0), "Stroke q_0 = q_1 + q_2 + S_0/k_lq of one gear from its rest position (6.1)"),
     out("q_1", "m", "mm", Some(0.0), "Reduced piston displacement q_1 of the low-pressure gas chamber (6.2)"),
     out("q_2", "m", "mm", Some(0.0), "Reduced piston displacement q_2 of the high-pressure gas chamber (6.3)"),
@@ -96,7 +96,7 @@ const VARIABLES: [Variable; N_VARS] = coupling::table(&[
     par("T_ambient", 293.15, 150.0, 500.0, "K", "degC", "Ambient (car) temperature"),
     par("T_start", 293.15, 223.15, 400.0, "K", "degC", "Temperature of oil and gas at the start"),
     par("h_max", 5e-5, 1e-7, 1e-2, "s", "ms", "Largest internal sub-step"),
-]);
+]));
 
 const STROKE: usize = vr_of(&VARIABLES, "x_gear");
 const Q_1: usize = vr_of(&VARIABLES, "q_1");

@@ -1,8 +1,9 @@
 """The generic conformance suite through fmpy, on every packaged archive, with no
 per-model code (the Rust side is tests/conformance.rs): states round trip bit for bit,
 bad state buffers are refused, reset equals a fresh instance, W = E_abs + E_stored on a
-random path with E_abs never decreasing, 8 threads give the sequential results, and
-every FMU carries its documentation."""
+random path with E_abs never decreasing (where it keeps min = 0; the gas gears' E_abs is
+net and may fall a little), 8 threads give the sequential results, and every FMU carries
+its documentation."""
 
 import threading
 import zipfile
@@ -105,16 +106,21 @@ def test_energy_balance_on_a_random_path(model):
     f = Fmu(model)
     s = f.slave()
     w, e_abs, e_st = f.vr["W"], f.vr["E_abs"], f.vr["E_stored"]
-    last, worst, scale = 0.0, 0.0, 0.0
+    # E_abs without min = 0 is net (the gas gears): heat of a warmer wall turned back
+    # into work lets it fall, by little in one step.
+    net = f.var["E_abs"].min is None
+    last, worst, scale, drop = 0.0, 0.0, 0.0, 0.0
     for k, row in enumerate(path(f, 9, 1500)):
         s.setReal([r[0] for r in row], [r[1] for r in row])
         s.doStep(currentCommunicationPoint=k * H, communicationStepSize=H)
         W, A, E = s.getReal([w, e_abs, e_st])
         scale = max(scale, abs(W), abs(A), abs(E))
         worst = max(worst, abs(W - A - E))
-        assert A >= last, f"E_abs decreased at step {k}"
+        assert net or A >= last, f"E_abs decreased at step {k}"
+        drop = max(drop, last - A)
         last = A
     assert scale > 1.0 and worst <= 1e-9 * scale, f"{worst:.2e} J of {scale:.2e} J"
+    assert drop <= 1e-3 * scale, f"E_abs fell by {drop:.2e} J in one step"
     s.freeInstance()
     f.cleanup()
 

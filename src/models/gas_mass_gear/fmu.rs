@@ -28,7 +28,7 @@ const fn out(name: &'static str, unit: &'static str, display: &'static str, min:
 
 const N_VARS: usize = 50;
 
-const VARIABLES: [Variable; N_VARS] = coupling::table(&[
+const VARIABLES: [Variable; N_VARS] = coupling::with_net_absorbed(coupling::table(&[
     out(
         "x_gear",
         "m",
@@ -120,7 +120,7 @@ const VARIABLES: [Variable; N_VARS] = coupling::table(&[
     par("T_ambient", 293.15, 150.0, 500.0, "K", "degC", "Ambient (car) temperature T_ext (8.18)"),
     par("T_start", 293.15, 150.0, 500.0, "K", "degC", "Temperature of gas and housing at the start"),
     par("h_max", 1e-4, 1e-7, 1e-2, "s", "ms", "Largest internal sub-step (0.1 ms: a 2 m/s collision's peak force within 0.15 % of 50 us)"),
-]);
+]));
 
 macro_rules! vr {
     ($($c:ident = $n:literal),* $(,)?) => { $(const $c: usize = vr_of(&VARIABLES, $n);)* };

@@ -37,7 +37,8 @@
 //! V₁₀ (isentropically; isothermally in that mode). E_abs = W − E_stored holds the
 //! throttling of liquid and gas, the seal friction, the heat given off, and the energy
 //! the gas moved into the receiver still holds (the minimum pressure valve returns part
-//! of it on the back stroke, so E_abs can fall there).
+//! of it on the back stroke, and a gas colder than its wall turns some of the wall's heat
+//! back into work: E_abs is net and can fall, `coupling::NET_ABSORBED`).
 
 pub mod fmu;
 

@@ -13,13 +13,21 @@ use railfmu::import::Slave;
 use railfmu::models::{one_per_binary, spring_damper};
 
 /// Median over 5 runs of the time per step [ns] of `n` doSteps of length `h` while
-/// q follows a cycle of ±0.15 m at 0.5 Hz (the gear slides, sticks and unloads).
+/// q follows a cycle of ±0.15 m at 0.5 Hz (the gear slides, sticks and unloads); `n` is
+/// cut so that a run takes about 0.3 s (the gas gears cost far more per step than the
+/// trivial FMU; their runs still span a few load cycles at 1 ms).
 fn per_step(meta: &ModelMeta, h: f64, n: usize, with_io: bool) -> f64 {
+    let probe = run(meta, h, 200.min(n), with_io, 1);
+    let n = ((0.3e9 / probe) as usize).clamp(200.min(n), n);
+    run(meta, h, n, with_io, 5)
+}
+
+fn run(meta: &ModelMeta, h: f64, n: usize, with_io: bool, repeats: usize) -> f64 {
     let lib = common::load(meta);
     let pairs = common::suite::input_pairs(meta);
     let force = meta.vr("S").expect("every FMU has S");
     let mut runs = vec![];
-    for r in 0..5 {
+    for r in 0..repeats {
         let mut s = Slave::ready(&lib, &format!("bench-{}-{r}", meta.model_identifier), &[], &[]).unwrap();
         let w = std::f64::consts::PI;
         let t0 = Instant::now();
@@ -41,7 +49,7 @@ fn per_step(meta: &ModelMeta, h: f64, n: usize, with_io: bool) -> f64 {
         runs.push(t0.elapsed().as_nanos() as f64 / n as f64);
     }
     runs.sort_by(|a, b| a.partial_cmp(b).unwrap());
-    runs[2]
+    runs[runs.len() / 2]
 }
 
 fn main() {

@@ -257,8 +257,10 @@ pub fn isentrope(law: &Law, n: f64, v: f64, t: f64, v1: f64) -> Result<f64, GasE
 /// RK4 in V along the isentrope dT/dV = −T·(∂p/∂T)_V/(ν·C_v) of `n` moles from (v, t) to
 /// `v1` in `m` steps: the end temperature and ∫p dV along the way (the work returned).
 fn isentropic_path(g: &dyn GasLaw, n: f64, v: f64, t: f64, v1: f64, m: usize) -> Result<(f64, f64), GasError> {
+    let last = std::cell::Cell::new(f64::NAN);
     let f = |vv: f64, tt: f64| -> Result<(f64, f64), GasError> {
-        let (p, dp_dt) = g.pressure_and_dp_dt(n, vv, tt)?;
+        let (p, dp_dt) = g.pressure_and_dp_dt_near(n, vv, tt, last.get())?;
+        last.set(p);
         Ok((-tt * dp_dt / (n * C_V), p))
     };
     let h = (v1 - v) / m as f64;

@@ -52,6 +52,11 @@ pub trait GasLaw {
     fn pressure_and_dp_dt(&self, n: f64, v: f64, t: f64) -> Result<(f64, f64), GasError> {
         Ok((self.pressure(n, v, t)?, self.dp_dt(n, v, t)?))
     }
+    /// [`GasLaw::pressure_and_dp_dt`] near a known pressure `guess` (NaN: none), for the
+    /// laws whose pressure is implicit: the steps of an isentrope start from the last.
+    fn pressure_and_dp_dt_near(&self, n: f64, v: f64, t: f64, _guess: f64) -> Result<(f64, f64), GasError> {
+        self.pressure_and_dp_dt(n, v, t)
+    }
     /// Moles that fill the volume `v` at pressure `p` and temperature `t` (the filling of
     /// the chamber, line 1710: ν = ρ₀(p₀, T₀)·V₀/μ).
     fn moles(&self, p: f64, v: f64, t: f64) -> Result<f64, GasError>;
@@ -221,8 +226,11 @@ impl<L: Compressibility> GasLaw for L {
         Ok(self.pressure_and_dp_dt(n, v, t)?.1)
     }
     fn pressure_and_dp_dt(&self, n: f64, v: f64, t: f64) -> Result<(f64, f64), GasError> {
+        self.pressure_and_dp_dt_near(n, v, t, f64::NAN)
+    }
+    fn pressure_and_dp_dt_near(&self, n: f64, v: f64, t: f64, guess: f64) -> Result<(f64, f64), GasError> {
         // (∂p/∂T)_V from differentiating p = z(p, T)·νRT/V.
-        let p = z_pressure(self, n, v, t)?;
+        let p = z_pressure_from(self, n, v, t, Some(guess))?;
         let c = n * R * t / v;
         let (z, z_p, z_t) = self.z(p, t);
         Ok((p, (z_t * c + z * c / t) / (1.0 - z_p * c)))
@@ -270,10 +278,16 @@ fn fixed_grid_simpson(a: f64, b: f64, mut f: impl FnMut(f64) -> f64) -> f64 {
 /// (7.1) pV = z(p, T)·νRT for any compressibility: the pressure is implicit, found by
 /// a safeguarded Newton iteration on g(p) = p − z(p, T)·νRT/V, which rises with p.
 fn z_pressure(law: &impl Compressibility, n: f64, v: f64, t: f64) -> Result<f64, GasError> {
+    z_pressure_from(law, n, v, t, None)
+}
+
+/// [`z_pressure`] from a starting value `guess` (a nearby state's pressure: two or three
+/// Newton steps instead of five or six from the ideal gas's).
+fn z_pressure_from(law: &impl Compressibility, n: f64, v: f64, t: f64, guess: Option<f64>) -> Result<f64, GasError> {
     check(n, v, t)?;
     let c = n * R * t / v;
     let (mut lo, mut hi) = (0.0, f64::INFINITY);
-    let mut p = c * law.z(c, t).0;
+    let mut p = guess.filter(|g| *g > 0.0 && g.is_finite()).unwrap_or_else(|| c * law.z(c, t).0);
     for _ in 0..100 {
         let (z, z_p, _) = law.z(p, t);
         let g = p - z * c;

@@ -325,7 +325,7 @@ impl Member {
         let x = if balance(x_free, 0.0, &mut next) >= 0.0 {
             x_free // lifted off: the chambers' pistons are ahead of the plunger
         } else {
-            let x = bisect(-1e-12, x_free, |x| balance(x, s0_of(x).max(0.0), &mut next) > 0.0);
+            let x = root_decreasing(-1e-12, x_free, |x| balance(x, s0_of(x).max(0.0), &mut next));
             balance(x, s0_of(x).max(0.0), &mut next);
             x
         };
@@ -414,6 +414,41 @@ impl Member {
         }
         self.failure = None;
         Ok(())
+    }
+}
+
+/// The root of `f`, decreasing on [lo, hi] with f(lo) > 0 ≥ f(hi), by the Illinois
+/// variant of regula falsi (superlinear where f is smooth, never leaving the bracket
+/// where it has kinks: the chambers' friction bands and stops), to 1e-15 of the bracket.
+fn root_decreasing(mut lo: f64, mut hi: f64, mut f: impl FnMut(f64) -> f64) -> f64 {
+    let (mut f_lo, mut f_hi) = (f(lo), f(hi));
+    let tol = 1e-15 * (hi - lo).abs().max(hi.abs());
+    let mut side = 0;
+    for _ in 0..200 {
+        if f_lo <= 0.0 || f_hi > 0.0 || hi - lo <= tol {
+            break;
+        }
+        let x = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
+        let x = if x > lo && x < hi { x } else { 0.5 * (lo + hi) };
+        let fx = f(x);
+        if fx > 0.0 {
+            (lo, f_lo) = (x, fx);
+            if side == -1 {
+                f_hi *= 0.5;
+            }
+            side = -1;
+        } else {
+            (hi, f_hi) = (x, fx);
+            if side == 1 {
+                f_lo *= 0.5;
+            }
+            side = 1;
+        }
+    }
+    if f_hi == 0.0 {
+        hi
+    } else {
+        0.5 * (lo + hi)
     }
 }
 

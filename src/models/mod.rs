@@ -1,6 +1,7 @@
 //! Physics models, one module per model family, each with its FMU metadata table, and
 //! the one registration of every family ([`families!`]).
 
+pub mod approx_hydro_gas;
 pub mod friction_gear;
 pub mod gas_mass_gear;
 pub mod hydraulic;
@@ -30,6 +31,7 @@ macro_rules! families {
         $apply!(DraftGearPair, $crate::models::friction_gear::presets::DraftGearPair);
         $apply!(HydroGasGear, $crate::models::hydro_gas::HydroGasGear);
         $apply!(VariableGasMassGear, $crate::models::gas_mass_gear::fmu::VariableGasMassGear);
+        $apply!(ApproximatedHydroGasGear, $crate::models::approx_hydro_gas::fmu::ApproximatedHydroGasGear);
     };
 }
 

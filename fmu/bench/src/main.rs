@@ -1,7 +1,8 @@
 //! `railfmu`: the project's command. `railfmu bench <PROCEDURE> <FMU>` runs a test
 //! method of monograph chapter 10 on any FMU with the coupling interface, loaded
 //! through its C ABI like an external host, and writes a results folder: report.md,
-//! results.json, CSV files, PNG plots and the FMI Cross-Check files.
+//! results.json, CSV files, PNG plots and the FMI Cross-Check files. `railfmu estimate
+//! collision` gives chapter 9's closed-form collision estimates.
 
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
@@ -10,6 +11,7 @@ use clap::{Arg, ArgAction, ArgMatches, Command};
 use railfmu::certify::{self, Device, Progress, Report};
 use serde_json::{json, Map, Value};
 
+mod estimate;
 mod plot;
 
 const PROCEDURES: [&str; 5] = ["static", "drop-hammer", "collision", "damper", "endurance"];
@@ -72,10 +74,22 @@ fn cli() -> Command {
         .about("railfmu: railway draft gears and dampers as FMI 2.0 Co-Simulation units")
         .subcommand_required(true)
         .subcommand(bench)
+        .subcommand(estimate::command())
 }
 
 fn main() {
     let m = cli().get_matches();
+    if let Some(("estimate", e)) = m.subcommand() {
+        match estimate::run(e) {
+            Ok(text) => {
+                let _ = writeln!(std::io::stdout(), "{text}");
+            }
+            Err(e) => {
+                eprintln!("railfmu estimate: {e}");
+                std::process::exit(1);
+            }
+        }
+    }
     if let Some(("bench", b)) = m.subcommand() {
         match bench(b) {
             // A closed pipe (`| head`) is not an error of the bench.

@@ -1,0 +1,328 @@
+//! `ApproximatedHydroGasGear_<preset>`: the four-parameter model (9.9) of chapter 9 as
+//! FMUs with the coupling interface, presets GA-100 and GA-500 of Table 9.1 (GA-100 with
+//! both values of p₂: 6.5, and 7.2 "when the deformability of the structure ... and the
+//! liquid compressibility should be taken into consideration").
+//!
+//! The force follows the inputs without a state: `n_gears` gears in series each at
+//! q_g = max(−q, 0)/n_gears and rate v_g = −v/n_gears. Over a sub-step q moves linearly
+//! at the constant rate v, so the work is exact: n_gears·(1 + φ)·(Π(q_g') − Π(q_g)), and
+//! E_stored = n_gears·Π(q_g). Beyond the stroke Δ the plunger sits on its stop and the
+//! structure (k_k) carries the rest. Outputs: the plunger displacement with the
+//! liquid's compression q* (9.15)-(9.16) as `x_gear`, and the gas force S_R.
+
+use super::{Approx, Liquid};
+use crate::coupling;
+use crate::fmi::meta::{vr_of, ModelDocs, ModelMeta, Variable};
+use crate::fmi::CouplingModel;
+
+/// A preset of Table 9.1.
+pub struct Preset {
+    pub id: &'static str,
+    pub name: &'static str,
+    pub s0: f64,
+    pub r: f64,
+    pub n: f64,
+    pub p2: f64,
+    /// Stroke Δ [m] to the plunger's stop.
+    pub stroke: f64,
+}
+
+/// Table 9.1 (line 2257). Strokes: 0.92/r (the gas force there is 60-70 times S₀,
+/// beyond every force of Tables 9.2-9.3).
+pub const PRESETS: [Preset; 3] = [
+    Preset { id: "ApproximatedHydroGasGear_GA100", name: "GA-100", s0: 0.1e6, r: 12.5, n: 1.5, p2: 6.5, stroke: 0.0736 },
+    Preset {
+        id: "ApproximatedHydroGasGear_GA100_Elastic",
+        name: "GA-100 (p2 for elastic structures)",
+        s0: 0.1e6,
+        r: 12.5,
+        n: 1.5,
+        p2: 7.2,
+        stroke: 0.0736,
+    },
+    Preset { id: "ApproximatedHydroGasGear_GA500", name: "GA-500", s0: 0.1e6, r: 8.0, n: 1.7, p2: 3.7, stroke: 0.115 },
+];
+
+const N_VARS: usize = 19;
+
+const fn variables(p: &Preset) -> [Variable; N_VARS] {
+    coupling::table(&[
+        Variable::output(
+            "x_gear",
+            "m",
+            "mm",
+            Some(0.0),
+            true,
+            "Plunger displacement q* = q + q_lq of one gear, with the liquid's compression (9.15)-(9.16)",
+        ),
+        Variable::output("S_R", "N", "kN", Some(0.0), true, "Gas force S_0 (1 - r q)^-n of one gear (9.9)"),
+        Variable::output("q_gear", "m", "mm", Some(0.0), true, "Compression q of one gear (9.9), 0 ... stroke"),
+        Variable::integer_parameter(
+            "n_gears",
+            2,
+            1,
+            4,
+            "Identical gears in series in the coupling (2: the gears of two cars, v_1 = v/2 of (9.9))",
+        ),
+        Variable::parameter("S_0", p.s0, 1.0, 1e8, "N", "MN", "Pretension S_0 (Table 9.1)"),
+        Variable::parameter("r", p.r, 0.01, 1e3, "1/m", "", "r of (9.9) (Table 9.1): the gas volume vanishes at q = 1/r"),
+        Variable::parameter("n", p.n, 1.0001, 5.0, "", "", "Polytropic index n of (9.9) (Table 9.1), > 1"),
+        Variable::parameter("p_2", p.p2, 0.0, 1e4, "s2/m2", "", "Hydraulic coefficient p_2 of phi = p_2 v_1^2 (9.9) (Table 9.1)"),
+        Variable::parameter("xi", 3.0, 0.0, 1e3, "", "", "Factor xi of p_2 on release, sign(q v) = -1 (line 2224; 3 in Figure 9.1)"),
+        Variable::parameter(
+            "stroke",
+            p.stroke,
+            1e-4,
+            1.0,
+            "m",
+            "mm",
+            "Stroke Delta of one gear to the plunger's stop (0.92/r: 60-70 S_0 there)",
+        ),
+        Variable::parameter(
+            "k_liquid",
+            320e6,
+            1e5,
+            1e13,
+            "N/m",
+            "MN/m",
+            "Liquid stiffness k_lq = E_lq F/Delta of (9.15) (the GA-500's 320 MN/m, line 1651)",
+        ),
+        Variable::parameter("k_k", 1e9, 1e5, 1e13, "N/m", "MN/m", "Structure on the plunger's stop: stiffness beyond the stroke"),
+    ])
+}
+
+const VARS: [[Variable; N_VARS]; 3] = [variables(&PRESETS[0]), variables(&PRESETS[1]), variables(&PRESETS[2])];
+const V0: &[Variable] = &VARS[0];
+
+macro_rules! vr {
+    ($($c:ident = $n:literal),* $(,)?) => { $(const $c: usize = vr_of(V0, $n);)* };
+}
+vr!(
+    X_GEAR = "x_gear",
+    S_R = "S_R",
+    Q_GEAR = "q_gear",
+    N_GEARS = "n_gears",
+    S_0 = "S_0",
+    R = "r",
+    N = "n",
+    P_2 = "p_2",
+    XI = "xi",
+    STROKE = "stroke",
+    K_LIQUID = "k_liquid",
+    K_K = "k_k"
+);
+
+const fn meta(i: usize) -> ModelMeta {
+    let p = &PRESETS[i];
+    ModelMeta {
+        model_identifier: p.id,
+        model_name: p.id,
+        description: "Approximated hydro-gas draft gear (monograph chapter 9, (9.9)) with the parameters of Table 9.1",
+        variables: &VARS[i],
+        units: crate::models::units::RAILWAY,
+        default_stop_time: 2.0,
+        default_step_size: 1e-3,
+        docs: ModelDocs {
+            summary: "The four-parameter model chapter 9 fits to the tests of the GA-100 and GA-500 hydro-gas gears: a polytropic gas \
+force S_0 (1 - r q)^-n raised by the oil's resistance p_2 v^2 while the gear is compressed and lowered by xi p_2 v^2 while it releases. \
+No internal state: the force follows q and v. The closed forms (9.10)-(9.13) for the largest force and compression in a collision of \
+two cars are in `railfmu estimate collision`.",
+            source: "Manashkin, Myamlin, Prikhodko (2007), chapter 9 (lines 2165-2300), Table 9.1.",
+            equations: &[
+                (
+                    "(9.9)",
+                    "S = S_0 (1 - r q)^-n (1 + p_2 v_1^2) compressing, (1 - xi p_2 v_1^2) releasing (not below 0); q, v_1 of one gear.",
+                ),
+                ("(9.4)", "E_stored = n_gears Pi(q), Pi(q) = S_0/(r (n - 1)) ((1 - r q)^(1-n) - 1); E_abs = W - E_stored."),
+                (
+                    "(9.10)",
+                    "q_m = (1 - [1 + alpha_1 ln(1 + phi_10)]^(1/(1-n)))/r, q_s = (1 - alpha_2)/r, alpha_1 = m r (n-1)/(2 p_2 S_0), \
+alpha_2 = (2 p_2 S_0/(m n r))^(1/(n-1)), phi_10 = p_2 v_10^2.",
+                ),
+                (
+                    "(9.11)-(9.13)",
+                    "S_m = S_0 [1 + alpha_1 ln(1 + phi_10)]^(n/(n-1)) if q_s >= q_m; S_0 alpha_2^-n e^-gamma (1 + phi_10) if \
+0 < q_s < q_m (printed e^+gamma, a sign misprint); S_0 (1 + phi_10) if q_s <= 0.",
+                ),
+                ("(9.15)-(9.16)", "q* = q + (S - |q|/Delta (S - S_0 (1 - r q)^-n))/k_lq."),
+                ("(9.17)", "Optimal p_2 = 0.5 m r / S_0."),
+            ],
+            defaults: "<ul><li>S_0, r, n, p_2: Table 9.1 (line 2257); the GA100_Elastic preset takes the bracketed p_2 = 7.2.</li>\
+<li>xi = 3: Figure 9.1's dashed lines.</li><li>stroke 0.92/r, k_liquid 320 MN/m (chapter 6's GA-500), k_k: documented choices.</li></ul>",
+            example: "Two loaded eight-wheel gondola cars (85 t) at 16.2 km/h through two GA-500 gears: about 2.4 MN at about 100 mm, \
+as the estimate and Table 9.3 give.",
+            computed: None,
+        },
+    }
+}
+
+pub static METAS: [ModelMeta; 3] = [meta(0), meta(1), meta(2)];
+static VARIANTS: [&ModelMeta; 3] = [&METAS[0], &METAS[1], &METAS[2]];
+
+/// The FMU model.
+#[derive(Clone, Debug)]
+pub struct ApproximatedHydroGasGear {
+    a: Approx,
+    n_gears: f64,
+    stroke: f64,
+    liquid: Liquid,
+    k_k: f64,
+    /// Compression of one gear, its rate, the work, the last sub-step's power.
+    q: f64,
+    v: f64,
+    work: f64,
+    power: f64,
+}
+
+impl ApproximatedHydroGasGear {
+    /// The parameters of (9.9) of an FMU's parameter values (the estimate command reads
+    /// them from any FMU of this family), every one checked.
+    pub fn approx(values: &[f64]) -> Result<Approx, String> {
+        let a = Approx { s0: values[S_0], r: values[R], n: values[N], p2: values[P_2], xi: values[XI] };
+        if a.s0.is_nan() || a.s0 <= 0.0 {
+            return Err(format!("S_0 = {}: must be > 0", a.s0));
+        }
+        if a.n.is_nan() || a.n <= 1.0 {
+            return Err(format!("n = {}: must be > 1", a.n));
+        }
+        if a.p2.is_nan() || a.p2 < 0.0 {
+            return Err(format!("p_2 = {}: must be >= 0", a.p2));
+        }
+        Ok(a)
+    }
+
+    /// Gear force [N] (compression positive) and stored energy of one gear at q_g.
+    fn gear(&self, q: f64, v: f64) -> (f64, f64) {
+        if q <= self.stroke {
+            (self.a.force(q, v), self.a.gas_energy(q))
+        } else {
+            let d = q - self.stroke;
+            (
+                self.a.gas_force(self.stroke) + self.k_k * d,
+                self.a.gas_energy(self.stroke) + self.a.gas_force(self.stroke) * d + 0.5 * self.k_k * d * d,
+            )
+        }
+    }
+}
+
+impl CouplingModel for ApproximatedHydroGasGear {
+    fn variants() -> &'static [&'static ModelMeta] {
+        &VARIANTS
+    }
+
+    fn new(values: &[f64]) -> Result<Self, String> {
+        let a = Self::approx(values)?;
+        let stroke = values[STROKE];
+        if a.r * stroke >= 1.0 {
+            return Err(format!("r*stroke = {} * {stroke}: must be < 1 (the gas volume would vanish)", a.r));
+        }
+        let n_gears = values[N_GEARS];
+        let mut m = ApproximatedHydroGasGear {
+            a,
+            n_gears,
+            stroke,
+            liquid: Liquid { k: values[K_LIQUID], stroke },
+            k_k: values[K_K],
+            q: 0.0,
+            v: 0.0,
+            work: 0.0,
+            power: 0.0,
+        };
+        m.q = (-values[coupling::Q]).max(0.0) / n_gears;
+        // W starts at the stored energy of the start displacement.
+        m.work = n_gears * m.gear(m.q, 0.0).1;
+        Ok(m)
+    }
+
+    fn max_substep(&self) -> f64 {
+        // Stateless: any sub-step is exact for the linear path of q.
+        f64::INFINITY
+    }
+
+    fn substep(&mut self, inputs: &[f64], dt: f64) {
+        let q1 = (-inputs[coupling::Q]).max(0.0) / self.n_gears;
+        let v = -inputs[coupling::V] / self.n_gears;
+        let (q0, n) = (self.q, self.n_gears);
+        // Exact work along the linear path at the constant rate v: the hydraulic factor is
+        // constant, the gas part integrates to Π; beyond the stroke the stop carries it.
+        let f = self.a.hydraulic_factor(v);
+        let energy = |q: f64| self.gear(q, 0.0).1;
+        let lo_hi = |q: f64| q.min(self.stroke);
+        let gas_part = self.a.gas_energy(lo_hi(q1)) - self.a.gas_energy(lo_hi(q0));
+        let stop_part = (energy(q1) - self.a.gas_energy(lo_hi(q1))) - (energy(q0) - self.a.gas_energy(lo_hi(q0)));
+        let dw = n * (f * gas_part + stop_part);
+        let dissipated = n * (f - 1.0) * gas_part;
+        self.work += dw;
+        if dt > 0.0 {
+            self.power = dissipated / dt;
+        }
+        self.q = q1;
+        self.v = v;
+    }
+
+    fn write_outputs(&self, values: &mut [f64]) {
+        let (s, stored) = self.gear(self.q, self.v);
+        let stored = self.n_gears * stored;
+        coupling::write_interface(
+            values,
+            &coupling::Outputs { force: -s, work: self.work, absorbed: self.work - stored, power: self.power, stored },
+        );
+        let q = self.q.min(self.stroke);
+        let s_r = self.a.gas_force(q);
+        values[S_R] = s_r;
+        values[Q_GEAR] = self.q;
+        // (9.15)-(9.16).
+        values[X_GEAR] = self.q + (s - q / self.liquid.stroke * (s - s_r)) / self.liquid.k;
+    }
+
+    fn save_state(&self) -> Vec<f64> {
+        vec![self.q, self.v, self.work, self.power]
+    }
+
+    fn load_state(&mut self, s: &[f64]) -> Result<(), String> {
+        let [q, v, work, power] = s else { return Err(format!("expected 4 state values, got {}", s.len())) };
+        if !(q.is_finite() && *q >= 0.0 && v.is_finite() && work.is_finite() && power.is_finite()) {
+            return Err("state outside the model's domain".into());
+        }
+        (self.q, self.v, self.work, self.power) = (*q, *v, *work, *power);
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn defaults() -> Vec<f64> {
+        VARS[2].iter().map(|v| v.start).collect()
+    }
+
+    #[test]
+    fn bad_parameters_are_named() {
+        for (vr, value, name) in [(S_0, 0.0, "S_0"), (N, 1.0, "n"), (P_2, -1.0, "p_2"), (STROKE, 0.13, "r*stroke")] {
+            let mut v = defaults();
+            v[vr] = value;
+            let e = ApproximatedHydroGasGear::new(&v).unwrap_err();
+            assert!(e.contains(name), "{e}");
+        }
+    }
+
+    #[test]
+    fn work_is_stored_and_dissipated_exactly() {
+        // A compression at 1 m/s and back at 0.5 m/s: W = E_abs + E_stored, E_abs from the
+        // hydraulic factors alone.
+        let mut m = ApproximatedHydroGasGear::new(&defaults()).unwrap();
+        let a = m.a;
+        let (dt, mut q) = (1e-3, 0.0);
+        for _ in 0..100 {
+            q -= 1.0 * dt;
+            m.substep(&[q, -1.0], dt);
+        }
+        let mut out = vec![0.0; N_VARS];
+        m.write_outputs(&mut out);
+        let qg = 0.05;
+        let expected = 2.0 * a.p2 * 0.25 * a.gas_energy(qg);
+        assert!((out[coupling::E_ABS] / expected - 1.0).abs() < 1e-9, "{} vs {expected}", out[coupling::E_ABS]);
+        assert!((out[coupling::E_STORED] / (2.0 * a.gas_energy(qg)) - 1.0).abs() < 1e-9);
+    }
+}

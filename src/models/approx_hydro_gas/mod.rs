@@ -1,0 +1,168 @@
+//! The approximated model of a hydro-gas draft gear (chapter 9, (9.1)-(9.17)) and its
+//! closed-form collision estimates, plain Rust. The FMU is in [`fmu`].
+//!
+//! One gear at compression q ≥ 0 and rate v (9.9):
+//! S = S₀·(1 − r·q)^(−n)·(1 + p₂·v²) while it is compressed, S₀·(1 − r·q)^(−n)·(1 − ξ·p₂·v²)
+//! (not below 0) while it releases ("multiply p₂ by ξ if sign(qv) = −1", line 2224).
+//! Two equal gears in series (two cars) each move at v₁ = v/2, the (9.9) reading of the
+//! coupling rate.
+//!
+//! A collision of two bodies through `n_gears` gears in series: each gear sees the
+//! equation of motion m·q̈ + S(q, q̇) = 0 with m = n_gears·m₁m₂/(m₁ + m₂) (the car mass for
+//! two equal cars, which is the m of (9.10)-(9.17): (9.17) with Table 9.1 gives the
+//! text's 3.4 s²/m² for GA-500 at m = 85 t) and the initial rate v₁₀ = v₀/n_gears.
+//!
+//! (9.12) as printed, S_m = S₀·α₂^(−n)·e^γ·(1 + φ₁₀), has the sign of γ wrong: the force
+//! along the compression is S_R(q)·(1 + φ₁₀)·exp(−2p₂Π(q)/m) (from (9.2)-(9.4)), which at
+//! q_s gives e^(−γ); with e^(+γ) Table 9.3's last row would be 13.9 MN instead of its
+//! 2.47 MN. [`estimate`] uses e^(−γ); the test against the direct numerical solution
+//! decides.
+
+pub mod fmu;
+
+/// The four parameters of (9.9) and the unloading factor ξ.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Approx {
+    /// Pretension S₀ [N], r [1/m], polytropic index n, p₂ [s²/m²], ξ.
+    pub s0: f64,
+    pub r: f64,
+    pub n: f64,
+    pub p2: f64,
+    pub xi: f64,
+}
+
+impl Approx {
+    /// (9.9) gas force S_R(q) = S₀·(1 − r·q)^(−n).
+    pub fn gas_force(&self, q: f64) -> f64 {
+        self.s0 * (1.0 - self.r * q).powf(-self.n)
+    }
+
+    /// (9.4) Π(q) = ∫₀^q S_R dq = S₀/(r·(n − 1))·((1 − r·q)^(1−n) − 1).
+    pub fn gas_energy(&self, q: f64) -> f64 {
+        self.s0 / (self.r * (self.n - 1.0)) * ((1.0 - self.r * q).powf(1.0 - self.n) - 1.0)
+    }
+
+    /// The factor (1 + φ) of (9.9) at compression rate `v` of one gear: 1 + p₂v² while
+    /// compressing, 1 − ξ·p₂·v² (≥ 0) while releasing.
+    pub fn hydraulic_factor(&self, v: f64) -> f64 {
+        if v >= 0.0 {
+            1.0 + self.p2 * v * v
+        } else {
+            (1.0 - self.xi * self.p2 * v * v).max(0.0)
+        }
+    }
+
+    /// (9.9): the force of one gear at compression q and rate v.
+    pub fn force(&self, q: f64, v: f64) -> f64 {
+        self.gas_force(q) * self.hydraulic_factor(v)
+    }
+}
+
+/// Which of (9.11)-(9.13) gives the largest force.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Branch {
+    /// q_s ≥ q_m: the force is largest at the largest compression (9.11).
+    AtMaxCompression,
+    /// 0 < q_s < q_m: the force peaks at q_s before the largest compression (9.12).
+    BeforeMaxCompression,
+    /// q_s ≤ 0: the force is largest at the first contact (9.13), "greatly overstated".
+    AtContact,
+}
+
+impl Branch {
+    pub fn formula(&self) -> &'static str {
+        match self {
+            Branch::AtMaxCompression => "(9.11)",
+            Branch::BeforeMaxCompression => "(9.12)",
+            Branch::AtContact => "(9.13)",
+        }
+    }
+}
+
+/// The closed-form estimates of one collision.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Estimate {
+    /// Largest compression of one gear q_m [m] (9.10), the compression q_s at which the
+    /// force peaks [m] (9.10), the largest force S_m [N] (9.11)-(9.13).
+    pub q_m: f64,
+    pub q_s: f64,
+    pub s_m: f64,
+    pub branch: Branch,
+    /// The plunger displacement with the liquid's compression, q* = q_m + q_lq (9.15)-(9.16)
+    /// [m] (q_m when no liquid stiffness is given).
+    pub q_star: f64,
+}
+
+/// The liquid of (9.15): stiffness k_lq = E_lq·F/Δ [N/m] and the full plunger stroke Δ [m].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Liquid {
+    pub k: f64,
+    pub stroke: f64,
+}
+
+/// (9.10)-(9.13), (9.15)-(9.16): one gear of mass `m` (see the module documentation)
+/// hit at the rate `v10`.
+pub fn estimate(a: &Approx, m: f64, v10: f64, liquid: Option<Liquid>) -> Estimate {
+    let (s0, r, n, p2) = (a.s0, a.r, a.n, a.p2);
+    let phi = p2 * v10 * v10;
+    let alpha1 = m * r * (n - 1.0) / (2.0 * p2 * s0);
+    let alpha2 = (2.0 * p2 * s0 / (m * n * r)).powf(1.0 / (n - 1.0));
+    let lift = 1.0 + alpha1 * (1.0 + phi).ln();
+    let q_m = (1.0 - lift.powf(1.0 / (1.0 - n))) / r;
+    let q_s = (1.0 - alpha2) / r;
+    let (s_m, branch) = if q_s >= q_m {
+        (s0 * lift.powf(n / (n - 1.0)), Branch::AtMaxCompression)
+    } else if q_s > 0.0 {
+        let gamma = n / (n - 1.0) * (1.0 - alpha2.powf(n - 1.0));
+        (s0 * alpha2.powf(-n) * (-gamma).exp() * (1.0 + phi), Branch::BeforeMaxCompression)
+    } else {
+        (s0 * (1.0 + phi), Branch::AtContact)
+    };
+    // (9.15) with S = S_m: q_lq = (S − |q|/Δ·(S − S_R(q)))/k_lq at q = q_m.
+    let q_star = liquid.map_or(q_m, |l| q_m + (s_m - q_m / l.stroke * (s_m - a.gas_force(q_m))) / l.k);
+    Estimate { q_m, q_s, s_m, branch, q_star }
+}
+
+/// (9.17): the p₂ that minimises (9.12)'s largest force for a collision of mass `m`.
+pub fn optimal_p2(a: &Approx, m: f64) -> f64 {
+    0.5 * m * a.r / a.s0
+}
+
+/// The direct numerical solution of the same equation of motion m·q̈ + S(q, q̇) = 0 from
+/// q = 0, q̇ = v10 to the largest compression (RK4 in q with the kinetic variable
+/// V = q̇², (9.20), `steps` steps): the largest compression and the largest force.
+pub fn solve(a: &Approx, m: f64, v10: f64, steps: usize) -> (f64, f64) {
+    // dV/dq = −2·S_R(q)·(1 + p₂·V)/m vanishes at q_m; find q_m by bisection on V(q) = 0
+    // integrating to each trial q, then record the largest force on the way.
+    let path = |q_end: f64, mut visit: Option<&mut dyn FnMut(f64, f64)>| -> f64 {
+        let h = q_end / steps as f64;
+        let f = |q: f64, v2: f64| -2.0 * a.gas_force(q) * (1.0 + a.p2 * v2.max(0.0)) / m;
+        let (mut q, mut v2) = (0.0, v10 * v10);
+        for _ in 0..steps {
+            let k1 = f(q, v2);
+            let k2 = f(q + 0.5 * h, v2 + 0.5 * h * k1);
+            let k3 = f(q + 0.5 * h, v2 + 0.5 * h * k2);
+            let k4 = f(q + h, v2 + h * k3);
+            v2 += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+            q += h;
+            if let Some(v) = visit.as_mut() {
+                v(q, v2);
+            }
+        }
+        v2
+    };
+    let (mut lo, mut hi) = (0.0, (1.0 - 1e-12) / a.r);
+    for _ in 0..100 {
+        let mid = 0.5 * (lo + hi);
+        if path(mid, None) > 0.0 {
+            lo = mid
+        } else {
+            hi = mid
+        }
+    }
+    let q_m = 0.5 * (lo + hi);
+    let mut s_max = a.force(0.0, v10);
+    let mut visit = |q: f64, v2: f64| s_max = s_max.max(a.force(q, v2.max(0.0).sqrt()));
+    path(q_m, Some(&mut visit));
+    (q_m, s_max)
+}

@@ -1,0 +1,204 @@
+//! Chapter 9's approximated hydro-gas gear: the closed forms (9.10)-(9.13) against the
+//! direct numerical solution of the same equation of motion, the estimated columns of
+//! Tables 9.2 and 9.3 with the car masses they imply, and the same collisions through
+//! the packaged FMUs (the project's collision host and the bench's collision master).
+
+mod common;
+
+use railfmu::certify;
+use railfmu::import::{collision_observed, Slave};
+use railfmu::models::approx_hydro_gas::fmu::{METAS, PRESETS};
+use railfmu::models::approx_hydro_gas::{estimate, optimal_p2, solve, Approx, Branch, Liquid};
+
+fn approx(i: usize) -> Approx {
+    let p = &PRESETS[i];
+    Approx { s0: p.s0, r: p.r, n: p.n, p2: p.p2, xi: 3.0 }
+}
+
+const GA100: usize = 0;
+const GA500: usize = 2;
+
+fn liquid(i: usize) -> Option<Liquid> {
+    Some(Liquid { k: 320e6, stroke: PRESETS[i].stroke })
+}
+
+/// The closed forms are exact solutions of m·q̈ + S = 0 with (9.9) while compressing:
+/// q_m and S_m agree with RK4 to 1e-6 over masses 40-130 t and speeds 0.5-5 m/s, on every
+/// branch. (9.12) as printed (e^+γ) would be off by the factor e^(2γ).
+#[test]
+fn closed_forms_solve_the_equation_of_motion() {
+    let (mut worst_q, mut worst_s, mut printed) = (0.0f64, 0.0f64, 0.0f64);
+    let mut branches = std::collections::BTreeSet::new();
+    for i in [GA100, GA500] {
+        let a = approx(i);
+        for m in [40e3, 85e3, 130e3] {
+            for v0 in [0.5, 1.5, 3.0, 5.0] {
+                let e = estimate(&a, m, v0 / 2.0, None);
+                let (q_m, s_m) = solve(&a, m, v0 / 2.0, 4000);
+                worst_q = worst_q.max((e.q_m / q_m - 1.0).abs());
+                worst_s = worst_s.max((e.s_m / s_m - 1.0).abs());
+                branches.insert(format!("{:?}", e.branch));
+                if e.branch == Branch::BeforeMaxCompression {
+                    let n = a.n;
+                    let alpha2 = (2.0 * a.p2 * a.s0 / (m * n * a.r)).powf(1.0 / (n - 1.0));
+                    let gamma = n / (n - 1.0) * (1.0 - alpha2.powf(n - 1.0));
+                    printed = printed.max((2.0 * gamma).exp());
+                }
+            }
+        }
+    }
+    println!("closed forms against RK4: q_m {worst_q:.1e}, S_m {worst_s:.1e}; branches {branches:?}; e^+gamma as printed overstates by up to {printed:.1}x");
+    assert!(worst_q < 1e-6 && worst_s < 1e-6, "{worst_q} {worst_s}");
+    assert!(branches.len() >= 2, "{branches:?}");
+    assert!(printed > 2.0);
+}
+
+/// (9.17) with Table 9.1: "for fully loaded eight-wheel gondola cars, optimal p₂ value is
+/// 5.4 s²/m² for GA-100 ... and 3.4 s²/m² for GA-500" (line 2300): the car masses these
+/// imply, 86.4 t and 85.0 t.
+#[test]
+fn optimal_p2_of_loaded_gondola_cars() {
+    for (i, p2, m) in [(GA100, 5.4, 86.4e3), (GA500, 3.4, 85.0e3)] {
+        let a = approx(i);
+        assert!((optimal_p2(&a, m) - p2).abs() < 1e-9, "{}", optimal_p2(&a, m));
+    }
+}
+
+/// The car mass that fits a table's estimated columns best (least squares of the
+/// relative errors of q* and S_m, golden section over 40-200 t), and the worst
+/// distances at it [mm, MN].
+fn fit_mass(i: usize, rows: &[(f64, f64, f64)]) -> (f64, f64, f64) {
+    let a = approx(i);
+    let cost = |m: f64| -> f64 {
+        rows.iter()
+            .map(|&(v, q, s)| {
+                let e = estimate(&a, m, v / 3.6 / 2.0, liquid(i));
+                (e.q_star * 1e3 / q - 1.0).powi(2) + (e.s_m * 1e-6 / s - 1.0).powi(2)
+            })
+            .sum()
+    };
+    let g = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut lo, mut hi) = (40e3, 200e3);
+    for _ in 0..80 {
+        let (c, d) = (hi - g * (hi - lo), lo + g * (hi - lo));
+        if cost(c) < cost(d) {
+            hi = d
+        } else {
+            lo = c
+        }
+    }
+    let m = 0.5 * (lo + hi);
+    let (mut dq, mut ds) = (0.0f64, 0.0f64);
+    for &(v, q, s) in rows {
+        let e = estimate(&a, m, v / 3.6 / 2.0, liquid(i));
+        println!("  {v:5.1} km/h: q* {:6.1} mm (table {q}), S_m {:.3} MN (table {s}) {}", e.q_star * 1e3, e.s_m * 1e-6, e.branch.formula());
+        dq = dq.max((e.q_star * 1e3 - q).abs());
+        ds = ds.max((e.s_m * 1e-6 - s).abs());
+    }
+    (m, dq, ds)
+}
+
+/// Tables 9.2 and 9.3, estimated columns, from (9.10)-(9.13), (9.15)-(9.16) with the
+/// liquid stiffness 320 MN/m and the car mass fitted per table. Measured: GA-100 (eight
+/// wheels) 86 t, GA-500 eight wheels 87 t, twelve wheels 125 t; within 2.4 mm and 0.06 MN of
+/// every printed entry (the table rounds to 1 mm and 0.01 MN).
+#[test]
+fn tables_9_2_and_9_3_estimated_columns() {
+    let t92 = [(4.0, 42.0, 0.32), (6.0, 53.0, 0.58), (8.0, 59.0, 0.95), (10.0, 62.0, 1.42), (12.0, 66.0, 2.00)];
+    let t93_8 = [(4.2, 58.0, 0.28), (7.2, 81.0, 0.59), (9.0, 88.0, 0.85), (10.8, 93.0, 1.17), (12.8, 99.0, 1.58), (16.2, 102.0, 2.47)];
+    let t93_12 = [(4.0, 70.0, 0.38), (6.0, 87.0, 0.70), (8.0, 97.0, 1.11), (10.0, 105.0, 1.62), (12.0, 110.0, 2.24)];
+    for (name, i, rows, mass_range) in [
+        ("Table 9.2, GA-100, eight-wheel cars", GA100, &t92[..], (80e3, 95e3)),
+        ("Table 9.3, GA-500, eight-wheel cars", GA500, &t93_8[..], (80e3, 95e3)),
+        ("Table 9.3, GA-500, twelve-wheel cars", GA500, &t93_12[..], (115e3, 140e3)),
+    ] {
+        println!("{name}:");
+        let (m, dq, ds) = fit_mass(i, rows);
+        println!("  fitted car mass {:.1} t; worst distance {dq:.1} mm, {ds:.3} MN", m * 1e-3);
+        assert!(m > mass_range.0 && m < mass_range.1, "{name}: {m}");
+        assert!(dq < 3.0 && ds < 0.08, "{name}: {dq} mm, {ds} MN");
+    }
+}
+
+/// The same collisions through the packaged GA-500 FMU: two 85 t cars through the
+/// coupling of two gears (the project's host, h = 1 ms and 10 µs), and the bench's
+/// collision master with one gear in each car (its 500 kg coupler heads between them).
+/// The FMU's largest force and compression match the closed forms: within 0.01 % at
+/// 10 µs; at 1 ms the host's Verlet moves them by up to 1.5 %.
+#[test]
+fn fmu_collisions_match_the_closed_forms() {
+    let meta = &METAS[GA500];
+    let lib = common::load(meta);
+    let vr = |n: &str| meta.vr(n).unwrap();
+    let a = approx(GA500);
+    for v0 in [1.2, 2.5, 4.5] {
+        let e = estimate(&a, 85e3, v0 / 2.0, None);
+        let mut peaks = vec![];
+        for h in [1e-3, 1e-5] {
+            let mut s = Slave::ready(&lib, "collision", &[], &[]).unwrap();
+            let (mut peak, mut q_max) = (0.0f64, 0.0f64);
+            let c = collision_observed(&mut s, 85e3, 85e3, v0, h, 1.0, true, |s, _, f| {
+                peak = peak.max(-f);
+                q_max = q_max.max(s.get_real(&[vr("q_gear")])?.1[0]);
+                Ok(())
+            })
+            .unwrap();
+            let ke0 = c.kinetic_before;
+            let w = s.get_real(&[railfmu::coupling::W as u32]).unwrap().1[0];
+            println!(
+                "{v0} m/s, h = {h}: S_m {:.4} MN (estimate {:.4}), q_m {:.2} mm (estimate {:.2}), balance {:.1e}",
+                peak * 1e-6,
+                e.s_m * 1e-6,
+                q_max * 1e3,
+                e.q_m * 1e3,
+                (ke0 - c.kinetic_after - w) / ke0
+            );
+            peaks.push(peak);
+            let tol = if h < 1e-4 { 2e-3 } else { 2e-2 };
+            assert!((peak / e.s_m - 1.0).abs() < tol && (q_max / e.q_m - 1.0).abs() < tol, "{v0} m/s, h {h}");
+        }
+        // The force follows v without a state (direct feedthrough), so the host's own
+        // integration error shows: 0.03 % at 1.2 m/s, 0.7 % at 2.5 m/s, 1.5 % at 4.5 m/s
+        // with Verlet at 1 ms (its energy balance errs by 6.6e-4 and 2.8e-3 there); the
+        // FMU is exact for its inputs.
+        assert!((peaks[0] / peaks[1] - 1.0).abs() < 2e-2, "host step: {peaks:?}");
+    }
+    // The bench's collision master, one gear per car.
+    let mut gear = common::device(meta.model_identifier);
+    gear.set("n_gears", 1.0).unwrap();
+    let p = certify::collision::CarCollision { hammer_mass: 85e3, test_mass: 85e3, ..Default::default() };
+    let (im, _) = certify::collision::impact(&gear, &gear, &p, None, 2.5, false).unwrap();
+    let e = estimate(&a, 85e3, 1.25, None);
+    println!("bench master at 2.5 m/s: P_max {:.4} MN (estimate {:.4}), balance {:.1e}", im.p_max * 1e-6, e.s_m * 1e-6, im.balance);
+    assert!((im.p_max / e.s_m - 1.0).abs() < 0.01);
+}
+
+/// Table 9.3's test columns against the FMU (two 85 t cars, the host at 1 ms), beside the
+/// monograph's estimates: the distance of the model from the tests.
+#[test]
+fn fmu_against_the_tests_of_table_9_3() {
+    let meta = &METAS[GA500];
+    let lib = common::load(meta);
+    let vr = |n: &str| meta.vr(n).unwrap();
+    let rows = [(4.2, 58.0, 0.34), (7.2, 84.0, 0.69), (9.0, 93.0, 0.93), (10.8, 101.0, 1.13), (12.8, 101.0, 1.50), (16.2, 106.0, 2.16)];
+    let mut worst = (0.0f64, 0.0f64);
+    for (v_kmh, q_test, s_test) in rows {
+        let mut s = Slave::ready(&lib, "table", &[], &[]).unwrap();
+        let (mut peak, mut x_max) = (0.0f64, 0.0f64);
+        collision_observed(&mut s, 85e3, 85e3, v_kmh / 3.6, 1e-4, 1.0, true, |s, _, f| {
+            peak = peak.max(-f);
+            x_max = x_max.max(s.get_real(&[vr("x_gear")])?.1[0]);
+            Ok(())
+        })
+        .unwrap();
+        let (dq, ds) = (100.0 * (x_max * 1e3 / q_test - 1.0), 100.0 * (peak * 1e-6 / s_test - 1.0));
+        println!(
+            "{v_kmh} km/h: q* {:.1} mm (test {q_test}, {dq:+.1} %), S_m {:.3} MN (test {s_test}, {ds:+.1} %)",
+            x_max * 1e3,
+            peak * 1e-6
+        );
+        worst = (worst.0.max(dq.abs()), worst.1.max(ds.abs()));
+    }
+    println!("worst distance from the tests: q {:.1} %, S {:.1} %", worst.0, worst.1);
+    assert!(worst.0 < 10.0 && worst.1 < 20.0, "{worst:?}");
+}

@@ -8,7 +8,7 @@ mod common;
 use railfmu::certify;
 use railfmu::import::{collision_observed, Slave};
 use railfmu::models::approx_hydro_gas::fmu::{METAS, PRESETS};
-use railfmu::models::approx_hydro_gas::{estimate, optimal_p2, solve, Approx, Branch, Liquid};
+use railfmu::models::approx_hydro_gas::{estimate, optimal_p2, solve, solve_with, Approx, Branch, Liquid, Resistance, TABLE_POINTS};
 
 fn approx(i: usize) -> Approx {
     let p = &PRESETS[i];
@@ -201,4 +201,79 @@ fn fmu_against_the_tests_of_table_9_3() {
     }
     println!("worst distance from the tests: q {:.1} %, S {:.1} %", worst.0, worst.1);
     assert!(worst.0 < 10.0 && worst.1 < 20.0, "{worst:?}");
+}
+
+/// (9.21)-(9.24): with β_opt(q) the gear takes the collision it was laid out for at the
+/// constant force S̄ over its whole stroke q̄ (the rectangular diagram), and no other
+/// resistance that uses the same stroke at the same speed has a lower peak. GA-500 gas
+/// force, one gear per 85 t car, S̄ = 1 MN over q̄ = 80 mm (S_R(q̄) = 0.57 MN ≤ S̄).
+/// Measured: the force stays within 1e-5 of S̄; a constant β reaches 2.15 S̄, (9.9)'s
+/// p₂ form 1.15 S̄ for the same stroke.
+#[test]
+fn optimal_resistance_gives_a_flat_diagram_and_the_lowest_peak() {
+    let a = approx(GA500);
+    let (m, s_bar, q_bar) = (85e3, 1.0e6, 0.08);
+    let opt = Resistance::Optimal { m, force: s_bar, stroke: q_bar };
+    // (9.23): 0.5·m·V̄ = S̄·q̄.
+    let v10 = (2.0 * s_bar * q_bar / m).sqrt();
+    let c = solve_with(&|q, v| opt.force(&a, q, v), m, v10, 0.1, 20_000);
+    println!("optimal: q_m {:.3} mm, force {:.5}...{:.5} MN", c.q_m * 1e3, c.s_min * 1e-6, c.s_max * 1e-6);
+    assert!((c.q_m / q_bar - 1.0).abs() < 1e-3, "{}", c.q_m);
+    assert!((c.s_max / s_bar - 1.0).abs() < 1e-3 && (c.s_min / s_bar - 1.0).abs() < 1e-3);
+    // The same stroke at the same speed with a constant β and with (9.9)'s p₂ form.
+    let fit = |force: &dyn Fn(f64, f64, f64) -> f64| -> f64 {
+        let (mut lo, mut hi) = (1e-3f64, 1e3f64);
+        for _ in 0..80 {
+            let mid = (lo * hi).sqrt();
+            if solve_with(&|q, v| force(mid, q, v), m, v10, 0.12, 4000).q_m > q_bar {
+                lo = mid
+            } else {
+                hi = mid
+            }
+        }
+        solve_with(&|q, v| force(lo, q, v), m, v10, 0.12, 4000).s_max
+    };
+    let constant = fit(&|k, q, v| a.gas_force(q) + k * 1e5 * v * v);
+    let proportional = fit(&|k, q, v| Approx { p2: k, ..a }.force(q, v));
+    println!(
+        "same stroke at {v10:.3} m/s: constant beta {:.3} MN, p_2 form {:.3} MN, optimal {:.3} MN",
+        constant * 1e-6,
+        proportional * 1e-6,
+        c.s_max * 1e-6
+    );
+    assert!(constant > 2.0 * s_bar && proportional > 1.1 * s_bar);
+}
+
+/// The optimal resistance through the packaged FMU: two 85 t cars at 2·v̄₁₀, the coupling
+/// of two gears with beta_mode = 2, the host at 0.1 ms: the force holds S̄ from 5 % to
+/// 95 % of the stroke (at the turning point it falls to S_R(q̄), the gas alone).
+#[test]
+fn fmu_with_the_optimal_resistance_holds_its_force() {
+    let meta = &METAS[GA500];
+    let lib = common::load(meta);
+    let vr = |n: &str| meta.vr(n).unwrap();
+    let (m, s_bar, q_bar) = (85e3f64, 1.0e6, 0.08);
+    let v10 = (2.0 * s_bar * q_bar / m).sqrt();
+    let reals = [(vr("opt_mass"), m), (vr("opt_force"), s_bar), (vr("opt_stroke"), q_bar)];
+    let mut s = Slave::ready(&lib, "optimal", &reals, &[(vr("beta_mode"), 2)]).unwrap();
+    let (mut peak, mut q_max, mut plateau) = (0.0f64, 0.0f64, f64::INFINITY);
+    collision_observed(&mut s, m, m, 2.0 * v10, 1e-4, 1.0, true, |s, _, f| {
+        let q = s.get_real(&[vr("q_gear")])?.1[0];
+        peak = peak.max(-f);
+        if q > 0.05 * q_bar && q < 0.95 * q_bar && q > q_max {
+            plateau = plateau.min(-f);
+        }
+        q_max = q_max.max(q);
+        Ok(())
+    })
+    .unwrap();
+    println!(
+        "FMU, optimal beta: peak {:.4} MN, lowest force while compressing {:.4} MN, q_m {:.2} mm",
+        peak * 1e-6,
+        plateau * 1e-6,
+        q_max * 1e3
+    );
+    assert!((peak / s_bar - 1.0).abs() < 0.02 && plateau > 0.97 * s_bar, "{peak} {plateau}");
+    assert!((q_max / q_bar - 1.0).abs() < 0.01, "{q_max}");
+    assert_eq!(TABLE_POINTS, 6);
 }

@@ -10,7 +10,7 @@
 //! structure (k_k) carries the rest. Outputs: the plunger displacement with the
 //! liquid's compression q* (9.15)-(9.16) as `x_gear`, and the gas force S_R.
 
-use super::{Approx, Liquid};
+use super::{Approx, Liquid, Resistance, TABLE_POINTS};
 use crate::coupling;
 use crate::fmi::meta::{vr_of, ModelDocs, ModelMeta, Variable};
 use crate::fmi::CouplingModel;
@@ -43,10 +43,13 @@ pub const PRESETS: [Preset; 3] = [
     Preset { id: "ApproximatedHydroGasGear_GA500", name: "GA-500", s0: 0.1e6, r: 8.0, n: 1.7, p2: 3.7, stroke: 0.115 },
 ];
 
-const N_VARS: usize = 19;
+const N_VARS: usize = 36;
+
+/// The inputs the force follows at once: q and, through the oil's resistance, v.
+const BOTH: &[&str] = &["q", "v"];
 
 const fn variables(p: &Preset) -> [Variable; N_VARS] {
-    coupling::table(&[
+    let mut t = coupling::table(&[
         Variable::output(
             "x_gear",
             "m",
@@ -88,7 +91,36 @@ const fn variables(p: &Preset) -> [Variable; N_VARS] {
             "Liquid stiffness k_lq = E_lq F/Delta of (9.15) (the GA-500's 320 MN/m, line 1651)",
         ),
         Variable::parameter("k_k", 1e9, 1e5, 1e13, "N/m", "MN/m", "Structure on the plunger's stop: stiffness beyond the stroke"),
-    ])
+        Variable::integer_parameter(
+            "beta_mode",
+            0,
+            0,
+            2,
+            "Hydraulic resistance: 0 p_2 S_R v^2 (9.9); 1 beta(q) v|v| from the table beta_q_i, beta_i (9.18); 2 the optimal beta_opt(q) (9.24) for opt_mass, opt_force, opt_stroke",
+        ),
+        Variable::integer_parameter("n_beta", 2, 2, TABLE_POINTS as i32, "Points of the beta(q) table in use (beta_mode = 1)"),
+        Variable::parameter("beta_q_1", 0.0, 0.0, 1.0, "m", "mm", "beta(q) table: compression of point 1 (strictly increasing)"),
+        Variable::parameter("beta_q_2", 0.1, 0.0, 1.0, "m", "mm", "beta(q) table: compression of point 2"),
+        Variable::parameter("beta_q_3", 0.0, 0.0, 1.0, "m", "mm", "beta(q) table: compression of point 3"),
+        Variable::parameter("beta_q_4", 0.0, 0.0, 1.0, "m", "mm", "beta(q) table: compression of point 4"),
+        Variable::parameter("beta_q_5", 0.0, 0.0, 1.0, "m", "mm", "beta(q) table: compression of point 5"),
+        Variable::parameter("beta_q_6", 0.0, 0.0, 1.0, "m", "mm", "beta(q) table: compression of point 6"),
+        Variable::parameter("beta_1", p.p2 * p.s0, 0.0, 1e12, "N.s2/m2", "kN.s2/m2", "beta(q) table: resistance at point 1 (default p_2 S_0)"),
+        Variable::parameter("beta_2", p.p2 * p.s0, 0.0, 1e12, "N.s2/m2", "kN.s2/m2", "beta(q) table: resistance at point 2"),
+        Variable::parameter("beta_3", 0.0, 0.0, 1e12, "N.s2/m2", "kN.s2/m2", "beta(q) table: resistance at point 3"),
+        Variable::parameter("beta_4", 0.0, 0.0, 1e12, "N.s2/m2", "kN.s2/m2", "beta(q) table: resistance at point 4"),
+        Variable::parameter("beta_5", 0.0, 0.0, 1e12, "N.s2/m2", "kN.s2/m2", "beta(q) table: resistance at point 5"),
+        Variable::parameter("beta_6", 0.0, 0.0, 1e12, "N.s2/m2", "kN.s2/m2", "beta(q) table: resistance at point 6"),
+        Variable::parameter("opt_mass", 85e3, 1.0, 1e7, "kg", "", "(9.24): mass m of the collision per gear (the car mass for two equal cars)"),
+        Variable::parameter("opt_force", 1e6, 1.0, 1e8, "N", "MN", "(9.24): the constant force S_bar the gear is to hold"),
+        Variable::parameter("opt_stroke", 0.1, 1e-4, 1.0, "m", "mm", "(9.24): the stroke q_bar over which it holds it"),
+    ]);
+    // S (and the work of an instantaneous displacement, and q*) follow v at once.
+    t[coupling::S] = t[coupling::S].depending_on(BOTH);
+    t[coupling::W] = t[coupling::W].depending_on(BOTH);
+    t[coupling::E_ABS] = t[coupling::E_ABS].depending_on(BOTH);
+    t[coupling::FIRST_MODEL_VR] = t[coupling::FIRST_MODEL_VR].depending_on(BOTH);
+    t
 }
 
 const VARS: [[Variable; N_VARS]; 3] = [variables(&PRESETS[0]), variables(&PRESETS[1]), variables(&PRESETS[2])];
@@ -109,7 +141,14 @@ vr!(
     XI = "xi",
     STROKE = "stroke",
     K_LIQUID = "k_liquid",
-    K_K = "k_k"
+    K_K = "k_k",
+    BETA_MODE = "beta_mode",
+    N_BETA = "n_beta",
+    BETA_Q_1 = "beta_q_1",
+    BETA_1 = "beta_1",
+    OPT_MASS = "opt_mass",
+    OPT_FORCE = "opt_force",
+    OPT_STROKE = "opt_stroke"
 );
 
 const fn meta(i: usize) -> ModelMeta {
@@ -146,6 +185,8 @@ alpha_2 = (2 p_2 S_0/(m n r))^(1/(n-1)), phi_10 = p_2 v_10^2.",
                 ),
                 ("(9.15)-(9.16)", "q* = q + (S - |q|/Delta (S - S_0 (1 - r q)^-n))/k_lq."),
                 ("(9.17)", "Optimal p_2 = 0.5 m r / S_0."),
+                ("(9.18)", "beta_mode 1: S = S_R(q) + beta(q) v_1|v_1| (xi beta on release), beta(q) linear in a table of up to 6 points."),
+                ("(9.24)", "beta_mode 2: beta_opt(q) = 0.5 m (1 - S_R(q)/S_bar)/(q_bar - q): the collision (9.23) 0.5 m V_bar = S_bar q_bar taken at the constant force S_bar over the stroke q_bar (needs S_R(q_bar) <= S_bar)."),
             ],
             defaults: "<ul><li>S_0, r, n, p_2: Table 9.1 (line 2257); the GA100_Elastic preset takes the bracketed p_2 = 7.2.</li>\
 <li>xi = 3: Figure 9.1's dashed lines.</li><li>stroke 0.92/r, k_liquid 320 MN/m (chapter 6's GA-500), k_k: documented choices.</li></ul>",
@@ -163,6 +204,7 @@ static VARIANTS: [&ModelMeta; 3] = [&METAS[0], &METAS[1], &METAS[2]];
 #[derive(Clone, Debug)]
 pub struct ApproximatedHydroGasGear {
     a: Approx,
+    resistance: Resistance,
     n_gears: f64,
     stroke: f64,
     liquid: Liquid,
@@ -191,10 +233,47 @@ impl ApproximatedHydroGasGear {
         Ok(a)
     }
 
+    /// The hydraulic resistance of the parameters, checked.
+    fn resistance(values: &[f64], a: &Approx, stroke: f64) -> Result<Resistance, String> {
+        match values[BETA_MODE] as i64 {
+            0 => Ok(Resistance::Proportional),
+            1 => {
+                let n = values[N_BETA] as usize;
+                let (mut q, mut beta) = ([0.0; TABLE_POINTS], [0.0; TABLE_POINTS]);
+                for i in 0..n {
+                    (q[i], beta[i]) = (values[BETA_Q_1 + i], values[BETA_1 + i]);
+                    if i > 0 && q[i] <= q[i - 1] {
+                        return Err(format!(
+                            "beta_q_{} = {} m must be above beta_q_{} = {} m (the beta(q) table must increase in q)",
+                            i + 1,
+                            q[i],
+                            i,
+                            q[i - 1]
+                        ));
+                    }
+                }
+                Ok(Resistance::Table { n, q, beta })
+            }
+            _ => {
+                let (m, force, q_bar) = (values[OPT_MASS], values[OPT_FORCE], values[OPT_STROKE]);
+                if q_bar > stroke {
+                    return Err(format!("opt_stroke = {q_bar} m must not exceed stroke = {stroke} m"));
+                }
+                let s_end = a.gas_force(q_bar);
+                if s_end > force {
+                    return Err(format!(
+                        "opt_force = {force} N is below the gas force S_R(opt_stroke) = {s_end:.6e} N: (9.24) needs S_R(q_bar) <= S_bar"
+                    ));
+                }
+                Ok(Resistance::Optimal { m, force, stroke: q_bar })
+            }
+        }
+    }
+
     /// Gear force [N] (compression positive) and stored energy of one gear at q_g.
     fn gear(&self, q: f64, v: f64) -> (f64, f64) {
         if q <= self.stroke {
-            (self.a.force(q, v), self.a.gas_energy(q))
+            (self.resistance.force(&self.a, q, v), self.a.gas_energy(q))
         } else {
             let d = q - self.stroke;
             (
@@ -217,8 +296,10 @@ impl CouplingModel for ApproximatedHydroGasGear {
             return Err(format!("r*stroke = {} * {stroke}: must be < 1 (the gas volume would vanish)", a.r));
         }
         let n_gears = values[N_GEARS];
+        let resistance = Self::resistance(values, &a, stroke)?;
         let mut m = ApproximatedHydroGasGear {
             a,
+            resistance,
             n_gears,
             stroke,
             liquid: Liquid { k: values[K_LIQUID], stroke },
@@ -245,13 +326,35 @@ impl CouplingModel for ApproximatedHydroGasGear {
         let (q0, n) = (self.q, self.n_gears);
         // Exact work along the linear path at the constant rate v: the hydraulic factor is
         // constant, the gas part integrates to Π; beyond the stroke the stop carries it.
-        let f = self.a.hydraulic_factor(v);
         let energy = |q: f64| self.gear(q, 0.0).1;
         let lo_hi = |q: f64| q.min(self.stroke);
-        let gas_part = self.a.gas_energy(lo_hi(q1)) - self.a.gas_energy(lo_hi(q0));
-        let stop_part = (energy(q1) - self.a.gas_energy(lo_hi(q1))) - (energy(q0) - self.a.gas_energy(lo_hi(q0)));
-        let dw = n * (f * gas_part + stop_part);
-        let dissipated = n * (f - 1.0) * gas_part;
+        let (a0, a1) = (lo_hi(q0), lo_hi(q1));
+        let gas_part = self.a.gas_energy(a1) - self.a.gas_energy(a0);
+        let stop_part = (energy(q1) - self.a.gas_energy(a1)) - (energy(q0) - self.a.gas_energy(a0));
+        let gear_part = match self.resistance {
+            Resistance::Proportional => self.a.hydraulic_factor(v) * gas_part,
+            // (9.18): Simpson over the sub-step's path (β(q) is smooth or linear between
+            // its points; W = E_abs + E_stored holds whatever the quadrature's error).
+            r => {
+                let m = 8;
+                let h = (a1 - a0) / m as f64;
+                let sum: f64 = (0..=m)
+                    .map(|i| {
+                        let w = if i == 0 || i == m {
+                            1.0
+                        } else if i % 2 == 1 {
+                            4.0
+                        } else {
+                            2.0
+                        };
+                        w * r.force(&self.a, a0 + h * i as f64, v)
+                    })
+                    .sum();
+                sum * h / 3.0
+            }
+        };
+        let dw = n * (gear_part + stop_part);
+        let dissipated = n * (gear_part - gas_part);
         self.work += dw;
         if dt > 0.0 {
             self.power = dissipated / dt;
@@ -324,5 +427,24 @@ mod tests {
         let expected = 2.0 * a.p2 * 0.25 * a.gas_energy(qg);
         assert!((out[coupling::E_ABS] / expected - 1.0).abs() < 1e-9, "{} vs {expected}", out[coupling::E_ABS]);
         assert!((out[coupling::E_STORED] / (2.0 * a.gas_energy(qg)) - 1.0).abs() < 1e-9);
+    }
+}
+
+#[cfg(test)]
+mod table_tests {
+    use super::*;
+
+    #[test]
+    fn a_table_that_does_not_increase_is_refused() {
+        let mut v: Vec<f64> = VARS[2].iter().map(|v| v.start).collect();
+        v[BETA_MODE] = 1.0;
+        v[N_BETA] = 3.0;
+        (v[BETA_Q_1], v[BETA_Q_1 + 1], v[BETA_Q_1 + 2]) = (0.0, 0.05, 0.05);
+        let e = ApproximatedHydroGasGear::new(&v).unwrap_err();
+        assert!(e.contains("beta_q_3") && e.contains("increase"), "{e}");
+        v[BETA_MODE] = 2.0;
+        v[OPT_FORCE] = 0.5e6;
+        let e = ApproximatedHydroGasGear::new(&v).unwrap_err();
+        assert!(e.contains("opt_force"), "{e}");
     }
 }

@@ -58,6 +58,69 @@ impl Approx {
     }
 }
 
+/// Largest resistance of a β(q) [N·s²/m²]: where (9.24) grows without bound at the stroke
+/// q̄, the plunger is as good as stopped.
+pub const BETA_CAP: f64 = 1e12;
+
+/// Points of a tabulated β(q).
+pub const TABLE_POINTS: usize = 6;
+
+/// The hydraulic resistance of one gear.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Resistance {
+    /// (9.9): p₂·S_R(q)·v², a factor on the gas force.
+    Proportional,
+    /// (9.18): β(q)·v|v| added to the gas force, β linear between the first `n` points
+    /// (q strictly increasing) and constant beyond them.
+    Table { n: usize, q: [f64; TABLE_POINTS], beta: [f64; TABLE_POINTS] },
+    /// (9.24): the optimal β_opt(q) = 0.5·m·(1 − S_R(q)/S̄)/(q̄ − q) for a collision of mass
+    /// m that the gear is to take at the constant force S̄ over its stroke q̄.
+    Optimal { m: f64, force: f64, stroke: f64 },
+}
+
+impl Resistance {
+    /// β(q) of the additive forms (NaN for the proportional one).
+    pub fn beta(&self, a: &Approx, q: f64) -> f64 {
+        match *self {
+            Resistance::Proportional => f64::NAN,
+            Resistance::Table { n, q: ref qs, beta: ref bs } => {
+                let (qs, bs) = (&qs[..n], &bs[..n]);
+                if q <= qs[0] {
+                    return bs[0];
+                }
+                if q >= qs[n - 1] {
+                    return bs[n - 1];
+                }
+                let i = qs.partition_point(|&x| x <= q) - 1;
+                let w = (q - qs[i]) / (qs[i + 1] - qs[i]);
+                bs[i] + w * (bs[i + 1] - bs[i])
+            }
+            Resistance::Optimal { m, force, stroke } => {
+                let gap = stroke - q;
+                let beta = 0.5 * m * (1.0 - a.gas_force(q) / force) / gap;
+                if gap <= 0.0 || !(beta < BETA_CAP) {
+                    BETA_CAP
+                } else {
+                    beta.max(0.0)
+                }
+            }
+        }
+    }
+
+    /// The force of one gear at compression q and rate v: (9.9), or (9.18) with ξ on
+    /// release, not below 0.
+    pub fn force(&self, a: &Approx, q: f64, v: f64) -> f64 {
+        match self {
+            Resistance::Proportional => a.force(q, v),
+            _ => {
+                let beta = self.beta(a, q);
+                let h = if v >= 0.0 { beta * v * v } else { -a.xi * beta * v * v };
+                (a.gas_force(q) + h).max(0.0)
+            }
+        }
+    }
+}
+
 /// Which of (9.11)-(9.13) gives the largest force.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Branch {
@@ -129,14 +192,29 @@ pub fn optimal_p2(a: &Approx, m: f64) -> f64 {
 }
 
 /// The direct numerical solution of the same equation of motion m·q̈ + S(q, q̇) = 0 from
-/// q = 0, q̇ = v10 to the largest compression (RK4 in q with the kinetic variable
-/// V = q̇², (9.20), `steps` steps): the largest compression and the largest force.
+/// q = 0, q̇ = v10 to the largest compression, for the force of (9.9): the largest
+/// compression and the largest force (see [`solve_with`]).
 pub fn solve(a: &Approx, m: f64, v10: f64, steps: usize) -> (f64, f64) {
-    // dV/dq = −2·S_R(q)·(1 + p₂·V)/m vanishes at q_m; find q_m by bisection on V(q) = 0
-    // integrating to each trial q, then record the largest force on the way.
-    let path = |q_end: f64, mut visit: Option<&mut dyn FnMut(f64, f64)>| -> f64 {
+    let s = solve_with(&|q, v| a.force(q, v), m, v10, (1.0 - 1e-12) / a.r, steps);
+    (s.q_m, s.s_max)
+}
+
+/// What [`solve_with`] finds along a compression.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Compression {
+    pub q_m: f64,
+    pub s_max: f64,
+    /// Smallest force over the first 99 % of the compression.
+    pub s_min: f64,
+}
+
+/// m·q̈ + force(q, q̇) = 0 from q = 0, q̇ = v10, solved with the kinetic variable V = q̇²
+/// of (9.20), dV/dq = −2·force(q, √V)/m, by RK4 in q (`steps` steps), the largest
+/// compression found by bisection on V(q) = 0 below `q_limit`.
+pub fn solve_with(force: &dyn Fn(f64, f64) -> f64, m: f64, v10: f64, q_limit: f64, steps: usize) -> Compression {
+    let path = |q_end: f64, visit: &mut dyn FnMut(f64, f64)| -> f64 {
         let h = q_end / steps as f64;
-        let f = |q: f64, v2: f64| -2.0 * a.gas_force(q) * (1.0 + a.p2 * v2.max(0.0)) / m;
+        let f = |q: f64, v2: f64| -2.0 * force(q, v2.max(0.0).sqrt()) / m;
         let (mut q, mut v2) = (0.0, v10 * v10);
         for _ in 0..steps {
             let k1 = f(q, v2);
@@ -145,24 +223,27 @@ pub fn solve(a: &Approx, m: f64, v10: f64, steps: usize) -> (f64, f64) {
             let k4 = f(q + h, v2 + h * k3);
             v2 += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
             q += h;
-            if let Some(v) = visit.as_mut() {
-                v(q, v2);
-            }
+            visit(q, v2);
         }
         v2
     };
-    let (mut lo, mut hi) = (0.0, (1.0 - 1e-12) / a.r);
+    let (mut lo, mut hi) = (0.0, q_limit);
     for _ in 0..100 {
         let mid = 0.5 * (lo + hi);
-        if path(mid, None) > 0.0 {
+        if path(mid, &mut |_, _| {}) > 0.0 {
             lo = mid
         } else {
             hi = mid
         }
     }
     let q_m = 0.5 * (lo + hi);
-    let mut s_max = a.force(0.0, v10);
-    let mut visit = |q: f64, v2: f64| s_max = s_max.max(a.force(q, v2.max(0.0).sqrt()));
-    path(q_m, Some(&mut visit));
-    (q_m, s_max)
+    let (mut s_max, mut s_min) = (force(0.0, v10), force(0.0, v10));
+    path(q_m, &mut |q, v2| {
+        let s = force(q, v2.max(0.0).sqrt());
+        s_max = s_max.max(s);
+        if q < 0.99 * q_m {
+            s_min = s_min.min(s);
+        }
+    });
+    Compression { q_m, s_max, s_min }
 }

@@ -2,7 +2,7 @@
 //! collision of two cars through approximated hydro-gas gears, from a preset of Table 9.1
 //! or from the parameters of an FMU of that family.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use clap::{Arg, ArgAction, ArgMatches, Command};
 use railfmu::certify::Device;
@@ -55,7 +55,7 @@ fn preset(name: &str) -> Result<Gear, String> {
     })
 }
 
-fn from_fmu(path: &PathBuf) -> Result<Gear, String> {
+fn from_fmu(path: &Path) -> Result<Gear, String> {
     let d = Device::open(path)?;
     let get = |n: &str| d.value(n);
     let [Some(s0), Some(r), Some(n), Some(p2)] = ["S_0", "r", "n", "p_2"].map(get) else {

@@ -123,11 +123,12 @@ const fn variables(p: &Preset) -> [Variable; N_VARS] {
     t
 }
 
-const VARS: [[Variable; N_VARS]; 3] = [variables(&PRESETS[0]), variables(&PRESETS[1]), variables(&PRESETS[2])];
-const V0: &[Variable] = &VARS[0];
+static VARS: [[Variable; N_VARS]; 3] = [variables(&PRESETS[0]), variables(&PRESETS[1]), variables(&PRESETS[2])];
+/// The value references, the same in every preset.
+const V0: [Variable; N_VARS] = variables(&PRESETS[0]);
 
 macro_rules! vr {
-    ($($c:ident = $n:literal),* $(,)?) => { $(const $c: usize = vr_of(V0, $n);)* };
+    ($($c:ident = $n:literal),* $(,)?) => { $(const $c: usize = vr_of(&V0, $n);)* };
 }
 vr!(
     X_GEAR = "x_gear",
@@ -151,13 +152,13 @@ vr!(
     OPT_STROKE = "opt_stroke"
 );
 
-const fn meta(i: usize) -> ModelMeta {
+const fn meta(i: usize, variables: &'static [Variable]) -> ModelMeta {
     let p = &PRESETS[i];
     ModelMeta {
         model_identifier: p.id,
         model_name: p.id,
         description: "Approximated hydro-gas draft gear (monograph chapter 9, (9.9)) with the parameters of Table 9.1",
-        variables: &VARS[i],
+        variables,
         units: crate::models::units::RAILWAY,
         default_stop_time: 2.0,
         default_step_size: 1e-3,
@@ -197,7 +198,7 @@ as the estimate and Table 9.3 give.",
     }
 }
 
-pub static METAS: [ModelMeta; 3] = [meta(0), meta(1), meta(2)];
+pub static METAS: [ModelMeta; 3] = [meta(0, &VARS[0]), meta(1, &VARS[1]), meta(2, &VARS[2])];
 static VARIANTS: [&ModelMeta; 3] = [&METAS[0], &METAS[1], &METAS[2]];
 
 /// The FMU model.

@@ -98,7 +98,7 @@ impl Resistance {
             Resistance::Optimal { m, force, stroke } => {
                 let gap = stroke - q;
                 let beta = 0.5 * m * (1.0 - a.gas_force(q) / force) / gap;
-                if gap <= 0.0 || !(beta < BETA_CAP) {
+                if gap <= 0.0 || beta.is_nan() || beta >= BETA_CAP {
                     BETA_CAP
                 } else {
                     beta.max(0.0)

@@ -7,6 +7,7 @@ pub mod gas_mass_gear;
 pub mod hydraulic;
 pub mod hydro_gas;
 pub mod maxwell;
+pub mod spool_absorber;
 pub mod spring_damper;
 pub mod units;
 
@@ -32,6 +33,7 @@ macro_rules! families {
         $apply!(HydroGasGear, $crate::models::hydro_gas::HydroGasGear);
         $apply!(VariableGasMassGear, $crate::models::gas_mass_gear::fmu::VariableGasMassGear);
         $apply!(ApproximatedHydroGasGear, $crate::models::approx_hydro_gas::fmu::ApproximatedHydroGasGear);
+        $apply!(SpoolAbsorber, $crate::models::spool_absorber::fmu::SpoolAbsorber);
     };
 }
 

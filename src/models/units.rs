@@ -25,6 +25,7 @@ pub const RAILWAY: &[Unit] = &[
     Unit { name: "s", kg: 0, m: 0, s: 1, k: 0, display: &[du("ms", 1e3)] },
     Unit { name: "N.s2/m2", kg: 1, m: -1, s: 0, k: 0, display: &[du("kN.s2/m2", 1e-3)] },
     Unit { name: "m2", kg: 0, m: 2, s: 0, k: 0, display: &[du("cm2", 1e4), du("mm2", 1e6)] },
+    Unit { name: "m/s2", kg: 0, m: 1, s: -2, k: 0, display: &[] },
     Unit { name: "s2/m2", kg: 0, m: -2, s: 2, k: 0, display: &[] },
     Unit { name: "m3", kg: 0, m: 3, s: 0, k: 0, display: &[du("l", 1e3), du("cm3", 1e6)] },
     Unit { name: "kg", kg: 1, m: 0, s: 0, k: 0, display: &[du("g", 1e3)] },

@@ -48,17 +48,38 @@ pub fn outputs(meta: &ModelMeta, ty: VarType) -> Vec<u32> {
 /// A random consistent path: per displacement input, piecewise-constant rates held for
 /// 5...60 ms, |rate| ≤ 0.8 m/s, displacements kept within ±0.14 m (past the strokes of
 /// the gears, so closures and stops happen). Row k holds the inputs at t = k·h.
+/// Inputs that are neither a displacement nor the rate of one (such as a car's
+/// acceleration): the random path gives them piecewise-constant values in ±30.
+pub fn standalone_inputs(meta: &ModelMeta) -> Vec<u32> {
+    let pairs = input_pairs(meta);
+    meta.inputs().map(|i| i as u32).filter(|i| !pairs.iter().any(|(q, v)| q == i || v == i)).collect()
+}
+
 pub fn random_path(meta: &ModelMeta, seed: u64, steps: usize, h: f64) -> Vec<Vec<(u32, f64)>> {
     let pairs = input_pairs(meta);
+    let single = standalone_inputs(meta);
     let mut rng = Rng(seed);
     let mut state: Vec<(f64, f64, f64)> = pairs.iter().map(|_| (0.0, 0.0, 0.0)).collect(); // q, v, hold left
+    let mut held: Vec<(f64, f64)> = single.iter().map(|_| (0.0, 0.0)).collect(); // value, hold left
     let mut rows = Vec::with_capacity(steps);
     for _ in 0..steps {
         let mut row = Vec::new();
+        for (i, s) in single.iter().zip(held.iter_mut()) {
+            if s.1 <= 0.0 {
+                *s = (rng.range(-30.0, 30.0), rng.range(0.005, 0.06));
+            }
+            row.push((*i, s.0));
+            s.1 -= h;
+        }
         for (p, s) in pairs.iter().zip(state.iter_mut()) {
             if s.2 <= 0.0 {
                 s.1 = rng.range(-0.8, 0.8);
                 s.2 = rng.range(0.005, 0.06);
+                if rows.is_empty() {
+                    // Start in compression, as the fmpy suite does: single-acting members
+                    // resist only that.
+                    s.1 = -s.1.abs();
+                }
             }
             if (s.0 > 0.14 && s.1 > 0.0) || (s.0 < -0.14 && s.1 < 0.0) {
                 s.1 = -s.1;

@@ -210,10 +210,11 @@ pub struct ApproximatedHydroGasGear {
     stroke: f64,
     liquid: Liquid,
     k_k: f64,
-    /// Compression of one gear, its rate, the work, the last sub-step's power.
+    /// Compression of one gear, its rate, the energy dissipated (W = E_abs + E_stored
+    /// exactly), the last sub-step's power.
     q: f64,
     v: f64,
-    work: f64,
+    absorbed: f64,
     power: f64,
 }
 
@@ -307,12 +308,11 @@ impl CouplingModel for ApproximatedHydroGasGear {
             k_k: values[K_K],
             q: 0.0,
             v: 0.0,
-            work: 0.0,
+            absorbed: 0.0,
             power: 0.0,
         };
         m.q = (-values[coupling::Q]).max(0.0) / n_gears;
-        // W starts at the stored energy of the start displacement.
-        m.work = n_gears * m.gear(m.q, 0.0).1;
+        // W starts at the stored energy of the start displacement (W = E_abs + E_stored).
         Ok(m)
     }
 
@@ -325,17 +325,17 @@ impl CouplingModel for ApproximatedHydroGasGear {
         let q1 = (-inputs[coupling::Q]).max(0.0) / self.n_gears;
         let v = -inputs[coupling::V] / self.n_gears;
         let (q0, n) = (self.q, self.n_gears);
-        // Exact work along the linear path at the constant rate v: the hydraulic factor is
-        // constant, the gas part integrates to Π; beyond the stroke the stop carries it.
-        let energy = |q: f64| self.gear(q, 0.0).1;
+        // The work is the stored energy's change (gas and stop) plus the hydraulic part.
         let lo_hi = |q: f64| q.min(self.stroke);
         let (a0, a1) = (lo_hi(q0), lo_hi(q1));
         let gas_part = self.a.gas_energy(a1) - self.a.gas_energy(a0);
-        let stop_part = (energy(q1) - self.a.gas_energy(a1)) - (energy(q0) - self.a.gas_energy(a0));
-        let gear_part = match self.resistance {
-            Resistance::Proportional => self.a.hydraulic_factor(v) * gas_part,
-            // (9.18): Simpson over the sub-step's path (β(q) is smooth or linear between
-            // its points; W = E_abs + E_stored holds whatever the quadrature's error).
+        // The hydraulic part ∫(S − S_R) dq: exact for (9.9) along the linear path at the
+        // constant rate v, Simpson for (9.18); its terms share one sign, so it is ≥ 0.
+        // An instantaneous displacement (dt = 0: the host's q departing from where the
+        // last step took it) moves the gas without the oil's resistance.
+        let hydraulic = match self.resistance {
+            _ if dt == 0.0 => 0.0,
+            Resistance::Proportional => (self.a.hydraulic_factor(v) - 1.0) * gas_part,
             r => {
                 let m = 8;
                 let h = (a1 - a0) / m as f64;
@@ -348,15 +348,15 @@ impl CouplingModel for ApproximatedHydroGasGear {
                         } else {
                             2.0
                         };
-                        w * r.force(&self.a, a0 + h * i as f64, v)
+                        let q = a0 + h * i as f64;
+                        w * (r.force(&self.a, q, v) - self.a.gas_force(q))
                     })
                     .sum();
                 sum * h / 3.0
             }
         };
-        let dw = n * (gear_part + stop_part);
-        let dissipated = n * (gear_part - gas_part);
-        self.work += dw;
+        let dissipated = n * hydraulic.max(0.0);
+        self.absorbed += dissipated;
         if dt > 0.0 {
             self.power = dissipated / dt;
         }
@@ -369,7 +369,7 @@ impl CouplingModel for ApproximatedHydroGasGear {
         let stored = self.n_gears * stored;
         coupling::write_interface(
             values,
-            &coupling::Outputs { force: -s, work: self.work, absorbed: self.work - stored, power: self.power, stored },
+            &coupling::Outputs { force: -s, work: self.absorbed + stored, absorbed: self.absorbed, power: self.power, stored },
         );
         let q = self.q.min(self.stroke);
         let s_r = self.a.gas_force(q);
@@ -380,15 +380,15 @@ impl CouplingModel for ApproximatedHydroGasGear {
     }
 
     fn save_state(&self) -> Vec<f64> {
-        vec![self.q, self.v, self.work, self.power]
+        vec![self.q, self.v, self.absorbed, self.power]
     }
 
     fn load_state(&mut self, s: &[f64]) -> Result<(), String> {
-        let [q, v, work, power] = s else { return Err(format!("expected 4 state values, got {}", s.len())) };
-        if !(q.is_finite() && *q >= 0.0 && v.is_finite() && work.is_finite() && power.is_finite()) {
+        let [q, v, absorbed, power] = s else { return Err(format!("expected 4 state values, got {}", s.len())) };
+        if !(q.is_finite() && *q >= 0.0 && v.is_finite() && absorbed.is_finite() && *absorbed >= 0.0 && power.is_finite()) {
             return Err("state outside the model's domain".into());
         }
-        (self.q, self.v, self.work, self.power) = (*q, *v, *work, *power);
+        (self.q, self.v, self.absorbed, self.power) = (*q, *v, *absorbed, *power);
         Ok(())
     }
 }

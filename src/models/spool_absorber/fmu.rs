@@ -163,7 +163,6 @@ impl CouplingModel for SpoolAbsorber {
         let n = v[N_GEARS];
         let mut a = Absorber::new(p);
         a.move_to((-v[coupling::Q]).max(0.0) / n, 0.0, 0.0);
-        a.work = n * a.stored();
         Ok(SpoolAbsorber { a, n, h_max: v[H_MAX] })
     }
 
@@ -181,7 +180,13 @@ impl CouplingModel for SpoolAbsorber {
         let stored = a.stored();
         coupling::write_interface(
             values,
-            &coupling::Outputs { force: -a.s, work: n * a.work, absorbed: n * (a.work - stored), power: n * a.power, stored: n * stored },
+            &coupling::Outputs {
+                force: -a.s,
+                work: n * (a.absorbed + stored),
+                absorbed: n * a.absorbed,
+                power: n * a.power,
+                stored: n * stored,
+            },
         );
         values[X_GEAR] = a.q;
         values[Q_SPOOL] = a.spool;
@@ -191,16 +196,21 @@ impl CouplingModel for SpoolAbsorber {
 
     fn save_state(&self) -> Vec<f64> {
         let a = &self.a;
-        vec![a.u, a.q, a.rate, a.s, a.spool, a.spool_speed, a.work, a.power]
+        vec![a.u, a.q, a.rate, a.s, a.spool, a.spool_speed, a.absorbed, a.power]
     }
 
     fn load_state(&mut self, s: &[f64]) -> Result<(), String> {
-        let [u, q, rate, f, spool, speed, work, power] = *s else { return Err(format!("expected 8 state values, got {}", s.len())) };
+        let [u, q, rate, f, spool, speed, absorbed, power] = *s else { return Err(format!("expected 8 state values, got {}", s.len())) };
         let a = &mut self.a;
-        if s.iter().any(|x| !x.is_finite()) || !(0.0..=a.p.stroke).contains(&q) || !(0.0..=a.p.spool_travel).contains(&spool) || f < 0.0 {
+        if s.iter().any(|x| !x.is_finite())
+            || !(0.0..=a.p.stroke).contains(&q)
+            || !(0.0..=a.p.spool_travel).contains(&spool)
+            || f < 0.0
+            || absorbed < 0.0
+        {
             return Err("state outside the model's domain".into());
         }
-        (a.u, a.q, a.rate, a.s, a.spool, a.spool_speed, a.work, a.power) = (u, q, rate, f, spool, speed, work, power);
+        (a.u, a.q, a.rate, a.s, a.spool, a.spool_speed, a.absorbed, a.power) = (u, q, rate, f, spool, speed, absorbed, power);
         Ok(())
     }
 }

@@ -73,13 +73,15 @@ pub struct Absorber {
     /// Spool travel and speed.
     pub spool: f64,
     pub spool_speed: f64,
-    pub work: f64,
+    /// Energy dissipated so far (the work is this plus the stored energy, so that
+    /// W = E_abs + E_stored holds exactly and E_abs never falls by rounding).
+    pub absorbed: f64,
     pub power: f64,
 }
 
 impl Absorber {
     pub fn new(p: Params) -> Absorber {
-        Absorber { p, u: 0.0, q: 0.0, rate: 0.0, s: 0.0, spool: 0.0, spool_speed: 0.0, work: 0.0, power: 0.0 }
+        Absorber { p, u: 0.0, q: 0.0, rate: 0.0, s: 0.0, spool: 0.0, spool_speed: 0.0, absorbed: 0.0, power: 0.0 }
     }
 
     pub fn gas_force(&self) -> f64 {
@@ -120,13 +122,12 @@ impl Absorber {
         };
         let q1 = (self.q + rate * dt).clamp(0.0, p.stroke);
         let s1 = (k * (u1 - q1)).max(0.0);
-        // The work along the model's own path: the stored energy's change plus the
+        // The work along the model's own path is the stored energy's change plus the
         // throttling and seal friction (S − S̄_R)·Δq, S̄_R = ΔΠ/Δq the gas's mean force,
         // which the plunger's motion makes ≥ 0.
         let dq = q1 - self.q;
         let d_gas = p.gas.gas_energy(q1) - p.gas.gas_energy(self.q);
         let dissipated = if dq == 0.0 { 0.0 } else { ((s1 - d_gas / dq) * dq).max(0.0) };
-        let work = (0.5 * (s1 * s1 - self.s * self.s)) / k + d_gas + dissipated;
         if dt > 0.0 {
             self.rate = (q1 - self.q) / dt;
         }
@@ -154,7 +155,7 @@ impl Absorber {
         self.q = q1;
         self.s = s1;
         self.u = u1;
-        self.work += work;
+        self.absorbed += dissipated;
         if dt > 0.0 {
             self.power = dissipated / dt;
         }

@@ -136,7 +136,13 @@ impl Device {
 
     /// A fresh instance, initialized with the bench's settings.
     pub fn instance(&self, name: &str) -> Result<Slave, String> {
-        let (mut reals, mut ints) = (vec![], vec![]);
+        self.instance_with(name, &[])
+    }
+
+    /// A fresh instance with the bench's settings and the start values `start` (such as a
+    /// start displacement q), by value reference.
+    pub fn instance_with(&self, name: &str, start: &[(u32, f64)]) -> Result<Slave, String> {
+        let (mut reals, mut ints) = (start.to_vec(), vec![]);
         for (n, value) in &self.sets {
             let v = self.var(n).ok_or_else(|| format!("no variable `{n}`"))?;
             match v.kind.as_str() {

@@ -17,6 +17,7 @@ pub mod endurance;
 mod report;
 mod rig;
 pub mod static_test;
+pub mod train;
 
 pub use device::{Device, VarInfo};
 pub use report::{CrossCheck, Figure, Plot, Report, Series, Table};

@@ -36,8 +36,12 @@ pub struct Rig {
 impl Rig {
     /// A fresh instance of `device` (its coupling interface checked).
     pub fn new(device: &Device, name: &str) -> Result<Rig, String> {
+        Rig::from_slave(device, device.instance(name)?)
+    }
+
+    /// A rig around an instance of `device` made otherwise (start values set).
+    pub fn from_slave(device: &Device, slave: Slave) -> Result<Rig, String> {
         let [vq, vv, vs] = device.check_interface()?;
-        let slave = device.instance(name)?;
         let mut optional = vec![];
         for (i, names) in [&["E_abs"][..], &["E_stored"], &["x_gear", "x_gear_1"]].iter().enumerate() {
             if let Some((v, _)) = device.output_of(names) {

@@ -247,3 +247,16 @@ pub fn solve_with(force: &dyn Fn(f64, f64) -> f64, m: f64, v10: f64, q_limit: f6
     });
     Compression { q_m, s_max, s_min }
 }
+
+/// (9.42)-(9.43): the width of the compression wave's front along a train of cars of mass
+/// `m` coupled by two such gears, in cars: n_f = Δ/l = π·√(S₀·p₂/(2·m·r)) (the rod's
+/// p₂ε = p₂l²/4, r_ε = r·l/2, ρ = m/l; derived for n = 1). The shunting optimum (9.17)
+/// gives π/2 ≈ 1.6 (line 2488).
+pub fn front_width_cars(a: &Approx, m: f64) -> f64 {
+    std::f64::consts::PI * (a.s0 * a.p2 / (2.0 * m * a.r)).sqrt()
+}
+
+/// (9.43): the p₂ that gives a front n_f cars wide, p₂ = 2·m·r·n_f²/(π²·S₀).
+pub fn p2_for_front_width(a: &Approx, m: f64, n_f: f64) -> f64 {
+    2.0 * m * a.r * n_f * n_f / (std::f64::consts::PI.powi(2) * a.s0)
+}

@@ -8,7 +8,9 @@ mod common;
 use railfmu::certify;
 use railfmu::import::{collision_observed, Slave};
 use railfmu::models::approx_hydro_gas::fmu::{METAS, PRESETS};
-use railfmu::models::approx_hydro_gas::{estimate, optimal_p2, solve, solve_with, Approx, Branch, Liquid, Resistance, TABLE_POINTS};
+use railfmu::models::approx_hydro_gas::{
+    characteristic, estimate, optimal_p2, solve, solve_with, Approx, Branch, Liquid, Resistance, TABLE_POINTS,
+};
 
 fn approx(i: usize) -> Approx {
     let p = &PRESETS[i];
@@ -276,4 +278,41 @@ fn fmu_with_the_optimal_resistance_holds_its_force() {
     assert!((peak / s_bar - 1.0).abs() < 0.02 && plateau > 0.97 * s_bar, "{peak} {plateau}");
     assert!((q_max / q_bar - 1.0).abs() < 0.01, "{q_max}");
     assert_eq!(TABLE_POINTS, 6);
+}
+
+/// (9.14): the power characteristic of a collision, compressing and released from the
+/// largest compression (ξ = 3, Figure 9.1), against the packaged FMU's force along the same
+/// collision (two 85 t cars, 2.5 m/s, the host at 10 µs): within 0.1 % on both branches
+/// until the cars part.
+#[test]
+fn power_characteristic_9_14() {
+    let meta = &METAS[GA500];
+    let lib = common::load(meta);
+    let a = approx(GA500);
+    let vr = |n: &str| meta.vr(n).unwrap();
+    let mut s = Slave::ready(&lib, "characteristic", &[], &[]).unwrap();
+    let (mut q_top, mut worst, mut samples) = (0.0f64, [0.0f64; 2], [0usize; 2]);
+    collision_observed(&mut s, 85e3, 85e3, 2.5, 1e-5, 1.0, true, |s, _, f| {
+        let q = s.get_real(&[vr("q_gear")])?.1[0];
+        let compressing = q >= q_top;
+        q_top = q_top.max(q);
+        let force = -f;
+        if force > 0.05 * a.s0 && q > 1e-3 {
+            let i = usize::from(!compressing);
+            let want = characteristic(&a, 85e3, 1.25, q, compressing);
+            // Near the turning point the host's step decides the branch: skip 0.2 mm there.
+            if (q_top - q).abs() > 2e-4 || compressing {
+                worst[i] = worst[i].max((force / want - 1.0).abs());
+                samples[i] += 1;
+            }
+        }
+        Ok(())
+    })
+    .unwrap();
+    println!(
+        "(9.14) against the FMU: compressing {:.1e} ({} samples), released {:.1e} ({} samples)",
+        worst[0], samples[0], worst[1], samples[1]
+    );
+    assert!(samples[0] > 100 && samples[1] > 100);
+    assert!(worst[0] < 1e-3 && worst[1] < 1e-3, "{worst:?}");
 }

@@ -7,7 +7,7 @@ mod common;
 
 use railfmu::certify::train::{run, RodStart};
 use railfmu::models::approx_hydro_gas::fmu::{METAS, PRESETS};
-use railfmu::models::approx_hydro_gas::{front_width_cars, p2_for_front_width, Approx};
+use railfmu::models::approx_hydro_gas::{front_width_cars, p2_for_front_width, wave_speed_cars, Approx};
 
 const CAR: f64 = 85e3;
 
@@ -98,4 +98,29 @@ fn front_width_against_trains_of_three_lengths() {
     let (fast, slow) = (start(40, p2, a.n, 0.05).0, start(40, p2, a.n, 1.0).0);
     println!("n_f 3, rise 0.05 s / 1 s: {fast:.2} / {slow:.2}");
     assert!((fast / slow - 1.0).abs() < 0.02);
+}
+
+/// (9.33): the front runs at D/l = √((S₂ − S₁)/(m·(c₂ − c₁))) cars per second: the 50 %
+/// level of the compression along 80 cars (n_f = 3), timed between 70 % and 30 % of the
+/// train. Measured 5.647 cars/s against 5.640 by (9.33).
+#[test]
+fn front_speed_9_33() {
+    let meta = &METAS[2];
+    let a = Approx { s0: PRESETS[2].s0, r: PRESETS[2].r, n: 1.01, p2: 0.0, xi: 3.0 };
+    let mut d = common::device(meta.model_identifier);
+    d.set("n", a.n).unwrap();
+    d.set("p_2", p2_for_front_width(&a, CAR, 3.0)).unwrap();
+    let (f1, f0, cars) = (0.15e6, 0.3e6, 80);
+    let r = run(&d, &RodStart { cars, car_mass: CAR, f1, f0, rise: 0.2, step: 1e-3, duration: 12.0, every: 10 }).unwrap();
+    let n = cars - 1;
+    let half = r.c1 + 0.5 * (r.c2 - r.c1);
+    let position =
+        |row: &[f64]| (0..n - 1).find(|&k| row[k] < half && row[k + 1] >= half).map(|k| k as f64 + (half - row[k]) / (row[k + 1] - row[k]));
+    let track: Vec<(f64, f64)> = r.compression.iter().zip(&r.times).filter_map(|(row, &t)| position(row).map(|x| (t, x))).collect();
+    let at = |frac: f64| track.iter().find(|(_, x)| *x <= frac * n as f64).copied().unwrap();
+    let ((t0, x0), (t1, x1)) = (at(0.7), at(0.3));
+    let measured = (x0 - x1) / (t1 - t0);
+    let want = wave_speed_cars(f1, f1 + f0, r.c1, r.c2, CAR);
+    println!("front speed {measured:.3} cars/s, (9.33) {want:.3}");
+    assert!((measured / want - 1.0).abs() < 0.02, "{measured} against {want}");
 }

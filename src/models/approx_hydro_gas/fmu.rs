@@ -184,6 +184,7 @@ alpha_2 = (2 p_2 S_0/(m n r))^(1/(n-1)), phi_10 = p_2 v_10^2.",
                     "S_m = S_0 [1 + alpha_1 ln(1 + phi_10)]^(n/(n-1)) if q_s >= q_m; S_0 alpha_2^-n e^-gamma (1 + phi_10) if \
 0 < q_s < q_m (printed e^+gamma, a sign misprint); S_0 (1 + phi_10) if q_s <= 0.",
                 ),
+                ("(9.14)", "Along a collision: S = S_R (1 + phi_10)^xi_1 exp(xi_1 (1 - (1 - r q)^(1-n))/alpha_1), xi_1 = 1 compressing, -xi released."),
                 ("(9.15)-(9.16)", "q* = q + (S - |q|/Delta (S - S_0 (1 - r q)^-n))/k_lq."),
                 ("(9.17)", "Optimal p_2 = 0.5 m r / S_0."),
                 ("(9.18)", "beta_mode 1: S = S_R(q) + beta(q) v_1|v_1| (xi beta on release), beta(q) linear in a table of up to 6 points."),

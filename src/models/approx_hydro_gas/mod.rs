@@ -260,3 +260,22 @@ pub fn front_width_cars(a: &Approx, m: f64) -> f64 {
 pub fn p2_for_front_width(a: &Approx, m: f64, n_f: f64) -> f64 {
     2.0 * m * a.r * n_f * n_f / (std::f64::consts::PI.powi(2) * a.s0)
 }
+
+/// (9.14): the force along a collision at the rate `v10` of one gear of mass `m`
+/// (module documentation): compressing (ξ₁ = 1)
+/// S = S_R(q)·(1 + φ₁₀)·exp((1 − (1 − rq)^(1−n))/α₁), and released from the largest
+/// compression (ξ₁ = −ξ) S = S_R(q)·(1 + φ₁₀)^(−ξ)·exp(−ξ·(1 − (1 − rq)^(1−n))/α₁).
+pub fn characteristic(a: &Approx, m: f64, v10: f64, q: f64, compressing: bool) -> f64 {
+    let phi = a.p2 * v10 * v10;
+    let alpha1 = m * a.r * (a.n - 1.0) / (2.0 * a.p2 * a.s0);
+    let x = 1.0 - (1.0 - a.r * q).powf(1.0 - a.n);
+    let xi1 = if compressing { 1.0 } else { -a.xi };
+    a.gas_force(q) * (1.0 + phi).powf(xi1) * (xi1 * x / alpha1).exp()
+}
+
+/// (9.33) for small strains: the speed of the compression wave from the state (S₁, c₁) to
+/// (S₂, c₂) along a train of cars of mass `m`, in cars per second, c being the coupling's
+/// compression [m]: D/l = √((S₂ − S₁)/(m·(c₂ − c₁))).
+pub fn wave_speed_cars(s1: f64, s2: f64, c1: f64, c2: f64, m: f64) -> f64 {
+    ((s2 - s1) / (m * (c2 - c1))).sqrt()
+}

@@ -1,0 +1,41 @@
+//! `railfmu estimate collision` as a user runs it: the preset mode, JSON in SI units,
+//! and bad input refused with a message and exit code 1.
+
+use std::process::Command;
+
+fn railfmu(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_railfmu")).args(args).output().expect("the railfmu binary runs")
+}
+
+#[test]
+fn preset_estimate_in_json() {
+    let out = railfmu(&["estimate", "collision", "--preset", "GA-500", "--mass", "85e3", "--speed", "4.5", "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    // Table 9.3's last row (16.2 km/h): 2.47 MN estimated; (9.12) with e^-gamma gives 2.433.
+    let s_m = v["S_m"].as_f64().unwrap();
+    assert!((s_m / 2.4327e6 - 1.0).abs() < 1e-3, "{s_m}");
+    assert_eq!(v["branch"], "(9.12)");
+    assert!((v["p_2_optimal"].as_f64().unwrap() - 3.4).abs() < 1e-9);
+    for key in ["q_m", "q_s", "q_star", "m", "v10"] {
+        assert!(v[key].is_number(), "{key}");
+    }
+}
+
+#[test]
+fn bad_input_is_refused_with_exit_code_1() {
+    for (args, says) in [
+        (vec!["--preset", "GA-9", "--mass", "85e3", "--speed", "2"], "unknown preset"),
+        (vec!["--preset", "GA-500", "--mass", "-1", "--speed", "2"], "--mass"),
+        (vec!["--preset", "GA-500", "--mass", "85e3", "--speed", "0"], "--speed"),
+        (vec!["--preset", "GA-500", "--speed", "2"], "--mass"),
+        (vec!["Cargo.toml", "--mass", "85e3", "--speed", "2"], "Cargo.toml"),
+    ] {
+        let mut all = vec!["estimate", "collision"];
+        all.extend(args.iter());
+        let out = railfmu(&all);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{all:?}: {err}");
+        assert!(err.contains(says), "{all:?}: {err}");
+    }
+}

@@ -116,6 +116,18 @@ pub const fn with_net_absorbed<const N: usize>(mut t: [Variable; N]) -> [Variabl
     t
 }
 
+/// The sign of a change from `from` to `to`: 1, −1, or 0 when it stays (the direction a
+/// seal's friction opposes).
+pub fn direction(from: f64, to: f64) -> f64 {
+    if to > from {
+        1.0
+    } else if to < from {
+        -1.0
+    } else {
+        0.0
+    }
+}
+
 /// The common outputs of a coupling at one instant.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Outputs {

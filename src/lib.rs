@@ -14,6 +14,7 @@ pub mod gas;
 pub mod hash;
 pub mod import;
 pub mod models;
+pub mod numeric;
 pub mod thermal;
 
 pub use fmi_sys;

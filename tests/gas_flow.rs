@@ -16,22 +16,7 @@ fn jet(beta: f64) -> Jet {
 
 /// ∫ dp/ρ(p) from σ·p to p along the adiabat (8.34)-(8.35), composite Simpson in p.
 fn pressure_function(j: &Jet, sigma: f64) -> f64 {
-    let m = 20_000;
-    let (a, b) = (sigma * j.p, j.p);
-    let h = (b - a) / m as f64;
-    let mut sum = 0.0;
-    for i in 0..=m {
-        let p = a + h * i as f64;
-        let w = if i == 0 || i == m {
-            1.0
-        } else if i % 2 == 1 {
-            4.0
-        } else {
-            2.0
-        };
-        sum += w / j.density(p / j.p);
-    }
-    sum * h / 3.0
+    railfmu::numeric::simpson(sigma * j.p, j.p, 20_000, |p| 1.0 / j.density(p / j.p))
 }
 
 /// (8.36): v²/2 = ∫dp/ρ. The solution in the code matches the direct integral; (8.37)

@@ -89,6 +89,34 @@ pub struct Impact {
     pub trace: Vec<[f64; 5]>,
 }
 
+/// Hammer car, coupler heads, test car: masses, positions, speeds, and the last forces of
+/// the reference gear (between heads and hammer) and the test gear (test car and heads).
+struct Bodies {
+    m: [f64; 3],
+    x: [f64; 3],
+    v: [f64; 3],
+    fr: f64,
+    ft: f64,
+}
+
+impl Bodies {
+    /// One velocity Verlet step of the module documentation's master.
+    fn step(&mut self, rr: &mut Rig, rt: &mut Rig, h: f64) -> Result<(), String> {
+        let accel = |fr: f64, ft: f64, m: &[f64; 3]| [fr / m[0], (ft - fr) / m[1], -ft / m[2]];
+        let a = accel(self.fr, self.ft, &self.m);
+        let half: [f64; 3] = std::array::from_fn(|i| self.v[i] + a[i] * (0.5 * h));
+        let sr = rr.step(self.x[1] - self.x[0], half[1] - half[0], h)?;
+        let st = rt.step(self.x[2] - self.x[1], half[2] - half[1], h)?;
+        for (x, v) in self.x.iter_mut().zip(half) {
+            *x += v * h;
+        }
+        (self.fr, self.ft) = (sr.s, st.s);
+        let a = accel(self.fr, self.ft, &self.m);
+        self.v = std::array::from_fn(|i| half[i] + a[i] * (0.5 * h));
+        Ok(())
+    }
+}
+
 /// Within this of its rest position a gear has returned [m].
 const RETURNED: f64 = 1e-3;
 
@@ -106,29 +134,16 @@ pub fn impact(
     if record {
         rt.record();
     }
-    let (mh, mc, mt, h) = (p.hammer_mass, p.coupler_mass, p.test_mass, p.step);
-    let (mut xh, mut xc, mut xt) = (0.0f64, 0.0f64, 0.0f64);
-    let (mut vh, mut vc, mut vt) = (speed, 0.0f64, 0.0f64);
-    let (mut fr, mut ft) = (rr.last.s, rt.last.s);
+    let h = p.step;
+    let mut b = Bodies { m: [p.hammer_mass, p.coupler_mass, p.test_mass], x: [0.0; 3], v: [speed, 0.0, 0.0], fr: rr.last.s, ft: rt.last.s };
     let mut im = Impact { speed, p_close: f64::NAN, ..Default::default() };
     let mut loaded = false;
     let steps = (p.t_max / h).ceil() as usize;
     for k in 1..=steps {
-        let vh2 = vh + fr / mh * (0.5 * h);
-        let vc2 = vc + (ft - fr) / mc * (0.5 * h);
-        let vt2 = vt + (-ft / mt) * (0.5 * h);
-        let sr = rr.step(xc - xh, vc2 - vh2, h)?;
-        let st = rt.step(xt - xc, vt2 - vc2, h)?;
-        xh += vh2 * h;
-        xc += vc2 * h;
-        xt += vt2 * h;
-        fr = sr.s;
-        ft = st.s;
-        vh = vh2 + fr / mh * (0.5 * h);
-        vc = vc2 + (ft - fr) / mc * (0.5 * h);
-        vt = vt2 + (-ft / mt) * (0.5 * h);
+        b.step(&mut rr, &mut rt, h)?;
+        let (fr, ft) = (b.fr, b.ft);
         let t = k as f64 * h;
-        let (x_t, x_r) = (rt.stroke(xt - xc), rr.stroke(xc - xh));
+        let (x_t, x_r) = (rt.stroke(b.x[2] - b.x[1]), rr.stroke(b.x[1] - b.x[0]));
         im.trace.push([t, x_t, -ft, x_r, -fr]);
         im.p_max = im.p_max.max(-ft);
         im.stroke_ref = im.stroke_ref.max(x_r);
@@ -148,22 +163,11 @@ pub fn impact(
     im.return_time = f64::NAN;
     let mut t = im.trace.last().map_or(0.0, |r| r[0]);
     while t < p.t_max {
-        if rt.stroke(xt - xc) <= RETURNED {
+        if rt.stroke(b.x[2] - b.x[1]) <= RETURNED {
             im.return_time = t - t_top;
             break;
         }
-        let vh2 = vh + fr / mh * (0.5 * h);
-        let vc2 = vc + (ft - fr) / mc * (0.5 * h);
-        let vt2 = vt + (-ft / mt) * (0.5 * h);
-        let sr = rr.step(xc - xh, vc2 - vh2, h)?;
-        let st = rt.step(xt - xc, vt2 - vc2, h)?;
-        xh += vh2 * h;
-        xc += vc2 * h;
-        xt += vt2 * h;
-        (fr, ft) = (sr.s, st.s);
-        vh = vh2 + fr / mh * (0.5 * h);
-        vc = vc2 + (ft - fr) / mc * (0.5 * h);
-        vt = vt2 + (-ft / mt) * (0.5 * h);
+        b.step(&mut rr, &mut rt, h)?;
         t += h;
     }
     // Loading line of the test gear: up to its largest stroke.
@@ -173,8 +177,8 @@ pub fn impact(
     im.w_a = area(&line);
     im.e_abs = rt.last.e_abs;
     im.duration = im.trace.last().map_or(0.0, |r| r[0]);
-    let ke0 = 0.5 * mh * speed * speed;
-    let ke1 = 0.5 * mh * vh * vh + 0.5 * mc * vc * vc + 0.5 * mt * vt * vt;
+    let ke0 = 0.5 * p.hammer_mass * speed * speed;
+    let ke1: f64 = (0..3).map(|i| 0.5 * b.m[i] * b.v[i] * b.v[i]).sum();
     let work = rr.last.e_abs + rr.last.e_stored + rt.last.e_abs + rt.last.e_stored;
     im.balance = (ke0 - ke1 - work) / ke0;
     Ok((im, rt.recorded()))

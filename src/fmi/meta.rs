@@ -62,6 +62,13 @@ pub struct Variable {
     pub enumeration: Option<&'static Enumeration>,
 }
 
+/// Constants holding value references by variable name, checked at compile time:
+/// `value_refs!(&VARIABLES; STROKE = "stroke", T_GAS_1 = "T_gas_1");`.
+#[macro_export]
+macro_rules! value_refs {
+    ($table:expr; $($c:ident = $n:literal),* $(,)?) => { $(const $c: usize = $crate::fmi::meta::vr_of($table, $n);)* };
+}
+
 /// The value reference of the variable `name` in `table`, resolved at compile time:
 /// `const K: usize = vr_of(&VARIABLES, "k");` ties a model's constants to its table's
 /// order (a name that is not there stops the build).

@@ -213,26 +213,7 @@ impl GasSpec {
     /// ∫_v^V₀ p dV by composite Simpson in ln V.
     fn quadrature(&self, v: f64, p: impl Fn(f64) -> Result<f64, GasError>) -> Result<f64, GasError> {
         let m = 2 * ((self.v0 / v).ln().abs() * WORK_STEPS_PER_LOG_VOLUME * 0.5).ceil().max(2.0) as usize;
-        let (x0, x1) = (v.ln(), self.v0.ln());
-        let h = (x1 - x0) / m as f64;
-        let mut sum = 0.0;
-        for i in 0..=m {
-            let x = x0 + h * i as f64;
-            let w = if i == 0 || i == m {
-                1.0
-            } else if i % 2 == 1 {
-                4.0
-            } else {
-                2.0
-            };
-            sum += w * p(x.exp())? * x.exp();
-        }
-        Ok(sum * h / 3.0)
-    }
-
-    /// Whether (p, T) is inside the law's data (for the once-per-chamber warning).
-    pub fn in_range(&self, s: &GasState) -> bool {
-        self.gas().range().is_none_or(|r| r.covers(s.pressure, s.temperature))
+        crate::numeric::try_simpson(v.ln(), self.v0.ln(), m, |x| Ok(p(x.exp())? * x.exp()))
     }
 }
 

@@ -28,7 +28,7 @@
 use crate::coupling;
 use crate::fmi::meta::{vr_of, ModelDocs, ModelMeta, Variable};
 use crate::fmi::{CouplingModel, Event};
-use crate::gas::{GasSpec, Law, Thermal};
+use crate::gas::{GasSpec, Law, RangeWatch, Thermal};
 use crate::models::hydraulic::chambers::{BetaProfile, Chamber, Member, MemberParams, Return};
 use crate::thermal::ThermalParams;
 
@@ -268,7 +268,7 @@ pub struct HydroGasGear {
     n: f64,
     h_max: f64,
     /// Each chamber warns once when it leaves its law's data.
-    warned: [bool; 2],
+    watch: RangeWatch<2>,
     events: Vec<Event>,
 }
 
@@ -285,7 +285,7 @@ impl CouplingModel for HydroGasGear {
         if let Some(why) = &m.failure {
             return Err(format!("at the start displacement q = {} m: {why}", values[coupling::Q]));
         }
-        Ok(HydroGasGear { m, n, h_max: values[H_MAX], warned: [false; 2], events: Vec::new() })
+        Ok(HydroGasGear { m, n, h_max: values[H_MAX], watch: RangeWatch::default(), events: Vec::new() })
     }
 
     fn max_substep(&self) -> f64 {
@@ -296,16 +296,8 @@ impl CouplingModel for HydroGasGear {
         self.m.move_to(inputs[0] / self.n, dt);
         for (i, state) in self.m.gas.iter().enumerate() {
             let (Some(s), Return::RealGas(g)) = (state, &self.m.p.chambers[i].ret) else { continue };
-            if !self.warned[i] && !g.in_range(s) {
-                self.warned[i] = true;
-                self.events.push(Event::warning(format!(
-                    "gas chamber {}: p = {:.4e} Pa, T = {:.2} K leaves the data of the {}; it goes on with the law's linear \
-continuation beyond the table's edge (warned once per chamber)",
-                    i + 1,
-                    s.pressure,
-                    s.temperature,
-                    g.law.as_law().name()
-                )));
+            if let Some(text) = self.watch.check(i, g.law.as_law(), s.pressure, s.temperature) {
+                self.events.push(Event::warning(text));
             }
         }
     }
@@ -337,14 +329,14 @@ continuation beyond the table's edge (warned once per chamber)",
 
     fn save_state(&self) -> Vec<f64> {
         let mut s = self.m.save();
-        s.extend(self.warned.map(|w| if w { 1.0 } else { 0.0 }));
+        s.extend(self.watch.warned.map(|w| if w { 1.0 } else { 0.0 }));
         s
     }
 
     fn load_state(&mut self, state: &[f64]) -> Result<(), String> {
         let Some((member, warned)) = state.split_last_chunk::<2>() else { return Err("state too short".into()) };
         self.m.load(member)?;
-        self.warned = warned.map(|w| w != 0.0);
+        self.watch.warned = warned.map(|w| w != 0.0);
         Ok(())
     }
 

@@ -12,7 +12,7 @@
 
 use super::{Approx, Liquid, Resistance, TABLE_POINTS};
 use crate::coupling;
-use crate::fmi::meta::{vr_of, ModelDocs, ModelMeta, Variable};
+use crate::fmi::meta::{ModelDocs, ModelMeta, Variable};
 use crate::fmi::CouplingModel;
 
 /// A preset of Table 9.1.
@@ -127,10 +127,8 @@ static VARS: [[Variable; N_VARS]; 3] = [variables(&PRESETS[0]), variables(&PRESE
 /// The value references, the same in every preset.
 const V0: [Variable; N_VARS] = variables(&PRESETS[0]);
 
-macro_rules! vr {
-    ($($c:ident = $n:literal),* $(,)?) => { $(const $c: usize = vr_of(&V0, $n);)* };
-}
-vr!(
+crate::value_refs!(
+    &V0;
     X_GEAR = "x_gear",
     S_R = "S_R",
     Q_GEAR = "q_gear",
@@ -337,24 +335,7 @@ impl CouplingModel for ApproximatedHydroGasGear {
         let hydraulic = match self.resistance {
             _ if dt == 0.0 => 0.0,
             Resistance::Proportional => (self.a.hydraulic_factor(v) - 1.0) * gas_part,
-            r => {
-                let m = 8;
-                let h = (a1 - a0) / m as f64;
-                let sum: f64 = (0..=m)
-                    .map(|i| {
-                        let w = if i == 0 || i == m {
-                            1.0
-                        } else if i % 2 == 1 {
-                            4.0
-                        } else {
-                            2.0
-                        };
-                        let q = a0 + h * i as f64;
-                        w * (r.force(&self.a, q, v) - self.a.gas_force(q))
-                    })
-                    .sum();
-                sum * h / 3.0
-            }
+            r => crate::numeric::simpson(a0, a1, 8, |q| r.force(&self.a, q, v) - self.a.gas_force(q)),
         };
         let dissipated = n * hydraulic.max(0.0);
         self.absorbed += dissipated;

@@ -12,10 +12,10 @@
 
 use super::{Gear, Mode, Params, Valve};
 use crate::coupling;
-use crate::fmi::meta::{vr_of, ModelDocs, ModelMeta, Variable};
+use crate::fmi::meta::{ModelDocs, ModelMeta, Variable};
 use crate::fmi::{CouplingModel, Event};
 use crate::gas::nitrogen::MOLAR_MASS;
-use crate::gas::Law;
+use crate::gas::{Law, RangeWatch};
 use crate::thermal::{ThermalNode, ThermalParams};
 
 const fn par(name: &'static str, start: f64, min: f64, max: f64, unit: &'static str, display: &'static str, d: &'static str) -> Variable {
@@ -122,10 +122,8 @@ const VARIABLES: [Variable; N_VARS] = coupling::with_net_absorbed(coupling::tabl
     par("h_max", 1e-4, 1e-7, 1e-2, "s", "ms", "Largest internal sub-step (0.1 ms: a 2 m/s collision's peak force within 0.15 % of 50 us)"),
 ]));
 
-macro_rules! vr {
-    ($($c:ident = $n:literal),* $(,)?) => { $(const $c: usize = vr_of(&VARIABLES, $n);)* };
-}
-vr!(
+crate::value_refs!(
+    &VARIABLES;
     X_GEAR = "x_gear",
     M_GAS_1 = "m_gas_1",
     P_GAS_1 = "p_gas_1",
@@ -281,7 +279,7 @@ pub struct VariableGasMassGear {
     g: Gear,
     n: f64,
     h_max: f64,
-    warned: [bool; 2],
+    watch: RangeWatch<2>,
     events: Vec<Event>,
 }
 
@@ -298,7 +296,7 @@ impl CouplingModel for VariableGasMassGear {
         if let Some(why) = &g.failure {
             return Err(format!("at the start displacement q = {} m: {why}", values[coupling::Q]));
         }
-        Ok(VariableGasMassGear { g, n, h_max: values[H_MAX], warned: [false; 2], events: Vec::new() })
+        Ok(VariableGasMassGear { g, n, h_max: values[H_MAX], watch: RangeWatch::default(), events: Vec::new() })
     }
 
     fn max_substep(&self) -> f64 {
@@ -307,18 +305,9 @@ impl CouplingModel for VariableGasMassGear {
 
     fn substep(&mut self, inputs: &[f64], dt: f64) {
         self.g.move_to(-inputs[0] / self.n, dt);
-        let range = self.g.p.law.as_law().range();
         for (i, s) in self.g.gas.iter().enumerate() {
-            if !self.warned[i] && range.is_some_and(|r| !r.covers(s.pressure, s.temperature)) {
-                self.warned[i] = true;
-                self.events.push(Event::warning(format!(
-                    "gas chamber {}: p = {:.4e} Pa, T = {:.2} K leaves the data of the {}; it goes on with the law's continuation \
-beyond them (warned once per chamber)",
-                    i + 1,
-                    s.pressure,
-                    s.temperature,
-                    self.g.p.law.as_law().name()
-                )));
+            if let Some(text) = self.watch.check(i, self.g.p.law.as_law(), s.pressure, s.temperature) {
+                self.events.push(Event::warning(text));
             }
         }
     }
@@ -346,7 +335,7 @@ beyond them (warned once per chamber)",
         for c in &g.gas {
             s.extend([c.moles, c.volume, c.temperature, c.pressure]);
         }
-        s.extend(self.warned.map(|w| f64::from(u8::from(w))));
+        s.extend(self.watch.warned.map(|w| f64::from(u8::from(w))));
         s
     }
 
@@ -367,7 +356,7 @@ beyond them (warned once per chamber)",
         for (c, v) in g.gas.iter_mut().zip(gas.chunks(4)) {
             *c = super::Gas { moles: v[0], volume: v[1], temperature: v[2], pressure: v[3] };
         }
-        self.warned = [s[17] != 0.0, s[18] != 0.0];
+        self.watch.warned = [s[17] != 0.0, s[18] != 0.0];
         g.failure = None;
         Ok(())
     }

@@ -214,14 +214,7 @@ impl Gear {
     /// gas force `sr` at its start: (4.3), (4.27) with S at the end of the step.
     fn piston_after(&self, u1: f64, dt: f64, sr: f64) -> (f64, f64) {
         let (k, p) = (self.p.k_series, &self.p);
-        let direction = if u1 > self.u {
-            1.0
-        } else if u1 < self.u {
-            -1.0
-        } else {
-            0.0
-        };
-        let fr = 1.0 + p.kappa_0 * direction;
+        let fr = 1.0 + p.kappa_0 * crate::coupling::direction(self.u, u1);
         let a = k * (u1 - self.x) / fr; // S_0 with the piston held
         let c = k * dt / fr;
         let (rate, hydraulic) = if a > sr * (1.0 + p.kappa) {

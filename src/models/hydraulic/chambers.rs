@@ -303,14 +303,7 @@ impl Member {
         }
         let sr: Vec<f64> = (0..self.q.len()).map(|i| self.return_force(i)).collect();
         let k = self.k;
-        let sgn = if u > self.u {
-            1.0
-        } else if u < self.u {
-            -1.0
-        } else {
-            0.0
-        };
-        let friction = 1.0 + self.p.kappa_0 * sgn;
+        let friction = 1.0 + self.p.kappa_0 * crate::coupling::direction(self.u, u);
         // (4.3) with the plunger at x: S = k*·(u − x), S_0 = (S + S_{N+1})/(1 ± κ_0).
         let s0_of = |x: f64| (k * (u - x) + self.rear_after(x, dt).1) / friction;
         let mut next = vec![0.0; self.q.len()];

@@ -16,7 +16,7 @@
 
 use super::{Absorber, Params};
 use crate::coupling;
-use crate::fmi::meta::{vr_of, ModelDocs, ModelMeta, Variable};
+use crate::fmi::meta::{ModelDocs, ModelMeta, Variable};
 use crate::fmi::CouplingModel;
 use crate::models::approx_hydro_gas::Approx;
 
@@ -59,10 +59,8 @@ const VARS: [Variable; N_VARS] = coupling::table(&[
     par("h_max", 1e-4, 1e-7, 1e-2, "s", "ms", "Largest internal sub-step (the spool's period is about 125 ms)"),
 ]);
 
-macro_rules! vr {
-    ($($c:ident = $n:literal),* $(,)?) => { $(const $c: usize = vr_of(&VARS, $n);)* };
-}
-vr!(
+crate::value_refs!(
+    &VARS;
     X_GEAR = "x_gear",
     Q_SPOOL = "q_spool",
     BETA_PORTS = "beta_ports",

@@ -97,14 +97,7 @@ impl Absorber {
     pub fn move_to(&mut self, u1: f64, a_car: f64, dt: f64) {
         let p = self.p;
         let (k, sr) = (p.k_series, self.gas_force());
-        let direction = if u1 > self.u {
-            1.0
-        } else if u1 < self.u {
-            -1.0
-        } else {
-            0.0
-        };
-        let fr = 1.0 + p.kappa_0 * direction;
+        let fr = 1.0 + p.kappa_0 * crate::coupling::direction(self.u, u1);
         let beta = p.beta(self.spool);
         // (9.44) with S at the end of the step: β·r|r| + c·r = A − S_R, A the plunger-side
         // force with the plunger held, c = k*·dt/(1 ± κ₀).

@@ -76,7 +76,7 @@ fn hot_oil_lowers_beta_with_its_density() {
 }
 
 #[test]
-fn beta_from_the_port_is_4_28_with_the_reynolds_number_of_the_flow() {
+fn beta_from_the_port_is_4_28_with_the_pressure_drops_reynolds_number() {
     let mut v: Vec<f64> = hf::DAMPER_META.variables.iter().map(|x| x.start).collect();
     v[hf::PLUNGER_AREA] = 2e-3;
     v[hf::BETA_FOLLOWS_T] = 0.0; // the oil warms during the run: compare at T_ref
@@ -88,7 +88,13 @@ fn beta_from_the_port_is_4_28_with_the_reynolds_number_of_the_flow() {
     m.write_outputs(&mut out);
     let (f0, f, dh) = (2e-3, v[hf::PORT_E], v[hf::PORT_D_H]);
     let v_d = 0.3; // steady: the plunger moves with the drive
-    let re = f0 * v_d / f * dh / AMG10.viscosity(293.15);
+                   // (4.31)-(4.33) in Re_p = (d/ν)·√(2Δp/ρ) = Re_u·√ξ(Re_p): fixed-point iteration here
+                   // (the model bisects), from the port velocity's Re_u = u·d/ν.
+    let re_u = f0 * v_d / f * dh / AMG10.viscosity(293.15);
+    let mut re = re_u;
+    for _ in 0..200 {
+        re = re_u * orifice::xi_diaphragm(re).sqrt();
+    }
     let expected = orifice::beta(f0, f, AMG10.density(293.15), orifice::xi_diaphragm(re));
     let s = out[railfmu::coupling::S];
     eprintln!("beta {} (4.28) {expected}; S {s} vs beta*v^2 {}", out[hf::BETA], expected * v_d * v_d);
@@ -175,4 +181,42 @@ fn bench_10_1_1_through_the_packaged_fmu() {
         // First method: the mean force rises with the rate in both strokes.
         assert!(r.pv.windows(2).all(|w| w[1].1 > w[0].1 && w[1].2 < w[0].2));
     }
+}
+
+/// The port formulas (4.30)-(4.33) in their own Reynolds number Re_p = (d/ν)·√(2Δp/ρ),
+/// through the HydraulicDamper model at steady rates: a nozzle (l/d = 2) of 5 mm² on a
+/// 20 cm² plunger. The review of issue 14 computed by hand with Re_p: at −60 °C 1.6 kN at
+/// 0.02 m/s and 18.8 kN at 0.15 m/s (the old u·d/ν gave 27.7 and 52.0 kN); at 20 °C and
+/// 0.6 m/s 77.5 kN with the nozzle's ξ = 1.58, 124.9 kN with the thin wall's. Measured:
+/// 1.575, 18.75, 77.44 and 127.86 kN (the thin wall's ξ here is (4.32) at the solved Re_p,
+/// 2.6 % above the review's).
+#[test]
+fn port_resistance_in_the_pressure_drops_reynolds_number() {
+    use railfmu::fmi::CouplingModel;
+    use railfmu::models::hydraulic::fmu::{HydraulicDamper, DAMPER_META};
+    let vr = |n: &str| DAMPER_META.vr(n).unwrap() as usize;
+    let force = |t: f64, p_out: f64, v: f64| {
+        let mut vals: Vec<f64> = DAMPER_META.variables.iter().map(|x| x.start).collect();
+        for (n, x) in [("plunger_area", 2e-3), ("port_kind", 1.0), ("T_start", t), ("p_out", p_out), ("C_oil", 1e8)] {
+            vals[vr(n)] = x;
+        }
+        let mut m = HydraulicDamper::new(&vals).unwrap();
+        let (dt, mut q) = (1e-4, 0.0);
+        for _ in 0..20_000 {
+            q += v * dt;
+            m.substep(&[q, v], dt);
+        }
+        let mut out = vec![0.0; DAMPER_META.variables.len()];
+        m.write_outputs(&mut out);
+        out[railfmu::coupling::S]
+    };
+    for (t, p_out, v, want) in
+        [(213.15, 1e8, 0.02, 1.575e3), (213.15, 1e8, 0.15, 18.75e3), (293.15, 1e8, 0.6, 77.44e3), (293.15, 0.1e6, 0.6, 127.86e3)]
+    {
+        let s = force(t, p_out, v);
+        println!("T {t} K, p_out {p_out:e} Pa, {v} m/s: {:.2} kN", s * 1e-3);
+        assert!((s / want - 1.0).abs() < 2e-3, "{s} against {want}");
+    }
+    // The back-pressure rule does not lower a laminar nozzle's resistance.
+    assert!((force(213.15, 0.1e6, 0.02) / force(213.15, 1e8, 0.02) - 1.0).abs() < 1e-9);
 }

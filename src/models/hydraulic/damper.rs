@@ -10,8 +10,9 @@
 //!
 //! β follows the oil: given directly (β at the reference temperature, scaled with the
 //! density ρ(T)/ρ(T_ref), the resistance coefficient being taken constant), or from the
-//! port geometry by (4.28) with ξ from the Reynolds number of the port flow, (4.30)-(4.33),
-//! ν(T) and ρ(T) of [`super::oil`]. The dissipated power heats one lumped node (oil and
+//! port geometry by (4.28) with ξ of (4.30)-(4.33) in their own Reynolds number
+//! Re_p = (d/ν)·√(2Δp/ρ), solved together with Δp, and the back-pressure rule after
+//! (4.33) ([`super::orifice::port_xi`]), ν(T) and ρ(T) of [`super::oil`]. The dissipated power heats one lumped node (oil and
 //! housing, capacity C) that loses heat to ambient through the conductance α: (4.39)
 //! with the heat capacity kept, so that it is the differential equation the monograph
 //! says must be integrated for a series of impacts; for C → 0 it is (4.39) itself.
@@ -34,6 +35,8 @@ pub struct Ports {
     pub d_h: f64,
     /// Wall friction coefficient λ of a nozzle (4.30).
     pub lambda: f64,
+    /// Pressure on the ports' outlet side [Pa] (the back-pressure rule after (4.33)).
+    pub p_out: f64,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -107,13 +110,10 @@ impl Damper {
             }
             Some(ports) => {
                 let area = if dir > 0.0 { ports.area_e } else { ports.area_c };
-                // Port velocity from continuity, Reynolds number of the port flow.
+                // Port velocity from continuity; ξ in Re_p (4.30)-(4.33).
                 let u = ports.plunger_area * self.v_d.abs() / area;
-                let re = (u * ports.d_h / p.oil.viscosity(t)).max(1.0);
-                let xi = match ports.kind {
-                    Port::Diaphragm => orifice::xi_diaphragm(re),
-                    Port::Nozzle => orifice::xi_nozzle(re, ports.l_over_d, ports.lambda),
-                };
+                let shape = orifice::Shape { kind: ports.kind, d_h: ports.d_h, l_over_d: ports.l_over_d, lambda: ports.lambda };
+                let xi = orifice::port_xi(&shape, u, p.oil.viscosity(t), p.oil.density(t), ports.p_out).xi;
                 orifice::beta(ports.plunger_area, area, p.oil.density(t), xi)
             }
         }

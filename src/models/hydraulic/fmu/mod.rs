@@ -181,6 +181,7 @@ pub const PORT_KIND: usize = vr_of(&DAMPER_TABLE, "port_kind");
 pub const PORT_L_OVER_D: usize = vr_of(&DAMPER_TABLE, "port_l_over_d");
 pub const PORT_D_H: usize = vr_of(&DAMPER_TABLE, "port_d_h");
 pub const LAMBDA: usize = vr_of(&DAMPER_TABLE, "lambda");
+pub const P_OUT: usize = vr_of(&DAMPER_TABLE, "p_out");
 pub const OIL_AT: usize = vr_of(&DAMPER_TABLE, "beta_c");
 pub const BETA_C: usize = OIL_AT;
 pub const BETA_E: usize = OIL_AT + oil::BETA_E;
@@ -192,7 +193,7 @@ pub const ALPHA: usize = OIL_AT + oil::ALPHA;
 pub const T_AMBIENT: usize = OIL_AT + oil::T_AMBIENT;
 pub const T_START: usize = OIL_AT + oil::T_START;
 pub const H_MAX: usize = OIL_AT + oil::H_MAX;
-pub const N_VARS: usize = 36;
+pub const N_VARS: usize = 37;
 
 const fn damper_variables() -> [Variable; N_VARS] {
     let mut v = coupling::table::<N_VARS>(&[coupling::INTERFACE[0]; N_VARS - 7]);
@@ -236,6 +237,19 @@ const fn damper_variables() -> [Variable; N_VARS] {
     put(&mut v, &mut at, Variable::parameter("port_l_over_d", 2.0, 0.0, 1000.0, "", "", "Nozzle length over hydraulic diameter (4.30)"));
     put(&mut v, &mut at, Variable::parameter("port_d_h", 2.5e-3, 0.0, 1.0, "m", "mm", "Hydraulic diameter of the port (Reynolds number)"));
     put(&mut v, &mut at, Variable::parameter("lambda", 0.03, 0.0, 1.0, "", "", "Wall friction coefficient lambda of a nozzle (4.30)"));
+    put(
+        &mut v,
+        &mut at,
+        Variable::parameter(
+            "p_out",
+            0.1e6,
+            0.0,
+            1e8,
+            "Pa",
+            "MPa",
+            "Pressure on the ports' outlet side: below 0.42 of the inlet a nozzle takes the thin wall's xi (after (4.33))",
+        ),
+    );
     oil_block(&mut v, at);
     at += OIL_N;
     assert!(at == N_VARS, "the table holds N_VARS variables");
@@ -262,7 +276,7 @@ dissipated power and cools to ambient; beta follows the oil through its density,
         equations: &[
             ("(4.4)-(4.6)", "Element k in series: S = k_k*q_k, q_k = q - q_d."),
             ("(4.28)", "beta = 0.5*F0^3*rho*xi/f^2 from the port when plunger_area > 0."),
-            ("(4.30)-(4.33)", "xi of nozzles and thin-wall ports against the Reynolds number of the port flow; (4.33) read with the exponent -2."),
+            ("(4.30)-(4.33)", "xi of nozzles and thin-wall ports in Re_p = (d/nu) sqrt(2 dp/rho), solved with dp; a nozzle whose outlet p_out falls below 0.42 of its inlet takes at least the thin wall's xi; (4.33) read with the exponent -2."),
             ("(4.35)", "S = beta*q_d'*|q_d'|, backward Euler per sub-step in closed form."),
             ("(4.38)-(4.41)", "Dissipated power heats the oil node (capacity C_oil), which loses alpha*(T - T_ambient)."),
         ],
@@ -290,6 +304,7 @@ fn damper_params(values: &[f64]) -> Result<(DamperParams, f64, f64), String> {
             l_over_d: values[PORT_L_OVER_D],
             d_h: values[PORT_D_H],
             lambda: values[LAMBDA],
+            p_out: values[P_OUT],
         })
     } else {
         None

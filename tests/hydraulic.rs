@@ -219,4 +219,23 @@ fn port_resistance_in_the_pressure_drops_reynolds_number() {
     }
     // The back-pressure rule does not lower a laminar nozzle's resistance.
     assert!((force(213.15, 0.1e6, 0.02) / force(213.15, 1e8, 0.02) - 1.0).abs() < 1e-9);
+    // A fast, hot flow beyond (4.30)'s range (10 m/s at 80 degC with the outlet held up):
+    // one warning that says so; the slow cold flow below it (laminar) gets none.
+    let warnings_of = |t: f64, v: f64| {
+        let mut vals: Vec<f64> = DAMPER_META.variables.iter().map(|x| x.start).collect();
+        for (n, x) in [("plunger_area", 2e-3), ("port_kind", 1.0), ("T_start", t), ("p_out", 1e8)] {
+            vals[vr(n)] = x;
+        }
+        let mut m = HydraulicDamper::new(&vals).unwrap();
+        let mut warnings = vec![];
+        for i in 1..=2000 {
+            m.substep(&[v * 1e-5 * i as f64, v], 1e-5);
+            warnings.extend(m.take_events().into_iter().filter(|e| e.warning).map(|e| e.text));
+        }
+        warnings
+    };
+    assert!(warnings_of(213.15, 0.02).is_empty());
+    let warnings = warnings_of(353.15, 10.0);
+    println!("{warnings:?}");
+    assert!(warnings.len() == 1 && warnings[0].contains("(4.30)"), "{warnings:?}");
 }

@@ -68,11 +68,24 @@ pub struct Damper {
     power: f64,
     /// Oil and housing.
     pub oil: ThermalNode,
+    /// The first departure of the port flow from its correlation's range, for one warning.
+    pub range_note: Option<String>,
 }
 
 impl Damper {
     pub fn new(p: DamperParams, q0: f64, t_start: f64) -> Damper {
-        Damper { p, q_d: q0, v_d: 0.0, q: q0, s: 0.0, work: 0.0, dissipated: 0.0, power: 0.0, oil: ThermalNode::new(t_start) }
+        Damper {
+            p,
+            q_d: q0,
+            v_d: 0.0,
+            q: q0,
+            s: 0.0,
+            work: 0.0,
+            dissipated: 0.0,
+            power: 0.0,
+            oil: ThermalNode::new(t_start),
+            range_note: None,
+        }
     }
 
     pub fn force(&self) -> f64 {
@@ -101,20 +114,25 @@ impl Damper {
     /// β for a force of sign `dir` (> 0 extension) at the current oil temperature and
     /// plunger rate.
     pub fn beta(&self, dir: f64) -> f64 {
+        self.beta_and_port(dir).0
+    }
+
+    /// β and, with ports, how their ξ was found.
+    fn beta_and_port(&self, dir: f64) -> (f64, Option<orifice::PortXi>) {
         let p = &self.p;
         let t = if p.follows_temperature { self.oil.temperature } else { p.t_ref };
         match &p.ports {
             None => {
                 let b = if dir > 0.0 { p.beta_e } else { p.beta_c };
-                b * p.oil.density(t) / p.oil.density(p.t_ref)
+                (b * p.oil.density(t) / p.oil.density(p.t_ref), None)
             }
             Some(ports) => {
                 let area = if dir > 0.0 { ports.area_e } else { ports.area_c };
                 // Port velocity from continuity; ξ in Re_p (4.30)-(4.33).
                 let u = ports.plunger_area * self.v_d.abs() / area;
                 let shape = orifice::Shape { kind: ports.kind, d_h: ports.d_h, l_over_d: ports.l_over_d, lambda: ports.lambda };
-                let xi = orifice::port_xi(&shape, u, p.oil.viscosity(t), p.oil.density(t), ports.p_out).xi;
-                orifice::beta(ports.plunger_area, area, p.oil.density(t), xi)
+                let port = orifice::port_xi(&shape, u, p.oil.viscosity(t), p.oil.density(t), ports.p_out);
+                (orifice::beta(ports.plunger_area, area, p.oil.density(t), port.xi), Some(port))
             }
         }
     }
@@ -126,7 +144,18 @@ impl Damper {
         }
         let a = self.p.k_k * (q - self.q_d);
         let s = if dt > 0.0 && a != 0.0 {
-            let beta = self.beta(a);
+            let (beta, port) = self.beta_and_port(a);
+            // A nozzle flow beyond (4.30)'s range (10² < Re_p < 1.5·10⁵): noted once. Below it
+            // the formula continues into the laminar (Poiseuille-like) flow, which is
+            // physical, and every start from rest passes there: no note.
+            if let Some(f) = port.filter(|f| f.re_p > orifice::NOZZLE_RE.1 && !f.thin_wall) {
+                if self.range_note.is_none() && self.p.ports.is_some_and(|p| p.kind == Port::Nozzle) {
+                    self.range_note = Some(format!(
+                        "nozzle flow at Re_p = {:.3e} lies beyond the range of (4.30), 1e2 < Re_p < 1.5e5; xi = {:.3} by its continuation",
+                        f.re_p, f.xi
+                    ));
+                }
+            }
             let b = self.p.k_k * dt / beta.sqrt();
             let z = 0.5 * ((b * b + 4.0 * a.abs()).sqrt() - b);
             a.signum() * z * z

@@ -317,6 +317,9 @@ fn damper_params(values: &[f64]) -> Result<(DamperParams, f64, f64), String> {
 pub struct HydraulicDamper {
     d: Damper,
     h_max: f64,
+    /// The port flow's departure from its correlation's range, once warned.
+    warned: bool,
+    events: Vec<crate::fmi::Event>,
 }
 
 impl CouplingModel for HydraulicDamper {
@@ -326,13 +329,20 @@ impl CouplingModel for HydraulicDamper {
     }
     fn new(values: &[f64]) -> Result<Self, String> {
         let (p, t_start, h_max) = damper_params(values)?;
-        Ok(HydraulicDamper { d: Damper::new(p, values[coupling::Q], t_start), h_max })
+        Ok(HydraulicDamper { d: Damper::new(p, values[coupling::Q], t_start), h_max, warned: false, events: Vec::new() })
     }
     fn max_substep(&self) -> f64 {
         self.h_max
     }
     fn substep(&mut self, inputs: &[f64], dt: f64) {
         self.d.move_to(inputs[0], dt);
+        if let (false, Some(note)) = (self.warned, &self.d.range_note) {
+            self.warned = true;
+            self.events.push(crate::fmi::Event::warning(format!("{note} (warned once)")));
+        }
+    }
+    fn take_events(&mut self) -> Vec<crate::fmi::Event> {
+        std::mem::take(&mut self.events)
     }
     fn write_outputs(&self, values: &mut [f64]) {
         let d = &self.d;

@@ -8,9 +8,7 @@ mod common;
 use railfmu::certify;
 use railfmu::import::{collision_observed, Slave};
 use railfmu::models::approx_hydro_gas::fmu::{METAS, PRESETS};
-use railfmu::models::approx_hydro_gas::{
-    characteristic, estimate, optimal_p2, solve, solve_with, Approx, Branch, Liquid, Resistance, TABLE_POINTS,
-};
+use railfmu::models::approx_hydro_gas::{characteristic, estimate, optimal_p2, solve, solve_with, Approx, Branch, Liquid, Resistance};
 
 fn approx(i: usize) -> Approx {
     let p = &PRESETS[i];
@@ -102,8 +100,8 @@ fn fit_mass(i: usize, rows: &[(f64, f64, f64)]) -> (f64, f64, f64) {
 
 /// Tables 9.2 and 9.3, estimated columns, from (9.10)-(9.13), (9.15)-(9.16) with the
 /// liquid stiffness 320 MN/m and the car mass fitted per table. Measured: GA-100 (eight
-/// wheels) 86 t, GA-500 eight wheels 87 t, twelve wheels 125 t; within 2.4 mm and 0.06 MN of
-/// every printed entry (the table rounds to 1 mm and 0.01 MN).
+/// wheels) 82.6 t, GA-500 eight wheels 86.4 t, twelve wheels 128.3 t; within 1.6 mm and
+/// 0.010 MN of every printed entry (the table rounds to 1 mm and 0.01 MN).
 #[test]
 fn tables_9_2_and_9_3_estimated_columns() {
     let t92 = [(4.0, 42.0, 0.32), (6.0, 53.0, 0.58), (8.0, 59.0, 0.95), (10.0, 62.0, 1.42), (12.0, 66.0, 2.00)];
@@ -118,15 +116,17 @@ fn tables_9_2_and_9_3_estimated_columns() {
         let (m, dq, ds) = fit_mass(i, rows);
         println!("  fitted car mass {:.1} t; worst distance {dq:.1} mm, {ds:.3} MN", m * 1e-3);
         assert!(m > mass_range.0 && m < mass_range.1, "{name}: {m}");
-        assert!(dq < 3.0 && ds < 0.08, "{name}: {dq} mm, {ds} MN");
+        assert!(dq < 2.0 && ds < 0.012, "{name}: {dq} mm, {ds} MN");
     }
 }
 
 /// The same collisions through the packaged GA-500 FMU: two 85 t cars through the
 /// coupling of two gears (the project's host, h = 1 ms and 10 µs), and the bench's
 /// collision master with one gear in each car (its 500 kg coupler heads between them).
-/// The FMU's largest force and compression match the closed forms: within 0.01 % at
-/// 10 µs; at 1 ms the host's Verlet moves them by up to 1.5 %.
+/// The FMU's largest force and compression match the closed forms: within 0.02 % at
+/// 10 µs; at 1 ms the host's Verlet moves them by up to 1.5 %. The host's energy balance
+/// (KE₀ − KE − W)/KE₀ closes to 3e-3 at 1 ms and 3e-5 at 10 µs, also run on for 1 s after
+/// the cars part (the parted gear carries no force).
 #[test]
 fn fmu_collisions_match_the_closed_forms() {
     let meta = &METAS[GA500];
@@ -139,7 +139,7 @@ fn fmu_collisions_match_the_closed_forms() {
         for h in [1e-3, 1e-5] {
             let mut s = Slave::ready(&lib, "collision", &[], &[]).unwrap();
             let (mut peak, mut q_max) = (0.0f64, 0.0f64);
-            let c = collision_observed(&mut s, 85e3, 85e3, v0, h, 1.0, true, |s, _, f| {
+            let c = collision_observed(&mut s, 85e3, 85e3, v0, h, 1.0, false, |s, _, f| {
                 peak = peak.max(-f);
                 q_max = q_max.max(s.get_real(&[vr("q_gear")])?.1[0]);
                 Ok(())
@@ -156,8 +156,10 @@ fn fmu_collisions_match_the_closed_forms() {
                 (ke0 - c.kinetic_after - w) / ke0
             );
             peaks.push(peak);
-            let tol = if h < 1e-4 { 2e-3 } else { 2e-2 };
+            let tol = if h < 1e-4 { 5e-4 } else { 2e-2 };
             assert!((peak / e.s_m - 1.0).abs() < tol && (q_max / e.q_m - 1.0).abs() < tol, "{v0} m/s, h {h}");
+            let balance = (ke0 - c.kinetic_after - w) / ke0;
+            assert!(balance.abs() < if h < 1e-4 { 5e-5 } else { 5e-3 }, "{v0} m/s, h {h}: balance {balance}");
         }
         // The force follows v without a state (direct feedthrough), so the host's own
         // integration error shows: 0.03 % at 1.2 m/s, 0.7 % at 2.5 m/s, 1.5 % at 4.5 m/s
@@ -221,7 +223,7 @@ fn optimal_resistance_gives_a_flat_diagram_and_the_lowest_peak() {
     let c = solve_with(&|q, v| opt.force(&a, q, v), m, v10, 0.1, 20_000);
     println!("optimal: q_m {:.3} mm, force {:.5}...{:.5} MN", c.q_m * 1e3, c.s_min * 1e-6, c.s_max * 1e-6);
     assert!((c.q_m / q_bar - 1.0).abs() < 1e-3, "{}", c.q_m);
-    assert!((c.s_max / s_bar - 1.0).abs() < 1e-3 && (c.s_min / s_bar - 1.0).abs() < 1e-3);
+    assert!((c.s_max / s_bar - 1.0).abs() < 1e-4 && (c.s_min / s_bar - 1.0).abs() < 1e-4);
     // The same stroke at the same speed with a constant β and with (9.9)'s p₂ form.
     let fit = |force: &dyn Fn(f64, f64, f64) -> f64| -> f64 {
         let (mut lo, mut hi) = (1e-3f64, 1e3f64);
@@ -277,7 +279,6 @@ fn fmu_with_the_optimal_resistance_holds_its_force() {
     );
     assert!((peak / s_bar - 1.0).abs() < 0.02 && plateau > 0.97 * s_bar, "{peak} {plateau}");
     assert!((q_max / q_bar - 1.0).abs() < 0.01, "{q_max}");
-    assert_eq!(TABLE_POINTS, 6);
 }
 
 /// (9.14): the power characteristic of a collision, compressing and released from the

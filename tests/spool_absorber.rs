@@ -41,14 +41,14 @@ fn train_like_loading_keeps_the_spool_shut() {
     let (mut spool, mut worst) = (0.0f64, 0.0f64);
     for k in 0..5000 {
         let t = k as f64 * h;
-        // Two absorbers in series: ±40 mm and about 0.1 m/s each.
+        // Two absorbers in series: each from 0 to 40 mm at up to 0.05 m/s.
         s.set_real(&[q, v], &[-amp * (0.5 - 0.5 * (w * t).cos()), -amp * 0.5 * w * (w * t).sin()]).unwrap();
         s.do_step(t, h).unwrap();
         let o = s.get_real(&[vr("q_spool"), vr("beta_ports")]).unwrap().1;
         spool = spool.max(o[0]);
         worst = worst.max((o[1] / 1.0e6 - 1.0).abs());
     }
-    println!("0.4 Hz, 0.1 m/s per absorber: largest spool travel {spool:e} m, resistance within {worst:e} of beta_closed");
+    println!("0.4 Hz, up to 0.05 m/s per absorber: largest spool travel {spool:e} m, resistance within {worst:e} of beta_closed");
     assert_eq!(spool, 0.0);
     assert!(worst < 1e-12);
 }

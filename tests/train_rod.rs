@@ -64,7 +64,7 @@ fn start(cars: usize, p2: f64, n: f64, rise: f64) -> (f64, f64) {
 /// The width depends neither on the train's length nor on the rise time (0.05 and 1 s
 /// give the same to 2 %), as line 2486 says, and tends to (9.42) as the front spans more
 /// cars: the formula is the continuum limit; a chain of cars adds about 1.3 cars at
-/// n_f = 2 (12.0 against 12 at n_f = 12). The largest force exceeds F₁ + F₀ by 25 % of F₀
+/// n_f = 2. The largest force exceeds F₁ + F₀ by 25 % of F₀
 /// at n_f = 2 and by 8 % at n_f = 4 ("at n_f = 3...4 and more S_m ≈ F₀", line 2489);
 /// without hydraulic resistance (p₂ = 0) the chain rings far above it (5.4·F₀).
 #[test]

@@ -77,6 +77,12 @@ pub fn run(d: &Device, p: &RodStart) -> Result<TrainRun, String> {
     }
     let [vq, ..] = d.check_interface()?;
     let (c1, c2) = (static_compression(d, p.f1)?, static_compression(d, p.f1 + p.f0)?);
+    if c1 <= 1e-9 {
+        return Err(format!(
+            "{}: F1 = {} N does not compress the couplings (their pre-tension holds it): (9.29) needs F1 > S0",
+            d.model, p.f1
+        ));
+    }
     let n = p.cars - 1;
     let mut rigs = Vec::with_capacity(n);
     for k in 0..n {

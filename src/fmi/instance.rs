@@ -345,6 +345,14 @@ fmi2DoStep, so that every call returns in bounded time): split the step, or rais
             return error(format!("fmi2DoStep from t = {current} s: {why}"));
         }
         model.write_outputs(&mut self.values);
+        // Never a silently wrong number: an output that is not finite ends the step with
+        // an error naming it (the model left its domain without saying why).
+        let meta = self.meta;
+        if let Some((i, v)) =
+            meta.variables.iter().enumerate().find(|(i, v)| v.causality == Causality::Output && !self.values[*i].is_finite())
+        {
+            return error(format!("fmi2DoStep from t = {current} s: output {} = {} (the model left its domain)", v.name, self.values[i]));
+        }
         let events = model.take_events();
         self.time = current + h;
         self.last_step = h;

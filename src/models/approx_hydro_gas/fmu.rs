@@ -27,8 +27,8 @@ pub struct Preset {
     pub stroke: f64,
 }
 
-/// Table 9.1 (line 2257). Strokes: 0.92/r (the gas force there is 60-70 times S₀,
-/// beyond every force of Tables 9.2-9.3).
+/// Table 9.1 (line 2257). Strokes: 0.92/r (the gas force there is 44 (GA-100) and 73
+/// (GA-500) times S₀, beyond every force of Tables 9.2-9.3).
 pub const PRESETS: [Preset; 3] = [
     Preset { id: "ApproximatedHydroGasGear_GA100", name: "GA-100", s0: 0.1e6, r: 12.5, n: 1.5, p2: 6.5, stroke: 0.0736 },
     Preset {
@@ -79,7 +79,7 @@ const fn variables(p: &Preset) -> [Variable; N_VARS] {
             1.0,
             "m",
             "mm",
-            "Stroke Delta of one gear to the plunger's stop (0.92/r: 60-70 S_0 there)",
+            "Stroke Delta of one gear to the plunger's stop (0.92/r: 44 S_0 (GA-100), 73 S_0 (GA-500) there)",
         ),
         Variable::parameter(
             "k_liquid",
@@ -113,7 +113,7 @@ const fn variables(p: &Preset) -> [Variable; N_VARS] {
         Variable::parameter("beta_6", 0.0, 0.0, 1e12, "N.s2/m2", "kN.s2/m2", "beta(q) table: resistance at point 6"),
         Variable::parameter("opt_mass", 85e3, 1.0, 1e7, "kg", "", "(9.24): mass m of the collision per gear (the car mass for two equal cars)"),
         Variable::parameter("opt_force", 1e6, 1.0, 1e8, "N", "MN", "(9.24): the constant force S_bar the gear is to hold"),
-        Variable::parameter("opt_stroke", 0.1, 1e-4, 1.0, "m", "mm", "(9.24): the stroke q_bar over which it holds it"),
+        Variable::parameter("opt_stroke", 0.7 * p.stroke, 1e-4, 1.0, "m", "mm", "(9.24): the stroke q_bar over which it holds it; with beta_mode 2 the plunger's stop is there (default 0.7 stroke)"),
     ]);
     // S (and the work of an instantaneous displacement, and q*) follow v at once.
     t[coupling::S] = t[coupling::S].depending_on(BOTH);
@@ -273,7 +273,11 @@ impl ApproximatedHydroGasGear {
 
     /// Gear force [N] (compression positive) and stored energy of one gear at q_g.
     fn gear(&self, q: f64, v: f64) -> (f64, f64) {
-        if q <= self.stroke {
+        if q <= 0.0 {
+            // (9.9)'s sign q: a gear not compressed carries nothing (its pre-tension holds
+            // the plunger on its stop inside the housing).
+            (0.0, 0.0)
+        } else if q <= self.stroke {
             (self.resistance.force(&self.a, q, v), self.a.gas_energy(q))
         } else {
             let d = q - self.stroke;
@@ -298,6 +302,8 @@ impl CouplingModel for ApproximatedHydroGasGear {
         }
         let n_gears = values[N_GEARS];
         let resistance = Self::resistance(values, &a, stroke)?;
+        // (9.24)'s β grows without bound at q̄: there the plunger stands on its stop.
+        let stroke = if let Resistance::Optimal { stroke: q_bar, .. } = resistance { q_bar } else { stroke };
         let mut m = ApproximatedHydroGasGear {
             a,
             resistance,
@@ -384,6 +390,19 @@ mod tests {
     }
 
     #[test]
+    fn a_gear_not_compressed_carries_nothing() {
+        // (9.9)'s sign q: at q = 0 and in tension no force, whatever v.
+        let mut m = ApproximatedHydroGasGear::new(&defaults()).unwrap();
+        let mut out = vec![0.0; N_VARS];
+        for (q, v) in [(0.0, 0.0), (0.01, 1.0), (0.02, -1.0), (-1e-3, -1.0), (0.0, 2.0)] {
+            m.substep(&[q, v], 1e-3);
+            m.write_outputs(&mut out);
+            let expect_zero = q >= 0.0;
+            assert_eq!(out[coupling::S] == 0.0, expect_zero, "q {q}, v {v}: S {}", out[coupling::S]);
+        }
+    }
+
+    #[test]
     fn bad_parameters_are_named() {
         for (vr, value, name) in [(S_0, 0.0, "S_0"), (N, 1.0, "n"), (P_2, -1.0, "p_2"), (STROKE, 0.13, "r*stroke")] {
             let mut v = defaults();
@@ -395,8 +414,8 @@ mod tests {
 
     #[test]
     fn work_is_stored_and_dissipated_exactly() {
-        // A compression at 1 m/s and back at 0.5 m/s: W = E_abs + E_stored, E_abs from the
-        // hydraulic factors alone.
+        // A compression at 1 m/s to 50 mm of one gear: E_abs from the hydraulic factor
+        // alone, p₂·v₁²·Π per gear.
         let mut m = ApproximatedHydroGasGear::new(&defaults()).unwrap();
         let a = m.a;
         let (dt, mut q) = (1e-3, 0.0);

@@ -12,7 +12,8 @@
 //! spool (2 kg) opens above 15 m/s² and is fully open at 40 m/s², so light cars, which
 //! the same force accelerates more, get the lower resistance, as (9.17) asks (the optimum
 //! grows with the mass). Without the acceleration input the pressure behind port 22 opens
-//! it above 0.25 m/s of compression rate.
+//! it above 0.25 m/s of compression rate, but only until β has come down to β_k (about
+//! 0.3 mm of its 10 mm, 5 % less resistance).
 
 use super::{Absorber, Params};
 use crate::coupling;
@@ -51,7 +52,7 @@ const VARS: [Variable; N_VARS] = coupling::table(&[
     par("area_ratio", 2.0, 1.0, 100.0, "", "", "Port area fully open over shut, f_open/f_closed (beta_open = beta_closed/ratio^2)"),
     par("beta_k", 0.95e6, 0.0, 1e12, "N.s2/m2", "kN.s2/m2", "Resistance beta_k of the calibrated port 22 (9.46): close to beta_closed, so that the car acceleration governs (line 2535)"),
     par("m_spool", 2.0, 1e-4, 100.0, "kg", "g", "Spool mass m_spool (9.45)"),
-    par("S_0spool", 30.0, 0.0, 1e7, "N", "", "Spool spring pre-tension S_0spool (9.45): opens above 15 m/s2 of car acceleration, or 0.25 m/s of compression rate"),
+    par("S_0spool", 30.0, 0.0, 1e7, "N", "", "Spool spring pre-tension S_0spool (9.45): opens above 15 m/s2 of car acceleration (the pressure alone opens it a little above 0.25 m/s)"),
     par("k_spool", 5e3, 0.0, 1e9, "N/m", "kN/mm", "Spool spring stiffness k_spool (9.45): fully open at 40 m/s2"),
     par("travel_spool", 0.01, 1e-5, 0.5, "m", "mm", "Spool travel between its stops 15 and 16"),
     par("psi_R", 0.01, 0.0, 1.0, "", "", "psi_R: spool to floating piston area ratio (9.45)"),
@@ -216,6 +217,33 @@ impl CouplingModel for SpoolAbsorber {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn held_compressions_stay_finite() {
+        // A held compression settles until the plunger's force balance is exactly 0.0;
+        // the previews (dt = 0) the FMI layer takes then must not divide 0 by 0.
+        let v: Vec<f64> = VARS.iter().map(|x| x.start).collect();
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut out = vec![0.0; N_VARS];
+        for _ in 0..100 {
+            let mut m = SpoolAbsorber::new(&v).unwrap();
+            let (depth, rate) = (0.2 * next(), 0.05 + next());
+            let (dt, mut q) = (1e-4, 0.0);
+            for _ in 0..6000 {
+                q = (q - rate * dt).max(-depth);
+                m.substep(&[q, 0.0, 0.0], dt);
+                m.substep(&[q, 0.0, 0.0], 0.0);
+            }
+            m.write_outputs(&mut out);
+            assert!(out.iter().all(|x| x.is_finite()), "{out:?}");
+        }
+    }
 
     #[test]
     fn bad_parameters_are_named() {

@@ -20,8 +20,10 @@
 //!   the calibrated ports 22 and 23 and drains into chamber 7, so (9.46) taken literally,
 //!   with the spool open and β < β_k, would give a cavity emptier than where it drains.
 //!
-//! With ψ_y = ψ_R = ψ the spool opens when ψ·((β − β_k)·q̇_a²) exceeds its pre-tension: a
-//! valve that feels the rate of compression. Train-like slow loading leaves it shut at the
+//! With ψ_y = ψ_R = ψ the pressure opens the spool when ψ·((β − β_k)·q̇_a²) exceeds its
+//! pre-tension, a valve that feels the rate of compression; that drive vanishes once the
+//! opening has brought β down to β_k, so with β_k close to β_closed (the defaults) the
+//! pressure alone opens it only a little and the car's acceleration governs. Train-like slow loading leaves it shut at the
 //! resistance chosen for trains; impacts open it. The monograph gives no numbers for this
 //! absorber: the defaults (in [`fmu`]) are a documented design.
 //!
@@ -104,7 +106,8 @@ impl Absorber {
         let a = k * (u1 - self.q) / fr;
         let c = k * dt / fr;
         let d = a - sr;
-        let y = 2.0 * d.abs() / (c + (c * c + 4.0 * beta * d.abs()).sqrt());
+        // (d = 0 with dt = 0 would be 0/0: the plunger then simply stays.)
+        let y = if d == 0.0 { 0.0 } else { 2.0 * d.abs() / (c + (c * c + 4.0 * beta * d.abs()).sqrt()) };
         let rate = if d >= 0.0 {
             y
         } else if a + c * y < 0.0 {

@@ -390,6 +390,30 @@ mod tests {
     }
 
     #[test]
+    fn a_tabulated_beta_adds_its_resistance() {
+        // (9.18) with β(q) linear from 0.2 to 0.6 MN·s²/m² over 0...0.1 m: at 1 m/s of the
+        // coupling (0.5 m/s per gear) S = S_R(q) + β(q)·0.25, E_abs = 2·0.25·∫β dq.
+        let mut v = defaults();
+        v[BETA_MODE] = 1.0;
+        (v[BETA_Q_1], v[BETA_Q_1 + 1], v[BETA_1], v[BETA_1 + 1]) = (0.0, 0.1, 0.2e6, 0.6e6);
+        let mut m = ApproximatedHydroGasGear::new(&v).unwrap();
+        let a = m.a;
+        let (dt, mut q) = (1e-4, 0.0);
+        for _ in 0..1000 {
+            q -= dt;
+            m.substep(&[q, -1.0], dt);
+        }
+        let mut out = vec![0.0; N_VARS];
+        m.write_outputs(&mut out);
+        let qg = 0.05;
+        let beta = 0.2e6 + 0.4e6 * qg / 0.1;
+        let s = -out[coupling::S];
+        assert!((s / (a.gas_force(qg) + beta * 0.25) - 1.0).abs() < 1e-9, "{s}");
+        let absorbed = 2.0 * 0.25 * (0.2e6 * qg + 0.5 * 4e6 * qg * qg);
+        assert!((out[coupling::E_ABS] / absorbed - 1.0).abs() < 1e-6, "{} vs {absorbed}", out[coupling::E_ABS]);
+    }
+
+    #[test]
     fn a_gear_not_compressed_carries_nothing() {
         // (9.9)'s sign q: at q = 0 and in tension no force, whatever v.
         let mut m = ApproximatedHydroGasGear::new(&defaults()).unwrap();

@@ -16,6 +16,8 @@
 //!   (inelastic stops);
 //! * (9.46): the control force S_y = m_s·a_car + ψ_y·(S_0 − β_k·q̇_a²): the car's
 //!   acceleration on the spool's mass and the pressure behind the calibrated port 22.
+//!   (9.46) prints m_s·ȧ_car; a force needs m_s·a_car, read so. The plunger seal's sign
+//!   in (6.1) is taken from the compression rate u̇, as in every model here.
 //!   That pressure is read as bounded below by chamber 7's (S_R): cavity 20 lies between
 //!   the calibrated ports 22 and 23 and drains into chamber 7, so (9.46) taken literally,
 //!   with the spool open and β < β_k, would give a cavity emptier than where it drains.

@@ -87,6 +87,12 @@ impl GasSpec {
         Ok(GasSpec { t0: t, p0: p, ..self })
     }
 
+    /// Filled to `p0` at `t_fill`, at the start at `t_start`: the same moles in the same
+    /// volume (5.2). Errors name the state the law does not cover.
+    pub fn filled_at(law: Law, v0: f64, p0: f64, t_fill: f64, t_start: f64, thermal: Thermal) -> Result<GasSpec, String> {
+        GasSpec::filled(law, v0, p0, t_fill, thermal)?.at_temperature(t_start).map_err(|e| format!("at T_start = {t_start} K: {e}"))
+    }
+
     pub fn start(&self) -> GasState {
         GasState { volume: self.v0, temperature: self.t0, pressure: self.p0, heat_to_wall: 0.0 }
     }

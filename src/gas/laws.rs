@@ -417,6 +417,11 @@ impl Law {
         })
     }
 
+    /// The law of an FMU's `gas_law` parameter value, or the error naming it.
+    pub fn from_parameter(value: f64) -> Result<Law, String> {
+        Law::from_code(value as i64).ok_or_else(|| format!("gas_law = {value}: must be 0...4"))
+    }
+
     pub fn as_law(&self) -> &dyn GasLaw {
         match self {
             Law::Ideal(l) => l,

@@ -191,10 +191,6 @@ compression, the gear holds most of the energy in the gas, then returns slowly t
     },
 };
 
-fn law(values: &[f64]) -> Result<Law, String> {
-    Law::from_code(values[GAS_LAW] as i64).ok_or_else(|| format!("gas_law = {}: must be 0...4", values[GAS_LAW]))
-}
-
 fn thermal(values: &[f64], c: &ChamberVrs) -> Thermal {
     match values[THERMAL] as i64 {
         0 => Thermal::Adiabatic,
@@ -220,8 +216,7 @@ fn member(values: &[f64]) -> Result<Member, String> {
         let v0 = f0 / r;
         // Filled at T_fill, the gas has the moles of p0 there; its state at T_start is the
         // same moles in the same volume (5.2).
-        let g = GasSpec::filled(law(values)?, v0, values[c.p0], t_fill, thermal(values, c))
-            .and_then(|g| g.at_temperature(t_start).map_err(|e| format!("at T_start = {t_start} K: {e}")))
+        let g = GasSpec::filled_at(Law::from_parameter(values[GAS_LAW])?, v0, values[c.p0], t_fill, t_start, thermal(values, c))
             .map_err(|e| format!("chamber {}: {e}", i + 1))?;
         // The full stroke must stay clear of the co-volume.
         g.check_volume(v0 * (1.0 - r * stroke)).map_err(|e| format!("chamber {}: at full stroke the {e}", i + 1))?;

@@ -210,13 +210,9 @@ S_g = 1.5 MN.",
     },
 };
 
-fn law(values: &[f64]) -> Result<Law, String> {
-    Law::from_code(values[GAS_LAW] as i64).ok_or_else(|| format!("gas_law = {}: must be 0...4", values[GAS_LAW]))
-}
-
 /// The parameters of one gear, every one checked.
 pub fn params(values: &[f64]) -> Result<Params, String> {
-    let law = law(values)?;
+    let law = Law::from_parameter(values[GAS_LAW])?;
     let f0 = values[AREA];
     let (v1, v2) = (values[VOLUME_1], values[VOLUME_2]);
     let stroke = values[STROKE];
@@ -236,8 +232,7 @@ pub fn params(values: &[f64]) -> Result<Params, String> {
     let (t_fill, t_start) = (values[T_FILL], values[T_START]);
     let mut moles = [0.0; 2];
     for (i, (p0, v)) in [(p01, v1), (p02, v2)].into_iter().enumerate() {
-        let g = crate::gas::GasSpec::filled(law.clone(), v, p0, t_fill, crate::gas::Thermal::Adiabatic)
-            .and_then(|g| g.at_temperature(t_start).map_err(|e| format!("at T_start = {t_start} K: {e}")))
+        let g = crate::gas::GasSpec::filled_at(law.clone(), v, p0, t_fill, t_start, crate::gas::Thermal::Adiabatic)
             .map_err(|e| format!("chamber {}: {e}", i + 1))?;
         moles[i] = g.moles;
     }

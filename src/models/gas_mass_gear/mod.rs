@@ -185,12 +185,12 @@ impl Gear {
 
     /// Hydraulic rate of the piston forward [m/s] for the excess force `e(r) = e0 − c·r`
     /// over the gas force: the control port's β_in·r² plus the safety valve beyond S_g.
-    fn forward_rate(&self, e0: f64, c: f64) -> (f64, f64) {
+    fn forward_rate(&self, e0: f64, c: f64) -> f64 {
         let beta = self.p.beta_in;
-        let r = 2.0 * e0 / (c + (c * c + 4.0 * beta * e0).sqrt());
+        let r = crate::numeric::stable_root(beta, c, e0);
         let f = beta * r * r;
         if f <= self.p.safety_force || self.p.beta_safety.is_infinite() {
-            return (r, f);
+            return r;
         }
         // Both open: the hydraulic force y solves y + c·r(y) = e0, r(y) rising in y.
         let rate = |y: f64| (y / beta).sqrt() + ((y - self.p.safety_force).max(0.0) / self.p.beta_safety).sqrt();
@@ -206,29 +206,26 @@ impl Gear {
                 break;
             }
         }
-        let y = 0.5 * (lo + hi);
-        (rate(y), y)
+        rate(0.5 * (lo + hi))
     }
 
     /// The piston travel at the end of a sub-step to compression `u1` over `dt`, the
     /// gas force `sr` at its start: (4.3), (4.27) with S at the end of the step.
-    fn piston_after(&self, u1: f64, dt: f64, sr: f64) -> (f64, f64) {
+    fn piston_after(&self, u1: f64, dt: f64, sr: f64) -> f64 {
         let (k, p) = (self.p.k_series, &self.p);
         let fr = 1.0 + p.kappa_0 * crate::coupling::direction(self.u, u1);
         let a = k * (u1 - self.x) / fr; // S_0 with the piston held
         let c = k * dt / fr;
-        let (rate, hydraulic) = if a > sr * (1.0 + p.kappa) {
+        let rate = if a > sr * (1.0 + p.kappa) {
             self.forward_rate(a - sr * (1.0 + p.kappa), c)
         } else if a < sr * (1.0 - p.kappa) {
-            let d = sr * (1.0 - p.kappa) - a;
-            let y = 2.0 * d / (c + (c * c + 4.0 * p.beta_out * d).sqrt());
+            let y = crate::numeric::stable_root(p.beta_out, c, sr * (1.0 - p.kappa) - a);
             // Lifted off: the liquid returns under the gas force alone.
-            let y = if a + c * y < 0.0 { (sr * (1.0 - p.kappa) / p.beta_out).sqrt() } else { y };
-            (-y, p.beta_out * y * y)
+            -if a + c * y < 0.0 { (sr * (1.0 - p.kappa) / p.beta_out).sqrt() } else { y }
         } else {
-            (0.0, 0.0)
+            0.0
         };
-        ((self.x + rate * dt).clamp(0.0, p.stroke), hydraulic)
+        (self.x + rate * dt).clamp(0.0, p.stroke)
     }
 
     /// The molar flow through valve 11 at the present state [mol/s] (1 → 2 positive),
@@ -262,7 +259,7 @@ impl Gear {
     fn try_move(&mut self, u1: f64, dt: f64) -> Result<(), String> {
         let p = &self.p;
         let sr = self.gas_force();
-        let (x1, _hydraulic) = self.piston_after(u1, dt, sr);
+        let x1 = self.piston_after(u1, dt, sr);
         let s1 = (p.k_series * (u1 - x1)).max(0.0);
         let work = 0.5 * (self.s + s1) * (u1 - self.u);
         let elastic_before = self.elastic();

@@ -274,7 +274,7 @@ impl Member {
         }
         let a = x.max(1e-12) * beta / self.e_f0;
         let d = c - x;
-        let z = 2.0 * d / (dt + (dt * dt + 4.0 * a * d).sqrt());
+        let z = crate::numeric::stable_root(a, dt, d);
         (x + a * z * z, beta * z * z)
     }
 

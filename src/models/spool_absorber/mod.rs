@@ -108,8 +108,7 @@ impl Absorber {
         let a = k * (u1 - self.q) / fr;
         let c = k * dt / fr;
         let d = a - sr;
-        // (d = 0 with dt = 0 would be 0/0: the plunger then simply stays.)
-        let y = if d == 0.0 { 0.0 } else { 2.0 * d.abs() / (c + (c * c + 4.0 * beta * d.abs()).sqrt()) };
+        let y = crate::numeric::stable_root(beta, c, d.abs());
         let rate = if d >= 0.0 {
             y
         } else if a + c * y < 0.0 {

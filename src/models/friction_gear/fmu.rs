@@ -6,8 +6,22 @@ use std::marker::PhantomData;
 
 use super::physics::{Branch, Coupling, CouplingParams};
 use crate::coupling;
-use crate::fmi::meta::ModelMeta;
+use crate::fmi::meta::{ModelMeta, Variable};
 use crate::fmi::{CouplingModel, Event};
+
+/// `h_max` of every gear coupling: 0 (the default) steps exactly from event to event
+/// ([`Coupling::advance`]); a positive value keeps the fixed grid of backward-Euler
+/// sub-steps that preceded it, for comparison.
+pub const H_MAX_VARIABLE: Variable = Variable::parameter(
+    "h_max",
+    0.0,
+    0.0,
+    1e-2,
+    "s",
+    "ms",
+    "0: exact stepping from event to event (element k's viscous term in closed form); > 0: the old fixed grid, equal \
+backward-Euler sub-steps no longer than this",
+);
 
 /// How one FMU layout maps its value table to the coupling and back.
 pub trait Layout: Clone + Send + 'static {
@@ -71,11 +85,19 @@ impl<L: Layout> CouplingModel for GearCoupling<L> {
     }
 
     fn max_substep(&self) -> f64 {
-        self.h_max
+        if self.h_max > 0.0 {
+            self.h_max
+        } else {
+            f64::INFINITY
+        }
     }
 
     fn substep(&mut self, inputs: &[f64], dt: f64) {
-        self.coupling.move_to(inputs[0], dt);
+        if self.h_max > 0.0 {
+            self.coupling.move_to(inputs[0], dt);
+        } else {
+            self.coupling.advance(inputs[0], dt);
+        }
     }
 
     fn write_outputs(&self, values: &mut [f64]) {

@@ -102,15 +102,7 @@ const VARIABLES: [Variable; 26] = coupling::table(&[
     Variable::parameter("G_housing", 8.0, 0.0, 1e7, "W/K", "", "Heat-transfer conductance from one gear housing to ambient"),
     Variable::parameter("T_ambient", 293.15, 150.0, 500.0, "K", "degC", "Ambient temperature"),
     Variable::parameter("T_start", 293.15, 150.0, 1000.0, "K", "degC", "Housing temperature at the start"),
-    Variable::parameter(
-        "h_max",
-        1e-5,
-        1e-7,
-        1e-2,
-        "s",
-        "ms",
-        "Largest internal sub-step; communication steps are split into equal sub-steps no longer than this",
-    ),
+    fmu::H_MAX_VARIABLE,
 ]);
 
 pub const DEFAULTS_DOC: &str = "<p>The defaults are the run-in Sh-2-V preset of the catalogue \
@@ -125,7 +117,7 @@ pub const DEFAULTS_DOC: &str = "<p>The defaults are the run-in Sh-2-V preset of 
 <li><b>beta_k</b> = 50 kN s/m: about 1 % of critical damping of 50 t on 100 MN/m; not given.</li>\
 <li><b>gap</b> = 0, <b>n_gears</b> = 2: two cars in contact, each with its gear (collision test set-up).</li>\
 <li><b>C_housing</b> = 60 kJ/K: about 130 kg of steel (c = 460 J/(kg K)) for a gear of 230x318x568 mm; <b>G_housing</b> = 8 W/K: natural convection of about 10 W/(m2 K) over the housing's 0.77 m2.</li>\
-<li><b>h_max</b> = 10 us: one sub-step grid for every host step of 10 us or more.</li>\
+<li><b>h_max</b> = 0: exact stepping from event to event, whatever the host's step; a positive value runs the fixed sub-step grid of earlier versions (10 us was their default).</li>\
 </ul>";
 
 const DOCS: ModelDocs = ModelDocs {
@@ -137,7 +129,7 @@ Default parameters describe a run-in Sh-2-V gear.",
 chapter 2 (lines 903-1039) and the Introduction (lines 55-120); Sh-2-V data from chapter 1 (line 351).",
     equations: &[
         ("(I.1)-(I.3)", "Coupling of <i>a</i> identical gears, the slack delta and element k in series: q_f = a*x + q_k beyond the free play |q| &lt;= delta/2."),
-        ("(I.5)", "Element k: S = k_k*q_k + beta_k*dq_k/dt, integrated by backward Euler over each sub-step."),
+        ("(I.5)", "Element k: S = k_k*q_k + beta_k*dq_k/dt, solved in closed form on each straight piece of the path (exponential solution), from event to event."),
         ("(2.1)-(2.2)", "Hysteresis with loading, unloading, stuck (slope k_b) and closure branches, held as a state (wedge slip position) rather than a velocity-sign switch."),
         ("(2.3)-(2.5)", "Energy capacity A, absorbed work A_abs and eta; the outputs W, E_abs and E_stored satisfy W = E_abs + E_stored."),
         ("(2.6)-(2.7)", "Linear loading branch S_l = S_0l + k_gear*x and unloading branch S_u = (1-eta)*S_l."),

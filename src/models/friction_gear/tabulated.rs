@@ -298,15 +298,7 @@ const fn coupling_parameters<const N: usize>(v: &mut [Variable; N], at: usize, d
 const fn run_parameters<const N: usize>(v: &mut [Variable; N], at: usize) {
     v[at] = Variable::parameter("T_ambient", 293.15, 150.0, 500.0, "K", "degC", "Ambient temperature");
     v[at + 1] = Variable::parameter("T_start", 293.15, 150.0, 1000.0, "K", "degC", "Housing temperature at the start");
-    v[at + 2] = Variable::parameter(
-        "h_max",
-        1e-5,
-        1e-7,
-        1e-2,
-        "s",
-        "ms",
-        "Largest internal sub-step; communication steps are split into equal sub-steps no longer than this",
-    );
+    v[at + 2] = super::fmu::H_MAX_VARIABLE;
 }
 
 /// The variable table of a preset (all presets share the layout, not the start values).
@@ -521,11 +513,11 @@ pub const fn docs(summary: &'static str, defaults: &'static str) -> ModelDocs {
         source: "Manashkin, Myamlin, Prikhodko (2007): chapter 2 (lines 903-1039), Introduction (lines 55-120); gear data from chapter 1 (lines 330-720).",
         equations: &[
             ("(I.1)-(I.3)", "a identical gears, the slack delta and element k in series; free play |q| &lt;= delta/2."),
-            ("(I.5)", "Element k: S = k_k*q_k + beta_k*dq_k/dt (backward Euler per sub-step)."),
+            ("(I.5)", "Element k: S = k_k*q_k + beta_k*dq_k/dt, solved in closed form on each straight piece of the path, from event to event."),
             ("(2.1)-(2.2)", "Hysteresis state: loading, unloading, stuck (slope k_b) and closure branches."),
             ("(2.6), (2.10)", "Unloading branch (1-eta)*S_l or its own table; its lower non-decreasing envelope is used."),
             ("(2.9)", "Tabulated loading branch; a descending segment is a grasp release: the gear jumps to the next junction."),
-            ("(2.11)", "Series condition solved exactly at every sub-step."),
+            ("(2.11)", "Series condition solved exactly along the whole path."),
         ],
         defaults,
         example: "Two cars of the preset's collision statement (or 2 x 100 t) collide; see the calibration table for the preset's figures against the monograph.",

@@ -261,6 +261,9 @@ pub struct Coupling {
     plastic_work: f64,
     /// Dissipated power over the last sub-step of positive length [W].
     power: f64,
+    /// Out of contact on both sides (in the free play, or parted faster than element
+    /// k springs back): no force; in exact stepping element k relaxes meanwhile.
+    free: bool,
 }
 
 impl Coupling {
@@ -293,6 +296,7 @@ impl Coupling {
             residual: [0.0; 2],
             plastic_work: 0.0,
             power: 0.0,
+            free: false,
         };
         // Start from the unloaded gears at q0: the initial displacement is applied as a
         // quasi-static preload before the start: its friction is not counted, and W starts
@@ -377,13 +381,14 @@ impl Coupling {
         let residual_old = self.residual;
         if q.abs() <= half_gap {
             // Free play: nothing is in contact, the massless gears spring back to rest.
-            balance = self.s != 0.0;
+            balance = self.s != 0.0 || self.q_k != 0.0;
             for g in &mut self.sets {
                 (g.x, g.y, g.branch) = (0.0, 0.0, Branch::Gap);
             }
             self.q_k = 0.0;
             self.rate_k = 0.0;
             self.s = 0.0;
+            free = true;
         } else {
             let u = q - half_gap * q.signum();
             // (I.5) by backward Euler: F = k_k·q_k' + β_k·(q_k' − q_k)/dt. In no time
@@ -403,7 +408,11 @@ impl Coupling {
                 }
                 self.sigma = -self.sigma;
                 self.s = 0.0;
-                if !self.solve(&line(self.sigma)) {
+                // Across a slack the other side is in contact only once the input is on
+                // it: element k springing back cannot bridge the free play (without this
+                // check the backward-Euler rate of the relaxing element made a spurious
+                // spike of the other sign as the cars parted).
+                if (half_gap > 0.0 && self.sigma * u <= 0.0) || !self.solve(&line(self.sigma)) {
                     // In contact on neither side: the free play widened by the residual
                     // deformations of element k (I.3).
                     for g in &mut self.sets {
@@ -424,6 +433,7 @@ impl Coupling {
                 self.s = self.p.k_k * self.q_k + self.p.beta_k * self.rate_k;
             }
         }
+        self.free = free;
         // Plastic work of element k: the force times the growth of the residual.
         let plastic: f64 = (0..2).map(|i| 0.5 * (s_old.abs() + self.s.abs()) * (self.residual[i] - residual_old[i])).sum();
         // Viscous work of element k: in backward Euler q_k moves at rate_k through the
@@ -460,9 +470,15 @@ impl Coupling {
                 g.slip = total * weight(g, set) / sum / set.count;
             }
         }
+        self.q = q;
+        self.finish_step(viscous, plastic, dt);
+    }
+
+    /// Books a step's dissipation (each gear's `slip`, element k's viscous and plastic
+    /// work) into the energies and the housings.
+    fn finish_step(&mut self, viscous: f64, plastic: f64, dt: f64) {
         self.viscous += viscous;
         self.plastic_work += plastic;
-        self.q = q;
         let mut friction_all = 0.0;
         for (g, set) in self.sets.iter_mut().zip(&self.p.gears) {
             g.friction += set.count * g.slip;
@@ -484,6 +500,7 @@ impl Coupling {
 }
 
 mod collision;
+mod exact;
 mod series;
 mod state;
 

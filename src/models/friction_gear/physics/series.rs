@@ -19,7 +19,85 @@ fn plastic_path(p: &Plastic, k_k: f64, residual: f64) -> GearPath {
     }
 }
 
+/// The coupling's path from its state: each gear set's path (and element k's plastic
+/// part), and their sum X(F) = Σ a_i x_i(F) over increasing force, each vertex with
+/// every path's compression.
+pub(super) struct Combined {
+    pub paths: Vec<GearPath>,
+    /// (X, F, each path's compression), F non-decreasing; a flat has two vertices at one
+    /// force, a vertical piece (closure, a rigid plastic part) two at one X.
+    pub verts: Vec<(f64, f64, Vec<f64>)>,
+    /// The path ends in a grasp release at the last vertex's force (otherwise in
+    /// closure: X stays, the force may rise).
+    pub jump_at_top: bool,
+}
+
 impl Coupling {
+    /// The coupling's [`Combined`] path from its state.
+    pub(super) fn combined(&self) -> Combined {
+        let mut paths = self.paths();
+        if let Some(pl) = &self.p.plastic {
+            paths.push(plastic_path(pl, self.p.k_k, self.residual[self.side()]));
+        }
+        // Rounding leaves the gears' shared levels (the common force of their states, a
+        // flat both sit on) a few ulps apart from path to path; snapped to one value, so
+        // that a flat of one gear is flat at the level the other gears see.
+        let mut all: Vec<f64> = paths.iter().flat_map(|p| p.v.iter().map(|v| v.1)).collect();
+        all.sort_by(f64::total_cmp);
+        let mut reps: Vec<f64> = vec![];
+        for f in all {
+            if reps.last().is_none_or(|&r| f - r > 1e-9 * r.abs().max(1.0)) {
+                reps.push(f);
+            }
+        }
+        for p in &mut paths {
+            for v in &mut p.v {
+                let i = reps.partition_point(|&r| r <= v.1).saturating_sub(1);
+                if (v.1 - reps[i]).abs() <= 1e-9 * reps[i].abs().max(1.0) {
+                    v.1 = reps[i];
+                }
+            }
+        }
+        let count = |i: usize| self.p.gears.get(i).map_or(1.0, |g| g.count);
+        // The lowest force at which a gear lets go of a grasp (2.9).
+        let cap = paths.iter().filter(|p| matches!(p.end, End::Jump { .. })).map(|p| p.v.last().unwrap().1).fold(f64::INFINITY, f64::min);
+        // Force levels where some gear's path turns.
+        let mut levels: Vec<f64> = paths.iter().flat_map(|p| p.v.iter().map(|v| v.1)).filter(|&f| f > 0.0 && f <= cap).collect();
+        levels.push(0.0);
+        levels.sort_by(f64::total_cmp);
+        levels.dedup();
+        let mut verts: Vec<(f64, f64, Vec<f64>)> = vec![];
+        for &f in &levels {
+            let spots: Option<Vec<(f64, f64)>> = paths.iter().map(|p| p.at(f).map(|(l, h, _)| (l, h))).collect();
+            let Some(spots) = spots else { break };
+            let sum = |pick: fn(&(f64, f64)) -> f64| -> f64 { spots.iter().enumerate().map(|(i, s)| count(i) * pick(s)).sum() };
+            let (lo, hi) = (sum(|s| s.0), sum(|s| s.1));
+            verts.push((lo, f, spots.iter().map(|s| s.0).collect()));
+            if hi != lo {
+                verts.push((hi, f, spots.iter().map(|s| s.1).collect()));
+            }
+        }
+        // Rounding leaves pieces of no length where a gear sits on a junction (a stuck
+        // line meeting its branch a few ulps on): merged, so that no step walks them.
+        verts.dedup_by(|b, a| (b.0 - a.0).abs() <= 1e-14 * a.0.abs().max(1e-3) && (b.1 - a.1).abs() <= 1e-12 * a.1.abs().max(1.0));
+        let jump_at_top = cap.is_finite() && verts.last().is_some_and(|v| v.1 >= cap);
+        Combined { paths, verts, jump_at_top }
+    }
+
+    /// (2.9): the weakest grasps give at force `cap`: those gears jump to their next
+    /// junction's level.
+    pub(super) fn release_grasps(&mut self, paths: &[GearPath], cap: f64) {
+        for ((p, set), g) in paths.iter().zip(&self.p.gears).zip(self.sets.iter_mut()) {
+            if let End::Jump { x, f } = p.end {
+                if p.v.last().unwrap().1 <= cap {
+                    g.x = x;
+                    g.y = x - f / set.law.k_b;
+                    g.jumps += 1;
+                }
+            }
+        }
+    }
+
     /// Each gear set's response over all forces from its state.
     pub(super) fn paths(&self) -> Vec<GearPath> {
         self.p
@@ -51,6 +129,18 @@ impl Coupling {
                     }
                     *x1 = x1.max(x0);
                 }
+                // A piece of no length left by that rounding (a stuck line meeting a flat
+                // branch an ulp on) would pass for the flat's kind: dropped.
+                let mut k = 1;
+                while k < v.len() && v.len() > 2 {
+                    let (a, b) = (v[k - 1], v[k]);
+                    if b.1 == a.1 && b.0 - a.0 <= 1e-14 * a.0.abs().max(1e-3) {
+                        v.remove(k);
+                        pieces.remove(k - 1);
+                    } else {
+                        k += 1;
+                    }
+                }
                 GearPath { v, pieces, end: end.unwrap_or(End::Closure) }
             })
             .collect()
@@ -65,35 +155,8 @@ impl Coupling {
         if self.sets.len() == 1 && self.p.plastic.is_none() {
             return self.solve_one(line);
         }
-        let mut counts: Vec<f64> = self.p.gears.iter().map(|g| g.count).collect();
-        if self.p.plastic.is_some() {
-            counts.push(1.0);
-        }
         loop {
-            let mut paths = self.paths();
-            if let Some(pl) = &self.p.plastic {
-                paths.push(plastic_path(pl, self.p.k_k, self.residual[self.side()]));
-            }
-            // The lowest force at which a gear lets go of a grasp (2.9).
-            let cap =
-                paths.iter().filter(|p| matches!(p.end, End::Jump { .. })).map(|p| p.v.last().unwrap().1).fold(f64::INFINITY, f64::min);
-            // Force levels where some gear's path turns.
-            let mut levels: Vec<f64> = paths.iter().flat_map(|p| p.v.iter().map(|v| v.1)).filter(|&f| f > 0.0 && f <= cap).collect();
-            levels.push(0.0);
-            levels.sort_by(f64::total_cmp);
-            levels.dedup();
-            // The coupling's path X(F) = Σ a_i x_i(F), each vertex with every gear's x.
-            let mut verts: Vec<(f64, f64, Vec<f64>)> = vec![];
-            for &f in &levels {
-                let spots: Option<Vec<(f64, f64)>> = paths.iter().map(|p| p.at(f).map(|(l, h, _)| (l, h))).collect();
-                let Some(spots) = spots else { break };
-                let sum = |pick: fn(&(f64, f64)) -> f64| -> f64 { spots.iter().zip(&counts).map(|(s, n)| n * pick(s)).sum() };
-                let (lo, hi) = (sum(|s| s.0), sum(|s| s.1));
-                verts.push((lo, f, spots.iter().map(|s| s.0).collect()));
-                if hi != lo {
-                    verts.push((hi, f, spots.iter().map(|s| s.1).collect()));
-                }
-            }
+            let Combined { paths, verts, jump_at_top } = self.combined();
             if line.force(verts[0].0) < 0.0 {
                 return false;
             }
@@ -119,17 +182,8 @@ impl Coupling {
                 return true;
             }
             let (x_end, f_end, xs_end) = verts.last().unwrap().clone();
-            if cap.is_finite() && f_end >= cap {
-                // The weakest grasp gives first: that gear jumps to its next junction.
-                for ((p, set), g) in paths.iter().zip(&self.p.gears).zip(self.sets.iter_mut()) {
-                    if let End::Jump { x, f } = p.end {
-                        if p.v.last().unwrap().1 <= cap {
-                            g.x = x;
-                            g.y = x - f / set.law.k_b;
-                            g.jumps += 1;
-                        }
-                    }
-                }
+            if jump_at_top {
+                self.release_grasps(&paths, f_end);
                 continue;
             }
             // Every gear closed: only element k deforms further.

@@ -16,19 +16,19 @@ use railfmu::models::{one_per_binary, spring_damper};
 /// q follows a cycle of ±0.15 m at 0.5 Hz (the gear slides, sticks and unloads); `n` is
 /// cut so that a run takes about 0.3 s (the gas gears cost far more per step than the
 /// trivial FMU; their runs still span a few load cycles at 1 ms).
-fn per_step(meta: &ModelMeta, h: f64, n: usize, with_io: bool) -> f64 {
-    let probe = run(meta, h, 200.min(n), with_io, 1);
+fn per_step(meta: &ModelMeta, h: f64, n: usize, with_io: bool, reals: &[(u32, f64)]) -> f64 {
+    let probe = run(meta, h, 200.min(n), with_io, 1, reals);
     let n = ((0.3e9 / probe) as usize).clamp(200.min(n), n);
-    run(meta, h, n, with_io, 5)
+    run(meta, h, n, with_io, 5, reals)
 }
 
-fn run(meta: &ModelMeta, h: f64, n: usize, with_io: bool, repeats: usize) -> f64 {
+fn run(meta: &ModelMeta, h: f64, n: usize, with_io: bool, repeats: usize, reals: &[(u32, f64)]) -> f64 {
     let lib = common::load(meta);
     let pairs = common::suite::input_pairs(meta);
     let force = meta.vr("S").expect("every FMU has S");
     let mut runs = vec![];
     for r in 0..repeats {
-        let mut s = Slave::ready(&lib, &format!("bench-{}-{r}", meta.model_identifier), &[], &[]).unwrap();
+        let mut s = Slave::ready(&lib, &format!("bench-{}-{r}", meta.model_identifier), reals, &[]).unwrap();
         let w = std::f64::consts::PI;
         let t0 = Instant::now();
         let mut t = 0.0;
@@ -56,11 +56,21 @@ fn main() {
     println!("{:<20} {:>10} {:>16} {:>22} {:>14}", "FMU", "h", "doStep ns", "set+doStep+get ns", "ratio (I/O)");
     for h in [1e-5, 1e-3] {
         let n = if h < 1e-4 { 200_000 } else { 20_000 };
-        let trivial = per_step(&spring_damper::META, h, n, true);
+        let trivial = per_step(&spring_damper::META, h, n, true, &[]);
         for meta in one_per_binary().into_iter().map(|e| e.meta) {
-            let bare = per_step(meta, h, n, false);
-            let io = if std::ptr::eq(meta, &spring_damper::META) { trivial } else { per_step(meta, h, n, true) };
+            let bare = per_step(meta, h, n, false, &[]);
+            let io = if std::ptr::eq(meta, &spring_damper::META) { trivial } else { per_step(meta, h, n, true, &[]) };
             println!("{:<20} {:>10} {:>16.1} {:>22.1} {:>14.1}", meta.model_identifier, h, bare, io, io / trivial);
+            // The friction couplings step exactly by default (h_max = 0); their old grid
+            // of 10 us sub-steps, for the comparison.
+            let exact_by_default = meta.variables.iter().any(|v| v.name == "h_max" && v.start == 0.0);
+            if let (true, Some(vr)) = (exact_by_default, meta.vr("h_max")) {
+                let grid = [(vr, 1e-5)];
+                let bare = per_step(meta, h, n, false, &grid);
+                let io = per_step(meta, h, n, true, &grid);
+                let name = format!("{} (grid)", meta.model_identifier);
+                println!("{:<20} {:>10} {:>16.1} {:>22.1} {:>14.1}", name, h, bare, io, io / trivial);
+            }
         }
     }
 }

@@ -173,3 +173,36 @@ fn results_do_not_depend_on_how_the_host_cuts_a_straight_path() {
         }
     }
 }
+
+#[test]
+fn small_jumps_at_communication_points_walk_the_track_as_move_to_would() {
+    // A host whose q at each communication point is a little off the last step's end
+    // (a Verlet master sets q from its positions, v from its velocities): the jump in no
+    // time along the kept path must give what the series solution of move_to(q, 0)
+    // gives, and W = E_abs + E_stored must still hold.
+    let mut r = Rng(2_147_483_647);
+    for (name, p) in cases() {
+        let path = random_path(15_485_863, 8, 0.12);
+        let (mut a, mut b) = (Coupling::new(p.clone(), 0.0, 293.15), Coupling::new(p.clone(), 0.0, 293.15));
+        let h = 1e-3;
+        let n = (path.last().unwrap().0 / h).round() as usize;
+        let mut worst: f64 = 0.0;
+        let mut peak: f64 = 0.0;
+        for i in 1..=n {
+            let off = 2e-6 * (r.next() - 0.5);
+            let q0 = at(&path, (i - 1) as f64 * h) + off;
+            a.jump(q0);
+            b.move_to(q0, 0.0);
+            worst = worst.max((a.force() - b.force()).abs());
+            let q1 = at(&path, i as f64 * h);
+            a.advance(q1, h);
+            b.advance(q1, h);
+            worst = worst.max((a.force() - b.force()).abs());
+            peak = peak.max(b.force().abs());
+        }
+        let balance = (a.work() - a.dissipated() - a.stored()).abs() / a.work().abs().max(1.0);
+        eprintln!("{name:28}: jump on the track against move_to(q, 0): worst {:.1e} of the peak, balance {balance:.0e}", worst / peak);
+        assert!(worst < 1e-8 * peak, "{name}: {worst} N");
+        assert!(balance < 1e-12, "{name}: {balance:e}");
+    }
+}

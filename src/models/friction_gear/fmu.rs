@@ -95,6 +95,8 @@ impl<L: Layout> CouplingModel for GearCoupling<L> {
     fn substep(&mut self, inputs: &[f64], dt: f64) {
         if self.h_max > 0.0 {
             self.coupling.move_to(inputs[0], dt);
+        } else if dt == 0.0 {
+            self.coupling.jump(inputs[0]);
         } else {
             self.coupling.advance(inputs[0], dt);
         }

@@ -24,6 +24,60 @@ use super::*;
 /// against a path that rounding would make chatter, never reached in the tests.
 const MAX_SEGMENTS: usize = 10_000;
 
+/// The coupling's path kept from segment to segment while the motion goes on along it,
+/// so that a step without events costs one closed-form solution: built at a state (the
+/// anchor), valid both ways while no gear has slid since, one way (`dir`) after a slide
+/// in that direction. Its anchor and the state's place on it are part of the FMU state,
+/// the path itself is rebuilt from them.
+#[derive(Clone, Debug, Default)]
+pub struct Track {
+    /// Each gear set's (x, y) and the loaded side's residual where the path was built;
+    /// empty: no track.
+    anchor: Vec<f64>,
+    /// 0: valid both ways; ±1: only up (down) the path.
+    dir: f64,
+    /// The vertex the state is at, or the lower vertex of the piece it is inside.
+    at: usize,
+    inside: bool,
+    path: Option<Combined>,
+}
+
+impl PartialEq for Track {
+    /// The path is derived from the rest.
+    fn eq(&self, o: &Track) -> bool {
+        self.anchor == o.anchor && self.dir == o.dir && self.at == o.at && self.inside == o.inside
+    }
+}
+
+impl Track {
+    /// Numbers saved for `n` gear sets: 2·n + 5.
+    pub fn save(&self, n: usize) -> Vec<f64> {
+        if self.anchor.is_empty() {
+            return vec![0.0; 2 * n + 5];
+        }
+        let mut v = vec![1.0];
+        v.extend(&self.anchor);
+        v.extend([self.dir, self.at as f64, self.inside as u8 as f64]);
+        v
+    }
+
+    /// Restores [`Track::save`]'s numbers (the path is rebuilt when next needed).
+    pub fn load(s: &[f64], n: usize) -> Result<Track, String> {
+        if s.len() != 2 * n + 5 {
+            return Err("state holds a track of the wrong length".into());
+        }
+        if s[0] == 0.0 {
+            return Ok(Track::default());
+        }
+        let (dir, at, inside) = (s[2 * n + 2], s[2 * n + 3], s[2 * n + 4]);
+        if s[0] != 1.0 || ![-1.0, 0.0, 1.0].contains(&dir) || at < 0.0 || at.fract() != 0.0 || at > 1e6 || (inside != 0.0 && inside != 1.0)
+        {
+            return Err("state outside the model's domain (path track)".into());
+        }
+        Ok(Track { anchor: s[1..2 * n + 2].to_vec(), dir, at: at as usize, inside: inside == 1.0, path: None })
+    }
+}
+
 /// Element k's motion on one straight piece of the coupling's path, from the piece's
 /// point (X₀, F₀) at the segment's start: `k(s) = A + B·s + D·e^(−λs)`.
 #[derive(Clone, Copy, Debug)]
@@ -148,75 +202,138 @@ impl Coupling {
         }
     }
 
-    /// One segment in contact on the σ side from input `q` moving at `qd`, at most
-    /// `rest` seconds long; returns its length (0 for an event that changes the state
-    /// at once: a grasp release, the rest point).
-    fn segment(&mut self, q: f64, qd: f64, rest: f64, viscous: &mut f64, plastic: &mut f64) -> f64 {
-        let (kk, beta, sig) = (self.p.k_k, self.p.beta_k, self.sigma);
-        let (w0, wd) = (sig * q - 0.5 * self.p.gap, sig * qd);
+    /// The track's path, built now if only its anchor is known (after a restored
+    /// state): from the anchor, not from the state, so that a restored instance walks
+    /// the very same vertices as the one it was saved from.
+    fn ensure_track(&mut self) {
+        if self.track.path.is_some() {
+            return;
+        }
+        if self.track.anchor.is_empty() {
+            self.track = Track::default();
+            self.track.path = Some(self.combined());
+            self.track.anchor = self.sets.iter().flat_map(|g| [g.x, g.y]).chain([self.residual[self.side()]]).collect();
+            self.track.at = self.locate();
+            return;
+        }
+        let now: Vec<(f64, f64)> = self.sets.iter().map(|g| (g.x, g.y)).collect();
+        let side = self.side();
+        let residual = self.residual[side];
+        for (g, a) in self.sets.iter_mut().zip(self.track.anchor.chunks(2)) {
+            (g.x, g.y) = (a[0], a[1]);
+        }
+        self.residual[side] = *self.track.anchor.last().unwrap();
         let path = self.combined();
-        let v = &path.verts;
-        let last = v.len() - 1;
+        for (g, n) in self.sets.iter_mut().zip(now) {
+            (g.x, g.y) = n;
+        }
+        self.residual[side] = residual;
+        if self.track.at + usize::from(self.track.inside) >= path.verts.len() {
+            // Not a track of this path (a state from elsewhere): start one here.
+            self.track = Track::default();
+            return self.ensure_track();
+        }
+        self.track.path = Some(path);
+    }
+
+    /// The vertex of the track's path where the state is (it is a vertex of the path
+    /// built at it): the one at the gears' force nearest X.
+    fn locate(&self) -> usize {
+        let v = &self.track.path.as_ref().unwrap().verts;
         let x_now = self.x_total();
         // The gears' common force: a closed gear's own k_b·(x − y) stays at its closure
         // point below it, every other gear carries it.
         let f_gear = self.p.gears.iter().zip(&self.sets).map(|(set, g)| set.law.k_b * (g.x - g.y)).fold(0.0, f64::max);
-        // The state is a vertex of its own path: the one at the gears' force nearest X.
         let tol = 1e-9 * f_gear.abs().max(1.0);
-        let j = (0..=last)
-            .filter(|&i| (v[i].1 - f_gear).abs() <= tol)
-            .min_by(|&a, &b| (v[a].0 - x_now).abs().total_cmp(&(v[b].0 - x_now).abs()))
-            .unwrap_or_else(|| (0..=last).min_by(|&a, &b| (v[a].1 - f_gear).abs().total_cmp(&(v[b].1 - f_gear).abs())).unwrap());
-        let x_now = v[j].0;
-        let k0 = w0 - x_now;
-        // The vertical stretch through the state (closure, a rigid plastic part): X holds
-        // there for any force in [f_lo, f_hi].
-        let (mut jb, mut jt) = (j, j);
-        while jt < last && v[jt + 1].0 == v[jt].0 {
-            jt += 1;
-        }
-        while jb > 0 && v[jb - 1].0 == v[jb].0 {
-            jb -= 1;
-        }
-        let f_lo = v[jb].1;
-        let f_hi = if jt == last && !path.jump_at_top { f64::INFINITY } else { v[jt].1 };
+        let near_x = |a: &usize, b: &usize| (v[*a].0 - x_now).abs().total_cmp(&(v[*b].0 - x_now).abs());
+        let near_f = |a: &usize, b: &usize| (v[*a].1 - f_gear).abs().total_cmp(&(v[*b].1 - f_gear).abs());
+        (0..v.len()).filter(|&i| (v[i].1 - f_gear).abs() <= tol).min_by(near_x).unwrap_or_else(|| (0..v.len()).min_by(near_f).unwrap())
+    }
+
+    /// One segment in contact on the σ side from input `q` moving at `qd`, at most
+    /// `rest` seconds long; returns its length (0 for an event that changes the state
+    /// at once: a grasp release, the rest point, a turn on a path that must be rebuilt).
+    fn segment(&mut self, q: f64, qd: f64, rest: f64, viscous: &mut f64, plastic: &mut f64) -> f64 {
+        let (kk, beta, sig) = (self.p.k_k, self.p.beta_k, self.sigma);
+        let (w0, wd) = (sig * q - 0.5 * self.p.gap, sig * qd);
+        self.ensure_track();
+        let track = std::mem::take(&mut self.track);
+        let path = track.path.as_ref().unwrap();
+        let v = &path.verts;
+        let last = v.len() - 1;
         // The force if X held; X moves up (down) when that exceeds (falls short of) the
-        // path's force range at X, since Ẋ = (F_hold − F)/β_k.
-        let f_hold = kk * k0 + beta * wd;
-        let up = f_hold > f_hi || (f_hold == f_hi && wd > 0.0);
-        let down = f_hold < f_lo || (f_hold == f_lo && wd < 0.0);
-        if !up && !down {
-            // X holds, F = k_k·(w − X) + β_k·ẇ rises or falls linearly until it leaves the range.
-            let rate = kk * wd;
-            let until = if rate > 0.0 {
-                (f_hi - f_hold) / rate
-            } else if rate < 0.0 {
-                (f_lo - f_hold) / rate
-            } else {
-                f64::INFINITY
-            };
-            let span = until.clamp(0.0, rest);
-            let f = (f_hold + rate * span).clamp(f_lo, f_hi);
-            *viscous += beta * wd * wd * span;
-            let top = (x_now, f, v[jt].2.clone());
-            self.place(&path.paths, &v[jt], &top, 1.0);
-            self.set_contact(w0 + wd * span - x_now, f, wd);
-            return span;
-        }
-        if up && jt == last {
-            // The top of the path: a grasp gives (2.9).
-            self.grasp_release(&path, w0 - k0);
+        // path's force at X, since Ẋ = (F_hold − F)/β_k.
+        let (ia, start) = if track.inside {
+            let (lo, hi) = (track.at, track.at + 1);
+            let x_now = self.x_total();
+            let f_now = v[lo].1 + (v[hi].1 - v[lo].1) / (v[hi].0 - v[lo].0) * (x_now - v[lo].0);
+            let f_hold = kk * (w0 - x_now) + beta * wd;
+            if f_hold == f_now && wd == 0.0 {
+                // At rest on the piece: nothing moves.
+                self.track = track;
+                return rest;
+            }
+            let up = f_hold > f_now || (f_hold == f_now && wd > 0.0);
+            (if up { (lo, hi) } else { (hi, lo) }, (x_now, f_now))
+        } else {
+            let j = track.at;
+            let x_now = v[j].0;
+            let f_hold = kk * (w0 - x_now) + beta * wd;
+            // The vertical stretch through the state (closure, a rigid plastic part): X
+            // holds there for any force in [f_lo, f_hi].
+            let (mut jb, mut jt) = (j, j);
+            while jt < last && v[jt + 1].0 == v[jt].0 {
+                jt += 1;
+            }
+            while jb > 0 && v[jb - 1].0 == v[jb].0 {
+                jb -= 1;
+            }
+            let f_lo = v[jb].1;
+            let f_hi = if jt == last && !path.jump_at_top { f64::INFINITY } else { v[jt].1 };
+            let up = f_hold > f_hi || (f_hold == f_hi && wd > 0.0);
+            let down = f_hold < f_lo || (f_hold == f_lo && wd < 0.0);
+            if !up && !down {
+                // X holds, F = k_k·(w − X) + β_k·ẇ rises or falls linearly until it leaves the range.
+                let rate = kk * wd;
+                let until = if rate > 0.0 {
+                    (f_hi - f_hold) / rate
+                } else if rate < 0.0 {
+                    (f_lo - f_hold) / rate
+                } else {
+                    f64::INFINITY
+                };
+                let span = until.clamp(0.0, rest);
+                let f = (f_hold + rate * span).clamp(f_lo, f_hi);
+                *viscous += beta * wd * wd * span;
+                let top = (x_now, f, v[jt].2.clone());
+                self.place(&path.paths, &v[jt], &top, 1.0);
+                self.set_contact(w0 + wd * span - x_now, f, wd);
+                self.track = track;
+                return span;
+            }
+            if up && jt == last {
+                // The top of the path: a grasp gives (2.9).
+                self.grasp_release(path, x_now);
+                return 0.0;
+            }
+            if down && jb == 0 {
+                self.leave_rest(q, qd);
+                return 0.0;
+            }
+            let ia = if up { jt } else { jb };
+            ((ia, if up { jt + 1 } else { jb - 1 }), (v[ia].0, v[ia].1))
+        };
+        let (ia, ib) = ia;
+        let dir = if ib > ia { 1.0 } else { -1.0 };
+        if track.dir != 0.0 && dir != track.dir {
+            // A turn after some gear slid: the path behind the state is not the one built
+            // before the slide; build it anew here.
             return 0.0;
         }
-        if down && jb == 0 {
-            self.leave_rest(q, qd);
-            return 0.0;
-        }
-        let (ia, ib) = if up { (jt, jt + 1) } else { (jb, jb - 1) };
         let ((xa, fa), (xb, fb)) = ((v[ia].0, v[ia].1), (v[ib].0, v[ib].1));
         let m = (fb - fa) / (xb - xa);
-        let mo = Motion::on_piece(xa, fa, m, w0, wd, kk, beta);
-        let dir = if up { 1.0 } else { -1.0 };
+        let (x0, f0) = start;
+        let mo = Motion::on_piece(x0, f0, m, w0, wd, kk, beta);
         let turn = mo.turn().filter(|&t| t < rest);
         let reach = turn.unwrap_or(rest);
         let (span, x_end) = if (mo.x(reach) - xb) * dir >= 0.0 {
@@ -228,20 +345,166 @@ impl Coupling {
         let ys: Vec<f64> = self.sets.iter().map(|g| g.y).collect();
         let res_before = self.residual;
         self.place(&path.paths, &v[ia], &v[ib], t);
+        let mut slid = self.residual != res_before;
         for ((g, set), y0) in self.sets.iter_mut().zip(&self.p.gears).zip(ys) {
+            slid |= g.y != y0;
             g.slip += set.law.friction_work(y0, g.y);
         }
         let f_end = mo.force_at(x_end);
-        *plastic += (0..2).map(|i| 0.5 * (fa + f_end) * (self.residual[i] - res_before[i])).sum::<f64>();
+        *plastic += (0..2).map(|i| 0.5 * (f0 + f_end) * (self.residual[i] - res_before[i])).sum::<f64>();
         *viscous += beta * mo.rate_squared(span);
         let k_end = w0 + wd * span - x_end;
         self.set_contact(k_end, f_end, mo.k_rate(span));
-        if up && ib == last && x_end == xb && path.jump_at_top {
+        if dir > 0.0 && ib == last && x_end == xb && path.jump_at_top {
             // Arrived at a grasp (2.9): it gives now, on the path that led here (a path
             // built from the junction itself would start inside the descending segment).
-            self.grasp_release(&path, x_end);
+            self.grasp_release(path, x_end);
+            return span;
+        }
+        let reached = x_end == xb;
+        self.track = Track {
+            dir: if slid { dir } else { track.dir },
+            at: if reached { ib } else { ia.min(ib) },
+            inside: !reached && x_end != xa,
+            ..track
+        };
+        if !reached && x_end == xa {
+            self.track.at = ia;
         }
         span
+    }
+
+    /// An instantaneous displacement to `q` (dt = 0), as [`Coupling::move_to`] makes it
+    /// (element k's dashpot keeps its force, its spring takes the jump), walked on the
+    /// track so that the small jumps a host makes at every communication point (a `q`
+    /// a little off the last step's `q + v·h`) keep it. Anything more than a walk along
+    /// the track (a grasp, the rest point, a turn after a slide, the free play) is left
+    /// to [`Coupling::move_to`].
+    pub fn jump(&mut self, q: f64) {
+        if q == self.q {
+            return;
+        }
+        if self.free || self.p.beta_k <= 0.0 || !self.jump_on_track(q) {
+            self.move_to(q, 0.0);
+        }
+    }
+
+    /// [`Coupling::jump`] along the track; false (nothing changed) where it cannot.
+    fn jump_on_track(&mut self, q: f64) -> bool {
+        let (kk, sig) = (self.p.k_k, self.sigma);
+        let w = sig * q - 0.5 * self.p.gap;
+        let r = sig * self.rate_k;
+        let held = self.p.beta_k * r;
+        // The series line in no time: F = k_k·(w − X) + β_k·k̇ with k̇ frozen.
+        let line = |x: f64| kk * (w - x) + held;
+        self.ensure_track();
+        let track = std::mem::take(&mut self.track);
+        let Some(path) = track.path.as_ref() else { return false };
+        let v = &path.verts;
+        let last = v.len() - 1;
+        let x_now = if track.inside { self.x_total() } else { v[track.at].0 };
+        let f_now = if track.inside {
+            let (lo, hi) = (track.at, track.at + 1);
+            v[lo].1 + (v[hi].1 - v[lo].1) / (v[hi].0 - v[lo].0) * (x_now - v[lo].0)
+        } else {
+            sig * self.s
+        };
+        let up = line(x_now) > f_now;
+        let dir = if up { 1.0 } else { -1.0 };
+        if track.dir != 0.0 && track.dir != dir {
+            self.track = track;
+            return false;
+        }
+        // Walk the pieces in the direction of the jump to the crossing with the line.
+        let (mut ia, mut ib) = if track.inside {
+            if up {
+                (track.at, track.at + 1)
+            } else {
+                (track.at + 1, track.at)
+            }
+        } else if up {
+            if track.at == last {
+                // At the top: only closure holds more force.
+                if path.jump_at_top {
+                    self.track = track;
+                    return false;
+                }
+                (last, last)
+            } else {
+                (track.at, track.at + 1)
+            }
+        } else {
+            if track.at == 0 {
+                self.track = track;
+                return false;
+            }
+            (track.at, track.at - 1)
+        };
+        let (x_end, f_end, at, inside) = loop {
+            if ia == ib {
+                // Beyond the top vertex at closure: X holds.
+                break (v[ia].0, line(v[ia].0), ia, false);
+            }
+            let ((xa, fa), (xb, fb)) = ((v[ia].0, v[ia].1), (v[ib].0, v[ib].1));
+            if xa == xb {
+                // A vertical piece: X holds while the line's force is in its range.
+                if (line(xa) - fb) * dir <= 0.0 {
+                    break (xa, line(xa), ia, false);
+                }
+            } else {
+                let m = (fb - fa) / (xb - xa);
+                let x = (kk * w + held - fa + m * xa) / (m + kk);
+                if (x - xa) * dir < 0.0 {
+                    // The line meets the vertical stretch the state is on (closure).
+                    break (xa, line(xa), ia, false);
+                }
+                if (x - xb) * dir < 0.0 {
+                    break (x, fa + m * (x - xa), if x != xa { ia.min(ib) } else { ia }, x != xa);
+                }
+            }
+            // Past vertex ib: on to the next piece, unless the path ends there.
+            let next = if up { ib + 1 } else { ib.wrapping_sub(1) };
+            if up && ib == last {
+                if path.jump_at_top {
+                    self.track = track;
+                    return false;
+                }
+                (ia, ib) = (ib, ib);
+            } else if !up && ib == 0 {
+                self.track = track;
+                return false;
+            } else {
+                (ia, ib) = (ib, next);
+            }
+        };
+        for g in &mut self.sets {
+            g.before = (g.x, g.y, g.jumps);
+            g.slip = 0.0;
+        }
+        let ys: Vec<f64> = self.sets.iter().map(|g| g.y).collect();
+        let res_before = self.residual;
+        let (a, b) = if inside { (&v[at], &v[at + 1]) } else { (&v[at], &v[at]) };
+        let t = if inside { (x_end - a.0) / (b.0 - a.0) } else { 0.0 };
+        if inside || f_end <= v[at].1 {
+            self.place(&path.paths, a, b, t);
+        } else {
+            let top = (x_end, f_end, v[at].2.clone());
+            self.place(&path.paths, &v[at], &top, 1.0);
+        }
+        let mut slid = self.residual != res_before;
+        for ((g, set), y0) in self.sets.iter_mut().zip(&self.p.gears).zip(ys) {
+            slid |= g.y != y0;
+            g.slip += set.law.friction_work(y0, g.y);
+        }
+        let plastic = (0..2).map(|i| 0.5 * (f_now + f_end) * (self.residual[i] - res_before[i])).sum::<f64>();
+        let k_old = sig * self.q_k;
+        let k_new = w - x_end;
+        let viscous = held * (k_new - k_old);
+        self.set_contact(k_new, f_end, r);
+        self.track = Track { dir: if slid { dir } else { track.dir }, at, inside, ..track };
+        self.q = q;
+        self.finish_step(viscous, plastic, 0.0);
+        true
     }
 
     /// Writes element k's deformation, the force and element k's rate (σ frame).

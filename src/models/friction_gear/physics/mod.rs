@@ -195,6 +195,7 @@ impl Series {
 
 /// One gear set's response from its state over all forces: the path down to rest,
 /// reversed, then the path up; vertices in increasing force, and what lies beyond.
+#[derive(Clone, Debug)]
 struct GearPath {
     v: Vec<(f64, f64)>,
     pieces: Vec<Piece>,
@@ -264,6 +265,8 @@ pub struct Coupling {
     /// Out of contact on both sides (in the free play, or parted faster than element
     /// k springs back): no force; in exact stepping element k relaxes meanwhile.
     free: bool,
+    /// Exact stepping's path between segments.
+    track: exact::Track,
 }
 
 impl Coupling {
@@ -297,6 +300,7 @@ impl Coupling {
             plastic_work: 0.0,
             power: 0.0,
             free: false,
+            track: exact::Track::default(),
         };
         // Start from the unloaded gears at q0: the initial displacement is applied as a
         // quasi-static preload before the start: its friction is not counted, and W starts
@@ -370,6 +374,7 @@ impl Coupling {
         if dt == 0.0 && q == self.q {
             return; // nothing moves in no time
         }
+        self.track = exact::Track::default();
         let half_gap = 0.5 * self.p.gap;
         let (s_old, q_old, q_k_old, rate_old) = (self.s, self.q, self.q_k, self.rate_k);
         for g in &mut self.sets {

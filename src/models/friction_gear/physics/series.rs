@@ -22,6 +22,7 @@ fn plastic_path(p: &Plastic, k_k: f64, residual: f64) -> GearPath {
 /// The coupling's path from its state: each gear set's path (and element k's plastic
 /// part), and their sum X(F) = Σ a_i x_i(F) over increasing force, each vertex with
 /// every path's compression.
+#[derive(Clone, Debug)]
 pub(super) struct Combined {
     pub paths: Vec<GearPath>,
     /// (X, F, each path's compression), F non-decreasing; a flat has two vertices at one

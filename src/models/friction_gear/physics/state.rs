@@ -22,12 +22,13 @@ impl Coupling {
         for g in &self.sets {
             v.extend([g.x, g.y, g.branch as i32 as f64, g.friction, g.jumps as f64, g.housing.temperature, g.housing.heat_lost]);
         }
+        v.extend(self.track.save(self.sets.len()));
         v
     }
 
     /// Restores [`Coupling::save`]'s numbers; rejects impossible states.
     pub fn load(&mut self, s: &[f64]) -> Result<(), String> {
-        let n = 12 + 7 * self.sets.len();
+        let n = 12 + 9 * self.sets.len() + 5;
         if s.len() != n {
             return Err(format!("expected {n} state values, got {}", s.len()));
         }
@@ -41,7 +42,7 @@ impl Coupling {
         if s[8] < 0.0 || s[9] < 0.0 || s[10] < 0.0 || (s[11] != 0.0 && s[11] != 1.0) {
             return Err("state outside the model's domain (residual deformation)".into());
         }
-        for ((g, set), c) in sets.iter_mut().zip(&self.p.gears).zip(s[12..].chunks(7)) {
+        for ((g, set), c) in sets.iter_mut().zip(&self.p.gears).zip(s[12..12 + 7 * self.sets.len()].chunks(7)) {
             let branch = Branch::from_code(c[2]).ok_or("state holds an unknown branch code")?;
             if !(0.0..=set.law.stroke()).contains(&c[0]) || c[1] < 0.0 || c[1] > c[0] + 1e-12 || c[4] < 0.0 || c[5] <= 0.0 {
                 return Err("state outside the model's domain".into());
@@ -49,7 +50,9 @@ impl Coupling {
             (g.x, g.y, g.branch, g.friction, g.jumps) = (c[0], c[1], branch, c[3], c[4] as u64);
             g.housing = ThermalNode::restored(c[5], c[6]);
         }
+        let track = super::exact::Track::load(&s[12 + 7 * self.sets.len()..], self.sets.len())?;
         self.sets = sets;
+        self.track = track;
         (self.sigma, self.q_k, self.rate_k, self.s, self.q, self.work, self.viscous, self.power) =
             (s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7]);
         (self.residual, self.plastic_work, self.free) = ([s[8], s[9]], s[10], s[11] == 1.0);

@@ -39,31 +39,51 @@ pub struct Track {
     /// The vertex the state is at, or the lower vertex of the piece it is inside.
     at: usize,
     inside: bool,
+    /// A turn onto the gears' stuck lines after a slide: the state is off the track,
+    /// on the stuck piece that starts at its place there.
+    excursion: Option<Excursion>,
     path: Option<Combined>,
+}
+
+/// The stuck piece a turn leads onto, from the state's place P on the track (`at`,
+/// `inside` of the track) to the far end where the first gear (or element k's yield)
+/// leaves it. Every gear keeps its slip y there, so the piece is straight with slope
+/// 1/Σ(a_i/k_b,i). Back at P the track holds again; at the far end it is built anew.
+/// The turns a host's small jumps make at every communication point cost no path.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Excursion {
+    x_p: f64,
+    f_p: f64,
+    x_far: f64,
+    f_far: f64,
 }
 
 impl PartialEq for Track {
     /// The path is derived from the rest.
     fn eq(&self, o: &Track) -> bool {
-        self.anchor == o.anchor && self.dir == o.dir && self.at == o.at && self.inside == o.inside
+        self.anchor == o.anchor && self.dir == o.dir && self.at == o.at && self.inside == o.inside && self.excursion == o.excursion
     }
 }
 
 impl Track {
-    /// Numbers saved for `n` gear sets: 2·n + 5.
+    /// Numbers saved for `n` gear sets: 2·n + 10.
     pub fn save(&self, n: usize) -> Vec<f64> {
         if self.anchor.is_empty() {
-            return vec![0.0; 2 * n + 5];
+            return vec![0.0; 2 * n + 10];
         }
         let mut v = vec![1.0];
         v.extend(&self.anchor);
         v.extend([self.dir, self.at as f64, self.inside as u8 as f64]);
+        match self.excursion {
+            Some(e) => v.extend([1.0, e.x_p, e.f_p, e.x_far, e.f_far]),
+            None => v.extend([0.0; 5]),
+        }
         v
     }
 
     /// Restores [`Track::save`]'s numbers (the path is rebuilt when next needed).
     pub fn load(s: &[f64], n: usize) -> Result<Track, String> {
-        if s.len() != 2 * n + 5 {
+        if s.len() != 2 * n + 10 {
             return Err("state holds a track of the wrong length".into());
         }
         if s[0] == 0.0 {
@@ -74,7 +94,13 @@ impl Track {
         {
             return Err("state outside the model's domain (path track)".into());
         }
-        Ok(Track { anchor: s[1..2 * n + 2].to_vec(), dir, at: at as usize, inside: inside == 1.0, path: None })
+        let e = &s[2 * n + 5..];
+        let excursion = match e[0] {
+            0.0 => None,
+            1.0 => Some(Excursion { x_p: e[1], f_p: e[2], x_far: e[3], f_far: e[4] }),
+            _ => return Err("state outside the model's domain (path track)".into()),
+        };
+        Ok(Track { anchor: s[1..2 * n + 2].to_vec(), dir, at: at as usize, inside: inside == 1.0, excursion, path: None })
     }
 }
 
@@ -91,6 +117,16 @@ struct Motion {
     wd: f64,
 }
 
+/// e^(−z) − 1 for z ≥ 0, without the call where e^(−z) is below the precision of 1
+/// (most evaluations: element k relaxes within microseconds on a stiff piece).
+fn decay_m1(z: f64) -> f64 {
+    if z > 40.0 {
+        -1.0
+    } else {
+        (-z).exp_m1()
+    }
+}
+
 impl Motion {
     /// (I.5) with `F = F₀ + m·(X − X₀)` and `X = w − k`, `w = w₀ + ẇ·s`.
     fn on_piece(x0: f64, f0: f64, m: f64, w0: f64, wd: f64, k_k: f64, beta: f64) -> Motion {
@@ -101,26 +137,28 @@ impl Motion {
 
     /// The coupling's path coordinate X(s).
     fn x(&self, s: f64) -> f64 {
-        self.x0 - self.d * (-self.lambda * s).exp_m1() + (self.wd - self.b) * s
+        self.x0 - self.d * decay_m1(self.lambda * s) + (self.wd - self.b) * s
     }
 
-    fn x_rate(&self, s: f64) -> f64 {
-        self.lambda * self.d * (-self.lambda * s).exp() + self.wd - self.b
+    /// X(s) − target and Ẋ(s), times `dir`, with one exponential.
+    fn gap_and_rate(&self, s: f64, target: f64, dir: f64) -> (f64, f64) {
+        let em1 = decay_m1(self.lambda * s);
+        let c = self.wd - self.b;
+        ((self.x0 - self.d * em1 + c * s - target) * dir, (self.lambda * self.d * (1.0 + em1) + c) * dir)
     }
 
     fn force_at(&self, x: f64) -> f64 {
         self.f0 + self.m * (x - self.x0)
     }
 
-    /// ∫₀ˢ k̇² ds with k̇ = B − λ·D·e^(−λs).
-    fn rate_squared(&self, s: f64) -> f64 {
-        let e1 = -(-self.lambda * s).exp_m1();
-        let e2 = -(-2.0 * self.lambda * s).exp_m1();
-        (self.b * self.b * s - 2.0 * self.b * self.d * e1 + 0.5 * self.lambda * self.d * self.d * e2).max(0.0)
-    }
-
-    fn k_rate(&self, s: f64) -> f64 {
-        self.b - self.lambda * self.d * (-self.lambda * s).exp()
+    /// At the end `s` of a segment: element k's rate k̇ = B − λ·D·e^(−λs) and
+    /// ∫₀ˢ k̇² ds, with one exponential.
+    fn end(&self, s: f64) -> (f64, f64) {
+        let e1 = -decay_m1(self.lambda * s);
+        let e2 = e1 * (2.0 - e1);
+        let rate = self.b - self.lambda * self.d * (1.0 - e1);
+        let squared = self.b * self.b * s - 2.0 * self.b * self.d * e1 + 0.5 * self.lambda * self.d * self.d * e2;
+        (rate, squared.max(0.0))
     }
 
     /// The time X turns back (Ẋ = 0), if it does.
@@ -131,23 +169,38 @@ impl Motion {
 }
 
 /// The first time in [0, hi] where `g` reaches 0, for `g(0) < 0 ≤ g(hi)` and `g`
-/// monotone there: Newton's method kept inside the shrinking bracket (bisection where a
-/// Newton step would leave it). Returns the bracket's upper end, where `g ≥ 0`.
+/// monotone there: Newton's method from `hi` (one exponential and a line: convex or
+/// concave, so it closes in from one side in a few steps), kept inside the shrinking
+/// bracket (bisection where a step would leave it). Returns a time where `g ≥ 0`.
 fn crossing(g: impl Fn(f64) -> (f64, f64), hi: f64) -> f64 {
     let (mut lo, mut hi) = (0.0, hi);
     let mut s = hi;
-    for _ in 0..100 {
+    for _ in 0..60 {
         let (v, dv) = g(s);
         if v >= 0.0 {
             hi = s;
         } else {
             lo = s;
         }
-        if v == 0.0 || hi - lo <= 1e-15 * hi.max(1e-300) {
+        if v == 0.0 {
+            return s;
+        }
+        let step = v / dv;
+        if dv > 0.0 && step.abs() <= 1e-14 * s {
+            // Converged: the root lies within this step; take the side where g ≥ 0.
+            if v > 0.0 {
+                return s;
+            }
+            let t = (s - 2.0 * step).min(hi);
+            if g(t).0 >= 0.0 {
+                return t;
+            }
+        }
+        if hi - lo <= 1e-15 * hi {
             break;
         }
-        let next = s - v / dv;
-        s = if dv != 0.0 && next > lo && next < hi { next } else { 0.5 * (lo + hi) };
+        let next = s - step;
+        s = if dv > 0.0 && next > lo && next < hi { next } else { 0.5 * (lo + hi) };
     }
     hi
 }
@@ -257,6 +310,9 @@ impl Coupling {
         let (kk, beta, sig) = (self.p.k_k, self.p.beta_k, self.sigma);
         let (w0, wd) = (sig * q - 0.5 * self.p.gap, sig * qd);
         self.ensure_track();
+        if let Some(ex) = self.track.excursion {
+            return self.segment_off_track(ex, w0, wd, rest, viscous);
+        }
         let track = std::mem::take(&mut self.track);
         let path = track.path.as_ref().unwrap();
         let v = &path.verts;
@@ -327,7 +383,15 @@ impl Coupling {
         let dir = if ib > ia { 1.0 } else { -1.0 };
         if track.dir != 0.0 && dir != track.dir {
             // A turn after some gear slid: the path behind the state is not the one built
-            // before the slide; build it anew here.
+            // before the slide. The gears stick first: along their stuck lines, off the
+            // track; without those (a gear closed), the path is built anew here.
+            let (x_p, f_p) = start;
+            self.track = track;
+            if let Some(ex) = self.excursion_from(x_p, f_p, dir) {
+                self.track.excursion = Some(ex);
+            } else {
+                self.track = Track::default();
+            }
             return 0.0;
         }
         let ((xa, fa), (xb, fb)) = ((v[ia].0, v[ia].1), (v[ib].0, v[ib].1));
@@ -336,11 +400,9 @@ impl Coupling {
         let mo = Motion::on_piece(x0, f0, m, w0, wd, kk, beta);
         let turn = mo.turn().filter(|&t| t < rest);
         let reach = turn.unwrap_or(rest);
-        let (span, x_end) = if (mo.x(reach) - xb) * dir >= 0.0 {
-            (crossing(|t| ((mo.x(t) - xb) * dir, mo.x_rate(t) * dir), reach), xb)
-        } else {
-            (reach, mo.x(reach))
-        };
+        let x_reach = mo.x(reach);
+        let (span, x_end) =
+            if (x_reach - xb) * dir >= 0.0 { (crossing(|t| mo.gap_and_rate(t, xb, dir), reach), xb) } else { (reach, x_reach) };
         let t = ((x_end - xa) / (xb - xa)).clamp(0.0, 1.0);
         let ys: Vec<f64> = self.sets.iter().map(|g| g.y).collect();
         let res_before = self.residual;
@@ -352,9 +414,10 @@ impl Coupling {
         }
         let f_end = mo.force_at(x_end);
         *plastic += (0..2).map(|i| 0.5 * (f0 + f_end) * (self.residual[i] - res_before[i])).sum::<f64>();
-        *viscous += beta * mo.rate_squared(span);
+        let (k_rate, rate_squared) = mo.end(span);
+        *viscous += beta * rate_squared;
         let k_end = w0 + wd * span - x_end;
-        self.set_contact(k_end, f_end, mo.k_rate(span));
+        self.set_contact(k_end, f_end, k_rate);
         if dir > 0.0 && ib == last && x_end == xb && path.jump_at_top {
             // Arrived at a grasp (2.9): it gives now, on the path that led here (a path
             // built from the junction itself would start inside the descending segment).
@@ -398,6 +461,13 @@ impl Coupling {
         // The series line in no time: F = k_k·(w − X) + β_k·k̇ with k̇ frozen.
         let line = |x: f64| kk * (w - x) + held;
         self.ensure_track();
+        if let Some(ex) = self.track.excursion {
+            if !self.jump_off_track(ex, w, held) {
+                return false;
+            }
+            self.q = q;
+            return true;
+        }
         let track = std::mem::take(&mut self.track);
         let Some(path) = track.path.as_ref() else { return false };
         let v = &path.verts;
@@ -413,7 +483,14 @@ impl Coupling {
         let dir = if up { 1.0 } else { -1.0 };
         if track.dir != 0.0 && track.dir != dir {
             self.track = track;
-            return false;
+            let Some(ex) = self.excursion_from(x_now, f_now, dir) else { return false };
+            self.track.excursion = Some(ex);
+            if !self.jump_off_track(ex, w, held) {
+                self.track.excursion = None;
+                return false;
+            }
+            self.q = q;
+            return true;
         }
         // Walk the pieces in the direction of the jump to the crossing with the line.
         let (mut ia, mut ib) = if track.inside {
@@ -504,6 +581,125 @@ impl Coupling {
         self.track = Track { dir: if slid { dir } else { track.dir }, at, inside, ..track };
         self.q = q;
         self.finish_step(viscous, plastic, 0.0);
+        true
+    }
+
+    /// The stuck piece from the state's place (X, F) = (x_p, f_p) in direction `dir`,
+    /// if every gear can stick there (none closed).
+    fn excursion_from(&self, x_p: f64, f_p: f64, dir: f64) -> Option<Excursion> {
+        if self.sets.iter().any(|g| g.branch == Branch::Closed) {
+            return None;
+        }
+        // Where the first gear leaves its stuck line: the end of its path's first piece.
+        let mut f_far = if dir > 0.0 { f64::INFINITY } else { 0.0 };
+        for (set, g) in self.p.gears.iter().zip(&self.sets) {
+            let mut end = None;
+            let first = |_: (f64, f64), b: (f64, f64), piece: Piece| {
+                end = Some((b, matches!(piece, Piece::Stuck(_))));
+                true
+            };
+            if dir > 0.0 {
+                set.law.walk_up(g.x, g.y, first);
+            } else {
+                set.law.walk_down(g.x, g.y, first);
+            }
+            let ((_, f), stuck) = end?;
+            if !stuck {
+                return None;
+            }
+            f_far = if dir > 0.0 { f_far.min(f) } else { f_far.max(f) };
+        }
+        if let (Some(pl), true) = (&self.p.plastic, dir > 0.0) {
+            let h = self.p.k_k * pl.k_ks / (self.p.k_k - pl.k_ks);
+            f_far = f_far.min(pl.s_s + h * self.residual[self.side()]);
+        }
+        if !f_far.is_finite() || (f_far - f_p) * dir <= 0.0 {
+            return None;
+        }
+        let x_far = x_p + (f_far - f_p) * self.stuck_compliance();
+        Some(Excursion { x_p, f_p, x_far, f_far })
+    }
+
+    /// dX/dF with every gear stuck: Σ a_i/k_b,i.
+    fn stuck_compliance(&self) -> f64 {
+        self.p.gears.iter().map(|s| s.count / s.law.k_b).sum()
+    }
+
+    /// Every gear at force `f` on its stuck line.
+    fn place_stuck(&mut self, f: f64) {
+        for (set, g) in self.p.gears.iter().zip(self.sets.iter_mut()) {
+            g.x = (g.y + f / set.law.k_b).clamp(0.0, set.law.stroke());
+            g.branch = if f == 0.0 && g.x == 0.0 { Branch::Gap } else { Branch::Stuck };
+        }
+    }
+
+    /// [`Coupling::segment`] on an excursion: one straight piece from P to the far end.
+    fn segment_off_track(&mut self, ex: Excursion, w0: f64, wd: f64, rest: f64, viscous: &mut f64) -> f64 {
+        let (kk, beta) = (self.p.k_k, self.p.beta_k);
+        let m = 1.0 / self.stuck_compliance();
+        let x_now = self.x_total();
+        let f_now = ex.f_p + m * (x_now - ex.x_p);
+        let f_hold = kk * (w0 - x_now) + beta * wd;
+        if f_hold == f_now && wd == 0.0 {
+            return rest;
+        }
+        let up = f_hold > f_now || (f_hold == f_now && wd > 0.0);
+        let dir = if up { 1.0 } else { -1.0 };
+        let to_p = (ex.f_p - ex.f_far) * dir > 0.0;
+        let x_b = if to_p { ex.x_p } else { ex.x_far };
+        let mo = Motion::on_piece(x_now, f_now, m, w0, wd, kk, beta);
+        let reach = mo.turn().filter(|&t| t < rest).unwrap_or(rest);
+        let x_reach = mo.x(reach);
+        let (span, x_end) =
+            if (x_reach - x_b) * dir >= 0.0 { (crossing(|t| mo.gap_and_rate(t, x_b, dir), reach), x_b) } else { (reach, x_reach) };
+        let f_end = if x_end == x_b {
+            if to_p {
+                ex.f_p
+            } else {
+                ex.f_far
+            }
+        } else {
+            mo.force_at(x_end)
+        };
+        self.place_stuck(f_end);
+        let (k_rate, rate_squared) = mo.end(span);
+        *viscous += beta * rate_squared;
+        self.set_contact(w0 + wd * span - x_end, f_end, k_rate);
+        if x_end == x_b {
+            if to_p {
+                // Back at P: on the track again.
+                self.track.excursion = None;
+            } else {
+                // At the far end a gear slides (or the coupling is at rest): a new path.
+                self.track = Track::default();
+            }
+        }
+        span
+    }
+
+    /// [`Coupling::jump`] on an excursion; false (nothing changed) if it leaves it.
+    fn jump_off_track(&mut self, ex: Excursion, w: f64, held: f64) -> bool {
+        let kk = self.p.k_k;
+        let m = 1.0 / self.stuck_compliance();
+        let x_now = self.x_total();
+        let f_now = ex.f_p + m * (x_now - ex.x_p);
+        let x = (kk * w + held - f_now + m * x_now) / (m + kk);
+        let (lo, hi) = if ex.x_p < ex.x_far { (ex.x_p, ex.x_far) } else { (ex.x_far, ex.x_p) };
+        if !(x > lo && x < hi) {
+            return false;
+        }
+        for g in &mut self.sets {
+            g.before = (g.x, g.y, g.jumps);
+            g.slip = 0.0;
+        }
+        let f = f_now + m * (x - x_now);
+        self.place_stuck(f);
+        let sig = self.sigma;
+        let k_old = sig * self.q_k;
+        let k_new = w - x;
+        let r = sig * self.rate_k;
+        self.set_contact(k_new, f, r);
+        self.finish_step(held * (k_new - k_old), 0.0, 0.0);
         true
     }
 

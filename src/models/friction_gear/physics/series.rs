@@ -19,6 +19,12 @@ fn plastic_path(p: &Plastic, k_k: f64, residual: f64) -> GearPath {
     }
 }
 
+/// Rounding leaves pieces of no length where a gear sits on a junction (a stuck line
+/// meeting its branch a few ulps on): merged, so that no step walks them.
+fn dedup_vertices(verts: &mut Vec<(f64, f64, Vec<f64>)>) {
+    verts.dedup_by(|b, a| (b.0 - a.0).abs() <= 1e-14 * a.0.abs().max(1e-3) && (b.1 - a.1).abs() <= 1e-12 * a.1.abs().max(1.0));
+}
+
 /// The coupling's path from its state: each gear set's path (and element k's plastic
 /// part), and their sum X(F) = Σ a_i x_i(F) over increasing force, each vertex with
 /// every path's compression.
@@ -39,6 +45,14 @@ impl Coupling {
         let mut paths = self.paths();
         if let Some(pl) = &self.p.plastic {
             paths.push(plastic_path(pl, self.p.k_k, self.residual[self.side()]));
+        }
+        if paths.len() == 1 {
+            // One gear set: its own path, scaled by its count (already snapped in itself).
+            let a = self.p.gears[0].count;
+            let mut verts: Vec<(f64, f64, Vec<f64>)> = paths[0].v.iter().map(|&(x, f)| (a * x, f, vec![x])).collect();
+            dedup_vertices(&mut verts);
+            let jump_at_top = matches!(paths[0].end, End::Jump { .. });
+            return Combined { paths, verts, jump_at_top };
         }
         // Rounding leaves the gears' shared levels (the common force of their states, a
         // flat both sit on) a few ulps apart from path to path; snapped to one value, so
@@ -78,9 +92,7 @@ impl Coupling {
                 verts.push((hi, f, spots.iter().map(|s| s.1).collect()));
             }
         }
-        // Rounding leaves pieces of no length where a gear sits on a junction (a stuck
-        // line meeting its branch a few ulps on): merged, so that no step walks them.
-        verts.dedup_by(|b, a| (b.0 - a.0).abs() <= 1e-14 * a.0.abs().max(1e-3) && (b.1 - a.1).abs() <= 1e-12 * a.1.abs().max(1.0));
+        dedup_vertices(&mut verts);
         let jump_at_top = cap.is_finite() && verts.last().is_some_and(|v| v.1 >= cap);
         Combined { paths, verts, jump_at_top }
     }

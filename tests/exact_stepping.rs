@@ -113,15 +113,16 @@ fn cases() -> Vec<(String, CouplingParams)> {
 #[test]
 fn exact_steps_agree_with_the_fine_grid_and_keep_the_energy_balance() {
     for (name, p) in cases() {
-        let slack = p.gap > 0.0;
+        // Free play: a slack, or the one a residual deformation of element k opens.
+        let slack = p.gap > 0.0 || p.plastic.is_some();
         for seed in 1..=2u64 {
-            let path = random_path(seed * 7919, 12, 0.12);
+            let path = random_path(seed * 7919, 12, if seed == 1 { 0.12 } else { 0.2 });
             let mut exact = Coupling::new(p.clone(), 0.0, 293.15);
             let mut grid = Coupling::new(p.clone(), 0.0, 293.15);
             let fe = run(&mut exact, &path, 1e-3, 0);
             let fg = run(&mut grid, &path, 1e-3, 1000);
             let peak = fg.iter().fold(0.0f64, |a, f| a.max(f.abs()));
-            // With slack the grid chatters for a sub-step as the cars part (it snaps
+            // With free play the grid chatters for a sub-step as the cars part (it snaps
             // element k to rest and touches again, 20-40 kN); the exact solution parts
             // once, where k_k*w + beta_k*dw/dt reaches 0. Compared where both carry
             // more than 5 % of the peak there.
@@ -182,7 +183,7 @@ fn small_jumps_at_communication_points_walk_the_track_as_move_to_would() {
     // gives, and W = E_abs + E_stored must still hold.
     let mut r = Rng(2_147_483_647);
     for (name, p) in cases() {
-        let path = random_path(15_485_863, 8, 0.12);
+        let path = random_path(15_485_863, 8, 0.2);
         let (mut a, mut b) = (Coupling::new(p.clone(), 0.0, 293.15), Coupling::new(p.clone(), 0.0, 293.15));
         let h = 1e-3;
         let n = (path.last().unwrap().0 / h).round() as usize;

@@ -481,7 +481,19 @@ impl Coupling {
         };
         let up = line(x_now) > f_now;
         let dir = if up { 1.0 } else { -1.0 };
-        if track.dir != 0.0 && track.dir != dir {
+        // On a vertical stretch (closure) the state may move along it, X holding: no turn.
+        let holds = !track.inside && {
+            let (mut jb, mut jt) = (track.at, track.at);
+            while jt < last && v[jt + 1].0 == v[jt].0 {
+                jt += 1;
+            }
+            while jb > 0 && v[jb - 1].0 == v[jb].0 {
+                jb -= 1;
+            }
+            let f_hi = if jt == last && !path.jump_at_top { f64::INFINITY } else { v[jt].1 };
+            (v[jb].1..=f_hi).contains(&line(x_now)) && jt > jb || (jt == last && !path.jump_at_top && line(x_now) >= v[jt].1)
+        };
+        if track.dir != 0.0 && track.dir != dir && !holds {
             self.track = track;
             let Some(ex) = self.excursion_from(x_now, f_now, dir) else { return false };
             self.track.excursion = Some(ex);
@@ -587,12 +599,20 @@ impl Coupling {
     /// The stuck piece from the state's place (X, F) = (x_p, f_p) in direction `dir`,
     /// if every gear can stick there (none closed).
     fn excursion_from(&self, x_p: f64, f_p: f64, dir: f64) -> Option<Excursion> {
-        if self.sets.iter().any(|g| g.branch == Branch::Closed) {
+        if self.stuck_compliance() == 0.0 {
+            // Every gear closed: the state is on a vertical stretch, not a stuck line.
             return None;
         }
         // Where the first gear leaves its stuck line: the end of its path's first piece.
+        // A closed gear stays solid while the force is above its own closure force.
         let mut f_far = if dir > 0.0 { f64::INFINITY } else { 0.0 };
         for (set, g) in self.p.gears.iter().zip(&self.sets) {
+            if g.branch == Branch::Closed {
+                if dir < 0.0 {
+                    f_far = f_far.max(set.law.k_b * (g.x - g.y));
+                }
+                continue;
+            }
             let mut end = None;
             let first = |_: (f64, f64), b: (f64, f64), piece: Piece| {
                 end = Some((b, matches!(piece, Piece::Stuck(_))));
@@ -620,14 +640,17 @@ impl Coupling {
         Some(Excursion { x_p, f_p, x_far, f_far })
     }
 
-    /// dX/dF with every gear stuck: Σ a_i/k_b,i.
+    /// dX/dF with every gear stuck (a closed one solid): Σ a_i/k_b,i.
     fn stuck_compliance(&self) -> f64 {
-        self.p.gears.iter().map(|s| s.count / s.law.k_b).sum()
+        self.p.gears.iter().zip(&self.sets).filter(|(_, g)| g.branch != Branch::Closed).map(|(s, _)| s.count / s.law.k_b).sum()
     }
 
-    /// Every gear at force `f` on its stuck line.
+    /// Every gear at force `f` on its stuck line (a closed one stays so).
     fn place_stuck(&mut self, f: f64) {
         for (set, g) in self.p.gears.iter().zip(self.sets.iter_mut()) {
+            if g.branch == Branch::Closed {
+                continue;
+            }
             g.x = (g.y + f / set.law.k_b).clamp(0.0, set.law.stroke());
             g.branch = if f == 0.0 && g.x == 0.0 { Branch::Gap } else { Branch::Stuck };
         }

@@ -114,7 +114,10 @@ impl Rig {
             }
         }
         let st = self.slave.do_step(self.t, h)?;
-        self.slave.check(st, &format!("fmi2DoStep at t = {} s", self.t))?;
+        if st > crate::fmi::log::Status::Warning {
+            // The message is made only when it is needed (a train makes millions of steps).
+            self.slave.check(st, &format!("fmi2DoStep at t = {} s", self.t))?;
+        }
         self.t += h;
         self.last_step = (q, v, h);
         self.last = self.read()?;

@@ -2,7 +2,8 @@
 //! method of monograph chapter 10 on any FMU with the coupling interface, loaded
 //! through its C ABI like an external host, and writes a results folder: report.md,
 //! results.json, CSV files, PNG plots and the FMI Cross-Check files. `railfmu estimate
-//! collision` gives chapter 9's closed-form collision estimates.
+//! collision` gives chapter 9's closed-form collision estimates; `railfmu train` runs a
+//! longitudinal train of coupling FMUs described by a TOML file.
 
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
@@ -13,6 +14,7 @@ use serde_json::{json, Map, Value};
 
 mod estimate;
 mod plot;
+mod train;
 
 const PROCEDURES: [&str; 5] = ["static", "drop-hammer", "collision", "damper", "endurance"];
 
@@ -75,6 +77,7 @@ fn cli() -> Command {
         .subcommand_required(true)
         .subcommand(bench)
         .subcommand(estimate::command())
+        .subcommand(train::command())
 }
 
 fn main() {
@@ -86,6 +89,17 @@ fn main() {
             }
             Err(e) => {
                 eprintln!("railfmu estimate: {e}");
+                std::process::exit(1);
+            }
+        }
+    }
+    if let Some(("train", t)) = m.subcommand() {
+        match train::run(t) {
+            Ok(dir) => {
+                let _ = writeln!(std::io::stdout(), "written to {}", dir.display());
+            }
+            Err(e) => {
+                eprintln!("railfmu train: {e}");
                 std::process::exit(1);
             }
         }

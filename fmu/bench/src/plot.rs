@@ -70,6 +70,49 @@ pub fn render(plot: &Plot, path: &Path) -> Result<(), String> {
     root.present().map_err(|x| e(&x))
 }
 
+/// A heat map of the coupler forces: time across, coupling (from the front) down,
+/// tension red, compression blue, white at zero, scaled by the largest |S|. At most 800
+/// time columns (each the force of largest magnitude in its bin).
+pub fn heat_map(times: &[f64], forces: &[Vec<f64>], title: &str, path: &Path) -> Result<(), String> {
+    let e = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
+    let (Some(&t_end), Some(first)) = (times.last(), forces.first()) else { return Err(e(&"no records to plot")) };
+    let n = first.len();
+    let scale = forces.iter().flatten().fold(0.0f64, |a, f| a.max(f.abs())).max(1.0);
+    let columns = times.len().min(800);
+    let root = BitMapBackend::new(path, (1000, 620)).into_drawing_area();
+    root.fill(&WHITE).map_err(|x| e(&x))?;
+    let caption = format!("{title} (red tension, blue compression, full colour {:.0} kN)", scale * 1e-3);
+    let t0 = times[0];
+    let mut chart = ChartBuilder::on(&root)
+        .caption(caption, ("sans-serif", 20))
+        .margin(12)
+        .x_label_area_size(45)
+        .y_label_area_size(60)
+        .build_cartesian_2d(t0..t_end, (n as f64 + 0.5)..0.5)
+        .map_err(|x| e(&x))?;
+    chart.configure_mesh().disable_mesh().x_desc("time [s]").y_desc("coupling (from the front)").draw().map_err(|x| e(&x))?;
+    let colour = |f: f64| {
+        let a = (f / scale).clamp(-1.0, 1.0);
+        let fade = |c: f64| (255.0 * (1.0 - a.abs() * (1.0 - c / 255.0))) as u8;
+        if a >= 0.0 {
+            RGBColor(fade(200.0), fade(30.0), fade(30.0))
+        } else {
+            RGBColor(fade(30.0), fade(60.0), fade(200.0))
+        }
+    };
+    let per = times.len().div_ceil(columns);
+    let mut cells = vec![];
+    for (c, chunk) in times.chunks(per).enumerate() {
+        let (ta, tb) = (chunk[0] - if c == 0 { 0.0 } else { times[c * per] - times[c * per - 1] }, *chunk.last().unwrap());
+        for k in 0..n {
+            let f = forces[c * per..c * per + chunk.len()].iter().map(|r| r[k]).fold(0.0f64, |a, f| if f.abs() > a.abs() { f } else { a });
+            cells.push(Rectangle::new([(ta, k as f64 + 0.5), (tb, k as f64 + 1.5)], colour(f).filled()));
+        }
+    }
+    chart.draw_series(cells).map_err(|x| e(&x))?;
+    root.present().map_err(|x| e(&x))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -1,0 +1,171 @@
+//! `railfmu train` as a user runs it: the example trains, a quasi-static check of the
+//! coupler forces, the energy balance, and bad input refused with a message, exit code
+//! 1 and nothing written.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn railfmu(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_railfmu")).args(args).output().expect("the railfmu binary runs")
+}
+
+fn fmu(name: &str) -> String {
+    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../target/fmu").join(format!("{name}.fmu"));
+    std::fs::canonicalize(&p).unwrap_or(p).display().to_string()
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("railfmu-train-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// Runs a train file written into a scratch folder; returns results.json and the folder.
+fn run_train(name: &str, toml: &str) -> (serde_json::Value, PathBuf) {
+    let dir = scratch(name);
+    let file = dir.join(format!("{name}.toml"));
+    std::fs::write(&file, toml).unwrap();
+    let out = dir.join("out");
+    let o = railfmu(&["train", file.to_str().unwrap(), "-o", out.to_str().unwrap(), "-q"]);
+    assert!(o.status.success(), "{name}: {}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).unwrap()).unwrap();
+    (v, out)
+}
+
+fn figure(v: &serde_json::Value, key: &str) -> f64 {
+    v["figures"][key]["value"].as_f64().unwrap_or_else(|| panic!("no figure {key}"))
+}
+
+#[test]
+fn a_steady_pull_splits_along_the_train_by_the_mass_behind() {
+    // A locomotive pulling 300 kN on five cars through damped spring couplings: once the
+    // oscillations have died out, coupling k carries F * (mass behind it) / (train mass).
+    let toml = format!(
+        r#"
+step = 1e-3
+duration = 40.0
+record = 0.1
+[gear]
+fmu = "{}"
+set = {{ k = 2e7, c = 1e6 }}
+[[vehicles]]
+name = "locomotive"
+mass = 120e3
+traction = 1.0
+[[vehicles]]
+name = "car"
+count = 2
+mass = 90e3
+[[vehicles]]
+name = "empty car"
+count = 3
+mass = 25e3
+[traction]
+points = [[0.0, 0.0], [5.0, 300e3]]
+"#,
+        fmu("SpringDamper")
+    );
+    let (v, out) = run_train("steady", &toml);
+    let csv = std::fs::read_to_string(out.join("coupler_forces.csv")).unwrap();
+    let last: Vec<f64> = csv.lines().last().unwrap().split(',').map(|x| x.parse().unwrap()).collect();
+    let masses = [120e3, 90e3, 90e3, 25e3, 25e3, 25e3];
+    let total: f64 = masses.iter().sum();
+    for k in 0..5 {
+        let behind: f64 = masses[k + 1..].iter().sum();
+        let expected = 300e3 * behind / total;
+        let got = last[k + 1];
+        eprintln!("coupling {}: {:.3} kN, F*M_behind/M = {:.3} kN", k + 1, got * 1e-3, expected * 1e-3);
+        assert!((got / expected - 1.0).abs() < 1e-3, "coupling {}: {got} vs {expected}", k + 1);
+    }
+    let balance = figure(&v, "energy_balance");
+    eprintln!("energy balance {balance:e}");
+    assert!(balance.abs() < 1e-6, "{balance}");
+}
+
+#[test]
+fn the_shunting_example_keeps_its_energy_and_writes_every_file() {
+    let example = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/trains/shunting_impact.toml");
+    let out = scratch("shunting").join("out");
+    let o = railfmu(&["train", example.to_str().unwrap(), "-o", out.to_str().unwrap(), "-q"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).unwrap()).unwrap();
+    assert!((figure(&v, "kinetic_start") - 0.5 * 90e3 * 2.5 * 2.5).abs() < 1e-6);
+    let (abs, balance) = (figure(&v, "coupling_energy"), figure(&v, "energy_balance"));
+    eprintln!("couplings took {:.1} kJ of 281.25, balance {balance:e}", abs * 1e-3);
+    assert!(balance.abs() < 1e-4, "{balance}");
+    // The impact compresses the last coupling first and hardest.
+    assert!(figure(&v, "max_compression") > 1e6);
+    for f in ["report.md", "results.json", "coupler_forces.csv", "largest_forces.csv"] {
+        assert!(out.join(f).exists(), "{f}");
+    }
+    if out.join("forces.png").exists() {
+        assert!(out.join("force_map.png").exists() && out.join("largest_forces.png").exists());
+    }
+    assert!(std::fs::read_to_string(out.join("report.md")).unwrap().contains("energy balance"));
+}
+
+#[test]
+fn own_gears_put_each_vehicles_gear_and_the_coupler_heads_in_series() {
+    // Two vehicles, each with its own Sh-2-V gear (n_gears = 1 each): the coupling is the
+    // two gears and the heads; a 2 m/s impact absorbs energy in both gears.
+    let toml = format!(
+        r#"
+step = 1e-4
+duration = 1.5
+couplings = "own_gears"
+[gear]
+fmu = "{}"
+[[vehicles]]
+name = "standing"
+mass = 85e3
+[[vehicles]]
+name = "running"
+mass = 85e3
+speed = 2.0
+"#,
+        fmu("DraftGear_Sh2V_RunIn")
+    );
+    let (v, _) = run_train("own", &toml);
+    let balance = figure(&v, "energy_balance");
+    let absorbed = figure(&v, "coupling_energy");
+    eprintln!("own gears: largest compression {:.1} kN, couplings {:.1} kJ, balance {balance:e}", figure(&v, "max_compression") * 1e-3, absorbed * 1e-3);
+    assert!(balance.abs() < 1e-4, "{balance}");
+    assert!(absorbed > 0.5 * 0.5 * 42.5e3 * 4.0, "the gears take most of the relative kinetic energy: {absorbed}");
+    assert_eq!(v["config"]["links"][0]["head_mass"].as_f64(), Some(500.0));
+}
+
+#[test]
+fn bad_input_is_refused_with_exit_code_1_and_nothing_written() {
+    let sd = fmu("SpringDamper");
+    let good = |extra_top: &str, gear: &str, vehicles: &str| {
+        format!("step = 1e-3\nduration = 1.0\n{extra_top}\n[gear]\nfmu = \"{gear}\"\n{vehicles}")
+    };
+    let two = "[[vehicles]]\nname = \"a\"\nmass = 1e4\n[[vehicles]]\nname = \"b\"\nmass = 1e4\n";
+    let cases: Vec<(String, &str)> = vec![
+        (good("", "/nonexistent/x.fmu", two), "x.fmu"),
+        (good("", &format!("{}/Cargo.toml", env!("CARGO_MANIFEST_DIR")), two), "not an FMU"),
+        (good("", &sd, two).replace("[gear]\n", "[gear]\nset = { nonexistent = 1.0 }\n"), "nonexistent"),
+        (good("", &sd, "[[vehicles]]\nname = \"a\"\nmass = -5\n[[vehicles]]\nname = \"b\"\nmass = 1e4\n"), "mass = -5"),
+        (good("", &sd, two).replace("step = 1e-3", "step = 0"), "step = 0"),
+        (good("", &sd, "[[vehicles]]\nname = \"a\"\nmass = 1e4\n"), "2 or more"),
+        (good("durration = 3", &sd, two), "durration"),
+        (good("[traction]\npoints = [[0.0, 1e5]]", &sd, two), "traction share"),
+        (
+            // An FMU that fails during the run: its own fmi2DoStep error, named.
+            good("", &fmu("DraftGear_Sh2V_RunIn"), two).replace("step = 1e-3", "step = 0.2").replace("[gear]\n", "[gear]\nset = { h_max = 1e-7 }\n"),
+            "coupling 1 (a - b) at t = 0 s",
+        ),
+    ];
+    for (i, (toml, says)) in cases.iter().enumerate() {
+        let dir = scratch(&format!("bad{i}"));
+        let file = dir.join("t.toml");
+        std::fs::write(&file, toml).unwrap();
+        let out = dir.join("out");
+        let o = railfmu(&["train", file.to_str().unwrap(), "-o", out.to_str().unwrap(), "-q"]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(1), "case {i}: {err}");
+        assert!(err.contains(says), "case {i}: expected `{says}` in: {err}");
+        assert!(!out.exists(), "case {i}: something was written");
+    }
+}

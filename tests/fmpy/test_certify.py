@@ -112,3 +112,42 @@ def test_never_hangs_on_a_device_that_never_closes(tmp_path):
     # times the given stroke and says so.
     r = bench("static", fmu_path("DraftGear_Sh2V_RunIn"), "-o", tmp_path / "x", "--stroke", 0.5, timeout=120)
     assert r.returncode == 1 and "did not reach its structural stroke" in r.stderr, r.stderr
+
+
+def test_train_replayed_through_fmpy_agrees_to_1e9(tmp_path):
+    # A locomotive and three cars on their own gears (coupler heads between), pulling,
+    # then braked by a wave from the front: every part of the master in 2 s.
+    from replay_train import replay as replay_train
+    train = tmp_path / "train.toml"
+    train.write_text(f"""
+step = 1e-3
+duration = 2.0
+couplings = "own_gears"
+[gear]
+fmu = "{fmu_path('DraftGear_Sh2V_RunIn')}"
+[[vehicles]]
+name = "locomotive"
+mass = 120e3
+traction = 1.0
+brake = 80e3
+length = 20.0
+gear = {{ fmu = "{fmu_path('DraftGear_PMK110A_RunIn')}" }}
+[[vehicles]]
+name = "car"
+count = 3
+mass = 90e3
+brake = 60e3
+speed = 0.5
+[traction]
+points = [[0.0, 0.0], [0.5, 500e3], [1.0, 0.0]]
+[braking]
+start = 1.0
+wave_speed = 100.0
+rise = 0.3
+""")
+    out = tmp_path / "out"
+    r = subprocess.run([BINARY, "train", str(train), "-o", str(out), "--quiet"], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    worst = replay_train(out)
+    print(f"train replayed, largest relative difference {worst:.1e}")
+    assert worst <= TOLERANCE

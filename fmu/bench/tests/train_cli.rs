@@ -129,7 +129,11 @@ speed = 2.0
     let (v, _) = run_train("own", &toml);
     let balance = figure(&v, "energy_balance");
     let absorbed = figure(&v, "coupling_energy");
-    eprintln!("own gears: largest compression {:.1} kN, couplings {:.1} kJ, balance {balance:e}", figure(&v, "max_compression") * 1e-3, absorbed * 1e-3);
+    eprintln!(
+        "own gears: largest compression {:.1} kN, couplings {:.1} kJ, balance {balance:e}",
+        figure(&v, "max_compression") * 1e-3,
+        absorbed * 1e-3
+    );
     assert!(balance.abs() < 1e-4, "{balance}");
     assert!(absorbed > 0.5 * 0.5 * 42.5e3 * 4.0, "the gears take most of the relative kinetic energy: {absorbed}");
     assert_eq!(v["config"]["links"][0]["head_mass"].as_f64(), Some(500.0));
@@ -153,7 +157,9 @@ fn bad_input_is_refused_with_exit_code_1_and_nothing_written() {
         (good("[traction]\npoints = [[0.0, 1e5]]", &sd, two), "traction share"),
         (
             // An FMU that fails during the run: its own fmi2DoStep error, named.
-            good("", &fmu("DraftGear_Sh2V_RunIn"), two).replace("step = 1e-3", "step = 0.2").replace("[gear]\n", "[gear]\nset = { h_max = 1e-7 }\n"),
+            good("", &fmu("DraftGear_Sh2V_RunIn"), two)
+                .replace("step = 1e-3", "step = 0.2")
+                .replace("[gear]\n", "[gear]\nset = { h_max = 1e-7 }\n"),
             "coupling 1 (a - b) at t = 0 s",
         ),
     ];

@@ -134,10 +134,11 @@ impl<L: Layout> CouplingModel for GearCoupling<L> {
                 t * 1e3
             )));
         }
-        let now = self.now();
-        if now == self.reported {
+        // Unchanged (nearly every step): no event, and nothing allocated to find out.
+        if c.jumps() == self.reported.1 && c.sets.iter().map(|g| g.branch).eq(self.reported.0.iter().copied()) {
             return ev;
         }
+        let now = self.now();
         let was = std::mem::replace(&mut self.reported, now.clone());
         for (i, (a, b)) in was.0.iter().zip(&now.0).enumerate() {
             if a != b {

@@ -404,13 +404,15 @@ impl Coupling {
         let (span, x_end) =
             if (x_reach - xb) * dir >= 0.0 { (crossing(|t| mo.gap_and_rate(t, xb, dir), reach), xb) } else { (reach, x_reach) };
         let t = ((x_end - xa) / (xb - xa)).clamp(0.0, 1.0);
-        let ys: Vec<f64> = self.sets.iter().map(|g| g.y).collect();
+        for g in &mut self.sets {
+            g.seg_y = g.y;
+        }
         let res_before = self.residual;
         self.place(&path.paths, &v[ia], &v[ib], t);
         let mut slid = self.residual != res_before;
-        for ((g, set), y0) in self.sets.iter_mut().zip(&self.p.gears).zip(ys) {
-            slid |= g.y != y0;
-            g.slip += set.law.friction_work(y0, g.y);
+        for (g, set) in self.sets.iter_mut().zip(&self.p.gears) {
+            slid |= g.y != g.seg_y;
+            g.slip += set.law.friction_work(g.seg_y, g.y);
         }
         let f_end = mo.force_at(x_end);
         *plastic += (0..2).map(|i| 0.5 * (f0 + f_end) * (self.residual[i] - res_before[i])).sum::<f64>();
@@ -570,7 +572,9 @@ impl Coupling {
             g.before = (g.x, g.y, g.jumps);
             g.slip = 0.0;
         }
-        let ys: Vec<f64> = self.sets.iter().map(|g| g.y).collect();
+        for g in &mut self.sets {
+            g.seg_y = g.y;
+        }
         let res_before = self.residual;
         let (a, b) = if inside { (&v[at], &v[at + 1]) } else { (&v[at], &v[at]) };
         let t = if inside { (x_end - a.0) / (b.0 - a.0) } else { 0.0 };
@@ -581,9 +585,9 @@ impl Coupling {
             self.place(&path.paths, &v[at], &top, 1.0);
         }
         let mut slid = self.residual != res_before;
-        for ((g, set), y0) in self.sets.iter_mut().zip(&self.p.gears).zip(ys) {
-            slid |= g.y != y0;
-            g.slip += set.law.friction_work(y0, g.y);
+        for (g, set) in self.sets.iter_mut().zip(&self.p.gears) {
+            slid |= g.y != g.seg_y;
+            g.slip += set.law.friction_work(g.seg_y, g.y);
         }
         let plastic = (0..2).map(|i| 0.5 * (f_now + f_end) * (self.residual[i] - res_before[i])).sum::<f64>();
         let k_old = sig * self.q_k;

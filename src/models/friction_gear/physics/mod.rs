@@ -178,6 +178,8 @@ pub struct GearState {
     /// one gear in it.
     before: (f64, f64, u64),
     slip: f64,
+    /// Scratch of exact stepping: y at the start of a segment.
+    seg_y: f64,
 }
 
 /// Series line F(X) = K·(w − X) − c.
@@ -283,6 +285,7 @@ impl Coupling {
                 housing: ThermalNode::new(t_start),
                 before: (0.0, 0.0, 0),
                 slip: 0.0,
+                seg_y: 0.0,
             })
             .collect();
         let mut c = Coupling {

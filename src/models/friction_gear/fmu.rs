@@ -104,7 +104,7 @@ impl<L: Layout> CouplingModel for GearCoupling<L> {
 
     fn write_outputs(&self, values: &mut [f64]) {
         let c = &self.coupling;
-        let o = coupling::Outputs { force: c.force(), work: c.work(), absorbed: c.dissipated(), power: c.power(), stored: c.stored() };
+        let o = coupling::Outputs { force: c.force(), work: c.work(), absorbed: c.dissipated(), power: c.power(), stored: c.stored_now() };
         coupling::write_interface(values, &o);
         L::write(c, values);
     }

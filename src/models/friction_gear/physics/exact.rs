@@ -20,6 +20,9 @@
 use super::series::Combined;
 use super::*;
 
+/// Input jumps at a communication point below this are rounding, not motion [m].
+const JUMP_RESOLUTION: f64 = 1e-12;
+
 /// Segments one step may take before the rest of it is done on the old grid: a bound
 /// against a path that rounding would make chatter, never reached in the tests.
 const MAX_SEGMENTS: usize = 10_000;
@@ -446,7 +449,12 @@ impl Coupling {
     /// the track (a grasp, the rest point, a turn after a slide, the free play) is left
     /// to [`Coupling::move_to`].
     pub fn jump(&mut self, q: f64) {
-        if q == self.q {
+        // A host whose q is the last q + v·h computed anew (from positions, from times
+        // summed step by step) differs from it by rounding, 1e-14 m and less: not a
+        // displacement. Below a picometre the step goes on from the model's own q, and
+        // ends where the host says (else every such step would turn the gears onto
+        // their stuck lines and back).
+        if (q - self.q).abs() <= JUMP_RESOLUTION {
             return;
         }
         if self.free || self.p.beta_k <= 0.0 || !self.jump_on_track(q) {

@@ -365,6 +365,11 @@ impl Coupling {
         &self.sets[0].housing
     }
 
+    /// [`Coupling::stored`] as of the end of the last step (kept by every step).
+    pub fn stored_now(&self) -> f64 {
+        self.stored_last
+    }
+
     /// Elastic energy still stored in the gears and element k [J].
     pub fn stored(&self) -> f64 {
         let gears: f64 =

@@ -22,19 +22,17 @@ fn number(name: &'static str, help: &'static str) -> Arg {
     Arg::new(name).long(name).value_name("NUMBER").value_parser(clap::value_parser!(f64)).help(help)
 }
 
+/// `-o/--out DIR`: the results folder of a command.
+fn out_arg(help: &'static str) -> Arg {
+    Arg::new("out").short('o').long("out").value_name("DIR").value_parser(clap::value_parser!(PathBuf)).help(help)
+}
+
 fn cli() -> Command {
     let bench = Command::new("bench")
         .about("Runs a certification procedure of monograph 10.1 on a packaged FMU")
         .arg(Arg::new("procedure").required(true).value_parser(PROCEDURES).help("static | drop-hammer | collision | damper | endurance"))
         .arg(Arg::new("fmu").required(true).value_name("FMU").value_parser(clap::value_parser!(PathBuf)).help("The FMU under test (.fmu)"))
-        .arg(
-            Arg::new("out")
-                .short('o')
-                .long("out")
-                .value_name("DIR")
-                .value_parser(clap::value_parser!(PathBuf))
-                .help("Results folder [default: target/bench/<procedure>-<model>]"),
-        )
+        .arg(out_arg("Results folder [default: target/bench/<procedure>-<model>]"))
         .arg(
             Arg::new("set")
                 .long("set")

@@ -17,14 +17,7 @@ pub fn command() -> Command {
     Command::new("train")
         .about("Runs a longitudinal train of coupling FMUs described by a TOML file (traction, braking, impacts)")
         .arg(Arg::new("file").required(true).value_name("TRAIN.toml").value_parser(clap::value_parser!(PathBuf)))
-        .arg(
-            Arg::new("out")
-                .short('o')
-                .long("out")
-                .value_name("DIR")
-                .value_parser(clap::value_parser!(PathBuf))
-                .help("Results folder [default: target/train/<file stem>]"),
-        )
+        .arg(crate::out_arg("Results folder [default: target/train/<file stem>]"))
         .arg(Arg::new("quiet").short('q').long("quiet").action(ArgAction::SetTrue).help("No progress bar"))
 }
 

@@ -207,3 +207,29 @@ fn small_jumps_at_communication_points_walk_the_track_as_move_to_would() {
         assert!(balance < 1e-12, "{name}: {balance:e}");
     }
 }
+
+#[test]
+fn long_communication_steps_with_turns_inside_them_give_the_same_forces() {
+    // A sine-like path through straight pieces 0.25 s long (a slow load cycle of a train
+    // coupling): steps of 0.25 s see the gear turn inside them; the forces at their ends
+    // must equal those of 50 ms and 1 ms steps along the same path.
+    let mut pts = vec![(0.0, 0.0)];
+    for i in 1..=24 {
+        let t = 0.25 * i as f64;
+        pts.push((t, -0.06 * (1.0 - (std::f64::consts::PI * t / 1.5).cos()) + 0.01 * (3.0 * t).sin()));
+    }
+    for (name, p) in cases() {
+        let runs: Vec<Vec<f64>> = [0.25, 0.05, 1e-3]
+            .iter()
+            .map(|&h| {
+                let f = run(&mut Coupling::new(p.clone(), 0.0, 293.15), &pts, h, 0);
+                let every = (0.25 / h).round() as usize;
+                f.iter().skip(every - 1).step_by(every).copied().collect()
+            })
+            .collect();
+        let peak = runs[2].iter().fold(0.0f64, |a, f| a.max(f.abs()));
+        let worst = runs[..2].iter().flat_map(|r| r.iter().zip(&runs[2]).map(|(a, b)| (a - b).abs())).fold(0.0, f64::max);
+        eprintln!("{name:28}: steps of 0.25 s and 50 ms against 1 ms: worst {:.1e} of the peak {:.0} kN", worst / peak, peak * 1e-3);
+        assert!(worst < 1e-8 * peak, "{name}: {worst} N");
+    }
+}

@@ -11,8 +11,8 @@
 //! mass `head_mass` (the two heads moving as one), the rear vehicle's front gear.
 //!
 //! The master is velocity Verlet at a fixed step h. The couplings see q at the start of
-//! the step and the half-step velocity, so that their input path q + v·h meets the next
-//! step's q exactly (no jumps). Traction and brakes are held constant over a step at
+//! the step and the half-step velocity, and q is carried on as q + v·h, so that their
+//! input path meets the next step's q to the last bit (no jumps). Traction and brakes are held constant over a step at
 //! their values at mid-step (time t + h/2, velocities after the coupling half kick), so
 //! their work is exactly force × displacement. A brake pulls against its vehicle's
 //! motion, proportionally below 0.01 m/s (a vehicle at rest is held, not jerked).
@@ -102,11 +102,15 @@ pub struct TrainRun {
 /// Below this speed a brake's force is proportional to the speed [m/s].
 const BRAKE_CREEP: f64 = 0.01;
 
-/// One FMU element between two bodies.
+/// One FMU element between two bodies, with its input q kept as the FMU itself moves
+/// it (q + v·h each step): the same number to the last bit, where q recomputed from the
+/// positions would differ by their rounding (a jump at every step, and beyond a few km
+/// of travel more than the FMU's picometre resolution).
 struct Element {
     rig: Rig,
     front: usize,
     rear: usize,
+    q: f64,
 }
 
 impl Train {
@@ -156,7 +160,7 @@ impl Train {
             return Err("a traction force but no vehicle with a traction share (a locomotive has traction > 0)".into());
         }
         if let Some(b) = &self.braking {
-            if !(b.wave_speed > 0.0 && b.rise >= 0.0 && b.start.is_finite()) {
+            if !(b.wave_speed > 0.0 && b.wave_speed.is_finite() && b.rise >= 0.0 && b.rise.is_finite() && b.start.is_finite()) {
                 return Err(format!(
                     "braking: wave_speed = {} m/s, rise = {} s: need a wave speed > 0 and a rise >= 0",
                     b.wave_speed, b.rise
@@ -196,7 +200,6 @@ pub fn run(train: &Train, progress: &dyn Progress) -> Result<TrainRun, String> {
     train.check()?;
     let n_veh = train.vehicles.len();
     let mut mass: Vec<f64> = train.vehicles.iter().map(|v| v.mass).collect();
-    let mut x = vec![0.0f64; n_veh];
     let mut v: Vec<f64> = train.vehicles.iter().map(|v| v.speed).collect();
     // Elements; a pair adds a head body.
     let mut elements: Vec<Element> = vec![];
@@ -209,16 +212,25 @@ pub fn run(train: &Train, progress: &dyn Progress) -> Result<TrainRun, String> {
         };
         coupling_element.push(elements.len());
         match link {
-            Link::One(dev) => elements.push(Element { rig: make(*dev, name(""))?, front: k, rear: k + 1 }),
+            Link::One(dev) => elements.push(Element { rig: make(*dev, name(""))?, front: k, rear: k + 1, q: 0.0 }),
             Link::Pair { rear_of_front, front_of_rear, head_mass } => {
                 let head = mass.len();
                 mass.push(*head_mass);
                 // The heads start at the speed of the faster neighbour's mean (in contact).
                 let vh = 0.5 * (v[k] + v[k + 1]);
-                x.push(0.0);
                 v.push(vh);
-                elements.push(Element { rig: make(*rear_of_front, name(", rear gear of the front vehicle"))?, front: k, rear: head });
-                elements.push(Element { rig: make(*front_of_rear, name(", front gear of the rear vehicle"))?, front: head, rear: k + 1 });
+                elements.push(Element {
+                    rig: make(*rear_of_front, name(", rear gear of the front vehicle"))?,
+                    front: k,
+                    rear: head,
+                    q: 0.0,
+                });
+                elements.push(Element {
+                    rig: make(*front_of_rear, name(", front gear of the rear vehicle"))?,
+                    front: head,
+                    rear: k + 1,
+                    q: 0.0,
+                });
             }
         }
     }
@@ -262,20 +274,18 @@ pub fn run(train: &Train, progress: &dyn Progress) -> Result<TrainRun, String> {
         }
         let half: Vec<f64> = (0..n_body).map(|i| v_star[i] + 0.5 * h * fe[i] / mass[i]).collect();
         for (i, e) in elements.iter_mut().enumerate() {
-            let q = x[e.front] - x[e.rear];
-            let sample = e.rig.step(q, half[e.front] - half[e.rear], h).map_err(|err| {
+            let rate = half[e.front] - half[e.rear];
+            let sample = e.rig.step(e.q, rate, h).map_err(|err| {
                 let which = coupling_element.iter().rposition(|&c| c <= i).map_or(i + 1, |k| k + 1);
                 format!("coupling {which} ({} - {}) at t = {t} s: {err}", train.vehicles[which - 1].name, train.vehicles[which].name)
             })?;
             s[i] = sample.s;
+            e.q += rate * h;
         }
         for (i, veh) in train.vehicles.iter().enumerate() {
             let tr = if shares > 0.0 { traction * veh.traction / shares } else { 0.0 };
             out.traction_work += tr * half[i] * h;
             out.brake_work += (fe[i] - tr) * half[i] * h;
-        }
-        for i in 0..n_body {
-            x[i] += half[i] * h;
         }
         coupling_forces(&elements, &s, &mut fc);
         for i in 0..n_body {

@@ -6,8 +6,8 @@ the largest tension and compression of every coupling and the final kinetic ener
 RESULTS_DIR is the command's results folder: its results.json names the FMUs and their
 settings, the vehicles, the links, the scenario and the step. The master (see
 src/certify/consist.rs): velocity Verlet; half kick by the couplings, traction and
-brakes at mid-step, the couplings given q at the step start and the half-step
-velocity. Prints the largest relative difference; exits 1 if it exceeds 1e-9.
+brakes at mid-step, the couplings given q at the step start (carried on as q + v·h)
+and the half-step velocity. Prints the largest relative difference; exits 1 if it exceeds 1e-9.
 """
 
 import json
@@ -33,22 +33,20 @@ def run(cfg):
     """The master of consist::run: (max tension, max compression) per coupling, kinetic end."""
     veh = cfg["vehicles"]
     mass = [v["mass"] for v in veh]
-    x = [0.0] * len(veh)
     v = [w["speed"] for w in veh]
     elements, first = [], []
     for k, link in enumerate(cfg["links"]):
         first.append(len(elements))
         if "device" in link:
             d = cfg["devices"][link["device"]]
-            elements.append((Gear(d["fmu"], d["set"], f"coupling-{k}"), k, k + 1))
+            elements.append([Gear(d["fmu"], d["set"], f"coupling-{k}"), k, k + 1, 0.0])
         else:
             head = len(mass)
             mass.append(link["head_mass"])
-            x.append(0.0)
             v.append(0.5 * (v[k] + v[k + 1]))
             a, b = cfg["devices"][link["rear_of_front"]], cfg["devices"][link["front_of_rear"]]
-            elements.append((Gear(a["fmu"], a["set"], f"coupling-{k}-a"), k, head))
-            elements.append((Gear(b["fmu"], b["set"], f"coupling-{k}-b"), head, k + 1))
+            elements.append([Gear(a["fmu"], a["set"], f"coupling-{k}-a"), k, head, 0.0])
+            elements.append([Gear(b["fmu"], b["set"], f"coupling-{k}-b"), head, k + 1, 0.0])
     n_body, n_veh = len(mass), len(veh)
     shares = 0.0
     for w in veh:
@@ -59,11 +57,11 @@ def run(cfg):
         at += w["length"]
     h = cfg["step"]
     steps = max(round(cfg["duration"] / h), 1)
-    s = [g.force for g, _, _ in elements]
+    s = [e[0].force for e in elements]
 
     def forces(s):
         f = [0.0] * n_body
-        for (g, a, b), si in zip(elements, s):
+        for (g, a, b, _), si in zip(elements, s):
             f[a] -= si
             f[b] += si
         return f
@@ -90,10 +88,11 @@ def run(cfg):
                 f -= w["brake"] * factor * min(max(v_star[i] / BRAKE_CREEP, -1.0), 1.0)
             fe[i] = f
         half = [v_star[i] + 0.5 * h * fe[i] / mass[i] for i in range(n_body)]
-        for j, (g, a, b) in enumerate(elements):
-            s[j] = g.step(x[a] - x[b], half[a] - half[b], h)
-        for i in range(n_body):
-            x[i] += half[i] * h
+        for j, e in enumerate(elements):
+            g, a, b, q = e
+            rate = half[a] - half[b]
+            s[j] = g.step(q, rate, h)
+            e[3] = q + rate * h
         fc = forces(s)
         for i in range(n_body):
             v[i] = half[i] + 0.5 * h * (fe[i] + fc[i]) / mass[i]
@@ -103,8 +102,8 @@ def run(cfg):
     kinetic = 0.0
     for vi, m in zip(v, mass):
         kinetic += 0.5 * m * vi * vi
-    for g, _, _ in elements:
-        g.close()
+    for e in elements:
+        e[0].close()
     return tmax, cmax, kinetic
 
 

@@ -160,7 +160,7 @@ fn build(file: &TrainFile, base: &Path) -> Result<Train, String> {
         })
         .collect();
     let every = match file.record {
-        Some(r) if r.is_nan() || r <= 0.0 => return Err(format!("record = {r} s: must be > 0")),
+        Some(r) if !r.is_finite() || r <= 0.0 => return Err(format!("record = {r} s: must be > 0 and finite")),
         Some(r) => (r / file.step).round().max(1.0) as usize,
         None => (0.01 / file.step).round().max(1.0) as usize,
     };
@@ -202,13 +202,30 @@ pub fn run(m: &ArgMatches) -> Result<PathBuf, String> {
     let wall = clock.elapsed().as_secs_f64();
     progress.0.finish_and_clear();
     let mut report = report(&file, &train, &r, wall, path);
-    crate::write(&mut report, &out, config(&file, &train, base))?;
-    if crate::plot::register_font() {
-        let name = "force_map.png";
-        crate::plot::heat_map(&r.times, &r.forces, "Coupler force along the train", &out.join(name))?;
-        let mut md = std::fs::read_to_string(out.join("report.md")).map_err(|e| e.to_string())?;
-        md.push_str(&format!("\n![Coupler force along the train]({name})\n"));
-        std::fs::write(out.join("report.md"), md).map_err(|e| e.to_string())?;
+    // Everything goes into a folder beside the results folder first, which replaces the
+    // results folder only once complete: a failure leaves no half-written results.
+    let mut partial = out.clone().into_os_string();
+    partial.push(".partial");
+    let partial = PathBuf::from(partial);
+    let _ = std::fs::remove_dir_all(&partial);
+    let written = (|| -> Result<(), String> {
+        crate::write(&mut report, &partial, config(&file, &train, base))?;
+        if crate::plot::register_font() {
+            let name = "force_map.png";
+            crate::plot::heat_map(&r.times, &r.forces, "Coupler force along the train", &partial.join(name))?;
+            let md = partial.join("report.md");
+            let mut text = std::fs::read_to_string(&md).map_err(|e| format!("{}: {e}", md.display()))?;
+            text.push_str(&format!("\n![Coupler force along the train]({name})\n"));
+            std::fs::write(&md, text).map_err(|e| format!("{}: {e}", md.display()))?;
+        }
+        if out.exists() {
+            std::fs::remove_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
+        }
+        std::fs::rename(&partial, &out).map_err(|e| format!("{}: {e}", out.display()))
+    })();
+    if let Err(e) = written {
+        let _ = std::fs::remove_dir_all(&partial);
+        return Err(e);
     }
     print!("{}", crate::summary(&report));
     Ok(out)

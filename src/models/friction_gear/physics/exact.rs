@@ -42,6 +42,9 @@ pub struct Track {
     /// The vertex the state is at, or the lower vertex of the piece it is inside.
     at: usize,
     inside: bool,
+    /// ±1: the last segment ended where X turns (Ẋ = 0), and X goes on this way; the
+    /// sign of the forces there is rounding, so the turn decides. 0: no turn.
+    turned: f64,
     /// A turn onto the gears' stuck lines after a slide: the state is off the track,
     /// on the stuck piece that starts at its place there.
     excursion: Option<Excursion>,
@@ -64,19 +67,24 @@ struct Excursion {
 impl PartialEq for Track {
     /// The path is derived from the rest.
     fn eq(&self, o: &Track) -> bool {
-        self.anchor == o.anchor && self.dir == o.dir && self.at == o.at && self.inside == o.inside && self.excursion == o.excursion
+        self.anchor == o.anchor
+            && self.dir == o.dir
+            && self.at == o.at
+            && self.inside == o.inside
+            && self.turned == o.turned
+            && self.excursion == o.excursion
     }
 }
 
 impl Track {
-    /// Numbers saved for `n` gear sets: 2·n + 10.
+    /// Numbers saved for `n` gear sets: 2·n + 11.
     pub fn save(&self, n: usize) -> Vec<f64> {
         if self.anchor.is_empty() {
-            return vec![0.0; 2 * n + 10];
+            return vec![0.0; 2 * n + 11];
         }
         let mut v = vec![1.0];
         v.extend(&self.anchor);
-        v.extend([self.dir, self.at as f64, self.inside as u8 as f64]);
+        v.extend([self.dir, self.at as f64, self.inside as u8 as f64, self.turned]);
         match self.excursion {
             Some(e) => v.extend([1.0, e.x_p, e.f_p, e.x_far, e.f_far]),
             None => v.extend([0.0; 5]),
@@ -86,24 +94,24 @@ impl Track {
 
     /// Restores [`Track::save`]'s numbers (the path is rebuilt when next needed).
     pub fn load(s: &[f64], n: usize) -> Result<Track, String> {
-        if s.len() != 2 * n + 10 {
+        if s.len() != 2 * n + 11 {
             return Err("state holds a track of the wrong length".into());
         }
         if s[0] == 0.0 {
             return Ok(Track::default());
         }
-        let (dir, at, inside) = (s[2 * n + 2], s[2 * n + 3], s[2 * n + 4]);
-        if s[0] != 1.0 || ![-1.0, 0.0, 1.0].contains(&dir) || at < 0.0 || at.fract() != 0.0 || at > 1e6 || (inside != 0.0 && inside != 1.0)
-        {
+        let (dir, at, inside, turned) = (s[2 * n + 2], s[2 * n + 3], s[2 * n + 4], s[2 * n + 5]);
+        let sign = |x: f64| [-1.0, 0.0, 1.0].contains(&x);
+        if s[0] != 1.0 || !sign(dir) || !sign(turned) || at < 0.0 || at.fract() != 0.0 || at > 1e6 || (inside != 0.0 && inside != 1.0) {
             return Err("state outside the model's domain (path track)".into());
         }
-        let e = &s[2 * n + 5..];
+        let e = &s[2 * n + 6..];
         let excursion = match e[0] {
             0.0 => None,
             1.0 => Some(Excursion { x_p: e[1], f_p: e[2], x_far: e[3], f_far: e[4] }),
             _ => return Err("state outside the model's domain (path track)".into()),
         };
-        Ok(Track { anchor: s[1..2 * n + 2].to_vec(), dir, at: at as usize, inside: inside == 1.0, excursion, path: None })
+        Ok(Track { anchor: s[1..2 * n + 2].to_vec(), dir, at: at as usize, inside: inside == 1.0, turned, excursion, path: None })
     }
 }
 
@@ -320,6 +328,7 @@ impl Coupling {
         let path = track.path.as_ref().unwrap();
         let v = &path.verts;
         let last = v.len() - 1;
+        let forced = track.turned;
         // The force if X held; X moves up (down) when that exceeds (falls short of) the
         // path's force at X, since Ẋ = (F_hold − F)/β_k.
         let (ia, start) = if track.inside {
@@ -332,7 +341,7 @@ impl Coupling {
                 self.track = track;
                 return rest;
             }
-            let up = f_hold > f_now || (f_hold == f_now && wd > 0.0);
+            let up = if forced != 0.0 { forced > 0.0 } else { f_hold > f_now || (f_hold == f_now && wd > 0.0) };
             (if up { (lo, hi) } else { (hi, lo) }, (x_now, f_now))
         } else {
             let j = track.at;
@@ -349,8 +358,11 @@ impl Coupling {
             }
             let f_lo = v[jb].1;
             let f_hi = if jt == last && !path.jump_at_top { f64::INFINITY } else { v[jt].1 };
-            let up = f_hold > f_hi || (f_hold == f_hi && wd > 0.0);
-            let down = f_hold < f_lo || (f_hold == f_lo && wd < 0.0);
+            let (up, down) = if forced != 0.0 {
+                (forced > 0.0, forced < 0.0)
+            } else {
+                (f_hold > f_hi || (f_hold == f_hi && wd > 0.0), f_hold < f_lo || (f_hold == f_lo && wd < 0.0))
+            };
             if !up && !down {
                 // X holds, F = k_k·(w − X) + β_k·ẇ rises or falls linearly until it leaves the range.
                 let rate = kk * wd;
@@ -361,6 +373,12 @@ impl Coupling {
                 } else {
                     f64::INFINITY
                 };
+                if until <= 1e-12 * rest {
+                    // The range ends here (rounding put the force a hair inside it): leave
+                    // it the way the force goes, rather than hold for no time again.
+                    self.track = Track { turned: rate.signum(), ..track };
+                    return 0.0;
+                }
                 let span = until.clamp(0.0, rest);
                 let f = (f_hold + rate * span).clamp(f_lo, f_hi);
                 *viscous += beta * wd * wd * span;
@@ -392,6 +410,7 @@ impl Coupling {
             self.track = track;
             if let Some(ex) = self.excursion_from(x_p, f_p, dir) {
                 self.track.excursion = Some(ex);
+                self.track.turned = dir;
             } else {
                 self.track = Track::default();
             }
@@ -401,11 +420,22 @@ impl Coupling {
         let m = (fb - fa) / (xb - xa);
         let (x0, f0) = start;
         let mo = Motion::on_piece(x0, f0, m, w0, wd, kk, beta);
-        let turn = mo.turn().filter(|&t| t < rest);
+        // Right after a turn the motion may report that very turn again, a hair on.
+        let turn = mo.turn().filter(|&t| t < rest && (forced == 0.0 || t > 1e-9 * rest));
         let reach = turn.unwrap_or(rest);
         let x_reach = mo.x(reach);
-        let (span, x_end) =
+        let (mut span, mut x_end) =
             if (x_reach - xb) * dir >= 0.0 { (crossing(|t| mo.gap_and_rate(t, xb, dir), reach), xb) } else { (reach, x_reach) };
+        if (x_end - x0) * dir < 0.0 {
+            // X would go the other way: the direction came from rounding at a turn.
+            if forced == 0.0 {
+                self.track = Track { turned: -dir, ..track };
+                return 0.0;
+            }
+            // Both ways back: X holds (a state balanced at a turn to rounding).
+            (span, x_end) = (rest, x0);
+        }
+        let turned = if turn.is_some() && span == reach && x_end != xb { -dir } else { 0.0 };
         let t = ((x_end - xa) / (xb - xa)).clamp(0.0, 1.0);
         for g in &mut self.sets {
             g.seg_y = g.y;
@@ -434,6 +464,7 @@ impl Coupling {
             dir: if slid { dir } else { track.dir },
             at: if reached { ib } else { ia.min(ib) },
             inside: !reached && x_end != xa,
+            turned,
             ..track
         };
         if !reached && x_end == xa {
@@ -678,15 +709,25 @@ impl Coupling {
         if f_hold == f_now && wd == 0.0 {
             return rest;
         }
-        let up = f_hold > f_now || (f_hold == f_now && wd > 0.0);
+        let forced = self.track.turned;
+        let up = if forced != 0.0 { forced > 0.0 } else { f_hold > f_now || (f_hold == f_now && wd > 0.0) };
         let dir = if up { 1.0 } else { -1.0 };
         let to_p = (ex.f_p - ex.f_far) * dir > 0.0;
         let x_b = if to_p { ex.x_p } else { ex.x_far };
         let mo = Motion::on_piece(x_now, f_now, m, w0, wd, kk, beta);
-        let reach = mo.turn().filter(|&t| t < rest).unwrap_or(rest);
+        let turn = mo.turn().filter(|&t| t < rest && (forced == 0.0 || t > 1e-9 * rest));
+        let reach = turn.unwrap_or(rest);
         let x_reach = mo.x(reach);
-        let (span, x_end) =
+        let (mut span, mut x_end) =
             if (x_reach - x_b) * dir >= 0.0 { (crossing(|t| mo.gap_and_rate(t, x_b, dir), reach), x_b) } else { (reach, x_reach) };
+        if (x_end - x_now) * dir < 0.0 {
+            if forced == 0.0 {
+                self.track.turned = -dir;
+                return 0.0;
+            }
+            (span, x_end) = (rest, x_now);
+        }
+        self.track.turned = if turn.is_some() && span == reach && x_end != x_b { -dir } else { 0.0 };
         let f_end = if x_end == x_b {
             if to_p {
                 ex.f_p
@@ -819,6 +860,13 @@ impl Coupling {
             }
             if g(0.0) < 0.0 && g(end) >= 0.0 {
                 let s = crossing(|s| (g(s), dg(s)), end);
+                if hit.is_none_or(|(h, _)| s < h) {
+                    hit = Some((s, sigma));
+                }
+            } else if let Some(t) = turn.filter(|&t| g(0.0) >= 0.0 && g(t) < 0.0 && g(rest) >= 0.0) {
+                // Touching as the bodies part (g(0) is rounding at the rest point): g dips
+                // below 0 and comes back within the step; the contact is where it does.
+                let s = t + crossing(|s| (g(t + s), dg(t + s)), rest - t);
                 if hit.is_none_or(|(h, _)| s < h) {
                     hit = Some((s, sigma));
                 }

@@ -28,7 +28,7 @@ impl Coupling {
 
     /// Restores [`Coupling::save`]'s numbers; rejects impossible states.
     pub fn load(&mut self, s: &[f64]) -> Result<(), String> {
-        let n = 12 + 9 * self.sets.len() + 10;
+        let n = 12 + 9 * self.sets.len() + 11;
         if s.len() != n {
             return Err(format!("expected {n} state values, got {}", s.len()));
         }

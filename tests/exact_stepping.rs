@@ -136,6 +136,7 @@ fn exact_steps_agree_with_the_fine_grid_and_keep_the_energy_balance() {
             let absorbed = (exact.dissipated() - grid.dissipated()).abs() / grid.dissipated().max(1.0);
             let peak_e = fe.iter().fold(0.0f64, |a, f| a.max(f.abs()));
             assert_eq!(exact.jumps(), grid.jumps(), "{name}, seed {seed}: grasp releases");
+            assert_eq!(exact.grid_fallbacks(), 0, "{name}, seed {seed}: a step fell back to the grid");
             eprintln!(
                 "{name:28} seed {seed}: {} releases, peak {:7.1} kN ({:+.1e}), worst |exact - grid 1 us| {:.1e} of peak, E_abs {absorbed:.1e}, balance {balance:.0e}",
                 exact.jumps(),
@@ -205,6 +206,7 @@ fn small_jumps_at_communication_points_walk_the_track_as_move_to_would() {
         eprintln!("{name:28}: jump on the track against move_to(q, 0): worst {:.1e} of the peak, balance {balance:.0e}", worst / peak);
         assert!(worst < 1e-8 * peak, "{name}: {worst} N");
         assert!(balance < 1e-12, "{name}: {balance:e}");
+        assert_eq!(a.grid_fallbacks(), 0, "{name}: a step fell back to the grid");
     }
 }
 
@@ -222,7 +224,9 @@ fn long_communication_steps_with_turns_inside_them_give_the_same_forces() {
         let runs: Vec<Vec<f64>> = [0.25, 0.05, 1e-3]
             .iter()
             .map(|&h| {
-                let f = run(&mut Coupling::new(p.clone(), 0.0, 293.15), &pts, h, 0);
+                let mut c = Coupling::new(p.clone(), 0.0, 293.15);
+                let f = run(&mut c, &pts, h, 0);
+                assert_eq!(c.grid_fallbacks(), 0, "{name}, h = {h}: a step fell back to the grid");
                 let every = (0.25 / h).round() as usize;
                 f.iter().skip(every - 1).step_by(every).copied().collect()
             })

@@ -61,6 +61,8 @@ pub struct GearCoupling<L> {
     /// residual deformation has been reported.
     reported: (Vec<Branch>, u64),
     residual_reported: bool,
+    /// Whether a step finished on the grid has been reported.
+    fallback_reported: bool,
     layout: PhantomData<L>,
 }
 
@@ -79,7 +81,14 @@ impl<L: Layout> CouplingModel for GearCoupling<L> {
         let p = L::params(values)?;
         let (t_start, h_max) = L::run(values);
         let coupling = Coupling::new(p, values[coupling::Q], t_start);
-        let mut m = GearCoupling { coupling, h_max, reported: (vec![], 0), residual_reported: false, layout: PhantomData };
+        let mut m = GearCoupling {
+            coupling,
+            h_max,
+            reported: (vec![], 0),
+            residual_reported: false,
+            fallback_reported: false,
+            layout: PhantomData,
+        };
         m.reported = m.now();
         Ok(m)
     }
@@ -133,6 +142,14 @@ impl<L: Layout> CouplingModel for GearCoupling<L> {
                 comp * 1e3,
                 t * 1e3
             )));
+        }
+        if !self.fallback_reported && c.grid_fallbacks() > 0 {
+            self.fallback_reported = true;
+            ev.push(Event::warning(
+                "exact stepping took more than 10000 events in one step and finished it on the backward-Euler grid (h_max = 0 cannot \
+resolve this input path; results there are the grid's)"
+                    .to_string(),
+            ));
         }
         // Unchanged (nearly every step): no event, and nothing allocated to find out.
         if c.jumps() == self.reported.1 && c.sets.iter().map(|g| g.branch).eq(self.reported.0.iter().copied()) {

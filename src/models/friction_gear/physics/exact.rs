@@ -24,7 +24,8 @@ use super::*;
 const JUMP_RESOLUTION: f64 = 1e-12;
 
 /// Segments one step may take before the rest of it is done on the old grid: a bound
-/// against a path that rounding would make chatter, never reached in the tests.
+/// against a path that rounding would make chatter, never reached in the tests (which
+/// assert [`Coupling::grid_fallbacks`] = 0).
 const MAX_SEGMENTS: usize = 10_000;
 
 /// The coupling's path kept from segment to segment while the motion goes on along it,
@@ -236,7 +237,9 @@ impl Coupling {
         while s < dt {
             segments += 1;
             if segments > MAX_SEGMENTS {
-                // Never seen; finish the step with the grid's solution rather than loop.
+                // Not seen in the tests (they assert it); finish the step with the grid's
+                // solution rather than loop.
+                self.grid_fallbacks += 1;
                 self.q = q0 + qd * s;
                 self.finish_step(viscous, plastic, s);
                 self.move_to(q, dt - s);

@@ -269,6 +269,8 @@ pub struct Coupling {
     free: bool,
     /// Exact stepping's path between segments.
     track: exact::Track,
+    /// Steps exact stepping had to finish on the grid (a diagnostic, expected 0).
+    grid_fallbacks: u64,
 }
 
 impl Coupling {
@@ -304,6 +306,7 @@ impl Coupling {
             power: 0.0,
             free: false,
             track: exact::Track::default(),
+            grid_fallbacks: 0,
         };
         // Start from the unloaded gears at q0: the initial displacement is applied as a
         // quasi-static preload before the start: its friction is not counted, and W starts
@@ -363,6 +366,12 @@ impl Coupling {
     /// Housing of one gear of the first set.
     pub fn housing(&self) -> &ThermalNode {
         &self.sets[0].housing
+    }
+
+    /// Steps that exact stepping had to finish on the backward-Euler grid because they
+    /// took more than 10 000 segments (a guard against chatter; expected to stay 0).
+    pub fn grid_fallbacks(&self) -> u64 {
+        self.grid_fallbacks
     }
 
     /// [`Coupling::stored`] as of the end of the last step (kept by every step).

@@ -178,6 +178,48 @@ impl Motion {
         let r = (self.b - self.wd) / (self.lambda * self.d);
         (r > 0.0 && r < 1.0).then(|| -r.ln() / self.lambda)
     }
+
+    /// Where the motion towards X = `target` (direction `dir`) ends within `rest`: at
+    /// the target, where X turns, or at the end of the step; as (time, X, the direction
+    /// after a turn or 0). `forced`: the segment starts at a turn (then the motion may
+    /// report that very turn again, a hair on). None: X would go the other way, the
+    /// direction having come from rounding at a turn.
+    fn walk(&self, target: f64, dir: f64, rest: f64, forced: f64) -> Option<(f64, f64, f64)> {
+        let turn = self.turn().filter(|&t| t < rest && (forced == 0.0 || t > 1e-9 * rest));
+        let reach = turn.unwrap_or(rest);
+        let x_reach = self.x(reach);
+        let (mut span, mut x_end) = if (x_reach - target) * dir >= 0.0 {
+            (crossing(|t| self.gap_and_rate(t, target, dir), reach), target)
+        } else {
+            (reach, x_reach)
+        };
+        if (x_end - self.x0) * dir < 0.0 {
+            if forced == 0.0 {
+                return None;
+            }
+            // Both ways back: X holds (a state balanced at a turn to rounding).
+            (span, x_end) = (rest, self.x0);
+        }
+        let turned = if turn.is_some() && span == reach && x_end != target { -dir } else { 0.0 };
+        Some((span, x_end, turned))
+    }
+}
+
+/// The vertical stretch of the path through vertex `j` (closure, a rigid plastic part):
+/// its lowest and highest vertex and the force range [f_lo, f_hi] over which X holds
+/// there (f_hi infinite at a closure that ends the path).
+fn vertical_stretch(path: &Combined, j: usize) -> (usize, usize, f64, f64) {
+    let v = &path.verts;
+    let last = v.len() - 1;
+    let (mut jb, mut jt) = (j, j);
+    while jt < last && v[jt + 1].0 == v[jt].0 {
+        jt += 1;
+    }
+    while jb > 0 && v[jb - 1].0 == v[jb].0 {
+        jb -= 1;
+    }
+    let f_hi = if jt == last && !path.jump_at_top { f64::INFINITY } else { v[jt].1 };
+    (jb, jt, v[jb].1, f_hi)
 }
 
 /// The first time in [0, hi] where `g` reaches 0, for `g(0) < 0 ≤ g(hi)` and `g`
@@ -350,17 +392,7 @@ impl Coupling {
             let j = track.at;
             let x_now = v[j].0;
             let f_hold = kk * (w0 - x_now) + beta * wd;
-            // The vertical stretch through the state (closure, a rigid plastic part): X
-            // holds there for any force in [f_lo, f_hi].
-            let (mut jb, mut jt) = (j, j);
-            while jt < last && v[jt + 1].0 == v[jt].0 {
-                jt += 1;
-            }
-            while jb > 0 && v[jb - 1].0 == v[jb].0 {
-                jb -= 1;
-            }
-            let f_lo = v[jb].1;
-            let f_hi = if jt == last && !path.jump_at_top { f64::INFINITY } else { v[jt].1 };
+            let (jb, jt, f_lo, f_hi) = vertical_stretch(path, j);
             let (up, down) = if forced != 0.0 {
                 (forced > 0.0, forced < 0.0)
             } else {
@@ -423,22 +455,11 @@ impl Coupling {
         let m = (fb - fa) / (xb - xa);
         let (x0, f0) = start;
         let mo = Motion::on_piece(x0, f0, m, w0, wd, kk, beta);
-        // Right after a turn the motion may report that very turn again, a hair on.
-        let turn = mo.turn().filter(|&t| t < rest && (forced == 0.0 || t > 1e-9 * rest));
-        let reach = turn.unwrap_or(rest);
-        let x_reach = mo.x(reach);
-        let (mut span, mut x_end) =
-            if (x_reach - xb) * dir >= 0.0 { (crossing(|t| mo.gap_and_rate(t, xb, dir), reach), xb) } else { (reach, x_reach) };
-        if (x_end - x0) * dir < 0.0 {
-            // X would go the other way: the direction came from rounding at a turn.
-            if forced == 0.0 {
-                self.track = Track { turned: -dir, ..track };
-                return 0.0;
-            }
-            // Both ways back: X holds (a state balanced at a turn to rounding).
-            (span, x_end) = (rest, x0);
-        }
-        let turned = if turn.is_some() && span == reach && x_end != xb { -dir } else { 0.0 };
+        let Some((span, x_end, turned)) = mo.walk(xb, dir, rest, forced) else {
+            // X would go the other way: the next segment takes that way.
+            self.track = Track { turned: -dir, ..track };
+            return 0.0;
+        };
         let t = ((x_end - xa) / (xb - xa)).clamp(0.0, 1.0);
         for g in &mut self.sets {
             g.seg_y = g.y;
@@ -527,15 +548,8 @@ impl Coupling {
         let dir = if up { 1.0 } else { -1.0 };
         // On a vertical stretch (closure) the state may move along it, X holding: no turn.
         let holds = !track.inside && {
-            let (mut jb, mut jt) = (track.at, track.at);
-            while jt < last && v[jt + 1].0 == v[jt].0 {
-                jt += 1;
-            }
-            while jb > 0 && v[jb - 1].0 == v[jb].0 {
-                jb -= 1;
-            }
-            let f_hi = if jt == last && !path.jump_at_top { f64::INFINITY } else { v[jt].1 };
-            (v[jb].1..=f_hi).contains(&line(x_now)) && jt > jb || (jt == last && !path.jump_at_top && line(x_now) >= v[jt].1)
+            let (jb, jt, f_lo, f_hi) = vertical_stretch(path, track.at);
+            (f_lo..=f_hi).contains(&line(x_now)) && (jt > jb || f_hi.is_infinite())
         };
         if track.dir != 0.0 && track.dir != dir && !holds {
             self.track = track;
@@ -718,19 +732,11 @@ impl Coupling {
         let to_p = (ex.f_p - ex.f_far) * dir > 0.0;
         let x_b = if to_p { ex.x_p } else { ex.x_far };
         let mo = Motion::on_piece(x_now, f_now, m, w0, wd, kk, beta);
-        let turn = mo.turn().filter(|&t| t < rest && (forced == 0.0 || t > 1e-9 * rest));
-        let reach = turn.unwrap_or(rest);
-        let x_reach = mo.x(reach);
-        let (mut span, mut x_end) =
-            if (x_reach - x_b) * dir >= 0.0 { (crossing(|t| mo.gap_and_rate(t, x_b, dir), reach), x_b) } else { (reach, x_reach) };
-        if (x_end - x_now) * dir < 0.0 {
-            if forced == 0.0 {
-                self.track.turned = -dir;
-                return 0.0;
-            }
-            (span, x_end) = (rest, x_now);
-        }
-        self.track.turned = if turn.is_some() && span == reach && x_end != x_b { -dir } else { 0.0 };
+        let Some((span, x_end, turned)) = mo.walk(x_b, dir, rest, forced) else {
+            self.track.turned = -dir;
+            return 0.0;
+        };
+        self.track.turned = turned;
         let f_end = if x_end == x_b {
             if to_p {
                 ex.f_p
@@ -793,10 +799,8 @@ impl Coupling {
     /// no time, so X holds and the gears share the lower force on the path built anew;
     /// the stored energy they lose is the released grasps' friction heat.
     fn grasp_release(&mut self, path: &Combined, x_hold: f64) {
-        let stored_gears = |c: &Coupling| -> f64 {
-            c.p.gears.iter().zip(&c.sets).map(|(set, g)| set.count * set.law.stored_energy(g.y, set.law.k_b * (g.x - g.y))).sum()
-        };
-        let before = stored_gears(self);
+        // Element k does not move: the change of the stored energy is the gears'.
+        let before = self.stored();
         let jumps: Vec<u64> = self.sets.iter().map(|g| g.jumps).collect();
         self.release_grasps(&path.paths, path.verts.last().unwrap().1);
         let after_path = self.combined();
@@ -805,7 +809,7 @@ impl Coupling {
         let (a, b) = (&v[k], &v[(k + 1).min(v.len() - 1)]);
         let t = if b.0 > a.0 { ((x_hold - a.0) / (b.0 - a.0)).clamp(0.0, 1.0) } else { 1.0 };
         self.place(&after_path.paths, a, b, t);
-        let released = (before - stored_gears(self)).max(0.0);
+        let released = (before - self.stored()).max(0.0);
         let weights: Vec<f64> = self.sets.iter().zip(&jumps).map(|(g, j)| (g.jumps != *j) as u8 as f64).collect();
         let sum: f64 = weights.iter().sum::<f64>().max(1.0);
         for ((g, set), wgt) in self.sets.iter_mut().zip(&self.p.gears).zip(weights) {

@@ -15,10 +15,12 @@ pub mod damper_rig;
 mod device;
 pub mod drop_hammer;
 pub mod endurance;
+pub mod frf;
 mod report;
 mod rig;
 pub mod static_test;
 pub mod train;
+pub mod wedge_drop;
 
 pub use device::{Device, VarInfo};
 pub use report::{CrossCheck, Figure, Plot, Report, Series, Table};

@@ -1,0 +1,316 @@
+//! "Dropping from wedges" (monograph 10.3): a sprung mass on the FMU under test is
+//! settled on it under gravity, dropped, and its transient analysed into frequency
+//! characteristics and the natural frequencies and damping of (10.8)-(10.12) (see
+//! [`super::frf`]). The same analysis serves a user's own recorded series
+//! ([`analyse`], the `railfmu identify` command).
+//!
+//! # The master
+//! One body of mass M on the FMU, its displacement z downwards (compression), the
+//! FMU's q = −z, v = −ż and its force S (negative in compression) acting on the body:
+//! `M·z̈ = M·g + S`, velocity Verlet at the communication step.
+//! * **Settling.** The body is let down onto the FMU with a damper to ground of time
+//!   constant 50 ms (c = M/0.05 s), for `settle` seconds: it comes to rest where the
+//!   FMU carries M·g (for a friction set: where its loading branch does, as a car
+//!   lowered onto its springs).
+//! * **Drop.** At t₀ the damper is gone and the body gets the speed √(2gH) of a fall
+//!   from the wedge height H. This is the idealisation the method rests on: the
+//!   record starts at x(t₀) = 0 with a non-zero rate, so it is an impulse response
+//!   (the wheel's own fall and landing are far shorter than the body's period).
+//! * **Record.** x(t) = z(t) − z(t₀) (or the reaction's dynamic part R − R(t₀)),
+//!   sampled at the recording rate f_qu, padded with zeros to N = 2ⁿ ≥ 16 384 points.
+//!   The whole record is used by default; the 5 % end of 10.3 (the recorder switched
+//!   off at T, after which the record stays within 5 % of its largest value) is an
+//!   option, for it biases the damping of a lightly damped system (tests/frf.rs).
+
+use super::frf::{self, Spectrum};
+use super::{Device, Plot, Progress, Report, Rig, Series, Table};
+
+const G: f64 = 9.80665;
+
+/// Time constant of the settling damper [s].
+const SETTLE_TAU: f64 = 0.05;
+
+/// Which signal of the drop is analysed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Signal {
+    /// The body's displacement from its position at the drop [m].
+    Displacement,
+    /// The reaction's dynamic part R − R(t₀) [N] (R = −S).
+    Force,
+}
+
+/// Settings of the analysis of one record.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Analysis {
+    /// The record counts as ended once it stays within this share of its largest
+    /// magnitude (10.3: 0.05); 0 (the default) keeps the whole record.
+    pub cut: f64,
+    /// Least number of transform points (10.3 prefers 16 384).
+    pub points: usize,
+    /// Resonances below this share of the largest amplitude are not listed.
+    pub min_level: f64,
+}
+
+impl Default for Analysis {
+    fn default() -> Self {
+        // The whole record: the 5 % end of 10.3 is there for measured records, and on a
+        // lightly damped transient its truncation costs the damping estimates dearly
+        // (tests/frf.rs: k_a 38 % off at ζ = 0.05). `cut = 0.05` gives it.
+        Analysis { cut: 0.0, points: frf::PREFERRED_POINTS, min_level: frf::FIVE_PERCENT }
+    }
+}
+
+/// The drop test's settings.
+#[derive(Clone, Debug, PartialEq)]
+pub struct WedgeDrop {
+    /// Sprung mass carried by the FMU [kg].
+    pub mass: f64,
+    /// Wedge height H [m].
+    pub drop: f64,
+    /// Communication step [s].
+    pub step: f64,
+    /// Settling time before the drop [s].
+    pub settle: f64,
+    /// Time recorded after the drop [s].
+    pub duration: f64,
+    /// Recording (quantization) rate f_qu [Hz] (10.3: 100-200 Hz).
+    pub sample_rate: f64,
+    pub signal: Signal,
+    pub analysis: Analysis,
+}
+
+impl Default for WedgeDrop {
+    fn default() -> Self {
+        WedgeDrop {
+            // One spring set's share of a loaded eight-wheel gondola (about 84 t sprung).
+            mass: 21e3,
+            drop: 0.01,
+            step: 1e-3,
+            settle: 20.0,
+            duration: 40.0,
+            sample_rate: 200.0,
+            signal: Signal::Displacement,
+            analysis: Analysis::default(),
+        }
+    }
+}
+
+fn check(name: &str, value: f64, ok: bool, what: &str) -> Result<(), String> {
+    if ok && value.is_finite() {
+        Ok(())
+    } else {
+        Err(format!("{name} = {value}: {what}"))
+    }
+}
+
+impl WedgeDrop {
+    /// Every setting in its range, before anything runs.
+    pub fn validate(&self) -> Result<(), String> {
+        check("mass", self.mass, self.mass > 0.0, "must be > 0 kg")?;
+        check("drop", self.drop, self.drop > 0.0 && self.drop <= 0.1, "the wedge height must be in (0, 0.1] m")?;
+        check("step", self.step, self.step > 0.0 && self.step <= 0.01, "must be in (0, 0.01] s")?;
+        check("settle", self.settle, self.settle >= 0.0, "must be >= 0 s")?;
+        check("duration", self.duration, self.duration > 0.0 && self.duration <= 3600.0, "must be in (0, 3600] s")?;
+        let per_sample = 1.0 / (self.sample_rate * self.step);
+        check(
+            "sample-rate",
+            self.sample_rate,
+            self.sample_rate > 0.0 && per_sample >= 1.0 && (per_sample - per_sample.round()).abs() < 1e-9,
+            &format!("must divide the communication rate 1/step = {} Hz", 1.0 / self.step),
+        )?;
+        self.analysis.validate()
+    }
+}
+
+impl Analysis {
+    pub fn validate(&self) -> Result<(), String> {
+        check("cut", self.cut, (0.0..1.0).contains(&self.cut), "must be in [0, 1)")?;
+        check("min-level", self.min_level, self.min_level > 0.0 && self.min_level <= 1.0, "must be in (0, 1]")?;
+        if !(16..=1 << 24).contains(&self.points) {
+            return Err(format!("points = {}: must be in 16 ... 16777216", self.points));
+        }
+        Ok(())
+    }
+}
+
+/// Runs the drop on `device` and analyses it.
+pub fn run(device: &mut Device, p: &WedgeDrop, progress: &dyn Progress) -> Result<Report, String> {
+    p.validate()?;
+    device.check_interface()?;
+    let mut report =
+        Report::new("frf", "Dropping from wedges: frequency characteristics (10.3)", &device.model, &device.path.display().to_string());
+    if device.set_default("R_ST", p.mass * G) {
+        report.notes.push(format!("R_ST = {:.1} N: the static load of the sprung mass.", p.mass * G));
+    }
+    let mut rig = Rig::new(device, "wedge-drop")?;
+    let h = p.step;
+    let m = p.mass;
+    // Body: z down, ż; the force on it M·g + S.
+    let (mut z, mut zd, mut s) = (0.0, 0.0, rig.last.s);
+    let verlet = |rig: &mut Rig, z: &mut f64, zd: &mut f64, s: &mut f64, damper: f64| -> Result<(), String> {
+        // The damper's first half kick is explicit, its second implicit (it is linear
+        // in the rate); without the damper this is plain velocity Verlet.
+        let c = damper / m;
+        let half = *zd + 0.5 * h * (G + *s / m - c * *zd);
+        let out = rig.step(-*z, -half, h)?;
+        *z += half * h;
+        *s = out.s;
+        *zd = (half + 0.5 * h * (G + *s / m)) / (1.0 + 0.5 * h * c);
+        Ok(())
+    };
+    let settle_steps = (p.settle / h).round() as usize;
+    let record_steps = (p.duration / h).round() as usize;
+    let total = (settle_steps + record_steps) as u64;
+    for k in 0..settle_steps {
+        verlet(&mut rig, &mut z, &mut zd, &mut s, m / SETTLE_TAU)?;
+        if k % 1000 == 0 {
+            progress.update(k as u64, total, "settling");
+        }
+    }
+    let (z0, r0) = (z, -s);
+    report.figure("z_static", "Static compression under M g", z0, "m", "mm", 1e3);
+    report.figure("R_static", "Static reaction R(t0)", r0, "N", "kN", 1e-3);
+    if (r0 - m * G).abs() > 0.01 * m * G {
+        report.notes.push(format!(
+            "After settling the FMU carries {:.1} kN of the {:.1} kN weight (the friction's dead zone holds the rest, or settle longer).",
+            r0 * 1e-3,
+            m * G * 1e-3
+        ));
+    }
+    zd = (2.0 * G * p.drop).sqrt();
+    let every = (1.0 / (p.sample_rate * h)).round() as usize;
+    let mut trace = Table::new("drop_record", &["time", "x", "R_D"]);
+    trace.rows.push(vec![0.0, 0.0, 0.0]);
+    for k in 1..=record_steps {
+        verlet(&mut rig, &mut z, &mut zd, &mut s, 0.0)?;
+        if k % every == 0 {
+            trace.rows.push(vec![k as f64 * h, z - z0, -s - r0]);
+        }
+        if k % 1000 == 0 {
+            progress.update((settle_steps + k) as u64, total, "recording");
+        }
+    }
+    report.setting("sprung mass M [kg]", p.mass);
+    report.setting("wedge height H [m]", p.drop);
+    report.setting("drop speed sqrt(2 g H) [m/s]", (2.0 * G * p.drop).sqrt());
+    report.setting("communication step [s]", p.step);
+    report.setting("settling [s]", p.settle);
+    report.setting("recorded [s]", p.duration);
+    report.setting("recording rate f_qu [Hz]", p.sample_rate);
+    let column = match p.signal {
+        Signal::Displacement => "x",
+        Signal::Force => "R_D",
+    };
+    report.setting("analysed signal", column);
+    let x = trace.column(column).expect("recorded");
+    let dt = 1.0 / p.sample_rate;
+    report.traces.push(trace);
+    analyse(&mut report, &x, dt, &p.analysis, column)?;
+    Ok(report)
+}
+
+/// Analyses the record `x` sampled every `dt` seconds into `report`: the resonances'
+/// table and figures, the characteristics (CSV, AFC and IFC plots).
+pub fn analyse(report: &mut Report, x: &[f64], dt: f64, a: &Analysis, name: &str) -> Result<Vec<frf::Resonance>, String> {
+    a.validate()?;
+    if x.len() < 8 {
+        return Err(format!("the series `{name}` has {} samples: at least 8 are needed", x.len()));
+    }
+    if x.iter().any(|v| !v.is_finite()) {
+        return Err(format!("the series `{name}` holds a value that is not a finite number"));
+    }
+    let end = if a.cut > 0.0 { frf::record_end(x, a.cut) } else { x.len() };
+    if end < 8 {
+        return Err(format!("the series `{name}` is zero or dies out within {end} samples"));
+    }
+    let record = &x[..end];
+    let spectrum = Spectrum::of(record, dt, a.points);
+    let n = spectrum.z.len();
+    report.setting("record used T [s]", format!("{} ({} of {} samples)", end as f64 * dt, end, x.len()));
+    report.setting("transform points N", 2 * (n - 1));
+    report.setting("frequency resolution [Hz]", spectrum.df);
+    let found = frf::resonances(&spectrum, a.min_level);
+    let Some(main) = found.iter().max_by(|p, q| p.a_r.total_cmp(&q.a_r)) else {
+        return Err(format!("the series `{name}` shows no resonance (no local maximum of its amplitude characteristic)"));
+    };
+    // A resonance must be carried by the record, not by its padding: two periods of it
+    // within T. Below that a maximum is the ripple of the record's end.
+    let t_record = end as f64 * dt;
+    if t_record * main.f_r < 2.0 {
+        return Err(format!(
+            "the series `{name}` is too short for its resonance: {t_record:.4} s recorded, two periods of {:.4} Hz need {:.4} s",
+            main.f_r,
+            2.0 / main.f_r
+        ));
+    }
+    let main = main.clone();
+    let (list, ripple): (Vec<_>, Vec<_>) = found.into_iter().partition(|r| t_record * r.f_r >= 2.0);
+    if !ripple.is_empty() {
+        report.notes.push(format!(
+            "{} maxima below {:.4} Hz (fewer than two periods in the {t_record:.3} s record) are left out as the ripple of the record's end.",
+            ripple.len(),
+            2.0 / t_record
+        ));
+    }
+    let nan = |o: Option<f64>| o.unwrap_or(f64::NAN);
+    let mut table = Table::new("resonances", &["f_r [Hz]", "f_a [Hz]", "f_im [Hz]", "k_a [1/s]", "k_im [1/s]", "A(f_r)", "h [1/s]"]);
+    for r in &list {
+        table.rows.push(vec![r.f_r, nan(r.f_a), nan(r.f_im), nan(r.k_a), nan(r.k_im), r.a_r, nan(r.h)]);
+    }
+    for (key, label, v, unit) in [
+        ("f_r", "Main resonance f_r (10.12)", main.f_r, "Hz"),
+        ("f_a", "Natural frequency from the AFC f_a (10.9)", nan(main.f_a), "Hz"),
+        ("f_im", "Natural frequency from the IFC f_im (10.11)", nan(main.f_im), "Hz"),
+        ("k_a", "Damping coefficient from the AFC k_a (10.8)", nan(main.k_a), "1/s"),
+        ("k_im", "Damping coefficient from the IFC k_im (10.10)", nan(main.k_im), "1/s"),
+        ("h", "Damping coefficient from the 0.7 level h", nan(main.h), "1/s"),
+    ] {
+        report.figure(key, label, v, unit, unit, 1.0);
+    }
+    if main.k_im.is_none() {
+        report.notes.push("k_im: (10.10) has no solution at the main resonance (the asterisk of Table 10.2).".into());
+    }
+    if let (Some(ka), Some(ki)) = (main.k_a, main.k_im) {
+        report.notes.push(format!(
+            "k_a and k_im differ by {:.1} % at the main resonance: the closer, the better the system is described there as one degree of freedom (10.3).",
+            100.0 * (ka - ki).abs() / ka.max(ki)
+        ));
+    }
+    report.tables.push(table);
+    // The characteristics up to five times the highest listed resonance.
+    let f_top = 5.0 * list.iter().map(|r| r.f_r).fold(0.0, f64::max);
+    let shown = ((f_top / spectrum.df).ceil() as usize).min(n - 1);
+    let mut chars = Table::new("frequency_characteristics", &["f", "A", "I", "Re"]);
+    for k in 0..=shown {
+        chars.rows.push(vec![spectrum.frequency(k), spectrum.amplitude(k), spectrum.imaginary(k), spectrum.z[k].re]);
+    }
+    let series =
+        |col: usize, label: &str| Series { label: label.into(), points: chars.rows.iter().map(|r| (r[0], r[col])).collect(), dots: false };
+    let marks = |col: usize| Series {
+        label: "resonances".into(),
+        points: list
+            .iter()
+            .map(|r| {
+                let k = (r.f_r / spectrum.df).round() as usize;
+                (r.f_r, if col == 1 { spectrum.amplitude(k) } else { spectrum.imaginary(k) })
+            })
+            .collect(),
+        dots: true,
+    };
+    report.plots.push(Plot {
+        file: "afc.png".into(),
+        title: format!("Amplitude-frequency characteristic of {name}"),
+        x_label: "f [Hz]".into(),
+        y_label: "A(f)".into(),
+        series: vec![series(1, "A(f) = |Z(f)|"), marks(1)],
+    });
+    report.plots.push(Plot {
+        file: "ifc.png".into(),
+        title: format!("Imaginary-frequency characteristic of {name}"),
+        x_label: "f [Hz]".into(),
+        y_label: "I(f)".into(),
+        series: vec![series(2, "I(f) = Im Z(f)"), marks(2)],
+    });
+    report.traces.push(chars);
+    Ok(list)
+}

@@ -219,6 +219,16 @@ pub fn analyse(report: &mut Report, x: &[f64], dt: f64, a: &Analysis, name: &str
     if x.iter().any(|v| !v.is_finite()) {
         return Err(format!("the series `{name}` holds a value that is not a finite number"));
     }
+    // 10.3's record is a transient that has died out (x(t > T) ≈ 0): one that still
+    // swings at its end is truncated, and its characteristics are those of the cut.
+    let max = x.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    let tail = x[x.len() - x.len().div_ceil(20)..].iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    if tail > frf::FIVE_PERCENT * max {
+        return Err(format!(
+            "the series `{name}` is too short: it has not died out (its last 5 % of samples reach {:.1} % of its largest value; 10.3 needs a record that ends below 5 %, returning to zero)",
+            100.0 * tail / max
+        ));
+    }
     let end = if a.cut > 0.0 { frf::record_end(x, a.cut) } else { x.len() };
     if end < 8 {
         return Err(format!("the series `{name}` is zero or dies out within {end} samples"));

@@ -13,24 +13,30 @@ use railfmu::certify::{self, Device, Progress, Report};
 use serde_json::{json, Map, Value};
 
 mod estimate;
+mod identify;
 mod plot;
 mod train;
 
-const PROCEDURES: [&str; 5] = ["static", "drop-hammer", "collision", "damper", "endurance"];
+const PROCEDURES: [&str; 6] = ["static", "drop-hammer", "collision", "damper", "endurance", "frf"];
 
-fn number(name: &'static str, help: &'static str) -> Arg {
+pub(crate) fn number(name: &'static str, help: &'static str) -> Arg {
     Arg::new(name).long(name).value_name("NUMBER").value_parser(clap::value_parser!(f64)).help(help)
 }
 
 /// `-o/--out DIR`: the results folder of a command.
-fn out_arg(help: &'static str) -> Arg {
+pub(crate) fn out_arg(help: &'static str) -> Arg {
     Arg::new("out").short('o').long("out").value_name("DIR").value_parser(clap::value_parser!(PathBuf)).help(help)
 }
 
 fn cli() -> Command {
     let bench = Command::new("bench")
         .about("Runs a certification procedure of monograph 10.1 on a packaged FMU")
-        .arg(Arg::new("procedure").required(true).value_parser(PROCEDURES).help("static | drop-hammer | collision | damper | endurance"))
+        .arg(
+            Arg::new("procedure")
+                .required(true)
+                .value_parser(PROCEDURES)
+                .help("static | drop-hammer | collision | damper | endurance | frf"),
+        )
         .arg(Arg::new("fmu").required(true).value_name("FMU").value_parser(clap::value_parser!(PathBuf)).help("The FMU under test (.fmu)"))
         .arg(out_arg("Results folder [default: target/bench/<procedure>-<model>]"))
         .arg(
@@ -69,6 +75,13 @@ fn cli() -> Command {
         .arg(number("bleed", "damper: bleeding before recording [s] (default 30)"))
         .arg(number("scale", "endurance: scales the numbers of loadings (default 1: 3 x (3000 + 1200 + 200))"))
         .arg(number("nominal-energy", "endurance: nominal energy capacity E_n [J] [default: static energy at 2 MN]"))
+        .arg(number("mass", "frf: sprung mass carried by the FMU [kg] (default 21e3)"))
+        .arg(number("drop", "frf: wedge height H [m] (default 0.01)"))
+        .arg(number("settle", "frf: settling time before the drop [s] (default 20)"))
+        .arg(number("duration", "frf: time recorded after the drop [s] (default 40)"))
+        .arg(number("sample-rate", "frf: recording rate f_qu [Hz] (default 200)"))
+        .arg(Arg::new("signal").long("signal").value_parser(["displacement", "force"]).help("frf: analysed signal (default displacement)"))
+        .args(identify::analysis_args())
         .arg(Arg::new("quiet").short('q').long("quiet").action(ArgAction::SetTrue).help("No progress bar"));
     Command::new("railfmu")
         .about("railfmu: railway draft gears and dampers as FMI 2.0 Co-Simulation units")
@@ -76,6 +89,7 @@ fn cli() -> Command {
         .subcommand(bench)
         .subcommand(estimate::command())
         .subcommand(train::command())
+        .subcommand(identify::command())
 }
 
 fn main() {
@@ -89,6 +103,12 @@ fn main() {
                 eprintln!("railfmu estimate: {e}");
                 std::process::exit(1);
             }
+        }
+    }
+    if let Some(("identify", i)) = m.subcommand() {
+        if let Err(e) = identify::run(i) {
+            eprintln!("railfmu identify: {e}");
+            std::process::exit(1);
         }
     }
     if let Some(("train", t)) = m.subcommand() {
@@ -215,6 +235,20 @@ fn bench(m: &ArgMatches) -> Result<PathBuf, String> {
             p.scale = f("scale").unwrap_or(p.scale);
             certify::endurance::run(&mut test, &p, &progress)?
         }
+        "frf" => {
+            let mut p = certify::wedge_drop::WedgeDrop::default();
+            p.mass = f("mass").unwrap_or(p.mass);
+            p.drop = f("drop").unwrap_or(p.drop);
+            p.step = f("step").unwrap_or(p.step);
+            p.settle = f("settle").unwrap_or(p.settle);
+            p.duration = f("duration").unwrap_or(p.duration);
+            p.sample_rate = f("sample-rate").unwrap_or(p.sample_rate);
+            if m.get_one::<String>("signal").is_some_and(|s| s == "force") {
+                p.signal = certify::wedge_drop::Signal::Force;
+            }
+            p.analysis = identify::analysis(m)?;
+            certify::wedge_drop::run(&mut test, &p, &progress)?
+        }
         _ => unreachable!("clap checks the procedure"),
     };
     progress.0.finish_and_clear();
@@ -243,7 +277,7 @@ fn file_name(name: &str) -> String {
 
 /// Writes the results folder; notes in `r` what could not be written (the plots
 /// without a font).
-fn write(r: &mut Report, out: &Path, config: Map<String, Value>) -> Result<(), String> {
+pub(crate) fn write(r: &mut Report, out: &Path, config: Map<String, Value>) -> Result<(), String> {
     let e = |p: &Path, x: std::io::Error| format!("{}: {x}", p.display());
     std::fs::create_dir_all(out).map_err(|x| e(out, x))?;
     let put = |name: &str, text: &str| -> Result<(), String> {

@@ -84,7 +84,7 @@ fn read_series(path: &Path, name: &str, dt: Option<f64>) -> Result<(Vec<f64>, f6
                 return Err(format!("{shown}: {} rows: too few to tell the sample interval", t.len()));
             }
             let d = (t[t.len() - 1] - t[0]) / (t.len() - 1) as f64;
-            if !(d > 0.0) {
+            if d.is_nan() || d <= 0.0 {
                 return Err(format!("{shown}: the time column does not increase"));
             }
             if let Some(k) = (1..t.len()).find(|&k| ((t[k] - t[k - 1]) - d).abs() > 1e-6 * d) {

@@ -101,7 +101,7 @@ fn bad_settings_are_refused_by_name() {
         (WedgeDrop { sample_rate: 300.0, ..Default::default() }, "sample-rate"),
         (WedgeDrop { analysis: Analysis { cut: 1.5, ..Default::default() }, ..Default::default() }, "cut"),
     ] {
-        let e = wedge_drop::run(&mut d, &p, &()).err().expect("refused");
+        let e = wedge_drop::run(&mut d, &p, &()).expect_err("refused");
         assert!(e.starts_with(name), "{e}");
     }
 }

@@ -211,7 +211,9 @@ mod tests {
         let printed = ((phi * f2 * f2 - f3 * f3) * theta - (phi * f2 * f2 - f1 * f1) * tau) / ((psi - 1.0) * tau - (phi - 1.0) * theta);
         let corrected = from_imaginary(f, i).0.unwrap();
         assert!((corrected - f0).abs() < 1e-9);
-        assert!(!(printed > 0.0) || (printed.sqrt().sqrt() - f0).abs() > 0.05, "printed (10.11) gives {printed}");
+        let printed_f = if printed > 0.0 { printed.sqrt().sqrt() } else { f64::NAN };
+        println!("printed (10.11): f_im = {printed_f} Hz for f0 = {f0} Hz");
+        assert!(printed_f.is_nan() || (printed_f - f0).abs() > 0.05, "printed (10.11) gives {printed_f}");
     }
 
     #[test]

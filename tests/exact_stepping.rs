@@ -83,6 +83,15 @@ fn run(c: &mut Coupling, path: &[(f64, f64)], h: f64, grid: usize) -> Vec<f64> {
     out
 }
 
+/// A bogie spring set with friction wedges (chapter 3): branches through the origin,
+/// rigid wedges, the side frame and wheelsets as element k, lifting off in tension.
+fn wedge_set() -> CouplingParams {
+    let (c_load, c_unload, stroke) = (4.4e6, 3.6e6, 0.085);
+    let law = GearLaw::new(Curve::linear(0.0, c_load, stroke), Curve::linear(0.0, c_unload, stroke), 1e10).unwrap();
+    let thermal = ThermalParams { capacity: 6e4, conductance: 8.0, ambient: 293.15 };
+    CouplingParams { compression_only: true, ..CouplingParams::single(law, 1.0, 6e7, 1.5e5, 0.0, thermal) }
+}
+
 fn cases() -> Vec<(String, CouplingParams)> {
     let mut out = vec![];
     for id in ["DraftGear_Sh2V_RunIn", "DraftGear_PMK110A_RunIn", "DraftGear_R2P_Dynamic", "DraftGear_TsNIIN6"] {
@@ -105,6 +114,7 @@ fn cases() -> Vec<(String, CouplingParams)> {
         "pair grasping + Sh2V".into(),
         CouplingParams { gears: vec![grasp, GearSet { count: 1.0, ..sh2v.gears[0].clone() }], ..sh2v },
     ));
+    out.push(("wedge spring set, compression only".into(), wedge_set()));
     out.push(("pair PMK110A + Sh2V".into(), pair("DraftGear_PMK110A_RunIn")));
     out.push(("pair R2P + Sh2V".into(), pair("DraftGear_R2P_Dynamic")));
     out
@@ -113,8 +123,9 @@ fn cases() -> Vec<(String, CouplingParams)> {
 #[test]
 fn exact_steps_agree_with_the_fine_grid_and_keep_the_energy_balance() {
     for (name, p) in cases() {
-        // Free play: a slack, or the one a residual deformation of element k opens.
-        let slack = p.gap > 0.0 || p.plastic.is_some();
+        // Free play: a slack, the one a residual deformation of element k opens, or a
+        // one-sided coupling's lift-off (the bodies part as across a slack).
+        let slack = p.gap > 0.0 || p.plastic.is_some() || p.compression_only;
         for seed in 1..=2u64 {
             let path = random_path(seed * 7919, 12, if seed == 1 { 0.12 } else { 0.2 });
             let mut exact = Coupling::new(p.clone(), 0.0, 293.15);

@@ -831,7 +831,7 @@ impl Coupling {
         let w = other * q - 0.5 * self.p.gap;
         let k = other * self.q_k;
         let touching = w - k - self.rest_x(other) >= -1e-12 * w.abs().max(1e-9);
-        if touching && self.p.k_k * k + self.p.beta_k * other * qd > 0.0 {
+        if touching && self.acts_on(other) && self.p.k_k * k + self.p.beta_k * other * qd > 0.0 {
             self.sigma = other;
         } else {
             self.free = true;
@@ -848,6 +848,9 @@ impl Coupling {
         let mu = kk / beta;
         let mut hit: Option<(f64, f64)> = None;
         for sigma in [1.0, -1.0] {
+            if !self.acts_on(sigma) {
+                continue;
+            }
             let rest_x = self.rest_x(sigma);
             let g = |s: f64| sigma * (q + qd * s - qk0 * (-mu * s).exp()) - half_gap - rest_x;
             let dg = |s: f64| sigma * (qd + mu * qk0 * (-mu * s).exp());

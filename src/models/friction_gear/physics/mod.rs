@@ -135,12 +135,22 @@ pub struct CouplingParams {
     pub gap: f64,
     /// Plastic deformation of element k, if it can yield.
     pub plastic: Option<Plastic>,
+    /// Acts in compression only (a spring set under a bolster, which lifts off rather
+    /// than pulls): on the tension side nothing is in contact.
+    pub compression_only: bool,
 }
 
 impl CouplingParams {
     /// `n` identical gears (1: car against a rigid stop; 2: two cars).
     pub fn single(gear: GearLaw, n: f64, k_k: f64, beta_k: f64, gap: f64, thermal: ThermalParams) -> Self {
-        CouplingParams { gears: vec![GearSet { law: gear, count: n, thermal }], k_k, beta_k, gap, plastic: None }
+        CouplingParams {
+            gears: vec![GearSet { law: gear, count: n, thermal }],
+            k_k,
+            beta_k,
+            gap,
+            plastic: None,
+            compression_only: false,
+        }
     }
 
     /// The first gear set's characteristic.
@@ -290,9 +300,10 @@ impl Coupling {
                 seg_y: 0.0,
             })
             .collect();
+        let sigma = if p.compression_only { -1.0 } else { 1.0 };
         let mut c = Coupling {
             p,
-            sigma: 1.0,
+            sigma,
             sets,
             q_k: 0.0,
             rate_k: 0.0,
@@ -350,6 +361,11 @@ impl Coupling {
         self.residual
     }
     /// Index of the residual of the current force direction.
+    /// Whether the coupling can carry force on side `sigma`.
+    fn acts_on(&self, sigma: f64) -> bool {
+        !self.p.compression_only || sigma < 0.0
+    }
+
     fn side(&self) -> usize {
         (self.sigma < 0.0) as usize
     }
@@ -434,11 +450,14 @@ impl Coupling {
                 // it: element k springing back cannot bridge the free play (without this
                 // check the backward-Euler rate of the relaxing element made a spurious
                 // spike of the other sign as the cars parted).
-                if (half_gap > 0.0 && self.sigma * u <= 0.0) || !self.solve(&line(self.sigma)) {
+                if (half_gap > 0.0 && self.sigma * u <= 0.0) || !self.acts_on(self.sigma) || !self.solve(&line(self.sigma)) {
                     // In contact on neither side: the free play widened by the residual
-                    // deformations of element k (I.3).
+                    // deformations of element k (I.3), or a one-sided coupling in tension.
                     for g in &mut self.sets {
                         (g.x, g.y, g.branch) = (0.0, 0.0, Branch::Gap);
+                    }
+                    if !self.acts_on(self.sigma) {
+                        self.sigma = -self.sigma;
                     }
                     free = true;
                 }

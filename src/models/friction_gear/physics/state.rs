@@ -35,7 +35,7 @@ impl Coupling {
         if s.iter().any(|v| !v.is_finite()) {
             return Err("state holds a non-finite value".into());
         }
-        if s[0].abs() != 1.0 {
+        if s[0].abs() != 1.0 || (self.p.compression_only && s[0] > 0.0) {
             return Err("state outside the model's domain (direction)".into());
         }
         let mut sets = self.sets.clone();

@@ -6,7 +6,7 @@ mod common;
 
 use std::f64::consts::PI;
 
-use railfmu::certify::wedge_drop::{self, Analysis, WedgeDrop};
+use railfmu::certify::wedge_drop::{self, Analysis, Signal, WedgeDrop};
 
 /// The 0.7-level width estimate π·(f_a − f_b) of the exact characteristic
 /// 1/(ω₀² − ω² + 2ihω): what the bandwidth formula gives without any numerics.
@@ -42,8 +42,14 @@ fn identifies_frequency_and_damping_of_one_degree_of_freedom() {
         d.set("k", k).unwrap();
         d.set("c", 2.0 * m * h).unwrap();
         // The whole record (it dies out to 1e-5 and below within 40 s for ζ ≥ 0.02).
-        let p =
-            WedgeDrop { mass: m, duration: 60.0, step: 1e-4, analysis: Analysis { cut: 0.0, ..Default::default() }, ..Default::default() };
+        let p = WedgeDrop {
+            mass: m,
+            duration: 60.0,
+            step: 1e-4,
+            signal: Signal::Displacement,
+            analysis: Analysis { cut: 0.0, ..Default::default() },
+            ..Default::default()
+        };
         let r = wedge_drop::run(&mut d, &p, &()).unwrap();
         let get = |key: &str| r.get(key).unwrap();
         let e = [get("f_a") / f0 - 1.0, get("f_im") / f0 - 1.0, get("k_a") / h - 1.0, get("k_im") / h - 1.0];
@@ -84,7 +90,7 @@ fn the_five_percent_cut_costs_accuracy_at_light_damping() {
         let mut d = common::device("SpringDamper");
         d.set("k", k).unwrap();
         d.set("c", 2.0 * m * h).unwrap();
-        let p = WedgeDrop { mass: m, analysis: Analysis { cut, ..Default::default() }, ..Default::default() };
+        let p = WedgeDrop { mass: m, signal: Signal::Displacement, analysis: Analysis { cut, ..Default::default() }, ..Default::default() };
         let r = wedge_drop::run(&mut d, &p, &()).unwrap();
         err.push(r.get("k_a").unwrap() / h - 1.0);
     }

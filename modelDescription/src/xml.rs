@@ -102,7 +102,7 @@ pub fn model_description_xml_at(meta: &ModelMeta, generated: &str) -> String {
     for u in meta.used_units() {
         open(&mut w, "Unit", &[("name", u.name.into())]);
         let mut base = Vec::new();
-        for (k, e) in [("kg", u.kg), ("m", u.m), ("s", u.s), ("K", u.k)] {
+        for (k, e) in [("kg", u.kg), ("m", u.m), ("s", u.s), ("K", u.k), ("rad", u.rad)] {
             if e != 0 {
                 base.push((k, e.to_string()));
             }

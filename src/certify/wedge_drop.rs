@@ -8,15 +8,19 @@
 //! One body of mass M on the FMU, its displacement z downwards (compression), the
 //! FMU's q = −z, v = −ż and its force S (negative in compression) acting on the body:
 //! `M·z̈ = M·g + S`, velocity Verlet at the communication step.
-//! * **Settling.** The body is let down onto the FMU with a damper to ground of time
-//!   constant 50 ms (c = M/0.05 s), for `settle` seconds: it comes to rest where the
-//!   FMU carries M·g (for a friction set: where its loading branch does, as a car
-//!   lowered onto its springs).
+//! * **Settling.** The body is lowered onto the FMU at 10 mm/s until the FMU carries
+//!   M·g (a friction set then sits on its loading branch, as a car lowered onto its
+//!   springs), then let go with a damper to ground of time constant 50 ms
+//!   (c = M/0.05 s) for `settle` seconds, which takes out what the lowering's rate left
+//!   in the force.
 //! * **Drop.** At t₀ the damper is gone and the body gets the speed √(2gH) of a fall
 //!   from the wedge height H. This is the idealisation the method rests on: the
 //!   record starts at x(t₀) = 0 with a non-zero rate, so it is an impulse response
 //!   (the wheel's own fall and landing are far shorter than the body's period).
-//! * **Record.** x(t) = z(t) − z(t₀) (or the reaction's dynamic part R − R(t₀)),
+//! * **Record.** The reaction's dynamic part R − R(t₀) (the default, as the
+//!   monograph's Figure 10.3 records a force: a friction set comes to rest shifted from
+//!   its start, but carrying the weight again) or x(t) = z(t) − z(t₀) (for an elastic
+//!   suspension the impulse response itself, x(t₀) = 0),
 //!   sampled at the recording rate f_qu, padded with zeros to N = 2ⁿ ≥ 16 384 points.
 //!   The whole record is used by default; the 5 % end of 10.3 (the recorder switched
 //!   off at T, after which the record stays within 5 % of its largest value) is an
@@ -29,6 +33,9 @@ const G: f64 = 9.80665;
 
 /// Time constant of the settling damper [s].
 const SETTLE_TAU: f64 = 0.05;
+/// The rate the body is lowered at before it is let go [m/s], and how far at most [m].
+const LOWER_RATE: f64 = 0.01;
+const LOWER_LIMIT: f64 = 2.0;
 
 /// Which signal of the drop is analysed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -89,7 +96,9 @@ impl Default for WedgeDrop {
             settle: 20.0,
             duration: 40.0,
             sample_rate: 200.0,
-            signal: Signal::Displacement,
+            // The reaction, as Figure 10.3's record: it returns to 0 once the body rests,
+            // where a friction set's displacement stays shifted (10.3 says so).
+            signal: Signal::Force,
             analysis: Analysis::default(),
         }
     }
@@ -161,6 +170,23 @@ pub fn run(device: &mut Device, p: &WedgeDrop, progress: &dyn Progress) -> Resul
     let settle_steps = (p.settle / h).round() as usize;
     let record_steps = (p.duration / h).round() as usize;
     let total = (settle_steps + record_steps) as u64;
+    // Lowered onto the FMU at a slow, steady rate until it carries the weight (a
+    // friction set then sits on its loading branch)...
+    let mut lowered = 0.0;
+    while s > -m * G {
+        if lowered > LOWER_LIMIT {
+            return Err(format!(
+                "the FMU does not carry the weight M g = {:.1} kN within {LOWER_LIMIT} m of compression (it reaches {:.1} kN)",
+                m * G * 1e-3,
+                -s * 1e-3
+            ));
+        }
+        s = rig.step(-z, -LOWER_RATE, h)?.s;
+        z += LOWER_RATE * h;
+        lowered += LOWER_RATE * h;
+    }
+    // ...then let go, with a damper to ground that takes out what the lowering's rate
+    // left over (the viscous part of the force), from rest.
     for k in 0..settle_steps {
         verlet(&mut rig, &mut z, &mut zd, &mut s, m / SETTLE_TAU)?;
         if k % 1000 == 0 {

@@ -270,6 +270,7 @@ pub struct Unit {
     pub m: i32,
     pub s: i32,
     pub k: i32,
+    pub rad: i32,
     pub display: &'static [DisplayUnit],
 }
 

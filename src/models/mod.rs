@@ -10,6 +10,7 @@ pub mod maxwell;
 pub mod spool_absorber;
 pub mod spring_damper;
 pub mod units;
+pub mod wedge;
 
 use crate::fmi::meta::ModelMeta;
 use crate::fmi::CouplingModel;
@@ -34,6 +35,7 @@ macro_rules! families {
         $apply!(VariableGasMassGear, $crate::models::gas_mass_gear::fmu::VariableGasMassGear);
         $apply!(ApproximatedHydroGasGear, $crate::models::approx_hydro_gas::fmu::ApproximatedHydroGasGear);
         $apply!(SpoolAbsorber, $crate::models::spool_absorber::fmu::SpoolAbsorber);
+        $apply!(WedgeSpringSet, $crate::models::wedge::WedgeSpringSet);
     };
 }
 

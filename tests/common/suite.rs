@@ -351,7 +351,8 @@ pub fn reset_is_fresh(meta: &ModelMeta, lib: &Arc<Library>) -> Result<(), String
 }
 
 /// A smooth drive stepped at 1 ms and at 10 µs: peak force and absorbed energy agree
-/// within `tol` (relative); they differ only by the host's sampling of the path.
+/// within `tol` (relative); they differ only by the host's sampling of the path (its
+/// chords through the points).
 pub fn step_independent(meta: &ModelMeta, lib: &Arc<Library>, tol: f64) -> Result<(f64, f64), String> {
     let id = meta.model_identifier;
     let pairs = input_pairs(meta);
@@ -363,8 +364,11 @@ pub fn step_independent(meta: &ModelMeta, lib: &Arc<Library>, tol: f64) -> Resul
         let mut peak = 0.0f64;
         for k in 0..n {
             let t = k as f64 * h;
-            let row: Vec<(u32, f64)> =
-                pairs.iter().flat_map(|&(q, v)| [(q, -0.06 * (1.0 - (w * t).cos())), (v, -0.06 * w * (w * t).sin())]).collect();
+            // The host follows the path as the interface asks: q at the point, v the
+            // secant to the next one (a tangent rate would make q jump at every point,
+            // an O(h) error of any viscous element's dissipation that is the host's).
+            let path = |t: f64| -0.06 * (1.0 - (w * t).cos());
+            let row: Vec<(u32, f64)> = pairs.iter().flat_map(|&(q, v)| [(q, path(t)), (v, (path(t + h) - path(t)) / h)]).collect();
             set_row(&mut s, &row);
             let st = s.do_step(t, h)?;
             s.check(st, "fmi2DoStep")?;

@@ -38,6 +38,8 @@ fn identify_reads_back_what_the_drop_test_found() {
         &format!("k={k}"),
         "--set",
         &format!("c={c}"),
+        "--signal",
+        "displacement",
         "-q",
         "-o",
         bench.to_str().unwrap(),

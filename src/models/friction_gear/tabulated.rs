@@ -469,7 +469,14 @@ pub mod pair {
         let g1 = read_block(values, GEAR_1_AT, &GEAR_1, values[T_AMBIENT])?;
         let g2 = read_block(values, GEAR_2_AT, &GEAR_2, values[T_AMBIENT])?;
         let plastic = read_plastic(values, S_S, K_KS, values[K_K])?;
-        Ok(CouplingParams { gears: vec![g1, g2], k_k: values[K_K], beta_k: values[BETA_K], gap: values[GAP], plastic, compression_only: false })
+        Ok(CouplingParams {
+            gears: vec![g1, g2],
+            k_k: values[K_K],
+            beta_k: values[BETA_K],
+            gap: values[GAP],
+            plastic,
+            compression_only: false,
+        })
     }
 }
 

@@ -143,14 +143,7 @@ pub struct CouplingParams {
 impl CouplingParams {
     /// `n` identical gears (1: car against a rigid stop; 2: two cars).
     pub fn single(gear: GearLaw, n: f64, k_k: f64, beta_k: f64, gap: f64, thermal: ThermalParams) -> Self {
-        CouplingParams {
-            gears: vec![GearSet { law: gear, count: n, thermal }],
-            k_k,
-            beta_k,
-            gap,
-            plastic: None,
-            compression_only: false,
-        }
+        CouplingParams { gears: vec![GearSet { law: gear, count: n, thermal }], k_k, beta_k, gap, plastic: None, compression_only: false }
     }
 
     /// The first gear set's characteristic.

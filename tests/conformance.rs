@@ -67,8 +67,11 @@ fn energy_balance_holds_and_absorbed_energy_never_decreases_on_random_paths() {
     let h = 1e-3;
     for (meta, lib) in fmus() {
         let [w, e_abs, e_st] = ["W", "E_abs", "E_stored"].map(|n| vr(meta, n));
-        for seed in [1, 2] {
-            let path = random_path(meta, seed, 2000, h);
+        // Two paths, one starting each way: whichever sign compresses the device, one of
+        // them loads it.
+        let mut total = 0.0f64;
+        for (seed, start) in [(1, -1.0), (2, 1.0)] {
+            let path = random_path_from(meta, seed, 2000, h, start);
             let mut s = Slave::ready(&lib, &format!("energy-{}-{seed}", meta.model_identifier), &[], &[]).unwrap();
             let (mut last_abs, mut scale, mut worst, mut worst_drop) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
             for (k, row) in path.iter().enumerate() {
@@ -85,7 +88,8 @@ fn energy_balance_holds_and_absorbed_energy_never_decreases_on_random_paths() {
                 meta.model_identifier,
                 worst / scale
             );
-            assert!(scale > 1.0, "{}: the path did no work ({scale} J)", meta.model_identifier);
+            total = total.max(scale);
+            let scale = scale.max(1.0);
             assert!(worst <= 1e-9 * scale, "{} seed {seed}: |W - E_abs - E_stored| = {worst:e} J of {scale:e} J", meta.model_identifier);
             // E_abs declared without min = 0 is net (coupling::NET_ABSORBED): heat of a
             // warmer wall turned back into work lets it fall, by little in one step.
@@ -93,6 +97,7 @@ fn energy_balance_holds_and_absorbed_energy_never_decreases_on_random_paths() {
             let allowed = if net { 1e-3 * scale } else { 0.0 };
             assert!(worst_drop <= allowed, "{} seed {seed}: E_abs decreased by {worst_drop:e} J in one step", meta.model_identifier);
         }
+        assert!(total > 1.0, "{}: neither path did work ({total} J)", meta.model_identifier);
     }
 }
 

@@ -36,6 +36,7 @@ macro_rules! families {
         $apply!(ApproximatedHydroGasGear, $crate::models::approx_hydro_gas::fmu::ApproximatedHydroGasGear);
         $apply!(SpoolAbsorber, $crate::models::spool_absorber::fmu::SpoolAbsorber);
         $apply!(WedgeSpringSet, $crate::models::wedge::WedgeSpringSet);
+        $apply!(WedgeSpringSet3D, $crate::models::wedge::spatial_fmu::WedgeSpringSet3D);
     };
 }
 

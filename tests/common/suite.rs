@@ -56,6 +56,13 @@ pub fn standalone_inputs(meta: &ModelMeta) -> Vec<u32> {
 }
 
 pub fn random_path(meta: &ModelMeta, seed: u64, steps: usize, h: f64) -> Vec<Vec<(u32, f64)>> {
+    random_path_from(meta, seed, steps, h, -1.0)
+}
+
+/// [`random_path`] whose displacements start towards `start`: −1 is compression in the
+/// coupling interface's sign (where single-acting members resist), +1 loads an input
+/// that is positive in compression (the spatial suspension's Δ).
+pub fn random_path_from(meta: &ModelMeta, seed: u64, steps: usize, h: f64, start: f64) -> Vec<Vec<(u32, f64)>> {
     let pairs = input_pairs(meta);
     let single = standalone_inputs(meta);
     let mut rng = Rng(seed);
@@ -76,9 +83,7 @@ pub fn random_path(meta: &ModelMeta, seed: u64, steps: usize, h: f64) -> Vec<Vec
                 s.1 = rng.range(-0.8, 0.8);
                 s.2 = rng.range(0.005, 0.06);
                 if rows.is_empty() {
-                    // Start in compression, as the fmpy suite does: single-acting members
-                    // resist only that.
-                    s.1 = -s.1.abs();
+                    s.1 = start * s.1.abs();
                 }
             }
             if (s.0 > 0.14 && s.1 > 0.0) || (s.0 < -0.14 && s.1 < 0.0) {

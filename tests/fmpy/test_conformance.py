@@ -27,9 +27,10 @@ def real_outputs(f):
     return [v.valueReference for v in f.md.modelVariables if v.causality == "output" and v.type == "Real"]
 
 
-def path(f, seed, steps):
+def path(f, seed, steps, start=-1.0):
     """A random consistent path: piecewise-constant rates, |rate| <= 0.8 m/s, |q| <= 0.14 m,
-    starting in compression (single-acting members resist only that)."""
+    starting towards `start` (-1: compression in the coupling interface's sign, where
+    single-acting members resist; +1 for an input positive in compression)."""
     rng = np.random.default_rng(seed)
     rows, state = [], [[0.0, 0.0, 0.0] for _ in pairs(f)]
     for _ in range(steps):
@@ -38,7 +39,7 @@ def path(f, seed, steps):
             if s[2] <= 0:
                 s[1], s[2] = rng.uniform(-0.8, 0.8), rng.uniform(0.005, 0.06)
                 if not rows:
-                    s[1] = -abs(s[1])
+                    s[1] = start * abs(s[1])
             if (s[0] > 0.14 and s[1] > 0) or (s[0] < -0.14 and s[1] < 0):
                 s[1] = -s[1]
             row += [(vq, s[0]), (vv, s[1])]
@@ -109,18 +110,28 @@ def test_energy_balance_on_a_random_path(model):
     # E_abs without min = 0 is net (the gas gears): heat of a warmer wall turned back
     # into work lets it fall, by little in one step.
     net = f.var["E_abs"].min is None
-    last, worst, scale, drop = 0.0, 0.0, 0.0, 0.0
-    for k, row in enumerate(path(f, 9, 1500)):
-        s.setReal([r[0] for r in row], [r[1] for r in row])
-        s.doStep(currentCommunicationPoint=k * H, communicationStepSize=H)
-        W, A, E = s.getReal([w, e_abs, e_st])
-        scale = max(scale, abs(W), abs(A), abs(E))
-        worst = max(worst, abs(W - A - E))
-        assert net or A >= last, f"E_abs decreased at step {k}"
-        drop = max(drop, last - A)
-        last = A
-    assert scale > 1.0 and worst <= 1e-9 * scale, f"{worst:.2e} J of {scale:.2e} J"
-    assert drop <= 1e-3 * scale, f"E_abs fell by {drop:.2e} J in one step"
+    # Two paths, one starting each way: whichever sign compresses the device, one of them
+    # loads it.
+    total = 0.0
+    for seed, start in ((9, -1.0), (10, 1.0)):
+        s.reset()
+        s.setupExperiment(startTime=0.0)
+        s.enterInitializationMode()
+        s.exitInitializationMode()
+        last, worst, scale, drop = 0.0, 0.0, 0.0, 0.0
+        for k, row in enumerate(path(f, seed, 1500, start)):
+            s.setReal([r[0] for r in row], [r[1] for r in row])
+            s.doStep(currentCommunicationPoint=k * H, communicationStepSize=H)
+            W, A, E = s.getReal([w, e_abs, e_st])
+            scale = max(scale, abs(W), abs(A), abs(E))
+            worst = max(worst, abs(W - A - E))
+            assert net or A >= last, f"E_abs decreased at step {k}"
+            drop = max(drop, last - A)
+            last = A
+        total = max(total, scale)
+        assert worst <= 1e-9 * max(scale, 1.0), f"{worst:.2e} J of {scale:.2e} J"
+        assert drop <= 1e-3 * max(scale, 1.0), f"E_abs fell by {drop:.2e} J in one step"
+    assert total > 1.0, "neither path did work"
     s.freeInstance()
     f.cleanup()
 

@@ -80,7 +80,7 @@ fn cli() -> Command {
         .arg(number("settle", "frf: settling time before the drop [s] (default 20)"))
         .arg(number("duration", "frf: time recorded after the drop [s] (default 40)"))
         .arg(number("sample-rate", "frf: recording rate f_qu [Hz] (default 200)"))
-        .arg(Arg::new("signal").long("signal").value_parser(["displacement", "force"]).help("frf: analysed signal (default displacement)"))
+        .arg(Arg::new("signal").long("signal").value_parser(["displacement", "force"]).help("frf: analysed signal (default force: the reaction's dynamic part)"))
         .args(identify::analysis_args())
         .arg(Arg::new("quiet").short('q').long("quiet").action(ArgAction::SetTrue).help("No progress bar"));
     Command::new("railfmu")
@@ -243,8 +243,10 @@ fn bench(m: &ArgMatches) -> Result<PathBuf, String> {
             p.settle = f("settle").unwrap_or(p.settle);
             p.duration = f("duration").unwrap_or(p.duration);
             p.sample_rate = f("sample-rate").unwrap_or(p.sample_rate);
-            if m.get_one::<String>("signal").is_some_and(|s| s == "force") {
-                p.signal = certify::wedge_drop::Signal::Force;
+            match m.get_one::<String>("signal").map(String::as_str) {
+                Some("force") => p.signal = certify::wedge_drop::Signal::Force,
+                Some("displacement") => p.signal = certify::wedge_drop::Signal::Displacement,
+                _ => {}
             }
             p.analysis = identify::analysis(m)?;
             certify::wedge_drop::run(&mut test, &p, &progress)?

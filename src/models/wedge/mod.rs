@@ -34,6 +34,9 @@
 //! * Signs: the coupling interface's q = −Δ and S = −R (compression negative), so that
 //!   every host, bench and train of the project drives the set unchanged.
 
+pub mod spatial;
+pub mod spatial_fmu;
+
 use super::friction_gear::curve::Curve;
 use super::friction_gear::fmu::{GearCoupling, Layout, H_MAX_VARIABLE};
 use super::friction_gear::gear::GearLaw;

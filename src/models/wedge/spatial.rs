@@ -1,0 +1,316 @@
+//! The spatial spring set with friction wedges (monograph 3.2, (3.4)-(3.13)), plain Rust:
+//! the wedge slides vertically and laterally at once, and its friction force is one
+//! vector of magnitude `F = μ·c·Δ` (3.4) opposite to the sliding velocity (3.5)-(3.6).
+//!
+//! # The model
+//! * The set's springs: vertical `c·Δ_s` (compression) and lateral `c₁·δ_s` (bending),
+//!   (3.9)-(3.10), where (Δ_s, δ_s) is the wedge's place on its slat: the set's own
+//!   deflections.
+//! * In series (3.7)-(3.8): the structure and track, `c₀(1 + β_z·d/dt)` vertically and
+//!   `c₁₀(1 + β_y·d/dt)` laterally, so that `Δ = Δ_s + Δ_k`, `δ = δ_s + δ_k` and the
+//!   reactions are `Z = c₀(Δ_k + β_z·Δ̇_k)`, `Y = c₁₀(δ_k + β_y·δ̇_k)`.
+//! * The wedge's friction `f = (Z − c·Δ_s, Y − c₁·δ_s)` stays within the circle of
+//!   radius `F = μ·c·Δ_s + F₀` while the wedge holds ((3.11)-(3.12): the min/max of
+//!   the stuck and the working reaction); on the circle the wedge slides along `f`. So
+//!   both motions stop together when the force vector enters the dead zone, and both
+//!   resume together when it leaves it.
+//! * Structural limits: Δ_s ∈ [0, Δ_M] (springs solid beyond Δ_M) and |δ_s| ≤ δ_M;
+//!   at a limit that direction rests on its stop and only the other one slides.
+//! * Δ ≤ 0: the bolster has lifted off, Z = Y = 0, the set springs back.
+//! * (3.13) `Z_D = Z − Z_ST`.
+//!
+//! Variants by parameter, as the chapter lists them: the disc damper (a constant
+//! friction force: μ = 0, F₀ > 0) and the axle-box dampers of KVZ-TsNII / KVZ-5 bogies
+//! ((3.4), (3.8), (3.10), (3.12) only: `coupled = 0`, friction vertical, the lateral
+//! direction elastic).
+//!
+//! # Integration
+//! Backward Euler on sub-steps no longer than `h_max`: the series elements'
+//! `Z = K_z·(Δ − Δ_s) + e_z` with `K_z = c₀(1 + β_z/dt)`, and a return mapping for the
+//! wedge: the stuck trial `f_t`; if |f_t| > F, the slip `Δp = λ·n` with
+//! `f_t = (λ·D + F·I)·n`, `D = diag(K_z + c, K_y + c₁)`, whose length solves
+//! `Σ f_i²/(λ·d_i + F)² = 1` (convex and decreasing in λ: Newton from λ = 0 converges
+//! monotonically). The friction limit is taken at the sub-step's start. Stuck is stuck:
+//! no regularisation, so no chatter at any host step. Energy: each sub-step adds the
+//! change of the stored energy plus the friction heat F·λ and the viscous work
+//! β·c·Δ̇_k²·dt to W, so W = E_abs + E_stored holds as an identity.
+//!
+//! # Readings chosen
+//! * (3.5)-(3.6) write the friction with the minus sign of a force on the wedge; as a
+//!   reaction on the bolster it adds to Z under compression (c(1 + μ)) and subtracts on
+//!   release (c(1 − μ)), as (3.1)'s c_load > c_unload.
+//! * (3.11) uses `δ·δ̇ ≥ 0` as the loading test and (3.12) `Δ·Δ̇`: those are the
+//!   explicit scheme's stand-ins for the direction of sliding; the friction circle
+//!   decides it here, in both directions at once.
+
+use nalgebra::Vector2;
+
+pub const GRAVITY: f64 = 9.80665;
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SpatialParams {
+    /// Set stiffness in compression c and in bending c₁ [N/m].
+    pub c: f64,
+    pub c_1: f64,
+    /// Reduced friction coefficient μ (3.4) and a constant friction force F₀ [N].
+    pub mu: f64,
+    pub f_0: f64,
+    /// The wedge's coupled friction (true) or the axle-box damper's vertical one.
+    pub coupled: bool,
+    /// Series stiffnesses c₀ (vertical), c₁₀ (lateral) [N/m] and their time constants
+    /// β_z, β_y [s] (3.7)-(3.8).
+    pub c_0: f64,
+    pub c_10: f64,
+    pub beta_z: f64,
+    pub beta_y: f64,
+    /// Structural limits Δ_M, δ_M [m].
+    pub delta_m: f64,
+    pub lateral_m: f64,
+}
+
+/// β of a Kelvin-Voigt element `c(1 + β·d/dt)` whose free oscillation with mass `m`
+/// has the damping decrement `d`: ζ = d/√(4π² + d²), β = 2ζ·√(m/c).
+pub fn beta_from_decrement(d: f64, c: f64, m: f64) -> f64 {
+    let zeta = d / (4.0 * std::f64::consts::PI.powi(2) + d * d).sqrt();
+    2.0 * zeta * (m / c).sqrt()
+}
+
+/// What the wedge does over the last sub-step.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Motion {
+    /// The bolster off the set: no reaction.
+    Lifted = 0,
+    /// Sliding on its slat.
+    Sliding = 1,
+    /// Held by friction: only the series elements deform.
+    Stuck = 2,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Spatial {
+    pub p: SpatialParams,
+    /// The set's deflections (Δ_s, δ_s), the inputs (Δ, δ) and the series elements'
+    /// rates of the last sub-step.
+    set: Vector2<f64>,
+    input: Vector2<f64>,
+    rate_k: Vector2<f64>,
+    /// Reactions (Z, Y) [N].
+    force: Vector2<f64>,
+    work: f64,
+    friction: f64,
+    viscous: f64,
+    /// Energy the set gave up when the bolster lifted off [J] (absorbed).
+    released: f64,
+    power: f64,
+    motion: Motion,
+}
+
+impl Spatial {
+    /// A set at the inputs (Δ, δ), loaded quasi-statically from rest (the start's
+    /// preload: its friction is not counted, W starts at what it leaves stored).
+    pub fn new(p: SpatialParams, delta: f64, lateral: f64) -> Spatial {
+        let mut s = Spatial {
+            p,
+            set: Vector2::zeros(),
+            input: Vector2::zeros(),
+            rate_k: Vector2::zeros(),
+            force: Vector2::zeros(),
+            work: 0.0,
+            friction: 0.0,
+            viscous: 0.0,
+            released: 0.0,
+            power: 0.0,
+            motion: Motion::Lifted,
+        };
+        // Vertical first (the car lowered onto the set), then the lateral offset.
+        s.move_to(delta, 0.0, 0.0);
+        s.move_to(delta, lateral, 0.0);
+        (s.friction, s.released, s.viscous) = (0.0, 0.0, 0.0);
+        s.work = s.stored();
+        s
+    }
+
+    pub fn force(&self) -> Vector2<f64> {
+        self.force
+    }
+    pub fn set_deflection(&self) -> Vector2<f64> {
+        self.set
+    }
+    pub fn motion(&self) -> Motion {
+        self.motion
+    }
+    pub fn work(&self) -> f64 {
+        self.work
+    }
+    pub fn dissipated(&self) -> f64 {
+        self.friction + self.viscous + self.released
+    }
+    pub fn friction_heat(&self) -> f64 {
+        self.friction
+    }
+    pub fn power(&self) -> f64 {
+        self.power
+    }
+
+    /// Springs of the set and the series elements (none while lifted off).
+    pub fn stored(&self) -> f64 {
+        if self.motion == Motion::Lifted {
+            return 0.0;
+        }
+        let p = &self.p;
+        let k = self.input - self.set;
+        0.5 * (p.c * self.set.x.powi(2) + p.c_1 * self.set.y.powi(2) + p.c_0 * k.x.powi(2) + p.c_10 * k.y.powi(2))
+    }
+
+    /// The friction limit F at the set's compression.
+    fn limit(&self) -> f64 {
+        self.p.mu * self.p.c * self.set.x.max(0.0) + self.p.f_0
+    }
+
+    /// Moves to inputs (Δ, δ) over `dt` seconds (0: instantaneously, the dashpots
+    /// taking no part).
+    pub fn move_to(&mut self, delta: f64, lateral: f64, dt: f64) {
+        let stored_before = self.stored();
+        let to = Vector2::new(delta, lateral);
+        let p = self.p;
+        if delta <= 0.0 {
+            // Lifted off: the set and the elements spring back; what they held is given up.
+            self.released += stored_before;
+            self.set = Vector2::zeros();
+            self.input = to;
+            self.force = Vector2::zeros();
+            self.rate_k = Vector2::zeros();
+            self.motion = Motion::Lifted;
+            if dt > 0.0 {
+                self.power = stored_before / dt;
+            }
+            return;
+        }
+        let stiff = Vector2::new(p.c_0, p.c_10);
+        let beta = Vector2::new(p.beta_z, p.beta_y);
+        // The series elements (undeformed after a lift-off), backward Euler:
+        // force = K·(input − set) + e.
+        let k_old = if self.motion == Motion::Lifted { Vector2::zeros() } else { self.input - self.set };
+        let (kk, e) = if dt > 0.0 {
+            (stiff.component_mul(&(Vector2::repeat(1.0) + beta / dt)), -stiff.component_mul(&beta).component_mul(&k_old) / dt)
+        } else {
+            (stiff, Vector2::zeros())
+        };
+        let springs = Vector2::new(p.c, p.c_1);
+        let d = kk + springs;
+        let limit = self.limit();
+        let demand = |set: &Vector2<f64>| kk.component_mul(&(to - set)) + e - springs.component_mul(set);
+        let start = self.set;
+        let f_t = demand(&start);
+        let mut set = start;
+        if p.coupled {
+            if f_t.norm() > limit {
+                set = start + slip(f_t, d, limit);
+            }
+        } else {
+            // Axle-box dampers: friction on the vertical only; laterally elastic.
+            if f_t.x.abs() > limit {
+                set.x += (f_t.x - limit * f_t.x.signum()) / d.x;
+            }
+            set.y += f_t.y / d.y;
+        }
+        // The structural limits: a direction at its stop rests there, the other one
+        // slides alone against the whole friction limit.
+        let bounds = [(0.0, p.delta_m), (-p.lateral_m, p.lateral_m)];
+        for i in 0..2 {
+            let (lo, hi) = bounds[i];
+            if set[i] < lo || set[i] > hi {
+                let j = 1 - i;
+                let mut rest = start;
+                rest[i] = set[i].clamp(lo, hi);
+                let f = demand(&rest)[j];
+                let lim = if !p.coupled && j == 1 { 0.0 } else { limit };
+                if f.abs() > lim {
+                    rest[j] += (f - lim * f.signum()) / d[j];
+                }
+                rest[j] = rest[j].clamp(bounds[j].0, bounds[j].1);
+                set = rest;
+            }
+        }
+        let force = kk.component_mul(&(to - set)) + e;
+        // The friction that acted, on the slip it made: F·λ on the circle.
+        let heat = (force - springs.component_mul(&set)).dot(&(set - start)).max(0.0);
+        let k_new = to - set;
+        let mut viscous = 0.0;
+        if dt > 0.0 {
+            self.rate_k = (k_new - k_old) / dt;
+            viscous = stiff.component_mul(&beta).dot(&self.rate_k.component_mul(&self.rate_k)) * dt;
+            self.power = (heat + viscous) / dt;
+        }
+        self.motion = if set != start { Motion::Sliding } else { Motion::Stuck };
+        self.set = set;
+        self.input = to;
+        // The set carries no tension: should the elements pull (a bolster leaving faster
+        // than they relax), the reaction shown is 0.
+        self.force = if force.x < 0.0 { Vector2::zeros() } else { force };
+        self.friction += heat;
+        self.viscous += viscous;
+        // W is the stored energy's change plus what was absorbed (backward Euler's own
+        // loss, ½·K·Δk² per element and sub-step, is left in W's difference from ∫Z dΔ).
+        self.work += self.stored() - stored_before + heat + viscous;
+    }
+
+    pub fn save(&self) -> Vec<f64> {
+        let mut v = vec![];
+        v.extend(self.set.iter());
+        v.extend(self.input.iter());
+        v.extend(self.rate_k.iter());
+        v.extend(self.force.iter());
+        v.extend([self.work, self.friction, self.viscous, self.released, self.power, self.motion as u8 as f64]);
+        v
+    }
+
+    pub fn load(&mut self, s: &[f64]) -> Result<(), String> {
+        if s.len() != 14 {
+            return Err(format!("expected 14 state values, got {}", s.len()));
+        }
+        if s.iter().any(|x| !x.is_finite()) {
+            return Err("state holds a non-finite value".into());
+        }
+        let motion = match s[13] {
+            0.0 => Motion::Lifted,
+            1.0 => Motion::Sliding,
+            2.0 => Motion::Stuck,
+            _ => return Err("state outside the model's domain (motion)".into()),
+        };
+        if !(0.0..=self.p.delta_m).contains(&s[0]) || s[1].abs() > self.p.lateral_m || s[9] < 0.0 || s[10] < 0.0 || s[11] < 0.0 {
+            return Err("state outside the model's domain".into());
+        }
+        self.set = Vector2::new(s[0], s[1]);
+        self.input = Vector2::new(s[2], s[3]);
+        self.rate_k = Vector2::new(s[4], s[5]);
+        self.force = Vector2::new(s[6], s[7]);
+        (self.work, self.friction, self.viscous, self.released, self.power) = (s[8], s[9], s[10], s[11], s[12]);
+        self.motion = motion;
+        Ok(())
+    }
+}
+
+/// The wedge's slip from the stuck trial `f_t` (|f_t| > `limit`): Δp = λ·n with
+/// f_t = (λ·D + limit·I)·n, |n| = 1.
+fn slip(f_t: Vector2<f64>, d: Vector2<f64>, limit: f64) -> Vector2<f64> {
+    if limit <= 0.0 {
+        return f_t.component_div(&d);
+    }
+    // φ(λ) = Σ f_i²/(λ d_i + F)² − 1: convex, decreasing; Newton from 0 approaches the
+    // root from below without overshoot.
+    let mut lambda: f64 = 0.0;
+    for _ in 0..60 {
+        let den = d * lambda + Vector2::repeat(limit);
+        let r = f_t.component_div(&den);
+        let phi = r.norm_squared() - 1.0;
+        let dphi = -2.0 * r.component_mul(&r).component_mul(&d).component_div(&den).sum();
+        let step = -phi / dphi;
+        lambda += step;
+        if step.abs() <= 1e-15 * lambda.max(1e-300) {
+            break;
+        }
+    }
+    let n = f_t.component_div(&(d * lambda + Vector2::repeat(limit)));
+    n * lambda
+}

@@ -80,7 +80,12 @@ fn cli() -> Command {
         .arg(number("settle", "frf: settling time before the drop [s] (default 20)"))
         .arg(number("duration", "frf: time recorded after the drop [s] (default 40)"))
         .arg(number("sample-rate", "frf: recording rate f_qu [Hz] (default 200)"))
-        .arg(Arg::new("signal").long("signal").value_parser(["displacement", "force"]).help("frf: analysed signal (default force: the reaction's dynamic part)"))
+        .arg(
+            Arg::new("signal")
+                .long("signal")
+                .value_parser(["displacement", "force"])
+                .help("frf: analysed signal (default force: the reaction's dynamic part)"),
+        )
         .args(identify::analysis_args())
         .arg(Arg::new("quiet").short('q').long("quiet").action(ArgAction::SetTrue).help("No progress bar"));
     Command::new("railfmu")

@@ -22,7 +22,8 @@
 //! Variants by parameter, as the chapter lists them: the disc damper (a constant
 //! friction force: μ = 0, F₀ > 0) and the axle-box dampers of KVZ-TsNII / KVZ-5 bogies
 //! ((3.4), (3.8), (3.10), (3.12) only: `coupled = 0`, friction vertical, the lateral
-//! direction elastic).
+//! direction elastic). For comparison, `coupled = 2` makes the two directions the
+//! independent mechanisms most car-dynamics works use, each with the limit F.
 //!
 //! # Integration
 //! Backward Euler on sub-steps no longer than `h_max`: the series elements'
@@ -30,7 +31,8 @@
 //! wedge: the stuck trial `f_t`; if |f_t| > F, the slip `Δp = λ·n` with
 //! `f_t = (λ·D + F·I)·n`, `D = diag(K_z + c, K_y + c₁)`, whose length solves
 //! `Σ f_i²/(λ·d_i + F)² = 1` (convex and decreasing in λ: Newton from λ = 0 converges
-//! monotonically). The friction limit is taken at the sub-step's start. Stuck is stuck:
+//! monotonically), iterated on the friction limit taken at the sub-step's end (F grows with
+//! the slip's vertical part; the iteration contracts by μ·c/(K_z + c)). Stuck is stuck:
 //! no regularisation, so no chatter at any host step. Energy: each sub-step adds the
 //! change of the stored energy plus the friction heat F·λ and the viscous work
 //! β·c·Δ̇_k²·dt to W, so W = E_abs + E_stored holds as an identity.
@@ -55,8 +57,8 @@ pub struct SpatialParams {
     /// Reduced friction coefficient μ (3.4) and a constant friction force F₀ [N].
     pub mu: f64,
     pub f_0: f64,
-    /// The wedge's coupled friction (true) or the axle-box damper's vertical one.
-    pub coupled: bool,
+    /// How the friction acts in the two directions.
+    pub friction: Friction,
     /// Series stiffnesses c₀ (vertical), c₁₀ (lateral) [N/m] and their time constants
     /// β_z, β_y [s] (3.7)-(3.8).
     pub c_0: f64,
@@ -66,6 +68,18 @@ pub struct SpatialParams {
     /// Structural limits Δ_M, δ_M [m].
     pub delta_m: f64,
     pub lateral_m: f64,
+}
+
+/// How the set's friction acts.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Friction {
+    /// Axle-box dampers (KVZ-TsNII, KVZ-5): vertical only, the lateral direction elastic.
+    Vertical = 0,
+    /// The wedge: one friction vector against the sliding velocity (3.5)-(3.6).
+    Coupled = 1,
+    /// Two independent mechanisms of the same magnitude F each, as most car-dynamics
+    /// models have it [35; 108-114]: for comparison.
+    Independent = 2,
 }
 
 /// β of a Kelvin-Voigt element `c(1 + β·d/dt)` whose free oscillation with mass `m`
@@ -198,24 +212,48 @@ impl Spatial {
         };
         let springs = Vector2::new(p.c, p.c_1);
         let d = kk + springs;
-        let limit = self.limit();
         let demand = |set: &Vector2<f64>| kk.component_mul(&(to - set)) + e - springs.component_mul(set);
         let start = self.set;
         let f_t = demand(&start);
+        // The friction limit at the sub-step's end, F = F₀ + μ·c·Δ_s(end) (implicit):
+        // the vertical slip ΔΔ_s adds μ·c·ΔΔ_s to it.
+        let g0 = self.limit();
+        let mu_c = p.mu * p.c;
         let mut set = start;
-        if p.coupled {
-            if f_t.norm() > limit {
-                set = start + slip(f_t, d, limit);
+        match p.friction {
+            Friction::Coupled => {
+                if f_t.norm() > g0 {
+                    // Fixed point on the limit: contracts by μ·c/(K_z + c) < μ.
+                    let mut slip_now = slip(f_t, d, g0);
+                    for _ in 0..50 {
+                        let g = (g0 + mu_c * slip_now.x).max(p.f_0);
+                        let next = slip(f_t, d, g);
+                        let done = (next - slip_now).norm() <= 1e-15 * next.norm();
+                        slip_now = next;
+                        if done {
+                            break;
+                        }
+                    }
+                    set = start + slip_now;
+                }
             }
-        } else {
-            // Axle-box dampers: friction on the vertical only; laterally elastic.
-            if f_t.x.abs() > limit {
-                set.x += (f_t.x - limit * f_t.x.signum()) / d.x;
+            Friction::Vertical | Friction::Independent => {
+                // Vertical: f − d·x = ±(g₀ + μ·c·x), linear in the slip x.
+                if f_t.x > g0 {
+                    set.x += (f_t.x - g0) / (d.x + mu_c);
+                } else if f_t.x < -g0 {
+                    set.x += (f_t.x + g0) / (d.x - mu_c);
+                }
+                let g = if p.friction == Friction::Vertical { 0.0 } else { (g0 + mu_c * (set.x - start.x)).max(p.f_0) };
+                if f_t.y.abs() > g {
+                    set.y += (f_t.y - g * f_t.y.signum()) / d.y;
+                }
             }
-            set.y += f_t.y / d.y;
         }
+        let limit = (g0 + mu_c * (set.x - start.x)).max(p.f_0);
+        let apart = |i: usize| if i == 1 && p.friction == Friction::Vertical { 0.0 } else { limit };
         // The structural limits: a direction at its stop rests there, the other one
-        // slides alone against the whole friction limit.
+        // slides alone against the friction limit.
         let bounds = [(0.0, p.delta_m), (-p.lateral_m, p.lateral_m)];
         for i in 0..2 {
             let (lo, hi) = bounds[i];
@@ -224,7 +262,7 @@ impl Spatial {
                 let mut rest = start;
                 rest[i] = set[i].clamp(lo, hi);
                 let f = demand(&rest)[j];
-                let lim = if !p.coupled && j == 1 { 0.0 } else { limit };
+                let lim = apart(j);
                 if f.abs() > lim {
                     rest[j] += (f - lim * f.signum()) / d[j];
                 }

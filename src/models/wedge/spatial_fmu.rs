@@ -1,7 +1,7 @@
 //! The `WedgeSpringSet3D` FMU: the spatial spring set of [`super::spatial`] between
 //! bolster and side frame, driven by the vertical and lateral motions.
 
-use super::spatial::{beta_from_decrement, Motion, Spatial, SpatialParams, GRAVITY};
+use super::spatial::{beta_from_decrement, Friction, Motion, Spatial, SpatialParams, GRAVITY};
 use crate::coupling::input;
 use crate::fmi::meta::{vr_of, Enumeration, ModelDocs, ModelMeta, Variable};
 use crate::fmi::CouplingModel;
@@ -47,8 +47,8 @@ const VARIABLES: [Variable; 28] = [
         "coupled",
         1,
         0,
-        1,
-        "1: the wedge's friction acts against the sliding velocity in both directions at once (3.5)-(3.6); 0: vertical friction only, laterally elastic (axle-box dampers KVZ-TsNII, KVZ-5)",
+        2,
+        "1: the wedge's friction acts against the sliding velocity in both directions at once (3.5)-(3.6); 0: vertical friction only, laterally elastic (axle-box dampers KVZ-TsNII, KVZ-5); 2: two independent mechanisms of limit F each (for comparison)",
     ),
     Variable::parameter("c_0", 6.0e7, 1.0, 1e12, "N/m", "MN/m", "Stiffness c_0 of the structure and track in series, vertical (3.8)"),
     Variable::parameter("c_10", 3.0e7, 1.0, 1e12, "N/m", "MN/m", "Stiffness c_10 of the structure and track in series, lateral (3.7)"),
@@ -138,7 +138,11 @@ pub fn params(values: &[f64]) -> Result<SpatialParams, String> {
         c_1: values[C_1],
         mu: values[MU],
         f_0: values[F_0],
-        coupled: values[COUPLED] != 0.0,
+        friction: match values[COUPLED] as i32 {
+            0 => Friction::Vertical,
+            1 => Friction::Coupled,
+            _ => Friction::Independent,
+        },
         c_0,
         c_10,
         beta_z: beta(c_0),

@@ -1,0 +1,204 @@
+//! The spatial spring set with friction wedges (monograph 3.2, `WedgeSpringSet3D`): the
+//! plane behaviour when only Δ moves, the chapter's point in numbers (one friction
+//! vector against two independent mechanisms; both motions stop together), stick
+//! without chatter at 1 ms, independence of the host step, the energy.
+
+use railfmu::fmi::CouplingModel;
+use railfmu::models::wedge::spatial::{Friction, Motion, Spatial, SpatialParams};
+use railfmu::models::wedge::spatial_fmu::{self, WedgeSpringSet3D, META};
+
+fn defaults() -> Vec<f64> {
+    META.variables.iter().map(|v| v.start).collect()
+}
+
+fn params(friction: Friction) -> SpatialParams {
+    SpatialParams { friction, ..spatial_fmu::params(&defaults()).unwrap() }
+}
+
+/// The FMU's default sub-step.
+const H_MAX: f64 = 1e-4;
+
+/// The static compression of the defaults (206 kN on c(1 + μ) and c_0 in series).
+const STATIC: f64 = 0.0502;
+
+/// Runs a set from its static position along (Δ(t), δ(t)) at step h for `t_end`,
+/// chords through the points as a host would; calls `each` after every step.
+fn run(p: SpatialParams, h: f64, t_end: f64, path: impl Fn(f64) -> (f64, f64), mut each: impl FnMut(f64, &Spatial)) -> Spatial {
+    let (d0, y0) = path(0.0);
+    let mut s = Spatial::new(p, d0, y0);
+    let n = (t_end / h).round() as usize;
+    let sub = (h / H_MAX).ceil().max(1.0) as usize;
+    for k in 1..=n {
+        // As the FMI layer does: sub-steps no longer than h_max along the chord.
+        let (a, b) = (path((k - 1) as f64 * h), path(k as f64 * h));
+        for j in 1..=sub {
+            let f = j as f64 / sub as f64;
+            s.move_to(a.0 + (b.0 - a.0) * f, a.1 + (b.1 - a.1) * f, h / sub as f64);
+        }
+        each(k as f64 * h, &s);
+    }
+    s
+}
+
+/// Vertical ±8 mm at 2.3 Hz with a lateral ±6 mm at 1.1 Hz, about the static position.
+fn combined(t: f64) -> (f64, f64) {
+    let w = 2.0 * std::f64::consts::PI;
+    (STATIC + 0.008 * (w * 2.3 * t).sin(), 0.006 * (w * 1.1 * t).sin())
+}
+
+#[test]
+fn driven_vertically_alone_it_is_the_plane_set() {
+    // c(1 ± μ) in series with c_0: the plane model's c_load, c_unload with c_kT.
+    let p = SpatialParams { beta_z: 0.0, beta_y: 0.0, ..params(Friction::Coupled) };
+    let series = |a: f64, b: f64| a * b / (a + b);
+    let mut s = Spatial::new(p, 0.0, 0.0);
+    s.move_to(0.04, 0.0, 1.0);
+    assert!((s.force().x / (series(4.4e6, 6e7) * 0.04) - 1.0).abs() < 1e-9, "loading {}", s.force().x);
+    assert_eq!(s.force().y, 0.0);
+    // Back 0.3 mm (18 kN on c_0) into the dead zone of 2μc·Δ_s = 30 kN: stuck.
+    s.move_to(0.0397, 0.0, 1.0);
+    assert_eq!(s.motion(), Motion::Stuck);
+    s.move_to(0.02, 0.0, 1.0);
+    let z = s.force().x;
+    s.move_to(0.01, 0.0, 1.0);
+    let slope = (z - s.force().x) / 0.01;
+    assert!((slope / series(3.6e6, 6e7) - 1.0).abs() < 1e-9, "unloading slope {slope}");
+    s.move_to(-0.001, 0.0, 1.0);
+    assert_eq!((s.force().x, s.motion()), (0.0, Motion::Lifted));
+    // Solid beyond Δ_M: the structure alone.
+    s.move_to(0.12, 0.0, 1.0);
+    let z = s.force().x;
+    s.move_to(0.125, 0.0, 1.0);
+    assert!(((s.force().x - z) / 0.005 / 6e7 - 1.0).abs() < 1e-9);
+    assert_eq!(s.set_deflection().x, 0.08);
+}
+
+#[test]
+fn one_friction_vector_is_not_two_independent_mechanisms() {
+    // Under combined motion the coupled wedge shares one limit between the directions:
+    // it dissipates less in each than two independent mechanisms of the same limit, and
+    // its two motions stop and start together; the independent ones do not.
+    let mut heat = vec![];
+    for friction in [Friction::Coupled, Friction::Independent] {
+        let mut last: Option<(f64, f64)> = None;
+        let (mut together, mut apart, mut stuck_steps) = (0, 0, 0);
+        let s = run(params(friction), 1e-3, 4.0, combined, |_, s| {
+            let now = (s.set_deflection().x, s.set_deflection().y);
+            if let Some((x, y)) = last {
+                let (mx, my) = (now.0 != x, now.1 != y);
+                if mx == my {
+                    together += 1;
+                } else {
+                    apart += 1;
+                }
+                if !mx && !my {
+                    stuck_steps += 1;
+                }
+            }
+            last = Some(now);
+        });
+        println!(
+            "{friction:?}: friction heat {:.1} J, absorbed {:.1} J; steps with both directions moving or both held {together}, one alone {apart}, both held {stuck_steps}",
+            s.friction_heat(),
+            s.dissipated()
+        );
+        if friction == Friction::Coupled {
+            assert_eq!(apart, 0, "the coupled wedge moved in one direction alone");
+            assert!(stuck_steps > 100, "the wedge never stuck");
+        } else {
+            assert!(apart > 100, "independent mechanisms stop apart");
+        }
+        heat.push(s.friction_heat());
+    }
+    assert!(heat[0] < 0.9 * heat[1], "coupled {} J against independent {} J", heat[0], heat[1]);
+}
+
+#[test]
+fn stuck_at_a_1_ms_step_is_stuck() {
+    // Inside the friction circle: a small combined oscillation about a point backed off
+    // from the loading branch. Not one slip, step after step.
+    let p = params(Friction::Coupled);
+    let mut s = Spatial::new(p, STATIC, 0.0);
+    s.move_to(STATIC - 0.0003, 0.0, 1.0);
+    let held = s.set_deflection();
+    let w = 2.0 * std::f64::consts::PI;
+    for k in 1..=3000 {
+        let t = k as f64 * 1e-3;
+        s.move_to(STATIC - 0.0003 + 1e-4 * (w * 2.0 * t).sin(), 2e-4 * (w * 0.7 * t).sin(), 1e-3);
+        assert_eq!(s.motion(), Motion::Stuck, "slipped at t = {t}");
+        assert_eq!(s.set_deflection(), held);
+    }
+}
+
+#[test]
+fn the_host_step_does_not_change_the_result() {
+    let measure = |h: f64| {
+        let (mut z, mut y) = (0.0f64, 0.0f64);
+        let s = run(params(Friction::Coupled), h, 2.0, combined, |_, s| {
+            z = z.max(s.force().x);
+            y = y.max(s.force().y.abs());
+        });
+        [z, y, s.dissipated()]
+    };
+    let (coarse, fine) = (measure(1e-3), measure(1e-5));
+    for (i, (a, b)) in coarse.iter().zip(&fine).enumerate() {
+        println!("quantity {i}: 1 ms {a:.6e}, 10 us {b:.6e} ({:+.1e})", a / b - 1.0);
+        assert!((a / b - 1.0).abs() < 5e-3, "quantity {i}: {a} against {b}");
+    }
+}
+
+#[test]
+fn work_is_stored_plus_absorbed_and_close_to_the_integral_of_the_forces() {
+    let mut integral = 0.0;
+    let s0 = Spatial::new(params(Friction::Coupled), STATIC, 0.0);
+    let mut last = Some((combined(0.0), (s0.force().x, s0.force().y)));
+    let s = run(params(Friction::Coupled), 1e-3, 3.0, combined, |t, s| {
+        let (u, f) = (combined(t), (s.force().x, s.force().y));
+        if let Some((u0, f0)) = last {
+            integral += 0.5 * (f0.0 + f.0) * (u.0 - u0.0) + 0.5 * (f0.1 + f.1) * (u.1 - u0.1);
+        }
+        last = Some((u, f));
+    });
+    let w = s.work() - s0.work();
+    assert!((s.work() - s.dissipated() - s.stored()).abs() < 1e-9 * s.work());
+    println!("W {w:.3} J against the trapezoid of Z dDelta + Y ddelta {integral:.3} J");
+    assert!((w / integral - 1.0).abs() < 1e-3, "{w} against {integral}");
+}
+
+#[test]
+fn fmu_state_round_trips_bit_for_bit() {
+    let v = defaults();
+    let mut a = WedgeSpringSet3D::new(&v).unwrap();
+    let mut out_a = v.clone();
+    let step = |m: &mut WedgeSpringSet3D, k: usize, out: &mut Vec<f64>| {
+        let (d, y) = combined(k as f64 * 1e-3);
+        for j in 1..=10 {
+            let f = j as f64 / 10.0;
+            let (d0, y0) = combined((k - 1) as f64 * 1e-3);
+            m.substep(&[d0 + (d - d0) * f, 0.0, y0 + (y - y0) * f, 0.0], 1e-4);
+        }
+        m.write_outputs(out);
+    };
+    for k in 1..=500 {
+        step(&mut a, k, &mut out_a);
+    }
+    let state = a.save_state();
+    let mut b = WedgeSpringSet3D::new(&v).unwrap();
+    b.load_state(&state).unwrap();
+    let mut out_b = v.clone();
+    for k in 501..=1000 {
+        step(&mut a, k, &mut out_a);
+        step(&mut b, k, &mut out_b);
+        assert_eq!(out_a.iter().map(|x| x.to_bits()).collect::<Vec<_>>(), out_b.iter().map(|x| x.to_bits()).collect::<Vec<_>>());
+    }
+    assert!(b.load_state(&state[..5]).is_err());
+}
+
+#[test]
+fn a_set_without_friction_is_refused() {
+    let mut v = defaults();
+    let i = META.vr("mu").unwrap() as usize;
+    v[i] = 0.0;
+    let e = WedgeSpringSet3D::new(&v).err().unwrap();
+    assert!(e.starts_with("mu = 0"), "{e}");
+}

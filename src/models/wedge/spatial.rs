@@ -335,20 +335,22 @@ fn slip(f_t: Vector2<f64>, d: Vector2<f64>, limit: f64) -> Vector2<f64> {
     if limit <= 0.0 {
         return f_t.component_div(&d);
     }
-    // φ(λ) = Σ f_i²/(λ d_i + F)² − 1: convex, decreasing; Newton from 0 approaches the
-    // root from below without overshoot.
-    let mut lambda: f64 = 0.0;
+    // φ(λ) = Σ f_i²/(λ·d_i + F)² − 1 is convex and decreasing, ≥ 0 at
+    // λ_lo = (|f| − F)/d_max and ≤ 0 at λ_hi = |f|/d_min: Newton from λ_lo climbs to the
+    // root without overshoot (kept in the bracket against rounding).
+    let norm = f_t.norm();
+    let (lo, hi) = ((norm - limit).max(0.0) / d.max(), norm / d.min());
+    let mut lambda = lo;
     for _ in 0..60 {
         let den = d * lambda + Vector2::repeat(limit);
         let r = f_t.component_div(&den);
         let phi = r.norm_squared() - 1.0;
         let dphi = -2.0 * r.component_mul(&r).component_mul(&d).component_div(&den).sum();
-        let step = -phi / dphi;
-        lambda += step;
-        if step.abs() <= 1e-15 * lambda.max(1e-300) {
+        let next = (lambda - phi / dphi).clamp(lo, hi);
+        if !next.is_finite() || (next - lambda).abs() <= 1e-15 * next {
             break;
         }
+        lambda = next;
     }
-    let n = f_t.component_div(&(d * lambda + Vector2::repeat(limit)));
-    n * lambda
+    f_t.component_div(&(d * lambda + Vector2::repeat(limit))) * lambda
 }

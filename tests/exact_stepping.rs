@@ -146,6 +146,10 @@ fn exact_steps_agree_with_the_fine_grid_and_keep_the_energy_balance() {
             let balance = (exact.work() - exact.dissipated() - exact.stored()).abs() / exact.work().abs().max(1.0);
             let absorbed = (exact.dissipated() - grid.dissipated()).abs() / grid.dissipated().max(1.0);
             let peak_e = fe.iter().fold(0.0f64, |a, f| a.max(f.abs()));
+            if p.compression_only {
+                // Lifted off in tension: never a pulling force, exact or on the grid.
+                assert!(fe.iter().chain(&fg).all(|f| *f <= 0.0), "{name}, seed {seed}: a one-sided coupling pulled");
+            }
             assert_eq!(exact.jumps(), grid.jumps(), "{name}, seed {seed}: grasp releases");
             assert_eq!(exact.grid_fallbacks(), 0, "{name}, seed {seed}: a step fell back to the grid");
             eprintln!(

@@ -111,3 +111,35 @@ fn bad_settings_are_refused_by_name() {
         assert!(e.starts_with(name), "{e}");
     }
 }
+
+#[test]
+fn the_force_signal_carries_the_dampers_zero() {
+    // R_D = k·x + c·ẋ of one degree of freedom: its characteristic is (k + iωc)·Z, not
+    // ∝ Z, so the three-point formulas are biased by the damping; measured here.
+    let (m, f0) = (21e3, 2.0);
+    let k = m * (2.0 * PI * f0).powi(2);
+    println!("zeta    f_a/f0-1   f_im/f0-1   k_a/h-1    k_im/h-1");
+    let mut k_im_errors = vec![];
+    for zeta in [0.02, 0.1, 0.3] {
+        let h = zeta * 2.0 * PI * f0;
+        let mut d = common::device("SpringDamper");
+        d.set("k", k).unwrap();
+        d.set("c", 2.0 * m * h).unwrap();
+        let p = WedgeDrop { mass: m, duration: 60.0, step: 1e-4, signal: Signal::Force, ..Default::default() };
+        let r = wedge_drop::run(&mut d, &p, &()).unwrap();
+        let e = [
+            r.get("f_a").unwrap() / f0 - 1.0,
+            r.get("f_im").unwrap() / f0 - 1.0,
+            r.get("k_a").unwrap() / h - 1.0,
+            r.get("k_im").unwrap() / h - 1.0,
+        ];
+        println!("{zeta:<6} {:+.2e}  {:+.2e}  {:+.2e}  {:+.2e}", e[0], e[1], e[2], e[3]);
+        // The amplitude characteristic hardly feels the zero (|k + iωc|² varies slowly
+        // across the peak): within 2.5 % up to ζ = 0.3. The imaginary one does.
+        assert!(e[0].abs() < 0.025 && e[2].abs() < 0.025, "zeta {zeta}: AFC {e:?}");
+        assert!(e[1].abs() < 0.05, "zeta {zeta}: f_im {e:?}");
+        k_im_errors.push(e[3].abs());
+    }
+    // k_im's bias grows with the damping (0.3 % at ζ = 0.02, 20 % at 0.3).
+    assert!(k_im_errors.windows(2).all(|w| w[1] > w[0]) && k_im_errors[0] < 5e-3 && k_im_errors[2] < 0.25, "{k_im_errors:?}");
+}

@@ -122,6 +122,34 @@ fn the_wedges_stick_without_chatter_at_a_1_ms_step() {
 }
 
 #[test]
+fn the_bolster_lifts_off_and_lands_again() {
+    // From the static position up through Δ = 0 at 0.5 m/s to 10 mm of lift, and back
+    // down: no force while lifted (the element relaxes), contact again on the way down,
+    // with the element's viscous term on (β_kT from d = 0.35).
+    let mut s = Set::new(&[]);
+    s.to(0.05, 5.0);
+    let h = 1e-3;
+    let (mut lifted, mut relanded) = (0, false);
+    let path = |t: f64| if t < 0.12 { 0.05 - 0.5 * t } else { -0.01 + 0.5 * (t - 0.12) };
+    for k in 1..=240 {
+        let t = k as f64 * h;
+        s.to(path(t), h);
+        if path(t) <= 0.0 {
+            assert_eq!(s.get("R"), 0.0, "a force while lifted at t = {t}");
+            lifted += 1;
+        }
+        if t > 0.2 {
+            relanded |= s.get("R") > 0.0;
+        }
+        assert!(s.out[S] <= 0.0);
+        assert!((s.out[W] - s.out[E_ABS] - s.out[E_STORED]).abs() < 1e-9 * s.out[W]);
+    }
+    assert!(lifted > 30 && relanded, "lifted {lifted} steps, landed again {relanded}");
+    // Back at Δ = 0.05 from below: on the loading branch again.
+    assert_eq!(s.get("branch"), 1.0);
+}
+
+#[test]
 fn beta_follows_the_decrement() {
     // ζ = d/√(4π² + d²), β = 2ζ√(c·M): the free oscillation of M on c with β decays by e^d per period.
     let (d, c, r) = (0.35, 6e7, 2.06e5);

@@ -31,6 +31,8 @@ fn run(p: SpatialParams, h: f64, t_end: f64, path: impl Fn(f64) -> (f64, f64), m
     for k in 1..=n {
         // As the FMI layer does: sub-steps no longer than h_max along the chord.
         let (a, b) = (path((k - 1) as f64 * h), path(k as f64 * h));
+        // The layer first looks at the inputs in no time (here: unchanged).
+        s.move_to(a.0, a.1, 0.0);
         for j in 1..=sub {
             let f = j as f64 / sub as f64;
             s.move_to(a.0 + (b.0 - a.0) * f, a.1 + (b.1 - a.1) * f, h / sub as f64);
@@ -163,6 +165,40 @@ fn work_is_stored_plus_absorbed_and_close_to_the_integral_of_the_forces() {
     assert!((s.work() - s.dissipated() - s.stored()).abs() < 1e-9 * s.work());
     println!("W {w:.3} J against the trapezoid of Z dDelta + Y ddelta {integral:.3} J");
     assert!((w / integral - 1.0).abs() < 1e-3, "{w} against {integral}");
+}
+
+#[test]
+fn at_the_limits_and_through_lift_off_the_work_is_the_integral_of_the_forces() {
+    // Vertically past Δ_M (springs solid) and down to lift-off, laterally past δ_M: the
+    // stops' reactions do no work and book no heat, what a lift-off releases is absorbed.
+    let w = 2.0 * std::f64::consts::PI;
+    let path = |t: f64| (0.045 + 0.06 * (w * 1.3 * t).sin(), 0.04 * (w * 0.7 * t).sin());
+    for friction in [Friction::Coupled, Friction::Independent, Friction::Vertical] {
+        let p = params(friction);
+        let s0 = Spatial::new(p, path(0.0).0, path(0.0).1);
+        let mut integral = 0.0;
+        let mut last = (path(0.0), (s0.force().x, s0.force().y));
+        let (mut solid, mut stopped, mut lifted) = (0, 0, 0);
+        let s = run(p, 1e-3, 3.0, path, |t, s| {
+            let (u, f) = (path(t), (s.force().x, s.force().y));
+            integral += 0.5 * (last.1 .0 + f.0) * (u.0 - last.0 .0) + 0.5 * (last.1 .1 + f.1) * (u.1 - last.0 .1);
+            last = (u, f);
+            solid += (s.set_deflection().x == 0.08) as usize;
+            stopped += (s.set_deflection().y.abs() == 0.03) as usize;
+            lifted += (s.motion() == Motion::Lifted) as usize;
+        });
+        let work = s.work() - s0.work();
+        println!(
+            "{friction:?}: W {work:.1} J, trapezoid {integral:.1} J, heat {:.1} J; steps solid {solid}, at the lateral stop {stopped}, lifted {lifted}",
+            s.friction_heat()
+        );
+        assert!(solid > 50 && lifted > 50, "the path reaches the limits");
+        if friction != Friction::Vertical {
+            assert!(stopped > 50, "the lateral stop is reached");
+        }
+        assert!((work / integral - 1.0).abs() < 2e-3, "{friction:?}: W {work} against {integral}");
+        assert!((s.work() - s.dissipated() - s.stored()).abs() < 1e-9 * s.work());
+    }
 }
 
 #[test]

@@ -20,7 +20,10 @@
 //! * **Record.** The reaction's dynamic part R − R(t₀) (the default, as the
 //!   monograph's Figure 10.3 records a force: a friction set comes to rest shifted from
 //!   its start, but carrying the weight again) or x(t) = z(t) − z(t₀) (for an elastic
-//!   suspension the impulse response itself, x(t₀) = 0),
+//!   suspension the impulse response itself, x(t₀) = 0). The force of a damped
+//!   suspension is (k + iωc)·Z rather than ∝ Z: the AFC estimates stay within 2.5 % up
+//!   to ζ = 0.3, but k_im is 20 % low there (tests/frf.rs); where the displacement dies
+//!   out, it is the better signal.
 //!   sampled at the recording rate f_qu, padded with zeros to N = 2ⁿ ≥ 16 384 points.
 //!   The whole record is used by default; the 5 % end of 10.3 (the recorder switched
 //!   off at T, after which the record stays within 5 % of its largest value) is an
@@ -36,6 +39,8 @@ const SETTLE_TAU: f64 = 0.05;
 /// The rate the body is lowered at before it is let go [m/s], and how far at most [m].
 const LOWER_RATE: f64 = 0.01;
 const LOWER_LIMIT: f64 = 2.0;
+/// The largest error of the drop's energy balance a valid run may have.
+const BALANCE_LIMIT: f64 = 1e-2;
 
 /// Which signal of the drop is analysed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -118,7 +123,7 @@ impl WedgeDrop {
         check("mass", self.mass, self.mass > 0.0, "must be > 0 kg")?;
         check("drop", self.drop, self.drop > 0.0 && self.drop <= 0.1, "the wedge height must be in (0, 0.1] m")?;
         check("step", self.step, self.step > 0.0 && self.step <= 0.01, "must be in (0, 0.01] s")?;
-        check("settle", self.settle, self.settle >= 0.0, "must be >= 0 s")?;
+        check("settle", self.settle, (0.0..=3600.0).contains(&self.settle), "must be in [0, 3600] s")?;
         check("duration", self.duration, self.duration > 0.0 && self.duration <= 3600.0, "must be in (0, 3600] s")?;
         let per_sample = 1.0 / (self.sample_rate * self.step);
         check(
@@ -207,14 +212,34 @@ pub fn run(device: &mut Device, p: &WedgeDrop, progress: &dyn Progress) -> Resul
     let every = (1.0 / (p.sample_rate * h)).round() as usize;
     let mut trace = Table::new("drop_record", &["time", "x", "R_D"]);
     trace.rows.push(vec![0.0, 0.0, 0.0]);
+    // The drop's energy: the body's kinetic and potential energy and the work the FMU
+    // took stay at ½·M·v₀²; a master step too long for the FMU's stiffness breaks it.
+    let e0 = 0.5 * m * zd * zd;
+    let fmu_energy = |rig: &Rig| rig.last.e_abs + rig.last.e_stored;
+    let w0 = fmu_energy(&rig);
+    let mut worst = 0.0f64;
     for k in 1..=record_steps {
         verlet(&mut rig, &mut z, &mut zd, &mut s, 0.0)?;
         if k % every == 0 {
             trace.rows.push(vec![k as f64 * h, z - z0, -s - r0]);
         }
+        if w0.is_finite() {
+            let balance = 0.5 * m * zd * zd - m * G * (z - z0) + fmu_energy(&rig) - w0 - e0;
+            worst = worst.max(balance.abs() / e0);
+            if balance.is_nan() || worst > BALANCE_LIMIT {
+                return Err(format!(
+                    "the drop's energy balance is off by {:.3e} of the drop energy at t = {:.4} s (limit {BALANCE_LIMIT:e}): the master's step {h} s is too long for the FMU's stiffness under this mass; use a smaller --step",
+                    worst,
+                    k as f64 * h
+                ));
+            }
+        }
         if k % 1000 == 0 {
             progress.update((settle_steps + k) as u64, total, "recording");
         }
+    }
+    if w0.is_finite() {
+        report.figure("balance", "Energy balance of the drop (share of M v0^2/2, worst)", worst, "", "", 1.0);
     }
     report.setting("sprung mass M [kg]", p.mass);
     report.setting("wedge height H [m]", p.drop);

@@ -56,7 +56,19 @@ pub fn standalone_inputs(meta: &ModelMeta) -> Vec<u32> {
 }
 
 pub fn random_path(meta: &ModelMeta, seed: u64, steps: usize, h: f64) -> Vec<Vec<(u32, f64)>> {
-    random_path_from(meta, seed, steps, h, -1.0)
+    let first = input_pairs(meta).first().map_or(-1.0, |&(q, _)| compression_sign(meta, q));
+    random_path_from(meta, seed, steps, h, first)
+}
+
+/// The sign of a displacement input that compresses the device: −1 in the coupling
+/// interface's convention, +1 where the input says it is positive in compression (the
+/// spatial suspension's Δ).
+pub fn compression_sign(meta: &ModelMeta, vr: u32) -> f64 {
+    if meta.variables[vr as usize].description.contains("positive in compression") {
+        1.0
+    } else {
+        -1.0
+    }
 }
 
 /// [`random_path`] whose displacements start towards `start`: −1 is compression in the
@@ -372,8 +384,8 @@ pub fn step_independent(meta: &ModelMeta, lib: &Arc<Library>, tol: f64) -> Resul
             // The host follows the path as the interface asks: q at the point, v the
             // secant to the next one (a tangent rate would make q jump at every point,
             // an O(h) error of any viscous element's dissipation that is the host's).
-            let path = |t: f64| -0.06 * (1.0 - (w * t).cos());
-            let row: Vec<(u32, f64)> = pairs.iter().flat_map(|&(q, v)| [(q, path(t)), (v, (path(t + h) - path(t)) / h)]).collect();
+            let path = |t: f64, q: u32| compression_sign(meta, q) * 0.06 * (1.0 - (w * t).cos());
+            let row: Vec<(u32, f64)> = pairs.iter().flat_map(|&(q, v)| [(q, path(t, q)), (v, (path(t + h, q) - path(t, q)) / h)]).collect();
             set_row(&mut s, &row);
             let st = s.do_step(t, h)?;
             s.check(st, "fmi2DoStep")?;
@@ -384,6 +396,7 @@ pub fn step_independent(meta: &ModelMeta, lib: &Arc<Library>, tol: f64) -> Resul
         Ok((peak, e[0]))
     };
     let (coarse, fine) = (run(1e-3)?, run(1e-5)?);
+    ensure(fine.0 > 0.0, || format!("{id}: the drive gave no force"))?;
     let df = (coarse.0 - fine.0).abs() / fine.0.max(1e-12);
     let de = (coarse.1 - fine.1).abs() / fine.1.abs().max(1e-12);
     ensure(df <= tol && de <= tol, || format!("{id}: 1 ms against 10 us: peak force {df:.1e}, absorbed energy {de:.1e} (limit {tol:e})"))?;

@@ -27,10 +27,18 @@ def real_outputs(f):
     return [v.valueReference for v in f.md.modelVariables if v.causality == "output" and v.type == "Real"]
 
 
-def path(f, seed, steps, start=-1.0):
+def compression_sign(f):
+    """-1: the coupling interface's compression; +1 where the first input says it is
+    positive in compression (the spatial suspension's Delta)."""
+    first = next(v for v in f.md.modelVariables if v.causality == "input")
+    return 1.0 if "positive in compression" in first.description else -1.0
+
+
+def path(f, seed, steps, start=None):
     """A random consistent path: piecewise-constant rates, |rate| <= 0.8 m/s, |q| <= 0.14 m,
-    starting towards `start` (-1: compression in the coupling interface's sign, where
-    single-acting members resist; +1 for an input positive in compression)."""
+    starting towards `start` (default: towards compression, where single-acting members
+    resist)."""
+    start = compression_sign(f) if start is None else start
     rng = np.random.default_rng(seed)
     rows, state = [], [[0.0, 0.0, 0.0] for _ in pairs(f)]
     for _ in range(steps):

@@ -24,7 +24,10 @@ def test_fmu2slave_instantiates_initializes_and_steps(path):
     f = Fmu(path.stem)
     s = f.slave()
     q, v = ("q", "v") if "q" in f.vr else ("Delta", "Delta_dot")
-    s.setReal([f.vr[q], f.vr[v]], [-0.001, -0.1])
+    # Compression is q < 0 in the coupling interface; a suspension's Delta says when it
+    # is positive in compression (the spatial wedge set's, monograph 3.2).
+    sign = 1.0 if "positive in compression" in f.var[q].description else -1.0
+    s.setReal([f.vr[q], f.vr[v]], [sign * 0.001, sign * 0.1])
     s.doStep(currentCommunicationPoint=0.0, communicationStepSize=1e-3)
     assert s.getReal([f.vr["S"]])[0] < 0, "compression gives a negative (compressive) force"
     s.terminate()

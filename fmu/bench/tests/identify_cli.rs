@@ -96,12 +96,18 @@ fn identify_refuses_bad_series() {
     let mut skewed = uniform.clone();
     skewed[500].0 += 0.001;
     let skewed = write("skewed.csv", &skewed);
-    // 0.6 s of a 1 Hz oscillation: not two periods.
-    let short = write("short.csv", &uniform[..120]);
+    // A 1 Hz oscillation that dies out within 1.5 s: not two periods of it.
+    let quick: Vec<(f64, f64)> = (0..300)
+        .map(|k| (k as f64 * 0.005, (-3.0 * k as f64 * 0.005).exp() * (2.0 * std::f64::consts::PI * k as f64 * 0.005).sin()))
+        .collect();
+    let short = write("short.csv", &quick);
+    // 0.6 s of the slow one: still swinging at its end.
+    let cut_off = write("cut_off.csv", &uniform[..120]);
     for (args, expected) in [
         (vec![good.as_str(), "--column", "y"], "no column `y`"),
         (vec![skewed.as_str(), "--column", "x"], "not uniform"),
-        (vec![short.as_str(), "--column", "x"], "too short"),
+        (vec![short.as_str(), "--column", "x"], "too short for its resonance"),
+        (vec![cut_off.as_str(), "--column", "x"], "has not died out"),
         (vec![good.as_str(), "--column", "x", "--dt=-1"], "--dt -1"),
         (vec![good.as_str(), "--column", "x", "--cut", "2"], "cut = 2"),
         (vec!["/nonexistent.csv", "--column", "x"], "/nonexistent.csv"),

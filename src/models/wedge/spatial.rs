@@ -49,6 +49,10 @@ use nalgebra::Vector2;
 
 pub const GRAVITY: f64 = 9.80665;
 
+/// Input jumps in no time below this are rounding, not motion [m] (as for the draft
+/// gears' exact stepping).
+const JUMP_RESOLUTION: f64 = 1e-12;
+
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SpatialParams {
     /// Set stiffness in compression c and in bending c₁ [N/m].
@@ -117,6 +121,12 @@ pub struct Spatial {
     released: f64,
     power: f64,
     motion: Motion,
+    /// While lifted off: the series elements' deformation, relaxing through their
+    /// dashpots under no force (they meet the set again where Δ reaches it).
+    k_free: Vector2<f64>,
+    /// The lateral position at which the bolster last met the set (it lands with the
+    /// set's springs straight, wherever it is laterally): δ is measured from it inside.
+    offset: f64,
 }
 
 impl Spatial {
@@ -135,6 +145,8 @@ impl Spatial {
             released: 0.0,
             power: 0.0,
             motion: Motion::Lifted,
+            k_free: Vector2::zeros(),
+            offset: 0.0,
         };
         // Vertical first (the car lowered onto the set), then the lateral offset.
         s.move_to(delta, 0.0, 0.0);
@@ -166,49 +178,84 @@ impl Spatial {
         self.power
     }
 
-    /// Springs of the set and the series elements (none while lifted off).
+    /// Springs of the set and the series elements (while lifted off, the elements').
     pub fn stored(&self) -> f64 {
-        if self.motion == Motion::Lifted {
-            return 0.0;
-        }
         let p = &self.p;
-        let k = self.input - self.set;
-        0.5 * (p.c * self.set.x.powi(2) + p.c_1 * self.set.y.powi(2) + p.c_0 * k.x.powi(2) + p.c_10 * k.y.powi(2))
+        let (set, k) = if self.motion == Motion::Lifted { (Vector2::zeros(), self.k_free) } else { (self.set, self.input - self.set) };
+        0.5 * (p.c * set.x.powi(2) + p.c_1 * set.y.powi(2) + p.c_0 * k.x.powi(2) + p.c_10 * k.y.powi(2))
     }
 
-    /// The friction limit F at the set's compression.
-    fn limit(&self) -> f64 {
-        self.p.mu * self.p.c * self.set.x.max(0.0) + self.p.f_0
+    /// The contact opens (Δ ≤ 0, or the elements would pull): the massless set springs
+    /// back to rest and gives up its springs' energy; the elements keep their
+    /// deformation and relax from there.
+    fn open(&mut self) {
+        let before = self.stored();
+        self.k_free = self.input - self.set;
+        self.set = Vector2::zeros();
+        self.force = Vector2::zeros();
+        self.motion = Motion::Lifted;
+        self.released += before - self.stored();
     }
 
-    /// Moves to inputs (Δ, δ) over `dt` seconds (0: instantaneously, the dashpots
-    /// taking no part).
-    pub fn move_to(&mut self, delta: f64, lateral: f64, dt: f64) {
-        let stored_before = self.stored();
-        let to = Vector2::new(delta, lateral);
+    /// Lifted off, towards inputs `to` over `dt`: the elements relax under no force,
+    /// `c·(k + β·k̇) = 0` (backward Euler), until the bolster meets the set again
+    /// (Δ reaching the vertical element's deformation). False while still lifted.
+    fn drift(&mut self, delta: f64, lateral: f64, dt: f64) -> bool {
         let p = self.p;
-        if delta <= 0.0 {
-            // Lifted off: the set and the elements spring back; what they held is given up.
-            self.released += stored_before;
-            self.set = Vector2::zeros();
-            self.input = to;
-            self.force = Vector2::zeros();
-            self.rate_k = Vector2::zeros();
-            self.motion = Motion::Lifted;
-            if dt > 0.0 {
-                self.power = stored_before / dt;
-            }
+        let before = self.stored();
+        if dt > 0.0 {
+            let relax = |k: f64, beta: f64| if beta > 0.0 { k * beta / (beta + dt) } else { 0.0 };
+            let k1 = Vector2::new(relax(self.k_free.x, p.beta_z), relax(self.k_free.y, p.beta_y));
+            self.rate_k = (k1 - self.k_free) / dt;
+            self.k_free = k1;
+        }
+        let lost = before - self.stored();
+        self.viscous += lost;
+        if dt > 0.0 {
+            self.power = lost / dt;
+        }
+        self.input = Vector2::new(delta, lateral - self.offset);
+        self.force = Vector2::zeros();
+        if delta - self.k_free.x <= 0.0 {
+            return false;
+        }
+        // The bolster meets the set within this step: from the touching point (the set
+        // at rest, the elements as they have relaxed) the contact step takes over.
+        self.set = Vector2::zeros();
+        self.offset = lateral - self.k_free.y;
+        self.input = self.k_free;
+        self.k_free = Vector2::zeros();
+        self.motion = Motion::Stuck;
+        true
+    }
+
+    /// Moves to inputs (Δ, δ) over `dt` seconds. In no time (dt = 0: a host's jump,
+    /// or the layer's look at the inputs it was given) the dashpots keep their forces.
+    pub fn move_to(&mut self, delta: f64, lateral: f64, dt: f64) {
+        // In no time, a change below a picometre is a host's rounding (its q computed
+        // anew, not as the last q + v·h), not a displacement: the state goes on.
+        if dt == 0.0 && (Vector2::new(delta, lateral - self.offset) - self.input).amax() <= JUMP_RESOLUTION {
             return;
         }
+        if self.motion != Motion::Lifted && delta <= 0.0 {
+            self.open();
+        }
+        if self.motion == Motion::Lifted && !self.drift(delta, lateral, dt) {
+            return;
+        }
+        let to = Vector2::new(delta, lateral - self.offset);
+        let stored_before = self.stored();
+        let p = self.p;
         let stiff = Vector2::new(p.c_0, p.c_10);
         let beta = Vector2::new(p.beta_z, p.beta_y);
         // The series elements (undeformed after a lift-off), backward Euler:
-        // force = K·(input − set) + e.
-        let k_old = if self.motion == Motion::Lifted { Vector2::zeros() } else { self.input - self.set };
+        // force = K·(input − set) + e; in no time K = c and the dashpots' forces held.
+        let k_old = self.input - self.set;
+        let held = stiff.component_mul(&beta).component_mul(&self.rate_k);
         let (kk, e) = if dt > 0.0 {
             (stiff.component_mul(&(Vector2::repeat(1.0) + beta / dt)), -stiff.component_mul(&beta).component_mul(&k_old) / dt)
         } else {
-            (stiff, Vector2::zeros())
+            (stiff, held)
         };
         let springs = Vector2::new(p.c, p.c_1);
         let d = kk + springs;
@@ -217,7 +264,7 @@ impl Spatial {
         let f_t = demand(&start);
         // The friction limit at the sub-step's end, F = F₀ + μ·c·Δ_s(end) (implicit):
         // the vertical slip ΔΔ_s adds μ·c·ΔΔ_s to it.
-        let g0 = self.limit();
+        let g0 = p.mu * p.c * start.x + p.f_0;
         let mu_c = p.mu * p.c;
         let mut set = start;
         match p.friction {
@@ -238,7 +285,7 @@ impl Spatial {
                 }
             }
             Friction::Vertical | Friction::Independent => {
-                // Vertical: f − d·x = ±(g₀ + μ·c·x), linear in the slip x.
+                // Vertical: f − d·x = ±(g₀ + μ·c·x), linear in the slip x (d > μ·c as μ < 1).
                 if f_t.x > g0 {
                     set.x += (f_t.x - g0) / (d.x + mu_c);
                 } else if f_t.x < -g0 {
@@ -250,11 +297,10 @@ impl Spatial {
                 }
             }
         }
-        let limit = (g0 + mu_c * (set.x - start.x)).max(p.f_0);
-        let apart = |i: usize| if i == 1 && p.friction == Friction::Vertical { 0.0 } else { limit };
         // The structural limits: a direction at its stop rests there, the other one
-        // slides alone against the friction limit.
+        // slides alone against the friction limit (taken at the stopped Δ_s).
         let bounds = [(0.0, p.delta_m), (-p.lateral_m, p.lateral_m)];
+        let lateral_limit = |x: f64| if p.friction == Friction::Vertical { 0.0 } else { (p.mu * p.c * x + p.f_0).max(0.0) };
         for i in 0..2 {
             let (lo, hi) = bounds[i];
             if set[i] < lo || set[i] > hi {
@@ -262,30 +308,50 @@ impl Spatial {
                 let mut rest = start;
                 rest[i] = set[i].clamp(lo, hi);
                 let f = demand(&rest)[j];
-                let lim = apart(j);
+                let lim = if j == 1 { lateral_limit(rest.x) } else { p.mu * p.c * start.x + p.f_0 };
                 if f.abs() > lim {
-                    rest[j] += (f - lim * f.signum()) / d[j];
+                    // Vertically the limit grows with the slip, as above.
+                    let grow = if j == 0 { mu_c * f.signum() } else { 0.0 };
+                    rest[j] += (f - lim * f.signum()) / (d[j] + grow);
                 }
                 rest[j] = rest[j].clamp(bounds[j].0, bounds[j].1);
                 set = rest;
             }
         }
         let force = kk.component_mul(&(to - set)) + e;
-        // The friction that acted, on the slip it made: F·λ on the circle.
-        let heat = (force - springs.component_mul(&set)).dot(&(set - start)).max(0.0);
-        let k_new = to - set;
-        let mut viscous = 0.0;
-        if dt > 0.0 {
-            self.rate_k = (k_new - k_old) / dt;
-            viscous = stiff.component_mul(&beta).dot(&self.rate_k.component_mul(&self.rate_k)) * dt;
-            self.power = (heat + viscous) / dt;
+        if force.x < 0.0 {
+            // The set cannot pull: the elements would (a bolster leaving faster than they
+            // relax), so the contact opens and they relax from here.
+            self.open();
+            self.input = to;
+            return;
         }
-        self.motion = if set != start { Motion::Sliding } else { Motion::Stuck };
+        // The friction heat: the limit at the end times the slide, along the directions
+        // that slide against friction (a stop's reaction does no work; a frictionless
+        // lateral direction has none).
+        let moved = set - start;
+        let limit = (p.mu * p.c * set.x + p.f_0).max(0.0);
+        let heat = match p.friction {
+            Friction::Coupled => limit * moved.norm(),
+            Friction::Independent => limit * (moved.x.abs() + moved.y.abs()),
+            Friction::Vertical => limit * moved.x.abs(),
+        };
+        let k_new = to - set;
+        let viscous = if dt > 0.0 {
+            self.rate_k = (k_new - k_old) / dt;
+            let v = stiff.component_mul(&beta).dot(&self.rate_k.component_mul(&self.rate_k)) * dt;
+            self.power = (heat + v) / dt;
+            v
+        } else {
+            // The held dashpot forces over the jump of the elements.
+            held.dot(&(k_new - k_old))
+        };
+        if dt > 0.0 || moved != Vector2::zeros() {
+            self.motion = if moved != Vector2::zeros() { Motion::Sliding } else { Motion::Stuck };
+        }
         self.set = set;
         self.input = to;
-        // The set carries no tension: should the elements pull (a bolster leaving faster
-        // than they relax), the reaction shown is 0.
-        self.force = if force.x < 0.0 { Vector2::zeros() } else { force };
+        self.force = force;
         self.friction += heat;
         self.viscous += viscous;
         // W is the stored energy's change plus what was absorbed (backward Euler's own
@@ -300,12 +366,14 @@ impl Spatial {
         v.extend(self.rate_k.iter());
         v.extend(self.force.iter());
         v.extend([self.work, self.friction, self.viscous, self.released, self.power, self.motion as u8 as f64]);
+        v.extend(self.k_free.iter());
+        v.push(self.offset);
         v
     }
 
     pub fn load(&mut self, s: &[f64]) -> Result<(), String> {
-        if s.len() != 14 {
-            return Err(format!("expected 14 state values, got {}", s.len()));
+        if s.len() != 17 {
+            return Err(format!("expected 17 state values, got {}", s.len()));
         }
         if s.iter().any(|x| !x.is_finite()) {
             return Err("state holds a non-finite value".into());
@@ -319,12 +387,20 @@ impl Spatial {
         if !(0.0..=self.p.delta_m).contains(&s[0]) || s[1].abs() > self.p.lateral_m || s[9] < 0.0 || s[10] < 0.0 || s[11] < 0.0 {
             return Err("state outside the model's domain".into());
         }
+        // A lifted set is at rest with the bolster off it (Δ − k ≤ 0); one in contact
+        // is at Δ > 0 with the elements following from the inputs.
+        let lifted = motion == Motion::Lifted;
+        if (lifted && (s[0] != 0.0 || s[1] != 0.0 || s[2] - s[14] > 0.0)) || (!lifted && (s[2] <= 0.0 || s[14] != 0.0 || s[15] != 0.0)) {
+            return Err("state outside the model's domain (contact)".into());
+        }
         self.set = Vector2::new(s[0], s[1]);
         self.input = Vector2::new(s[2], s[3]);
         self.rate_k = Vector2::new(s[4], s[5]);
         self.force = Vector2::new(s[6], s[7]);
         (self.work, self.friction, self.viscous, self.released, self.power) = (s[8], s[9], s[10], s[11], s[12]);
         self.motion = motion;
+        self.k_free = Vector2::new(s[14], s[15]);
+        self.offset = s[16];
         Ok(())
     }
 }

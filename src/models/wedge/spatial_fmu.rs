@@ -41,7 +41,7 @@ const VARIABLES: [Variable; 28] = [
     Variable::enumeration_output("motion", &MOTION_TYPE, "0 lifted off, 1 sliding, 2 stuck"),
     Variable::parameter("c", 4.0e6, 1.0, 1e10, "N/m", "MN/m", "Stiffness c of the spring set in compression (3.4), (3.10)"),
     Variable::parameter("c_1", 2.0e6, 0.0, 1e10, "N/m", "MN/m", "Stiffness c_1 of the spring set in bending (3.9)"),
-    Variable::parameter("mu", 0.1, 0.0, 2.0, "", "", "Reduced friction coefficient mu: friction force F = mu*c*Delta_set (3.4)"),
+    Variable::parameter("mu", 0.1, 0.0, 0.9, "", "", "Reduced friction coefficient mu: friction force F = mu*c*Delta_set (3.4); below 1, so that c(1 - mu) > 0"),
     Variable::parameter("F_0", 0.0, 0.0, 1e7, "N", "kN", "Constant friction force added to F (disc dampers: mu = 0, F_0 > 0)"),
     Variable::integer_parameter(
         "coupled",

@@ -25,6 +25,8 @@ fn per_step(meta: &ModelMeta, h: f64, n: usize, with_io: bool, reals: &[(u32, f6
 fn run(meta: &ModelMeta, h: f64, n: usize, with_io: bool, repeats: usize, reals: &[(u32, f64)]) -> f64 {
     let lib = common::load(meta);
     let pairs = common::suite::input_pairs(meta);
+    // Towards compression on every input (negative q; a suspension's Δ positive).
+    let signs: Vec<f64> = pairs.iter().map(|&(q, _)| common::suite::compression_sign(meta, q)).collect();
     let force = meta.vr("S").expect("every FMU has S");
     let mut runs = vec![];
     for r in 0..repeats {
@@ -34,10 +36,10 @@ fn run(meta: &ModelMeta, h: f64, n: usize, with_io: bool, repeats: usize, reals:
         let mut t = 0.0;
         for _ in 0..n {
             if with_io {
-                let q = -0.15 * (w * t).sin().abs();
-                let v = -0.15 * w * (w * t).cos() * (w * t).sin().signum();
-                for &(vq, vv) in &pairs {
-                    s.set_real(&[vq, vv], &[q, v]).unwrap();
+                let q = 0.15 * (w * t).sin().abs();
+                let v = 0.15 * w * (w * t).cos() * (w * t).sin().signum();
+                for (&(vq, vv), sign) in pairs.iter().zip(&signs) {
+                    s.set_real(&[vq, vv], &[sign * q, sign * v]).unwrap();
                 }
             }
             s.do_step(t, h).unwrap();

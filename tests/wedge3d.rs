@@ -16,7 +16,7 @@ fn params(friction: Friction) -> SpatialParams {
 }
 
 /// The FMU's default sub-step.
-const H_MAX: f64 = 1e-4;
+const H_MAX: f64 = 2.5e-4;
 
 /// The static compression of the defaults (206 kN on c(1 + μ) and c_0 in series).
 const STATIC: f64 = 0.0502;

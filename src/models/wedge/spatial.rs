@@ -271,12 +271,14 @@ impl Spatial {
             Friction::Coupled => {
                 if f_t.norm() > g0 {
                     // Fixed point on the limit: contracts by μ·c/(K_z + c) < μ.
-                    let mut slip_now = slip(f_t, d, g0);
+                    // Each pass starts Newton from the last length, so that after the
+                    // first it takes a step or two.
+                    let (mut slip_now, mut lambda) = slip(f_t, d, g0, None);
                     for _ in 0..50 {
                         let g = (g0 + mu_c * slip_now.x).max(p.f_0);
-                        let next = slip(f_t, d, g);
-                        let done = (next - slip_now).norm() <= 1e-15 * next.norm();
-                        slip_now = next;
+                        let (next, l) = slip(f_t, d, g, Some(lambda));
+                        let done = (next - slip_now).norm() <= 1e-12 * next.norm();
+                        (slip_now, lambda) = (next, l);
                         if done {
                             break;
                         }
@@ -406,27 +408,34 @@ impl Spatial {
 }
 
 /// The wedge's slip from the stuck trial `f_t` (|f_t| > `limit`): Δp = λ·n with
-/// f_t = (λ·D + limit·I)·n, |n| = 1.
-fn slip(f_t: Vector2<f64>, d: Vector2<f64>, limit: f64) -> Vector2<f64> {
+/// f_t = (λ·D + limit·I)·n, |n| = 1; and λ. `guess`: a λ to start from.
+fn slip(f_t: Vector2<f64>, d: Vector2<f64>, limit: f64, guess: Option<f64>) -> (Vector2<f64>, f64) {
     if limit <= 0.0 {
-        return f_t.component_div(&d);
+        let p = f_t.component_div(&d);
+        return (p, p.norm());
     }
     // φ(λ) = Σ f_i²/(λ·d_i + F)² − 1 is convex and decreasing, ≥ 0 at
-    // λ_lo = (|f| − F)/d_max and ≤ 0 at λ_hi = |f|/d_min: Newton from λ_lo climbs to the
-    // root without overshoot (kept in the bracket against rounding).
+    // λ_lo = (|f| − F)/d_max and ≤ 0 at λ_hi = |f|/d_min. Newton from the left climbs to
+    // the root without overshoot; from the right its first step lands left of the root
+    // (the tangent of a convex function lies below it). Kept in the bracket.
     let norm = f_t.norm();
     let (lo, hi) = ((norm - limit).max(0.0) / d.max(), norm / d.min());
-    let mut lambda = lo;
+    let mut lambda = guess.unwrap_or(lo).clamp(lo, hi);
     for _ in 0..60 {
         let den = d * lambda + Vector2::repeat(limit);
         let r = f_t.component_div(&den);
         let phi = r.norm_squared() - 1.0;
         let dphi = -2.0 * r.component_mul(&r).component_mul(&d).component_div(&den).sum();
         let next = (lambda - phi / dphi).clamp(lo, hi);
-        if !next.is_finite() || (next - lambda).abs() <= 1e-15 * next {
+        if !next.is_finite() {
             break;
         }
+        // Quadratic convergence: a step of 1e-8 leaves an error of about 1e-16.
+        let done = (next - lambda).abs() <= 1e-8 * next;
         lambda = next;
+        if done {
+            break;
+        }
     }
-    f_t.component_div(&(d * lambda + Vector2::repeat(limit))) * lambda
+    (f_t.component_div(&(d * lambda + Vector2::repeat(limit))) * lambda, lambda)
 }

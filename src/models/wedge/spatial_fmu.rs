@@ -56,7 +56,15 @@ const VARIABLES: [Variable; 28] = [
     Variable::parameter("Z_ST", 2.06e5, 0.0, 1e8, "N", "kN", "Static component Z_ST of the vertical reaction (3.13); its mass Z_ST/g sets beta_z, beta_y"),
     Variable::parameter("Delta_M", 0.08, 1e-4, 1.0, "m", "mm", "Structural limit Delta_M of the set's compression (3.12)"),
     Variable::parameter("delta_M", 0.03, 1e-5, 1.0, "m", "mm", "Structural limit delta_M of the set's bending (3.11)"),
-    Variable::parameter("h_max", 1e-4, 1e-7, 1e-2, "s", "ms", "Largest internal sub-step (backward Euler with the wedge's return mapping)"),
+    Variable::parameter(
+        "h_max",
+        2.5e-4,
+        1e-7,
+        1e-2,
+        "s",
+        "ms",
+        "Largest internal sub-step (backward Euler with the wedge's return mapping); 0.25 ms keeps peaks within 1e-3 and the absorbed energy within 3e-4 of the converged solution",
+    ),
 ];
 
 const S: usize = vr_of(&VARIABLES, "S");
@@ -107,7 +115,7 @@ one-directional host the plane behaviour.",
 <li><b>c_0</b> = 60 MN/m, <b>c_10</b> = 30 MN/m: structure and track in series (chosen).</li>\
 <li><b>d</b> = 0.35: the decrement of 3.2 [115]; <b>Z_ST</b> = 206 kN: a quarter of a loaded gondola's sprung weight.</li>\
 <li><b>Delta_M</b> = 80 mm, <b>delta_M</b> = 30 mm: structural limits (chosen).</li>\
-<li><b>h_max</b> = 0.1 ms: backward Euler sub-steps.</li></ul>",
+<li><b>h_max</b> = 0.25 ms: backward Euler sub-steps; against 1 us sub-steps the peaks of Z and Y are within 1e-3 and the absorbed energy within 3e-4 (at 1 ms: 5.5e-3 and 1.4e-3).</li></ul>",
     example: "Vertical oscillation with a lateral one of another frequency: the coupled wedge dissipates less in each direction than two \
 independent mechanisms of the same mu (the circle's limit is shared), and whenever the force vector falls inside the circle both \
 motions of the set stop together.",

@@ -345,33 +345,22 @@ pub fn analyse(report: &mut Report, x: &[f64], dt: f64, a: &Analysis, name: &str
     for k in 0..=shown {
         chars.rows.push(vec![spectrum.frequency(k), spectrum.amplitude(k), spectrum.imaginary(k), spectrum.z[k].re]);
     }
-    let series =
-        |col: usize, label: &str| Series { label: label.into(), points: chars.rows.iter().map(|r| (r[0], r[col])).collect(), dots: false };
-    let marks = |col: usize| Series {
-        label: "resonances".into(),
-        points: list
-            .iter()
-            .map(|r| {
-                let k = (r.f_r / spectrum.df).round() as usize;
-                (r.f_r, if col == 1 { spectrum.amplitude(k) } else { spectrum.imaginary(k) })
-            })
-            .collect(),
-        dots: true,
-    };
-    report.plots.push(Plot {
-        file: "afc.png".into(),
-        title: format!("Amplitude-frequency characteristic of {name}"),
-        x_label: "f [Hz]".into(),
-        y_label: "A(f)".into(),
-        series: vec![series(1, "A(f) = |Z(f)|"), marks(1)],
-    });
-    report.plots.push(Plot {
-        file: "ifc.png".into(),
-        title: format!("Imaginary-frequency characteristic of {name}"),
-        x_label: "f [Hz]".into(),
-        y_label: "I(f)".into(),
-        series: vec![series(2, "I(f) = Im Z(f)"), marks(2)],
-    });
+    // One plot per characteristic: the curve and the resonances marked on it.
+    for (col, file, what, axis, label) in
+        [(1, "afc.png", "Amplitude", "A(f)", "A(f) = |Z(f)|"), (2, "ifc.png", "Imaginary", "I(f)", "I(f) = Im Z(f)")]
+    {
+        let at = |f: f64| chars.rows[((f / spectrum.df).round() as usize).min(shown)][col];
+        report.plots.push(Plot {
+            file: file.into(),
+            title: format!("{what}-frequency characteristic of {name}"),
+            x_label: "f [Hz]".into(),
+            y_label: axis.into(),
+            series: vec![
+                Series { label: label.into(), points: chars.rows.iter().map(|r| (r[0], r[col])).collect(), dots: false },
+                Series { label: "resonances".into(), points: list.iter().map(|r| (r.f_r, at(r.f_r))).collect(), dots: true },
+            ],
+        });
+    }
     report.traces.push(chars);
     Ok(list)
 }

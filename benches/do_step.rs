@@ -1,6 +1,8 @@
 //! Cost of one `fmi2DoStep` through the C ABI of the packaged binaries, in a native
 //! loop, for one FMU of every binary of the catalogue (every family), as ratios to the
-//! trivial SpringDamper FMU.
+//! trivial SpringDamper FMU, with two hosts: one whose v is the path's derivative at the
+//! point (its q jumps at every step by ½·a·h²) and one whose v is the secant to the next
+//! point (no jumps, as the coupling interface asks).
 //! Run: `cargo bench --bench do_step` (after packaging).
 
 #[path = "../tests/common/mod.rs"]
@@ -12,17 +14,30 @@ use railfmu::fmi::meta::ModelMeta;
 use railfmu::import::Slave;
 use railfmu::models::{one_per_binary, spring_damper};
 
+/// How the host feeds the inputs.
+#[derive(Clone, Copy, PartialEq)]
+enum Host {
+    /// None: doStep alone.
+    Bare,
+    /// q on the path and v its derivative there: q is ½·a·h² off the last q + v·h, a
+    /// jump at every step.
+    Tangent,
+    /// q on the path and v the secant to the next point: no jumps, as the interface asks.
+    Secant,
+}
+
 /// Median over 5 runs of the time per step [ns] of `n` doSteps of length `h` while
 /// q follows a cycle of ±0.15 m at 0.5 Hz (the gear slides, sticks and unloads); `n` is
 /// cut so that a run takes about 0.3 s (the gas gears cost far more per step than the
 /// trivial FMU; their runs still span a few load cycles at 1 ms).
-fn per_step(meta: &ModelMeta, h: f64, n: usize, with_io: bool, reals: &[(u32, f64)]) -> f64 {
-    let probe = run(meta, h, 200.min(n), with_io, 1, reals);
+fn per_step(meta: &ModelMeta, h: f64, n: usize, host: Host, reals: &[(u32, f64)]) -> f64 {
+    let probe = run(meta, h, 200.min(n), host, 1, reals);
     let n = ((0.3e9 / probe) as usize).clamp(200.min(n), n);
-    run(meta, h, n, with_io, 5, reals)
+    run(meta, h, n, host, 5, reals)
 }
 
-fn run(meta: &ModelMeta, h: f64, n: usize, with_io: bool, repeats: usize, reals: &[(u32, f64)]) -> f64 {
+fn run(meta: &ModelMeta, h: f64, n: usize, host: Host, repeats: usize, reals: &[(u32, f64)]) -> f64 {
+    let with_io = host != Host::Bare;
     let lib = common::load(meta);
     let pairs = common::suite::input_pairs(meta);
     // Towards compression on every input (negative q; a suspension's Δ positive).
@@ -36,8 +51,9 @@ fn run(meta: &ModelMeta, h: f64, n: usize, with_io: bool, repeats: usize, reals:
         let mut t = 0.0;
         for _ in 0..n {
             if with_io {
-                let q = 0.15 * (w * t).sin().abs();
-                let v = 0.15 * w * (w * t).cos() * (w * t).sin().signum();
+                let path = |t: f64| 0.15 * (w * t).sin().abs();
+                let q = path(t);
+                let v = if host == Host::Secant { (path(t + h) - q) / h } else { 0.15 * w * (w * t).cos() * (w * t).sin().signum() };
                 for (&(vq, vv), sign) in pairs.iter().zip(&signs) {
                     s.set_real(&[vq, vv], &[sign * q, sign * v]).unwrap();
                 }
@@ -55,23 +71,36 @@ fn run(meta: &ModelMeta, h: f64, n: usize, with_io: bool, repeats: usize, reals:
 }
 
 fn main() {
-    println!("{:<20} {:>10} {:>16} {:>22} {:>14}", "FMU", "h", "doStep ns", "set+doStep+get ns", "ratio (I/O)");
+    println!(
+        "{:<34} {:>8} {:>11} {:>18} {:>12} {:>18} {:>14}",
+        "FMU", "h", "doStep ns", "set+doStep+get ns", "ratio (I/O)", "secant host ns", "ratio (secant)"
+    );
     for h in [1e-5, 1e-3] {
         let n = if h < 1e-4 { 200_000 } else { 20_000 };
-        let trivial = per_step(&spring_damper::META, h, n, true, &[]);
+        let trivial = per_step(&spring_damper::META, h, n, Host::Tangent, &[]);
+        let trivial_secant = per_step(&spring_damper::META, h, n, Host::Secant, &[]);
+        let row = |name: &str, reals: &[(u32, f64)], meta: &ModelMeta| {
+            let bare = per_step(meta, h, n, Host::Bare, reals);
+            let io = per_step(meta, h, n, Host::Tangent, reals);
+            let secant = per_step(meta, h, n, Host::Secant, reals);
+            println!(
+                "{:<34} {:>8} {:>11.1} {:>18.1} {:>12.1} {:>18.1} {:>14.1}",
+                name,
+                h,
+                bare,
+                io,
+                io / trivial,
+                secant,
+                secant / trivial_secant
+            );
+        };
         for meta in one_per_binary().into_iter().map(|e| e.meta) {
-            let bare = per_step(meta, h, n, false, &[]);
-            let io = if std::ptr::eq(meta, &spring_damper::META) { trivial } else { per_step(meta, h, n, true, &[]) };
-            println!("{:<20} {:>10} {:>16.1} {:>22.1} {:>14.1}", meta.model_identifier, h, bare, io, io / trivial);
+            row(meta.model_identifier, &[], meta);
             // The friction couplings step exactly by default (h_max = 0); their old grid
             // of 10 us sub-steps, for the comparison.
             let exact_by_default = meta.variables.iter().any(|v| v.name == "h_max" && v.start == 0.0);
             if let (true, Some(vr)) = (exact_by_default, meta.vr("h_max")) {
-                let grid = [(vr, 1e-5)];
-                let bare = per_step(meta, h, n, false, &grid);
-                let io = per_step(meta, h, n, true, &grid);
-                let name = format!("{} (grid)", meta.model_identifier);
-                println!("{:<20} {:>10} {:>16.1} {:>22.1} {:>14.1}", name, h, bare, io, io / trivial);
+                row(&format!("{} (grid)", meta.model_identifier), &[(vr, 1e-5)], meta);
             }
         }
     }

@@ -27,16 +27,12 @@ fn run(p: SpatialParams, h: f64, t_end: f64, path: impl Fn(f64) -> (f64, f64), m
     let (d0, y0) = path(0.0);
     let mut s = Spatial::new(p, d0, y0);
     let n = (t_end / h).round() as usize;
-    let sub = (h / H_MAX).ceil().max(1.0) as usize;
     for k in 1..=n {
-        // As the FMI layer does: sub-steps no longer than h_max along the chord.
+        // As the FMI layer does: a look at the inputs in no time (here unchanged), then
+        // the step, which the model cuts itself.
         let (a, b) = (path((k - 1) as f64 * h), path(k as f64 * h));
-        // The layer first looks at the inputs in no time (here: unchanged).
         s.move_to(a.0, a.1, 0.0);
-        for j in 1..=sub {
-            let f = j as f64 / sub as f64;
-            s.move_to(a.0 + (b.0 - a.0) * f, a.1 + (b.1 - a.1) * f, h / sub as f64);
-        }
+        s.advance(b.0, b.1, h, H_MAX);
         each(k as f64 * h, &s);
     }
     s
@@ -237,4 +233,52 @@ fn a_set_without_friction_is_refused() {
     v[i] = 0.0;
     let e = WedgeSpringSet3D::new(&v).err().unwrap();
     assert!(e.starts_with("mu = 0"), "{e}");
+}
+
+#[test]
+fn inside_the_dead_zone_a_step_of_any_length_is_one_exact_step() {
+    // Straight pieces on a 10 ms grid inside the friction circle: a host at 10 ms, 1 ms
+    // or 0.1 ms sees the same exact response at the common instants, and the stuck set
+    // never moves. With slides in between, the slides' backward-Euler sub-steps (0.25 ms,
+    // or the host's step where that is shorter) leave differences of their order: 5e-3
+    // of the peak at an instant.
+    let p = params(Friction::Coupled);
+    let w = 2.0 * std::f64::consts::PI;
+    // Linear between knots on a 10 ms grid.
+    let pieces = |knot: &dyn Fn(f64) -> (f64, f64), t: f64| {
+        let k0 = (t / 0.01 + 1e-9).floor() * 0.01;
+        let f = ((t - k0) / 0.01).clamp(0.0, 1.0);
+        let (a, b) = (knot(k0), knot(k0 + 0.01));
+        (a.0 + (b.0 - a.0) * f, a.1 + (b.1 - a.1) * f)
+    };
+    let small = |t: f64| pieces(&|t| (STATIC - 0.0003 + 1e-4 * (w * 2.0 * t).sin(), 2e-4 * (w * 0.7 * t).sin()), t);
+    let large = |t: f64| pieces(&|t| (STATIC + 0.006 * (w * 1.7 * t).sin(), 0.004 * (w * 0.9 * t).sin()), t);
+    let forces = |h: f64, path: &dyn Fn(f64) -> (f64, f64)| {
+        let mut s = Spatial::new(p, STATIC, 0.0);
+        s.move_to(STATIC - 0.0003, 0.0, 1.0);
+        let n = (2.0 / h).round() as usize;
+        let every = (0.01 / h).round() as usize;
+        let mut out = vec![];
+        for k in 1..=n {
+            let u = path(k as f64 * h);
+            s.advance(u.0, u.1, h, H_MAX);
+            if k % every == 0 {
+                out.push((s.force().x, s.force().y, s.motion()));
+            }
+        }
+        out
+    };
+    let runs: Vec<_> = [1e-2, 1e-3, 1e-4].iter().map(|&h| forces(h, &small)).collect();
+    assert!(runs[2].iter().all(|r| r.2 == Motion::Stuck), "inside the circle");
+    for r in &runs[..2] {
+        let worst = r.iter().zip(&runs[2]).map(|(a, b)| (a.0 - b.0).abs().max((a.1 - b.1).abs())).fold(0.0, f64::max);
+        assert!(worst < 1e-8 * 2e5, "stuck: {worst} N between host steps");
+    }
+    let runs: Vec<_> = [1e-2, 1e-3, 1e-4].iter().map(|&h| forces(h, &large)).collect();
+    let slid = runs[2].iter().filter(|r| r.2 == Motion::Sliding).count();
+    for r in &runs[..2] {
+        let worst = r.iter().zip(&runs[2]).map(|(a, b)| (a.0 - b.0).abs().max((a.1 - b.1).abs())).fold(0.0, f64::max);
+        println!("with {slid} sliding instants: worst force difference to 0.1 ms {worst:.1} N");
+        assert!(worst < 1e-2 * 2.3e5, "{worst} N");
+    }
 }

@@ -229,6 +229,88 @@ impl Spatial {
         true
     }
 
+    /// Moves to inputs (Δ, δ) along a straight line over `dt` seconds, event by event:
+    /// while the wedge is stuck the response is linear in the inputs (the set holds, the
+    /// elements follow: `Z = c₀·(k + β·k̇)` with k̇ the input's rate), so a stuck stretch is
+    /// one exact step to the moment the friction demand reaches the circle (a quadratic
+    /// in time), the reaction reaches 0 or Δ reaches 0; a sliding or lifted stretch takes
+    /// backward-Euler sub-steps no longer than `h_max` from there. A step without events
+    /// inside the dead zone costs one evaluation, whatever its length.
+    pub fn advance(&mut self, delta: f64, lateral: f64, dt: f64, h_max: f64) {
+        if dt <= 0.0 {
+            return self.move_to(delta, lateral, dt);
+        }
+        let from = Vector2::new(self.input.x, self.input.y + self.offset);
+        let to = Vector2::new(delta, lateral);
+        let rate = (to - from) / dt;
+        let at = |s: f64| if s >= dt { to } else { from + rate * s };
+        // Whether the last stretch ended where the wedge leaves the dead zone.
+        let (mut s, mut exited) = (0.0, false);
+        while s < dt {
+            let rest = dt - s;
+            let stuck = if exited { None } else { self.stuck_for(rate, rest) };
+            let (span, exit) = match stuck {
+                Some(t) if t > 0.0 => (t, t < rest),
+                // Sliding, lifted, or leaving right now: a grid sub-step.
+                _ => (rest.min(h_max), false),
+            };
+            let next = if span >= rest { dt } else { s + span };
+            self.move_to(at(next).x, at(next).y, next - s);
+            exited = exit;
+            s = next;
+        }
+    }
+
+    /// In contact with the wedge stuck: how long it stays so along inputs moving at
+    /// `rate`, up to `rest` (`rest` itself: no event before it); None if it slides or
+    /// is lifted, or (axle-box variant) a direction is elastic.
+    fn stuck_for(&self, rate: Vector2<f64>, rest: f64) -> Option<f64> {
+        let p = &self.p;
+        if self.motion != Motion::Stuck || p.friction == Friction::Vertical {
+            return None;
+        }
+        let stiff = Vector2::new(p.c_0, p.c_10);
+        let beta = Vector2::new(p.beta_z, p.beta_y);
+        let springs = Vector2::new(p.c, p.c_1);
+        // The friction demand f(τ) = a + b·τ with the set held.
+        let k0 = self.input - self.set;
+        let a = stiff.component_mul(&(k0 + beta.component_mul(&rate))) - springs.component_mul(&self.set);
+        let b = stiff.component_mul(&rate);
+        let g = p.mu * p.c * self.set.x + p.f_0;
+        let mut end = rest;
+        let mut first = |t: f64| {
+            if t >= 0.0 && t < end {
+                end = t;
+            }
+        };
+        match p.friction {
+            Friction::Coupled => {
+                let (bb, ab, aa) = (b.norm_squared(), a.dot(&b), a.norm_squared() - g * g);
+                if aa > 0.0 {
+                    first(0.0);
+                } else if bb > 0.0 {
+                    first((-ab + (ab * ab - bb * aa).max(0.0).sqrt()) / bb);
+                }
+            }
+            _ => {
+                for i in 0..2 {
+                    if a[i].abs() > g {
+                        first(0.0);
+                    } else if b[i] != 0.0 {
+                        first((g * b[i].signum() - a[i]) / b[i]);
+                    }
+                }
+            }
+        }
+        // The reaction reaching 0 (the contact opens) and Δ reaching 0 (lift-off).
+        let z0 = stiff.x * (k0.x + beta.x * rate.x);
+        if rate.x < 0.0 {
+            first(-z0 / (stiff.x * rate.x));
+            first(-self.input.x / rate.x);
+        }
+        Some(end)
+    }
+
     /// Moves to inputs (Δ, δ) over `dt` seconds. In no time (dt = 0: a host's jump,
     /// or the layer's look at the inputs it was given) the dashpots keep their forces.
     pub fn move_to(&mut self, delta: f64, lateral: f64, dt: f64) {

@@ -63,7 +63,7 @@ const VARIABLES: [Variable; 28] = [
         1e-2,
         "s",
         "ms",
-        "Largest internal sub-step (backward Euler with the wedge's return mapping); 0.25 ms keeps peaks within 1e-3 and the absorbed energy within 3e-4 of the converged solution",
+        "Largest internal sub-step while the wedge slides (backward Euler with its return mapping; stuck stretches are stepped exactly from event to event); 0.25 ms keeps peaks within 1e-3 and the absorbed energy within 3e-4 of the converged solution",
     ),
 ];
 
@@ -178,10 +178,11 @@ impl CouplingModel for WedgeSpringSet3D {
         Ok(WedgeSpringSet3D { s: Spatial::new(p, values[DELTA], values[LATERAL]), h_max: values[H_MAX], z_st: values[Z_ST] })
     }
     fn max_substep(&self) -> f64 {
-        self.h_max
+        // The model takes its own sub-steps: none while the wedge is stuck.
+        f64::INFINITY
     }
     fn substep(&mut self, inputs: &[f64], dt: f64) {
-        self.s.move_to(inputs[0], inputs[2], dt);
+        self.s.advance(inputs[0], inputs[2], dt, self.h_max);
     }
     fn write_outputs(&self, values: &mut [f64]) {
         let s = &self.s;

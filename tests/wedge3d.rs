@@ -282,3 +282,43 @@ fn inside_the_dead_zone_a_step_of_any_length_is_one_exact_step() {
         assert!(worst < 1e-2 * 2.3e5, "{worst} N");
     }
 }
+
+#[test]
+fn the_axle_box_and_disc_damper_variants() {
+    // Axle-box dampers (coupled = 0): vertical friction only, the lateral direction
+    // elastic: a lateral cycle alone takes no friction heat and returns its force.
+    let p = params(Friction::Vertical);
+    let mut s = Spatial::new(p, STATIC, 0.0);
+    let heat0 = s.friction_heat();
+    for k in 1..=1000 {
+        let t = k as f64 * 1e-3;
+        s.advance(STATIC, 0.005 * (2.0 * std::f64::consts::PI * t).sin(), 1e-3, H_MAX);
+    }
+    assert!((s.friction_heat() - heat0).abs() < 1e-9, "lateral friction in the axle-box variant");
+    // Back at δ = 0 only the elements' viscous lag remains (1 % of the amplitude's force).
+    let amplitude_force = 2e6 * 3e7 / (2e6 + 3e7) * 0.005;
+    assert!(s.force().y.abs() < 0.01 * amplitude_force, "the lateral force returns with the motion: {}", s.force().y);
+    // Disc damper (μ = 0, F₀ > 0): a constant friction force, so the loop's width in
+    // force is 2·F₀ whatever the compression.
+    let f_0 = 5e3;
+    let p = SpatialParams { mu: 0.0, f_0, beta_z: 0.0, beta_y: 0.0, ..params(Friction::Coupled) };
+    for depth in [0.02, 0.05] {
+        let mut s = Spatial::new(p, depth, 0.0);
+        let up = s.force().x;
+        s.move_to(depth - 0.01, 0.0, 1.0);
+        s.move_to(depth, 0.0, 1.0);
+        let up_again = s.force().x;
+        s.move_to(depth - 0.001, 0.0, 1.0);
+        s.move_to(depth - 0.01, 0.0, 1.0);
+        s.move_to(depth, 0.0, 1.0);
+        s.move_to(depth - 0.01, 0.0, 1.0);
+        let down = s.force().x;
+        // Loading c·Δ_s + F₀ and unloading c·Δ_s − F₀ in series with c₀.
+        let series = 4e6 * 6e7 / (4e6 + 6e7);
+        let expected_down = series * (depth - 0.01) - f_0 * 6e7 / (4e6 + 6e7);
+        println!("disc damper at {depth} m: loading {up:.1} N (again {up_again:.1}), unloading at 10 mm less {down:.1} N, expected {expected_down:.1}");
+        assert!((up - up_again).abs() < 1e-6 * up);
+        assert!((up - (series * depth + f_0 * 6e7 / (4e6 + 6e7))).abs() < 1e-6 * up, "loading {up}");
+        assert!((down - expected_down).abs() < 1e-6 * up, "{down} against {expected_down}");
+    }
+}

@@ -107,12 +107,13 @@ pub fn run(m: &ArgMatches) -> Result<(), String> {
     let (x, dt) = read_series(path, name, m.get_one::<f64>("dt").copied())?;
     let stem = path.file_stem().map_or("series".into(), |s| s.to_string_lossy().to_string());
     let out = m.get_one::<PathBuf>("out").cloned().unwrap_or_else(|| PathBuf::from("target/identify").join(&stem));
+    crate::check_out(&out)?;
     let mut report =
         Report::new("identify", "Frequency characteristics and damping identification (10.3)", &stem, &path.display().to_string());
     report.setting("column", name);
     report.setting("sample interval [s]", dt);
     let list = wedge_drop::analyse(&mut report, &x, dt, &a, name)?;
-    crate::write(&mut report, &out, Map::new())?;
+    crate::write_folder(&out, |dir| crate::write(&mut report, dir, Map::new()))?;
     let opt = |o: Option<f64>| o.map_or(Value::Null, |v| json!(v));
     if m.get_flag("json") {
         let resonances: Vec<Value> = list

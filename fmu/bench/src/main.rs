@@ -169,6 +169,7 @@ fn bench(m: &ArgMatches) -> Result<PathBuf, String> {
     apply_sets(&mut test, m, "set")?;
     let out =
         m.get_one::<PathBuf>("out").cloned().unwrap_or_else(|| PathBuf::from("target/bench").join(format!("{procedure}-{}", test.model)));
+    check_out(&out)?;
     let bar = indicatif::ProgressBar::new(1);
     if m.get_flag("quiet") {
         bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
@@ -260,9 +261,45 @@ fn bench(m: &ArgMatches) -> Result<PathBuf, String> {
     };
     progress.0.finish_and_clear();
     report.parameters = test.sets.clone();
-    write(&mut report, &out, config)?;
+    write_folder(&out, |dir| write(&mut report, dir, config))?;
     let _ = write!(std::io::stdout(), "{}", summary(&report));
     Ok(out)
+}
+
+/// Refuses, before anything runs, a results folder that would overwrite what is not a
+/// results folder: a file, or a folder with other things in it than a railfmu run left.
+pub(crate) fn check_out(out: &Path) -> Result<(), String> {
+    if out.is_file() {
+        return Err(format!("-o {}: is a file, not a folder", out.display()));
+    }
+    let foreign = out.is_dir()
+        && !out.join("results.json").is_file()
+        && std::fs::read_dir(out).map_err(|e| format!("-o {}: {e}", out.display()))?.next().is_some();
+    if foreign {
+        return Err(format!("-o {}: holds other files and no results.json; give a new or a results folder", out.display()));
+    }
+    Ok(())
+}
+
+/// Writes a results folder in one go: everything into `<out>.partial`, which replaces
+/// `<out>` (a previous run's, old files and all) only once complete, so that a failure
+/// leaves no half-written results and a reused folder no stale files.
+pub(crate) fn write_folder(out: &Path, fill: impl FnOnce(&Path) -> Result<(), String>) -> Result<(), String> {
+    check_out(out)?;
+    let mut partial = out.to_path_buf().into_os_string();
+    partial.push(".partial");
+    let partial = PathBuf::from(partial);
+    let _ = std::fs::remove_dir_all(&partial);
+    let written = fill(&partial).and_then(|()| {
+        if out.exists() {
+            std::fs::remove_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+        }
+        std::fs::rename(&partial, out).map_err(|e| format!("{}: {e}", out.display()))
+    });
+    if written.is_err() {
+        let _ = std::fs::remove_dir_all(&partial);
+    }
+    written
 }
 
 /// The figures, one per line, for the terminal.

@@ -191,6 +191,7 @@ pub fn run(m: &ArgMatches) -> Result<PathBuf, String> {
     }
     let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "train".into());
     let out = m.get_one::<PathBuf>("out").cloned().unwrap_or_else(|| PathBuf::from("target/train").join(&stem));
+    crate::check_out(&out)?;
     let bar = indicatif::ProgressBar::new(1);
     if m.get_flag("quiet") {
         bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
@@ -202,31 +203,18 @@ pub fn run(m: &ArgMatches) -> Result<PathBuf, String> {
     let wall = clock.elapsed().as_secs_f64();
     progress.0.finish_and_clear();
     let mut report = report(&file, &train, &r, wall, path);
-    // Everything goes into a folder beside the results folder first, which replaces the
-    // results folder only once complete: a failure leaves no half-written results.
-    let mut partial = out.clone().into_os_string();
-    partial.push(".partial");
-    let partial = PathBuf::from(partial);
-    let _ = std::fs::remove_dir_all(&partial);
-    let written = (|| -> Result<(), String> {
-        crate::write(&mut report, &partial, config(&file, &train, base))?;
+    crate::write_folder(&out, |dir| {
+        crate::write(&mut report, dir, config(&file, &train, base))?;
         if crate::plot::register_font() {
             let name = "force_map.png";
-            crate::plot::heat_map(&r.times, &r.forces, "Coupler force along the train", &partial.join(name))?;
-            let md = partial.join("report.md");
+            crate::plot::heat_map(&r.times, &r.forces, "Coupler force along the train", &dir.join(name))?;
+            let md = dir.join("report.md");
             let mut text = std::fs::read_to_string(&md).map_err(|e| format!("{}: {e}", md.display()))?;
             text.push_str(&format!("\n![Coupler force along the train]({name})\n"));
             std::fs::write(&md, text).map_err(|e| format!("{}: {e}", md.display()))?;
         }
-        if out.exists() {
-            std::fs::remove_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
-        }
-        std::fs::rename(&partial, &out).map_err(|e| format!("{}: {e}", out.display()))
-    })();
-    if let Err(e) = written {
-        let _ = std::fs::remove_dir_all(&partial);
-        return Err(e);
-    }
+        Ok(())
+    })?;
     print!("{}", crate::summary(&report));
     Ok(out)
 }

@@ -127,3 +127,36 @@ fn identify_refuses_bad_series() {
     let f = json(&o)["resonances"][0]["f_a"].as_f64().unwrap();
     assert!((f - 1.0).abs() < 0.01, "{f}");
 }
+
+#[test]
+fn results_folders_are_written_whole_and_never_over_foreign_files() {
+    let dir = scratch("folders");
+    let series = dir.join("s.csv");
+    let mut s = "time,x\n".to_string();
+    for k in 0..2000 {
+        let t = k as f64 * 0.005;
+        s.push_str(&format!("{t},{}\n", (-0.5 * t).exp() * (2.0 * std::f64::consts::PI * t).sin()));
+    }
+    std::fs::write(&series, s).unwrap();
+    let run = |out: &Path| railfmu(&["identify", series.to_str().unwrap(), "--column", "x", "-o", out.to_str().unwrap()]);
+    // A reused results folder: the old run's stray files go.
+    let out = dir.join("out");
+    assert!(run(&out).status.success());
+    std::fs::write(out.join("stale.csv"), "old").unwrap();
+    assert!(run(&out).status.success());
+    assert!(!out.join("stale.csv").exists() && out.join("results.json").exists());
+    assert!(!dir.join("out.partial").exists());
+    // A file, or a folder of other things, is refused before anything runs.
+    let file = dir.join("a_file");
+    std::fs::write(&file, "keep").unwrap();
+    let foreign = dir.join("mine");
+    std::fs::create_dir_all(&foreign).unwrap();
+    std::fs::write(foreign.join("notes.txt"), "keep").unwrap();
+    for (target, expected) in [(&file, "is a file"), (&foreign, "holds other files")] {
+        let o = run(target);
+        assert_eq!(o.status.code(), Some(1));
+        assert!(String::from_utf8_lossy(&o.stderr).contains(expected), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), "keep");
+    assert_eq!(std::fs::read_to_string(foreign.join("notes.txt")).unwrap(), "keep");
+}

@@ -74,7 +74,7 @@ fn identifies_frequency_and_damping_of_one_degree_of_freedom() {
         // interpolation), and that is h only for light damping.
         assert!((h07 / h07_exact - 1.0).abs() < 0.02, "zeta {zeta}: h {h07} against {h07_exact}");
         // Static compression M·g/k.
-        assert!((get("z_static") / (m * 9.80665 / k) - 1.0).abs() < 1e-6);
+        assert!((get("z_static") / (m * railfmu::models::units::GRAVITY / k) - 1.0).abs() < 1e-6);
     }
 }
 

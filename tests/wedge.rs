@@ -153,8 +153,8 @@ fn the_bolster_lifts_off_and_lands_again() {
 fn beta_follows_the_decrement() {
     // ζ = d/√(4π² + d²), β = 2ζ√(c·M): the free oscillation of M on c with β decays by e^d per period.
     let (d, c, r) = (0.35, 6e7, 2.06e5);
-    let beta = wedge::beta_from_decrement(d, c, r);
     let m = r / wedge::GRAVITY;
+    let beta = wedge::damping_from_decrement(d, c, m);
     let zeta = beta / (2.0 * (c * m).sqrt());
     let decrement = 2.0 * std::f64::consts::PI * zeta / (1.0 - zeta * zeta).sqrt();
     assert!((decrement / d - 1.0).abs() < 1e-12);

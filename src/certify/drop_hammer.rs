@@ -13,7 +13,7 @@
 //! contact), force P = −S on the weight, upwards.
 
 use super::static_test::stroke_of;
-use super::{CrossCheck, Device, Plot, Progress, Report, Rig, Series, Table};
+use super::{Carried, CrossCheck, Device, Plot, Progress, Report, Rig, Series, Table};
 
 #[derive(Clone, Debug)]
 pub struct DropHammer {
@@ -84,18 +84,14 @@ pub fn drop_once(device: &Device, p: &DropHammer, st_k: f64, height: f64, record
     }
     let (g, h) = (p.weight, p.step);
     let m = g / p.gravity;
-    let (mut d, mut vd) = (0.0f64, (2.0 * p.gravity * height).sqrt());
-    let mut force = -rig.last.s;
+    let mut body = Carried { m, weight: g, z: 0.0, zd: (2.0 * p.gravity * height).sqrt(), s: rig.last.s };
     let mut r = Drop { height, ..Default::default() };
     let mut loading = true;
     let mut t_top = f64::INFINITY;
     let steps = (2.0 / h).ceil() as usize;
     for k in 0..steps {
-        let vh = vd + (g - force) / m * (0.5 * h);
-        let s = rig.step(-d, -vh, h)?;
-        d += vh * h;
-        force = -s.s;
-        vd = vh + (g - force) / m * (0.5 * h);
+        let s = body.step(&mut rig, h, 0.0)?;
+        let (d, vd, force) = (body.z, body.zd, -s.s);
         let x = rig.stroke(-d);
         if loading && d > r.travel {
             if let Some(&(x0, f0)) = r.line.last() {

@@ -24,7 +24,7 @@ pub mod wedge_drop;
 
 pub use device::{Device, VarInfo};
 pub use report::{CrossCheck, Figure, Plot, Report, Series, Table};
-pub use rig::{Rig, Sample};
+pub use rig::{Carried, Rig, Sample};
 
 /// Reports progress of long campaigns: `done` of `total` units, with a message.
 pub trait Progress {

@@ -138,3 +138,30 @@ impl Rig {
         }
     }
 }
+
+/// A body of mass `m` carried by the FMU under its weight `weight` [N], moving along the
+/// FMU's axis with z downwards (a compression: q = −z), the FMU's force S (negative in
+/// compression) acting on it: the drop tests' master, one velocity Verlet step at a
+/// time. A damper to ground (`damper` [N·s/m], 0: none) takes its first half kick
+/// explicitly and its second implicitly (it is linear in the rate).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Carried {
+    pub m: f64,
+    pub weight: f64,
+    /// Displacement z [m], its rate [m/s], and the FMU's force S [N] after the last step.
+    pub z: f64,
+    pub zd: f64,
+    pub s: f64,
+}
+
+impl Carried {
+    pub fn step(&mut self, rig: &mut Rig, h: f64, damper: f64) -> Result<Sample, String> {
+        let c = damper / self.m;
+        let half = self.zd + (self.weight + self.s) / self.m * (0.5 * h) - c * self.zd * (0.5 * h);
+        let out = rig.step(-self.z, -half, h)?;
+        self.z += half * h;
+        self.s = out.s;
+        self.zd = (half + (self.weight + self.s) / self.m * (0.5 * h)) / (1.0 + 0.5 * h * c);
+        Ok(out)
+    }
+}

@@ -30,9 +30,9 @@
 //!   option, for it biases the damping of a lightly damped system (tests/frf.rs).
 
 use super::frf::{self, Spectrum};
-use super::{Device, Plot, Progress, Report, Rig, Series, Table};
+use super::{Carried, Device, Plot, Progress, Report, Rig, Series, Table};
 
-const G: f64 = 9.80665;
+use crate::models::units::GRAVITY as G;
 
 /// Time constant of the settling damper [s].
 const SETTLE_TAU: f64 = 0.05;
@@ -159,46 +159,35 @@ pub fn run(device: &mut Device, p: &WedgeDrop, progress: &dyn Progress) -> Resul
     let mut rig = Rig::new(device, "wedge-drop")?;
     let h = p.step;
     let m = p.mass;
-    // Body: z down, ż; the force on it M·g + S.
-    let (mut z, mut zd, mut s) = (0.0, 0.0, rig.last.s);
-    let verlet = |rig: &mut Rig, z: &mut f64, zd: &mut f64, s: &mut f64, damper: f64| -> Result<(), String> {
-        // The damper's first half kick is explicit, its second implicit (it is linear
-        // in the rate); without the damper this is plain velocity Verlet.
-        let c = damper / m;
-        let half = *zd + 0.5 * h * (G + *s / m - c * *zd);
-        let out = rig.step(-*z, -half, h)?;
-        *z += half * h;
-        *s = out.s;
-        *zd = (half + 0.5 * h * (G + *s / m)) / (1.0 + 0.5 * h * c);
-        Ok(())
-    };
+    // The body, z down: M·z̈ = M·g + S.
+    let mut body = Carried { m, weight: m * G, z: 0.0, zd: 0.0, s: rig.last.s };
     let settle_steps = (p.settle / h).round() as usize;
     let record_steps = (p.duration / h).round() as usize;
     let total = (settle_steps + record_steps) as u64;
     // Lowered onto the FMU at a slow, steady rate until it carries the weight (a
     // friction set then sits on its loading branch)...
     let mut lowered = 0.0;
-    while s > -m * G {
+    while body.s > -m * G {
         if lowered > LOWER_LIMIT {
             return Err(format!(
                 "the FMU does not carry the weight M g = {:.1} kN within {LOWER_LIMIT} m of compression (it reaches {:.1} kN)",
                 m * G * 1e-3,
-                -s * 1e-3
+                -body.s * 1e-3
             ));
         }
-        s = rig.step(-z, -LOWER_RATE, h)?.s;
-        z += LOWER_RATE * h;
+        body.s = rig.step(-body.z, -LOWER_RATE, h)?.s;
+        body.z += LOWER_RATE * h;
         lowered += LOWER_RATE * h;
     }
     // ...then let go, with a damper to ground that takes out what the lowering's rate
     // left over (the viscous part of the force), from rest.
     for k in 0..settle_steps {
-        verlet(&mut rig, &mut z, &mut zd, &mut s, m / SETTLE_TAU)?;
+        body.step(&mut rig, h, m / SETTLE_TAU)?;
         if k % 1000 == 0 {
             progress.update(k as u64, total, "settling");
         }
     }
-    let (z0, r0) = (z, -s);
+    let (z0, r0) = (body.z, -body.s);
     report.figure("z_static", "Static compression under M g", z0, "m", "mm", 1e3);
     report.figure("R_static", "Static reaction R(t0)", r0, "N", "kN", 1e-3);
     if (r0 - m * G).abs() > 0.01 * m * G {
@@ -208,23 +197,23 @@ pub fn run(device: &mut Device, p: &WedgeDrop, progress: &dyn Progress) -> Resul
             m * G * 1e-3
         ));
     }
-    zd = (2.0 * G * p.drop).sqrt();
+    body.zd = (2.0 * G * p.drop).sqrt();
     let every = (1.0 / (p.sample_rate * h)).round() as usize;
     let mut trace = Table::new("drop_record", &["time", "x", "R_D"]);
     trace.rows.push(vec![0.0, 0.0, 0.0]);
     // The drop's energy: the body's kinetic and potential energy and the work the FMU
     // took stay at ½·M·v₀²; a master step too long for the FMU's stiffness breaks it.
-    let e0 = 0.5 * m * zd * zd;
+    let e0 = 0.5 * m * body.zd * body.zd;
     let fmu_energy = |rig: &Rig| rig.last.e_abs + rig.last.e_stored;
     let w0 = fmu_energy(&rig);
     let mut worst = 0.0f64;
     for k in 1..=record_steps {
-        verlet(&mut rig, &mut z, &mut zd, &mut s, 0.0)?;
+        body.step(&mut rig, h, 0.0)?;
         if k % every == 0 {
-            trace.rows.push(vec![k as f64 * h, z - z0, -s - r0]);
+            trace.rows.push(vec![k as f64 * h, body.z - z0, -body.s - r0]);
         }
         if w0.is_finite() {
-            let balance = 0.5 * m * zd * zd - m * G * (z - z0) + fmu_energy(&rig) - w0 - e0;
+            let balance = 0.5 * m * body.zd * body.zd - m * G * (body.z - z0) + fmu_energy(&rig) - w0 - e0;
             worst = worst.max(balance.abs() / e0);
             if balance.is_nan() || worst > BALANCE_LIMIT {
                 return Err(format!(

@@ -45,6 +45,10 @@ pub const RAILWAY: &[Unit] = &[
     Unit { name: DIMENSIONLESS, kg: 0, m: 0, s: 0, k: 0, rad: 0, display: &[] },
 ];
 
+/// Standard gravity g [m/s²]: static loads from masses (the bogie sets' R_ST/g, the drop
+/// test's weight).
+pub const GRAVITY: f64 = 9.80665;
+
 /// Looks a unit of [`RAILWAY`] up by name.
 pub fn unit(name: &str) -> Option<&'static Unit> {
     RAILWAY.iter().find(|u| u.name == name)

@@ -25,6 +25,13 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 FMU_DIR = pathlib.Path(os.environ.get("RAILFMU_FMU_DIR", ROOT / "target" / "fmu"))
 
 
+def compression_sign(f):
+    """-1: the coupling interface's compression; +1 where the first input says it is
+    positive in compression (the spatial suspension's Delta)."""
+    first = next(v for v in f.md.modelVariables if v.causality == "input")
+    return 1.0 if "positive in compression" in first.description else -1.0
+
+
 def fmu_path(model_identifier):
     path = FMU_DIR / f"{model_identifier}.fmu"
     if not path.exists():

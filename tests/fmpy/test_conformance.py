@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 from fmpy.fmi1 import FMICallException
 
-from conftest import Fmu, all_fmus
+from conftest import Fmu, all_fmus, compression_sign
 
 H = 1e-3
 
@@ -25,13 +25,6 @@ def pairs(f):
 
 def real_outputs(f):
     return [v.valueReference for v in f.md.modelVariables if v.causality == "output" and v.type == "Real"]
-
-
-def compression_sign(f):
-    """-1: the coupling interface's compression; +1 where the first input says it is
-    positive in compression (the spatial suspension's Delta)."""
-    first = next(v for v in f.md.modelVariables if v.causality == "input")
-    return 1.0 if "positive in compression" in first.description else -1.0
 
 
 def path(f, seed, steps, start=None):

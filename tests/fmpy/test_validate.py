@@ -4,7 +4,7 @@ import pytest
 from fmpy import read_model_description
 from fmpy.validation import validate_fmu
 
-from conftest import FMU_DIR, Fmu, all_fmus
+from conftest import FMU_DIR, Fmu, all_fmus, compression_sign
 
 COMMON = ["q", "v", "S", "W", "E_abs", "P_diss", "E_stored"]
 
@@ -24,9 +24,7 @@ def test_fmu2slave_instantiates_initializes_and_steps(path):
     f = Fmu(path.stem)
     s = f.slave()
     q, v = ("q", "v") if "q" in f.vr else ("Delta", "Delta_dot")
-    # Compression is q < 0 in the coupling interface; a suspension's Delta says when it
-    # is positive in compression (the spatial wedge set's, monograph 3.2).
-    sign = 1.0 if "positive in compression" in f.var[q].description else -1.0
+    sign = compression_sign(f)
     s.setReal([f.vr[q], f.vr[v]], [sign * 0.001, sign * 0.1])
     s.doStep(currentCommunicationPoint=0.0, communicationStepSize=1e-3)
     assert s.getReal([f.vr["S"]])[0] < 0, "compression gives a negative (compressive) force"

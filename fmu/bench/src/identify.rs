@@ -23,13 +23,13 @@ pub fn analysis_args() -> Vec<Arg> {
     ]
 }
 
-pub fn analysis(m: &ArgMatches) -> Result<wedge_drop::Analysis, String> {
+pub fn analysis(m: &ArgMatches) -> wedge_drop::Analysis {
     let mut a = wedge_drop::Analysis::default();
     a.cut = m.get_one::<f64>("cut").copied().unwrap_or(a.cut);
     a.points = m.get_one::<usize>("points").copied().unwrap_or(a.points);
     a.min_level = m.get_one::<f64>("min-level").copied().unwrap_or(a.min_level);
-    a.validate()?;
-    Ok(a)
+    // Checked where it is used: by the drop test before it runs, by the analysis.
+    a
 }
 
 pub fn command() -> Command {
@@ -103,7 +103,7 @@ fn read_series(path: &Path, name: &str, dt: Option<f64>) -> Result<(Vec<f64>, f6
 pub fn run(m: &ArgMatches) -> Result<(), String> {
     let path = m.get_one::<PathBuf>("series").expect("required");
     let name = m.get_one::<String>("column").expect("required");
-    let a = analysis(m)?;
+    let a = analysis(m);
     let (x, dt) = read_series(path, name, m.get_one::<f64>("dt").copied())?;
     let stem = path.file_stem().map_or("series".into(), |s| s.to_string_lossy().to_string());
     let out = m.get_one::<PathBuf>("out").cloned().unwrap_or_else(|| PathBuf::from("target/identify").join(&stem));

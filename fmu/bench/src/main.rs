@@ -254,7 +254,7 @@ fn bench(m: &ArgMatches) -> Result<PathBuf, String> {
                 Some("displacement") => p.signal = certify::wedge_drop::Signal::Displacement,
                 _ => {}
             }
-            p.analysis = identify::analysis(m)?;
+            p.analysis = identify::analysis(m);
             certify::wedge_drop::run(&mut test, &p, &progress)?
         }
         _ => unreachable!("clap checks the procedure"),

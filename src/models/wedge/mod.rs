@@ -46,7 +46,7 @@ use crate::fmi::meta::{vr_of, ModelDocs, ModelMeta, Variable};
 use crate::fmi::{CouplingModel, Event};
 use crate::thermal::ThermalParams;
 
-pub const GRAVITY: f64 = 9.80665;
+pub use super::units::GRAVITY;
 
 const VARIABLES: [Variable; 25] = coupling::table(&[
     input("phi", "rad", "deg", Some("phi_dot"), "Turning angle of the bolster relative to the side frame, phi_b - phi_T (3.4)"),
@@ -185,10 +185,12 @@ pub static META: ModelMeta = ModelMeta {
     docs: DOCS,
 };
 
-/// β_kT of the element in series from its damping decrement d (see the module).
-pub fn beta_from_decrement(d: f64, c_kt: f64, r_st: f64) -> f64 {
+/// The viscous coefficient [N·s/m] of a Kelvin-Voigt element of stiffness `c` whose
+/// free oscillation with mass `m` has the damping decrement `d`: ζ = d/√(4π² + d²),
+/// β = 2ζ·√(c·m). β_kT of (3.2) with m = R_ST/g; β_z, β_y of (3.7)-(3.8) are it over c.
+pub fn damping_from_decrement(d: f64, c: f64, m: f64) -> f64 {
     let zeta = d / (4.0 * std::f64::consts::PI.powi(2) + d * d).sqrt();
-    2.0 * zeta * (c_kt * r_st / GRAVITY).sqrt()
+    2.0 * zeta * (c * m).sqrt()
 }
 
 /// How the value table maps onto the friction engine.
@@ -209,7 +211,7 @@ impl Layout for Plane {
             ));
         }
         let law = GearLaw::new(Curve::linear(0.0, c_load, stroke), Curve::linear(0.0, c_unload, stroke), STUCK_STIFFNESS * c_load)?;
-        let beta = beta_from_decrement(values[D_KT], values[C_KT], values[R_ST]);
+        let beta = damping_from_decrement(values[D_KT], values[C_KT], values[R_ST] / GRAVITY);
         // The wedges' heat is counted, not followed: a node of about 40 kg of steel.
         let thermal = ThermalParams { capacity: 2e4, conductance: 5.0, ambient: 293.15 };
         Ok(CouplingParams { compression_only: true, ..CouplingParams::single(law, 1.0, values[C_KT], beta, 0.0, thermal) })
@@ -236,8 +238,7 @@ struct Turning {
     c: f64,
     beta: f64,
     phi: f64,
-    /// The rate of the last sub-step (its dashpot's), and the host's rate for the output.
-    rate: f64,
+    /// The host's rate, for the output (the moment's viscous part).
     host_rate: f64,
     work: f64,
     dissipated: f64,
@@ -248,18 +249,20 @@ impl Turning {
     /// Moves to `phi` over `dt` (0: in no time, the dashpot takes no part).
     fn move_to(&mut self, phi: f64, host_rate: f64, dt: f64) {
         let elastic = 0.5 * self.c * (phi * phi - self.phi * self.phi);
-        let (rate, viscous) = if dt > 0.0 {
+        // The dashpot's work over the sub-step's own rate (the layer moves phi along
+        // phi_dot, so that is the host's rate).
+        let viscous = if dt > 0.0 {
             let r = (phi - self.phi) / dt;
-            (r, self.c * self.beta * r * r * dt)
+            self.c * self.beta * r * r * dt
         } else {
-            (self.rate, 0.0)
+            0.0
         };
         self.work += elastic + viscous;
         self.dissipated += viscous;
         if dt > 0.0 {
             self.power = viscous / dt;
         }
-        (self.phi, self.rate, self.host_rate) = (phi, rate, host_rate);
+        (self.phi, self.host_rate) = (phi, host_rate);
     }
     fn moment(&self) -> f64 {
         self.c * (self.phi + self.beta * self.host_rate)
@@ -311,19 +314,19 @@ impl CouplingModel for WedgeSpringSet {
     fn save_state(&self) -> Vec<f64> {
         let t = &self.turning;
         let mut s = self.set.save_state();
-        s.extend([t.phi, t.rate, t.host_rate, t.work, t.dissipated, t.power]);
+        s.extend([t.phi, t.host_rate, t.work, t.dissipated, t.power]);
         s
     }
 
     fn load_state(&mut self, state: &[f64]) -> Result<(), String> {
-        let Some(split) = state.len().checked_sub(6) else { return Err("state too short".into()) };
+        let Some(split) = state.len().checked_sub(5) else { return Err("state too short".into()) };
         let (set, t) = state.split_at(split);
-        if t.iter().any(|x| !x.is_finite()) || t[4] < 0.0 {
+        if t.iter().any(|x| !x.is_finite()) || t[3] < 0.0 {
             return Err("state outside the model's domain (turning)".into());
         }
         self.set.load_state(set)?;
         let (c, beta) = (self.turning.c, self.turning.beta);
-        self.turning = Turning { c, beta, phi: t[0], rate: t[1], host_rate: t[2], work: t[3], dissipated: t[4], power: t[5] };
+        self.turning = Turning { c, beta, phi: t[0], host_rate: t[1], work: t[2], dissipated: t[3], power: t[4] };
         Ok(())
     }
 

@@ -47,8 +47,6 @@
 
 use nalgebra::Vector2;
 
-pub const GRAVITY: f64 = 9.80665;
-
 /// Input jumps in no time below this are rounding, not motion [m] (as for the draft
 /// gears' exact stepping).
 const JUMP_RESOLUTION: f64 = 1e-12;
@@ -74,6 +72,20 @@ pub struct SpatialParams {
     pub lateral_m: f64,
 }
 
+impl SpatialParams {
+    /// The friction limit F = μ·c·Δ_s + F₀ at the set's compression `x` (3.4), never
+    /// below F₀.
+    pub fn friction_limit(&self, x: f64) -> f64 {
+        (self.mu * self.c * x + self.f_0).max(self.f_0)
+    }
+
+    /// Over (vertical, lateral): the series elements' stiffnesses (c₀, c₁₀), their time
+    /// constants (β_z, β_y) and the set's springs (c, c₁).
+    fn vectors(&self) -> (Vector2<f64>, Vector2<f64>, Vector2<f64>) {
+        (Vector2::new(self.c_0, self.c_10), Vector2::new(self.beta_z, self.beta_y), Vector2::new(self.c, self.c_1))
+    }
+}
+
 /// How the set's friction acts.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Friction {
@@ -84,13 +96,6 @@ pub enum Friction {
     /// Two independent mechanisms of the same magnitude F each, as most car-dynamics
     /// models have it [35; 108-114]: for comparison.
     Independent = 2,
-}
-
-/// β of a Kelvin-Voigt element `c(1 + β·d/dt)` whose free oscillation with mass `m`
-/// has the damping decrement `d`: ζ = d/√(4π² + d²), β = 2ζ·√(m/c).
-pub fn beta_from_decrement(d: f64, c: f64, m: f64) -> f64 {
-    let zeta = d / (4.0 * std::f64::consts::PI.powi(2) + d * d).sqrt();
-    2.0 * zeta * (m / c).sqrt()
 }
 
 /// What the wedge does over the last sub-step.
@@ -269,14 +274,12 @@ impl Spatial {
         if self.motion != Motion::Stuck || p.friction == Friction::Vertical {
             return None;
         }
-        let stiff = Vector2::new(p.c_0, p.c_10);
-        let beta = Vector2::new(p.beta_z, p.beta_y);
-        let springs = Vector2::new(p.c, p.c_1);
+        let (stiff, beta, springs) = p.vectors();
         // The friction demand f(τ) = a + b·τ with the set held.
         let k0 = self.input - self.set;
         let a = stiff.component_mul(&(k0 + beta.component_mul(&rate))) - springs.component_mul(&self.set);
         let b = stiff.component_mul(&rate);
-        let g = p.mu * p.c * self.set.x + p.f_0;
+        let g = p.friction_limit(self.set.x);
         let mut end = rest;
         let mut first = |t: f64| {
             if t >= 0.0 && t < end {
@@ -328,8 +331,7 @@ impl Spatial {
         let to = Vector2::new(delta, lateral - self.offset);
         let stored_before = self.stored();
         let p = self.p;
-        let stiff = Vector2::new(p.c_0, p.c_10);
-        let beta = Vector2::new(p.beta_z, p.beta_y);
+        let (stiff, beta, springs) = p.vectors();
         // The series elements (undeformed after a lift-off), backward Euler:
         // force = K·(input − set) + e; in no time K = c and the dashpots' forces held.
         let k_old = self.input - self.set;
@@ -339,14 +341,13 @@ impl Spatial {
         } else {
             (stiff, held)
         };
-        let springs = Vector2::new(p.c, p.c_1);
         let d = kk + springs;
         let demand = |set: &Vector2<f64>| kk.component_mul(&(to - set)) + e - springs.component_mul(set);
         let start = self.set;
         let f_t = demand(&start);
         // The friction limit at the sub-step's end, F = F₀ + μ·c·Δ_s(end) (implicit):
         // the vertical slip ΔΔ_s adds μ·c·ΔΔ_s to it.
-        let g0 = p.mu * p.c * start.x + p.f_0;
+        let g0 = p.friction_limit(start.x);
         let mu_c = p.mu * p.c;
         let mut set = start;
         match p.friction {
@@ -357,7 +358,7 @@ impl Spatial {
                     // first it takes a step or two.
                     let (mut slip_now, mut lambda) = slip(f_t, d, g0, None);
                     for _ in 0..50 {
-                        let g = (g0 + mu_c * slip_now.x).max(p.f_0);
+                        let g = p.friction_limit(start.x + slip_now.x);
                         let (next, l) = slip(f_t, d, g, Some(lambda));
                         let done = (next - slip_now).norm() <= 1e-12 * next.norm();
                         (slip_now, lambda) = (next, l);
@@ -375,7 +376,7 @@ impl Spatial {
                 } else if f_t.x < -g0 {
                     set.x += (f_t.x + g0) / (d.x - mu_c);
                 }
-                let g = if p.friction == Friction::Vertical { 0.0 } else { (g0 + mu_c * (set.x - start.x)).max(p.f_0) };
+                let g = if p.friction == Friction::Vertical { 0.0 } else { p.friction_limit(set.x) };
                 if f_t.y.abs() > g {
                     set.y += (f_t.y - g * f_t.y.signum()) / d.y;
                 }
@@ -384,7 +385,7 @@ impl Spatial {
         // The structural limits: a direction at its stop rests there, the other one
         // slides alone against the friction limit (taken at the stopped Δ_s).
         let bounds = [(0.0, p.delta_m), (-p.lateral_m, p.lateral_m)];
-        let lateral_limit = |x: f64| if p.friction == Friction::Vertical { 0.0 } else { (p.mu * p.c * x + p.f_0).max(0.0) };
+        let lateral_limit = |x: f64| if p.friction == Friction::Vertical { 0.0 } else { p.friction_limit(x) };
         for i in 0..2 {
             let (lo, hi) = bounds[i];
             if set[i] < lo || set[i] > hi {
@@ -392,7 +393,7 @@ impl Spatial {
                 let mut rest = start;
                 rest[i] = set[i].clamp(lo, hi);
                 let f = demand(&rest)[j];
-                let lim = if j == 1 { lateral_limit(rest.x) } else { p.mu * p.c * start.x + p.f_0 };
+                let lim = if j == 1 { lateral_limit(rest.x) } else { g0 };
                 if f.abs() > lim {
                     // Vertically the limit grows with the slip, as above.
                     let grow = if j == 0 { mu_c * f.signum() } else { 0.0 };
@@ -414,7 +415,7 @@ impl Spatial {
         // that slide against friction (a stop's reaction does no work; a frictionless
         // lateral direction has none).
         let moved = set - start;
-        let limit = (p.mu * p.c * set.x + p.f_0).max(0.0);
+        let limit = p.friction_limit(set.x);
         let heat = match p.friction {
             Friction::Coupled => limit * moved.norm(),
             Friction::Independent => limit * (moved.x.abs() + moved.y.abs()),

@@ -1,7 +1,8 @@
 //! The `WedgeSpringSet3D` FMU: the spatial spring set of [`super::spatial`] between
 //! bolster and side frame, driven by the vertical and lateral motions.
 
-use super::spatial::{beta_from_decrement, Friction, Motion, Spatial, SpatialParams, GRAVITY};
+use super::spatial::{Friction, Motion, Spatial, SpatialParams};
+use super::{damping_from_decrement, GRAVITY};
 use crate::coupling::input;
 use crate::fmi::meta::{vr_of, Enumeration, ModelDocs, ModelMeta, Variable};
 use crate::fmi::CouplingModel;
@@ -137,7 +138,8 @@ pub static META: ModelMeta = ModelMeta {
 pub fn params(values: &[f64]) -> Result<SpatialParams, String> {
     let mass = values[Z_ST] / GRAVITY;
     let (c_0, c_10) = (values[C_0], values[C_10]);
-    let beta = |c: f64| if mass > 0.0 { beta_from_decrement(values[D], c, mass) } else { 0.0 };
+    // (3.7)-(3.8) write the dashpot as c·β·d/dt: β is a time constant.
+    let beta = |c: f64| damping_from_decrement(values[D], c, mass) / c;
     if values[MU] == 0.0 && values[F_0] == 0.0 {
         return Err("mu = 0 and F_0 = 0: the set has no friction at all; give mu > 0 (wedges) or F_0 > 0 (disc dampers)".into());
     }

@@ -15,6 +15,7 @@ fn member(chambers: Vec<Chamber>, kappa_0: f64) -> Member {
         rear_beta: None,
         k_liquid: None,
         thermal: ThermalParams { capacity: 1e4, conductance: 5.0, ambient: 293.15 },
+        tolerance: 0.0,
     };
     Member::new(p, 293.15)
 }

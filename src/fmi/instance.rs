@@ -61,6 +61,14 @@ pub struct Snapshot<M> {
     expected: Option<Vec<f64>>,
 }
 
+/// The outputs at inputs set since the last step, on a copy of the model moved there.
+struct Preview<M> {
+    values: Vec<f64>,
+    model: M,
+    /// Its deferred outputs are written.
+    deferred_fresh: bool,
+}
+
 pub struct Instance<M: CouplingModel> {
     pub logger: Logger,
     /// The variant this instance was made for (chosen by GUID at instantiation).
@@ -78,7 +86,10 @@ pub struct Instance<M: CouplingModel> {
     model: Option<M>,
     /// The outputs at the inputs set since the last step, computed on a copy of the
     /// model: reading outputs never changes the state (cleared by every set of an input).
-    preview: Option<Vec<f64>>,
+    preview: Option<Preview<M>>,
+    /// The model's deferred outputs in `values` are those of its state (cleared by every
+    /// move of the model; written when a host reads one of them).
+    deferred_fresh: bool,
     /// Where each rate-driven input is expected at the next communication point,
     /// `q + v·h` of the last step; a host whose `q` departs from it is warned once.
     expected: Option<Vec<f64>>,
@@ -107,6 +118,7 @@ impl<M: CouplingModel> Instance<M> {
             values: m.start_values(),
             model: None,
             preview: None,
+            deferred_fresh: false,
             expected: None,
             consistency_warned: false,
             inputs,
@@ -183,6 +195,7 @@ impl<M: CouplingModel> Instance<M> {
         let model = self.build_model()?;
         model.write_outputs(&mut self.values);
         self.model = Some(model);
+        self.deferred_fresh = false;
         self.inputs_dirty = false;
         self.preview = None;
         self.expected = None;
@@ -202,6 +215,7 @@ impl<M: CouplingModel> Instance<M> {
         self.require("fmi2Reset", &[Phase::Instantiated, Phase::InitializationMode, Phase::StepComplete, Phase::Terminated])?;
         self.values = self.meta.start_values();
         self.model = None;
+        self.deferred_fresh = false;
         self.phase = Phase::Instantiated;
         self.time = 0.0;
         self.stop_time = None;
@@ -233,20 +247,34 @@ impl<M: CouplingModel> Instance<M> {
     /// inputs as an instantaneous displacement, computed on a copy of the model: a
     /// pure function of (state, inputs), so a host may set and get any number of times
     /// (iterations, finite-difference probes) before `fmi2DoStep` without effect.
-    fn readable_values(&mut self) -> &[f64] {
-        if self.inputs_dirty && self.preview.is_none() {
-            if let Some(model) = &self.model {
+    /// `deferred`: the read includes a deferred output, written now if it is not yet.
+    fn readable_values(&mut self, deferred: bool) -> Outcome<&[f64]> {
+        let meta = self.meta;
+        if self.inputs_dirty {
+            if let (None, Some(model)) = (&self.preview, &self.model) {
                 let mut probe = model.clone();
                 probe.substep(&self.current_inputs(), 0.0);
                 let mut values = self.values.clone();
                 probe.write_outputs(&mut values);
-                self.preview = Some(values);
+                self.preview = Some(Preview { values, model: probe, deferred_fresh: false });
+            }
+            if let Some(p) = &mut self.preview {
+                if deferred && !p.deferred_fresh {
+                    p.model.write_deferred_outputs(&mut p.values);
+                    finite_outputs(meta, &p.values, |i| M::DEFERRED_OUTPUTS.contains(&i))?;
+                    p.deferred_fresh = true;
+                }
+                return Ok(&p.values);
             }
         }
-        match &self.preview {
-            Some(p) if self.inputs_dirty => p,
-            _ => &self.values,
+        if deferred && !self.deferred_fresh {
+            if let Some(model) = &self.model {
+                model.write_deferred_outputs(&mut self.values);
+                finite_outputs(meta, &self.values, |i| M::DEFERRED_OUTPUTS.contains(&i))?;
+                self.deferred_fresh = true;
+            }
         }
+        Ok(&self.values)
     }
 
     const GET_PHASES: [Phase; 3] = [Phase::InitializationMode, Phase::StepComplete, Phase::Terminated];
@@ -259,9 +287,11 @@ impl<M: CouplingModel> Instance<M> {
             // an invalid parameter is reported by fmi2ExitInitializationMode.
             if let Ok(model) = self.build_model() {
                 model.write_outputs(&mut self.values);
+                model.write_deferred_outputs(&mut self.values);
             }
         }
-        let values = self.readable_values();
+        let deferred = idx.iter().any(|i| M::DEFERRED_OUTPUTS.contains(i));
+        let values = self.readable_values(deferred)?;
         for (o, i) in out.iter_mut().zip(idx) {
             *o = values[i];
         }
@@ -344,13 +374,12 @@ fmi2DoStep, so that every call returns in bounded time): split the step, or rais
             return error(format!("fmi2DoStep from t = {current} s: {why}"));
         }
         model.write_outputs(&mut self.values);
+        self.deferred_fresh = false;
         // Never a silently wrong number: an output that is not finite ends the step with
-        // an error naming it (the model left its domain without saying why).
-        let meta = self.meta;
-        if let Some((i, v)) =
-            meta.variables.iter().enumerate().find(|(i, v)| v.causality == Causality::Output && !self.values[*i].is_finite())
-        {
-            return error(format!("fmi2DoStep from t = {current} s: output {} = {} (the model left its domain)", v.name, self.values[i]));
+        // an error naming it (the model left its domain without saying why); a deferred
+        // output is checked when it is read.
+        if let Err(f) = finite_outputs(self.meta, &self.values, |i| !M::DEFERRED_OUTPUTS.contains(&i)) {
+            return error(format!("fmi2DoStep from t = {current} s: {}", f.message));
         }
         let events = model.take_events();
         self.time = current + h;
@@ -429,6 +458,7 @@ set {rate} = d{name}/dt with {name} at every communication point, otherwise {nam
         self.model.clone_from(&s.model);
         self.expected.clone_from(&s.expected);
         self.preview = None;
+        self.deferred_fresh = false;
         Ok(())
     }
 
@@ -482,5 +512,14 @@ set {rate} = d{name}/dt with {name} at every communication point, otherwise {nam
             model,
             expected: None,
         })
+    }
+}
+
+/// An error naming the first output picked by `which` (a value reference) that is not finite.
+fn finite_outputs(meta: &ModelMeta, values: &[f64], which: impl Fn(usize) -> bool) -> Outcome<()> {
+    let bad = meta.variables.iter().enumerate().find(|&(i, v)| v.causality == Causality::Output && which(i) && !values[i].is_finite());
+    match bad {
+        Some((i, v)) => error(format!("output {} = {} (the model left its domain)", v.name, values[i])),
+        None => Ok(()),
     }
 }

@@ -27,8 +27,17 @@ pub trait CouplingModel: Clone + Send + 'static {
     /// instantaneous displacement: rate-dependent forces take no part in it.
     fn substep(&mut self, inputs: &[f64], dt: f64);
 
-    /// Writes the outputs into the value table.
+    /// Writes the outputs into the value table (all but [`CouplingModel::DEFERRED_OUTPUTS`]).
     fn write_outputs(&self, values: &mut [f64]);
+
+    /// Value references of outputs too costly to compute at every communication point
+    /// (a real gas's returnable work, integrated along its isentrope): the layer has
+    /// [`CouplingModel::write_deferred_outputs`] write them from the same state only when
+    /// a host reads one of them, so a host that reads the force alone does not pay for them.
+    const DEFERRED_OUTPUTS: &'static [usize] = &[];
+
+    /// Writes the outputs of [`CouplingModel::DEFERRED_OUTPUTS`] into the value table.
+    fn write_deferred_outputs(&self, _values: &mut [f64]) {}
 
     /// The internal state as plain numbers (for FMU-state serialization).
     fn save_state(&self) -> Vec<f64>;

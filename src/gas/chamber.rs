@@ -59,8 +59,10 @@ pub struct GasState {
     pub heat_to_wall: f64,
 }
 
-/// Steps of the RK4 isentrope per unit of |ln(V'/V)| for a state update.
+/// Steps of the RK4 isentrope per unit of |ln(V'/V)| for [`isentrope`].
 const STEPS_PER_LOG_VOLUME: f64 = 50.0;
+/// Steps of Heun's isentrope per unit of |ln(V'/V)| for a state update.
+const HEUN_STEPS_PER_LOG_VOLUME: f64 = 200.0;
 /// Steps per unit of |ln(V₀/V)| for the returnable work, evaluated at every output:
 /// RK4 at Δln V = 0.04 keeps the table law within 1e-4 (its kink at 0 °C, the test below).
 const WORK_STEPS_PER_LOG_VOLUME: f64 = 25.0;
@@ -122,6 +124,37 @@ impl GasSpec {
         }
     }
 
+    /// (7.8)-(7.10) for a state update: the temperature after an isentropic change from
+    /// the state `s` to `v1`, and an estimate of the pressure there (a start for the
+    /// implicit laws' solve). The laws of (7.2) in closed form; the z-laws by Heun's
+    /// method from the state's known pressure, two law evaluations per step instead of
+    /// RK4's four: a state update spans a sub-step, |ln(V'/V)| of some 1e-3, where Heun's
+    /// local error of order |ln(V'/V)|³ is far below the table's own.
+    fn isentrope_of_state(&self, s: &GasState, v1: f64) -> Result<(f64, f64), GasError> {
+        self.check_volume(v1)?;
+        let (n, g) = (self.moles, self.gas());
+        if v1 == s.volume {
+            return Ok((s.temperature, s.pressure));
+        }
+        if let Law::Ideal(_) | Law::Cubic(_) = self.law {
+            return Ok((isentrope(&self.law, n, s.volume, s.temperature, v1)?, f64::NAN));
+        }
+        let m = ((v1 / s.volume).ln().abs() * HEUN_STEPS_PER_LOG_VOLUME).ceil().max(1.0) as usize;
+        let h = (v1 - s.volume) / m as f64;
+        let slope = |t: f64, dp_dt: f64| -t * dp_dt / (n * C_V);
+        let (mut v, mut t, mut p) = (s.volume, s.temperature, s.pressure);
+        for _ in 0..m {
+            let k1 = slope(t, g.dp_dt_at_pressure(n, v, t, p)?);
+            let t_pred = t + h * k1;
+            let (p_pred, dp_dt_pred) = g.pressure_and_dp_dt_near(n, v + h, t_pred, p * v / (v + h))?;
+            t += 0.5 * h * (k1 + slope(t_pred, dp_dt_pred));
+            // p at (v + h, t) to first order from the predictor's: within O(h⁴) of it.
+            p = p_pred + dp_dt_pred * (t - t_pred);
+            v += h;
+        }
+        Ok((t, p))
+    }
+
     /// (7.8)-(7.10): the temperature after an isentropic change from (v, t) to `v1`.
     pub fn isentrope(&self, v: f64, t: f64, v1: f64) -> Result<f64, GasError> {
         self.check_volume(v1)?;
@@ -131,23 +164,27 @@ impl GasSpec {
     /// The chamber's temperature at the end of a step to volume `v1` over `dt`, with the
     /// wall at `t_wall` and `heat_in` [J] from seal friction and throttling: (7.9)-(7.17).
     pub fn step(&self, s: &mut GasState, v1: f64, dt: f64, t_wall: f64, heat_in: f64) -> Result<(), GasError> {
-        let t1 = match self.thermal {
-            Thermal::Adiabatic => self.isentrope(s.volume, s.temperature, v1)?,
-            Thermal::Isothermal => s.temperature,
+        let (t1, guess) = match self.thermal {
+            Thermal::Adiabatic => self.isentrope_of_state(s, v1)?,
+            Thermal::Isothermal => (s.temperature, s.pressure * s.volume / v1),
             Thermal::Polytropic { n } => {
                 // T by the law at the polytrope's pressure: for the ideal gas T₀(V₀/V)^(n−1).
                 self.check_volume(v1)?;
                 let p = self.p0 * (self.v0 / v1).powf(n);
-                self.temperature_at(p, v1, s.temperature)?
+                (self.temperature_at(p, v1, s.temperature)?, p)
             }
             Thermal::Exchange { alpha } => {
-                let ta = self.isentrope(s.volume, s.temperature, v1)?;
+                let (ta, guess) = self.isentrope_of_state(s, v1)?;
                 let lost = alpha * (0.5 * ta + 0.5 * s.temperature - t_wall) * dt;
                 s.heat_to_wall += lost;
-                ta + (heat_in - lost) / (self.moles * C_V)
+                let t1 = ta + (heat_in - lost) / (self.moles * C_V);
+                (t1, guess * t1 / ta)
             }
         };
-        s.pressure = self.pressure(v1, t1)?;
+        s.pressure = match self.thermal {
+            Thermal::Polytropic { .. } => self.pressure(v1, t1)?,
+            _ => self.gas().pressure_near(self.moles, v1, t1, guess)?,
+        };
         s.volume = v1;
         s.temperature = t1;
         Ok(())

@@ -57,6 +57,15 @@ pub trait GasLaw {
     fn pressure_and_dp_dt_near(&self, n: f64, v: f64, t: f64, _guess: f64) -> Result<(f64, f64), GasError> {
         self.pressure_and_dp_dt(n, v, t)
     }
+    /// The pressure near a known pressure `guess` (NaN: none): [`GasLaw::pressure`] for the
+    /// explicit laws, fewer iterations for the implicit ones.
+    fn pressure_near(&self, n: f64, v: f64, t: f64, _guess: f64) -> Result<f64, GasError> {
+        self.pressure(n, v, t)
+    }
+    /// (∂p/∂T)_V at a state whose pressure `p` is known (the implicit laws need no solve).
+    fn dp_dt_at_pressure(&self, n: f64, v: f64, t: f64, _p: f64) -> Result<f64, GasError> {
+        self.dp_dt(n, v, t)
+    }
     /// Moles that fill the volume `v` at pressure `p` and temperature `t` (the filling of
     /// the chamber, line 1710: ν = ρ₀(p₀, T₀)·V₀/μ).
     fn moles(&self, p: f64, v: f64, t: f64) -> Result<f64, GasError>;
@@ -231,9 +240,15 @@ impl<L: Compressibility> GasLaw for L {
     fn pressure_and_dp_dt_near(&self, n: f64, v: f64, t: f64, guess: f64) -> Result<(f64, f64), GasError> {
         // (∂p/∂T)_V from differentiating p = z(p, T)·νRT/V.
         let p = z_pressure_from(self, n, v, t, Some(guess))?;
+        Ok((p, self.dp_dt_at_pressure(n, v, t, p)?))
+    }
+    fn pressure_near(&self, n: f64, v: f64, t: f64, guess: f64) -> Result<f64, GasError> {
+        z_pressure_from(self, n, v, t, Some(guess))
+    }
+    fn dp_dt_at_pressure(&self, n: f64, v: f64, t: f64, p: f64) -> Result<f64, GasError> {
         let c = n * R * t / v;
         let (z, z_p, z_t) = self.z(p, t);
-        Ok((p, (z_t * c + z * c / t) / (1.0 - z_p * c)))
+        Ok((z_t * c + z * c / t) / (1.0 - z_p * c))
     }
     fn moles(&self, p: f64, v: f64, t: f64) -> Result<f64, GasError> {
         Ok(p * v / (self.z(p, t).0 * R * t))
@@ -298,10 +313,14 @@ fn z_pressure_from(law: &impl Compressibility, n: f64, v: f64, t: f64, guess: Op
         }
         let dg = 1.0 - z_p * c;
         let mut next = if dg > 0.0 { p - g / dg } else { f64::NAN };
-        if !(next > lo && next < hi) {
+        let newton = next > lo && next < hi;
+        if !newton {
             next = if hi.is_finite() { 0.5 * (lo + hi) } else { 2.0 * p.max(c) };
         }
-        if (next - p).abs() <= 1e-13 * p.max(1.0) {
+        // Newton converges quadratically (z is a piecewise cubic in p, C¹): after a
+        // correction below 1e-8 the next iterate is within about 1e-16 of the root.
+        let step = (next - p).abs();
+        if step <= 1e-13 * p.max(1.0) || (newton && step <= 1e-8 * p.max(1.0)) {
             return Ok(next);
         }
         p = next;

@@ -40,7 +40,7 @@ const fn out(name: &'static str, unit: &'static str, display: &'static str, min:
     Variable::output(name, unit, display, min, true, d)
 }
 
-const N_VARS: usize = 48;
+const N_VARS: usize = 49;
 
 const VARIABLES: [Variable; N_VARS] = coupling::with_net_absorbed(coupling::table(&[
     out("x_gear", "m", "mm", Some(0.0), "Stroke q_0 = q_1 + q_2 + S_0/k_lq of one gear from its rest position (6.1)"),
@@ -95,7 +95,16 @@ const VARIABLES: [Variable; N_VARS] = coupling::with_net_absorbed(coupling::tabl
     par("alpha", 10.0, 0.0, 1e6, "W/K", "", "Heat transfer of one gear's housing to the car (ambient)"),
     par("T_ambient", 293.15, 150.0, 500.0, "K", "degC", "Ambient (car) temperature"),
     par("T_start", 293.15, 223.15, 400.0, "K", "degC", "Temperature of oil and gas at the start"),
-    par("h_max", 5e-5, 1e-7, 1e-2, "s", "ms", "Largest internal sub-step"),
+    par("h_max", 1e-3, 1e-7, 1e-2, "s", "ms", "Largest internal sub-step"),
+    par(
+        "tolerance",
+        1e-7,
+        0.0,
+        1e-3,
+        "m",
+        "mm",
+        "Local error bound of one sub-step on the plunger position (error control); 0: fixed sub-steps of h_max",
+    ),
 ]));
 
 const STROKE: usize = vr_of(&VARIABLES, "x_gear");
@@ -120,6 +129,7 @@ const ALPHA: usize = vr_of(&VARIABLES, "alpha");
 const T_AMBIENT: usize = vr_of(&VARIABLES, "T_ambient");
 const T_START: usize = vr_of(&VARIABLES, "T_start");
 const H_MAX: usize = vr_of(&VARIABLES, "h_max");
+const TOLERANCE: usize = vr_of(&VARIABLES, "tolerance");
 
 /// The value references of one gas chamber's parameters.
 struct ChamberVrs {
@@ -252,6 +262,7 @@ fn member(values: &[f64]) -> Result<Member, String> {
         rear_beta: None,
         k_liquid: Some(values[K_LIQUID]),
         thermal: ThermalParams { capacity: values[C_OIL], conductance: values[ALPHA], ambient: values[T_AMBIENT] },
+        tolerance: values[TOLERANCE],
     };
     Ok(Member::new(p, t_start))
 }
@@ -299,17 +310,9 @@ impl CouplingModel for HydroGasGear {
 
     fn write_outputs(&self, values: &mut [f64]) {
         let (m, n) = (&self.m, self.n);
-        let stored = m.stored();
-        coupling::write_interface(
-            values,
-            &coupling::Outputs {
-                force: m.force(),
-                work: n * m.work(),
-                absorbed: n * (m.work() - stored),
-                power: n * m.power(),
-                stored: n * stored,
-            },
-        );
+        values[coupling::S] = m.force();
+        values[coupling::W] = n * m.work();
+        values[coupling::P_DISS] = n * m.power();
         // (6.1): the pistons' displacements and the liquid's compression; when the coupling
         // has come apart the plunger rides on the returning liquid.
         values[STROKE] = m.q[0] + m.q[1] + m.force().min(0.0).abs() / m.k_series();
@@ -320,6 +323,15 @@ impl CouplingModel for HydroGasGear {
         (values[P_GAS_2], values[T_GAS_2]) = gas(1);
         values[T_OIL] = m.oil.temperature;
         values[Q_AMBIENT] = n * m.oil.heat_lost;
+    }
+
+    /// The gases' returnable work is an integral along each isentrope.
+    const DEFERRED_OUTPUTS: &'static [usize] = &[coupling::E_ABS, coupling::E_STORED];
+
+    fn write_deferred_outputs(&self, values: &mut [f64]) {
+        let stored = self.m.stored();
+        values[coupling::E_STORED] = self.n * stored;
+        values[coupling::E_ABS] = self.n * (self.m.work() - stored);
     }
 
     fn save_state(&self) -> Vec<f64> {

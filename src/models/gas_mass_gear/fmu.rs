@@ -309,11 +309,9 @@ impl CouplingModel for VariableGasMassGear {
 
     fn write_outputs(&self, values: &mut [f64]) {
         let (g, n) = (&self.g, self.n);
-        let stored = g.stored();
-        coupling::write_interface(
-            values,
-            &coupling::Outputs { force: -g.s, work: n * g.work, absorbed: n * (g.work - stored), power: n * g.power, stored: n * stored },
-        );
+        values[coupling::S] = -g.s;
+        values[coupling::W] = n * g.work;
+        values[coupling::P_DISS] = n * g.power;
         values[X_GEAR] = g.x;
         let [g1, g2] = g.gas;
         (values[M_GAS_1], values[P_GAS_1], values[T_GAS_1]) = (MOLAR_MASS * g1.moles, g1.pressure, g1.temperature);
@@ -322,6 +320,15 @@ impl CouplingModel for VariableGasMassGear {
         values[CHOKED] = f64::from(u8::from(g.choked));
         values[T_HOUSING] = g.housing.temperature;
         values[Q_AMBIENT] = n * g.housing.heat_lost;
+    }
+
+    /// Gas 1's returnable work is an integral along its isentrope.
+    const DEFERRED_OUTPUTS: &'static [usize] = &[coupling::E_ABS, coupling::E_STORED];
+
+    fn write_deferred_outputs(&self, values: &mut [f64]) {
+        let stored = self.g.stored();
+        values[coupling::E_STORED] = self.n * stored;
+        values[coupling::E_ABS] = self.n * (self.g.work - stored);
     }
 
     fn save_state(&self) -> Vec<f64> {

@@ -83,6 +83,16 @@ impl BetaProfile {
         let x = x.max(0.0);
         c0 + c1 * x + c7 * x.powi(7)
     }
+
+    /// dβ/dx of [`BetaProfile::beta`].
+    pub fn slope(&self, x: f64, filling: bool) -> f64 {
+        let [_, c1, c7] = if filling { self.loading } else { self.unloading };
+        if x > 0.0 {
+            c1 + 7.0 * c7 * x.powi(6)
+        } else {
+            0.0
+        }
+    }
 }
 
 /// One chamber type (a_i identical chambers).
@@ -119,6 +129,9 @@ pub struct MemberParams {
     /// The liquid column's stiffness k_lq given directly (6.1) instead of E_lq·F0/l.
     pub k_liquid: Option<f64>,
     pub thermal: ThermalParams,
+    /// Bound [m] on the local error of one sub-step in the plunger position (see
+    /// [`Member::move_to`]); 0: one sub-step per call, as the caller splits them.
+    pub tolerance: f64,
 }
 
 impl MemberParams {
@@ -164,7 +177,16 @@ pub struct Member {
     /// The first gas state the laws could not evaluate (a chamber at its co-volume):
     /// the member stops there and says why.
     pub failure: Option<String>,
+    /// The sub-step the error control proposes next [s] (0: none yet).
+    next_dt: f64,
+    /// Scratch buffers of a sub-step (return forces, chamber positions): no state.
+    sr_buf: Vec<f64>,
+    next_buf: Vec<f64>,
 }
+
+/// Shortest sub-step the error control takes [s]: below it a step is taken whatever its
+/// error estimate (a kink of the flow law, a piston reaching its stop).
+const MIN_SUBSTEP: f64 = 1e-8;
 
 impl Member {
     pub fn new(p: MemberParams, t_start: f64) -> Member {
@@ -187,6 +209,9 @@ impl Member {
             oil: ThermalNode::new(t_start),
             gas,
             failure: None,
+            next_dt: 0.0,
+            sr_buf: Vec::with_capacity(n),
+            next_buf: Vec::with_capacity(n),
         }
     }
 
@@ -278,50 +303,142 @@ impl Member {
         (x + a * z * z, beta * z * z)
     }
 
-    /// Chamber displacements at the end of a sub-step for plunger-side force `s0`, the
-    /// return forces `sr` at the start of the sub-step and the plunger at `x`.
-    fn chambers_after(&self, s0: f64, x: f64, sr: &[f64], dt: f64, out: &mut [f64]) {
-        for (((c, &q), o), &sr) in self.p.chambers.iter().zip(&self.q).zip(out.iter_mut()).zip(sr) {
-            let beta = |filling: bool| c.profile.map_or(c.beta, |p| p.beta(x, filling));
-            let rate = if s0 > sr * (1.0 + c.kappa) {
-                ((s0 - sr * (1.0 + c.kappa)) / beta(true)).sqrt()
-            } else if s0 < sr * (1.0 - c.kappa) {
-                -((sr * (1.0 - c.kappa) - s0) / beta(false)).sqrt()
-            } else {
-                0.0
-            };
-            // The stop conditions of (4.27): no piston beyond its stroke or back past 0.
-            *o = (q + rate * dt).clamp(0.0, c.stroke);
+    /// (4.27) The rate of chamber `i`'s piston at plunger-side force `s0`, return force
+    /// `sr` and plunger at `x`, from its position `q`: zero inside the friction band and
+    /// against its stops. With its slopes ∂/∂s0 and ∂/∂x (through β(x) of (6.6)).
+    fn rate(&self, i: usize, s0: f64, x: f64, sr: f64, q: f64) -> (f64, f64, f64) {
+        let c = &self.p.chambers[i];
+        let (excess, filling) = if s0 > sr * (1.0 + c.kappa) && q < c.stroke {
+            (s0 - sr * (1.0 + c.kappa), true)
+        } else if s0 < sr * (1.0 - c.kappa) && q > 0.0 {
+            (sr * (1.0 - c.kappa) - s0, false)
+        } else {
+            return (0.0, 0.0, 0.0);
+        };
+        let (beta, beta_x) = c.profile.map_or((c.beta, 0.0), |p| (p.beta(x, filling), p.slope(x, filling)));
+        let speed = (excess / beta).sqrt();
+        let rate = if filling { speed } else { -speed };
+        if speed == 0.0 {
+            return (0.0, 0.0, 0.0);
         }
+        (rate, 0.5 / (beta * speed), -0.5 * rate / beta * beta_x)
     }
 
-    /// Moves to coupling input `q` over `dt` seconds.
+    /// Chamber O's volume balance Σ a_i·q_i' − x at the end of a sub-step with the
+    /// plunger at `x` and plunger-side force `s0` (of slope `s0_x` in x), the return
+    /// forces `sr` at the start: its value and slope in x, the positions q_i' into `out`.
+    /// Decreasing in x; ≥ −x, so positive for x < 0.
+    #[allow(clippy::too_many_arguments)]
+    fn balance(&self, x: f64, s0: f64, s0_x: f64, sr: &[f64], dt: f64, out: &mut [f64]) -> (f64, f64) {
+        let (mut sum, mut slope) = (-x, -1.0);
+        for (i, o) in out.iter_mut().enumerate() {
+            let (q, c) = (self.q[i], &self.p.chambers[i]);
+            let (rate, rate_s0, rate_x) = self.rate(i, s0, x, sr[i], q);
+            let free = q + rate * dt;
+            // The stop conditions of (4.27): no piston beyond its stroke or back past 0.
+            *o = free.clamp(0.0, c.stroke);
+            sum += c.count * *o;
+            if *o == free {
+                slope += c.count * dt * (rate_s0 * s0_x + rate_x);
+            }
+        }
+        (sum, slope)
+    }
+
+    /// Moves to coupling input `q` over `dt` seconds, the input moving on a straight line.
+    ///
+    /// With a `tolerance` the member takes as many sub-steps as its error control asks:
+    /// the local error of a backward-Euler sub-step is about ½·h·|ẋ(end) − ẋ(start)| in
+    /// the plunger position x = Σ a_i q_i (the chambers' rates at the start, with the
+    /// sub-step's own friction direction, against the rates the step took). A sub-step
+    /// whose estimate exceeds the tolerance is taken again at a length scaled by
+    /// √(tolerance/estimate) (the error grows as h²); an accepted one proposes the next
+    /// length the same way, at most 4 times longer. At rest the estimate is 0 and one
+    /// sub-step spans the call; cost grows with what happens, not with time.
     pub fn move_to(&mut self, q: f64, dt: f64) {
         let u = -q;
         if (dt == 0.0 && u == self.u) || self.failure.is_some() {
             return;
         }
-        let sr: Vec<f64> = (0..self.q.len()).map(|i| self.return_force(i)).collect();
+        let tol = self.p.tolerance;
+        if dt == 0.0 || tol == 0.0 {
+            let _ = self.step(u, dt, f64::INFINITY); // no bound: never refused
+            return;
+        }
+        let u0 = self.u;
+        let (mut t, mut h) = (0.0, if self.next_dt > 0.0 { self.next_dt.min(dt) } else { dt });
+        // Bounded work per call: the shortest sub-step, and a count far above any real need.
+        for _ in 0..1_000_000 {
+            let last = t + h >= dt * (1.0 - 1e-12);
+            let h_try = if last { dt - t } else { h };
+            let target = if last { u } else { u0 + (u - u0) * ((t + h_try) / dt) };
+            let min = MIN_SUBSTEP.min(dt - t);
+            let bound = if h_try <= min { f64::INFINITY } else { tol };
+            match self.step(target, h_try, bound) {
+                Ok(err) => {
+                    let grow = if err > 0.0 { (0.9 * (tol / err).sqrt()).min(4.0) } else { 4.0 };
+                    let proposed = h_try * grow;
+                    // A sub-step cut short to land on the call's end says nothing against h.
+                    h = if last { proposed.max(h) } else { proposed };
+                    self.next_dt = h;
+                    t += h_try;
+                    if last || self.failure.is_some() {
+                        return;
+                    }
+                }
+                Err(err) => h = (h_try * (0.9 * (tol / err).sqrt()).clamp(0.1, 0.5)).max(min),
+            }
+        }
+        // Unreachable in practice: the rest of the call in one sub-step.
+        let _ = self.step(u, dt - t, f64::INFINITY); // no bound: never refused
+    }
+
+    /// One backward-Euler sub-step to compression `u` over `dt`. A step whose error
+    /// estimate (m, see [`Member::move_to`]) exceeds `bound` is not taken (`Err`, with the
+    /// estimate); a taken one returns its estimate.
+    fn step(&mut self, u: f64, dt: f64, bound: f64) -> Result<f64, f64> {
+        // The buffers are the member's, taken for the step (no allocation per sub-step).
+        let (mut sr, mut next) = (std::mem::take(&mut self.sr_buf), std::mem::take(&mut self.next_buf));
+        sr.clear();
+        sr.extend((0..self.q.len()).map(|i| self.return_force(i)));
+        next.clear();
+        next.resize(self.q.len(), 0.0);
         let k = self.k;
         let friction = 1.0 + self.p.kappa_0 * crate::coupling::direction(self.u, u);
-        // (4.3) with the plunger at x: S = k*·(u − x), S_0 = (S + S_{N+1})/(1 ± κ_0).
+        // (4.3) with the plunger at x: S = k*·(u − x), S_0 = (S + S_{N+1})/(1 ± κ_0); its
+        // slope in x leaves out the after-plunger chamber's (the root stays bracketed).
         let s0_of = |x: f64| (k * (u - x) + self.rear_after(x, dt).1) / friction;
-        let mut next = vec![0.0; self.q.len()];
-        // Chamber O's volume balance, decreasing in x; ≥ −x, so positive for x < 0.
-        let balance = |x: f64, s0: f64, next: &mut [f64]| -> f64 {
-            self.chambers_after(s0, x, &sr, dt, next);
-            next.iter().zip(&self.p.chambers).map(|(q, c)| c.count * q).sum::<f64>() - x
-        };
+        let s0_x = -k / friction;
+        // The chambers' rates at the start of the sub-step (its own friction direction):
+        // the first guess of the plunger's travel, and the error estimate below.
+        let (x0, s0_start) = (self.plunger(), (self.s + self.rear_force) / friction);
+        let start = |i: usize| self.rate(i, s0_start, x0, sr[i], self.q[i]).0;
+        let guess: f64 =
+            (0..self.q.len()).map(|i| self.p.chambers[i].count * (self.q[i] + start(i) * dt).clamp(0.0, self.p.chambers[i].stroke)).sum();
         // Where chamber O's pressure vanishes (S_0 = 0): u without an after-plunger
         // chamber, else between u and the chamber's content.
         let x_free = if self.p.rear_beta.is_some() && self.rear > u { bisect(u, self.rear, |x| s0_of(x) > 0.0) } else { u };
-        let x = if balance(x_free, 0.0, &mut next) >= 0.0 {
+        let x = if self.balance(x_free, 0.0, 0.0, &sr, dt, &mut next).0 >= 0.0 {
             x_free // lifted off: the chambers' pistons are ahead of the plunger
         } else {
-            let x = root_decreasing(-1e-12, x_free, |x| balance(x, s0_of(x).max(0.0), &mut next));
-            balance(x, s0_of(x).max(0.0), &mut next);
+            let x = root_decreasing(-1e-12, x_free, guess, |x| {
+                let s0 = s0_of(x);
+                self.balance(x, s0.max(0.0), if s0 > 0.0 { s0_x } else { 0.0 }, &sr, dt, &mut next)
+            });
+            self.balance(x, s0_of(x).max(0.0), 0.0, &sr, dt, &mut next);
             x
         };
+        // The local error: the start rates against the rates the sub-step took.
+        let mut err = 0.0;
+        if dt > 0.0 {
+            for (i, (&q_end, c)) in next.iter().zip(&self.p.chambers).enumerate() {
+                err += c.count * 0.5 * (q_end - self.q[i] - start(i) * dt).abs();
+            }
+            if err > bound {
+                (self.sr_buf, self.next_buf) = (sr, next);
+                return Err(err);
+            }
+        }
         let (rear, rear_force) = self.rear_after(x, dt);
         let s_new = k * (u - x);
         let work = 0.5 * (self.s + s_new) * (u - self.u);
@@ -343,10 +460,14 @@ impl Member {
             let lost_before = state.heat_to_wall;
             if let Err(e) = g.step(state, g.v0 - self.p.plunger_area * self.q[i], dt, t_wall, friction) {
                 self.failure = Some(format!("gas chamber {}: {e}", i + 1));
-                return;
+                break;
             }
             on_gas += c.count * (0.5 * (sr[i] + self.p.plunger_area * state.pressure) * dq - friction);
             gas_heat += c.count * (state.heat_to_wall - lost_before);
+        }
+        if self.failure.is_some() {
+            (self.sr_buf, self.next_buf) = (sr, q_old);
+            return Ok(err);
         }
         // Throttling and seal friction: what the work did not store or give to the gas;
         // the oil also takes the heat the gas gives its wall.
@@ -357,6 +478,8 @@ impl Member {
             self.power = (heat + gas_heat) / dt;
         }
         self.oil.step(&self.p.thermal, heat + gas_heat, dt);
+        (self.sr_buf, self.next_buf) = (sr, q_old);
+        Ok(err)
     }
 
     pub fn save(&self) -> Vec<f64> {
@@ -370,6 +493,7 @@ impl Member {
             self.oil.heat_lost,
             self.rear,
             self.rear_force,
+            self.next_dt,
         ];
         v.extend(&self.q);
         for s in self.gas.iter().flatten() {
@@ -379,7 +503,7 @@ impl Member {
     }
 
     pub fn load(&mut self, s: &[f64]) -> Result<(), String> {
-        const FIXED: usize = 9;
+        const FIXED: usize = 10;
         let n_gas = self.gas.iter().flatten().count();
         let expected = FIXED + self.q.len() + 4 * n_gas;
         if s.len() != expected {
@@ -390,7 +514,7 @@ impl Member {
             return Err("state outside the model's domain (gas volume, temperature or pressure)".into());
         }
         let s = &s[..FIXED + self.q.len()];
-        if s.iter().any(|x| !x.is_finite()) || s[5] <= 0.0 || s[7] < 0.0 || s[8] < 0.0 {
+        if s.iter().any(|x| !x.is_finite()) || s[5] <= 0.0 || s[7] < 0.0 || s[8] < 0.0 || s[9] < 0.0 {
             return Err("state outside the model's domain".into());
         }
         for ((q, &x), c) in self.q.iter_mut().zip(&s[FIXED..]).zip(&self.p.chambers) {
@@ -400,7 +524,7 @@ impl Member {
             *q = x;
         }
         (self.s, self.u, self.work, self.dissipated, self.power) = (s[0], s[1], s[2], s[3], s[4]);
-        (self.rear, self.rear_force) = (s[7], s[8]);
+        (self.rear, self.rear_force, self.next_dt) = (s[7], s[8], s[9]);
         self.oil = ThermalNode::restored(s[5], s[6]);
         for (state, g) in self.gas.iter_mut().flatten().zip(gas_values.chunks(4)) {
             *state = GasState { volume: g[0], temperature: g[1], pressure: g[2], heat_to_wall: g[3] };
@@ -410,39 +534,31 @@ impl Member {
     }
 }
 
-/// The root of `f`, decreasing on [lo, hi] with f(lo) > 0 ≥ f(hi), by the Illinois
-/// variant of regula falsi (superlinear where f is smooth, never leaving the bracket
-/// where it has kinks: the chambers' friction bands and stops), to 1e-15 of the bracket.
-fn root_decreasing(mut lo: f64, mut hi: f64, mut f: impl FnMut(f64) -> f64) -> f64 {
-    let (mut f_lo, mut f_hi) = (f(lo), f(hi));
+/// The root of `f` (value and slope), decreasing on [lo, hi] with f(lo) > 0 ≥ f(hi), by
+/// Newton's method from `guess`, kept inside the bracket (a step leaving it bisects):
+/// quadratic where f is smooth, never lost at its kinks (the chambers' friction bands
+/// and stops), to 1e-15 of the bracket.
+fn root_decreasing(mut lo: f64, mut hi: f64, guess: f64, mut f: impl FnMut(f64) -> (f64, f64)) -> f64 {
     let tol = 1e-15 * (hi - lo).abs().max(hi.abs());
-    let mut side = 0;
+    let mut x = if guess > lo && guess < hi { guess } else { 0.5 * (lo + hi) };
     for _ in 0..200 {
-        if f_lo <= 0.0 || f_hi > 0.0 || hi - lo <= tol {
-            break;
+        let (fx, slope) = f(x);
+        if fx == 0.0 {
+            return x;
         }
-        let x = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
-        let x = if x > lo && x < hi { x } else { 0.5 * (lo + hi) };
-        let fx = f(x);
         if fx > 0.0 {
-            (lo, f_lo) = (x, fx);
-            if side == -1 {
-                f_hi *= 0.5;
-            }
-            side = -1;
+            lo = x;
         } else {
-            (hi, f_hi) = (x, fx);
-            if side == 1 {
-                f_lo *= 0.5;
-            }
-            side = 1;
+            hi = x;
         }
+        let newton = x - fx / slope;
+        let next = if slope < 0.0 && newton >= lo && newton <= hi { newton } else { 0.5 * (lo + hi) };
+        if (next - x).abs() <= tol || hi - lo <= tol {
+            return next;
+        }
+        x = next;
     }
-    if f_hi == 0.0 {
-        hi
-    } else {
-        0.5 * (lo + hi)
-    }
+    x
 }
 
 /// The point where `left` turns false on [lo, hi] (`left(lo)` assumed true), to the

@@ -242,6 +242,7 @@ fn read(values: &[f64]) -> Result<MemberParams, String> {
         rear_beta: if values[BETA_REAR] > 0.0 { Some(values[BETA_REAR]) } else { None },
         k_liquid: None,
         thermal: ThermalParams { capacity: values[C_OIL], conductance: values[ALPHA], ambient: values[T_AMBIENT] },
+        tolerance: 0.0,
     })
 }
 

@@ -124,6 +124,23 @@ impl GasSpec {
         }
     }
 
+    /// The gas's stiffness −dp/dV [Pa/m³] at the state `s` along its mode's path: the
+    /// isentrope (adiabatic and heat-exchange modes: −(∂p/∂V)_T + T·(∂p/∂T)_V²/(ν·C_v)),
+    /// the isotherm, or the polytrope n·p/V. For the implicit treatment of the return
+    /// force in a sub-step.
+    pub fn stiffness(&self, s: &GasState) -> Result<f64, GasError> {
+        let (n, g) = (self.moles, self.gas());
+        let (v, t, p) = (s.volume, s.temperature, s.pressure);
+        Ok(match self.thermal {
+            Thermal::Polytropic { n: index } => index * p / v,
+            Thermal::Isothermal => -g.dp_dv_at_pressure(n, v, t, p)?,
+            Thermal::Adiabatic | Thermal::Exchange { .. } => {
+                let (dp_dt, dp_dv) = g.derivatives_at_pressure(n, v, t, p)?;
+                -dp_dv + t * dp_dt * dp_dt / (n * C_V)
+            }
+        })
+    }
+
     /// (7.8)-(7.10) for a state update: the temperature after an isentropic change from
     /// the state `s` to `v1`, and an estimate of the pressure there (a start for the
     /// implicit laws' solve). The laws of (7.2) in closed form; the z-laws by Heun's

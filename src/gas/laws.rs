@@ -66,6 +66,16 @@ pub trait GasLaw {
     fn dp_dt_at_pressure(&self, n: f64, v: f64, t: f64, _p: f64) -> Result<f64, GasError> {
         self.dp_dt(n, v, t)
     }
+    /// (∂p/∂V)_T at a state whose pressure `p` is known; by default a central difference
+    /// of [`GasLaw::pressure`] (exact to rounding for the explicit laws' smooth p).
+    fn dp_dv_at_pressure(&self, n: f64, v: f64, t: f64, _p: f64) -> Result<f64, GasError> {
+        let h = 1e-6 * v;
+        Ok((self.pressure(n, v + h, t)? - self.pressure(n, v - h, t)?) / (2.0 * h))
+    }
+    /// (∂p/∂T)_V and (∂p/∂V)_T together at a state whose pressure `p` is known.
+    fn derivatives_at_pressure(&self, n: f64, v: f64, t: f64, p: f64) -> Result<(f64, f64), GasError> {
+        Ok((self.dp_dt_at_pressure(n, v, t, p)?, self.dp_dv_at_pressure(n, v, t, p)?))
+    }
     /// Moles that fill the volume `v` at pressure `p` and temperature `t` (the filling of
     /// the chamber, line 1710: ν = ρ₀(p₀, T₀)·V₀/μ).
     fn moles(&self, p: f64, v: f64, t: f64) -> Result<f64, GasError>;
@@ -249,6 +259,16 @@ impl<L: Compressibility> GasLaw for L {
         let c = n * R * t / v;
         let (z, z_p, z_t) = self.z(p, t);
         Ok((z_t * c + z * c / t) / (1.0 - z_p * c))
+    }
+    fn dp_dv_at_pressure(&self, n: f64, v: f64, t: f64, p: f64) -> Result<f64, GasError> {
+        Ok(self.derivatives_at_pressure(n, v, t, p)?.1)
+    }
+    fn derivatives_at_pressure(&self, n: f64, v: f64, t: f64, p: f64) -> Result<(f64, f64), GasError> {
+        // Differentiating p = z(p, T)·c, c = νRT/V, at constant V and at constant T.
+        let c = n * R * t / v;
+        let (z, z_p, z_t) = self.z(p, t);
+        let d = 1.0 - z_p * c;
+        Ok(((z_t * c + z * c / t) / d, -z * c / (v * d)))
     }
     fn moles(&self, p: f64, v: f64, t: f64) -> Result<f64, GasError> {
         Ok(p * v / (self.z(p, t).0 * R * t))

@@ -98,7 +98,7 @@ const VARIABLES: [Variable; N_VARS] = coupling::with_net_absorbed(coupling::tabl
     par("h_max", 1e-3, 1e-7, 1e-2, "s", "ms", "Largest internal sub-step"),
     par(
         "tolerance",
-        1e-7,
+        1e-6,
         0.0,
         1e-3,
         "m",

@@ -182,6 +182,7 @@ pub struct Member {
     /// Scratch buffers of a sub-step (return forces, chamber positions): no state.
     sr_buf: Vec<f64>,
     next_buf: Vec<f64>,
+    kr_buf: Vec<f64>,
 }
 
 /// Shortest sub-step the error control takes [s]: below it a step is taken whatever its
@@ -212,6 +213,7 @@ impl Member {
             next_dt: 0.0,
             sr_buf: Vec::with_capacity(n),
             next_buf: Vec::with_capacity(n),
+            kr_buf: Vec::with_capacity(n),
         }
     }
 
@@ -225,6 +227,23 @@ impl Member {
         match (&self.p.chambers[i].ret, &self.gas[i]) {
             (Return::RealGas(_), Some(s)) => self.p.plunger_area * s.pressure.max(0.0),
             (r, _) => r.force(self.q[i]),
+        }
+    }
+
+    /// Stiffness dS_Ri/dq_i [N/m] of chamber `i`'s return mechanism at its present state
+    /// (0 where a gas state cannot be evaluated: the step then reports the failure).
+    fn return_stiffness(&self, i: usize) -> f64 {
+        let q = self.q[i];
+        let k = match (&self.p.chambers[i].ret, &self.gas[i]) {
+            (Return::RealGas(g), Some(s)) => self.p.plunger_area * self.p.plunger_area * g.stiffness(s).unwrap_or(0.0),
+            (Return::Spring { k, .. }, _) => *k,
+            (Return::Gas { s0, l, n }, _) => n * s0 * (l / (l - q)).powf(*n) / (l - q),
+            (Return::RealGas(_), None) => 0.0,
+        };
+        if k.is_finite() {
+            k.max(0.0)
+        } else {
+            0.0
         }
     }
 
@@ -324,22 +343,52 @@ impl Member {
         (rate, 0.5 / (beta * speed), -0.5 * rate / beta * beta_x)
     }
 
+    /// (4.27) over a sub-step, implicit in the return force: the travel Δq of chamber
+    /// `i`'s piston over `dt` with the return force at its end, linearised as
+    /// `sr + kr·Δq` (`kr` its stiffness), so that a gas spring's rise within the step
+    /// slows the flow it drives. Filling, β·Δq² = dt²·(s0 − (sr + kr·Δq)(1 + κ)), a
+    /// quadratic in Δq (emptying alike); its slopes ∂Δq/∂s0 and ∂Δq/∂x (through β(x)).
+    #[allow(clippy::too_many_arguments)]
+    fn travel(&self, i: usize, s0: f64, x: f64, sr: f64, kr: f64, q: f64, dt: f64) -> (f64, f64, f64) {
+        let c = &self.p.chambers[i];
+        let (excess, seal, filling) = if s0 > sr * (1.0 + c.kappa) && q < c.stroke {
+            (s0 - sr * (1.0 + c.kappa), 1.0 + c.kappa, true)
+        } else if s0 < sr * (1.0 - c.kappa) && q > 0.0 {
+            (sr * (1.0 - c.kappa) - s0, 1.0 - c.kappa, false)
+        } else {
+            return (0.0, 0.0, 0.0);
+        };
+        let (beta, beta_x) = c.profile.map_or((c.beta, 0.0), |p| (p.beta(x, filling), p.slope(x, filling)));
+        let b = kr * seal * dt * dt;
+        let d = crate::numeric::stable_root(beta, b, excess * dt * dt);
+        let den = 2.0 * beta * d + b;
+        if d == 0.0 || den <= 0.0 {
+            return (0.0, 0.0, 0.0);
+        }
+        let (d_s0, d_x) = (dt * dt / den, -d * d / den * beta_x);
+        if filling {
+            (d, d_s0, d_x)
+        } else {
+            (-d, d_s0, -d_x)
+        }
+    }
+
     /// Chamber O's volume balance Σ a_i·q_i' − x at the end of a sub-step with the
     /// plunger at `x` and plunger-side force `s0` (of slope `s0_x` in x), the return
-    /// forces `sr` at the start: its value and slope in x, the positions q_i' into `out`.
-    /// Decreasing in x; ≥ −x, so positive for x < 0.
+    /// forces `sr` and their stiffnesses `kr` at the start: its value and slope in x, the
+    /// positions q_i' into `out`. Decreasing in x; ≥ −x, so positive for x < 0.
     #[allow(clippy::too_many_arguments)]
-    fn balance(&self, x: f64, s0: f64, s0_x: f64, sr: &[f64], dt: f64, out: &mut [f64]) -> (f64, f64) {
+    fn balance(&self, x: f64, s0: f64, s0_x: f64, sr: &[f64], kr: &[f64], dt: f64, out: &mut [f64]) -> (f64, f64) {
         let (mut sum, mut slope) = (-x, -1.0);
         for (i, o) in out.iter_mut().enumerate() {
             let (q, c) = (self.q[i], &self.p.chambers[i]);
-            let (rate, rate_s0, rate_x) = self.rate(i, s0, x, sr[i], q);
-            let free = q + rate * dt;
+            let (dq, dq_s0, dq_x) = self.travel(i, s0, x, sr[i], kr[i], q, dt);
+            let free = q + dq;
             // The stop conditions of (4.27): no piston beyond its stroke or back past 0.
             *o = free.clamp(0.0, c.stroke);
             sum += c.count * *o;
             if *o == free {
-                slope += c.count * dt * (rate_s0 * s0_x + rate_x);
+                slope += c.count * (dq_s0 * s0_x + dq_x);
             }
         }
         (sum, slope)
@@ -399,8 +448,11 @@ impl Member {
     fn step(&mut self, u: f64, dt: f64, bound: f64) -> Result<f64, f64> {
         // The buffers are the member's, taken for the step (no allocation per sub-step).
         let (mut sr, mut next) = (std::mem::take(&mut self.sr_buf), std::mem::take(&mut self.next_buf));
+        let mut kr = std::mem::take(&mut self.kr_buf);
         sr.clear();
         sr.extend((0..self.q.len()).map(|i| self.return_force(i)));
+        kr.clear();
+        kr.extend((0..self.q.len()).map(|i| if dt > 0.0 { self.return_stiffness(i) } else { 0.0 }));
         next.clear();
         next.resize(self.q.len(), 0.0);
         let k = self.k;
@@ -418,14 +470,14 @@ impl Member {
         // Where chamber O's pressure vanishes (S_0 = 0): u without an after-plunger
         // chamber, else between u and the chamber's content.
         let x_free = if self.p.rear_beta.is_some() && self.rear > u { bisect(u, self.rear, |x| s0_of(x) > 0.0) } else { u };
-        let x = if self.balance(x_free, 0.0, 0.0, &sr, dt, &mut next).0 >= 0.0 {
+        let x = if self.balance(x_free, 0.0, 0.0, &sr, &kr, dt, &mut next).0 >= 0.0 {
             x_free // lifted off: the chambers' pistons are ahead of the plunger
         } else {
             let x = root_decreasing(-1e-12, x_free, guess, |x| {
                 let s0 = s0_of(x);
-                self.balance(x, s0.max(0.0), if s0 > 0.0 { s0_x } else { 0.0 }, &sr, dt, &mut next)
+                self.balance(x, s0.max(0.0), if s0 > 0.0 { s0_x } else { 0.0 }, &sr, &kr, dt, &mut next)
             });
-            self.balance(x, s0_of(x).max(0.0), 0.0, &sr, dt, &mut next);
+            self.balance(x, s0_of(x).max(0.0), 0.0, &sr, &kr, dt, &mut next);
             x
         };
         // The local error: the start rates against the rates the sub-step took.
@@ -435,7 +487,7 @@ impl Member {
                 err += c.count * 0.5 * (q_end - self.q[i] - start(i) * dt).abs();
             }
             if err > bound {
-                (self.sr_buf, self.next_buf) = (sr, next);
+                (self.sr_buf, self.next_buf, self.kr_buf) = (sr, next, kr);
                 return Err(err);
             }
         }
@@ -466,7 +518,7 @@ impl Member {
             gas_heat += c.count * (state.heat_to_wall - lost_before);
         }
         if self.failure.is_some() {
-            (self.sr_buf, self.next_buf) = (sr, q_old);
+            (self.sr_buf, self.next_buf, self.kr_buf) = (sr, q_old, kr);
             return Ok(err);
         }
         // Throttling and seal friction: what the work did not store or give to the gas;
@@ -478,7 +530,7 @@ impl Member {
             self.power = (heat + gas_heat) / dt;
         }
         self.oil.step(&self.p.thermal, heat + gas_heat, dt);
-        (self.sr_buf, self.next_buf) = (sr, q_old);
+        (self.sr_buf, self.next_buf, self.kr_buf) = (sr, q_old, kr);
         Ok(err)
     }
 

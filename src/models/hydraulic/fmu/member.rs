@@ -37,9 +37,10 @@ pub const ALPHA: usize = vr_of(&TABLE, "alpha");
 pub const T_AMBIENT: usize = vr_of(&TABLE, "T_ambient");
 pub const T_START: usize = vr_of(&TABLE, "T_start");
 pub const H_MAX: usize = vr_of(&TABLE, "h_max");
+pub const TOLERANCE: usize = vr_of(&TABLE, "tolerance");
 pub const BETA_REAR: usize = vr_of(&TABLE, "beta_rear");
 pub const S_REAR: usize = vr_of(&TABLE, "S_rear");
-pub const N_VARS: usize = 43;
+pub const N_VARS: usize = 44;
 
 const NAMES: [[&str; CHAMBER]; 2] = [
     ["n_1", "beta_1", "stroke_1", "kappa_1", "return_1", "S_R0_1", "k_R_1", "l_gas_1", "n_gas_1"],
@@ -138,7 +139,20 @@ const fn variables() -> [Variable; N_VARS] {
     put(&mut v, &mut at, Variable::parameter("alpha", 5.0, 0.0, 1e6, "W/K", "", "Heat-transfer coefficient to ambient"));
     put(&mut v, &mut at, Variable::parameter("T_ambient", 293.15, 150.0, 500.0, "K", "degC", "Ambient temperature"));
     put(&mut v, &mut at, Variable::parameter("T_start", 293.15, 150.0, 1000.0, "K", "degC", "Oil temperature at the start"));
-    put(&mut v, &mut at, Variable::parameter("h_max", 1e-5, 1e-7, 1e-2, "s", "ms", "Largest internal sub-step"));
+    put(&mut v, &mut at, Variable::parameter("h_max", 1e-3, 1e-7, 1e-2, "s", "ms", "Largest internal sub-step"));
+    put(
+        &mut v,
+        &mut at,
+        Variable::parameter(
+            "tolerance",
+            1e-6,
+            0.0,
+            1e-3,
+            "m",
+            "mm",
+            "Local error bound of one sub-step on the plunger position (error control); 0: fixed sub-steps of h_max",
+        ),
+    );
     put(
         &mut v,
         &mut at,
@@ -242,7 +256,7 @@ fn read(values: &[f64]) -> Result<MemberParams, String> {
         rear_beta: if values[BETA_REAR] > 0.0 { Some(values[BETA_REAR]) } else { None },
         k_liquid: None,
         thermal: ThermalParams { capacity: values[C_OIL], conductance: values[ALPHA], ambient: values[T_AMBIENT] },
-        tolerance: 0.0,
+        tolerance: values[TOLERANCE],
     })
 }
 

@@ -37,6 +37,56 @@ pub fn simpson(a: f64, b: f64, m: usize, mut f: impl FnMut(f64) -> f64) -> f64 {
     }
 }
 
+/// What one attempted sub-step of [`error_controlled`] did.
+pub enum Substep {
+    /// Taken, with its local error estimate.
+    Taken(f64),
+    /// Refused: its estimate exceeded the bound it was given; nothing changed.
+    Refused(f64),
+    /// The model cannot go on (it keeps the reason): the call ends here.
+    Failed,
+}
+
+/// Shortest sub-step [`error_controlled`] refines to [s]: below it a sub-step is taken
+/// whatever its estimate (a kink of a flow law, a piston reaching its stop).
+pub const MIN_SUBSTEP: f64 = 1e-8;
+
+/// Error-controlled sub-steps over one call of length `dt` of a first-order method whose
+/// local error grows as h²: `step(fraction, h, bound)` takes a sub-step of length `h` that
+/// ends at `fraction` of the call (exactly 1.0 for the last), refusing it if its error
+/// estimate exceeds `bound`. A refused sub-step is tried again at h·√(tol/estimate)
+/// (0.1...0.5 of it); an accepted one proposes the next length the same way, at most 4
+/// times longer. Starts from the length `proposed` by the previous call (0: none) and
+/// returns the proposal for the next. At rest the estimates are 0 and one sub-step spans
+/// the call: cost grows with what happens, not with simulated time.
+pub fn error_controlled(dt: f64, tol: f64, proposed: f64, mut step: impl FnMut(f64, f64, f64) -> Substep) -> f64 {
+    let (mut t, mut h) = (0.0, if proposed > 0.0 { proposed.min(dt) } else { dt });
+    // Bounded work per call: the shortest sub-step, and a count far above any real need.
+    for _ in 0..1_000_000 {
+        let last = t + h >= dt * (1.0 - 1e-12);
+        let h_try = if last { dt - t } else { h };
+        let fraction = if last { 1.0 } else { (t + h_try) / dt };
+        let min = MIN_SUBSTEP.min(dt - t);
+        let bound = if h_try <= min { f64::INFINITY } else { tol };
+        match step(fraction, h_try, bound) {
+            Substep::Taken(err) => {
+                let proposed = h_try * if err > 0.0 { (0.9 * (tol / err).sqrt()).min(4.0) } else { 4.0 };
+                // A sub-step cut short to land on the call's end says nothing against h.
+                h = if last { proposed.max(h) } else { proposed };
+                t += h_try;
+                if last {
+                    return h;
+                }
+            }
+            Substep::Refused(err) => h = (h_try * (0.9 * (tol / err).sqrt()).clamp(0.1, 0.5)).max(min),
+            Substep::Failed => return h,
+        }
+    }
+    // Unreachable in practice: the rest of the call in one sub-step.
+    step(1.0, dt - t, f64::INFINITY);
+    h
+}
+
 #[cfg(test)]
 mod tests {
     #[test]

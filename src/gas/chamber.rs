@@ -129,16 +129,7 @@ impl GasSpec {
     /// the isotherm, or the polytrope n·p/V. For the implicit treatment of the return
     /// force in a sub-step.
     pub fn stiffness(&self, s: &GasState) -> Result<f64, GasError> {
-        let (n, g) = (self.moles, self.gas());
-        let (v, t, p) = (s.volume, s.temperature, s.pressure);
-        Ok(match self.thermal {
-            Thermal::Polytropic { n: index } => index * p / v,
-            Thermal::Isothermal => -g.dp_dv_at_pressure(n, v, t, p)?,
-            Thermal::Adiabatic | Thermal::Exchange { .. } => {
-                let (dp_dt, dp_dv) = g.derivatives_at_pressure(n, v, t, p)?;
-                -dp_dv + t * dp_dt * dp_dt / (n * C_V)
-            }
-        })
+        stiffness_of(&self.law, self.thermal, self.moles, s.volume, s.temperature, s.pressure)
     }
 
     /// (7.8)-(7.10) for a state update: the temperature after an isentropic change from
@@ -149,27 +140,7 @@ impl GasSpec {
     /// local error of order |ln(V'/V)|³ is far below the table's own.
     fn isentrope_of_state(&self, s: &GasState, v1: f64) -> Result<(f64, f64), GasError> {
         self.check_volume(v1)?;
-        let (n, g) = (self.moles, self.gas());
-        if v1 == s.volume {
-            return Ok((s.temperature, s.pressure));
-        }
-        if let Law::Ideal(_) | Law::Cubic(_) = self.law {
-            return Ok((isentrope(&self.law, n, s.volume, s.temperature, v1)?, f64::NAN));
-        }
-        let m = ((v1 / s.volume).ln().abs() * HEUN_STEPS_PER_LOG_VOLUME).ceil().max(1.0) as usize;
-        let h = (v1 - s.volume) / m as f64;
-        let slope = |t: f64, dp_dt: f64| -t * dp_dt / (n * C_V);
-        let (mut v, mut t, mut p) = (s.volume, s.temperature, s.pressure);
-        for _ in 0..m {
-            let k1 = slope(t, g.dp_dt_at_pressure(n, v, t, p)?);
-            let t_pred = t + h * k1;
-            let (p_pred, dp_dt_pred) = g.pressure_and_dp_dt_near(n, v + h, t_pred, p * v / (v + h))?;
-            t += 0.5 * h * (k1 + slope(t_pred, dp_dt_pred));
-            // p at (v + h, t) to first order from the predictor's: within O(h⁴) of it.
-            p = p_pred + dp_dt_pred * (t - t_pred);
-            v += h;
-        }
-        Ok((t, p))
+        isentrope_from_pressure(&self.law, self.moles, s.volume, s.temperature, s.pressure, v1)
     }
 
     /// (7.8)-(7.10): the temperature after an isentropic change from (v, t) to `v1`.
@@ -275,6 +246,45 @@ impl GasSpec {
         let m = 2 * ((self.v0 / v).ln().abs() * WORK_STEPS_PER_LOG_VOLUME * 0.5).ceil().max(2.0) as usize;
         crate::numeric::try_simpson(v.ln(), self.v0.ln(), m, |x| Ok(p(x.exp())? * x.exp()))
     }
+}
+
+/// [`GasSpec::isentrope_of_state`] for `n` moles from (v, t) at their known pressure `p`.
+pub fn isentrope_from_pressure(law: &Law, n: f64, v: f64, t: f64, p: f64, v1: f64) -> Result<(f64, f64), GasError> {
+    let g = law.as_law();
+    if v1 == v {
+        return Ok((t, p));
+    }
+    if let Law::Ideal(_) | Law::Cubic(_) = law {
+        return Ok((isentrope(law, n, v, t, v1)?, f64::NAN));
+    }
+    let m = ((v1 / v).ln().abs() * HEUN_STEPS_PER_LOG_VOLUME).ceil().max(1.0) as usize;
+    let h = (v1 - v) / m as f64;
+    let slope = |t: f64, dp_dt: f64| -t * dp_dt / (n * C_V);
+    let (mut v, mut t, mut p) = (v, t, p);
+    for _ in 0..m {
+        let k1 = slope(t, g.dp_dt_at_pressure(n, v, t, p)?);
+        let t_pred = t + h * k1;
+        let (p_pred, dp_dt_pred) = g.pressure_and_dp_dt_near(n, v + h, t_pred, p * v / (v + h))?;
+        t += 0.5 * h * (k1 + slope(t_pred, dp_dt_pred));
+        // p at (v + h, t) to first order from the predictor's: within O(h⁴) of it.
+        p = p_pred + dp_dt_pred * (t - t_pred);
+        v += h;
+    }
+    Ok((t, p))
+}
+
+/// −dp/dV [Pa/m³] of `n` moles at (v, t, p) along the path of the mode `thermal` (see
+/// [`GasSpec::stiffness`]).
+pub fn stiffness_of(law: &Law, thermal: Thermal, n: f64, v: f64, t: f64, p: f64) -> Result<f64, GasError> {
+    let g = law.as_law();
+    Ok(match thermal {
+        Thermal::Polytropic { n: index } => index * p / v,
+        Thermal::Isothermal => -g.dp_dv_at_pressure(n, v, t, p)?,
+        Thermal::Adiabatic | Thermal::Exchange { .. } => {
+            let (dp_dt, dp_dv) = g.derivatives_at_pressure(n, v, t, p)?;
+            -dp_dv + t * dp_dt * dp_dt / (n * C_V)
+        }
+    })
 }
 
 /// (7.8)-(7.10): the temperature of `n` moles after an isentropic change from (v, t) to

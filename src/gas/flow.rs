@@ -78,28 +78,53 @@ impl Jet {
 }
 
 /// The pressure ratio at which ρ(σ)·v(σ) is largest (the flow chokes), for the
-/// co-volume fraction `beta`: golden section on (0, 1), to 1e-10.
+/// co-volume fraction `beta`: the root of d ln(ρ·v)/dσ = (1 − β)/(k·σ·(1 − β + β·s)) +
+/// h'(σ)/(2·h(σ)) = 0, with s = σ^(1/k) and h the head of [`Jet::velocity`] (the flux
+/// rises from σ = 0, falls to 0 at σ = 1, one maximum between), by the Illinois variant
+/// of regula falsi in ln σ, to 1e-12.
 pub fn critical_ratio(beta: f64) -> f64 {
-    let jet = Jet { p: 1.0, rho: 1.0, b: beta, molar_mass: 1.0 };
-    let f = |s: f64| jet.flux_unchoked(s);
-    let g = 0.5 * (5f64.sqrt() - 1.0);
-    let (mut a, mut b) = (1e-6, 1.0);
-    let (mut c, mut d) = (b - g * (b - a), a + g * (b - a));
-    let (mut fc, mut fd) = (f(c), f(d));
-    while b - a > 1e-10 {
-        if fc > fd {
-            b = d;
-            (d, fd) = (c, fc);
-            c = b - g * (b - a);
-            fc = f(c);
+    let e = (K - 1.0) / K;
+    let slope = |l: f64| {
+        let sigma = l.exp();
+        let (s, sigma_e) = ((l / K).exp(), (e * l).exp());
+        let head = K / (K - 1.0) * (1.0 - beta) * (1.0 - sigma_e) + beta * (1.0 - sigma);
+        let head_slope = -(1.0 - beta) * sigma_e / sigma - beta;
+        // Times σ: the same sign, and finite at both ends of the bracket.
+        (1.0 - beta) / (K * (1.0 - beta + beta * s)) + sigma * head_slope / (2.0 * head)
+    };
+    // The ideal gas's 0.528 moves little with β: a narrow bracket first, else all of (0, 1).
+    let (mut a, mut b) = (0.3f64.ln(), 0.75f64.ln());
+    let (mut fa, mut fb) = (slope(a), slope(b));
+    if !(fa > 0.0 && fb < 0.0) {
+        (a, b) = (1e-6f64.ln(), (1.0 - 1e-9f64).ln());
+        (fa, fb) = (slope(a), slope(b));
+    }
+    let mut side = 0;
+    for _ in 0..200 {
+        let c = (a * fb - b * fa) / (fb - fa);
+        let c = if c > a && c < b { c } else { 0.5 * (a + b) };
+        let fc = slope(c);
+        if fc == 0.0 {
+            return c.exp();
+        }
+        if fc > 0.0 {
+            (a, fa) = (c, fc);
+            if side == -1 {
+                fb *= 0.5;
+            }
+            side = -1;
         } else {
-            a = c;
-            (c, fc) = (d, fd);
-            d = a + g * (b - a);
-            fd = f(d);
+            (b, fb) = (c, fc);
+            if side == 1 {
+                fa *= 0.5;
+            }
+            side = 1;
+        }
+        if (b - a).abs() <= 1e-12 || fc.abs() <= 1e-15 {
+            return c.exp();
         }
     }
-    0.5 * (a + b)
+    (0.5 * (a + b)).exp()
 }
 
 /// A flow through a channel at one instant.
@@ -174,6 +199,18 @@ mod tests {
     #[test]
     fn ideal_gas_chokes_at_the_saint_venant_wantzel_ratio() {
         let exact = (2.0 / (K + 1.0)).powf(K / (K - 1.0));
-        assert!((critical_ratio(0.0) - exact).abs() < 1e-8, "{} vs {exact}", critical_ratio(0.0));
+        assert!((critical_ratio(0.0) - exact).abs() < 1e-10, "{} vs {exact}", critical_ratio(0.0));
+    }
+
+    #[test]
+    fn the_critical_ratio_is_the_flux_maximum() {
+        // Against a plain scan of the flux for real-gas co-volume fractions.
+        for beta in [-0.2, -0.05, 0.05, 0.2, 0.4] {
+            let jet = Jet { p: 1.0, rho: 1.0, b: beta, molar_mass: 1.0 };
+            let best = (1..100_000).map(|i| i as f64 * 1e-5).max_by(|x, y| jet.flux_unchoked(*x).total_cmp(&jet.flux_unchoked(*y))).unwrap();
+            let found = critical_ratio(beta);
+            assert!((found - best).abs() < 2e-5, "beta {beta}: {found} vs scan {best}");
+            assert!(jet.flux_unchoked(found) >= jet.flux_unchoked(best) * (1.0 - 1e-12));
+        }
     }
 }

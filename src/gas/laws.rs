@@ -235,6 +235,11 @@ pub trait Compressibility {
     /// Where the data of z hold.
     fn z_range(&self) -> Range;
     fn z_name(&self) -> &'static str;
+    /// ∫ (∂z/∂T)_p d(ln p) along the isotherm `t` from `p_lo` to `p_hi`, where the law
+    /// has it in closed form (by default none: the integral is taken numerically).
+    fn isotherm_integral(&self, _p_lo: f64, _p_hi: f64, _t: f64) -> Option<f64> {
+        None
+    }
 }
 
 impl<L: Compressibility> GasLaw for L {
@@ -282,7 +287,7 @@ impl<L: Compressibility> GasLaw for L {
         let p = z_pressure(self, n, v, t)?;
         let p_low = R * t / RESIDUAL_MOLAR_VOLUME;
         let f = |x: f64| self.z(x.exp(), t).2;
-        let integral = fixed_grid_simpson(p_low.ln(), p.ln(), f);
+        let integral = self.isotherm_integral(p_low, p, t).unwrap_or_else(|| fixed_grid_simpson(p_low.ln(), p.ln(), f));
         let z = self.z(p, t).0;
         Ok(n * (-R * t * t * integral - (z - 1.0) * R * t))
     }
@@ -431,6 +436,16 @@ impl Compressibility for ApproximatedZ {
     fn z_name(&self) -> &'static str {
         "approximation (8.40)"
     }
+    fn isotherm_integral(&self, p_lo: f64, p_hi: f64, t: f64) -> Option<f64> {
+        // (∂z/∂T)_p = −0.7·e/T_c·(−1.16 + 0.16·p_r + [p_r ≤ 5]·(0.27 + 0.057·(p_r − 4)²)),
+        // e = exp(−0.7·T_r): over d(ln p) = dp_r/p_r its antiderivative in p_r is
+        // −1.16·ln p_r + 0.16·p_r + H(min(p_r, 5)), H(x) = 1.182·ln x + 0.0285·x² − 0.456·x.
+        let e = (-0.7 * t / self.t_c).exp();
+        let h = |x: f64| 1.182 * x.ln() + 0.0285 * x * x - 0.456 * x;
+        let g = |pr: f64| -1.16 * pr.ln() + 0.16 * pr + h(pr.min(5.0));
+        let (a, b) = (p_lo / self.p_c, p_hi / self.p_c);
+        (a > 0.0 && b > 0.0).then(|| -0.7 * e / self.t_c * (g(b) - g(a)))
+    }
 }
 
 /// Any of the laws, by value: the choice a chamber's parameters make.
@@ -467,6 +482,38 @@ impl Law {
             Law::Table(l) => l.as_ref(),
             Law::Approximated(l) => l,
             Law::Cubic(l) => l,
+        }
+    }
+}
+
+#[cfg(test)]
+mod isotherm_tests {
+    use super::*;
+
+    #[test]
+    fn the_closed_form_isotherm_integral_of_8_40_is_the_numerical_one() {
+        let law = APPROXIMATED_N2;
+        for t in [240.0, 293.15, 400.0] {
+            for (lo, hi) in [(2.5e3, 5e6), (2.5e3, 20e6), (1e6, 30e6), (30e6, 2e6)] {
+                let exact = law.isotherm_integral(lo, hi, t).unwrap();
+                // Fine Simpson in ln p, the jump at p_r = 5 on a node of its own.
+                let jump = 5.0 * law.p_c;
+                let f = |x: f64| law.z(x.exp(), t).2;
+                let (a, b) = (f64::min(lo, hi), f64::max(lo, hi));
+                let parts = if a < jump && jump < b { vec![(a, jump), (jump, b)] } else { vec![(a, b)] };
+                let sign = if hi >= lo { 1.0 } else { -1.0 };
+                // The step of z at p_r = 5: the integrand's value just below it on the lower piece.
+                let numeric: f64 = parts
+                    .iter()
+                    .map(|&(x, y)| {
+                        let below = y <= jump;
+                        let g = |l: f64| if below { law.z(l.exp().min(jump * (1.0 - 1e-15)), t).2 } else { f(l) };
+                        crate::numeric::simpson(x.ln(), y.ln(), 4000, g)
+                    })
+                    .sum::<f64>()
+                    * sign;
+                assert!((exact - numeric).abs() <= 1e-9 * numeric.abs().max(1e-12), "T {t}, {lo}..{hi}: {exact} vs {numeric}");
+            }
         }
     }
 }

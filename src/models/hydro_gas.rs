@@ -210,8 +210,8 @@ fn thermal(values: &[f64], c: &ChamberVrs) -> Thermal {
     }
 }
 
-/// The member of one gear.
-fn member(values: &[f64]) -> Result<Member, String> {
+/// The member of one gear, from the FMU's value table.
+pub fn member(values: &[f64]) -> Result<Member, String> {
     let f0 = values[AREA];
     let (t_fill, t_start) = (values[T_FILL], values[T_START]);
     let mut chambers = Vec::new();

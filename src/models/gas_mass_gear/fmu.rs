@@ -26,7 +26,7 @@ const fn out(name: &'static str, unit: &'static str, display: &'static str, min:
     Variable::output(name, unit, display, min, true, d)
 }
 
-const N_VARS: usize = 50;
+const N_VARS: usize = 51;
 
 const VARIABLES: [Variable; N_VARS] = coupling::with_net_absorbed(coupling::table(&[
     out(
@@ -119,7 +119,16 @@ const VARIABLES: [Variable; N_VARS] = coupling::with_net_absorbed(coupling::tabl
     par("alpha", 10.0, 0.0, 1e6, "W/K", "", "Heat transfer of one gear's housing to the car (ambient)"),
     par("T_ambient", 293.15, 150.0, 500.0, "K", "degC", "Ambient (car) temperature T_ext (8.18)"),
     par("T_start", 293.15, 150.0, 500.0, "K", "degC", "Temperature of gas and housing at the start"),
-    par("h_max", 1e-4, 1e-7, 1e-2, "s", "ms", "Largest internal sub-step (0.1 ms: a 2 m/s collision's peak force within 0.15 % of 50 us)"),
+    par("h_max", 1e-3, 1e-7, 1e-2, "s", "ms", "Largest internal sub-step"),
+    par(
+        "tolerance",
+        3e-7,
+        0.0,
+        1e-3,
+        "m",
+        "mm",
+        "Local error bound of one sub-step as piston travel (error control; the valve's gas flow as the travel that changes gas 1 alike); 0: fixed sub-steps of h_max",
+    ),
 ]));
 
 crate::value_refs!(
@@ -167,6 +176,7 @@ crate::value_refs!(
     T_AMBIENT = "T_ambient",
     T_START = "T_start",
     H_MAX = "h_max",
+    TOLERANCE = "tolerance",
 );
 
 pub static META: ModelMeta = ModelMeta {
@@ -265,6 +275,7 @@ pub fn params(values: &[f64]) -> Result<Params, String> {
         alpha_gas: [values[ALPHA_GAS_1], values[ALPHA_GAS_2]],
         alpha_exchange: values[ALPHA_EX],
         housing: ThermalParams { capacity: values[C_HOUSING], conductance: values[ALPHA], ambient: values[T_AMBIENT] },
+        tolerance: values[TOLERANCE],
     })
 }
 
@@ -338,14 +349,15 @@ impl CouplingModel for VariableGasMassGear {
             s.extend([c.moles, c.volume, c.temperature, c.pressure]);
         }
         s.extend(self.watch.warned.map(|w| f64::from(u8::from(w))));
+        s.extend([g.next_dt, g.last_dt, g.last_rate]);
         s
     }
 
     fn load_state(&mut self, s: &[f64]) -> Result<(), String> {
-        if s.len() != 19 {
-            return Err(format!("expected 19 state values, got {}", s.len()));
+        if s.len() != 22 {
+            return Err(format!("expected 22 state values, got {}", s.len()));
         }
-        if s.iter().any(|x| !x.is_finite()) || !(0.0..=self.g.p.stroke).contains(&s[1]) || s[7] <= 0.0 {
+        if s.iter().any(|x| !x.is_finite()) || !(0.0..=self.g.p.stroke).contains(&s[1]) || s[7] <= 0.0 || s[19] < 0.0 || s[20] < 0.0 {
             return Err("state outside the model's domain".into());
         }
         let gas = &s[9..17];
@@ -359,6 +371,7 @@ impl CouplingModel for VariableGasMassGear {
             *c = super::Gas { moles: v[0], volume: v[1], temperature: v[2], pressure: v[3] };
         }
         self.watch.warned = [s[17] != 0.0, s[18] != 0.0];
+        (g.next_dt, g.last_dt, g.last_rate) = (s[19], s[20], s[21]);
         g.failure = None;
         Ok(())
     }

@@ -45,6 +45,7 @@ pub mod fmu;
 use crate::gas::flow;
 use crate::gas::nitrogen::{C_V, MOLAR_MASS};
 use crate::gas::{GasError, GasLaw, GasSpec, Law, Thermal};
+use crate::numeric::Substep;
 use crate::thermal::{ThermalNode, ThermalParams};
 
 /// How the gas exchanges heat.
@@ -100,6 +101,10 @@ pub struct Params {
     pub alpha_gas: [f64; 2],
     pub alpha_exchange: f64,
     pub housing: ThermalParams,
+    /// Bound [m] on a sub-step's local error, as travel of the piston (the valve's gas
+    /// flow counted as the piston travel that changes gas 1's volume alike); 0: one
+    /// sub-step per call.
+    pub tolerance: f64,
 }
 
 /// One gas chamber's state.
@@ -131,6 +136,14 @@ pub struct Gear {
     pub choked: bool,
     /// The first state the gas laws could not evaluate.
     pub failure: Option<String>,
+    /// The sub-step length the error control proposes next, and the last one taken [s].
+    pub next_dt: f64,
+    pub last_dt: f64,
+    /// The valve's molar flow at the start of the last sub-step, before the limit [mol/s].
+    pub last_rate: f64,
+    /// Sub-steps taken since the start (a diagnostic of the error control's cost; not
+    /// part of the FMU state).
+    pub substeps: u64,
 }
 
 impl Gear {
@@ -145,7 +158,24 @@ impl Gear {
         let housing = ThermalNode::new(p.t_start);
         let thermal = if p.mode == Mode::Isothermal { Thermal::Isothermal } else { Thermal::Adiabatic };
         let closed = GasSpec { law: p.law.clone(), moles: p.moles[0], v0: p.volume[0], t0: p.t_start, p0: gas[0].pressure, thermal };
-        Ok(Gear { p, u: 0.0, x: 0.0, s: 0.0, gas, closed, housing, work: 0.0, power: 0.0, flow: 0.0, choked: false, failure: None })
+        Ok(Gear {
+            p,
+            u: 0.0,
+            x: 0.0,
+            s: 0.0,
+            gas,
+            closed,
+            housing,
+            work: 0.0,
+            power: 0.0,
+            flow: 0.0,
+            choked: false,
+            failure: None,
+            next_dt: 0.0,
+            last_dt: 0.0,
+            last_rate: 0.0,
+            substeps: 0,
+        })
     }
 
     fn law(&self) -> &dyn GasLaw {
@@ -210,22 +240,38 @@ impl Gear {
     }
 
     /// The piston travel at the end of a sub-step to compression `u1` over `dt`, the
-    /// gas force `sr` at its start: (4.3), (4.27) with S at the end of the step.
-    fn piston_after(&self, u1: f64, dt: f64, sr: f64) -> f64 {
+    /// gas force `sr` at its start and its stiffness `kr`: (4.3), (4.27) with S at the
+    /// end of the step, and the gas force there linearised as `sr + kr·Δx` (a gas spring
+    /// whose rise within the step slows the flow it drives).
+    fn piston_after(&self, u1: f64, dt: f64, sr: f64, kr: f64) -> f64 {
         let (k, p) = (self.p.k_series, &self.p);
         let fr = 1.0 + p.kappa_0 * crate::coupling::direction(self.u, u1);
         let a = k * (u1 - self.x) / fr; // S_0 with the piston held
         let c = k * dt / fr;
         let rate = if a > sr * (1.0 + p.kappa) {
-            self.forward_rate(a - sr * (1.0 + p.kappa), c)
+            self.forward_rate(a - sr * (1.0 + p.kappa), c + kr * (1.0 + p.kappa) * dt)
         } else if a < sr * (1.0 - p.kappa) {
-            let y = crate::numeric::stable_root(p.beta_out, c, sr * (1.0 - p.kappa) - a);
+            let y = crate::numeric::stable_root(p.beta_out, c + kr * (1.0 - p.kappa) * dt, sr * (1.0 - p.kappa) - a);
             // Lifted off: the liquid returns under the gas force alone.
             -if a + c * y < 0.0 { (sr * (1.0 - p.kappa) / p.beta_out).sqrt() } else { y }
         } else {
             0.0
         };
         (self.x + rate * dt).clamp(0.0, p.stroke)
+    }
+
+    /// The piston's rate at the present state for a sub-step in the direction of `u1`
+    /// (the explicit rate the error estimate compares with).
+    fn rate_now(&self, u1: f64, sr: f64) -> f64 {
+        let p = &self.p;
+        let s0 = self.s / (1.0 + p.kappa_0 * crate::coupling::direction(self.u, u1));
+        if s0 > sr * (1.0 + p.kappa) && self.x < p.stroke {
+            self.forward_rate(s0 - sr * (1.0 + p.kappa), 0.0)
+        } else if s0 < sr * (1.0 - p.kappa) && self.x > 0.0 {
+            -((sr * (1.0 - p.kappa) - s0) / p.beta_out).sqrt()
+        } else {
+            0.0
+        }
     }
 
     /// The molar flow through valve 11 at the present state [mol/s] (1 → 2 positive),
@@ -246,20 +292,51 @@ impl Gear {
         Ok((sign * f.moles_per_s, f.choked()))
     }
 
-    /// Moves to compression `u1` over `dt` seconds.
+    /// Moves to compression `u1` over `dt` seconds, the input moving on a straight line,
+    /// in as many sub-steps as the error control asks ([`crate::numeric::error_controlled`]).
+    /// The local error estimate: ½·|Δx − ẋ(start)·h| of the piston (backward Euler
+    /// against its explicit rate), plus the valve's explicit gas flow, ½·|ṅ − ṅ_last|·h²/h_last
+    /// (the change of the flow since the last sub-step), as the piston travel that
+    /// changes gas 1's volume by as much (V₁/(F0·ν₁) per mole).
     pub fn move_to(&mut self, u1: f64, dt: f64) {
         if self.failure.is_some() || (dt == 0.0 && u1 == self.u) {
             return;
         }
-        if let Err(e) = self.try_move(u1, dt) {
-            self.failure = Some(e);
+        let tol = self.p.tolerance;
+        if dt == 0.0 || tol == 0.0 {
+            if let Err(e) = self.try_move(u1, dt, f64::INFINITY) {
+                self.failure = Some(e);
+            }
+            return;
         }
+        let u0 = self.u;
+        self.next_dt = crate::numeric::error_controlled(dt, tol, self.next_dt, |fraction, h, bound| {
+            let target = if fraction == 1.0 { u1 } else { u0 + (u1 - u0) * fraction };
+            match self.try_move(target, h, bound) {
+                Ok(Ok(err)) => Substep::Taken(err),
+                Ok(Err(err)) => Substep::Refused(err),
+                Err(e) => {
+                    self.failure = Some(e);
+                    Substep::Failed
+                }
+            }
+        });
     }
 
-    fn try_move(&mut self, u1: f64, dt: f64) -> Result<(), String> {
+    /// One sub-step; `Ok(Err(estimate))` when its error estimate exceeds `bound` (nothing
+    /// changed), `Ok(Ok(estimate))` when taken.
+    fn try_move(&mut self, u1: f64, dt: f64, bound: f64) -> Result<Result<f64, f64>, String> {
         let p = &self.p;
         let sr = self.gas_force();
-        let x1 = self.piston_after(u1, dt, sr);
+        let g1 = self.gas[0];
+        let thermal = if p.mode == Mode::Isothermal { Thermal::Isothermal } else { Thermal::Adiabatic };
+        let kr = if dt > 0.0 {
+            let k = crate::gas::chamber::stiffness_of(&p.law, thermal, g1.moles, g1.volume, g1.temperature, g1.pressure);
+            (p.plunger_area * p.plunger_area * k.unwrap_or(0.0)).max(0.0)
+        } else {
+            0.0
+        };
+        let x1 = self.piston_after(u1, dt, sr, kr);
         let s1 = (p.k_series * (u1 - x1)).max(0.0);
         let work = 0.5 * (self.s + s1) * (u1 - self.u);
         let elastic_before = self.elastic();
@@ -275,6 +352,16 @@ impl Gear {
             0.5 * (g2.pressure.min(p.min_valve.set) - g1.pressure).max(0.0) / sensitivity
         };
         let dn = (rate * dt).clamp(-limit, limit); // 1 → 2 positive
+        let mut err = 0.0;
+        if dt > 0.0 {
+            err = 0.5 * (x1 - self.x - self.rate_now(u1, sr) * dt).abs();
+            if self.last_dt > 0.0 {
+                err += 0.5 * (rate - self.last_rate).abs() * dt * dt / self.last_dt * g1.volume / (p.plunger_area * g1.moles);
+            }
+            if err > bound {
+                return Ok(Err(err));
+            }
+        }
         let h_from = if dn > 0.0 {
             self.enthalpy(&g1)
         } else if dn < 0.0 {
@@ -301,8 +388,10 @@ impl Gear {
             }
             // The first approximation: the gas that stays, or the resident gas compressed
             // by the inflow, along its isentrope per mole.
-            let ta = crate::gas::chamber::isentrope(&p.law, n1, g.volume * n1 / g.moles, g.temperature, volumes[i])
-                .map_err(|e| format!("gas chamber {}: {e}", i + 1))?;
+            // (The gas that stays has the chamber's molar volume, so its pressure.)
+            let (ta, guess) =
+                crate::gas::chamber::isentrope_from_pressure(&p.law, n1, g.volume * n1 / g.moles, g.temperature, g.pressure, volumes[i])
+                    .map_err(|e| format!("gas chamber {}: {e}", i + 1))?;
             let inflow = if dns[i] > 0.0 {
                 let own = self.enthalpy(&g).map_err(|e| format!("gas chamber {}: {e}", i + 1))?;
                 dns[i] * (h_from - own) // (8.15)-(8.16) with the real gas's enthalpy
@@ -328,7 +417,7 @@ impl Gear {
             if p.mode == Mode::Isothermal {
                 heat_to_wall += -(q - inflow);
             }
-            let pressure = self.law().pressure(n1, volumes[i], t1).map_err(|e| format!("gas chamber {}: {e}", i + 1))?;
+            let pressure = self.law().pressure_near(n1, volumes[i], t1, guess * t1 / ta).map_err(|e| format!("gas chamber {}: {e}", i + 1))?;
             next[i] = Gas { moles: n1, volume: volumes[i], temperature: t1, pressure };
         }
         let on_gas = 0.5 * (sr + p.plunger_area * next[0].pressure) * dx;
@@ -349,6 +438,10 @@ impl Gear {
             self.power = dissipated / dt;
         }
         self.housing.step(&p.housing, to_housing, dt);
-        Ok(())
+        if dt > 0.0 {
+            (self.last_dt, self.last_rate) = (dt, rate);
+        }
+        self.substeps += 1;
+        Ok(Ok(err))
     }
 }

@@ -32,6 +32,7 @@
 //! return mechanisms push the pistons back.
 
 use super::compressibility;
+use crate::numeric::Substep;
 use crate::gas::{GasSpec, GasState};
 use crate::thermal::{ThermalNode, ThermalParams};
 
@@ -183,11 +184,11 @@ pub struct Member {
     sr_buf: Vec<f64>,
     next_buf: Vec<f64>,
     kr_buf: Vec<f64>,
+    /// Sub-steps taken since the start (a diagnostic of the error control's cost; not
+    /// part of the FMU state).
+    pub substeps: u64,
 }
 
-/// Shortest sub-step the error control takes [s]: below it a step is taken whatever its
-/// error estimate (a kink of the flow law, a piston reaching its stop).
-const MIN_SUBSTEP: f64 = 1e-8;
 
 impl Member {
     pub fn new(p: MemberParams, t_start: f64) -> Member {
@@ -214,6 +215,7 @@ impl Member {
             sr_buf: Vec::with_capacity(n),
             next_buf: Vec::with_capacity(n),
             kr_buf: Vec::with_capacity(n),
+            substeps: 0,
         }
     }
 
@@ -396,14 +398,11 @@ impl Member {
 
     /// Moves to coupling input `q` over `dt` seconds, the input moving on a straight line.
     ///
-    /// With a `tolerance` the member takes as many sub-steps as its error control asks:
-    /// the local error of a backward-Euler sub-step is about ½·h·|ẋ(end) − ẋ(start)| in
-    /// the plunger position x = Σ a_i q_i (the chambers' rates at the start, with the
-    /// sub-step's own friction direction, against the rates the step took). A sub-step
-    /// whose estimate exceeds the tolerance is taken again at a length scaled by
-    /// √(tolerance/estimate) (the error grows as h²); an accepted one proposes the next
-    /// length the same way, at most 4 times longer. At rest the estimate is 0 and one
-    /// sub-step spans the call; cost grows with what happens, not with time.
+    /// With a `tolerance` the member takes as many sub-steps as its error control asks
+    /// ([`crate::numeric::error_controlled`]): the local error of a backward-Euler
+    /// sub-step is about ½·|Δx − ẋ(start)·h| in the plunger position x = Σ a_i q_i (the
+    /// chambers' rates at the start, with the sub-step's own friction direction, against
+    /// the travel the step took).
     pub fn move_to(&mut self, q: f64, dt: f64) {
         let u = -q;
         if (dt == 0.0 && u == self.u) || self.failure.is_some() {
@@ -415,31 +414,14 @@ impl Member {
             return;
         }
         let u0 = self.u;
-        let (mut t, mut h) = (0.0, if self.next_dt > 0.0 { self.next_dt.min(dt) } else { dt });
-        // Bounded work per call: the shortest sub-step, and a count far above any real need.
-        for _ in 0..1_000_000 {
-            let last = t + h >= dt * (1.0 - 1e-12);
-            let h_try = if last { dt - t } else { h };
-            let target = if last { u } else { u0 + (u - u0) * ((t + h_try) / dt) };
-            let min = MIN_SUBSTEP.min(dt - t);
-            let bound = if h_try <= min { f64::INFINITY } else { tol };
-            match self.step(target, h_try, bound) {
-                Ok(err) => {
-                    let grow = if err > 0.0 { (0.9 * (tol / err).sqrt()).min(4.0) } else { 4.0 };
-                    let proposed = h_try * grow;
-                    // A sub-step cut short to land on the call's end says nothing against h.
-                    h = if last { proposed.max(h) } else { proposed };
-                    self.next_dt = h;
-                    t += h_try;
-                    if last || self.failure.is_some() {
-                        return;
-                    }
-                }
-                Err(err) => h = (h_try * (0.9 * (tol / err).sqrt()).clamp(0.1, 0.5)).max(min),
+        self.next_dt = crate::numeric::error_controlled(dt, tol, self.next_dt, |fraction, h, bound| {
+            let target = if fraction == 1.0 { u } else { u0 + (u - u0) * fraction };
+            match self.step(target, h, bound) {
+                Ok(_) if self.failure.is_some() => Substep::Failed,
+                Ok(err) => Substep::Taken(err),
+                Err(err) => Substep::Refused(err),
             }
-        }
-        // Unreachable in practice: the rest of the call in one sub-step.
-        let _ = self.step(u, dt - t, f64::INFINITY); // no bound: never refused
+        });
     }
 
     /// One backward-Euler sub-step to compression `u` over `dt`. A step whose error
@@ -530,6 +512,7 @@ impl Member {
             self.power = (heat + gas_heat) / dt;
         }
         self.oil.step(&self.p.thermal, heat + gas_heat, dt);
+        self.substeps += 1;
         (self.sr_buf, self.next_buf, self.kr_buf) = (sr, q_old, kr);
         Ok(err)
     }

@@ -207,7 +207,8 @@ return spring brings the piston back after the car has stopped.",
     },
 };
 
-fn read(values: &[f64]) -> Result<MemberParams, String> {
+/// The member's parameters from the FMU's value table, every one checked.
+pub fn read(values: &[f64]) -> Result<MemberParams, String> {
     let mut chambers = vec![];
     for (i, at) in [CHAMBER_1, CHAMBER_2].into_iter().enumerate() {
         let n = &NAMES[i];

@@ -1,0 +1,156 @@
+//! The error-controlled sub-steps of the gas and hydraulic members (GA-500, the variable
+//! gas mass gear, HydraulicMember): a collision stepped by the error control, one call per
+//! 1 ms host step, against the fixed 10 µs grid of the old stepping (tolerance 0), and
+//! the cost in sub-steps, which follows what happens rather than simulated time.
+
+use railfmu::models::gas_mass_gear::{fmu as vgm, Gear};
+use railfmu::models::hydraulic::chambers::Member;
+use railfmu::models::hydraulic::fmu::member as hm;
+use railfmu::models::hydro_gas;
+
+/// One gear's model as the collision drives it: compression in, compressive force out.
+trait Gearing {
+    fn go(&mut self, u: f64, dt: f64);
+    fn force(&self) -> f64;
+    fn substeps(&self) -> u64;
+}
+
+impl Gearing for Member {
+    fn go(&mut self, u: f64, dt: f64) {
+        self.move_to(-u, dt);
+        assert!(self.failure.is_none(), "{:?}", self.failure);
+    }
+    fn force(&self) -> f64 {
+        -Member::force(self)
+    }
+    fn substeps(&self) -> u64 {
+        self.substeps
+    }
+}
+
+impl Gearing for Gear {
+    fn go(&mut self, u: f64, dt: f64) {
+        self.move_to(u, dt);
+        assert!(self.failure.is_none(), "{:?}", self.failure);
+    }
+    fn force(&self) -> f64 {
+        self.s
+    }
+    fn substeps(&self) -> u64 {
+        self.substeps
+    }
+}
+
+struct Collision {
+    peak: f64,
+    /// Relative speed of the cars when they part (or at the end).
+    rebound: f64,
+    substeps: u64,
+}
+
+/// Car 2 (85 t) at `v0` into the standing car 1 (85 t) through the coupling of two equal
+/// gears in series (each takes half the compression), velocity Verlet at 1 ms for 0.6 s;
+/// the gear moved in calls of `call` seconds along the host's straight line.
+fn collide(g: &mut impl Gearing, v0: f64, call: f64) -> Collision {
+    let (m, h) = (85e3, 1e-3);
+    let (mut x, mut v, mut f, mut peak) = (0.0f64, v0, 0.0f64, 0.0f64);
+    for _ in 0..600 {
+        // x: compression of the coupling, v its rate; the force decelerates both cars.
+        v -= 0.5 * h * f * 2.0 / m;
+        let x0 = x;
+        x += h * v;
+        let n = (h / call).round() as usize;
+        for j in 1..=n {
+            g.go(0.5 * (x0 + (x - x0) * j as f64 / n as f64), h / n as f64);
+        }
+        f = g.force();
+        v -= 0.5 * h * f * 2.0 / m;
+        peak = peak.max(f);
+    }
+    Collision { peak, rebound: -v, substeps: g.substeps() }
+}
+
+fn ga500(tolerance: f64) -> Member {
+    let mut values = hydro_gas::META.start_values();
+    values[hydro_gas::META.vr("tolerance").unwrap() as usize] = tolerance;
+    hydro_gas::member(&values).unwrap()
+}
+
+fn variable_gas_mass(tolerance: f64) -> Gear {
+    let mut values = vgm::META.start_values();
+    values[vgm::META.vr("tolerance").unwrap() as usize] = tolerance;
+    Gear::new(vgm::params(&values).unwrap()).unwrap()
+}
+
+fn member(tolerance: f64) -> Member {
+    let mut values = hm::META.start_values();
+    values[hm::TOLERANCE] = tolerance;
+    Member::new(hm::read(&values).unwrap(), 293.15)
+}
+
+/// Runs the controlled and the fixed-grid collision and checks the measured distances.
+fn against_the_grid(name: &str, controlled: &mut impl Gearing, grid: &mut impl Gearing, v0: f64, peak_tol: f64, rebound_tol: f64) {
+    let c = collide(controlled, v0, 1e-3);
+    let g = collide(grid, v0, 1e-5);
+    let (dp, dr) = (c.peak / g.peak - 1.0, c.rebound / g.rebound - 1.0);
+    println!(
+        "{name}: peak {:.2} / {:.2} kN ({:+.3} %), rebound {:.5} / {:.5} m/s ({:+.3} %), sub-steps {} / {}",
+        c.peak * 1e-3,
+        g.peak * 1e-3,
+        100.0 * dp,
+        c.rebound,
+        g.rebound,
+        100.0 * dr,
+        c.substeps,
+        g.substeps
+    );
+    assert!(dp.abs() < peak_tol, "{name}: peak {dp:.2e}");
+    assert!(dr.abs() < rebound_tol, "{name}: rebound {dr:.2e}");
+    // The grid takes 60 000 sub-steps; the error control a small share of them.
+    assert!(c.substeps * 20 < g.substeps, "{name}: {} sub-steps against {}", c.substeps, g.substeps);
+}
+
+#[test]
+fn a_collision_by_the_error_control_matches_the_fine_grid() {
+    // Measured: GA-500 +0.06 % peak, −0.02 % rebound; VGM −0.13 %, −0.05 %.
+    against_the_grid("GA-500", &mut ga500(1e-6), &mut ga500(0.0), 2.0, 1.5e-3, 5e-4);
+    against_the_grid("VGM", &mut variable_gas_mass(3e-7), &mut variable_gas_mass(0.0), 2.0, 2.5e-3, 1e-3);
+    against_the_grid("HydraulicMember", &mut member(1e-6), &mut member(0.0), 1.0, 1.5e-3, 1e-3);
+}
+
+#[test]
+fn at_rest_one_sub_step_spans_each_call() {
+    // A second of 1 ms calls at rest: one sub-step each, however long the call.
+    let mut g = ga500(1e-6);
+    let mut v = variable_gas_mass(3e-7);
+    let mut m = member(1e-6);
+    for _ in 0..1000 {
+        g.go(0.0, 1e-3);
+        v.go(0.0, 1e-3);
+        m.go(0.0, 1e-3);
+    }
+    assert_eq!((g.substeps, v.substeps, m.substeps), (1000, 1000, 1000));
+    // One call of a whole minute: the sub-step grows 4-fold per sub-step from the last
+    // call's 1 ms, 1 + log4(60 s / 1 ms) = 8.9 sub-steps (the FMU's h_max splits such a
+    // call before the member sees it).
+    g.go(0.0, 60.0);
+    assert!(g.substeps - 1000 <= 9, "{} sub-steps", g.substeps - 1000);
+}
+
+#[test]
+fn the_result_does_not_depend_on_how_the_calls_split_the_step() {
+    // The same collision in calls of 1 ms and of 0.1 ms: the error control lands on each
+    // call's end, so the results differ by its tolerance only.
+    for (name, a, b) in [
+        ("GA-500", collide(&mut ga500(1e-6), 2.0, 1e-3), collide(&mut ga500(1e-6), 2.0, 1e-4)),
+        ("HydraulicMember", collide(&mut member(1e-6), 1.0, 1e-3), collide(&mut member(1e-6), 1.0, 1e-4)),
+    ] {
+        let (dp, dr) = (a.peak / b.peak - 1.0, a.rebound / b.rebound - 1.0);
+        println!("{name}: calls of 1 ms against 0.1 ms: peak {:+.4} %, rebound {:+.4} %", 100.0 * dp, 100.0 * dr);
+        assert!(dp.abs() < 1e-3 && dr.abs() < 1e-3, "{name}: {dp:.2e} {dr:.2e}");
+    }
+    let (a, b) = (collide(&mut variable_gas_mass(3e-7), 2.0, 1e-3), collide(&mut variable_gas_mass(3e-7), 2.0, 1e-4));
+    let (dp, dr) = (a.peak / b.peak - 1.0, a.rebound / b.rebound - 1.0);
+    println!("VGM: calls of 1 ms against 0.1 ms: peak {:+.4} %, rebound {:+.4} %", 100.0 * dp, 100.0 * dr);
+    assert!(dp.abs() < 2e-3 && dr.abs() < 1e-3, "VGM: {dp:.2e} {dr:.2e}");
+}

@@ -115,7 +115,7 @@ fn a_collision_by_the_error_control_matches_the_fine_grid() {
     // Measured: GA-500 +0.06 % peak, −0.02 % rebound; VGM −0.13 %, −0.05 %.
     against_the_grid("GA-500", &mut ga500(1e-6), &mut ga500(0.0), 2.0, 1.5e-3, 5e-4);
     against_the_grid("VGM", &mut variable_gas_mass(3e-7), &mut variable_gas_mass(0.0), 2.0, 2.5e-3, 1e-3);
-    against_the_grid("HydraulicMember", &mut member(1e-6), &mut member(0.0), 1.0, 1.5e-3, 1e-3);
+    against_the_grid("HydraulicMember", &mut member(1e-7), &mut member(0.0), 1.0, 1.5e-3, 1e-3);
 }
 
 #[test]
@@ -123,7 +123,7 @@ fn at_rest_one_sub_step_spans_each_call() {
     // A second of 1 ms calls at rest: one sub-step each, however long the call.
     let mut g = ga500(1e-6);
     let mut v = variable_gas_mass(3e-7);
-    let mut m = member(1e-6);
+    let mut m = member(1e-7);
     for _ in 0..1000 {
         g.go(0.0, 1e-3);
         v.go(0.0, 1e-3);
@@ -143,7 +143,7 @@ fn the_result_does_not_depend_on_how_the_calls_split_the_step() {
     // call's end, so the results differ by its tolerance only.
     for (name, a, b) in [
         ("GA-500", collide(&mut ga500(1e-6), 2.0, 1e-3), collide(&mut ga500(1e-6), 2.0, 1e-4)),
-        ("HydraulicMember", collide(&mut member(1e-6), 1.0, 1e-3), collide(&mut member(1e-6), 1.0, 1e-4)),
+        ("HydraulicMember", collide(&mut member(1e-7), 1.0, 1e-3), collide(&mut member(1e-7), 1.0, 1e-4)),
     ] {
         let (dp, dr) = (a.peak / b.peak - 1.0, a.rebound / b.rebound - 1.0);
         println!("{name}: calls of 1 ms against 0.1 ms: peak {:+.4} %, rebound {:+.4} %", 100.0 * dp, 100.0 * dr);

@@ -145,7 +145,7 @@ const fn variables() -> [Variable; N_VARS] {
         &mut at,
         Variable::parameter(
             "tolerance",
-            1e-6,
+            1e-7,
             0.0,
             1e-3,
             "m",

@@ -39,8 +39,9 @@ pub fn simpson(a: f64, b: f64, m: usize, mut f: impl FnMut(f64) -> f64) -> f64 {
 
 /// What one attempted sub-step of [`error_controlled`] did.
 pub enum Substep {
-    /// Taken, with its local error estimate.
-    Taken(f64),
+    /// Taken, with its local error estimate and the power of h the error grows with (2
+    /// for a first-order method, 3 for a second-order one).
+    Taken(f64, i32),
     /// Refused: its estimate exceeded the bound it was given; nothing changed.
     Refused(f64),
     /// The model cannot go on (it keeps the reason): the call ends here.
@@ -51,15 +52,15 @@ pub enum Substep {
 /// whatever its estimate (a kink of a flow law, a piston reaching its stop).
 pub const MIN_SUBSTEP: f64 = 1e-8;
 
-/// Error-controlled sub-steps over one call of length `dt` of a first-order method whose
-/// local error grows as h²: `step(fraction, h, bound)` takes a sub-step of length `h` that
-/// ends at `fraction` of the call (exactly 1.0 for the last), refusing it if its error
-/// estimate exceeds `bound`. A refused sub-step is tried again at h·√(tol/estimate)
-/// (0.1...0.5 of it); an accepted one proposes the next length the same way, at most 4
-/// times longer. Starts from the length `proposed` by the previous call (0: none) and
-/// returns the proposal for the next. At rest the estimates are 0 and one sub-step spans
-/// the call: cost grows with what happens, not with simulated time.
-pub fn error_controlled(dt: f64, tol: f64, proposed: f64, mut step: impl FnMut(f64, f64, f64) -> Substep) -> f64 {
+/// Error-controlled sub-steps over one call of length `dt`: `step(fraction, h, bound)`
+/// takes a sub-step of length `h` that ends at `fraction` of the call (exactly 1.0 for the
+/// last), refusing it if its error estimate exceeds `bound`. A refused sub-step is tried
+/// again at h·√(tol/estimate) (0.1...0.5 of it); an accepted one of error order p proposes
+/// the next length h·(0.9·tol/estimate)^(1/p), at most `max_growth` times longer. Starts
+/// from the length `proposed` by the previous call (0: none) and returns the proposal for
+/// the next. At rest the estimates are 0 and the sub-steps grow to span the call: cost
+/// grows with what happens, not with simulated time.
+pub fn error_controlled(dt: f64, tol: f64, proposed: f64, max_growth: f64, mut step: impl FnMut(f64, f64, f64) -> Substep) -> f64 {
     let (mut t, mut h) = (0.0, if proposed > 0.0 { proposed.min(dt) } else { dt });
     // Bounded work per call: the shortest sub-step, and a count far above any real need.
     for _ in 0..1_000_000 {
@@ -69,8 +70,9 @@ pub fn error_controlled(dt: f64, tol: f64, proposed: f64, mut step: impl FnMut(f
         let min = MIN_SUBSTEP.min(dt - t);
         let bound = if h_try <= min { f64::INFINITY } else { tol };
         match step(fraction, h_try, bound) {
-            Substep::Taken(err) => {
-                let proposed = h_try * if err > 0.0 { (0.9 * (tol / err).sqrt()).min(4.0) } else { 4.0 };
+            Substep::Taken(err, order) => {
+                let grow = if err > 0.0 { (0.9 * tol / err).powf(1.0 / f64::from(order)) } else { max_growth };
+                let proposed = h_try * grow.min(max_growth);
                 // A sub-step cut short to land on the call's end says nothing against h.
                 h = if last { proposed.max(h) } else { proposed };
                 t += h_try;

@@ -112,10 +112,11 @@ fn against_the_grid(name: &str, controlled: &mut impl Gearing, grid: &mut impl G
 
 #[test]
 fn a_collision_by_the_error_control_matches_the_fine_grid() {
-    // Measured: GA-500 +0.06 % peak, −0.02 % rebound; VGM −0.13 %, −0.05 %.
-    against_the_grid("GA-500", &mut ga500(1e-6), &mut ga500(0.0), 2.0, 1.5e-3, 5e-4);
+    // Measured: GA-500 +0.031 % peak, −0.002 % rebound (BDF2); HydraulicMember +0.004 %,
+    // +0.001 %; VGM (backward Euler) −0.15 %, −0.04 %.
+    against_the_grid("GA-500", &mut ga500(1e-6), &mut ga500(0.0), 2.0, 6e-4, 1e-4);
     against_the_grid("VGM", &mut variable_gas_mass(3e-7), &mut variable_gas_mass(0.0), 2.0, 2.5e-3, 1e-3);
-    against_the_grid("HydraulicMember", &mut member(1e-7), &mut member(0.0), 1.0, 1.5e-3, 1e-3);
+    against_the_grid("HydraulicMember", &mut member(1e-7), &mut member(0.0), 1.0, 1e-4, 1e-4);
 }
 
 #[test]
@@ -130,11 +131,14 @@ fn at_rest_one_sub_step_spans_each_call() {
         m.go(0.0, 1e-3);
     }
     assert_eq!((g.substeps, v.substeps, m.substeps), (1000, 1000, 1000));
-    // One call of a whole minute: the sub-step grows 4-fold per sub-step from the last
-    // call's 1 ms, 1 + log4(60 s / 1 ms) = 8.9 sub-steps (the FMU's h_max splits such a
-    // call before the member sees it).
+    // One call of a whole minute: the sub-step grows from the last call's 1 ms, 2-fold
+    // per sub-step for the member (BDF2's zero-stability), 1 + log2(60 s / 1 ms) = 16.9
+    // sub-steps, 4-fold for the variable gas mass gear, 8.9 (the FMUs' h_max splits such
+    // a call before the model sees it).
     g.go(0.0, 60.0);
-    assert!(g.substeps - 1000 <= 9, "{} sub-steps", g.substeps - 1000);
+    v.go(0.0, 60.0);
+    assert!(g.substeps - 1000 <= 17, "{} sub-steps", g.substeps - 1000);
+    assert!(v.substeps - 1000 <= 9, "{} sub-steps", v.substeps - 1000);
 }
 
 #[test]

@@ -62,7 +62,7 @@ pub struct GasState {
 /// Steps of the RK4 isentrope per unit of |ln(V'/V)| for [`isentrope`].
 const STEPS_PER_LOG_VOLUME: f64 = 50.0;
 /// Steps of Heun's isentrope per unit of |ln(V'/V)| for a state update.
-const HEUN_STEPS_PER_LOG_VOLUME: f64 = 200.0;
+const HEUN_STEPS_PER_LOG_VOLUME: f64 = 100.0;
 /// Steps per unit of |ln(V₀/V)| for the returnable work, evaluated at every output:
 /// RK4 at Δln V = 0.04 keeps the table law within 1e-4 (its kink at 0 °C, the test below).
 const WORK_STEPS_PER_LOG_VOLUME: f64 = 25.0;

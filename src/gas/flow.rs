@@ -207,7 +207,8 @@ mod tests {
         // Against a plain scan of the flux for real-gas co-volume fractions.
         for beta in [-0.2, -0.05, 0.05, 0.2, 0.4] {
             let jet = Jet { p: 1.0, rho: 1.0, b: beta, molar_mass: 1.0 };
-            let best = (1..100_000).map(|i| i as f64 * 1e-5).max_by(|x, y| jet.flux_unchoked(*x).total_cmp(&jet.flux_unchoked(*y))).unwrap();
+            let best =
+                (1..100_000).map(|i| i as f64 * 1e-5).max_by(|x, y| jet.flux_unchoked(*x).total_cmp(&jet.flux_unchoked(*y))).unwrap();
             let found = critical_ratio(beta);
             assert!((found - best).abs() < 2e-5, "beta {beta}: {found} vs scan {best}");
             assert!(jet.flux_unchoked(found) >= jet.flux_unchoked(best) * (1.0 - 1e-12));

@@ -310,10 +310,10 @@ impl Gear {
             return;
         }
         let u0 = self.u;
-        self.next_dt = crate::numeric::error_controlled(dt, tol, self.next_dt, |fraction, h, bound| {
+        self.next_dt = crate::numeric::error_controlled(dt, tol, self.next_dt, 4.0, |fraction, h, bound| {
             let target = if fraction == 1.0 { u1 } else { u0 + (u1 - u0) * fraction };
             match self.try_move(target, h, bound) {
-                Ok(Ok(err)) => Substep::Taken(err),
+                Ok(Ok(err)) => Substep::Taken(err, 2),
                 Ok(Err(err)) => Substep::Refused(err),
                 Err(e) => {
                     self.failure = Some(e);
@@ -417,7 +417,8 @@ impl Gear {
             if p.mode == Mode::Isothermal {
                 heat_to_wall += -(q - inflow);
             }
-            let pressure = self.law().pressure_near(n1, volumes[i], t1, guess * t1 / ta).map_err(|e| format!("gas chamber {}: {e}", i + 1))?;
+            let pressure =
+                self.law().pressure_near(n1, volumes[i], t1, guess * t1 / ta).map_err(|e| format!("gas chamber {}: {e}", i + 1))?;
             next[i] = Gas { moles: n1, volume: volumes[i], temperature: t1, pressure };
         }
         let on_gas = 0.5 * (sr + p.plunger_area * next[0].pressure) * dx;

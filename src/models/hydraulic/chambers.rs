@@ -32,8 +32,8 @@
 //! return mechanisms push the pistons back.
 
 use super::compressibility;
-use crate::numeric::Substep;
 use crate::gas::{GasSpec, GasState};
+use crate::numeric::Substep;
 use crate::thermal::{ThermalNode, ThermalParams};
 
 /// A chamber's return mechanism.
@@ -150,6 +150,29 @@ impl MemberParams {
     }
 }
 
+/// One chamber's last two travels (the latest first), for BDF2.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+struct Trail {
+    dq: [f64; 2],
+}
+
+/// What a sub-step's chamber travels depend on besides the plunger: its length, the
+/// return forces and stiffnesses at its start, the BDF2 coefficients (c, γ).
+struct Frame<'a> {
+    dt: f64,
+    sr: &'a [f64],
+    kr: &'a [f64],
+    c: f64,
+    gamma: f64,
+}
+
+/// The third divided difference of four points.
+fn third_divided_difference(t: [f64; 4], y: [f64; 4]) -> f64 {
+    let d1: [f64; 3] = std::array::from_fn(|i| (y[i + 1] - y[i]) / (t[i + 1] - t[i]));
+    let d2: [f64; 2] = std::array::from_fn(|i| (d1[i + 1] - d1[i]) / (t[i + 2] - t[i]));
+    (d2[1] - d2[0]) / (t[3] - t[0])
+}
+
 /// State of the member.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Member {
@@ -180,6 +203,12 @@ pub struct Member {
     pub failure: Option<String>,
     /// The sub-step the error control proposes next [s] (0: none yet).
     next_dt: f64,
+    /// The last two sub-steps for BDF2: each chamber's travel, their lengths [s], and the
+    /// plunger's direction in the last one and the one before.
+    trail: Vec<Trail>,
+    h_trail: [f64; 2],
+    dir_trail: f64,
+    dir_trail_2: f64,
     /// Scratch buffers of a sub-step (return forces, chamber positions): no state.
     sr_buf: Vec<f64>,
     next_buf: Vec<f64>,
@@ -188,7 +217,6 @@ pub struct Member {
     /// part of the FMU state).
     pub substeps: u64,
 }
-
 
 impl Member {
     pub fn new(p: MemberParams, t_start: f64) -> Member {
@@ -212,6 +240,10 @@ impl Member {
             gas,
             failure: None,
             next_dt: 0.0,
+            trail: vec![Trail::default(); n],
+            h_trail: [0.0; 2],
+            dir_trail: 0.0,
+            dir_trail_2: 0.0,
             sr_buf: Vec::with_capacity(n),
             next_buf: Vec::with_capacity(n),
             kr_buf: Vec::with_capacity(n),
@@ -346,45 +378,50 @@ impl Member {
     }
 
     /// (4.27) over a sub-step, implicit in the return force: the travel Δq of chamber
-    /// `i`'s piston over `dt` with the return force at its end, linearised as
+    /// `i`'s piston over `f.dt` with the return force at its end, linearised as
     /// `sr + kr·Δq` (`kr` its stiffness), so that a gas spring's rise within the step
-    /// slows the flow it drives. Filling, β·Δq² = dt²·(s0 − (sr + kr·Δq)(1 + κ)), a
-    /// quadratic in Δq (emptying alike); its slopes ∂Δq/∂s0 and ∂Δq/∂x (through β(x)).
-    #[allow(clippy::too_many_arguments)]
-    fn travel(&self, i: usize, s0: f64, x: f64, sr: f64, kr: f64, q: f64, dt: f64) -> (f64, f64, f64) {
-        let c = &self.p.chambers[i];
-        let (excess, seal, filling) = if s0 > sr * (1.0 + c.kappa) && q < c.stroke {
-            (s0 - sr * (1.0 + c.kappa), 1.0 + c.kappa, true)
-        } else if s0 < sr * (1.0 - c.kappa) && q > 0.0 {
-            (sr * (1.0 - c.kappa) - s0, 1.0 - c.kappa, false)
+    /// slows the flow it drives; the end rate r by BDF2, Δq = c·Δq_last + γ·dt·r
+    /// (backward Euler: c = 0, γ = 1). Filling, β·r² = s0 − (sr + kr·Δq)(1 + κ): a
+    /// quadratic in w = γ·dt·r (emptying alike), the regime that of the end state. With
+    /// its slopes ∂Δq/∂s0 and ∂Δq/∂x (through β(x)).
+    fn travel(&self, i: usize, s0: f64, x: f64, f: &Frame) -> (f64, f64, f64) {
+        let (c, q) = (&self.p.chambers[i], self.q[i]);
+        let (sr, kr) = (f.sr[i], f.kr[i]);
+        let drift = f.c * self.trail[i].dq[0];
+        let g2 = (f.gamma * f.dt) * (f.gamma * f.dt);
+        // The end state's regime, judged where the rate vanishes (Δq = drift).
+        let (fill, empty) = (1.0 + c.kappa, 1.0 - c.kappa);
+        let (excess, seal, filling) = if s0 > (sr + kr * drift) * fill && q < c.stroke {
+            (s0 - (sr + kr * drift) * fill, fill, true)
+        } else if s0 < (sr + kr * drift) * empty && q > 0.0 {
+            ((sr + kr * drift) * empty - s0, empty, false)
         } else {
-            return (0.0, 0.0, 0.0);
+            return (if q < c.stroke && q > 0.0 { drift } else { 0.0 }, 0.0, 0.0);
         };
         let (beta, beta_x) = c.profile.map_or((c.beta, 0.0), |p| (p.beta(x, filling), p.slope(x, filling)));
-        let b = kr * seal * dt * dt;
-        let d = crate::numeric::stable_root(beta, b, excess * dt * dt);
-        let den = 2.0 * beta * d + b;
-        if d == 0.0 || den <= 0.0 {
-            return (0.0, 0.0, 0.0);
+        let b = kr * seal * g2;
+        let w = crate::numeric::stable_root(beta, b, excess * g2);
+        let den = 2.0 * beta * w + b;
+        if w == 0.0 || den <= 0.0 {
+            return (drift, 0.0, 0.0);
         }
-        let (d_s0, d_x) = (dt * dt / den, -d * d / den * beta_x);
+        let (d_s0, d_x) = (g2 / den, -w * w / den * beta_x);
         if filling {
-            (d, d_s0, d_x)
+            (drift + w, d_s0, d_x)
         } else {
-            (-d, d_s0, -d_x)
+            (drift - w, d_s0, -d_x)
         }
     }
 
     /// Chamber O's volume balance Σ a_i·q_i' − x at the end of a sub-step with the
-    /// plunger at `x` and plunger-side force `s0` (of slope `s0_x` in x), the return
-    /// forces `sr` and their stiffnesses `kr` at the start: its value and slope in x, the
-    /// positions q_i' into `out`. Decreasing in x; ≥ −x, so positive for x < 0.
-    #[allow(clippy::too_many_arguments)]
-    fn balance(&self, x: f64, s0: f64, s0_x: f64, sr: &[f64], kr: &[f64], dt: f64, out: &mut [f64]) -> (f64, f64) {
+    /// plunger at `x` and plunger-side force `s0` (of slope `s0_x` in x): its value and
+    /// slope in x, the positions q_i' into `out`. Decreasing in x; ≥ −x, so positive for
+    /// x < 0.
+    fn balance(&self, x: f64, s0: f64, s0_x: f64, f: &Frame, out: &mut [f64]) -> (f64, f64) {
         let (mut sum, mut slope) = (-x, -1.0);
         for (i, o) in out.iter_mut().enumerate() {
             let (q, c) = (self.q[i], &self.p.chambers[i]);
-            let (dq, dq_s0, dq_x) = self.travel(i, s0, x, sr[i], kr[i], q, dt);
+            let (dq, dq_s0, dq_x) = self.travel(i, s0, x, f);
             let free = q + dq;
             // The stop conditions of (4.27): no piston beyond its stroke or back past 0.
             *o = free.clamp(0.0, c.stroke);
@@ -414,11 +451,12 @@ impl Member {
             return;
         }
         let u0 = self.u;
-        self.next_dt = crate::numeric::error_controlled(dt, tol, self.next_dt, |fraction, h, bound| {
+        // At most 2-fold growth: BDF2's zero-stability.
+        self.next_dt = crate::numeric::error_controlled(dt, tol, self.next_dt, 2.0, |fraction, h, bound| {
             let target = if fraction == 1.0 { u } else { u0 + (u - u0) * fraction };
             match self.step(target, h, bound) {
                 Ok(_) if self.failure.is_some() => Substep::Failed,
-                Ok(err) => Substep::Taken(err),
+                Ok((err, order)) => Substep::Taken(err, order),
                 Err(err) => Substep::Refused(err),
             }
         });
@@ -427,7 +465,7 @@ impl Member {
     /// One backward-Euler sub-step to compression `u` over `dt`. A step whose error
     /// estimate (m, see [`Member::move_to`]) exceeds `bound` is not taken (`Err`, with the
     /// estimate); a taken one returns its estimate.
-    fn step(&mut self, u: f64, dt: f64, bound: f64) -> Result<f64, f64> {
+    fn step(&mut self, u: f64, dt: f64, bound: f64) -> Result<(f64, i32), f64> {
         // The buffers are the member's, taken for the step (no allocation per sub-step).
         let (mut sr, mut next) = (std::mem::take(&mut self.sr_buf), std::mem::take(&mut self.next_buf));
         let mut kr = std::mem::take(&mut self.kr_buf);
@@ -438,7 +476,15 @@ impl Member {
         next.clear();
         next.resize(self.q.len(), 0.0);
         let k = self.k;
-        let friction = 1.0 + self.p.kappa_0 * crate::coupling::direction(self.u, u);
+        let direction = crate::coupling::direction(self.u, u);
+        let friction = 1.0 + self.p.kappa_0 * direction;
+        // BDF2 on the trail of the last sub-steps while the plunger keeps its direction
+        // and the sub-step grows at most 2-fold (BDF2's zero-stability); else backward
+        // Euler, which also starts the trail.
+        let omega = dt / self.h_trail[0];
+        let bdf = dt > 0.0 && self.h_trail[0] > 0.0 && omega <= 2.0 && direction == self.dir_trail && direction != 0.0;
+        let (c, gamma) = if bdf { (omega * omega / (1.0 + 2.0 * omega), (1.0 + omega) / (1.0 + 2.0 * omega)) } else { (0.0, 1.0) };
+        let frame = Frame { dt, sr: &sr, kr: &kr, c, gamma };
         // (4.3) with the plunger at x: S = k*·(u − x), S_0 = (S + S_{N+1})/(1 ± κ_0); its
         // slope in x leaves out the after-plunger chamber's (the root stays bracketed).
         let s0_of = |x: f64| (k * (u - x) + self.rear_after(x, dt).1) / friction;
@@ -452,21 +498,35 @@ impl Member {
         // Where chamber O's pressure vanishes (S_0 = 0): u without an after-plunger
         // chamber, else between u and the chamber's content.
         let x_free = if self.p.rear_beta.is_some() && self.rear > u { bisect(u, self.rear, |x| s0_of(x) > 0.0) } else { u };
-        let x = if self.balance(x_free, 0.0, 0.0, &sr, &kr, dt, &mut next).0 >= 0.0 {
+        let x = if self.balance(x_free, 0.0, 0.0, &frame, &mut next).0 >= 0.0 {
             x_free // lifted off: the chambers' pistons are ahead of the plunger
         } else {
             let x = root_decreasing(-1e-12, x_free, guess, |x| {
                 let s0 = s0_of(x);
-                self.balance(x, s0.max(0.0), if s0 > 0.0 { s0_x } else { 0.0 }, &sr, &kr, dt, &mut next)
+                self.balance(x, s0.max(0.0), if s0 > 0.0 { s0_x } else { 0.0 }, &frame, &mut next)
             });
-            self.balance(x, s0_of(x).max(0.0), 0.0, &sr, &kr, dt, &mut next);
+            self.balance(x, s0_of(x).max(0.0), 0.0, &frame, &mut next);
             x
         };
-        // The local error: the start rates against the rates the sub-step took.
+        // The local error: for backward Euler the start rates against the travel the
+        // sub-step took, ½·|Δq − ṙ₀·h|; for BDF2 with three sub-steps behind it
+        // (2/9)·h³·|q‴| with q‴ from the third divided difference over the four points.
+        let (h1, h2) = (self.h_trail[0], self.h_trail[1]);
+        let full_trail = bdf && h2 > 0.0 && self.dir_trail_2 == direction;
+        let order = if full_trail { 3 } else { 2 };
         let mut err = 0.0;
         if dt > 0.0 {
-            for (i, (&q_end, c)) in next.iter().zip(&self.p.chambers).enumerate() {
-                err += c.count * 0.5 * (q_end - self.q[i] - start(i) * dt).abs();
+            for (i, (&q_end, ch)) in next.iter().zip(&self.p.chambers).enumerate() {
+                let dq = q_end - self.q[i];
+                let e = if full_trail {
+                    let [d1, d2] = self.trail[i].dq;
+                    let ts = [-(h1 + h2), -h1, 0.0, dt];
+                    let ys = [-(d1 + d2), -d1, 0.0, dq];
+                    (4.0 / 3.0) * dt.powi(3) * third_divided_difference(ts, ys).abs()
+                } else {
+                    0.5 * (dq - start(i) * dt).abs()
+                };
+                err += ch.count * e;
             }
             if err > bound {
                 (self.sr_buf, self.next_buf, self.kr_buf) = (sr, next, kr);
@@ -478,6 +538,19 @@ impl Member {
         let work = 0.5 * (self.s + s_new) * (u - self.u);
         let stored_old = self.stored_mechanical();
         let q_old = std::mem::replace(&mut self.q, next);
+        if dt > 0.0 {
+            for (t, (&q1, &q0)) in self.trail.iter_mut().zip(self.q.iter().zip(&q_old)) {
+                t.dq = [q1 - q0, t.dq[0]];
+            }
+            // A new direction starts a new trail.
+            let continues = direction == self.dir_trail;
+            self.h_trail = [dt, if continues { self.h_trail[0] } else { 0.0 }];
+            self.dir_trail_2 = if continues { self.dir_trail } else { 0.0 };
+            self.dir_trail = direction;
+        } else if u != self.u {
+            // An instantaneous displacement: the trail no longer describes the motion.
+            (self.h_trail, self.dir_trail, self.dir_trail_2) = ([0.0; 2], 0.0, 0.0);
+        }
         (self.rear, self.rear_force) = (rear, rear_force);
         self.s = s_new;
         self.u = u;
@@ -501,7 +574,7 @@ impl Member {
         }
         if self.failure.is_some() {
             (self.sr_buf, self.next_buf, self.kr_buf) = (sr, q_old, kr);
-            return Ok(err);
+            return Ok((err, order));
         }
         // Throttling and seal friction: what the work did not store or give to the gas;
         // the oil also takes the heat the gas gives its wall.
@@ -514,7 +587,7 @@ impl Member {
         self.oil.step(&self.p.thermal, heat + gas_heat, dt);
         self.substeps += 1;
         (self.sr_buf, self.next_buf, self.kr_buf) = (sr, q_old, kr);
-        Ok(err)
+        Ok((err, order))
     }
 
     pub fn save(&self) -> Vec<f64> {
@@ -529,8 +602,13 @@ impl Member {
             self.rear,
             self.rear_force,
             self.next_dt,
+            self.h_trail[0],
+            self.h_trail[1],
+            self.dir_trail,
+            self.dir_trail_2,
         ];
         v.extend(&self.q);
+        v.extend(self.trail.iter().flat_map(|t| t.dq));
         for s in self.gas.iter().flatten() {
             v.extend([s.volume, s.temperature, s.pressure, s.heat_to_wall]);
         }
@@ -538,18 +616,20 @@ impl Member {
     }
 
     pub fn load(&mut self, s: &[f64]) -> Result<(), String> {
-        const FIXED: usize = 10;
+        const FIXED: usize = 14;
         let n_gas = self.gas.iter().flatten().count();
-        let expected = FIXED + self.q.len() + 4 * n_gas;
+        let n = self.q.len();
+        let expected = FIXED + 3 * n + 4 * n_gas;
         if s.len() != expected {
             return Err(format!("expected {expected} state values, got {}", s.len()));
         }
-        let gas_values = &s[FIXED + self.q.len()..];
+        let gas_values = &s[FIXED + 3 * n..];
         if gas_values.chunks(4).any(|g| g[0] <= 0.0 || g[1] <= 0.0 || g[2] < 0.0) {
             return Err("state outside the model's domain (gas volume, temperature or pressure)".into());
         }
-        let s = &s[..FIXED + self.q.len()];
-        if s.iter().any(|x| !x.is_finite()) || s[5] <= 0.0 || s[7] < 0.0 || s[8] < 0.0 || s[9] < 0.0 {
+        let trail = &s[FIXED + n..FIXED + 3 * n];
+        let s = &s[..FIXED + 3 * n];
+        if s.iter().any(|x| !x.is_finite()) || s[5] <= 0.0 || s[7] < 0.0 || s[8] < 0.0 || s[9] < 0.0 || s[10] < 0.0 || s[11] < 0.0 {
             return Err("state outside the model's domain".into());
         }
         for ((q, &x), c) in self.q.iter_mut().zip(&s[FIXED..]).zip(&self.p.chambers) {
@@ -560,6 +640,10 @@ impl Member {
         }
         (self.s, self.u, self.work, self.dissipated, self.power) = (s[0], s[1], s[2], s[3], s[4]);
         (self.rear, self.rear_force, self.next_dt) = (s[7], s[8], s[9]);
+        (self.h_trail, self.dir_trail, self.dir_trail_2) = ([s[10], s[11]], s[12], s[13]);
+        for (t, d) in self.trail.iter_mut().zip(trail.chunks(2)) {
+            t.dq = [d[0], d[1]];
+        }
         self.oil = ThermalNode::restored(s[5], s[6]);
         for (state, g) in self.gas.iter_mut().flatten().zip(gas_values.chunks(4)) {
             *state = GasState { volume: g[0], temperature: g[1], pressure: g[2], heat_to_wall: g[3] };

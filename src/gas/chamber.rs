@@ -5,9 +5,11 @@
 //! * (7.10) first approximation T_a on the isentrope from (V, T) to V'; for the laws of
 //!   (7.2) that is T·(V − νb)^(k−1) = const (7.8), for the z-laws the same condition
 //!   dS = 0, dT/dV = −T·(∂p/∂T)_V/(ν·C_v), integrated by RK4 (of which (7.8) is the
-//!   exact solution for (7.2)). The monograph instead picks b of Van der Waals or
-//!   Dieterici by a rule on V/(νb) for every law; that makes T jump where the rule
-//!   switches, which the condition dS = 0 of the law in use avoids.
+//!   exact solution for (7.2)); a state update, spanning one sub-step, takes Heun's
+//!   method from the state's known pressure (two law evaluations per step). The
+//!   monograph instead picks b of Van der Waals or Dieterici by a rule on V/(νb) for
+//!   every law; that makes T jump where the rule switches, which the condition dS = 0 of
+//!   the law in use avoids.
 //! * (7.11) heat to the wall at T_wall: ΔQ_R = −α_g·(½T_a + ½T − T_wall)·Δt;
 //! * (7.12)-(7.13) heat from seal friction and throttling, given by the caller as
 //!   `heat_in` [J] (the monograph's 0.24 converts kJ to kcal; here everything is J);

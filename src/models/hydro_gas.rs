@@ -187,6 +187,9 @@ built on the multi-chamber member of chapter 4.",
             ("(7.1), (7.2), Table 5.1", "p_i from the chosen law at (nu_i, V_i, T_i); nu_i from the filling p0_i at T_fill."),
             ("(7.8)-(7.10)", "First approximation on the isentrope: dT/dV = -T*(dp/dT)_V/(nu*C_v), C_v = 5R/2 (k = 1.4)."),
             ("(7.11)-(7.17)", "Heat to the wall -alpha_g*(T_a/2 + T/2 - T_oil)*dt, seal friction kappa_i*S_Ri*|dq_i|; T = T_a + dQ/(nu*C_v)."),
+            ("stepping", "Implicit sub-steps (BDF2, backward Euler where the plunger turns), the gas forces linearised by their stiffness \
+along the isentrope; sub-steps by error control, local error of the plunger position below `tolerance` (1e-6 m: a 2 m/s collision's \
+peak force within 0.03 % of a 10 us grid, about one sub-step per 1 ms host step in slow motion, one per call at rest)."),
             ("energy", "E_stored = elastic energy of liquid and element k + the work each gas returns expanding isentropically to its rest \
 volume (isothermally in mode 1, along the polytrope in mode 2); E_abs = W - E_stored: throttling, seal friction, and what the gas's \
 heat exchange took from the work it can return. The heat the gas gives off goes to the oil, and with the throttling heat from there to the car (Q_ambient)."),

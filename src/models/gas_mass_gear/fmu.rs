@@ -207,6 +207,9 @@ n_gears gears in series.",
             ("(8.30)-(8.31)", "p (v - b) = R T for the flow, b = (z(p_mean, T) - 1) R T / p_mean."),
             ("(8.34)-(8.37)", "Jet density rho(sigma) = rho sigma^(1/k)/(1 - b rho/mu (1 - sigma^(1/k))); v^2 = 2 p/rho [k/(k-1)(1 - b rho/mu)(1 - sigma^((k-1)/k)) + b rho/mu (1 - sigma)] (the solution of (8.36); (8.37) as printed has a sign and a factor 2 wrong)."),
             ("(8.38)", "G = xi^(-1/2) f rho(sigma) v(sigma), held at its maximum below the critical ratio sigma_cr (0.528 for the ideal gas)."),
+            ("stepping", "Backward-Euler sub-steps for the piston, the gas force linearised by its stiffness along the isentrope; the \
+valve's gas flow explicit, at most half of what would close it; sub-steps by error control, local error below `tolerance` as piston \
+travel (3e-7 m: a 2 m/s collision's peak force within 0.15 % of a 10 us grid)."),
             ("energy", "E_stored = liquid and element k + the work gas 1 returns expanding with the valves shut; E_abs = W - E_stored (throttling of oil \
 and gas, friction, heat given off, and the energy moved into the receiver)."),
         ],

@@ -24,10 +24,14 @@
 //! q* can leave through its channel (resistance β_{N+1}, rate `√(S_{N+1}/β_{N+1})`), the
 //! liquid is compressed, and the member resists extension: a double-acting damper.
 //!
-//! Per sub-step the chamber rates are taken at the end of the step with S_Ri at its
-//! start (semi-implicit), the after-plunger chamber's outflow fully implicitly (closed
-//! form); the plunger position then solves chamber O's volume balance `x = Σ a_i q_i`,
-//! decreasing in x, by bisection. Chamber O cannot hold tension: when the chambers'
+//! Stepping: the chamber rates are taken at the end of each sub-step (implicit), the
+//! return forces linearised there by their stiffness (a gas spring along its mode's
+//! path), the after-plunger chamber's outflow in closed form; variable-step BDF2 on the
+//! last sub-steps while the plunger keeps its direction, backward Euler where it turns.
+//! The plunger position then solves chamber O's volume balance `x = Σ a_i q_i`,
+//! decreasing in x, by Newton's method kept in its bracket. The sub-steps follow an
+//! error control ([`Member::move_to`]): at rest one spans a whole call, during an impact
+//! they shrink to what the flow needs. Chamber O cannot hold tension: when the chambers'
 //! pistons are ahead of the plunger, the plunger lifts off the liquid (S_0 = 0) and the
 //! return mechanisms push the pistons back.
 
@@ -436,10 +440,10 @@ impl Member {
     /// Moves to coupling input `q` over `dt` seconds, the input moving on a straight line.
     ///
     /// With a `tolerance` the member takes as many sub-steps as its error control asks
-    /// ([`crate::numeric::error_controlled`]): the local error of a backward-Euler
-    /// sub-step is about ½·|Δx − ẋ(start)·h| in the plunger position x = Σ a_i q_i (the
-    /// chambers' rates at the start, with the sub-step's own friction direction, against
-    /// the travel the step took).
+    /// ([`crate::numeric::error_controlled`]), on the local error in the plunger position
+    /// x = Σ a_i q_i: for a backward-Euler sub-step ½·|Δx − ẋ(start)·h| (the chambers'
+    /// rates at the start, with the sub-step's own friction direction, against the travel
+    /// the step took), for a BDF2 sub-step (2/9)·h³·|x‴|.
     pub fn move_to(&mut self, q: f64, dt: f64) {
         let u = -q;
         if (dt == 0.0 && u == self.u) || self.failure.is_some() {

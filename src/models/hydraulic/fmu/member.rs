@@ -198,6 +198,9 @@ compression (q &lt; 0); it lifts off when the chambers' pistons are ahead of the
             ("(4.15), (4.17), (4.25)-(4.26)", "Liquid column k_lq = E_lq*F0/l in series with element k, E_lq of AMG-10 at the mean pressure."),
             ("(4.27)", "Chamber rates sqrt(|S_0 - S_i|/beta_i) beyond the friction band, stop conditions at 0 and Delta_i."),
             ("(5.6)", "Gas return S_R0*(l/(l - q))^n."),
+            ("stepping", "Implicit sub-steps (BDF2, backward Euler where the plunger turns), the return forces linearised by their \
+stiffness; sub-steps by error control, local error of the plunger position below `tolerance` (1e-7 m: a 1 m/s impact's peak force within \
+0.005 % of a 10 us grid)."),
         ],
         defaults: "<ul><li>One chamber of 60 mm stroke, beta 200 kN s2/m2, spring return 20 kN + 1 MN/m; a second (gas) chamber type \
 is there with n_2 = 0 (off). All chosen to show the model, not a catalogued absorber.</li></ul>",

@@ -331,6 +331,9 @@ fn z_pressure_from(law: &impl Compressibility, n: f64, v: f64, t: f64, guess: Op
     for _ in 0..100 {
         let (z, z_p, _) = law.z(p, t);
         let g = p - z * c;
+        if g == 0.0 {
+            return Ok(p);
+        }
         if g > 0.0 {
             hi = p
         } else {
@@ -338,7 +341,8 @@ fn z_pressure_from(law: &impl Compressibility, n: f64, v: f64, t: f64, guess: Op
         }
         let dg = 1.0 - z_p * c;
         let mut next = if dg > 0.0 { p - g / dg } else { f64::NAN };
-        let newton = next > lo && next < hi;
+        // (Inclusive: a correction below rounding lands on the bracket's end.)
+        let newton = next >= lo && next <= hi;
         if !newton {
             next = if hi.is_finite() { 0.5 * (lo + hi) } else { 2.0 * p.max(c) };
         }

@@ -143,7 +143,8 @@ impl MemberParams {
     /// Series stiffness k* of element k and the liquid column at oil temperature `t`.
     pub fn k_series(&self, t: f64) -> f64 {
         let k_lq = self.k_liquid.unwrap_or_else(|| self.modulus(t) * self.plunger_area / self.liquid_length);
-        self.k_k * k_lq / (self.k_k + k_lq)
+        // In the harmonic form a column too short to compress (k_lq = ∞) leaves k_k.
+        1.0 / (1.0 / self.k_k + 1.0 / k_lq)
     }
 
     /// Liquid modulus E_lq at the mean pressure and temperature `t` (4.15)/(4.17).

@@ -134,23 +134,53 @@ fn inclined_damper_projections_recombine_and_carry_the_power_4_36_4_37() {
 fn compressibility_approximations_4_15_4_17_against_4_13_4_16() {
     use railfmu::models::hydraulic::compressibility::*;
     let err = |approx: f64, exact: f64| approx / exact - 1.0;
-    // The monograph: "less than 3 per cent error in determination of eps under p = 100 MPa".
-    // With p in MPa, as (4.11)-(4.12) give realistic moduli (1.32 GPa isothermal,
-    // 1.68 GPa adiabatic at 20 degC), the errors at 100 MPa are far larger; the claim
-    // holds near 100 kgf/cm2 (9.81 MPa) for (4.15), and within 4 % for (4.17).
+    // The monograph: "less than 3 per cent error in determination of eps under p = 100
+    // MPa". (4.25) takes the modulus at the expected mean pressure, p/2 for a pressure
+    // rising to p: then the claim holds, (4.15) exactly (eps_iso of (4.14) is p/E_iso(p/2)
+    // by (4.11)), (4.17) at -2.88 %. With E at p = 0 instead (the approximations' own
+    // E(0, t), realistic moduli of 1.32 GPa isothermal, 1.68 GPa adiabatic at 20 degC) the
+    // errors at 100 MPa are far larger, and the claim holds only near 100 kgf/cm2 (9.81 MPa).
     let t = 20.0;
+    let mean = |p: f64| (p / e_iso(0.5 * p, t), p / e_ad(0.5 * p, t));
+    let (iso_mean, ad_mean) = (err(mean(100.0).0, eps_iso(100.0, t)), err(mean(100.0).1, eps_ad(100.0, t)));
     let (iso_100, ad_100) = (err(eps_iso_approx(100.0, t), eps_iso(100.0, t)), err(eps_ad_approx(100.0, t), eps_ad(100.0, t)));
     let (iso_10, ad_10) = (err(eps_iso_approx(9.81, t), eps_iso(9.81, t)), err(eps_ad_approx(9.81, t), eps_ad(9.81, t)));
     eprintln!(
-        "(4.15) error {:+.1} % at 100 MPa, {:+.2} % at 9.81 MPa; (4.17) {:+.1} % at 100 MPa, {:+.2} % at 9.81 MPa",
+        "at 100 MPa with E at the mean pressure: (4.15) {:+.2} %, (4.17) {:+.2} %; with E(0): {:+.1} %, {:+.1} % (at 9.81 MPa {:+.2} %, {:+.2} %)",
+        100.0 * iso_mean,
+        100.0 * ad_mean,
         100.0 * iso_100,
-        100.0 * iso_10,
         100.0 * ad_100,
+        100.0 * iso_10,
         100.0 * ad_10
     );
     assert!((e_iso(0.0, t) - 1319.3).abs() < 0.1 && (e_ad(0.0, t) - 1678.1).abs() < 0.1);
+    assert!(iso_mean.abs() < 1e-12, "(4.15) at the mean pressure: {iso_mean:e}");
+    assert!((ad_mean + 0.0288).abs() < 5e-4 && ad_mean.abs() < 0.03, "(4.17) at the mean pressure: {ad_mean:e}");
     assert!(iso_10.abs() < 0.03 && ad_10.abs() < 0.04);
-    assert!(iso_100 > 0.3 && ad_100 > 0.3, "the 3 % claim does not hold at 100 MPa");
+    assert!(iso_100 > 0.3 && ad_100 > 0.3, "with E(0) the 3 % claim does not hold at 100 MPa");
+}
+
+#[test]
+fn the_liquid_column_takes_e_plus_the_mean_pressure_4_25() {
+    // Ē = E_lq(p̄, t) + p̄: at p̄ = 10 MPa 0.55 % stiffer than E_lq alone (adiabatic,
+    // 20 degC), at 100 MPa 3.3 % (E_ad of (4.12) has risen to 3.05 GPa there).
+    use railfmu::models::hydraulic::chambers::MemberParams;
+    use railfmu::models::hydraulic::fmu::member as hm;
+    for (mean, more) in [(10e6, 0.0055), (100e6, 0.0327)] {
+        let mut values = hm::META.start_values();
+        values[hm::MEAN_PRESSURE] = mean;
+        values[hm::K_K] = 1e15; // the liquid alone
+        let p: MemberParams = hm::read(&values).unwrap();
+        let t = 293.15;
+        let bare = p.modulus(t) * p.plunger_area / p.liquid_length;
+        let with = p.k_series(t);
+        let expected = (p.modulus(t) + mean) * p.plunger_area / p.liquid_length;
+        assert!((with / expected - 1.0).abs() < 1e-3, "p_mean {mean}: k {with} vs {expected}");
+        let stiffer = with / bare - 1.0;
+        eprintln!("p_mean {:.0} MPa: the column {:.2} % stiffer than with E_lq alone", mean * 1e-6, 100.0 * stiffer);
+        assert!((stiffer / more - 1.0).abs() < 0.02, "p_mean {mean}: {:.3} % stiffer", 100.0 * stiffer);
+    }
 }
 
 #[path = "common/mod.rs"]

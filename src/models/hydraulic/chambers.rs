@@ -6,8 +6,8 @@
 //! Reduced values throughout (4.23): chamber displacements and forces referred to the
 //! plunger area. The coupling compression u = −q (the member works in compression):
 //! * liquid column and element k in series: `u = S/k* + Σ a_i q_i` with
-//!   `k* = k_k·k_lq/(k_k + k_lq)`, `k_lq = E_lq·F0/l` (4.25)-(4.26), E_lq of AMG-10 by
-//!   (4.15) (isothermal) or (4.17) (adiabatic) at the expected mean pressure;
+//!   `k* = k_k·k_lq/(k_k + k_lq)`, `k_lq = Ē·F0/l`, `Ē = E_lq + p̄` (4.25)-(4.26), E_lq of
+//!   AMG-10 by (4.11) (isothermal) or (4.12) (adiabatic) at the expected mean pressure p̄;
 //! * plunger seal friction (4.3): `S_0 = S/(1 + κ_0·sign u̇)`;
 //! * each chamber (4.27): `q̇_i = ±√(|S_0 − S_i|/β_i)` beyond the friction band
 //!   `S_Ri(1 ± κ_i)`, zero inside it, held at its stops 0 and Δ_i;
@@ -142,7 +142,8 @@ pub struct MemberParams {
 impl MemberParams {
     /// Series stiffness k* of element k and the liquid column at oil temperature `t`.
     pub fn k_series(&self, t: f64) -> f64 {
-        let k_lq = self.k_liquid.unwrap_or_else(|| self.modulus(t) * self.plunger_area / self.liquid_length);
+        // (4.25)-(4.26): k_lq = Ē·F0/l with Ē = E_lq(p̄, t) + p̄.
+        let k_lq = self.k_liquid.unwrap_or_else(|| (self.modulus(t) + self.mean_pressure) * self.plunger_area / self.liquid_length);
         // In the harmonic form a column too short to compress (k_lq = ∞) leaves k_k.
         1.0 / (1.0 / self.k_k + 1.0 / k_lq)
     }

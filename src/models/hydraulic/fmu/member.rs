@@ -195,7 +195,7 @@ compression (q &lt; 0); it lifts off when the chambers' pistons are ahead of the
         equations: &[
             ("(4.3)", "Plunger seal friction and the after-plunger chamber: S_0 = (S + S_N+1)/(1 + kappa_0*sign(dq/dt))."),
             ("(4.34)", "After-plunger chamber: S_N+1 = E_fl*F0*(q*/x - 1) while its liquid q* exceeds the plunger position x; outflow sqrt(S_N+1/beta_rear)."),
-            ("(4.15), (4.17), (4.25)-(4.26)", "Liquid column k_lq = E_lq*F0/l in series with element k, E_lq of AMG-10 at the mean pressure."),
+            ("(4.11)-(4.12), (4.25)-(4.26)", "Liquid column k_lq = (E_lq + p_mean)*F0/l in series with element k, E_lq of AMG-10 at the mean pressure p_mean."),
             ("(4.27)", "Chamber rates sqrt(|S_0 - S_i|/beta_i) beyond the friction band, stop conditions at 0 and Delta_i."),
             ("(5.6)", "Gas return S_R0*(l/(l - q))^n."),
             ("stepping", "Implicit sub-steps (BDF2, backward Euler where the plunger turns), the return forces linearised by their \

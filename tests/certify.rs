@@ -185,8 +185,8 @@ fn a_gear_that_closes_below_2_mn_has_no_nominal_figures() {
 
 #[test]
 fn a_campaign_that_never_reaches_its_force_is_refused() {
-    // Issue 15 (8): the hydraulic damper takes 2 MN at most in 30 impacts.
-    let e = collision_with("HydraulicDamper", certify::collision::CarCollision::default()).unwrap_err();
+    // Issue 15 (8): two impacts from 0.83 m/s in steps of 0.27 m/s stay far below 3 MN.
+    let e = collision_with("DraftGear_Sh2V_RunIn", certify::collision::CarCollision { max_impacts: 2, ..Default::default() }).unwrap_err();
     assert!(e.contains("not completed") && e.contains("--max-impacts"), "{e}");
     let e =
         collision_with("DraftGear_Sh2V_RunIn", certify::collision::CarCollision { v_start: f64::NAN, ..Default::default() }).unwrap_err();
@@ -242,4 +242,47 @@ fn the_static_test_refuses_a_held_time_that_is_not_a_time() {
         let e = certify::static_test::run(&mut d, &p, &()).unwrap_err();
         assert!(e.starts_with("--hold = "), "{e}");
     }
+}
+
+#[test]
+fn each_procedure_refuses_a_device_of_another_kind() {
+    // Issue 15 (9): from the device kind each FMU declares in its model description.
+    use certify::{damper, damper_rig, drop_hammer, endurance, static_test};
+    let damper_fmu = || device("HydraulicDamper");
+    let e = static_test::run(&mut damper_fmu(), &static_test::StaticTest { stroke: Some(0.1), ..Default::default() }, &()).unwrap_err();
+    assert!(e.contains("declares itself a damper") && e.contains("static test") && e.contains("needs a draft gear"), "{e}");
+    let e = drop_hammer::run(&mut damper_fmu(), &Default::default(), &()).unwrap_err();
+    assert!(e.contains("declares itself a damper") && e.contains("drop-hammer"), "{e}");
+    let e = endurance::run(&mut damper_fmu(), &Default::default(), &()).unwrap_err();
+    assert!(e.contains("declares itself a damper") && e.contains("endurance"), "{e}");
+    let e = damper::run(&mut device("DraftGear_Sh2V_RunIn"), &damper_rig::Bench::default(), &()).unwrap_err();
+    assert!(e.contains("declares itself a draft gear") && e.contains("needs a damper"), "{e}");
+    let e = collision_with("HydraulicDamper", Default::default()).unwrap_err();
+    assert!(e.contains("declares itself a damper") && e.contains("collision test"), "{e}");
+    let e = certify::collision::run(&mut damper_fmu(), &mut device("DraftGear_Sh2V_RunIn"), &Default::default(), &()).unwrap_err();
+    assert!(e.contains("declares itself a damper") && e.contains("hammer car"), "{e}");
+    let e = static_test::run(&mut device("WedgeSpringSet"), &Default::default(), &()).unwrap_err();
+    assert!(e.contains("declares itself a suspension spring set"), "{e}");
+}
+
+#[test]
+fn the_reference_gear_is_a_40_to_60_kj_gear() {
+    // 10.1.2 (line 2800): the hammer car carries a mass-produced gear of 40...60 kJ nominal
+    // energy capacity, Sh-2-V (line 2804), whose run-in capacity at 2 MN is 60 kJ (line 351).
+    let run = |reference: &str, p: certify::collision::CarCollision| {
+        certify::collision::run(&mut device(reference), &mut device("DraftGear_Sh1TM_RunIn"), &p, &())
+    };
+    let r = run("DraftGear_Sh2V_RunIn", Default::default()).unwrap();
+    let said = r.settings.iter().find(|(k, _)| k.contains("reference gear's nominal energy capacity")).map(|(_, v)| v.clone()).unwrap();
+    assert_eq!(said, "60.00 kJ");
+    // Sh-1-TM run in: 37.1 kJ at 2 MN; as delivered Sh-2-V closes below 2 MN; PMK-110A 77.5 kJ.
+    for (gear, says) in
+        [("DraftGear_Sh1TM_RunIn", "37.1 kJ"), ("DraftGear_Sh2V_AsDelivered", "closes below 2 MN"), ("DraftGear_PMK110A_RunIn", "77.5 kJ")]
+    {
+        let e = run(gear, Default::default()).unwrap_err();
+        assert!(e.contains(says) && e.contains("40...60 kJ") && e.contains("--unchecked-reference"), "{gear}: {e}");
+    }
+    // Unchecked, the campaign runs with the 37 kJ gear.
+    let p = certify::collision::CarCollision { reference_capacity: None, ..Default::default() };
+    assert!(run("DraftGear_Sh1TM_RunIn", p).is_ok());
 }

@@ -84,6 +84,24 @@ fn packaged_xml_is_the_generated_one_and_matches_the_binary() {
 }
 
 #[test]
+fn every_fmu_declares_its_device_kind() {
+    // Issue 15 (9): the bench's procedures refuse a device of another kind from this.
+    use railfmu::fmi::meta::DeviceKind;
+    for e in catalogue() {
+        let m = e.meta;
+        let d = common::device(m.model_identifier);
+        assert_eq!(d.kind, Some(m.kind), "{}", m.model_identifier);
+        let expected = match m.model_identifier {
+            "HydraulicDamper" | "InclinedDamper" => DeviceKind::Damper,
+            "WedgeSpringSet" | "WedgeSpringSet3D" => DeviceKind::Suspension,
+            "SpringDamper" | "MaxwellElement" | "HydraulicMember" => DeviceKind::Element,
+            _ => DeviceKind::DraftGear,
+        };
+        assert_eq!(m.kind, expected, "{}", m.model_identifier);
+    }
+}
+
+#[test]
 fn guid_changes_with_the_description() {
     let m = railfmu::models::friction_gear::META;
     let mut vars = m.variables.to_vec();

@@ -146,6 +146,13 @@ pub fn model_description_xml_at(meta: &ModelMeta, generated: &str) -> String {
         "DefaultExperiment",
         &[("startTime", "0".into()), ("stopTime", num(meta.default_stop_time)), ("stepSize", num(meta.default_step_size))],
     );
+    // The device kind, for procedures that test one kind only (FMI 2.0 places tool
+    // annotations between DefaultExperiment and ModelVariables).
+    open(&mut w, "VendorAnnotations", &[]);
+    open(&mut w, "Tool", &[("name", "railfmu".into())]);
+    empty(&mut w, "DeviceKind", &[("value", meta.kind.as_str().into())]);
+    close(&mut w, "Tool");
+    close(&mut w, "VendorAnnotations");
     open(&mut w, "ModelVariables", &[]);
     for (vr, v) in meta.variables.iter().enumerate() {
         let variability = match (v.causality, v.ty) {

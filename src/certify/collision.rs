@@ -44,6 +44,9 @@ pub struct CarCollision {
     pub t_max: f64,
     /// Structural stroke of the test gear [m]; None: from its parameters (or none).
     pub stroke: Option<f64>,
+    /// The range of the reference gear's nominal energy capacity [J] (10.1.2: a
+    /// mass-produced gear of 40...60 kJ, line 2800); None: not checked.
+    pub reference_capacity: Option<(f64, f64)>,
 }
 
 impl Default for CarCollision {
@@ -59,8 +62,38 @@ impl Default for CarCollision {
             step: 1e-4,
             t_max: 3.0,
             stroke: None,
+            reference_capacity: Some((40e3, 60e3)),
         }
     }
+}
+
+/// The reference gear's nominal energy capacity, taken statically: the energy of its
+/// loading line on a press (one gear, the press for element k) up to 2 MN; an error if
+/// it lies outside `range` [J] (with 1 % for the press's discretisation: Sh-2-V, the
+/// reference 10.1.2 names, has 60 kJ at 2 MN, line 351, the range's upper end) or the
+/// gear closes below 2 MN.
+fn reference_capacity(reference: &Device, range: (f64, f64)) -> Result<f64, String> {
+    let mut press = reference.clone();
+    press.set_default("n_gears", 1.0);
+    press.set_default("k_k", super::FIXTURE_STIFFNESS);
+    let st_k = super::static_test::stroke_of(&press, None)
+        .map_err(|e| format!("the reference gear's capacity cannot be checked ({e}); --unchecked-reference to use it anyway"))?;
+    let mut rig = Rig::new(&press, "reference-capacity")?;
+    let cycle = super::static_test::press_cycle(&mut rig, st_k, 0.01, 1e-3)?;
+    let why = |what: String| {
+        format!(
+            "{}: {what}; 10.1.2 puts a mass-produced gear of {:.0}...{:.0} kJ nominal energy capacity on the hammer car (line 2800) \
+(--unchecked-reference to use it anyway)",
+            reference.path.display(),
+            range.0 * 1e-3,
+            range.1 * 1e-3
+        )
+    };
+    let e = super::endurance::energy_at_force(&cycle, 2.0e6).ok_or_else(|| why("the reference gear closes below 2 MN".into()))?;
+    if !(0.99 * range.0..=1.01 * range.1).contains(&e) {
+        return Err(why(format!("the reference gear's static energy capacity at 2 MN is {:.1} kJ", e * 1e-3)));
+    }
+    Ok(e)
 }
 
 /// One impact.
@@ -194,6 +227,9 @@ pub fn impact(
 pub fn run(reference: &mut Device, test: &mut Device, p: &CarCollision, progress: &dyn Progress) -> Result<Report, String> {
     reference.check_interface()?;
     test.check_interface()?;
+    use crate::fmi::meta::DeviceKind;
+    test.require_kind(DeviceKind::DraftGear, "the collision test of 10.1.2")?;
+    reference.require_kind(DeviceKind::DraftGear, "the hammer car of the collision test (10.1.2)")?;
     for (name, v) in [
         ("--v-start", p.v_start),
         ("--v-step", p.v_step),
@@ -212,6 +248,10 @@ pub fn run(reference: &mut Device, test: &mut Device, p: &CarCollision, progress
         return Err(format!("--max-impacts = {}: at least 2 impacts are needed to bracket a figure", p.max_impacts));
     }
     let mut r = Report::new("collision", "Car-collision test (monograph 10.1.2)", &test.model, &test.path.display().to_string());
+    if let Some(range) = p.reference_capacity {
+        let e = reference_capacity(reference, range)?;
+        r.setting("reference gear's nominal energy capacity (static, at 2 MN)", format!("{:.2} kJ", e * 1e-3));
+    }
     for (d, which) in [(&mut *reference, "reference"), (&mut *test, "test")] {
         if d.set_default("n_gears", 1.0) {
             r.notes.push(format!("{which} gear: n_gears = 1 (one gear per car)."));

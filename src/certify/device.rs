@@ -8,6 +8,7 @@ use std::sync::Arc;
 
 use quick_xml::events::Event;
 
+use crate::fmi::meta::DeviceKind;
 use crate::import::{Library, Slave};
 
 /// A scalar variable as the model description declares it.
@@ -33,6 +34,9 @@ pub struct Device {
     pub lib: Arc<Library>,
     /// Parameter settings applied to every instance: (name, value).
     pub sets: Vec<(String, f64)>,
+    /// The device kind the FMU declares (railfmu's vendor annotation); None for an FMU
+    /// that declares none (another tool's).
+    pub kind: Option<DeviceKind>,
 }
 
 /// The variables of the coupling interface the bench needs, and what it can use.
@@ -55,13 +59,30 @@ impl Device {
             .map_err(|e| format!("{name}: {e}"))?;
         // The importer's own reading of the description is lossy (no units, bounds or
         // enumeration items): the bench reads what it needs itself.
-        let (model, guid, vars) = parse(&xml).map_err(|e| format!("{name}: modelDescription.xml: {e}"))?;
+        let (model, guid, vars, kind) = parse(&xml).map_err(|e| format!("{name}: modelDescription.xml: {e}"))?;
         let lib = Library::open(fmu)?;
         let binary = lib.binary()?;
         if !binary.exists() {
             return Err(format!("{name}: no binaries/linux64/{model}.so: the bench runs linux64 binaries"));
         }
-        Ok(Device { path: fmu.to_path_buf(), model, guid, vars, binary, lib, sets: vec![] })
+        Ok(Device { path: fmu.to_path_buf(), model, guid, vars, binary, lib, sets: vec![], kind })
+    }
+
+    /// Refuses a device without the coupling interface, or one that declares another
+    /// kind than `kind`, for `procedure` (a device that declares none is taken: an export
+    /// of another tool).
+    pub fn require_kind(&self, kind: DeviceKind, procedure: &str) -> Result<(), String> {
+        self.check_interface()?;
+        match self.kind {
+            Some(k) if k != kind => Err(format!(
+                "{} ({}) declares itself a {}: {procedure} needs a {}",
+                self.path.display(),
+                self.model,
+                k.describe(),
+                kind.describe()
+            )),
+            _ => Ok(()),
+        }
     }
 
     pub fn var(&self, name: &str) -> Option<&VarInfo> {
@@ -170,10 +191,12 @@ impl Device {
 }
 
 /// modelIdentifier, GUID and scalar variables of a model description.
-fn parse(xml: &str) -> Result<(String, String, Vec<VarInfo>), String> {
+type Parsed = (String, String, Vec<VarInfo>, Option<DeviceKind>);
+
+fn parse(xml: &str) -> Result<Parsed, String> {
     let mut r = quick_xml::Reader::from_str(xml);
     let (mut model, mut guid, mut vars) = (None, None, Vec::<VarInfo>::new());
-    let mut in_var = false;
+    let (mut in_var, mut in_railfmu, mut kind) = (false, false, None);
     loop {
         let ev = r.read_event().map_err(|e| e.to_string())?;
         let (e, empty) = match &ev {
@@ -181,6 +204,10 @@ fn parse(xml: &str) -> Result<(String, String, Vec<VarInfo>), String> {
             Event::Empty(e) => (e, true),
             Event::End(e) if e.name().as_ref() == b"ScalarVariable" => {
                 in_var = false;
+                continue;
+            }
+            Event::End(e) if e.name().as_ref() == b"Tool" => {
+                in_railfmu = false;
                 continue;
             }
             Event::Eof => break,
@@ -192,6 +219,11 @@ fn parse(xml: &str) -> Result<(String, String, Vec<VarInfo>), String> {
         match e.name().as_ref() {
             b"fmiModelDescription" => guid = attr("guid"),
             b"CoSimulation" => model = attr("modelIdentifier"),
+            b"Tool" => in_railfmu = !empty && attr("name").as_deref() == Some("railfmu"),
+            b"DeviceKind" if in_railfmu => {
+                let name = attr("value").unwrap_or_default();
+                kind = Some(DeviceKind::parse(&name).ok_or_else(|| format!("unknown railfmu DeviceKind `{name}`"))?);
+            }
             b"ScalarVariable" => {
                 let name = attr("name").ok_or("a ScalarVariable without a name")?;
                 let vr = attr("valueReference").and_then(|v| v.parse().ok()).ok_or_else(|| format!("`{name}` has no valueReference"))?;
@@ -210,5 +242,31 @@ fn parse(xml: &str) -> Result<(String, String, Vec<VarInfo>), String> {
             _ => {}
         }
     }
-    Ok((model.ok_or("no CoSimulation modelIdentifier")?, guid.ok_or("no guid")?, vars))
+    Ok((model.ok_or("no CoSimulation modelIdentifier")?, guid.ok_or("no guid")?, vars, kind))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const HEAD: &str = r#"<?xml version="1.0"?><fmiModelDescription fmiVersion="2.0" modelName="m" guid="{g}">
+<CoSimulation modelIdentifier="M"/>"#;
+    const VARS: &str = r#"<ModelVariables><ScalarVariable name="q" valueReference="0" causality="input"><Real start="0"/></ScalarVariable></ModelVariables></fmiModelDescription>"#;
+
+    #[test]
+    fn the_device_kind_is_read_from_railfmus_annotation_only() {
+        let with = |tools: &str| format!("{HEAD}<VendorAnnotations>{tools}</VendorAnnotations>{VARS}");
+        let ours = r#"<Tool name="railfmu"><DeviceKind value="damper"/></Tool>"#;
+        let theirs = r#"<Tool name="other"><DeviceKind value="draft-gear"/></Tool>"#;
+        assert_eq!(parse(&with(ours)).unwrap().3, Some(DeviceKind::Damper));
+        assert_eq!(parse(&with(&format!("{theirs}{ours}"))).unwrap().3, Some(DeviceKind::Damper));
+        // Another tool's export: no kind, taken by every procedure.
+        assert_eq!(parse(&with(theirs)).unwrap().3, None);
+        assert_eq!(parse(&format!("{HEAD}{VARS}")).unwrap().3, None);
+        let (model, _, vars, _) = parse(&format!("{HEAD}{VARS}")).unwrap();
+        assert_eq!((model.as_str(), vars.len(), vars[0].kind.as_str()), ("M", 1, "Real"));
+        assert!(parse(&with(r#"<Tool name="railfmu"><DeviceKind value="car"/></Tool>"#))
+            .unwrap_err()
+            .contains("unknown railfmu DeviceKind `car`"));
+    }
 }

@@ -122,6 +122,7 @@ pub fn drop_once(device: &Device, p: &DropHammer, st_k: f64, height: f64, record
 
 /// Runs the drop-hammer test.
 pub fn run(device: &mut Device, p: &DropHammer, progress: &dyn Progress) -> Result<Report, String> {
+    device.require_kind(crate::fmi::meta::DeviceKind::DraftGear, "the drop-hammer test of 10.1.2")?;
     let st_k = stroke_of(device, p.stroke)?;
     let mut r = Report::new("drop-hammer", "Drop-hammer test (monograph 10.1.2)", &device.model, &device.path.display().to_string());
     r.setting("weight G", format!("{} kN ({:.0} kg)", p.weight * 1e-3, p.weight / p.gravity));

@@ -136,7 +136,9 @@ fn rest(rig: &mut Rig, time: f64, h: f64) -> Result<(), String> {
 }
 
 /// Energy under the loading line up to force `p` (None: the line stays below it).
-fn energy_at_force(c: &PressCycle, p: f64) -> Option<f64> {
+/// The energy along the loading line of `c` up to force `p` [N]; None where the line
+/// ends below it (the gear closes first).
+pub fn energy_at_force(c: &PressCycle, p: f64) -> Option<f64> {
     let i = c.loading.iter().position(|x| x.1 >= p)?;
     if i == 0 {
         return Some(0.0);
@@ -149,6 +151,7 @@ fn energy_at_force(c: &PressCycle, p: f64) -> Option<f64> {
 }
 
 pub fn run(device: &mut Device, p: &Endurance, progress: &dyn Progress) -> Result<Report, String> {
+    device.require_kind(crate::fmi::meta::DeviceKind::DraftGear, "the endurance test of 10.1.2")?;
     let st_k = stroke_of(device, p.stroke)?;
     for (name, v) in [("--scale", p.scale), ("--rate", p.rate), ("--step", p.step)] {
         if !(v > 0.0 && v.is_finite()) {

@@ -161,6 +161,7 @@ fn hold(rig: &mut Rig, force: f64, time: f64, rate: f64, h: f64, st_k: f64) -> R
 /// Runs the static test. Where the FMU has them, element k is made a rigid press
 /// fixture (`k_k`) and the sub-step is the communication step (`h_max`), unless set.
 pub fn run(device: &mut Device, p: &StaticTest, progress: &dyn Progress) -> Result<Report, String> {
+    device.require_kind(crate::fmi::meta::DeviceKind::DraftGear, "the static test of 10.1.2")?;
     if !(p.rate > 0.0 && p.rate <= 0.05) {
         return Err(format!("rate = {} m/s: the static test presses at 0 < rate <= 0.05 m/s", p.rate));
     }

@@ -14,6 +14,7 @@ static META: ModelMeta = ModelMeta {
     units: &[],
     default_stop_time: 1.0,
     default_step_size: 1e-3,
+    kind: crate::fmi::meta::DeviceKind::Element,
     docs: ModelDocs { summary: "", source: "", equations: &[], defaults: "", example: "", computed: None },
 };
 

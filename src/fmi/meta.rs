@@ -322,7 +322,53 @@ pub struct ModelMeta {
     /// a host's default run of any of them is alike.
     pub default_stop_time: f64,
     pub default_step_size: f64,
+    /// What device the FMU is, for the procedures that test one kind only.
+    pub kind: DeviceKind,
     pub docs: ModelDocs,
+}
+
+/// The kind of device an FMU models, declared in its model description (a railfmu
+/// vendor annotation) so that a test procedure can refuse a device it is not made for:
+/// the draft-gear procedures of 10.1.2 a damper, the damper bench of 10.1.1 a draft gear.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DeviceKind {
+    /// A draft gear or shock absorber between cars (chapters 1, 2, 5-9).
+    DraftGear,
+    /// A hydraulic oscillation damper of a bogie or car body (chapter 4, 10.1.1).
+    Damper,
+    /// A spring set of a bogie's suspension (chapter 3).
+    Suspension,
+    /// A generic force element (a spring-damper, a Maxwell element, the general member).
+    Element,
+}
+
+impl DeviceKind {
+    pub const ALL: [DeviceKind; 4] = [DeviceKind::DraftGear, DeviceKind::Damper, DeviceKind::Suspension, DeviceKind::Element];
+
+    /// The name in the model description.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            DeviceKind::DraftGear => "draft-gear",
+            DeviceKind::Damper => "damper",
+            DeviceKind::Suspension => "suspension",
+            DeviceKind::Element => "element",
+        }
+    }
+
+    /// In words, for messages.
+    pub fn describe(self) -> &'static str {
+        match self {
+            DeviceKind::DraftGear => "draft gear",
+            DeviceKind::Damper => "damper",
+            DeviceKind::Suspension => "suspension spring set",
+            DeviceKind::Element => "generic force element",
+        }
+    }
+
+    /// The kind of a model description's name.
+    pub fn parse(name: &str) -> Option<DeviceKind> {
+        DeviceKind::ALL.into_iter().find(|k| k.as_str() == name)
+    }
 }
 
 /// Version of the generator and of the FMI layer; part of the GUID.

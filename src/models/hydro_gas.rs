@@ -171,6 +171,7 @@ pub static META: ModelMeta = ModelMeta {
     units: crate::models::units::RAILWAY,
     default_stop_time: 2.0,
     default_step_size: 1e-3,
+    kind: crate::fmi::meta::DeviceKind::DraftGear,
     docs: ModelDocs {
         summary: "The plunger presses AMG-10 oil through jet nozzles into a low-pressure gas chamber (floating piston, 20 mm to its \
 stops) and, through the profiled grooves of the rod, into the high-pressure chamber, whose resistance beta_2(q_0) rises with the \

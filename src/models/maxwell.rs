@@ -25,6 +25,7 @@ pub static META: ModelMeta = ModelMeta {
     units: crate::models::units::RAILWAY,
     default_stop_time: 1.0,
     default_step_size: 1e-3,
+    kind: crate::fmi::meta::DeviceKind::Element,
     docs: ModelDocs {
         summary: "A linear spring k in series with a dashpot c: the force relaxes with the time constant tau = c/k at a \
 fixed displacement and follows c*v in a slow steady motion. Within a step q moves as q + v*tau, so the dashpot stroke \

@@ -32,6 +32,7 @@ pub static META: ModelMeta = ModelMeta {
     units: crate::models::units::RAILWAY,
     default_stop_time: 1.0,
     default_step_size: 1e-3,
+    kind: crate::fmi::meta::DeviceKind::Element,
     docs: ModelDocs {
         summary: "Linear spring and viscous damper in parallel (Kelvin-Voigt element). It carries the same coupling \
 interface as every railfmu FMU and serves as the trivial reference when measuring the cost of the FMI layer.",

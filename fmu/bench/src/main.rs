@@ -60,6 +60,12 @@ fn cli() -> Command {
                 .action(ArgAction::Append)
                 .help("collision: sets a parameter of the reference gear"),
         )
+        .arg(
+            Arg::new("unchecked-reference")
+                .long("unchecked-reference")
+                .action(ArgAction::SetTrue)
+                .help("collision: take a reference gear outside the 40...60 kJ nominal energy capacity of 10.1.2"),
+        )
         .arg(number("stroke", "Structural stroke St_k [m], if the FMU has no `stroke` parameter"))
         .arg(number("step", "Communication step [s]"))
         .arg(number("rate", "static/endurance: press or pulsator rate [m/s]"))
@@ -203,6 +209,9 @@ fn bench(m: &ArgMatches) -> Result<PathBuf, String> {
             let mut reference = Device::open(&path)?;
             apply_sets(&mut reference, m, "reference-set")?;
             let mut p = certify::collision::CarCollision { stroke: f("stroke"), ..Default::default() };
+            if m.get_flag("unchecked-reference") {
+                p.reference_capacity = None;
+            }
             p.step = f("step").unwrap_or(p.step);
             p.hammer_mass = f("hammer-mass").unwrap_or(p.hammer_mass);
             p.test_mass = f("test-mass").unwrap_or(p.test_mass);

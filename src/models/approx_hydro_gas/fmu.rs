@@ -160,6 +160,7 @@ const fn meta(i: usize, variables: &'static [Variable]) -> ModelMeta {
         units: crate::models::units::RAILWAY,
         default_stop_time: 2.0,
         default_step_size: 1e-3,
+        kind: crate::fmi::meta::DeviceKind::DraftGear,
         docs: ModelDocs {
             summary: "The four-parameter model chapter 9 fits to the tests of the GA-100 and GA-500 hydro-gas gears: a polytropic gas \
 force S_0 (1 - r q)^-n raised by the oil's resistance p_2 v^2 while the gear is compressed and lowered by xi p_2 v^2 while it releases. \

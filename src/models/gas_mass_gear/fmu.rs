@@ -187,6 +187,7 @@ pub static META: ModelMeta = ModelMeta {
     units: crate::models::units::RAILWAY,
     default_stop_time: 2.0,
     default_step_size: 1e-3,
+    kind: crate::fmi::meta::DeviceKind::DraftGear,
     docs: ModelDocs {
         summary: "The sleeve presses oil through the control port behind a floating piston that compresses nitrogen in the working \
 chamber. Above the setting of the maximum pressure valve gas passes into the receiver, which caps the gas force at S_GR = F0*p_max; on \

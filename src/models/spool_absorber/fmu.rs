@@ -94,6 +94,7 @@ pub static META: ModelMeta = ModelMeta {
     units: crate::models::units::RAILWAY,
     default_stop_time: 2.0,
     default_step_size: 1e-3,
+    kind: crate::fmi::meta::DeviceKind::DraftGear,
     docs: ModelDocs {
         summary: "A gas-sprung plunger whose oil passes the ports of a spool. The spool is held shut by its spring while the compression \
 is slow, as in a train, so the resistance stays the one chosen for trains; the pressure behind a calibrated port and the car's acceleration \

@@ -14,6 +14,7 @@ pub static META: ModelMeta = ModelMeta {
     units: railfmu::models::units::RAILWAY,
     default_stop_time: 1.0,
     default_step_size: 1e-3,
+    kind: railfmu::fmi::meta::DeviceKind::Element,
     docs: spring_damper::META.docs,
 };
 

@@ -162,6 +162,7 @@ const PLACEHOLDER: ModelMeta = ModelMeta {
     units: crate::models::units::RAILWAY,
     default_stop_time: 1.0,
     default_step_size: 1e-3,
+    kind: crate::fmi::meta::DeviceKind::DraftGear,
     docs: preset_docs("", ""),
 };
 
@@ -187,6 +188,7 @@ static METAS: [ModelMeta; N_PRESETS] = {
             units: crate::models::units::RAILWAY,
             default_stop_time: 1.0,
             default_step_size: 1e-3,
+            kind: crate::fmi::meta::DeviceKind::DraftGear,
             docs: preset_docs(SPECS[i].summary, SPECS[i].choices),
         };
         i += 1;
@@ -247,6 +249,7 @@ static PAIR_METAS: [ModelMeta; N_PRESETS] = {
             units: crate::models::units::RAILWAY,
             default_stop_time: 1.0,
             default_step_size: 1e-3,
+            kind: crate::fmi::meta::DeviceKind::DraftGear,
             docs: preset_docs(PAIR_SUMMARY, PAIR_CHOICES),
         };
         i += 1;

@@ -86,6 +86,7 @@ pub static META: ModelMeta = ModelMeta {
     units: crate::models::units::RAILWAY,
     default_stop_time: 1.0,
     default_step_size: 1e-3,
+    kind: crate::fmi::meta::DeviceKind::Damper,
     docs: ModelDocs {
         summary:
             "Hydraulic damper mounted at an angle between bogie and car body: the vertical and lateral relative motions (Delta, delta) \

@@ -187,6 +187,7 @@ pub static META: ModelMeta = ModelMeta {
     units: crate::models::units::RAILWAY,
     default_stop_time: 1.0,
     default_step_size: 1e-3,
+    kind: crate::fmi::meta::DeviceKind::Element,
     docs: ModelDocs {
         summary: "A plunger presses liquid from chamber O through throttling channels into up to two types of chambers (a_i each), each with a \
 return mechanism (spring or gas), a stroke and seal friction; the liquid column's compressibility and element k are in series. Works in \

@@ -268,6 +268,7 @@ pub static DAMPER_META: ModelMeta = ModelMeta {
     units: crate::models::units::RAILWAY,
     default_stop_time: 10.0,
     default_step_size: 1e-3,
+    kind: crate::fmi::meta::DeviceKind::Damper,
     docs: ModelDocs {
         summary: "Hydraulic oscillation damper with the quadratic law S = beta*v*|v| (separate beta in compression and extension), in series \
 with the structure element k so the force cannot jump, and the oil temperature of a lumped oil-and-housing node that is heated by the \

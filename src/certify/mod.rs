@@ -9,6 +9,7 @@
 //! gear stroke output `x_gear`, where it has one).
 
 pub mod collision;
+pub mod compare;
 pub mod consist;
 pub mod damper;
 pub mod damper_rig;

@@ -151,3 +151,59 @@ rise = 0.3
     worst = replay_train(out)
     print(f"train replayed, largest relative difference {worst:.1e}")
     assert worst <= TOLERANCE
+
+
+def compare(*args, timeout=300):
+    return subprocess.run([BINARY, "compare", *map(str, args), "--quiet"], capture_output=True, text=True, timeout=timeout)
+
+
+def test_compare_our_fmu_against_a_cross_check_result_made_by_fmpy(tmp_path):
+    """`railfmu compare crosscheck`: fmpy, as another tool, replays the bench's Cross-Check
+    inputs and writes its own <Model>_ref.csv; our FMU compared with it passes."""
+    model = "DraftGear_Sh2V_RunIn"
+    out = tmp_path / "static"
+    r = bench("static", fmu_path(model), "-o", out, "--hold", 10)
+    assert r.returncode == 0, r.stderr
+    xc = out / "crosscheck"
+    opt = dict(line.split(",") for line in (xc / f"{model}_ref.opt").read_text().split())
+    inputs = np.genfromtxt(xc / f"{model}_in.csv", delimiter=",", names=True, deletechars="")
+    params = json.loads((out / "results.json").read_text())["parameters"]
+    md = read_model_description(str(fmu_path(model)))
+    ints = {v.name for v in md.modelVariables if v.type in ("Integer", "Enumeration")}
+    start, stop, step = float(opt["StartTime"]), float(opt["StopTime"]), float(opt["StepSize"])
+    res = simulate_fmu(str(fmu_path(model)), start_time=start, stop_time=stop, step_size=step, output_interval=step,
+                       start_values={k: (int(v) if k in ints else v) for k, v in params.items()}, input=inputs,
+                       output=["S", "E_abs", "E_stored"])
+    theirs = tmp_path / "fmpy"
+    theirs.mkdir()
+    (theirs / f"{model}_in.csv").write_text((xc / f"{model}_in.csv").read_text())
+    rows = "\n".join(",".join(repr(float(x)) for x in row) for row in res)
+    (theirs / f"{model}_ref.csv").write_text('"time","S","E_abs","E_stored"\n' + rows + "\n")
+    sets = [a for k, v in params.items() for a in ("--set", f"{k}={v}")]
+    r = compare("crosscheck", fmu_path(model), theirs, "-o", tmp_path / "cmp", *sets)
+    assert r.returncode == 0, r.stdout + r.stderr
+    result = json.loads((tmp_path / "cmp" / "results.json").read_text())
+    print(f"our FMU against fmpy's Cross-Check result: largest relative difference {result['worst_relative_difference']:.1e}")
+    assert result["passed"] and result["worst_relative_difference"] < 1e-3 and len(result["series"]) == 3
+    assert (tmp_path / "cmp" / "report.md").read_text().count("| yes |") == 3
+    # Without the fixture's settings the same replay is another gear: a FAIL, exit code 2.
+    r = compare("crosscheck", fmu_path(model), theirs, "-o", tmp_path / "cmp-unset")
+    assert r.returncode == 2, r.stdout + r.stderr
+    assert "Verdict: FAIL" in (tmp_path / "cmp-unset" / "report.md").read_text()
+
+
+def test_compare_two_presets_and_one_against_itself(tmp_path):
+    a, b = fmu_path("DraftGear_Sh2V_RunIn"), fmu_path("DraftGear_PMK110A_RunIn")
+    r = compare("static", a, a, "--hold", 10, "-o", tmp_path / "same")
+    assert r.returncode == 0, r.stdout + r.stderr
+    same = json.loads((tmp_path / "same" / "results.json").read_text())
+    assert same["passed"] and same["worst_relative_difference"] == 0.0
+    r = compare("static", a, b, "--hold", 10, "-o", tmp_path / "two")
+    assert r.returncode == 2, r.stdout + r.stderr
+    two = json.loads((tmp_path / "two" / "results.json").read_text())
+    assert not two["passed"] and two["figures"]["W_st"]["a"] == pytest.approx(79.05, abs=0.01)
+    assert (tmp_path / "two" / "compare_force_stroke.png").read_bytes()[:8] == PNG
+    for f in two["files"]:
+        assert (tmp_path / "two" / f).exists(), f
+    r = compare("static", a, b, "--tolerance", 2, "-o", tmp_path / "bad")
+    assert r.returncode == 1 and "--tolerance = 2" in r.stderr, r.stderr

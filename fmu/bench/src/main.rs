@@ -12,12 +12,13 @@ use clap::{Arg, ArgAction, ArgMatches, Command};
 use railfmu::certify::{self, Device, Progress, Report};
 use serde_json::{json, Map, Value};
 
+mod compare;
 mod estimate;
 mod identify;
 mod plot;
 mod train;
 
-const PROCEDURES: [&str; 6] = ["static", "drop-hammer", "collision", "damper", "endurance", "frf"];
+pub(crate) const PROCEDURES: [&str; 6] = ["static", "drop-hammer", "collision", "damper", "endurance", "frf"];
 
 pub(crate) fn number(name: &'static str, help: &'static str) -> Arg {
     Arg::new(name).long(name).value_name("NUMBER").value_parser(clap::value_parser!(f64)).help(help)
@@ -26,6 +27,59 @@ pub(crate) fn number(name: &'static str, help: &'static str) -> Arg {
 /// `-o/--out DIR`: the results folder of a command.
 pub(crate) fn out_arg(help: &'static str) -> Arg {
     Arg::new("out").short('o').long("out").value_name("DIR").value_parser(clap::value_parser!(PathBuf)).help(help)
+}
+
+/// The options of the procedures, shared by `bench` and `compare`.
+pub(crate) fn procedure_options(c: Command) -> Command {
+    c.arg(
+        Arg::new("reference")
+            .long("reference")
+            .value_name("FMU")
+            .value_parser(clap::value_parser!(PathBuf))
+            .help("collision: the hammer car's gear [default: DraftGear_Sh2V_RunIn.fmu next to FMU]"),
+    )
+    .arg(
+        Arg::new("reference-set")
+            .long("reference-set")
+            .value_name("NAME=VALUE")
+            .action(ArgAction::Append)
+            .help("collision: sets a parameter of the reference gear"),
+    )
+    .arg(
+        Arg::new("unchecked-reference")
+            .long("unchecked-reference")
+            .action(ArgAction::SetTrue)
+            .help("collision: take a reference gear outside the 40...60 kJ nominal energy capacity of 10.1.2"),
+    )
+    .arg(number("stroke", "Structural stroke St_k [m], if the FMU has no `stroke` parameter"))
+    .arg(number("step", "Communication step [s]"))
+    .arg(number("rate", "static/endurance: press or pulsator rate [m/s]"))
+    .arg(number("hold", "static: time the 1.2 MN force is held [s] (default 1800)"))
+    .arg(number("rated-energy", "drop-hammer: rated capacity as delivered E0 for the first height [J] (default 30e3)"))
+    .arg(number("hammer-mass", "collision: hammer car [kg] (default 100e3)"))
+    .arg(number("test-mass", "collision: test car [kg] (default 100e3)"))
+    .arg(number("coupler-mass", "collision: the two coupler heads [kg] (default 500)"))
+    .arg(number("v-start", "collision: first speed [m/s] (default 0.83)"))
+    .arg(number("v-step", "collision: speed step [m/s] (default 0.27)"))
+    .arg(number("p-stop", "collision: the campaign ends at this force [N] (default 3e6)"))
+    .arg(number("max-impacts", "collision: the most impacts of the campaign (default 30); not reaching --p-stop by then is an error"))
+    .arg(number("amplitude", "damper: drive amplitude [m] (default 0.025)"))
+    .arg(number("bleed", "damper: bleeding before recording [s] (default 30)"))
+    .arg(number("scale", "endurance: scales the numbers of loadings (default 1: 3 x (3000 + 1200 + 200))"))
+    .arg(number("nominal-energy", "endurance: nominal energy capacity E_n [J] [default: static energy at 2 MN]"))
+    .arg(number("mass", "frf: sprung mass carried by the FMU [kg] (default 21e3)"))
+    .arg(number("drop", "frf: wedge height H [m] (default 0.01)"))
+    .arg(number("settle", "frf: settling time before the drop [s] (default 20)"))
+    .arg(number("duration", "frf: time recorded after the drop [s] (default 40)"))
+    .arg(number("sample-rate", "frf: recording rate f_qu [Hz] (default 200)"))
+    .arg(
+        Arg::new("signal")
+            .long("signal")
+            .value_parser(["displacement", "force"])
+            .help("frf: analysed signal (default force: the reaction's dynamic part)"),
+    )
+    .args(identify::analysis_args())
+    .arg(Arg::new("quiet").short('q').long("quiet").action(ArgAction::SetTrue).help("No progress bar"))
 }
 
 fn cli() -> Command {
@@ -45,56 +99,8 @@ fn cli() -> Command {
                 .value_name("NAME=VALUE")
                 .action(ArgAction::Append)
                 .help("Sets a parameter of the FMU under test (repeatable)"),
-        )
-        .arg(
-            Arg::new("reference")
-                .long("reference")
-                .value_name("FMU")
-                .value_parser(clap::value_parser!(PathBuf))
-                .help("collision: the hammer car's gear [default: DraftGear_Sh2V_RunIn.fmu next to FMU]"),
-        )
-        .arg(
-            Arg::new("reference-set")
-                .long("reference-set")
-                .value_name("NAME=VALUE")
-                .action(ArgAction::Append)
-                .help("collision: sets a parameter of the reference gear"),
-        )
-        .arg(
-            Arg::new("unchecked-reference")
-                .long("unchecked-reference")
-                .action(ArgAction::SetTrue)
-                .help("collision: take a reference gear outside the 40...60 kJ nominal energy capacity of 10.1.2"),
-        )
-        .arg(number("stroke", "Structural stroke St_k [m], if the FMU has no `stroke` parameter"))
-        .arg(number("step", "Communication step [s]"))
-        .arg(number("rate", "static/endurance: press or pulsator rate [m/s]"))
-        .arg(number("hold", "static: time the 1.2 MN force is held [s] (default 1800)"))
-        .arg(number("rated-energy", "drop-hammer: rated capacity as delivered E0 for the first height [J] (default 30e3)"))
-        .arg(number("hammer-mass", "collision: hammer car [kg] (default 100e3)"))
-        .arg(number("test-mass", "collision: test car [kg] (default 100e3)"))
-        .arg(number("coupler-mass", "collision: the two coupler heads [kg] (default 500)"))
-        .arg(number("v-start", "collision: first speed [m/s] (default 0.83)"))
-        .arg(number("v-step", "collision: speed step [m/s] (default 0.27)"))
-        .arg(number("p-stop", "collision: the campaign ends at this force [N] (default 3e6)"))
-        .arg(number("max-impacts", "collision: the most impacts of the campaign (default 30); not reaching --p-stop by then is an error"))
-        .arg(number("amplitude", "damper: drive amplitude [m] (default 0.025)"))
-        .arg(number("bleed", "damper: bleeding before recording [s] (default 30)"))
-        .arg(number("scale", "endurance: scales the numbers of loadings (default 1: 3 x (3000 + 1200 + 200))"))
-        .arg(number("nominal-energy", "endurance: nominal energy capacity E_n [J] [default: static energy at 2 MN]"))
-        .arg(number("mass", "frf: sprung mass carried by the FMU [kg] (default 21e3)"))
-        .arg(number("drop", "frf: wedge height H [m] (default 0.01)"))
-        .arg(number("settle", "frf: settling time before the drop [s] (default 20)"))
-        .arg(number("duration", "frf: time recorded after the drop [s] (default 40)"))
-        .arg(number("sample-rate", "frf: recording rate f_qu [Hz] (default 200)"))
-        .arg(
-            Arg::new("signal")
-                .long("signal")
-                .value_parser(["displacement", "force"])
-                .help("frf: analysed signal (default force: the reaction's dynamic part)"),
-        )
-        .args(identify::analysis_args())
-        .arg(Arg::new("quiet").short('q').long("quiet").action(ArgAction::SetTrue).help("No progress bar"));
+        );
+    let bench = procedure_options(bench);
     Command::new("railfmu")
         .about("railfmu: railway draft gears and dampers as FMI 2.0 Co-Simulation units")
         .subcommand_required(true)
@@ -102,6 +108,7 @@ fn cli() -> Command {
         .subcommand(estimate::command())
         .subcommand(train::command())
         .subcommand(identify::command())
+        .subcommand(compare::command())
 }
 
 fn main() {
@@ -134,6 +141,20 @@ fn main() {
             }
         }
     }
+    if let Some(("compare", c)) = m.subcommand() {
+        match compare::run(c) {
+            Ok((dir, passed)) => {
+                let _ = writeln!(std::io::stdout(), "written to {}", dir.display());
+                if !passed {
+                    std::process::exit(2);
+                }
+            }
+            Err(e) => {
+                eprintln!("railfmu compare: {e}");
+                std::process::exit(1);
+            }
+        }
+    }
     if let Some(("bench", b)) = m.subcommand() {
         match bench(b) {
             // A closed pipe (`| head`) is not an error of the bench.
@@ -149,7 +170,7 @@ fn main() {
 }
 
 /// A progress bar on stderr (hidden when stderr is not a terminal).
-struct Bar(indicatif::ProgressBar);
+pub(crate) struct Bar(indicatif::ProgressBar);
 
 impl Progress for Bar {
     fn update(&self, done: u64, total: u64, message: &str) {
@@ -159,7 +180,7 @@ impl Progress for Bar {
     }
 }
 
-fn apply_sets(d: &mut Device, m: &ArgMatches, key: &str) -> Result<(), String> {
+pub(crate) fn apply_sets(d: &mut Device, m: &ArgMatches, key: &str) -> Result<(), String> {
     for s in m.get_many::<String>(key).into_iter().flatten() {
         let (n, v) = s.split_once('=').ok_or_else(|| format!("--{key} {s}: expected NAME=VALUE"))?;
         let v: f64 = v.trim().parse().map_err(|_| format!("--{key} {s}: `{v}` is not a number"))?;
@@ -171,18 +192,39 @@ fn apply_sets(d: &mut Device, m: &ArgMatches, key: &str) -> Result<(), String> {
 fn bench(m: &ArgMatches) -> Result<PathBuf, String> {
     let procedure = m.get_one::<String>("procedure").expect("required").as_str();
     let fmu = m.get_one::<PathBuf>("fmu").expect("required");
-    let f = |k: &str| m.get_one::<f64>(k).copied();
     let mut test = Device::open(fmu)?;
     apply_sets(&mut test, m, "set")?;
     let out =
         m.get_one::<PathBuf>("out").cloned().unwrap_or_else(|| PathBuf::from("target/bench").join(format!("{procedure}-{}", test.model)));
     check_out(&out)?;
+    let progress = progress_bar(m)?;
+    let (mut report, config) = run_procedure(procedure, &mut test, fmu, m, &progress)?;
+    progress.0.finish_and_clear();
+    write_folder(&out, |dir| write(&mut report, dir, config))?;
+    let _ = write!(std::io::stdout(), "{}", summary(&report));
+    Ok(out)
+}
+
+/// The progress bar (hidden with `--quiet`).
+pub(crate) fn progress_bar(m: &ArgMatches) -> Result<Bar, String> {
     let bar = indicatif::ProgressBar::new(1);
     if m.get_flag("quiet") {
         bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
     }
     bar.set_style(indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} {msg} [{elapsed}]").map_err(|e| e.to_string())?);
-    let progress = Bar(bar);
+    Ok(Bar(bar))
+}
+
+/// Runs `procedure` on `test` (opened from `fmu`) with the options of `m`: the report,
+/// with the device's parameter settings, and what a replay needs.
+pub(crate) fn run_procedure(
+    procedure: &str,
+    test: &mut Device,
+    fmu: &Path,
+    m: &ArgMatches,
+    progress: &Bar,
+) -> Result<(Report, Map<String, Value>), String> {
+    let f = |k: &str| m.get_one::<f64>(k).copied();
     let mut config = Map::new();
     let mut report = match procedure {
         "static" => {
@@ -190,13 +232,13 @@ fn bench(m: &ArgMatches) -> Result<PathBuf, String> {
             p.rate = f("rate").unwrap_or(p.rate);
             p.step = f("step").unwrap_or(p.step);
             p.hold_time = f("hold").unwrap_or(p.hold_time);
-            certify::static_test::run(&mut test, &p, &progress)?
+            certify::static_test::run(test, &p, progress)?
         }
         "drop-hammer" => {
             let mut p = certify::drop_hammer::DropHammer { stroke: f("stroke"), ..Default::default() };
             p.step = f("step").unwrap_or(p.step);
             p.rated_energy = f("rated-energy").unwrap_or(p.rated_energy);
-            certify::drop_hammer::run(&mut test, &p, &progress)?
+            certify::drop_hammer::run(test, &p, progress)?
         }
         "collision" => {
             let path = match m.get_one::<PathBuf>("reference") {
@@ -225,12 +267,12 @@ fn bench(m: &ArgMatches) -> Result<PathBuf, String> {
                 }
                 p.max_impacts = n as usize;
             }
-            let r = certify::collision::run(&mut reference, &mut test, &p, &progress)?;
+            let r = certify::collision::run(&mut reference, test, &p, progress)?;
             // What a replay needs to run the same impacts (tests/fmpy/replay_collision.py).
             let sets = |d: &Device| Value::Object(d.sets.iter().map(|(n, v)| (n.clone(), json!(v))).collect());
             config.insert("reference".into(), json!(std::fs::canonicalize(&path).unwrap_or(path).display().to_string()));
             config.insert("reference_sets".into(), sets(&reference));
-            config.insert("test_sets".into(), sets(&test));
+            config.insert("test_sets".into(), sets(test));
             for (k, v) in [
                 ("hammer_mass", p.hammer_mass),
                 ("test_mass", p.test_mass),
@@ -248,14 +290,14 @@ fn bench(m: &ArgMatches) -> Result<PathBuf, String> {
             b.step = f("step").unwrap_or(b.step);
             b.amplitude = f("amplitude").unwrap_or(b.amplitude);
             b.bleed = f("bleed").unwrap_or(b.bleed);
-            certify::damper::run(&mut test, &b, &progress)?
+            certify::damper::run(test, &b, progress)?
         }
         "endurance" => {
             let mut p = certify::endurance::Endurance { stroke: f("stroke"), nominal_energy: f("nominal-energy"), ..Default::default() };
             p.rate = f("rate").unwrap_or(p.rate);
             p.step = f("step").unwrap_or(p.step);
             p.scale = f("scale").unwrap_or(p.scale);
-            certify::endurance::run(&mut test, &p, &progress)?
+            certify::endurance::run(test, &p, progress)?
         }
         "frf" => {
             let mut p = certify::wedge_drop::WedgeDrop::default();
@@ -271,15 +313,12 @@ fn bench(m: &ArgMatches) -> Result<PathBuf, String> {
                 _ => {}
             }
             p.analysis = identify::analysis(m);
-            certify::wedge_drop::run(&mut test, &p, &progress)?
+            certify::wedge_drop::run(test, &p, progress)?
         }
         _ => unreachable!("clap checks the procedure"),
     };
-    progress.0.finish_and_clear();
     report.parameters = test.sets.clone();
-    write_folder(&out, |dir| write(&mut report, dir, config))?;
-    let _ = write!(std::io::stdout(), "{}", summary(&report));
-    Ok(out)
+    Ok((report, config))
 }
 
 /// Refuses, before anything runs, a results folder that would overwrite what is not a

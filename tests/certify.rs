@@ -160,7 +160,7 @@ fn collision_figures_are_found_between_impacts_not_on_the_speed_grid() {
     let coarse = collision_with("DraftGear_PMK110A_RunIn", certify::collision::CarCollision::default()).unwrap();
     let fine = collision_with(
         "DraftGear_PMK110A_RunIn",
-        certify::collision::CarCollision { v_step: 0.05, max_impacts: 100, ..Default::default() },
+        certify::collision::CarCollision { v_step: Some(0.05), max_impacts: 100, ..Default::default() },
     )
     .unwrap();
     for k in ["V_n", "V_m", "E_n", "E_m"] {
@@ -285,4 +285,58 @@ fn the_reference_gear_is_a_40_to_60_kj_gear() {
     // Unchecked, the campaign runs with the 37 kJ gear.
     let p = certify::collision::CarCollision { reference_capacity: None, ..Default::default() };
     assert!(run("DraftGear_Sh1TM_RunIn", p).is_ok());
+}
+
+#[test]
+fn collision_speeds_spread_five_over_each_interval_of_10_1_2() {
+    // Line 2818: at least five collisions in 0.83-1.66, 1.66-2.5, 2.5-3.33 and over 3.33 m/s.
+    use certify::collision::{speed_of, CarCollision};
+    let p = CarCollision::default();
+    let speeds: Vec<f64> = (0..20).map(|i| speed_of(&p, i)).collect();
+    for (i, w) in [(0.83, 1.66), (1.66, 2.5), (2.5, 3.33)].iter().enumerate() {
+        let inside: Vec<f64> = speeds[5 * i..5 * i + 5].to_vec();
+        assert!(inside.iter().all(|v| *v >= w.0 - 1e-12 && *v < w.1), "{inside:?}");
+        assert!((inside[0] - w.0).abs() < 1e-12 && (inside[4] - (w.0 + 0.8 * (w.1 - w.0))).abs() < 1e-12);
+    }
+    assert!((speeds[15] - 3.33).abs() < 1e-12 && (speeds[16] - speeds[15] - 0.166).abs() < 1e-12);
+    // From a start inside the schedule or off it; a uniform step when one is given.
+    let from = |v| CarCollision { v_start: v, ..Default::default() };
+    assert_eq!((speed_of(&from(1.66), 0), speed_of(&from(1.66), 1)), (1.66, 1.66 + 0.168));
+    assert_eq!((speed_of(&from(1.7), 0), speed_of(&from(1.7), 1)), (1.7, 1.66 + 0.168));
+    let uniform = CarCollision { v_step: Some(0.27), ..Default::default() };
+    assert!((speed_of(&uniform, 3) - (0.83 + 3.0 * 0.27)).abs() < 1e-12);
+    // The campaign's report: the intervals, eta and J per impact.
+    let r = collision("DraftGear_Sh1TM_RunIn", 100e3);
+    let t = r.table("speed_intervals").unwrap();
+    assert_eq!((t.rows[0][2], t.rows[1][2]), (5.0, 5.0));
+    let im = r.table("impacts").unwrap();
+    let col = |n: &str| im.columns.iter().position(|c| c == n).unwrap();
+    for row in &im.rows {
+        let eta = row[col("eta [%]")];
+        assert!(eta > 50.0 && eta < 100.0, "eta {eta}");
+        assert!((row[col("J test car [m/s2]")] - row[col("P_max [N]")] / 100e3).abs() < 1e-9);
+        let (filtered, raw) = (row[col("P_max [N]")], row[col("P_max unfiltered [N]")]);
+        assert!(filtered <= raw * (1.0 + 1e-9) && filtered > 0.99 * raw, "{filtered} of {raw}");
+    }
+}
+
+#[test]
+fn the_force_record_keeps_0_to_125_hz() {
+    // Line 2816: the registered frequencies 0...125 Hz. Zero phase: a peak stays in place.
+    use certify::collision::record_band;
+    let h = 1e-4;
+    let gain = |f: f64| {
+        let x: Vec<f64> = (0..40_000).map(|k| (2.0 * std::f64::consts::PI * f * k as f64 * h).sin()).collect();
+        let y = record_band(&x, h);
+        y[10_000..30_000].iter().fold(0.0f64, |m, v| m.max(v.abs()))
+    };
+    let (g20, g125, g500) = (gain(20.0), gain(125.0), gain(500.0));
+    println!("gain at 20 Hz {g20:.4}, 125 Hz {g125:.4}, 500 Hz {g500:.5}");
+    assert!((g20 - 1.0).abs() < 1e-3 && (g125 - 0.5f64.sqrt()).abs() < 0.01 && g500 < 0.01);
+    let pulse: Vec<f64> = (0..2000).map(|k| (-((k as f64 - 1000.0) * h / 5e-3).powi(2)).exp()).collect();
+    let y = record_band(&pulse, h);
+    let top = y.iter().enumerate().max_by(|a, b| a.1.total_cmp(b.1)).unwrap().0;
+    assert_eq!(top, 1000, "the peak of a 5 ms pulse stays at its time");
+    // A record too coarse to hold the band is left as it is.
+    assert_eq!(record_band(&pulse, 5e-3), pulse);
 }

@@ -35,7 +35,11 @@ pub struct CarCollision {
     pub test_mass: f64,
     pub coupler_mass: f64,
     pub v_start: f64,
-    pub v_step: f64,
+    /// A uniform speed step [m/s]; None: the speed intervals of 10.1.2 (0.83-1.66,
+    /// 1.66-2.5, 2.5-3.33 and over 3.33 m/s), `per_interval` collisions spread evenly
+    /// across each (line 2818: at least five in each).
+    pub v_step: Option<f64>,
+    pub per_interval: usize,
     /// The campaign ends at the first impact reaching this force [N].
     pub p_stop: f64,
     pub max_impacts: usize,
@@ -56,7 +60,8 @@ impl Default for CarCollision {
             test_mass: 100e3,
             coupler_mass: 500.0,
             v_start: 0.83,
-            v_step: 0.27,
+            v_step: None,
+            per_interval: 5,
             p_stop: 3.0e6,
             max_impacts: 30,
             step: 1e-4,
@@ -96,12 +101,75 @@ fn reference_capacity(reference: &Device, range: (f64, f64)) -> Result<f64, Stri
     Ok(e)
 }
 
+/// The edges of 10.1.2's collision speed intervals [m/s] (line 2818: 3, 6, 9, 12 km/h;
+/// the printed "0.66 (6)" for the second interval's start is 1.66 m/s).
+const INTERVALS: [f64; 4] = [0.83, 1.66, 2.5, 3.33];
+
+/// The campaign's `i`-th collision speed: from `v_start`, on the uniform grid or spread
+/// over the intervals of 10.1.2 (above the last, in steps of a fifth of an interval).
+pub fn speed_of(p: &CarCollision, i: usize) -> f64 {
+    if let Some(step) = p.v_step {
+        return p.v_start + i as f64 * step;
+    }
+    let n = p.per_interval as f64;
+    let spread = INTERVALS.windows(2).flat_map(|w| (0..p.per_interval).map(move |k| w[0] + (w[1] - w[0]) * k as f64 / n));
+    let last = INTERVALS[3];
+    let width = (INTERVALS[1] - INTERVALS[0]) / n;
+    let above = (0..).map(move |k| last + k as f64 * width);
+    // From v_start: the schedule's speeds at or above it, v_start first if it is none of them.
+    let from: Vec<f64> = spread.chain(above).filter(|v| *v >= p.v_start - 1e-9).take(i + 1).collect();
+    let start_is_on = (from[0] - p.v_start).abs() <= 1e-9;
+    if start_is_on {
+        from[i]
+    } else if i == 0 {
+        p.v_start
+    } else {
+        from[i - 1]
+    }
+}
+
+/// The upper end of the force record's band [Hz] (10.1.2, line 2816: 0...125 Hz).
+pub const RECORD_BAND: f64 = 125.0;
+
+/// The force record in the band 0...`RECORD_BAND`: a second-order Butterworth low-pass
+/// run forward and backward (zero phase, so that the peak is not shifted in time; the
+/// two passes are a fourth-order response, -3 dB at 125 Hz with the design cut-off at
+/// 125/(√2 − 1)^¼ = 155.8 Hz), from rest at both ends. A record sampled too coarsely to
+/// hold the band (1/(2h) below the cut-off) is returned as it is.
+pub fn record_band(force: &[f64], h: f64) -> Vec<f64> {
+    let fc = RECORD_BAND / (2f64.sqrt() - 1.0).powf(0.25);
+    if force.len() < 3 || 0.5 / h <= fc {
+        return force.to_vec();
+    }
+    // Bilinear transform of 1/(s² + √2·s + 1), prewarped.
+    let k = (std::f64::consts::PI * fc * h).tan();
+    let norm = 1.0 / (1.0 + std::f64::consts::SQRT_2 * k + k * k);
+    let b0 = k * k * norm;
+    let (b1, b2) = (2.0 * b0, b0);
+    let (a1, a2) = (2.0 * (k * k - 1.0) * norm, (1.0 - std::f64::consts::SQRT_2 * k + k * k) * norm);
+    let pass = |x: &mut dyn Iterator<Item = f64>| -> Vec<f64> {
+        let (mut x1, mut x2, mut y1, mut y2) = (0.0, 0.0, 0.0, 0.0);
+        x.map(|x0| {
+            let y0 = b0 * x0 + b1 * x1 + b2 * x2 - a1 * y1 - a2 * y2;
+            (x2, x1, y2, y1) = (x1, x0, y1, y0);
+            y0
+        })
+        .collect()
+    };
+    let forward = pass(&mut force.iter().copied());
+    let mut back = pass(&mut forward.iter().rev().copied());
+    back.reverse();
+    back
+}
+
 /// One impact.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Impact {
     pub speed: f64,
-    /// Largest force in the test gear [N].
+    /// Largest force in the test gear [N], of the record in the band 0...125 Hz
+    /// ([`record_band`]), and of the model's own force.
     pub p_max: f64,
+    pub p_max_raw: f64,
     /// Largest strokes of the test and the reference gear [m].
     pub stroke_test: f64,
     pub stroke_ref: f64,
@@ -184,7 +252,7 @@ pub fn impact(
         let t = k as f64 * h;
         let (x_t, x_r) = (rt.stroke(b.x[2] - b.x[1]), rr.stroke(b.x[1] - b.x[0]));
         im.trace.push([t, x_t, -ft, x_r, -fr]);
-        im.p_max = im.p_max.max(-ft);
+        im.p_max_raw = im.p_max_raw.max(-ft);
         im.stroke_ref = im.stroke_ref.max(x_r);
         if let Some(s) = st_k {
             if im.p_close.is_nan() && x_t >= s * (1.0 - 1e-6) {
@@ -209,6 +277,9 @@ pub fn impact(
         b.step(&mut rr, &mut rt, h)?;
         t += h;
     }
+    // The force as 10.1.2's recorder has it (0...125 Hz), from the rest before the impact.
+    let recorded: Vec<f64> = std::iter::once(0.0).chain(im.trace.iter().map(|r| r[2])).collect();
+    im.p_max = record_band(&recorded, h).into_iter().fold(0.0, f64::max);
     // Loading line of the test gear: up to its largest stroke.
     let top = im.trace.iter().enumerate().max_by(|a, b| a.1[1].total_cmp(&b.1[1])).map_or(0, |(i, _)| i);
     im.stroke_test = im.trace.get(top).map_or(0.0, |r| r[1]);
@@ -232,7 +303,7 @@ pub fn run(reference: &mut Device, test: &mut Device, p: &CarCollision, progress
     reference.require_kind(DeviceKind::DraftGear, "the hammer car of the collision test (10.1.2)")?;
     for (name, v) in [
         ("--v-start", p.v_start),
-        ("--v-step", p.v_step),
+        ("--v-step", p.v_step.unwrap_or(1.0)),
         ("--hammer-mass", p.hammer_mass),
         ("--test-mass", p.test_mass),
         ("--coupler-mass", p.coupler_mass),
@@ -243,6 +314,9 @@ pub fn run(reference: &mut Device, test: &mut Device, p: &CarCollision, progress
         if !(v > 0.0 && v.is_finite()) {
             return Err(format!("{name} = {v}: must be a finite number > 0"));
         }
+    }
+    if !(1..=100).contains(&p.per_interval) {
+        return Err(format!("per_interval = {}: from 1 to 100 collisions per speed interval", p.per_interval));
     }
     if p.max_impacts < 2 {
         return Err(format!("--max-impacts = {}: at least 2 impacts are needed to bracket a figure", p.max_impacts));
@@ -261,7 +335,20 @@ pub fn run(reference: &mut Device, test: &mut Device, p: &CarCollision, progress
     r.setting("hammer car", format!("{} t, reference gear {}", p.hammer_mass * 1e-3, reference.path.display()));
     r.setting("test car", format!("{} t", p.test_mass * 1e-3));
     r.setting("coupler heads", format!("{} kg", p.coupler_mass));
-    r.setting("speeds", format!("from {} m/s in steps of {} m/s until {} MN", p.v_start, p.v_step, p.p_stop * 1e-6));
+    r.setting(
+        "speeds",
+        match p.v_step {
+            Some(step) => format!("from {} m/s in steps of {step} m/s until {} MN", p.v_start, p.p_stop * 1e-6),
+            None => format!(
+                "from {} m/s, {} collisions spread over each interval 0.83-1.66, 1.66-2.5, 2.5-3.33 m/s and in steps of {:.3} m/s above, until {} MN",
+                p.v_start,
+                p.per_interval,
+                INTERVALS[1] - INTERVALS[0],
+                p.p_stop * 1e-6
+            ),
+        },
+    );
+    r.setting("force record", format!("low-pass 0...{RECORD_BAND} Hz (10.1.2), zero phase"));
     r.setting("communication step", format!("{} s", p.step));
     r.setting("structural stroke of the test gear", st_k.map_or("unknown: closure not detected".into(), |s| format!("{} mm", s * 1e3)));
     for (d, which) in [(&*reference, "reference"), (&*test, "test")] {
@@ -273,7 +360,7 @@ pub fn run(reference: &mut Device, test: &mut Device, p: &CarCollision, progress
     let mut rec = None;
     for i in 0..p.max_impacts {
         progress.update(i as u64, p.max_impacts as u64, "impacts");
-        let speed = p.v_start + i as f64 * p.v_step;
+        let speed = speed_of(p, i);
         let (im, recorded) = impact(reference, test, p, st_k, speed, true)?;
         let done = im.p_max >= p.p_stop;
         impacts.push(im);
@@ -418,14 +505,48 @@ the communication step {} s is too long for these gears, the integration is unst
             "St reference [m]",
             "W_a [J]",
             "E_abs test [J]",
+            "eta [%]",
+            "J test car [m/s2]",
+            "P_max unfiltered [N]",
             "P at closure [N]",
             "energy balance",
             "return to 1 mm [s]",
         ],
     );
+    // η per impact (line 2820): the part of the absorbed energy W_a the gear keeps; J: the
+    // test car body's largest acceleration, the gear force over its mass.
+    let eta = |i: &Impact| 100.0 * i.e_abs / i.w_a;
+    let accel = |i: &Impact| i.p_max / p.test_mass;
     for i in &impacts {
-        table.rows.push(vec![i.speed, i.p_max, i.stroke_test, i.stroke_ref, i.w_a, i.e_abs, i.p_close, i.balance, i.return_time]);
+        table.rows.push(vec![
+            i.speed,
+            i.p_max,
+            i.stroke_test,
+            i.stroke_ref,
+            i.w_a,
+            i.e_abs,
+            eta(i),
+            accel(i),
+            i.p_max_raw,
+            i.p_close,
+            i.balance,
+            i.return_time,
+        ]);
     }
+    // Per speed interval of 10.1.2: the collisions in it and the range of their forces.
+    let mut intervals =
+        Table::new("speed_intervals", &["from [m/s]", "to [m/s]", "collisions", "P_max least [N]", "P_max largest [N]", "eta mean [%]"]);
+    for w in INTERVALS.windows(2).map(|w| (w[0], w[1])).chain(std::iter::once((INTERVALS[3], f64::INFINITY))) {
+        let inside: Vec<&Impact> = impacts.iter().filter(|i| i.speed >= w.0 - 1e-9 && i.speed < w.1 - 1e-9).collect();
+        let (lo, hi) = inside.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), i| (lo.min(i.p_max), hi.max(i.p_max)));
+        let mean = inside.iter().map(|i| eta(i)).sum::<f64>() / inside.len() as f64;
+        let n = inside.len() as f64;
+        intervals.rows.push(vec![w.0, w.1, n, if n > 0.0 { lo } else { f64::NAN }, if n > 0.0 { hi } else { f64::NAN }, mean]);
+        if n > 0.0 && n < 5.0 && w.1.is_finite() && impacts.last().is_some_and(|l| l.speed >= w.1) {
+            r.notes.push(format!("{:.2}-{:.2} m/s: {} collisions, fewer than the five 10.1.2 asks for.", w.0, w.1, n));
+        }
+    }
+    r.tables.push(intervals);
     r.tables.push(table);
     let mut trace =
         Table::new("force_stroke", &["speed [m/s]", "t [s]", "St test [m]", "P test [N]", "St reference [m]", "P reference [N]"]);
@@ -458,6 +579,13 @@ the communication step {} s is too long for these gears, the integration is unst
         }],
     });
     r.plots.push(Plot {
+        file: "acceleration_speed.png".into(),
+        title: "Largest acceleration of the test car body J(V)".into(),
+        x_label: "collision speed V, m/s".into(),
+        y_label: "J, g".into(),
+        series: vec![Series { label: "impacts".into(), points: impacts.iter().map(|i| (i.speed, accel(i) / 9.81)).collect(), dots: true }],
+    });
+    r.plots.push(Plot {
         file: "force_speed.png".into(),
         title: "Maximum force against collision speed".into(),
         x_label: "collision speed V, m/s".into(),
@@ -465,8 +593,7 @@ the communication step {} s is too long for these gears, the integration is unst
         series: vec![Series { label: "impacts".into(), points: impacts.iter().map(|i| (i.speed, i.p_max * 1e-6)).collect(), dots: true }],
     });
     r.notes.push(
-        "One collision per speed: the simulation is deterministic, so the monograph's five collisions per speed interval are not repeated."
-            .into(),
+        "The simulation is deterministic: the collisions of an interval are spread over its speeds instead of repeated at one.".into(),
     );
     if let Some((inputs, reference)) = rec {
         let stop = inputs.rows.last().map_or(0.0, |x| x[0]);

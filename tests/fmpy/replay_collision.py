@@ -8,8 +8,9 @@ parameter settings, the masses, the step and the impact speeds. The master (see
 src/certify/collision.rs): hammer car h, coupler heads c and test car t on a line,
 the reference gear between c (body 1) and h (body 2), the test gear between t (body 1)
 and c (body 2), velocity Verlet with the half-step velocities given to the FMUs.
-Prints the largest relative difference of P_max, both strokes and W_a; exits 1 if it
-exceeds 1e-9.
+Prints the largest relative difference of P_max (the model's own force, and the record
+in the band 0...125 Hz of 10.1.2 by the same zero-phase Butterworth filter), both strokes
+and W_a; exits 1 if it exceeds 1e-9.
 """
 
 import json
@@ -71,8 +72,34 @@ class Gear:
         shutil.rmtree(self.dir, ignore_errors=True)
 
 
+def record_band(force, h, band=125.0):
+    """The force record low-passed to 0...`band` Hz as the bench does it: a second-order
+    Butterworth (bilinear, prewarped, cut-off band/(sqrt(2) - 1)**0.25) forward and
+    backward from rest."""
+    fc = band / (math.sqrt(2.0) - 1.0) ** 0.25
+    if len(force) < 3 or 0.5 / h <= fc:
+        return list(force)
+    k = math.tan(math.pi * fc * h)
+    norm = 1.0 / (1.0 + math.sqrt(2.0) * k + k * k)
+    b0 = k * k * norm
+    b1, b2 = 2.0 * b0, b0
+    a1, a2 = 2.0 * (k * k - 1.0) * norm, (1.0 - math.sqrt(2.0) * k + k * k) * norm
+
+    def run(xs):
+        x1 = x2 = y1 = y2 = 0.0
+        out = []
+        for x0 in xs:
+            y0 = b0 * x0 + b1 * x1 + b2 * x2 - a1 * y1 - a2 * y2
+            x2, x1, y2, y1 = x1, x0, y1, y0
+            out.append(y0)
+        return out
+
+    return run(run(force)[::-1])[::-1]
+
+
 def impact(cfg, test_fmu, speed):
-    """One impact: (P_max, stroke test, stroke reference, W_a)."""
+    """One impact: (P_max in the record's band, P_max of the model, stroke test, stroke
+    reference, W_a)."""
     ref = Gear(cfg["reference"], cfg["reference_sets"], "reference")
     test = Gear(test_fmu, cfg["test_sets"], "test")
     mh, mc, mt, h = cfg["hammer_mass"], cfg["coupler_mass"], cfg["test_mass"], cfg["step"]
@@ -105,7 +132,8 @@ def impact(cfg, test_fmu, speed):
     w_a = abs(sum(0.5 * (a[1] + b[1]) * (b[0] - a[0]) for a, b in zip(line, line[1:])))
     ref.close()
     test.close()
-    return p_max, trace[top][0], stroke_ref, w_a
+    recorded = max(record_band([0.0] + [f for _, f in trace], h))
+    return recorded, p_max, trace[top][0], stroke_ref, w_a
 
 
 def replay(results_dir):
@@ -114,7 +142,7 @@ def replay(results_dir):
         results = json.load(f)
     cfg, table = results["config"], results["tables"]["impacts"]
     cols = table["columns"]
-    idx = [cols.index(c) for c in ("P_max [N]", "St test [m]", "St reference [m]", "W_a [J]")]
+    idx = [cols.index(c) for c in ("P_max [N]", "P_max unfiltered [N]", "St test [m]", "St reference [m]", "W_a [J]")]
     worst, rows = 0.0, []
     for row in table["rows"]:
         speed = row[cols.index("speed [m/s]")]
@@ -129,6 +157,6 @@ def replay(results_dir):
 if __name__ == "__main__":
     worst, rows = replay(sys.argv[1] if len(sys.argv) > 1 else "target/bench/collision-DraftGear_Sh2V_RunIn")
     for speed, mine, theirs, diff in rows:
-        print(f"{speed:5.2f} m/s: P_max {mine[0] / 1e3:10.3f} kN (bench {theirs[0] / 1e3:10.3f}), W_a {mine[3] / 1e3:8.3f} kJ, rel. diff {diff:.1e}")
+        print(f"{speed:5.2f} m/s: P_max {mine[0] / 1e3:10.3f} kN (bench {theirs[0] / 1e3:10.3f}), W_a {mine[4] / 1e3:8.3f} kJ, rel. diff {diff:.1e}")
     print(f"largest relative difference {worst:.2e} (tolerance {TOLERANCE:.0e})")
     sys.exit(0 if worst <= TOLERANCE else 1)

@@ -259,7 +259,7 @@ pub(crate) fn run_procedure(
             p.test_mass = f("test-mass").unwrap_or(p.test_mass);
             p.coupler_mass = f("coupler-mass").unwrap_or(p.coupler_mass);
             p.v_start = f("v-start").unwrap_or(p.v_start);
-            p.v_step = f("v-step").unwrap_or(p.v_step);
+            p.v_step = f("v-step").or(p.v_step);
             p.p_stop = f("p-stop").unwrap_or(p.p_stop);
             if let Some(n) = f("max-impacts") {
                 if !((2.0..=10_000.0).contains(&n) && n.fract() == 0.0) {

@@ -340,3 +340,23 @@ fn the_force_record_keeps_0_to_125_hz() {
     // A record too coarse to hold the band is left as it is.
     assert_eq!(record_band(&pulse, 5e-3), pulse);
 }
+
+#[test]
+fn drop_hammer_measures_e_kn_and_e_km_after_running_in() {
+    // Lines 2703-2705; chapter 1's figures: Sh-2-V run in 60 kJ at 2 MN (line 351), as
+    // delivered about 25 kJ; PMK-110A run in 70...85 kJ at 2 MN (line 404).
+    let run = |id: &str| certify::drop_hammer::run(&mut device(id), &Default::default(), &()).unwrap();
+    let sh2v = run("DraftGear_Sh2V_RunIn");
+    let (kn, km) = (sh2v.get("E_kn").unwrap(), sh2v.get("E_km").unwrap());
+    println!("Sh-2-V run in: E_kn {:.2} kJ, E_km {:.2} kJ", kn * 1e-3, km * 1e-3);
+    assert!((kn / 60e3 - 1.0).abs() < 0.01 && km > kn);
+    let pmk = run("DraftGear_PMK110A_RunIn").get("E_kn").unwrap();
+    assert!((70e3..=85e3).contains(&pmk), "PMK-110A E_kn {pmk}");
+    let delivered = run("DraftGear_Sh2V_AsDelivered");
+    assert!(delivered.get("E_kn").unwrap().is_nan());
+    let f = delivered.figures.iter().find(|f| f.key == "E_kn").unwrap();
+    assert!(f.reason.contains("closes under"), "{}", f.reason);
+    let km = delivered.get("E_km").unwrap();
+    assert!((km / 25e3 - 1.0).abs() < 0.1, "as delivered E_km {km}");
+    assert!(delivered.figures.iter().any(|f| f.key == "E_km" && f.label.contains("full stroke")));
+}

@@ -5,6 +5,10 @@
 //! * Running-in: cycles of drops from 0.02 m upwards in steps of 0.02 m until the gear
 //!   closes or the force reaches 3.5 MN; the energy of the last drop is the cycle's
 //!   capacity; run in when three successive cycles lie within 5 % of their mean.
+//! * After running-in (lines 2703-2705): the nominal energy capacity E_kn, the energy
+//!   introduced by the drop under which the force reaches 2 MN, and the maximum E_km, at
+//!   3 MN or at the full stroke, whichever comes first; each found by bisection on the
+//!   height between the drops of the last running-in cycle that bracket it.
 //! * The 600 kJ per 30 min limit: drops are spaced, and pauses inserted, on the test's
 //!   time line (each drop is simulated on a gear at rest at room temperature).
 //!
@@ -77,6 +81,40 @@ pub struct Drop {
     pub closed: bool,
     /// (stroke, force) of the impact.
     pub line: Vec<(f64, f64)>,
+}
+
+/// Height resolution of the E_kn, E_km bisections [m].
+const HEIGHT_RESOLUTION: f64 = 1e-4;
+
+/// The drops, from those of `series` (heights rising), that bracket where `reached`
+/// turns true, narrowed by bisection on the height; None if no drop reaches it, the
+/// first drop alone (and a default below it) if the first already does.
+fn bracket(
+    device: &Device,
+    p: &DropHammer,
+    st_k: f64,
+    series: &[Drop],
+    reached: &dyn Fn(&Drop) -> bool,
+) -> Result<Option<(Drop, Drop)>, String> {
+    let Some(j) = series.iter().position(reached) else { return Ok(None) };
+    if j == 0 {
+        return Ok(Some((Drop { height: f64::NAN, ..Default::default() }, series[0].clone())));
+    }
+    let (mut lo, mut hi) = (series[j - 1].clone(), series[j].clone());
+    while hi.height - lo.height > HEIGHT_RESOLUTION {
+        let (d, _) = drop_once(device, p, st_k, 0.5 * (lo.height + hi.height), false)?;
+        if reached(&d) {
+            hi = d;
+        } else {
+            lo = d;
+        }
+    }
+    Ok(Some((lo, hi)))
+}
+
+/// The introduced energy where a drop's `at(drop)` reaches `value`, between a bracket.
+fn energy_at(lo: &Drop, hi: &Drop, at: impl Fn(&Drop) -> f64, value: f64) -> f64 {
+    super::interpolate(&[(at(lo), lo.energy), (at(hi), hi.energy)], value).unwrap_or(hi.energy)
 }
 
 /// Simulates one drop from `height` on a fresh instance.
@@ -246,6 +284,32 @@ pub fn run(device: &mut Device, p: &DropHammer, progress: &dyn Progress) -> Resu
     r.figure("cycles", "running-in cycles", cycles.len() as f64, "", "", 1.0);
     r.figure("run_in_after", "running-in criterion met after cycle", run_in.map_or(f64::NAN, |c| c as f64), "", "", 1.0);
     r.figure("E_cycle", "energy capacity of the last running-in cycle", capacities.last().copied().unwrap_or(f64::NAN), "J", "kJ", 1e-3);
+    // E_kn at 2 MN, E_km at 3 MN or at the full stroke, after running-in.
+    let last_cycle = cycles.last().cloned().unwrap_or_default();
+    let lower = "the first drop of the last running-in cycle already passes it: a smaller --increment";
+    let (kn_label, km_label) = ("nominal energy capacity after running-in E_kn (2 MN)", "maximum energy capacity after running-in E_km");
+    match bracket(device, p, st_k, &last_cycle, &|d: &Drop| d.p_max >= 2.0e6 || d.closed)? {
+        Some((lo, _)) if lo.height.is_nan() => r.undetermined("E_kn", kn_label, "J", "kJ", 1e-3, lower),
+        Some((_, hi)) if hi.closed && hi.p_max < 2.0e6 => {
+            let why = format!("the gear closes under {:.3} MN, before the 2 MN that define it", hi.p_max * 1e-6);
+            r.undetermined("E_kn", kn_label, "J", "kJ", 1e-3, &why)
+        }
+        Some((lo, hi)) => r.figure("E_kn", kn_label, energy_at(&lo, &hi, |d| d.p_max, 2.0e6), "J", "kJ", 1e-3),
+        None => r.undetermined("E_kn", kn_label, "J", "kJ", 1e-3, "no drop of the last cycle reaches 2 MN"),
+    }
+    match bracket(device, p, st_k, &last_cycle, &|d: &Drop| d.p_max >= 3.0e6 || d.closed)? {
+        Some((lo, _)) if lo.height.is_nan() => r.undetermined("E_km", km_label, "J", "kJ", 1e-3, lower),
+        Some((lo, hi)) => {
+            let e = if hi.closed && hi.p_max < 3.0e6 {
+                energy_at(&lo, &hi, |d| d.stroke, st_k * (1.0 - 1e-6))
+            } else {
+                energy_at(&lo, &hi, |d| d.p_max, 3.0e6)
+            };
+            let by = if hi.closed && hi.p_max < 3.0e6 { "at the full stroke" } else { "at 3 MN" };
+            r.figure("E_km", &format!("{km_label} ({by})"), e, "J", "kJ", 1e-3);
+        }
+        None => r.undetermined("E_km", km_label, "J", "kJ", 1e-3, "no drop of the last cycle reaches 3 MN or the full stroke"),
+    }
     r.figure("drops", "drops in all", all.len() as f64, "", "", 1.0);
     r.figure("duration", "test duration with the thermal-limit pauses", t, "s", "h", 1.0 / 3600.0);
     r.figure("pauses", "cooling pauses (600 kJ per 30 min)", pauses as f64, "", "", 1.0);

@@ -109,7 +109,7 @@ fn endurance_programme_scaled_down() {
     }
     assert!(r.get("P_change").unwrap().abs() < 1e-6, "a gear without wear keeps its closing force");
     // A scaled programme closes no loading: its verdict stands.
-    assert!(r.notes.iter().any(|n| n.contains("within the allowed 20 %")));
+    assert_eq!(r.passed(), Some(true), "{:?}", r.verdicts);
     assert!(r.get("T_max").unwrap() > 293.15, "the gear heats");
 }
 
@@ -222,8 +222,9 @@ fn an_endurance_programme_the_gear_cannot_take_gets_no_verdict() {
     let p = certify::endurance::Endurance { scale: 0.01, nominal_energy: Some(1e9), ..Default::default() };
     let r = certify::endurance::run(&mut d, &p, &()).unwrap();
     assert!(r.get("closed_loadings").unwrap() > 0.0);
-    assert!(r.notes.iter().any(|n| n.starts_with("No verdict")), "{:?}", r.notes);
-    assert!(!r.notes.iter().any(|n| n.contains("within the allowed")));
+    assert!(r.no_verdict.iter().any(|n| n.contains("closed the gear")), "{:?}", r.no_verdict);
+    assert_eq!(r.passed(), None);
+    assert!(r.markdown().contains("## Verdict: none") && r.markdown().contains("No verdict: "));
     for (p, words) in [
         (certify::endurance::Endurance { nominal_energy: Some(-1.0), ..Default::default() }, "--nominal-energy = -1"),
         (certify::endurance::Endurance { rate: 5.0, ..Default::default() }, "--rate = 5"),
@@ -359,4 +360,30 @@ fn drop_hammer_measures_e_kn_and_e_km_after_running_in() {
     let km = delivered.get("E_km").unwrap();
     assert!((km / 25e3 - 1.0).abs() < 0.1, "as delivered E_km {km}");
     assert!(delivered.figures.iter().any(|f| f.key == "E_km" && f.label.contains("full stroke")));
+}
+
+#[test]
+fn each_procedure_ends_with_a_verdict_on_the_monographs_criteria() {
+    // Issue 15: the drop test's E0 against the rated 30 kJ (line 2712): Sh-2-V as delivered
+    // (about 25 kJ, line 351) fails, run in passes; the static test has no criterion.
+    use certify::{drop_hammer, static_test, Criterion};
+    let mut r = drop_hammer::run(&mut device("DraftGear_Sh2V_AsDelivered"), &Default::default(), &()).unwrap();
+    assert_eq!(r.passed(), Some(false));
+    let v = &r.verdicts[0];
+    assert!(v.criterion.key == "E0" && v.passed == Some(false) && v.value < 30e3);
+    assert!(r.markdown().contains("## Verdict: FAIL"));
+    let ok = drop_hammer::run(&mut device("DraftGear_Sh2V_RunIn"), &Default::default(), &()).unwrap();
+    assert_eq!(ok.passed(), Some(true));
+    // A standard's criteria replace them; an undetermined figure gives no overall verdict.
+    let c = |key: &str, min: Option<f64>, max: Option<f64>| Criterion { key: key.into(), min, max, source: "test".into() };
+    r.judge(&[c("E0", Some(20e3), None), c("E_km", None, Some(30e3))]);
+    assert_eq!(r.passed(), Some(true));
+    r.judge(&[c("E_kn", Some(1.0), None)]);
+    assert_eq!((r.passed(), r.verdicts[0].passed), (None, None));
+    assert!(r.verdicts[0].why.contains("closes under"), "{}", r.verdicts[0].why);
+    r.judge(&[c("no_such", Some(1.0), None)]);
+    assert!(r.verdicts[0].why.contains("no such figure"));
+    let s = static_test::run(&mut device("DraftGear_Sh2V_RunIn"), &static_test::StaticTest { hold_time: 10.0, ..Default::default() }, &())
+        .unwrap();
+    assert!(s.passed().is_none() && s.markdown().contains("## Verdict: none"));
 }

@@ -600,5 +600,8 @@ the communication step {} s is too long for these gears, the integration is unst
         r.crosscheck = Some(CrossCheck { model: test.model.clone(), inputs, reference, step: p.step, stop });
     }
     progress.update(1, 1, "done");
+    // The monograph's criteria (a standard's replace them: `Report::judge`).
+    let criteria = super::monograph_criteria(&r.procedure);
+    r.judge(&criteria);
     Ok(r)
 }

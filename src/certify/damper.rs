@@ -101,5 +101,8 @@ pub fn run(device: &mut Device, bench: &Bench, progress: &dyn Progress) -> Resul
         r.crosscheck = Some(CrossCheck { model: device.model.clone(), inputs, reference, step: h, stop: n as f64 * h });
     }
     progress.update(6, 6, "done");
+    // The monograph's criteria (a standard's replace them: `Report::judge`).
+    let criteria = super::monograph_criteria(&r.procedure);
+    r.judge(&criteria);
     Ok(r)
 }

@@ -363,5 +363,8 @@ pub fn run(device: &mut Device, p: &DropHammer, progress: &dyn Progress) -> Resu
         r.crosscheck = Some(CrossCheck { model: device.model.clone(), inputs, reference, step: p.step, stop });
     }
     progress.update(1, 1, "done");
+    // The monograph's criteria (a standard's replace them: `Report::judge`).
+    let criteria = super::monograph_criteria(&r.procedure);
+    r.judge(&criteria);
     Ok(r)
 }

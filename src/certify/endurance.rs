@@ -260,15 +260,9 @@ pub fn run(device: &mut Device, p: &Endurance, progress: &dyn Progress) -> Resul
             total * 1e-6
         ));
     }
-    if invalid.is_empty() {
-        r.notes.push(if change.abs() <= 0.2 {
-            "Closing force change within the allowed 20 %.".into()
-        } else {
-            "Closing force change exceeds the allowed 20 %.".to_string()
-        });
-    } else {
-        r.notes.push(format!("No verdict on the closing force change: {}.", invalid.join("; ")));
-    }
+    // The verdict itself is the report's (the criteria of `monograph_criteria` or a
+    // standard's); a programme the standard does not prescribe gets none.
+    r.no_verdict = invalid;
     let pts_t: Vec<(f64, f64)> = log.rows.iter().map(|x| (x[0] / 3600.0, x[5] - 273.15)).collect();
     let pts_e: Vec<(f64, f64)> = log.rows.iter().map(|x| (x[0] / 3600.0, x[4] * 1e-6)).collect();
     if pts_t.iter().all(|p| p.1.is_finite()) {
@@ -308,5 +302,8 @@ pub fn run(device: &mut Device, p: &Endurance, progress: &dyn Progress) -> Resul
         r.crosscheck = Some(CrossCheck { model: device.model.clone(), inputs, reference, step: p.step, stop });
     }
     progress.update(1, 1, "done");
+    // The monograph's criteria (a standard's replace them: `Report::judge`).
+    let criteria = super::monograph_criteria(&r.procedure);
+    r.judge(&criteria);
     Ok(r)
 }

@@ -24,7 +24,20 @@ pub mod train;
 pub mod wedge_drop;
 
 pub use device::{Device, VarInfo};
-pub use report::{CrossCheck, Figure, Plot, Report, Series, Table};
+pub use report::{Criterion, CrossCheck, Figure, Plot, Report, Series, Table, Verdict};
+
+/// The criteria the monograph states for a procedure's figures (10.1.2): the drop test's
+/// energy capacity as delivered of at least the rated 30 kJ (line 2712), the endurance
+/// test's closing force change of at most 20 % after 250 MJ (line 2759). The other
+/// figures have none there; a standard's come with `--limits FILE`.
+pub fn monograph_criteria(procedure: &str) -> Vec<Criterion> {
+    let c = |key: &str, min: Option<f64>, max: Option<f64>, source: &str| Criterion { key: key.into(), min, max, source: source.into() };
+    match procedure {
+        "drop-hammer" => vec![c("E0", Some(30e3), None, "10.1.2, line 2712: rated 30 kJ")],
+        "endurance" => vec![c("P_change", Some(-0.2), Some(0.2), "10.1.2, line 2759: at most 20 %")],
+        _ => vec![],
+    }
+}
 pub use rig::{Carried, Rig, Sample};
 
 /// Reports progress of long campaigns: `done` of `total` units, with a message.

@@ -103,6 +103,27 @@ impl CrossCheck {
     }
 }
 
+/// A criterion on one figure of a report: bounds in the figure's SI unit, and where the
+/// criterion comes from.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Criterion {
+    pub key: String,
+    pub min: Option<f64>,
+    pub max: Option<f64>,
+    pub source: String,
+}
+
+/// A figure judged against its criterion; `passed` is None where the figure is not
+/// determined (or the report has no such figure), with the reason in `why`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Verdict {
+    pub criterion: Criterion,
+    pub label: String,
+    pub value: f64,
+    pub passed: Option<bool>,
+    pub why: String,
+}
+
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Report {
     /// Procedure key (static, drop-hammer, collision, damper, endurance).
@@ -121,6 +142,11 @@ pub struct Report {
     pub plots: Vec<Plot>,
     pub notes: Vec<String>,
     pub crosscheck: Option<CrossCheck>,
+    /// The figures judged against their criteria ([`Report::judge`]), and the reasons
+    /// why the run as a whole cannot be judged (a programme the standard does not
+    /// prescribe): with any, there is no overall verdict.
+    pub verdicts: Vec<Verdict>,
+    pub no_verdict: Vec<String>,
     /// Parameter settings of the FMU under test (for the cross-check replay).
     pub parameters: Vec<(String, f64)>,
 }
@@ -168,12 +194,82 @@ impl Report {
         });
     }
 
+    /// Judges the figures against `criteria` (replacing earlier verdicts).
+    pub fn judge(&mut self, criteria: &[Criterion]) {
+        self.verdicts = criteria
+            .iter()
+            .map(|c| {
+                let Some(f) = self.figures.iter().find(|f| f.key == c.key) else {
+                    return Verdict {
+                        criterion: c.clone(),
+                        label: c.key.clone(),
+                        value: f64::NAN,
+                        passed: None,
+                        why: "no such figure in this report".into(),
+                    };
+                };
+                let (v, label) = (f.value, f.label.clone());
+                if v.is_nan() {
+                    let why = if f.reason.is_empty() { "not determined".to_string() } else { format!("not determined: {}", f.reason) };
+                    return Verdict { criterion: c.clone(), label, value: v, passed: None, why };
+                }
+                let passed = c.min.is_none_or(|m| v >= m) && c.max.is_none_or(|m| v <= m);
+                Verdict { criterion: c.clone(), label, value: v, passed: Some(passed), why: String::new() }
+            })
+            .collect();
+    }
+
+    /// The overall verdict: None without criteria, with a figure not determined, or with
+    /// a reason the run cannot be judged; else whether every criterion holds.
+    pub fn passed(&self) -> Option<bool> {
+        if self.verdicts.is_empty() || !self.no_verdict.is_empty() {
+            return None;
+        }
+        if self.verdicts.iter().any(|v| v.passed == Some(false)) {
+            return Some(false);
+        }
+        self.verdicts.iter().all(|v| v.passed == Some(true)).then_some(true)
+    }
+
     pub fn get(&self, key: &str) -> Option<f64> {
         self.figures.iter().find(|f| f.key == key).map(|f| f.value)
     }
 
     pub fn table(&self, name: &str) -> Option<&Table> {
         self.tables.iter().find(|t| t.name == name)
+    }
+
+    /// The verdict section: the overall verdict and each criterion (values in the
+    /// figures' display units).
+    fn verdict_markdown(&self) -> String {
+        if self.verdicts.is_empty() && self.no_verdict.is_empty() {
+            return "\n## Verdict: none\n\nNo criterion for this procedure (the monograph states none; `--limits FILE` gives a standard's).\n".into();
+        }
+        let overall = match self.passed() {
+            Some(true) => "PASS",
+            Some(false) => "FAIL",
+            None => "none",
+        };
+        let mut s = format!("\n## Verdict: {overall}\n\n");
+        for n in &self.no_verdict {
+            s.push_str(&format!("No verdict: {n}.\n\n"));
+        }
+        s.push_str("| criterion | value | bounds | source | met |\n|---|---|---|---|---|\n");
+        for v in &self.verdicts {
+            let f = self.figures.iter().find(|f| f.key == v.criterion.key);
+            let shown = |x: f64| f.map_or(x, |f| x * f.factor + f.offset);
+            let unit = f.map_or("", |f| f.display);
+            let bound = |b: Option<f64>, op: &str| b.map(|x| format!("{op} {:.4} {unit}", shown(x)));
+            let bounds = [bound(v.criterion.min, "≥"), bound(v.criterion.max, "≤")].into_iter().flatten().collect::<Vec<_>>().join(", ");
+            let met = match v.passed {
+                Some(true) => "yes".to_string(),
+                Some(false) => "**no**".to_string(),
+                None => v.why.clone(),
+            };
+            let value = if v.value.is_nan() { "-".into() } else { format!("{:.4} {unit}", shown(v.value)) };
+            s.push_str(&format!("| {} | {value} | {bounds} | {} | {met} |\n", v.label, v.criterion.source));
+        }
+        s
     }
 
     /// The report as Markdown.
@@ -191,6 +287,7 @@ impl Report {
             };
             s.push_str(&format!("| {} | {} | {} |\n", f.label, v, f.display));
         }
+        s.push_str(&self.verdict_markdown());
         for t in &self.tables {
             s.push_str(&format!("\n### {}\n\n| {} |\n|{}\n", t.name, t.columns.join(" | "), "---|".repeat(t.columns.len())));
             for r in &t.rows {

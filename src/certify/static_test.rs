@@ -233,5 +233,8 @@ pub fn run(device: &mut Device, p: &StaticTest, progress: &dyn Progress) -> Resu
     let stop = inputs.rows.last().map_or(0.0, |x| x[0]);
     r.crosscheck = Some(super::CrossCheck { model: device.model.clone(), inputs, reference, step: p.step, stop });
     progress.update(p.cycles as u64 + 1, p.cycles as u64 + 1, "done");
+    // The monograph's criteria (a standard's replace them: `Report::judge`).
+    let criteria = super::monograph_criteria(&r.procedure);
+    r.judge(&criteria);
     Ok(r)
 }

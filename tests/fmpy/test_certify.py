@@ -207,3 +207,18 @@ def test_compare_two_presets_and_one_against_itself(tmp_path):
         assert (tmp_path / "two" / f).exists(), f
     r = compare("static", a, b, "--tolerance", 2, "-o", tmp_path / "bad")
     assert r.returncode == 1 and "--tolerance = 2" in r.stderr, r.stderr
+
+
+def test_verdicts_on_the_monographs_criteria_and_on_a_limits_file(tmp_path):
+    r = bench("drop-hammer", fmu_path("DraftGear_Sh2V_AsDelivered"), "-o", tmp_path / "d")
+    assert r.returncode == 0 and "(verdict: FAIL)" in r.stdout, r.stdout + r.stderr
+    v = json.loads((tmp_path / "d" / "results.json").read_text())["verdict"]
+    assert v["passed"] is False and v["criteria"][0]["key"] == "E0" and v["criteria"][0]["min"] == 30e3
+    limits = tmp_path / "limits.toml"
+    limits.write_text('[[criterion]]\nkey = "E0"\nmin = 20e3\nsource = "a standard"\n')
+    r = bench("drop-hammer", fmu_path("DraftGear_Sh2V_AsDelivered"), "-o", tmp_path / "e", "--limits", limits)
+    assert r.returncode == 0 and "(verdict: PASS)" in r.stdout, r.stdout + r.stderr
+    assert "a standard" in (tmp_path / "e" / "report.md").read_text()
+    limits.write_text('[[criterion]]\nkey = "E0"\nmin = 5e4\nmax = 1e4\n')
+    r = bench("drop-hammer", fmu_path("DraftGear_Sh2V_AsDelivered"), "-o", tmp_path / "f", "--limits", limits)
+    assert r.returncode == 1 and "min <= max" in r.stderr and not (tmp_path / "f").exists(), r.stderr

@@ -51,6 +51,13 @@ pub(crate) fn procedure_options(c: Command) -> Command {
             .action(ArgAction::SetTrue)
             .help("collision: take a reference gear outside the 40...60 kJ nominal energy capacity of 10.1.2"),
     )
+    .arg(
+        Arg::new("limits")
+            .long("limits")
+            .value_name("FILE")
+            .value_parser(clap::value_parser!(PathBuf))
+            .help("TOML criteria ([[criterion]] key, min, max, source; SI units) in place of the monograph's"),
+    )
     .arg(number("stroke", "Structural stroke St_k [m], if the FMU has no `stroke` parameter"))
     .arg(number("step", "Communication step [s]"))
     .arg(number("rate", "static/endurance: press or pulsator rate [m/s]"))
@@ -197,11 +204,47 @@ fn bench(m: &ArgMatches) -> Result<PathBuf, String> {
     let out =
         m.get_one::<PathBuf>("out").cloned().unwrap_or_else(|| PathBuf::from("target/bench").join(format!("{procedure}-{}", test.model)));
     check_out(&out)?;
+    let criteria = match m.get_one::<PathBuf>("limits") {
+        Some(path) => read_limits(path)?,
+        None => certify::monograph_criteria(procedure),
+    };
     let progress = progress_bar(m)?;
     let (mut report, config) = run_procedure(procedure, &mut test, fmu, m, &progress)?;
     progress.0.finish_and_clear();
+    report.judge(&criteria);
     write_folder(&out, |dir| write(&mut report, dir, config))?;
     let _ = write!(std::io::stdout(), "{}", summary(&report));
+    Ok(out)
+}
+
+/// A `--limits` file: criteria on figures, in their SI units, replacing the monograph's.
+#[derive(serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Limits {
+    criterion: Vec<LimitEntry>,
+}
+
+#[derive(serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct LimitEntry {
+    key: String,
+    min: Option<f64>,
+    max: Option<f64>,
+    source: Option<String>,
+}
+
+fn read_limits(path: &Path) -> Result<Vec<certify::Criterion>, String> {
+    let shown = path.display();
+    let text = std::fs::read_to_string(path).map_err(|e| format!("--limits {shown}: {e}"))?;
+    let l: Limits = toml::from_str(&text).map_err(|e| format!("--limits {shown}: {e}"))?;
+    let mut out = vec![];
+    for c in l.criterion {
+        let bad = |b: Option<f64>| b.is_some_and(|x| !x.is_finite());
+        if (c.min.is_none() && c.max.is_none()) || bad(c.min) || bad(c.max) || c.min.zip(c.max).is_some_and(|(a, b)| a > b) {
+            return Err(format!("--limits {shown}: criterion `{}` needs finite bounds min <= max (at least one of them)", c.key));
+        }
+        out.push(certify::Criterion { key: c.key, min: c.min, max: c.max, source: c.source.unwrap_or_else(|| shown.to_string()) });
+    }
     Ok(out)
 }
 
@@ -359,7 +402,12 @@ pub(crate) fn write_folder(out: &Path, fill: impl FnOnce(&Path) -> Result<(), St
 
 /// The figures, one per line, for the terminal.
 fn summary(r: &Report) -> String {
-    let mut s = format!("{} — {}\n", r.title, r.model);
+    let verdict = match r.passed() {
+        Some(true) => "PASS",
+        Some(false) => "FAIL",
+        None => "none",
+    };
+    let mut s = format!("{} — {} (verdict: {verdict})\n", r.title, r.model);
     for f in &r.figures {
         if f.value.is_nan() {
             s.push_str(&format!("  {:<66} {:>14}\n", f.label, f.missing()));
@@ -457,6 +505,14 @@ pub(crate) fn write(r: &mut Report, out: &Path, config: Map<String, Value>) -> R
         "figures": figures,
         "tables": tables,
         "notes": r.notes,
+        "verdict": json!({
+            "passed": r.passed(),
+            "no_verdict": r.no_verdict,
+            "criteria": r.verdicts.iter().map(|v| json!({
+                "key": v.criterion.key, "min": v.criterion.min, "max": v.criterion.max, "source": v.criterion.source,
+                "value": num(v.value), "passed": v.passed, "why": v.why,
+            })).collect::<Vec<_>>(),
+        }),
         "config": config,
         "parameters": r.parameters.iter().map(|(n, v)| (n.clone(), json!(v))).collect::<Map<_, _>>(),
         "files": files,

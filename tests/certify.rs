@@ -387,3 +387,21 @@ fn each_procedure_ends_with_a_verdict_on_the_monographs_criteria() {
         .unwrap();
     assert!(s.passed().is_none() && s.markdown().contains("## Verdict: none"));
 }
+
+#[test]
+fn the_static_test_repeats_at_the_extreme_temperatures() {
+    // Line 2684/2690: −60 and +50 degC, the closing force as a percentage of the normal
+    // one and eta, the temperatures set on every FMU that has them.
+    use certify::static_test::{run, StaticTest};
+    let p = StaticTest { hold_time: 1.0, cycles: 1, ..Default::default() };
+    // The friction model does not depend on temperature: 100 % at both.
+    let sh2v = run(&mut device("DraftGear_Sh2V_RunIn"), &p, &()).unwrap();
+    assert!((sh2v.get("P_st_max_0").unwrap() - 1.0).abs() < 1e-9 && (sh2v.get("P_st_max_1").unwrap() - 1.0).abs() < 1e-9);
+    // GA-500: its nitrogen table ends at −50 degC (no run at −60, said so); at +50 degC the
+    // gas's pressure, and with it the closing force, rise.
+    let ga = run(&mut device("HydroGasGear_GA500"), &StaticTest { stroke: Some(0.12), ..p }, &()).unwrap();
+    assert!(ga.get("P_st_max_0").unwrap().is_nan() && ga.notes.iter().any(|n| n.starts_with("No run at -60 degC")));
+    let hot = ga.get("P_st_max_1").unwrap();
+    println!("GA-500 at +50 degC: closing force {:.1} % of the normal one", 100.0 * hot);
+    assert!(hot > 1.03 && hot < 1.15, "{hot}");
+}

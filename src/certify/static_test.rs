@@ -18,13 +18,22 @@ pub struct StaticTest {
     pub hold_time: f64,
     /// Structural stroke St_k [m]; None: from the FMU's parameters.
     pub stroke: Option<f64>,
+    /// The extreme temperatures [K] of the runs after the normal one (line 2684: −60 ± 5 °C
+    /// and +50 ± 5 °C), applied to every temperature parameter of [`TEMPERATURES`] the FMU
+    /// has; empty: none.
+    pub extremes: Vec<f64>,
 }
 
 impl Default for StaticTest {
     fn default() -> Self {
-        StaticTest { rate: 0.01, step: 1e-3, cycles: 3, hold_force: 1.2e6, hold_time: 1800.0, stroke: None }
+        StaticTest { rate: 0.01, step: 1e-3, cycles: 3, hold_force: 1.2e6, hold_time: 1800.0, stroke: None, extremes: vec![213.15, 323.15] }
     }
 }
+
+/// The temperature parameters an extreme-temperature run sets: the gear's start
+/// temperature and its surroundings' (a gas chamber's filling temperature stays: it was
+/// filled in the works).
+pub const TEMPERATURES: [&str; 2] = ["T_start", "T_ambient"];
 
 /// One press cycle: (stroke, force) along the loading and the unloading line.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -207,6 +216,58 @@ pub fn run(device: &mut Device, p: &StaticTest, progress: &dyn Progress) -> Resu
             r.figure("stroke_change", "stroke change under the held force", f64::NAN, "m", "mm", 1e-3);
             r.notes.push(format!("The gear closes below {} kN: no held-force test.", p.hold_force * 1e-3));
         }
+    }
+    // The extreme temperatures (line 2690): the closing force as a percentage of the
+    // normal one, and η, from the third loading at each.
+    let present: Vec<&str> = TEMPERATURES.iter().copied().filter(|n| device.var(n).is_some_and(|v| v.causality == "parameter")).collect();
+    if !p.extremes.is_empty() && present.is_empty() {
+        r.notes.push("The FMU has no temperature parameter (T_start, T_ambient): no extreme-temperature runs.".into());
+    } else if !p.extremes.is_empty() {
+        let mut extremes =
+            Table::new("extreme_temperatures", &["temperature [K]", "closing force [N]", "closing force [% of normal]", "eta [%]"]);
+        for (k, &temp) in p.extremes.iter().enumerate() {
+            if !(temp > 0.0 && temp.is_finite()) {
+                return Err(format!("extreme temperature {temp} K: must be a finite number > 0"));
+            }
+            progress.update(k as u64, p.extremes.len() as u64, "extreme temperatures");
+            let mut cold = device.clone();
+            for n in &present {
+                cold.set(n, temp)?;
+            }
+            let at = format!("{:+.0} degC", temp - 273.15);
+            // A temperature the FMU refuses (outside its parameter's range, or its gas
+            // law's data) is no run: said, and the others go on.
+            let mut rig = match Rig::new(&cold, "extreme") {
+                Ok(rig) => rig,
+                Err(e) => {
+                    r.notes.push(format!("No run at {at}: {e}"));
+                    r.undetermined(
+                        &format!("P_st_max_{k}"),
+                        &format!("closing force at {at}, of the normal one"),
+                        "",
+                        "%",
+                        100.0,
+                        "the FMU does not take this temperature",
+                    );
+                    r.undetermined(&format!("eta_{k}"), &format!("eta at {at}"), "", "%", 100.0, "the FMU does not take this temperature");
+                    continue;
+                }
+            };
+            let mut c = PressCycle::default();
+            for _ in 0..p.cycles.max(1) {
+                c = press_cycle(&mut rig, st_k, p.rate, p.step)?;
+            }
+            let (wa, wb) = (area(&c.loading), area(&c.unloading));
+            let (share, eta) = (c.closing_force / last.closing_force, (wa - wb) / wa);
+            extremes.rows.push(vec![temp, c.closing_force, 100.0 * share, 100.0 * eta]);
+            r.figure(&format!("P_st_max_{k}"), &format!("closing force at {at}, of the normal one"), share, "", "%", 100.0);
+            r.figure(&format!("eta_{k}"), &format!("eta at {at}"), eta, "", "%", 100.0);
+        }
+        r.setting(
+            "extreme temperatures",
+            format!("{} (set: {})", p.extremes.iter().map(|t| format!("{:.2} K", t)).collect::<Vec<_>>().join(", "), present.join(", ")),
+        );
+        r.tables.push(extremes);
     }
     let mut diagram = Table::new("power_characteristic", &["cycle", "branch (0 loading, 1 unloading)", "stroke [m]", "force [N]"]);
     let mut plot = Plot {

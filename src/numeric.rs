@@ -62,32 +62,47 @@ pub const MIN_SUBSTEP: f64 = 1e-8;
 /// grows with what happens, not with simulated time.
 pub fn error_controlled(dt: f64, tol: f64, proposed: f64, max_growth: f64, mut step: impl FnMut(f64, f64, f64) -> Substep) -> f64 {
     let (mut t, mut h) = (0.0, if proposed > 0.0 { proposed.min(dt) } else { dt });
-    // Bounded work per call: the shortest sub-step, and a count far above any real need.
-    for _ in 0..1_000_000 {
-        let last = t + h >= dt * (1.0 - 1e-12);
-        let h_try = if last { dt - t } else { h };
+    for _ in 0..MAX_CONTROLLED_SUBSTEPS {
+        // The rest of the call in equal sub-steps no longer than h: no sliver at its end
+        // (which would shrink the next call's first step and restart a multistep method).
+        let rest = dt - t;
+        let pieces = (rest / h * (1.0 - 1e-12)).ceil().max(1.0);
+        let last = pieces == 1.0;
+        let h_try = if last { rest } else { rest / pieces };
         let fraction = if last { 1.0 } else { (t + h_try) / dt };
-        let min = MIN_SUBSTEP.min(dt - t);
+        let min = MIN_SUBSTEP.min(rest);
         let bound = if h_try <= min { f64::INFINITY } else { tol };
         match step(fraction, h_try, bound) {
+            // A non-finite estimate is no evidence of a small error.
+            Substep::Taken(err, _) if !err.is_finite() && bound.is_finite() => {
+                h = (0.5 * h_try).max(min);
+            }
             Substep::Taken(err, order) => {
                 let grow = if err > 0.0 { (0.9 * tol / err).powf(1.0 / f64::from(order)) } else { max_growth };
                 let proposed = h_try * grow.min(max_growth);
-                // A sub-step cut short to land on the call's end says nothing against h.
+                // The last sub-step of a call, shortened to land on its end, says nothing against h.
                 h = if last { proposed.max(h) } else { proposed };
                 t += h_try;
                 if last {
                     return h;
                 }
             }
-            Substep::Refused(err) => h = (h_try * (0.9 * (tol / err).sqrt()).clamp(0.1, 0.5)).max(min),
+            Substep::Refused(err) => {
+                let shrink = if err.is_finite() { (0.9 * (tol / err).sqrt()).clamp(0.1, 0.5) } else { 0.25 };
+                h = (h_try * shrink).max(min);
+            }
             Substep::Failed => return h,
         }
     }
-    // Unreachable in practice: the rest of the call in one sub-step.
+    // The budget of one call is spent (every call returns in bounded time): the rest of
+    // it in one sub-step, whatever its error.
     step(1.0, dt - t, f64::INFINITY);
     h
 }
+
+/// Most sub-steps [`error_controlled`] takes in one call (the FMUs' h_max splits a long
+/// communication step into calls first): every call returns in bounded time.
+pub const MAX_CONTROLLED_SUBSTEPS: usize = 1000;
 
 #[cfg(test)]
 mod tests {

@@ -111,20 +111,28 @@ pub fn speed_of(p: &CarCollision, i: usize) -> f64 {
     if let Some(step) = p.v_step {
         return p.v_start + i as f64 * step;
     }
-    let n = p.per_interval as f64;
-    let spread = INTERVALS.windows(2).flat_map(|w| (0..p.per_interval).map(move |k| w[0] + (w[1] - w[0]) * k as f64 / n));
-    let last = INTERVALS[3];
-    let width = (INTERVALS[1] - INTERVALS[0]) / n;
-    let above = (0..).map(move |k| last + k as f64 * width);
-    // From v_start: the schedule's speeds at or above it, v_start first if it is none of them.
-    let from: Vec<f64> = spread.chain(above).filter(|v| *v >= p.v_start - 1e-9).take(i + 1).collect();
-    let start_is_on = (from[0] - p.v_start).abs() <= 1e-9;
-    if start_is_on {
-        from[i]
-    } else if i == 0 {
-        p.v_start
+    let n = p.per_interval;
+    // The schedule's k-th speed: n per interval, then on in steps of a fifth of one.
+    let width = (INTERVALS[1] - INTERVALS[0]) / n as f64;
+    let nth = |k: usize| -> f64 {
+        if k < 3 * n {
+            let (w, j) = (k / n, k % n);
+            INTERVALS[w] + (INTERVALS[w + 1] - INTERVALS[w]) * j as f64 / n as f64
+        } else {
+            INTERVALS[3] + (k - 3 * n) as f64 * width
+        }
+    };
+    // The first of them at or above v_start (found arithmetically above the intervals).
+    let first = if p.v_start > INTERVALS[3] {
+        3 * n + ((p.v_start - INTERVALS[3]) / width - 1e-9).ceil().max(0.0) as usize
     } else {
-        from[i - 1]
+        (0..3 * n).find(|&k| nth(k) >= p.v_start - 1e-9).unwrap_or(3 * n)
+    };
+    let on = (nth(first) - p.v_start).abs() <= 1e-9;
+    match (on, i) {
+        (true, _) => nth(first + i),
+        (false, 0) => p.v_start,
+        (false, _) => nth(first + i - 1),
     }
 }
 
@@ -134,7 +142,7 @@ pub const RECORD_BAND: f64 = 125.0;
 /// The force record in the band 0...`RECORD_BAND`: a second-order Butterworth low-pass
 /// run forward and backward (zero phase, so that the peak is not shifted in time; the
 /// two passes are a fourth-order response, -3 dB at 125 Hz with the design cut-off at
-/// 125/(√2 − 1)^¼ = 155.8 Hz), from rest at both ends. A record sampled too coarsely to
+/// 125/(√2 − 1)^¼ = 155.8 Hz), each pass from steady state at its first sample. A record sampled too coarsely to
 /// hold the band (1/(2h) below the cut-off) is returned as it is.
 pub fn record_band(force: &[f64], h: f64) -> Vec<f64> {
     let fc = RECORD_BAND / (2f64.sqrt() - 1.0).powf(0.25);
@@ -147,8 +155,12 @@ pub fn record_band(force: &[f64], h: f64) -> Vec<f64> {
     let b0 = k * k * norm;
     let (b1, b2) = (2.0 * b0, b0);
     let (a1, a2) = (2.0 * (k * k - 1.0) * norm, (1.0 - std::f64::consts::SQRT_2 * k + k * k) * norm);
+    // Each pass starts at rest at its first sample's value (the filter's gain at 0 Hz is
+    // 1): the record begins at rest, and may end under load at the longest impact.
     let pass = |x: &mut dyn Iterator<Item = f64>| -> Vec<f64> {
-        let (mut x1, mut x2, mut y1, mut y2) = (0.0, 0.0, 0.0, 0.0);
+        let mut x = x.peekable();
+        let first = x.peek().copied().unwrap_or(0.0);
+        let (mut x1, mut x2, mut y1, mut y2) = (first, first, first, first);
         x.map(|x0| {
             let y0 = b0 * x0 + b1 * x1 + b2 * x2 - a1 * y1 - a2 * y2;
             (x2, x1, y2, y1) = (x1, x0, y1, y0);

@@ -12,7 +12,7 @@
 //! its largest difference, B taken at A's points by linear interpolation, is at most
 //! tol times the largest |A|.
 
-use super::{interpolate, Device, Plot, Report, Series, Table};
+use super::{Device, Plot, Report, Series, Table};
 
 /// The last digit a report shows, in display units: differences below it are none.
 const SHOWN: f64 = 1e-6;
@@ -237,23 +237,46 @@ fn overlay(a: &Plot, b: &Plot) -> Plot {
 /// have the same abscissae (a loop of force against stroke goes back on itself), else at
 /// A's points with B interpolated (both abscissae rising: times).
 fn series_rows(a: &Table, b: &Table, tolerance: f64, notes: &mut Vec<String>) -> Vec<SeriesRow> {
+    // A series the two sides cannot set against each other is a difference, not a pass.
+    let differs = |column: &str, why: String, notes: &mut Vec<String>| {
+        notes.push(format!("series {} {column}: {why}", a.name));
+        SeriesRow { series: a.name.clone(), column: column.into(), largest: f64::INFINITY, at: f64::NAN, scale: 0.0, within: false }
+    };
     if a.columns.is_empty() || a.columns.first() != b.columns.first() {
-        notes.push(format!("series {}: the two sides have different abscissae, not compared", a.name));
-        return vec![];
+        return vec![differs("", "the two sides have different abscissae".into(), notes)];
     }
     let same_points = a.rows.len() == b.rows.len() && a.rows.iter().zip(&b.rows).all(|(x, y)| x[0] == y[0]);
     let rising = |t: &Table| t.rows.windows(2).all(|w| w[1][0] > w[0][0]);
     if !(same_points || (rising(a) && rising(b))) {
-        notes.push(format!("series {}: abscissae neither the same nor rising on both sides, not compared point by point", a.name));
-        return vec![];
+        let why = format!("{} and {} points on abscissae neither the same nor rising on both sides", a.rows.len(), b.rows.len());
+        return vec![differs("", why, notes)];
     }
     let mut rows = vec![];
     for (i, column) in a.columns.iter().enumerate().skip(1) {
-        let Some(j) = b.columns.iter().position(|c| c == column) else { continue };
+        let Some(j) = b.columns.iter().position(|c| c == column) else {
+            rows.push(differs(column, "only A has it".into(), notes));
+            continue;
+        };
         let line: Vec<(f64, f64)> = b.rows.iter().map(|r| (r[0], r[j])).filter(|p| p.1.is_finite()).collect();
-        let (mut largest, mut at, mut scale, mut compared) = (0.0f64, f64::NAN, 0.0f64, 0usize);
+        let (mut largest, mut at, mut scale, mut compared, mut wanted) = (0.0f64, f64::NAN, 0.0f64, 0usize, 0usize);
+        // B's segment for A's point: a cursor, both abscissae rising (or the same row).
+        let mut seg = 0usize;
         for (k, r) in a.rows.iter().enumerate().filter(|(_, r)| r[i].is_finite()) {
-            let y = if same_points { Some(b.rows[k][j]).filter(|y| y.is_finite()) } else { interpolate(&line, r[0]) };
+            wanted += 1;
+            let y = if same_points {
+                Some(b.rows[k][j]).filter(|y| y.is_finite())
+            } else {
+                while seg + 2 < line.len() && line[seg + 1].0 < r[0] {
+                    seg += 1;
+                }
+                match (line.get(seg), line.get(seg + 1)) {
+                    (Some(p0), Some(p1)) if p0.0 <= r[0] && r[0] <= p1.0 => {
+                        Some(if p1.0 == p0.0 { p0.1 } else { p0.1 + (p1.1 - p0.1) * (r[0] - p0.0) / (p1.0 - p0.0) })
+                    }
+                    (Some(p0), None) if p0.0 == r[0] => Some(p0.1),
+                    _ => None,
+                }
+            };
             let Some(y) = y else { continue };
             compared += 1;
             scale = scale.max(r[i].abs());
@@ -261,8 +284,8 @@ fn series_rows(a: &Table, b: &Table, tolerance: f64, notes: &mut Vec<String>) ->
                 (largest, at) = ((y - r[i]).abs(), r[0]);
             }
         }
-        if compared == 0 {
-            notes.push(format!("series {} {column}: no points in common", a.name));
+        if compared < wanted {
+            rows.push(differs(column, format!("B covers {compared} of A's {wanted} points"), notes));
             continue;
         }
         rows.push(SeriesRow { series: a.name.clone(), column: column.clone(), largest, at, scale, within: largest <= tolerance * scale });

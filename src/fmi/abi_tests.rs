@@ -150,6 +150,9 @@ impl CouplingModel for Deferred {
         self.q = s[0];
         Ok(())
     }
+    fn failure(&self) -> Option<String> {
+        (self.q > 50.0).then(|| "q beyond 50".to_string())
+    }
 }
 
 #[test]
@@ -202,6 +205,18 @@ fn deferred_outputs_are_computed_when_read_from_the_state_read() {
         step(11.0, 3.0);
         assert_eq!(get(&vrs(&[S])), (OK, vec![11.0]));
         assert_eq!(get(&vrs(&[E_STORED])).0, ERROR);
+        // A step that fails inside the model: its deferred outputs are refused (they would
+        // be of neither point) until a state is set.
+        let mut state: fmi2FMUstate = std::ptr::null_mut();
+        assert_eq!(get_fmu_state::<Deferred>(c, &mut state), OK);
+        let (vr, x) = (vrs(&[Q, V]), [60.0, 0.0]);
+        assert_eq!(set_real::<Deferred>(c, vr.as_ptr(), 2, x.as_ptr()), OK);
+        assert_eq!(do_step::<Deferred>(c, 4.0, 1.0, 0), ERROR);
+        assert_eq!(get(&vrs(&[E_STORED])).0, ERROR);
+        assert_eq!(set_fmu_state::<Deferred>(c, state), OK);
+        step(5.0, 4.0);
+        assert_eq!(get(&vrs(&[E_STORED])), (OK, vec![25.0]));
+        assert_eq!(free_fmu_state::<Deferred>(c, &mut state), OK);
         free_instance::<Deferred>(c);
     }
 }

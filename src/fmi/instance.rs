@@ -90,6 +90,8 @@ pub struct Instance<M: CouplingModel> {
     /// The model's deferred outputs in `values` are those of its state (cleared by every
     /// move of the model; written when a host reads one of them).
     deferred_fresh: bool,
+    /// The last fmi2DoStep failed inside the model (cleared by a set state or a reset).
+    step_failed: bool,
     /// Where each rate-driven input is expected at the next communication point,
     /// `q + v·h` of the last step; a host whose `q` departs from it is warned once.
     expected: Option<Vec<f64>>,
@@ -119,6 +121,7 @@ impl<M: CouplingModel> Instance<M> {
             model: None,
             preview: None,
             deferred_fresh: false,
+            step_failed: false,
             expected: None,
             consistency_warned: false,
             inputs,
@@ -216,6 +219,7 @@ impl<M: CouplingModel> Instance<M> {
         self.values = self.meta.start_values();
         self.model = None;
         self.deferred_fresh = false;
+        self.step_failed = false;
         self.phase = Phase::Instantiated;
         self.time = 0.0;
         self.stop_time = None;
@@ -266,6 +270,9 @@ impl<M: CouplingModel> Instance<M> {
                 }
                 return Ok(&p.values);
             }
+        }
+        if deferred && !self.deferred_fresh && self.step_failed {
+            return error("fmi2DoStep failed before: the model's energies are not defined (set an FMU state or reset)");
         }
         if deferred && !self.deferred_fresh {
             if let Some(model) = &self.model {
@@ -371,6 +378,11 @@ fmi2DoStep, so that every call returns in bounded time): split the step, or rais
             model.substep(&u, dt);
         }
         if let Some(why) = model.failure() {
+            // The model has moved and cannot go on: its deferred outputs would be of
+            // neither this point nor the last (reads of them are refused until a state
+            // is set or the instance reset).
+            self.deferred_fresh = false;
+            self.step_failed = true;
             return error(format!("fmi2DoStep from t = {current} s: {why}"));
         }
         model.write_outputs(&mut self.values);
@@ -459,6 +471,7 @@ set {rate} = d{name}/dt with {name} at every communication point, otherwise {nam
         self.expected.clone_from(&s.expected);
         self.preview = None;
         self.deferred_fresh = false;
+        self.step_failed = false;
         Ok(())
     }
 

@@ -415,8 +415,14 @@ impl ModelMeta {
     /// metadata always gives the same GUID, any change gives another one.
     pub fn guid(&self) -> String {
         let mut text = format!(
-            "{}|{}|{}|{}|{}|{}\n",
-            GENERATOR, self.model_identifier, self.model_name, self.description, self.default_stop_time, self.default_step_size
+            "{}|{}|{}|{}|{}|{}|{}\n",
+            GENERATOR,
+            self.model_identifier,
+            self.model_name,
+            self.description,
+            self.default_stop_time,
+            self.default_step_size,
+            self.kind.as_str()
         );
         for v in self.variables {
             text.push_str(&format!(

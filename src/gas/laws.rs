@@ -67,7 +67,7 @@ pub trait GasLaw {
         self.dp_dt(n, v, t)
     }
     /// (∂p/∂V)_T at a state whose pressure `p` is known; by default a central difference
-    /// of [`GasLaw::pressure`] (exact to rounding for the explicit laws' smooth p).
+    /// of [`GasLaw::pressure`] (to about 1e-10 for the explicit laws' smooth p).
     fn dp_dv_at_pressure(&self, n: f64, v: f64, t: f64, _p: f64) -> Result<f64, GasError> {
         let h = 1e-6 * v;
         Ok((self.pressure(n, v + h, t)? - self.pressure(n, v - h, t)?) / (2.0 * h))
@@ -346,8 +346,9 @@ fn z_pressure_from(law: &impl Compressibility, n: f64, v: f64, t: f64, guess: Op
         if !newton {
             next = if hi.is_finite() { 0.5 * (lo + hi) } else { 2.0 * p.max(c) };
         }
-        // Newton converges quadratically (z is a piecewise cubic in p, C¹): after a
-        // correction below 1e-8 the next iterate is within about 1e-16 of the root.
+        // Newton converges quadratically where z is smooth (the table: a piecewise cubic
+        // in p, C¹): after a correction below 1e-8 the next iterate is within about 1e-16
+        // of the root; at the jump of (8.40) at p_r = 5 it stops within 1e-8 of p.
         let step = (next - p).abs();
         if step <= 1e-13 * p.max(1.0) || (newton && step <= 1e-8 * p.max(1.0)) {
             return Ok(next);

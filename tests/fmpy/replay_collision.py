@@ -75,7 +75,7 @@ class Gear:
 def record_band(force, h, band=125.0):
     """The force record low-passed to 0...`band` Hz as the bench does it: a second-order
     Butterworth (bilinear, prewarped, cut-off band/(sqrt(2) - 1)**0.25) forward and
-    backward from rest."""
+    backward, each pass from steady state at its first sample."""
     fc = band / (math.sqrt(2.0) - 1.0) ** 0.25
     if len(force) < 3 or 0.5 / h <= fc:
         return list(force)
@@ -86,7 +86,7 @@ def record_band(force, h, band=125.0):
     a1, a2 = 2.0 * (k * k - 1.0) * norm, (1.0 - math.sqrt(2.0) * k + k * k) * norm
 
     def run(xs):
-        x1 = x2 = y1 = y2 = 0.0
+        x1 = x2 = y1 = y2 = xs[0]
         out = []
         for x0 in xs:
             y0 = b0 * x0 + b1 * x1 + b2 * x2 - a1 * y1 - a2 * y2

@@ -44,6 +44,16 @@ pub fn run(m: &ArgMatches) -> Result<(PathBuf, bool), String> {
     let procedure = m.get_one::<String>("procedure").expect("required").as_str();
     let (a, b) = (m.get_one::<PathBuf>("a").expect("required"), m.get_one::<PathBuf>("b").expect("required"));
     let tolerance = m.get_one::<f64>("tolerance").copied().unwrap_or(0.02);
+    let stem = |p: &Path| p.file_stem().map_or_else(|| "b".into(), |s| s.to_string_lossy().into_owned());
+    let out = m
+        .get_one::<PathBuf>("out")
+        .cloned()
+        .unwrap_or_else(|| PathBuf::from("target/compare").join(format!("{procedure}-{}-{}", stem(a), stem(b))));
+    // Before anything runs: the results folder, the settings.
+    crate::check_out(&out)?;
+    if procedure == "crosscheck" && m.get_many::<String>("set-b").is_some() {
+        return Err("--set-b: crosscheck replays one FMU (A); give its settings with --set".into());
+    }
     let mut da = Device::open(a)?;
     apply_sets(&mut da, m, "set")?;
     let c = if procedure == "crosscheck" {
@@ -65,11 +75,6 @@ pub fn run(m: &ArgMatches) -> Result<(PathBuf, bool), String> {
         progress_finish(&progress);
         compare::reports(&ra, &rb, tolerance)?
     };
-    let stem = |p: &Path| p.file_stem().map_or_else(|| "b".into(), |s| s.to_string_lossy().into_owned());
-    let out = m
-        .get_one::<PathBuf>("out")
-        .cloned()
-        .unwrap_or_else(|| PathBuf::from("target/compare").join(format!("{procedure}-{}-{}", stem(a), stem(b))));
     let passed = c.passed();
     let mut c = c;
     write_folder(&out, |dir| write(&mut c, procedure, dir))?;

@@ -315,6 +315,9 @@ impl Gear {
             match self.try_move(target, h, bound) {
                 Ok(Ok(err)) => Substep::Taken(err, 2),
                 Ok(Err(err)) => Substep::Refused(err),
+                // A state the gas laws cannot evaluate (nothing is committed before them)
+                // refuses a trial sub-step; only where no shorter one is left it ends the run.
+                Err(_) if bound.is_finite() && h > crate::numeric::MIN_SUBSTEP => Substep::Refused(f64::INFINITY),
                 Err(e) => {
                     self.failure = Some(e);
                     Substep::Failed

@@ -148,7 +148,9 @@ impl MemberParams {
         1.0 / (1.0 / self.k_k + 1.0 / k_lq)
     }
 
-    /// Liquid modulus E_lq at the mean pressure and temperature `t` (4.15)/(4.17).
+    /// Liquid modulus E_lq at the mean pressure and temperature `t` (4.11)/(4.12); the
+    /// column takes Ē = E_lq + p̄ ([`MemberParams::k_series`], (4.25)), the after-plunger
+    /// chamber E_lq itself (its own pressure, not the mean, compresses it).
     pub fn modulus(&self, t: f64) -> f64 {
         // (4.11)-(4.12) are fits for the working range; outside -60...150 degC they are
         // held at its ends (the adiabatic fit would turn negative near 227 degC).
@@ -219,6 +221,7 @@ pub struct Member {
     sr_buf: Vec<f64>,
     next_buf: Vec<f64>,
     kr_buf: Vec<f64>,
+    gas_buf: Vec<Option<GasState>>,
     /// Sub-steps taken since the start (a diagnostic of the error control's cost; not
     /// part of the FMU state).
     pub substeps: u64,
@@ -253,6 +256,7 @@ impl Member {
             sr_buf: Vec::with_capacity(n),
             next_buf: Vec::with_capacity(n),
             kr_buf: Vec::with_capacity(n),
+            gas_buf: Vec::with_capacity(n),
             substeps: 0,
         }
     }
@@ -445,7 +449,10 @@ impl Member {
     /// ([`crate::numeric::error_controlled`]), on the local error in the plunger position
     /// x = Σ a_i q_i: for a backward-Euler sub-step ½·|Δx − ẋ(start)·h| (the chambers'
     /// rates at the start, with the sub-step's own friction direction, against the travel
-    /// the step took), for a BDF2 sub-step (2/9)·h³·|x‴|.
+    /// the step took), for a BDF2 sub-step (1 + ω)²/(6ω(1 + 2ω))·h³·|x‴| (ω the ratio of
+    /// the step to the last one). The first sub-step of a call is at most twice the last
+    /// one (BDF2 goes on across calls); a displacement within the tolerance between calls
+    /// (a host's rounding of q + v·h) keeps the trail.
     pub fn move_to(&mut self, q: f64, dt: f64) {
         let u = -q;
         if (dt == 0.0 && u == self.u) || self.failure.is_some() {
@@ -457,8 +464,10 @@ impl Member {
             return;
         }
         let u0 = self.u;
-        // At most 2-fold growth: BDF2's zero-stability.
-        self.next_dt = crate::numeric::error_controlled(dt, tol, self.next_dt, 2.0, |fraction, h, bound| {
+        // At most 2-fold growth, also from the last sub-step of the previous call: BDF2's
+        // zero-stability.
+        let proposed = if self.h_trail[0] > 0.0 { self.next_dt.min(2.0 * self.h_trail[0]) } else { self.next_dt };
+        self.next_dt = crate::numeric::error_controlled(dt, tol, proposed, 2.0, |fraction, h, bound| {
             let target = if fraction == 1.0 { u } else { u0 + (u - u0) * fraction };
             match self.step(target, h, bound) {
                 Ok(_) if self.failure.is_some() => Substep::Failed,
@@ -468,7 +477,8 @@ impl Member {
         });
     }
 
-    /// One backward-Euler sub-step to compression `u` over `dt`. A step whose error
+    /// One implicit sub-step (BDF2 on the trail, else backward Euler) to compression `u`
+    /// over `dt`. A step whose error
     /// estimate (m, see [`Member::move_to`]) exceeds `bound` is not taken (`Err`, with the
     /// estimate); a taken one returns its estimate.
     fn step(&mut self, u: f64, dt: f64, bound: f64) -> Result<(f64, i32), f64> {
@@ -515,8 +525,9 @@ impl Member {
             x
         };
         // The local error: for backward Euler the start rates against the travel the
-        // sub-step took, ½·|Δq − ṙ₀·h|; for BDF2 with three sub-steps behind it
-        // (2/9)·h³·|q‴| with q‴ from the third divided difference over the four points.
+        // sub-step took, ½·|Δq − ṙ₀·h|; for BDF2 with three sub-steps behind it its local
+        // error (1 + ω)²/(6ω(1 + 2ω))·h³·|q‴| (ω = h/h_last; (2/9)·h³·|q‴| for equal
+        // steps), q‴ = 6·Δ³q from the third divided difference over the four points.
         let (h1, h2) = (self.h_trail[0], self.h_trail[1]);
         let full_trail = bdf && h2 > 0.0 && self.dir_trail_2 == direction;
         let order = if full_trail { 3 } else { 2 };
@@ -528,7 +539,8 @@ impl Member {
                     let [d1, d2] = self.trail[i].dq;
                     let ts = [-(h1 + h2), -h1, 0.0, dt];
                     let ys = [-(d1 + d2), -d1, 0.0, dq];
-                    (4.0 / 3.0) * dt.powi(3) * third_divided_difference(ts, ys).abs()
+                    // (1 + ω)²/(ω(1 + 2ω))·h³·|Δ³q|: 4/3 for equal steps, (2/9)·h³·|q‴|.
+                    (1.0 + omega).powi(2) / (omega * (1.0 + 2.0 * omega)) * dt.powi(3) * third_divided_difference(ts, ys).abs()
                 } else {
                     0.5 * (dq - start(i) * dt).abs()
                 };
@@ -543,6 +555,36 @@ impl Member {
         let s_new = k * (u - x);
         let work = 0.5 * (self.s + s_new) * (u - self.u);
         let stored_old = self.stored_mechanical();
+        // The real-gas chambers: work done on the gas (trapezoid of F0·p over the piston's
+        // travel), and their new states (chapter 7) with the oil as their wall, before
+        // anything is committed: a state the gas law cannot evaluate refuses a trial
+        // sub-step (the error control tries a shorter one), and ends the run only where
+        // no shorter one is left.
+        let mut gas_new = std::mem::take(&mut self.gas_buf);
+        gas_new.clone_from(&self.gas);
+        let (mut on_gas, mut gas_heat) = (0.0, 0.0);
+        let t_wall = self.oil.temperature;
+        for i in 0..self.q.len() {
+            let (Return::RealGas(g), Some(state)) = (&self.p.chambers[i].ret, gas_new[i].as_mut()) else { continue };
+            let c = &self.p.chambers[i];
+            let dq = next[i] - self.q[i];
+            // (7.12): the seal friction of the chamber's piston heats its gas.
+            let friction = c.kappa * sr[i] * dq.abs();
+            let lost_before = state.heat_to_wall;
+            if let Err(e) = g.step(state, g.v0 - self.p.plunger_area * next[i], dt, t_wall, friction) {
+                let refusable = bound.is_finite() && dt > crate::numeric::MIN_SUBSTEP;
+                (self.sr_buf, self.next_buf, self.kr_buf, self.gas_buf) = (sr, next, kr, gas_new);
+                if refusable {
+                    return Err(f64::INFINITY);
+                }
+                self.failure = Some(format!("gas chamber {}: {e}", i + 1));
+                return Ok((err, order));
+            }
+            on_gas += c.count * (0.5 * (sr[i] + self.p.plunger_area * state.pressure) * dq - friction);
+            gas_heat += c.count * (state.heat_to_wall - lost_before);
+        }
+        let gas_old = std::mem::replace(&mut self.gas, gas_new);
+        self.gas_buf = gas_old;
         let q_old = std::mem::replace(&mut self.q, next);
         if dt > 0.0 {
             for (t, (&q1, &q0)) in self.trail.iter_mut().zip(self.q.iter().zip(&q_old)) {
@@ -553,35 +595,14 @@ impl Member {
             self.h_trail = [dt, if continues { self.h_trail[0] } else { 0.0 }];
             self.dir_trail_2 = if continues { self.dir_trail } else { 0.0 };
             self.dir_trail = direction;
-        } else if u != self.u {
-            // An instantaneous displacement: the trail no longer describes the motion.
+        } else if (u - self.u).abs() > self.p.tolerance {
+            // An instantaneous displacement: the trail no longer describes the motion
+            // (one within the tolerance, a host's rounding, leaves it).
             (self.h_trail, self.dir_trail, self.dir_trail_2) = ([0.0; 2], 0.0, 0.0);
         }
         (self.rear, self.rear_force) = (rear, rear_force);
         self.s = s_new;
         self.u = u;
-        // The real-gas chambers: work done on the gas (trapezoid of F0·p over the piston's
-        // travel), then the new gas states (chapter 7) with the oil as their wall.
-        let (mut on_gas, mut gas_heat) = (0.0, 0.0);
-        let t_wall = self.oil.temperature;
-        for i in 0..self.q.len() {
-            let (Return::RealGas(g), Some(state)) = (&self.p.chambers[i].ret, self.gas[i].as_mut()) else { continue };
-            let c = &self.p.chambers[i];
-            let dq = self.q[i] - q_old[i];
-            // (7.12): the seal friction of the chamber's piston heats its gas.
-            let friction = c.kappa * sr[i] * dq.abs();
-            let lost_before = state.heat_to_wall;
-            if let Err(e) = g.step(state, g.v0 - self.p.plunger_area * self.q[i], dt, t_wall, friction) {
-                self.failure = Some(format!("gas chamber {}: {e}", i + 1));
-                break;
-            }
-            on_gas += c.count * (0.5 * (sr[i] + self.p.plunger_area * state.pressure) * dq - friction);
-            gas_heat += c.count * (state.heat_to_wall - lost_before);
-        }
-        if self.failure.is_some() {
-            (self.sr_buf, self.next_buf, self.kr_buf) = (sr, q_old, kr);
-            return Ok((err, order));
-        }
         // Throttling and seal friction: what the work did not store or give to the gas;
         // the oil also takes the heat the gas gives its wall.
         let heat = work - (self.stored_mechanical() - stored_old) - on_gas;
@@ -630,12 +651,22 @@ impl Member {
             return Err(format!("expected {expected} state values, got {}", s.len()));
         }
         let gas_values = &s[FIXED + 3 * n..];
-        if gas_values.chunks(4).any(|g| g[0] <= 0.0 || g[1] <= 0.0 || g[2] < 0.0) {
+        if gas_values.chunks(4).any(|g| !(g[0] > 0.0 && g[1] > 0.0 && g[2] >= 0.0) || g.iter().any(|x| !x.is_finite())) {
             return Err("state outside the model's domain (gas volume, temperature or pressure)".into());
         }
         let trail = &s[FIXED + n..FIXED + 3 * n];
         let s = &s[..FIXED + 3 * n];
-        if s.iter().any(|x| !x.is_finite()) || s[5] <= 0.0 || s[7] < 0.0 || s[8] < 0.0 || s[9] < 0.0 || s[10] < 0.0 || s[11] < 0.0 {
+        let direction = |d: f64| d == -1.0 || d == 0.0 || d == 1.0;
+        if s.iter().any(|x| !x.is_finite())
+            || s[5] <= 0.0
+            || s[7] < 0.0
+            || s[8] < 0.0
+            || s[9] < 0.0
+            || s[10] < 0.0
+            || s[11] < 0.0
+            || !direction(s[12])
+            || !direction(s[13])
+        {
             return Err("state outside the model's domain".into());
         }
         for ((q, &x), c) in self.q.iter_mut().zip(&s[FIXED..]).zip(&self.p.chambers) {

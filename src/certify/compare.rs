@@ -152,18 +152,7 @@ impl Comparison {
                 ));
             }
         }
-        if !self.plots.is_empty() {
-            s.push_str("\n## Plots\n\n");
-            for p in &self.plots {
-                s.push_str(&format!("![{}]({})\n\n", p.title, p.file));
-            }
-        }
-        if !self.notes.is_empty() {
-            s.push_str("\n## Notes\n\n");
-            for n in &self.notes {
-                s.push_str(&format!("- {n}\n"));
-            }
-        }
+        s.push_str(&super::report::plots_and_notes(&self.plots, &self.notes));
         s
     }
 }
@@ -245,7 +234,10 @@ fn series_rows(a: &Table, b: &Table, tolerance: f64, notes: &mut Vec<String>) ->
     if a.columns.is_empty() || a.columns.first() != b.columns.first() {
         return vec![differs("", "the two sides have different abscissae".into(), notes)];
     }
-    let same_points = a.rows.len() == b.rows.len() && a.rows.iter().zip(&b.rows).all(|(x, y)| x[0] == y[0]);
+    // Abscissae that differ by rounding (times summed step by step, or as start + k·h)
+    // are the same points.
+    let close = |x: f64, y: f64| (x - y).abs() <= 1e-9 * x.abs().max(y.abs()).max(1.0);
+    let same_points = a.rows.len() == b.rows.len() && a.rows.iter().zip(&b.rows).all(|(x, y)| close(x[0], y[0]));
     let rising = |t: &Table| t.rows.windows(2).all(|w| w[1][0] > w[0][0]);
     if !(same_points || (rising(a) && rising(b))) {
         let why = format!("{} and {} points on abscissae neither the same nor rising on both sides", a.rows.len(), b.rows.len());
@@ -270,10 +262,11 @@ fn series_rows(a: &Table, b: &Table, tolerance: f64, notes: &mut Vec<String>) ->
                     seg += 1;
                 }
                 match (line.get(seg), line.get(seg + 1)) {
+                    (Some(p0), _) if close(p0.0, r[0]) => Some(p0.1),
+                    (_, Some(p1)) if close(p1.0, r[0]) => Some(p1.1),
                     (Some(p0), Some(p1)) if p0.0 <= r[0] && r[0] <= p1.0 => {
                         Some(if p1.0 == p0.0 { p0.1 } else { p0.1 + (p1.1 - p0.1) * (r[0] - p0.0) / (p1.0 - p0.0) })
                     }
-                    (Some(p0), None) if p0.0 == r[0] => Some(p0.1),
                     _ => None,
                 }
             };

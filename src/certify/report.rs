@@ -297,18 +297,25 @@ impl Report {
                 ));
             }
         }
-        if !self.plots.is_empty() {
-            s.push_str("\n## Plots\n\n");
-            for p in &self.plots {
-                s.push_str(&format!("![{}]({})\n\n", p.title, p.file));
-            }
-        }
-        if !self.notes.is_empty() {
-            s.push_str("\n## Notes\n\n");
-            for n in &self.notes {
-                s.push_str(&format!("- {n}\n"));
-            }
-        }
+        s.push_str(&plots_and_notes(&self.plots, &self.notes));
         s
     }
+}
+
+/// The Markdown sections of a report's plots and notes (none where empty).
+pub fn plots_and_notes(plots: &[Plot], notes: &[String]) -> String {
+    let mut s = String::new();
+    if !plots.is_empty() {
+        s.push_str("\n## Plots\n\n");
+        for p in plots {
+            s.push_str(&format!("![{}]({})\n\n", p.title, p.file));
+        }
+    }
+    if !notes.is_empty() {
+        s.push_str("\n## Notes\n\n");
+        for n in notes {
+            s.push_str(&format!("- {n}\n"));
+        }
+    }
+    s
 }

@@ -405,3 +405,23 @@ fn the_static_test_repeats_at_the_extreme_temperatures() {
     println!("GA-500 at +50 degC: closing force {:.1} % of the normal one", 100.0 * hot);
     assert!(hot > 1.03 && hot < 1.15, "{hot}");
 }
+
+#[test]
+fn drop_hammer_keeps_600_kj_per_30_min_and_800_kj_per_hour_in_every_window() {
+    // The drops' times on the test's time line: no sliding window holds more than its
+    // limit (drop energies are far below the limits, so one drop alone never does).
+    let p = certify::drop_hammer::DropHammer { interval: 5.0, ..Default::default() };
+    let r = certify::drop_hammer::run(&mut device("DraftGear_PMK110A_RunIn"), &p, &()).unwrap();
+    let t = r.traces.iter().find(|t| t.name == "drops").unwrap();
+    let (ti, ei) = (t.columns.iter().position(|c| c == "time [s]").unwrap(), t.columns.iter().position(|c| c == "E [J]").unwrap());
+    let drops: Vec<(f64, f64)> = t.rows.iter().map(|r| (r[ti], r[ei])).collect();
+    for (limit, window) in [(600e3, 1800.0), (800e3, 3600.0)] {
+        let worst = drops
+            .iter()
+            .map(|&(t0, _)| drops.iter().filter(|(t, _)| *t >= t0 && *t < t0 + window).map(|d| d.1).sum::<f64>())
+            .fold(0.0, f64::max);
+        println!("largest energy in a {window} s window: {:.1} kJ (limit {:.0} kJ)", worst * 1e-3, limit * 1e-3);
+        assert!(worst <= limit * (1.0 + 1e-12), "{worst} in {window} s");
+    }
+    assert!(r.get("pauses").unwrap() > 0.0, "5 s between drops of up to 170 kJ needs pauses");
+}

@@ -9,7 +9,8 @@
 //!   introduced by the drop under which the force reaches 2 MN, and the maximum E_km, at
 //!   3 MN or at the full stroke, whichever comes first; each found by bisection on the
 //!   height between the drops of the last running-in cycle that bracket it.
-//! * The 600 kJ per 30 min limit: drops are spaced, and pauses inserted, on the test's
+//! * The thermal limits, 600 kJ in any 30 min and 800 kJ in any hour (sliding windows, as
+//!   the endurance test keeps them): drops are spaced, and pauses inserted, on the test's
 //!   time line (each drop is simulated on a gear at rest at room temperature).
 //!
 //! The weight's motion is integrated by velocity Verlet with gravity; body 1 of the
@@ -34,11 +35,10 @@ pub struct DropHammer {
     pub max_cycles: usize,
     /// Communication step [s].
     pub step: f64,
-    /// Time between drops on the test's time line [s], and the thermal limit
-    /// (energy per window [J], window [s]).
+    /// Time between drops on the test's time line [s], and the thermal limits (energy
+    /// [J] in any window [s] sliding along it).
     pub interval: f64,
-    pub limit_energy: f64,
-    pub limit_window: f64,
+    pub limits: Vec<(f64, f64)>,
     pub stroke: Option<f64>,
 }
 
@@ -54,8 +54,8 @@ impl Default for DropHammer {
             max_cycles: 10,
             step: 1e-4,
             interval: 60.0,
-            limit_energy: 600e3,
-            limit_window: 1800.0,
+            // 600 kJ in any 30 min and the 800 kJ per hour recommended (10.1.2).
+            limits: vec![(600e3, 1800.0), (800e3, 3600.0)],
             stroke: None,
         }
     }
@@ -254,15 +254,23 @@ pub fn run(device: &mut Device, p: &DropHammer, progress: &dyn Progress) -> Resu
     }
     // The thermal limit on the test's time line.
     let all: Vec<&Drop> = delivered.iter().chain(cycles.iter().flatten()).collect();
-    let (mut t, mut window_start, mut window_energy, mut pauses) = (0.0f64, 0.0, 0.0, 0);
+    if let Some((e, w)) = p.limits.iter().find(|(e, w)| !(*e > 0.0 && e.is_finite() && *w > 0.0 && w.is_finite())) {
+        return Err(format!("thermal limit {e} J per {w} s: both must be finite numbers > 0"));
+    }
+    let (mut t, mut pauses, mut times) = (0.0f64, 0, vec![]);
+    let mut recent: std::collections::VecDeque<(f64, f64)> = Default::default();
+    let longest = p.limits.iter().map(|l| l.1).fold(0.0, f64::max);
     for d in &all {
-        if window_energy + d.energy > p.limit_energy {
-            t = t.max(window_start + p.limit_window);
+        let ready = super::endurance::ready_time(&recent, t, d.energy, &p.limits);
+        if ready > t {
             pauses += 1;
-            window_start = t;
-            window_energy = 0.0;
+            t = ready;
         }
-        window_energy += d.energy;
+        recent.push_back((t, d.energy));
+        times.push(t);
+        while recent.front().is_some_and(|(te, _)| te + longest <= t) {
+            recent.pop_front();
+        }
         t += p.interval;
     }
     let worst = all.iter().map(|d| d.balance.abs()).fold(0.0, f64::max);
@@ -312,12 +320,16 @@ pub fn run(device: &mut Device, p: &DropHammer, progress: &dyn Progress) -> Resu
     }
     r.figure("drops", "drops in all", all.len() as f64, "", "", 1.0);
     r.figure("duration", "test duration with the thermal-limit pauses", t, "s", "h", 1.0 / 3600.0);
-    r.figure("pauses", "cooling pauses (600 kJ per 30 min)", pauses as f64, "", "", 1.0);
-    let mut table =
-        Table::new("drops", &["phase (0 as delivered, n running-in cycle)", "H [m]", "St [m]", "P_max [N]", "W_a [J]", "E [J]", "closed"]);
+    r.figure("pauses", "cooling pauses (600 kJ per 30 min, 800 kJ per hour)", pauses as f64, "", "", 1.0);
+    let mut table = Table::new(
+        "drops",
+        &["phase (0 as delivered, n running-in cycle)", "H [m]", "St [m]", "P_max [N]", "W_a [J]", "E [J]", "closed", "time [s]"],
+    );
+    let mut at = times.iter();
     for (phase, drops) in std::iter::once(&delivered).chain(cycles.iter()).enumerate() {
         for d in drops {
-            table.rows.push(vec![phase as f64, d.height, d.stroke, d.p_max, d.w_a, d.energy, d.closed as u8 as f64]);
+            let time = at.next().copied().unwrap_or(f64::NAN);
+            table.rows.push(vec![phase as f64, d.height, d.stroke, d.p_max, d.w_a, d.energy, d.closed as u8 as f64, time]);
         }
     }
     r.tables.push(Table {

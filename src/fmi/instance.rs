@@ -33,8 +33,9 @@ pub struct Failure {
 
 pub type Outcome<T> = Result<T, Failure>;
 
-/// Most internal sub-steps one `fmi2DoStep` may take (about a second of computing for
-/// the costliest model): a longer step is refused with a message, never a hang.
+/// Most internal sub-steps (of the model's `max_substep`) one `fmi2DoStep` may take: a
+/// longer step is refused with a message, never a hang. A model with error control
+/// splits each at most `numeric::MAX_CONTROLLED_SUBSTEPS` times.
 pub const MAX_SUBSTEPS: f64 = 1e6;
 
 /// Shortest communication step [s]: far below every time scale of the models, and

@@ -204,7 +204,9 @@ stiffness; sub-steps by error control, local error of the plunger position below
 0.005 % of a 10 us grid)."),
         ],
         defaults: "<ul><li>One chamber of 60 mm stroke, beta 200 kN s2/m2, spring return 20 kN + 1 MN/m; a second (gas) chamber type \
-is there with n_2 = 0 (off). All chosen to show the model, not a catalogued absorber.</li></ul>",
+is there with n_2 = 0 (off). All chosen to show the model, not a catalogued absorber.</li><li>The channels' beta_i are numbers \
+and do not follow the oil temperature T_oil (which the member computes from its dissipation, (4.39)-(4.41)); the liquid column's \
+modulus is taken at T_start.</li></ul>",
         example: "A car running at 1 m/s into a stop through the member: the force rises with beta*v^2 while the chamber fills, then the \
 return spring brings the piston back after the car has stopped.",
         computed: None,

@@ -180,6 +180,7 @@ pub fn run(device: &mut Device, p: &DropHammer, progress: &dyn Progress) -> Resu
             return Err(format!("{name} = {v}: must be a finite number > 0"));
         }
     }
+    let mut heat = super::endurance::HeatWindows::new(&p.limits)?;
     // Enough drops to climb from the lowest height to the highest.
     let guard = 200usize.max(((MAX_HEIGHT + st_k) / p.increment).ceil() as usize + 1);
     // Energy capacity as delivered.
@@ -254,23 +255,15 @@ pub fn run(device: &mut Device, p: &DropHammer, progress: &dyn Progress) -> Resu
     }
     // The thermal limit on the test's time line.
     let all: Vec<&Drop> = delivered.iter().chain(cycles.iter().flatten()).collect();
-    if let Some((e, w)) = p.limits.iter().find(|(e, w)| !(*e > 0.0 && e.is_finite() && *w > 0.0 && w.is_finite())) {
-        return Err(format!("thermal limit {e} J per {w} s: both must be finite numbers > 0"));
-    }
     let (mut t, mut pauses, mut times) = (0.0f64, 0, vec![]);
-    let mut recent: std::collections::VecDeque<(f64, f64)> = Default::default();
-    let longest = p.limits.iter().map(|l| l.1).fold(0.0, f64::max);
     for d in &all {
-        let ready = super::endurance::ready_time(&recent, t, d.energy, &p.limits);
+        let ready = heat.ready(t, d.energy);
         if ready > t {
             pauses += 1;
             t = ready;
         }
-        recent.push_back((t, d.energy));
+        heat.add(t, d.energy);
         times.push(t);
-        while recent.front().is_some_and(|(te, _)| te + longest <= t) {
-            recent.pop_front();
-        }
         t += p.interval;
     }
     let worst = all.iter().map(|d| d.balance.abs()).fold(0.0, f64::max);

@@ -52,31 +52,59 @@ impl Default for Endurance {
     }
 }
 
-/// The earliest time from `now` at which a loading of `energy` keeps every thermal
-/// limit (energy, window): loadings `recent` (end time, energy) leave a window as it
-/// slides past them.
-pub fn ready_time(recent: &std::collections::VecDeque<(f64, f64)>, now: f64, energy: f64, limits: &[(f64, f64)]) -> f64 {
-    let mut t = now;
-    loop {
-        let mut moved = false;
-        for &(limit, window) in limits {
-            let inside: Vec<&(f64, f64)> = recent.iter().filter(|(te, _)| te + window > t).collect();
-            let mut sum: f64 = inside.iter().map(|x| x.1).sum::<f64>() + energy;
-            // Wait for the oldest loadings to leave the window until the new one fits
-            // (a loading bigger than the limit alone goes when the window is empty).
-            for &&(te, e) in &inside {
-                if sum <= limit || sum - energy <= 0.0 {
-                    break;
-                }
-                sum -= e;
-                if te + window > t {
-                    t = te + window;
-                    moved = true;
+/// Energies introduced on a test's time line, held to thermal limits (at most `energy`
+/// in any `window` sliding along it): the endurance test's and the drop test's.
+#[derive(Clone, Debug, Default)]
+pub struct HeatWindows {
+    limits: Vec<(f64, f64)>,
+    /// (time, energy) of the loadings that still fall in the longest window.
+    recent: std::collections::VecDeque<(f64, f64)>,
+    longest: f64,
+}
+
+impl HeatWindows {
+    /// The limits (energy [J], window [s]), each a finite number > 0, or the error naming one.
+    pub fn new(limits: &[(f64, f64)]) -> Result<HeatWindows, String> {
+        if let Some((e, w)) = limits.iter().find(|(e, w)| !(*e > 0.0 && e.is_finite() && *w > 0.0 && w.is_finite())) {
+            return Err(format!("thermal limit {e} J per {w} s: both must be finite numbers > 0"));
+        }
+        let longest = limits.iter().map(|l| l.1).fold(0.0, f64::max);
+        Ok(HeatWindows { limits: limits.to_vec(), recent: Default::default(), longest })
+    }
+
+    /// The earliest time from `now` at which a loading of `energy` keeps every limit: the
+    /// loadings so far leave a window as it slides past them.
+    pub fn ready(&self, now: f64, energy: f64) -> f64 {
+        let mut t = now;
+        loop {
+            let mut moved = false;
+            for &(limit, window) in &self.limits {
+                let inside: Vec<&(f64, f64)> = self.recent.iter().filter(|(te, _)| te + window > t).collect();
+                let mut sum: f64 = inside.iter().map(|x| x.1).sum::<f64>() + energy;
+                // Wait for the oldest loadings to leave the window until the new one fits
+                // (a loading bigger than the limit alone goes when the window is empty).
+                for &&(te, e) in &inside {
+                    if sum <= limit || sum - energy <= 0.0 {
+                        break;
+                    }
+                    sum -= e;
+                    if te + window > t {
+                        t = te + window;
+                        moved = true;
+                    }
                 }
             }
+            if !moved {
+                return t;
+            }
         }
-        if !moved {
-            return t;
+    }
+
+    /// A loading of `energy` at time `t`; loadings older than the longest window leave.
+    pub fn add(&mut self, t: f64, energy: f64) {
+        self.recent.push_back((t, energy));
+        while self.recent.front().is_some_and(|&(te, _)| te + self.longest <= t) {
+            self.recent.pop_front();
         }
     }
 }
@@ -163,9 +191,7 @@ pub fn run(device: &mut Device, p: &Endurance, progress: &dyn Progress) -> Resul
             return Err(format!("--nominal-energy = {e}: must be a finite number > 0"));
         }
     }
-    if let Some((e, w)) = p.limits.iter().find(|(e, w)| !(*e > 0.0 && e.is_finite() && *w > 0.0 && w.is_finite())) {
-        return Err(format!("thermal limit {e} J per {w} s: both must be finite numbers > 0"));
-    }
+    let mut heat = HeatWindows::new(&p.limits)?;
     // A pulsator presses quasi-statically: the static test's rates.
     if p.rate > MAX_RATE {
         return Err(format!("--rate = {} m/s: a pulsator loads quasi-statically, at most {MAX_RATE} m/s", p.rate));
@@ -203,15 +229,12 @@ pub fn run(device: &mut Device, p: &Endurance, progress: &dyn Progress) -> Resul
     let total_loadings: usize = p.programme.iter().map(|(n, _)| ((*n as f64 * p.scale).round() as usize).max(1)).sum::<usize>() * p.cycles;
     let mut log = Table::new("loadings", &["time [s]", "level", "energy [J]", "stroke [m]", "total energy [J]", "temperature [K]"]);
     let (mut total, mut pauses, mut done, mut closed) = (0.0, 0usize, 0usize, 0usize);
-    let mut recent: std::collections::VecDeque<(f64, f64)> = Default::default();
-    // Loadings older than the longest window count in none.
-    let longest = p.limits.iter().map(|l| l.1).fold(0.0, f64::max);
     let mut t_max = rig.last.temperature;
     for _ in 0..p.cycles {
         for &(count, level) in &p.programme {
             let target = level * e_n;
             for _ in 0..((count as f64 * p.scale).round() as usize).max(1) {
-                let ready = ready_time(&recent, rig.t, target, &p.limits);
+                let ready = heat.ready(rig.t, target);
                 if ready > rig.t {
                     let wait = ready - rig.t;
                     rest(&mut rig, wait, p.rest_step)?;
@@ -220,10 +243,7 @@ pub fn run(device: &mut Device, p: &Endurance, progress: &dyn Progress) -> Resul
                 let (w, x) = loading(&mut rig, target, st_k, p.rate, p.step)?;
                 closed += (x >= st_k * (1.0 - 1e-9)) as usize;
                 total += w;
-                recent.push_back((rig.t, w));
-                while recent.front().is_some_and(|&(t, _)| t <= rig.t - longest) {
-                    recent.pop_front();
-                }
+                heat.add(rig.t, w);
                 done += 1;
                 t_max = t_max.max(rig.last.temperature);
                 log.rows.push(vec![rig.t, level, w, x, total, rig.last.temperature]);

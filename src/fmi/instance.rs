@@ -265,8 +265,7 @@ impl<M: CouplingModel> Instance<M> {
             }
             if let Some(p) = &mut self.preview {
                 if deferred && !p.deferred_fresh {
-                    p.model.write_deferred_outputs(&mut p.values);
-                    finite_outputs(meta, &p.values, |i| M::DEFERRED_OUTPUTS.contains(&i))?;
+                    write_deferred(meta, &p.model, &mut p.values)?;
                     p.deferred_fresh = true;
                 }
                 return Ok(&p.values);
@@ -277,8 +276,7 @@ impl<M: CouplingModel> Instance<M> {
         }
         if deferred && !self.deferred_fresh {
             if let Some(model) = &self.model {
-                model.write_deferred_outputs(&mut self.values);
-                finite_outputs(meta, &self.values, |i| M::DEFERRED_OUTPUTS.contains(&i))?;
+                write_deferred(meta, model, &mut self.values)?;
                 self.deferred_fresh = true;
             }
         }
@@ -290,15 +288,17 @@ impl<M: CouplingModel> Instance<M> {
     pub fn get(&mut self, function: &str, vrs: &[u32], ty: VarType, out: &mut [f64]) -> Outcome<()> {
         self.require(function, &Self::GET_PHASES)?;
         let idx: Vec<usize> = vrs.iter().map(|&vr| self.check_vr(vr, ty)).collect::<Outcome<_>>()?;
+        let deferred = idx.iter().any(|i| M::DEFERRED_OUTPUTS.contains(i));
         if self.phase == Phase::InitializationMode {
             // Initial unknowns: computed from the current parameters if they are valid;
             // an invalid parameter is reported by fmi2ExitInitializationMode.
             if let Ok(model) = self.build_model() {
                 model.write_outputs(&mut self.values);
-                model.write_deferred_outputs(&mut self.values);
+                if deferred {
+                    model.write_deferred_outputs(&mut self.values);
+                }
             }
         }
-        let deferred = idx.iter().any(|i| M::DEFERRED_OUTPUTS.contains(i));
         let values = self.readable_values(deferred)?;
         for (o, i) in out.iter_mut().zip(idx) {
             *o = values[i];
@@ -527,6 +527,12 @@ set {rate} = d{name}/dt with {name} at every communication point, otherwise {nam
             expected: None,
         })
     }
+}
+
+/// Writes `model`'s deferred outputs into `values`, an error naming one that is not finite.
+fn write_deferred<M: CouplingModel>(meta: &ModelMeta, model: &M, values: &mut [f64]) -> Outcome<()> {
+    model.write_deferred_outputs(values);
+    finite_outputs(meta, values, |i| M::DEFERRED_OUTPUTS.contains(&i))
 }
 
 /// An error naming the first output picked by `which` (a value reference) that is not finite.

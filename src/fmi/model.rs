@@ -33,8 +33,7 @@ pub trait CouplingModel: Clone + Send + 'static {
     /// Value references of outputs too costly to compute at every communication point
     /// (a real gas's returnable work, integrated along its isentrope): the layer has
     /// [`CouplingModel::write_deferred_outputs`] write them from the same state only when
-    /// a host reads one of them, so a host that reads the force alone does not pay for them
-    /// (in initialization mode every read computes them: it builds the model anyway).
+    /// a host reads one of them, so a host that reads the force alone does not pay for them.
     const DEFERRED_OUTPUTS: &'static [usize] = &[];
 
     /// Writes the outputs of [`CouplingModel::DEFERRED_OUTPUTS`] into the value table.

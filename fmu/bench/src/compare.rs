@@ -137,15 +137,7 @@ fn write(c: &mut Comparison, procedure: &str, out: &Path) -> Result<(), String> 
     let e = |p: &Path, x: std::io::Error| format!("{}: {x}", p.display());
     std::fs::create_dir_all(out).map_err(|x| e(out, x))?;
     let mut files = vec!["report.md".to_string(), "results.json".to_string(), "figures.csv".into(), "series.csv".into()];
-    if plot::register_font() {
-        for p in &c.plots {
-            plot::render(p, &out.join(&p.file))?;
-            files.push(p.file.clone());
-        }
-    } else {
-        c.notes.push("No TrueType font found (install fonts-dejavu-core or set RAILFMU_FONT): no plots.".into());
-        c.plots.clear();
-    }
+    plot::render_all(&mut c.plots, &mut c.notes, out, &mut files)?;
     let num = |x: f64| if x.is_finite() { json!(x) } else { Value::Null };
     let mut figures = Table::new("figures", &["A", "B", "B - A", "relative difference", "within"]);
     let mut fig_json = Map::new();

@@ -437,16 +437,7 @@ pub(crate) fn write(r: &mut Report, out: &Path, config: Map<String, Value>) -> R
         put(&name, &t.csv())?;
         files.push(name);
     }
-    let plots = plot::register_font();
-    if plots {
-        for p in &r.plots {
-            plot::render(p, &out.join(&p.file))?;
-            files.push(p.file.clone());
-        }
-    } else {
-        r.notes.push("No TrueType font found (install fonts-dejavu-core or set RAILFMU_FONT): no plots.".into());
-        r.plots.clear();
-    }
+    plot::render_all(&mut r.plots, &mut r.notes, out, &mut files)?;
     if let Some(x) = &r.crosscheck {
         let dir = out.join("crosscheck");
         std::fs::create_dir_all(&dir).map_err(|y| e(&dir, y))?;

@@ -27,6 +27,21 @@ pub fn register_font() -> bool {
     }
 }
 
+/// Renders `plots` into the folder `out` and names their files in `files`; without a
+/// font, says so in `notes` and drops the plots (the report then shows none).
+pub fn render_all(plots: &mut Vec<Plot>, notes: &mut Vec<String>, out: &Path, files: &mut Vec<String>) -> Result<(), String> {
+    if !register_font() {
+        notes.push("No TrueType font found (install fonts-dejavu-core or set RAILFMU_FONT): no plots.".into());
+        plots.clear();
+        return Ok(());
+    }
+    for p in plots.iter() {
+        render(p, &out.join(&p.file))?;
+        files.push(p.file.clone());
+    }
+    Ok(())
+}
+
 /// The range of the finite values, widened by 5 % (and never empty).
 fn range(values: impl Iterator<Item = f64>) -> std::ops::Range<f64> {
     let (lo, hi) = values.filter(|v| v.is_finite()).fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));

@@ -101,6 +101,15 @@ pub const B_C_HOUSING: usize = B_K_B + 1;
 pub const B_G_HOUSING: usize = B_K_B + 2;
 pub const BLOCK: usize = B_G_HOUSING + 1;
 
+/// A junction point of a tabulated line as its two parameters: the compression x [m],
+/// shown in mm, and the force S [N], shown in kN.
+const fn junction(names: (&'static str, &'static str), point: (f64, f64), about: (&'static str, &'static str)) -> [Variable; 2] {
+    [
+        Variable::parameter(names.0, point.0, 0.0, 1.0, "m", "mm", about.0),
+        Variable::parameter(names.1, point.1, 0.0, 1e8, "N", "kN", about.1),
+    ]
+}
+
 /// Writes a gear's parameter block at value reference `at` of `vars`.
 const fn write_block<const N: usize>(vars: &mut [Variable; N], at: usize, n: &BlockNames, d: &GearData) {
     vars[at + B_N_POINTS] = Variable::integer_parameter(
@@ -112,28 +121,19 @@ const fn write_block<const N: usize>(vars: &mut [Variable; N], at: usize, n: &Bl
     );
     let mut j = 0;
     while j < MAX_POINTS {
-        vars[at + B_X_1 + j] =
-            Variable::parameter(n.x[j], d.loading[j].0, 0.0, 1.0, "m", "mm", "Loading branch junction point: gear compression x_j (2.9)");
-        vars[at + B_S_1 + j] = Variable::parameter(
-            n.s[j],
-            d.loading[j].1,
-            0.0,
-            1e8,
-            "N",
-            "kN",
-            "Loading branch junction point: force S_lj (2.9); a lower S_l,j+1 is a grasp release",
+        [vars[at + B_X_1 + j], vars[at + B_S_1 + j]] = junction(
+            (n.x[j], n.s[j]),
+            d.loading[j],
+            (
+                "Loading branch junction point: gear compression x_j (2.9)",
+                "Loading branch junction point: force S_lj (2.9); a lower S_l,j+1 is a grasp release",
+            ),
         );
-        vars[at + B_XU_1 + j] = Variable::parameter(
-            n.xu[j],
-            d.unloading[j].0,
-            0.0,
-            1.0,
-            "m",
-            "mm",
-            "Own unloading branch junction point: gear compression (2.10)",
+        [vars[at + B_XU_1 + j], vars[at + B_SU_1 + j]] = junction(
+            (n.xu[j], n.su[j]),
+            d.unloading[j],
+            ("Own unloading branch junction point: gear compression (2.10)", "Own unloading branch junction point: force (2.10)"),
         );
-        vars[at + B_SU_1 + j] =
-            Variable::parameter(n.su[j], d.unloading[j].1, 0.0, 1e8, "N", "kN", "Own unloading branch junction point: force (2.10)");
         j += 1;
     }
     vars[at + B_ETA] = Variable::parameter(
@@ -241,23 +241,13 @@ const fn spring_parameters<const N: usize>(v: &mut [Variable; N], at: usize, n: 
     );
     let mut j = 0;
     while j < MAX_POINTS {
-        v[at + 1 + j] = Variable::parameter(
-            n.x[j],
-            d.spring[j].0,
-            0.0,
-            1.0,
-            "m",
-            "mm",
-            "Spring part junction point: its compression (the first at 0, the last where it is solid)",
-        );
-        v[at + 1 + MAX_POINTS + j] = Variable::parameter(
-            n.s[j],
-            d.spring[j].1,
-            0.0,
-            1e8,
-            "N",
-            "kN",
-            "Spring part junction point: its force, the same loading and unloading",
+        [v[at + 1 + j], v[at + 1 + MAX_POINTS + j]] = junction(
+            (n.x[j], n.s[j]),
+            d.spring[j],
+            (
+                "Spring part junction point: its compression (the first at 0, the last where it is solid)",
+                "Spring part junction point: its force, the same loading and unloading",
+            ),
         );
         j += 1;
     }

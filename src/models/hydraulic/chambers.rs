@@ -174,6 +174,17 @@ struct Frame<'a> {
     gamma: f64,
 }
 
+/// The buffers of one sub-step, per chamber: return forces and their stiffnesses and the
+/// rates at its start, the positions at its end, the new gas states.
+#[derive(Clone, Debug, Default, PartialEq)]
+struct Scratch {
+    sr: Vec<f64>,
+    kr: Vec<f64>,
+    start: Vec<f64>,
+    next: Vec<f64>,
+    gas: Vec<Option<GasState>>,
+}
+
 /// The third divided difference of four points.
 fn third_divided_difference(t: [f64; 4], y: [f64; 4]) -> f64 {
     let d1: [f64; 3] = std::array::from_fn(|i| (y[i + 1] - y[i]) / (t[i + 1] - t[i]));
@@ -217,11 +228,8 @@ pub struct Member {
     h_trail: [f64; 2],
     dir_trail: f64,
     dir_trail_2: f64,
-    /// Scratch buffers of a sub-step (return forces, chamber positions): no state.
-    sr_buf: Vec<f64>,
-    next_buf: Vec<f64>,
-    kr_buf: Vec<f64>,
-    gas_buf: Vec<Option<GasState>>,
+    /// A sub-step's buffers, kept to spare an allocation per sub-step: no state.
+    scratch: Scratch,
     /// Sub-steps taken since the start (a diagnostic of the error control's cost; not
     /// part of the FMU state).
     pub substeps: u64,
@@ -253,10 +261,7 @@ impl Member {
             h_trail: [0.0; 2],
             dir_trail: 0.0,
             dir_trail_2: 0.0,
-            sr_buf: Vec::with_capacity(n),
-            next_buf: Vec::with_capacity(n),
-            kr_buf: Vec::with_capacity(n),
-            gas_buf: Vec::with_capacity(n),
+            scratch: Scratch::default(),
             substeps: 0,
         }
     }
@@ -368,23 +373,23 @@ impl Member {
 
     /// (4.27) The rate of chamber `i`'s piston at plunger-side force `s0`, return force
     /// `sr` and plunger at `x`, from its position `q`: zero inside the friction band and
-    /// against its stops. With its slopes ∂/∂s0 and ∂/∂x (through β(x) of (6.6)).
-    fn rate(&self, i: usize, s0: f64, x: f64, sr: f64, q: f64) -> (f64, f64, f64) {
+    /// against its stops.
+    fn rate(&self, i: usize, s0: f64, x: f64, sr: f64, q: f64) -> f64 {
         let c = &self.p.chambers[i];
         let (excess, filling) = if s0 > sr * (1.0 + c.kappa) && q < c.stroke {
             (s0 - sr * (1.0 + c.kappa), true)
         } else if s0 < sr * (1.0 - c.kappa) && q > 0.0 {
             (sr * (1.0 - c.kappa) - s0, false)
         } else {
-            return (0.0, 0.0, 0.0);
+            return 0.0;
         };
-        let (beta, beta_x) = c.profile.map_or((c.beta, 0.0), |p| (p.beta(x, filling), p.slope(x, filling)));
+        let beta = c.profile.map_or(c.beta, |p| p.beta(x, filling));
         let speed = (excess / beta).sqrt();
-        let rate = if filling { speed } else { -speed };
-        if speed == 0.0 {
-            return (0.0, 0.0, 0.0);
+        if filling {
+            speed
+        } else {
+            -speed
         }
-        (rate, 0.5 / (beta * speed), -0.5 * rate / beta * beta_x)
     }
 
     /// (4.27) over a sub-step, implicit in the return force: the travel Δq of chamber
@@ -478,19 +483,19 @@ impl Member {
     }
 
     /// One implicit sub-step (BDF2 on the trail, else backward Euler) to compression `u`
-    /// over `dt`. A step whose error
-    /// estimate (m, see [`Member::move_to`]) exceeds `bound` is not taken (`Err`, with the
-    /// estimate); a taken one returns its estimate.
+    /// over `dt`. A step whose error estimate (m, see [`Member::move_to`]) exceeds `bound`
+    /// is not taken (`Err`, with the estimate); a taken one returns its estimate and the
+    /// power of h it grows with.
     fn step(&mut self, u: f64, dt: f64, bound: f64) -> Result<(f64, i32), f64> {
-        // The buffers are the member's, taken for the step (no allocation per sub-step).
-        let (mut sr, mut next) = (std::mem::take(&mut self.sr_buf), std::mem::take(&mut self.next_buf));
-        let mut kr = std::mem::take(&mut self.kr_buf);
-        sr.clear();
-        sr.extend((0..self.q.len()).map(|i| self.return_force(i)));
-        kr.clear();
-        kr.extend((0..self.q.len()).map(|i| if dt > 0.0 { self.return_stiffness(i) } else { 0.0 }));
-        next.clear();
-        next.resize(self.q.len(), 0.0);
+        // The buffers are the member's, taken for the step and given back at every exit.
+        let mut w = std::mem::take(&mut self.scratch);
+        let n = self.q.len();
+        w.sr.clear();
+        w.sr.extend((0..n).map(|i| self.return_force(i)));
+        w.kr.clear();
+        w.kr.extend((0..n).map(|i| if dt > 0.0 { self.return_stiffness(i) } else { 0.0 }));
+        w.next.clear();
+        w.next.resize(n, 0.0);
         let k = self.k;
         let direction = crate::coupling::direction(self.u, u);
         let friction = 1.0 + self.p.kappa_0 * direction;
@@ -500,7 +505,7 @@ impl Member {
         let omega = dt / self.h_trail[0];
         let bdf = dt > 0.0 && self.h_trail[0] > 0.0 && omega <= 2.0 && direction == self.dir_trail && direction != 0.0;
         let (c, gamma) = if bdf { (omega * omega / (1.0 + 2.0 * omega), (1.0 + omega) / (1.0 + 2.0 * omega)) } else { (0.0, 1.0) };
-        let frame = Frame { dt, sr: &sr, kr: &kr, c, gamma };
+        let frame = Frame { dt, sr: &w.sr, kr: &w.kr, c, gamma };
         // (4.3) with the plunger at x: S = k*·(u − x), S_0 = (S + S_{N+1})/(1 ± κ_0); its
         // slope in x leaves out the after-plunger chamber's (the root stays bracketed).
         let s0_of = |x: f64| (k * (u - x) + self.rear_after(x, dt).1) / friction;
@@ -508,20 +513,21 @@ impl Member {
         // The chambers' rates at the start of the sub-step (its own friction direction):
         // the first guess of the plunger's travel, and the error estimate below.
         let (x0, s0_start) = (self.plunger(), (self.s + self.rear_force) / friction);
-        let start = |i: usize| self.rate(i, s0_start, x0, sr[i], self.q[i]).0;
+        w.start.clear();
+        w.start.extend((0..n).map(|i| self.rate(i, s0_start, x0, w.sr[i], self.q[i])));
         let guess: f64 =
-            (0..self.q.len()).map(|i| self.p.chambers[i].count * (self.q[i] + start(i) * dt).clamp(0.0, self.p.chambers[i].stroke)).sum();
+            (0..n).map(|i| self.p.chambers[i].count * (self.q[i] + w.start[i] * dt).clamp(0.0, self.p.chambers[i].stroke)).sum();
         // Where chamber O's pressure vanishes (S_0 = 0): u without an after-plunger
         // chamber, else between u and the chamber's content.
         let x_free = if self.p.rear_beta.is_some() && self.rear > u { bisect(u, self.rear, |x| s0_of(x) > 0.0) } else { u };
-        let x = if self.balance(x_free, 0.0, 0.0, &frame, &mut next).0 >= 0.0 {
+        let x = if self.balance(x_free, 0.0, 0.0, &frame, &mut w.next).0 >= 0.0 {
             x_free // lifted off: the chambers' pistons are ahead of the plunger
         } else {
             let x = root_decreasing(-1e-12, x_free, guess, |x| {
                 let s0 = s0_of(x);
-                self.balance(x, s0.max(0.0), if s0 > 0.0 { s0_x } else { 0.0 }, &frame, &mut next)
+                self.balance(x, s0.max(0.0), if s0 > 0.0 { s0_x } else { 0.0 }, &frame, &mut w.next)
             });
-            self.balance(x, s0_of(x).max(0.0), 0.0, &frame, &mut next);
+            self.balance(x, s0_of(x).max(0.0), 0.0, &frame, &mut w.next);
             x
         };
         // The local error: for backward Euler the start rates against the travel the
@@ -533,7 +539,7 @@ impl Member {
         let order = if full_trail { 3 } else { 2 };
         let mut err = 0.0;
         if dt > 0.0 {
-            for (i, (&q_end, ch)) in next.iter().zip(&self.p.chambers).enumerate() {
+            for (i, (&q_end, ch)) in w.next.iter().zip(&self.p.chambers).enumerate() {
                 let dq = q_end - self.q[i];
                 let e = if full_trail {
                     let [d1, d2] = self.trail[i].dq;
@@ -542,12 +548,12 @@ impl Member {
                     // (1 + ω)²/(ω(1 + 2ω))·h³·|Δ³q|: 4/3 for equal steps, (2/9)·h³·|q‴|.
                     (1.0 + omega).powi(2) / (omega * (1.0 + 2.0 * omega)) * dt.powi(3) * third_divided_difference(ts, ys).abs()
                 } else {
-                    0.5 * (dq - start(i) * dt).abs()
+                    0.5 * (dq - w.start[i] * dt).abs()
                 };
                 err += ch.count * e;
             }
             if err > bound {
-                (self.sr_buf, self.next_buf, self.kr_buf) = (sr, next, kr);
+                self.scratch = w;
                 return Err(err);
             }
         }
@@ -560,32 +566,32 @@ impl Member {
         // anything is committed: a state the gas law cannot evaluate refuses a trial
         // sub-step (the error control tries a shorter one), and ends the run only where
         // no shorter one is left.
-        let mut gas_new = std::mem::take(&mut self.gas_buf);
+        let mut gas_new = std::mem::take(&mut w.gas);
         gas_new.clone_from(&self.gas);
         let (mut on_gas, mut gas_heat) = (0.0, 0.0);
         let t_wall = self.oil.temperature;
         for i in 0..self.q.len() {
             let (Return::RealGas(g), Some(state)) = (&self.p.chambers[i].ret, gas_new[i].as_mut()) else { continue };
             let c = &self.p.chambers[i];
-            let dq = next[i] - self.q[i];
+            let dq = w.next[i] - self.q[i];
             // (7.12): the seal friction of the chamber's piston heats its gas.
-            let friction = c.kappa * sr[i] * dq.abs();
+            let friction = c.kappa * w.sr[i] * dq.abs();
             let lost_before = state.heat_to_wall;
-            if let Err(e) = g.step(state, g.v0 - self.p.plunger_area * next[i], dt, t_wall, friction) {
+            if let Err(e) = g.step(state, g.v0 - self.p.plunger_area * w.next[i], dt, t_wall, friction) {
                 let refusable = bound.is_finite() && dt > crate::numeric::MIN_SUBSTEP;
-                (self.sr_buf, self.next_buf, self.kr_buf, self.gas_buf) = (sr, next, kr, gas_new);
+                w.gas = gas_new;
+                self.scratch = w;
                 if refusable {
                     return Err(f64::INFINITY);
                 }
                 self.failure = Some(format!("gas chamber {}: {e}", i + 1));
                 return Ok((err, order));
             }
-            on_gas += c.count * (0.5 * (sr[i] + self.p.plunger_area * state.pressure) * dq - friction);
+            on_gas += c.count * (0.5 * (w.sr[i] + self.p.plunger_area * state.pressure) * dq - friction);
             gas_heat += c.count * (state.heat_to_wall - lost_before);
         }
-        let gas_old = std::mem::replace(&mut self.gas, gas_new);
-        self.gas_buf = gas_old;
-        let q_old = std::mem::replace(&mut self.q, next);
+        w.gas = std::mem::replace(&mut self.gas, gas_new);
+        let q_old = std::mem::replace(&mut self.q, std::mem::take(&mut w.next));
         if dt > 0.0 {
             for (t, (&q1, &q0)) in self.trail.iter_mut().zip(self.q.iter().zip(&q_old)) {
                 t.dq = [q1 - q0, t.dq[0]];
@@ -613,7 +619,8 @@ impl Member {
         }
         self.oil.step(&self.p.thermal, heat + gas_heat, dt);
         self.substeps += 1;
-        (self.sr_buf, self.next_buf, self.kr_buf) = (sr, q_old, kr);
+        w.next = q_old;
+        self.scratch = w;
         Ok((err, order))
     }
 

@@ -3,7 +3,8 @@
 //! trivial SpringDamper FMU, with two hosts: one whose v is the path's derivative at the
 //! point (its q jumps at every step by ½·a·h²) and one whose v is the secant to the next
 //! point (no jumps, as the coupling interface asks).
-//! Run: `cargo bench --bench do_step` (after packaging).
+//! Run: `cargo bench --bench do_step` (after packaging); `cargo bench --bench do_step --
+//! Friction Wedge` runs only the FMUs whose identifier contains one of the words.
 
 #[path = "../tests/common/mod.rs"]
 mod common;
@@ -71,6 +72,9 @@ fn run(meta: &ModelMeta, h: f64, n: usize, host: Host, repeats: usize, reals: &[
 }
 
 fn main() {
+    // cargo passes `--bench` to a harness-less bench; the other words filter the FMUs.
+    let only: Vec<String> = std::env::args().skip(1).filter(|a| !a.starts_with("--")).collect();
+    let wanted = |id: &str| only.is_empty() || only.iter().any(|w| id.contains(w.as_str()));
     println!(
         "{:<34} {:>8} {:>11} {:>18} {:>12} {:>18} {:>14}",
         "FMU", "h", "doStep ns", "set+doStep+get ns", "ratio (I/O)", "secant host ns", "ratio (secant)"
@@ -94,7 +98,7 @@ fn main() {
                 secant / trivial_secant
             );
         };
-        for meta in one_per_binary().into_iter().map(|e| e.meta) {
+        for meta in one_per_binary().into_iter().map(|e| e.meta).filter(|m| wanted(m.model_identifier)) {
             row(meta.model_identifier, &[], meta);
             // The friction couplings step exactly by default (h_max = 0); their old grid
             // of 10 us sub-steps, for the comparison.

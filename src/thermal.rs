@@ -42,8 +42,14 @@ impl ThermalNode {
     pub fn step(&mut self, p: &ThermalParams, heat: f64, dt: f64) {
         let r = p.conductance * dt / p.capacity;
         if r != self.cached.0 {
-            // (1 - e^-r)/r, with its series near 0 where the quotient loses precision.
-            let f = if r < 1e-8 { 1.0 - 0.5 * r } else { -(-r).exp_m1() / r };
+            // (1 - e^-r)/r; below r = 1e-3 its series to r⁵ (the next term, r⁶/5040, is
+            // below 1e-21): a step's r changes with every sub-step length, and over
+            // steps far shorter than the housing's time constant no exponential is needed.
+            let f = if r < 1e-3 {
+                1.0 - r * (1.0 / 2.0 - r * (1.0 / 6.0 - r * (1.0 / 24.0 - r * (1.0 / 120.0 - r / 720.0))))
+            } else {
+                -(-r).exp_m1() / r
+            };
             self.cached = (r, f);
         }
         let f = self.cached.1;
@@ -75,6 +81,17 @@ mod tests {
             assert!((node.temperature - exact).abs() < 1e-9 * exact, "n = {n}: {} vs {exact}", node.temperature);
             let stored = P.capacity * (node.temperature - P.ambient);
             assert!((stored + node.heat_lost - power * t_end).abs() < 1e-6);
+        }
+    }
+
+    #[test]
+    fn one_step_cools_by_the_exponential_on_both_sides_of_the_series_switch() {
+        // No heat: T1 − T_amb = (T0 − T_amb)·e^(−r) exactly, r = G·dt/C.
+        for r in [1e-12, 1e-7, 1e-4, 0.99e-3, 1e-3, 1.01e-3, 0.3, 5.0] {
+            let mut node = ThermalNode::new(P.ambient + 100.0);
+            node.step(&P, 0.0, r * P.capacity / P.conductance);
+            let exact = 100.0 * (-r).exp();
+            assert!((node.temperature - P.ambient - exact).abs() < 1e-12 * 100.0, "r = {r}: {}", node.temperature - P.ambient);
         }
     }
 

@@ -537,6 +537,11 @@ fn write_deferred<M: CouplingModel>(meta: &ModelMeta, model: &M, values: &mut [f
 
 /// An error naming the first output picked by `which` (a value reference) that is not finite.
 fn finite_outputs(meta: &ModelMeta, values: &[f64], which: impl Fn(usize) -> bool) -> Outcome<()> {
+    // Nearly always every value is finite: one branch-free pass (x·0 is NaN only for a
+    // non-finite x) spares the search by causality at every step.
+    if values.iter().fold(0.0, |acc, &x| acc + x * 0.0) == 0.0 {
+        return Ok(());
+    }
     let bad = meta.variables.iter().enumerate().find(|&(i, v)| v.causality == Causality::Output && which(i) && !values[i].is_finite());
     match bad {
         Some((i, v)) => error(format!("output {} = {} (the model left its domain)", v.name, values[i])),

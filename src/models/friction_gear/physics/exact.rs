@@ -152,11 +152,12 @@ impl Motion {
         self.x0 - self.d * decay_m1(self.lambda * s) + (self.wd - self.b) * s
     }
 
-    /// X(s) − target and Ẋ(s), times `dir`, with one exponential.
-    fn gap_and_rate(&self, s: f64, target: f64, dir: f64) -> (f64, f64) {
+    /// X(s) − target, Ẋ(s) and Ẍ(s), times `dir`, with one exponential.
+    fn gap_and_rate(&self, s: f64, target: f64, dir: f64) -> (f64, f64, f64) {
         let em1 = decay_m1(self.lambda * s);
         let c = self.wd - self.b;
-        ((self.x0 - self.d * em1 + c * s - target) * dir, (self.lambda * self.d * (1.0 + em1) + c) * dir)
+        let transient = self.lambda * self.d * (1.0 + em1);
+        ((self.x0 - self.d * em1 + c * s - target) * dir, (transient + c) * dir, -self.lambda * transient * dir)
     }
 
     fn force_at(&self, x: f64) -> f64 {
@@ -223,14 +224,16 @@ fn vertical_stretch(path: &Combined, j: usize) -> (usize, usize, f64, f64) {
 }
 
 /// The first time in [0, hi] where `g` reaches 0, for `g(0) < 0 ≤ g(hi)` and `g`
-/// monotone there: Newton's method from `hi` (one exponential and a line: convex or
-/// concave, so it closes in from one side in a few steps), kept inside the shrinking
-/// bracket (bisection where a step would leave it). Returns a time where `g ≥ 0`.
-fn crossing(g: impl Fn(f64) -> (f64, f64), hi: f64) -> f64 {
+/// monotone there, `g` giving its value and first two derivatives: Halley's method from
+/// `hi` (one exponential and a line: convex or concave, so it closes in from one side;
+/// third order, so from the step's end it converges in two or three evaluations where
+/// Newton took four or five), kept inside the shrinking bracket (bisection where a step
+/// would leave it). Returns a time where `g ≥ 0`.
+fn crossing(g: impl Fn(f64) -> (f64, f64, f64), hi: f64) -> f64 {
     let (mut lo, mut hi) = (0.0, hi);
     let mut s = hi;
     for _ in 0..60 {
-        let (v, dv) = g(s);
+        let (v, dv, d2v) = g(s);
         if v >= 0.0 {
             hi = s;
         } else {
@@ -239,7 +242,11 @@ fn crossing(g: impl Fn(f64) -> (f64, f64), hi: f64) -> f64 {
         if v == 0.0 {
             return s;
         }
-        let step = v / dv;
+        let newton = v / dv;
+        // Halley's correction of the Newton step; a denominator far from 1 (a point far
+        // from the root, near a turn) keeps the plain Newton step.
+        let shrink = 1.0 - 0.5 * newton * d2v / dv;
+        let step = if (0.5..=2.0).contains(&shrink) { newton / shrink } else { newton };
         if dv > 0.0 && step.abs() <= 1e-14 * s {
             // Converged: the root lies within this step; take the side where g ≥ 0.
             if v > 0.0 {
@@ -861,6 +868,10 @@ impl Coupling {
             let rest_x = self.rest_x(sigma);
             let g = |s: f64| sigma * (q + qd * s - qk0 * (-mu * s).exp()) - half_gap - rest_x;
             let dg = |s: f64| sigma * (qd + mu * qk0 * (-mu * s).exp());
+            let g3 = |s: f64| {
+                let e = qk0 * (-mu * s).exp();
+                (sigma * (q + qd * s - e) - half_gap - rest_x, sigma * (qd + mu * e), -sigma * mu * mu * e)
+            };
             // g is linear plus one exponential: at most one turning point, so the first
             // contact lies before it or, if g still rises there, at the end.
             let turn = {
@@ -876,14 +887,14 @@ impl Coupling {
                 break;
             }
             if g(0.0) < 0.0 && g(end) >= 0.0 {
-                let s = crossing(|s| (g(s), dg(s)), end);
+                let s = crossing(g3, end);
                 if hit.is_none_or(|(h, _)| s < h) {
                     hit = Some((s, sigma));
                 }
             } else if let Some(t) = turn.filter(|&t| g(0.0) >= 0.0 && g(t) < 0.0 && g(rest) >= 0.0) {
                 // Touching as the bodies part (g(0) is rounding at the rest point): g dips
                 // below 0 and comes back within the step; the contact is where it does.
-                let s = t + crossing(|s| (g(t + s), dg(t + s)), rest - t);
+                let s = t + crossing(|s| g3(t + s), rest - t);
                 if hit.is_none_or(|(h, _)| s < h) {
                     hit = Some((s, sigma));
                 }

@@ -37,6 +37,18 @@ impl Curve {
         Curve { pts: self.pts.iter().map(|&(x, s)| (x, f * s)).collect() }
     }
 
+    /// (1 − α)·self + α·other on the union of both curves' junction points: the
+    /// characteristic part of the way from one to the other (both over the same stroke).
+    pub fn blend(&self, other: &Curve, alpha: f64) -> Result<Curve, String> {
+        if self.stroke() != other.stroke() {
+            return Err(format!("the characteristics end at {} m and {} m: they must share the stroke", self.stroke(), other.stroke()));
+        }
+        let mut xs: Vec<f64> = self.pts.iter().chain(&other.pts).map(|p| p.0).collect();
+        xs.sort_by(f64::total_cmp);
+        xs.dedup();
+        Curve::new(xs.into_iter().map(|x| (x, (1.0 - alpha) * self.eval(x) + alpha * other.eval(x))).collect())
+    }
+
     pub fn points(&self) -> &[(f64, f64)] {
         &self.pts
     }
@@ -110,5 +122,19 @@ mod tests {
         assert!(Curve::new(vec![(0.1, 1.0), (1.0, 2.0)]).is_err());
         assert!(Curve::new(vec![(0.0, 1.0), (0.0, 2.0)]).is_err());
         assert!(Curve::new(vec![(0.0, -1.0), (1.0, 2.0)]).is_err());
+    }
+
+    #[test]
+    fn blend_runs_pointwise_between_two_curves() {
+        let a = Curve::new(vec![(0.0, 1.0), (2.0, 5.0)]).unwrap();
+        let b = Curve::new(vec![(0.0, 1.0), (1.0, 1.5), (2.0, 3.0)]).unwrap();
+        let h = a.blend(&b, 0.25).unwrap();
+        assert_eq!(h.points().len(), 3);
+        for x in [0.0, 0.3, 1.0, 1.7, 2.0] {
+            assert!((h.eval(x) - (0.75 * a.eval(x) + 0.25 * b.eval(x))).abs() < 1e-12, "x = {x}");
+        }
+        assert_eq!(a.blend(&b, 0.0).unwrap().eval(1.0), a.eval(1.0));
+        assert_eq!(a.blend(&b, 1.0).unwrap().eval(1.0), b.eval(1.0));
+        assert!(a.blend(&Curve::new(vec![(0.0, 1.0), (3.0, 2.0)]).unwrap(), 0.5).is_err());
     }
 }

@@ -3,7 +3,7 @@
 
 use super::curve::Curve;
 use super::gear::GearLaw;
-use super::physics::{self, Coupling, CouplingParams, GearSet, Plastic};
+use super::physics::{self, Coupling, CouplingParams, GearSet, Plastic, RunningIn};
 use crate::coupling;
 use crate::fmi::meta::{vr_of, ModelDocs, Variable};
 use crate::thermal::ThermalParams;
@@ -166,24 +166,33 @@ const fn write_block<const N: usize>(vars: &mut [Variable; N], at: usize, n: &Bl
         Variable::parameter(n.g_housing, d.g_housing, 0.0, 1e7, "W/K", "", "Heat-transfer conductance from one gear housing to ambient");
 }
 
-/// Reads a gear's parameter block at value reference `at`.
-fn read_block(values: &[f64], at: usize, n: &BlockNames, ambient: f64) -> Result<GearSet, String> {
-    let table = |count: f64, x0: usize, s0: usize, what: &str| {
-        let pts = (0..count as usize).map(|j| (values[at + x0 + j], values[at + s0 + j])).collect();
-        Curve::new(pts).map_err(|e| format!("{what}: {e}"))
-    };
-    let loading = table(values[at + B_N_POINTS], B_X_1, B_S_1, &format!("loading table {}.., {}..", n.x[0], n.s[0]))?;
+/// A table of `count` junction points with its x column at `x0` and its S column at `s0`.
+fn table(values: &[f64], count: f64, x0: usize, s0: usize, what: &str) -> Result<Curve, String> {
+    let pts = (0..count as usize).map(|j| (values[x0 + j], values[s0 + j])).collect();
+    Curve::new(pts).map_err(|e| format!("{what}: {e}"))
+}
+
+/// The loading and unloading lines of the gear's parameter block at `at`.
+fn read_lines(values: &[f64], at: usize, n: &BlockNames) -> Result<(Curve, Curve), String> {
+    let loading = table(values, values[at + B_N_POINTS], at + B_X_1, at + B_S_1, &format!("loading table {}.., {}..", n.x[0], n.s[0]))?;
     let unloading = if values[at + B_N_POINTS_U] == 0.0 {
         loading.scaled(1.0 - values[at + B_ETA])
     } else {
-        table(values[at + B_N_POINTS_U], B_XU_1, B_SU_1, &format!("unloading table {}.., {}..", n.xu[0], n.su[0]))?
+        let what = format!("unloading table {}.., {}..", n.xu[0], n.su[0]);
+        table(values, values[at + B_N_POINTS_U], at + B_XU_1, at + B_SU_1, &what)?
     };
+    Ok((loading, unloading))
+}
+
+/// Reads a gear's parameter block at value reference `at`.
+fn read_block(values: &[f64], at: usize, n: &BlockNames, ambient: f64) -> Result<GearSet, String> {
+    let (loading, unloading) = read_lines(values, at, n)?;
     if values[at + B_C_HOUSING] <= 0.0 {
         return Err(format!("{} = {}: must be > 0", n.c_housing, values[at + B_C_HOUSING]));
     }
     let law = GearLaw::new(loading, unloading, values[at + B_K_B]).map_err(|e| e.replace("k_b =", &format!("{} =", n.k_b)))?;
     let thermal = ThermalParams { capacity: values[at + B_C_HOUSING], conductance: values[at + B_G_HOUSING], ambient };
-    Ok(GearSet { law, count: 1.0, thermal })
+    Ok(GearSet { law, count: 1.0, thermal, running_in: None })
 }
 
 // The one-gear-type layout: value references after the common interface (0..=6), each
@@ -215,7 +224,65 @@ pub const XS_1: usize = N_POINTS_S + 1;
 pub const SS_1: usize = XS_1 + MAX_POINTS;
 pub const SLACK: usize = N_POINTS_S + SPRING_BLOCK;
 pub const BETA_K_Q: usize = SLACK + 1;
-pub const N_VARS: usize = BETA_K_Q + 1;
+/// The running-in block: E_r, then the run-in loading table and its η.
+pub const RUN_IN_ENERGY: usize = BETA_K_Q + 1;
+pub const R_N_POINTS: usize = RUN_IN_ENERGY + 1;
+pub const R_X_1: usize = R_N_POINTS + 1;
+pub const R_S_1: usize = R_X_1 + MAX_POINTS;
+pub const R_ETA: usize = R_S_1 + MAX_POINTS;
+pub const N_VARS: usize = R_ETA + 1;
+
+/// Names of the run-in table's parameters.
+const R_X: [&str; MAX_POINTS] = numbered!("r_", "x_");
+const R_S: [&str; MAX_POINTS] = numbered!("r_", "S_");
+
+/// The friction work through which a gear as delivered runs in to 95 % of the way
+/// (α = 1 − e^(−W/E_r) = 0.95): η of the 0.5 MJ of impacts that 10.1.2 introduces
+/// before the collision test (line 2785), the energy after which the method takes a
+/// spring-friction gear as run in.
+pub const fn running_in_energy(eta: f64) -> f64 {
+    eta * 0.5e6 / 2.995_732_273_553_991 // ln 20
+}
+
+/// The running-in block at `at`: the energy E_r of `d` (0: the gear does not run in)
+/// and the run-in tables of `r`.
+const fn running_in_parameters<const N: usize>(v: &mut [Variable; N], at: usize, d: &GearData, r: &GearData, runs_in: bool) {
+    v[at] = Variable::parameter(
+        "run_in_energy",
+        if runs_in { running_in_energy(d.eta) } else { 0.0 },
+        0.0,
+        1e12,
+        "J",
+        "kJ",
+        "Running-in energy E_r of one gear: friction work over which the characteristic covers 1 - 1/e of the way from the \
+tables above (as delivered) to the run-in table r_* (alpha = 1 - exp(-W_f/E_r), renewed each time the gear is back at rest); 0: no running-in",
+    );
+    v[at + 1] = Variable::integer_parameter(
+        "r_n_points",
+        r.n as i32,
+        2,
+        MAX_POINTS as i32,
+        "Junction points of the run-in loading table (used when run_in_energy > 0); its last x is the stroke",
+    );
+    let mut j = 0;
+    while j < MAX_POINTS {
+        [v[at + 2 + j], v[at + 2 + MAX_POINTS + j]] = junction(
+            (R_X[j], R_S[j]),
+            r.loading[j],
+            ("Run-in loading table junction point: gear compression", "Run-in loading table junction point: force"),
+        );
+        j += 1;
+    }
+    v[at + 2 + 2 * MAX_POINTS] = Variable::parameter(
+        "r_eta",
+        r.eta,
+        0.0,
+        0.999,
+        "",
+        "",
+        "Irreversible energy absorption coefficient of the run-in gear: its unloading line is (1-r_eta) times its loading table",
+    );
+}
 
 /// Names of a spring part's block (with a prefix in the two-gear layout).
 pub struct SpringNames {
@@ -287,7 +354,7 @@ fn read_spring(values: &[f64], at: usize, names: &SpringNames, gear: &GearSet, k
     let line = Curve::new((0..n).map(|j| (x(j), s(j))).collect()).map_err(|e| format!("spring part {}..: {e}", names.x[0]))?;
     let law = GearLaw::new(line.clone(), line, gear.law.k_b)
         .map_err(|e| format!("spring part: {}", e.replace("k_b =", &format!("{k_b} =")).replace("loading branch", "spring part")))?;
-    Ok(Some(GearSet { law, count: gear.count, thermal: gear.thermal }))
+    Ok(Some(GearSet { law, count: gear.count, thermal: gear.thermal, running_in: None }))
 }
 
 /// S_s at or above this switches plasticity of element k off.
@@ -410,7 +477,7 @@ const SAMPLE: GearData = GearData {
     spring: [(0.0, 0.0); MAX_POINTS],
     n_s: 0,
 };
-const SINGLE_LAYOUT: [Variable; N_VARS] = variables(&SAMPLE);
+const SINGLE_LAYOUT: [Variable; N_VARS] = variables(&SAMPLE, &SAMPLE, false);
 const _: () = assert!(
     vr_of(&SINGLE_LAYOUT, "T_housing") == T_HOUSING
         && vr_of(&SINGLE_LAYOUT, "Q_ambient") == Q_AMBIENT
@@ -434,9 +501,15 @@ const _: () = assert!(
         && vr_of(&SINGLE_LAYOUT, "T_ambient") == T_AMBIENT
         && vr_of(&SINGLE_LAYOUT, "T_start") == T_START
         && vr_of(&SINGLE_LAYOUT, "h_max") == H_MAX
+        && vr_of(&SINGLE_LAYOUT, "run_in_energy") == RUN_IN_ENERGY
+        && vr_of(&SINGLE_LAYOUT, "r_x_1") == R_X_1
+        && vr_of(&SINGLE_LAYOUT, "r_S_1") == R_S_1
+        && vr_of(&SINGLE_LAYOUT, "r_eta") == R_ETA
 );
 
-pub const fn variables(d: &GearData) -> [Variable; N_VARS] {
+/// The variable table of a preset `d`; `r`: the run-in tables it runs in to (`d` itself:
+/// no running-in, `run_in_energy` = 0).
+pub const fn variables(d: &GearData, r: &GearData, runs_in: bool) -> [Variable; N_VARS] {
     let mut v = coupling::table::<N_VARS>(&[coupling::INTERFACE[0]; N_VARS - 7]);
     v[T_HOUSING] =
         Variable::output("T_housing", "K", "degC", Some(0.0), true, "Lumped housing temperature of each gear, heated by its friction work");
@@ -462,6 +535,7 @@ pub const fn variables(d: &GearData) -> [Variable; N_VARS] {
     spring_parameters(&mut v, N_POINTS_S, &SPRING, d);
     v[SLACK] = super::fmu::SLACK_VARIABLE;
     v[BETA_K_Q] = super::fmu::BETA_K_Q_VARIABLE;
+    running_in_parameters(&mut v, RUN_IN_ENERGY, d, r, runs_in);
     v
 }
 
@@ -470,9 +544,40 @@ pub fn params(values: &[f64]) -> Result<CouplingParams, String> {
     if values[K_K] <= 0.0 {
         return Err(format!("k_k = {}: must be > 0", values[K_K]));
     }
-    let set = GearSet { count: values[N_GEARS], ..read_block(values, GEAR, &SINGLE, values[T_AMBIENT])? };
+    let mut set = GearSet { count: values[N_GEARS], ..read_block(values, GEAR, &SINGLE, values[T_AMBIENT])? };
+    set.running_in = read_running_in(values, &set)?;
     let spring = read_spring(values, N_POINTS_S, &SPRING, &set, "k_b")?;
     coupling_of(std::iter::once(set).chain(spring).collect(), values, K_K, BETA_K_Q, values[N_GEARS])
+}
+
+/// The running-in of the single layout's gear, None for run_in_energy = 0; both ends
+/// checked as laws, errors naming the variables.
+fn read_running_in(values: &[f64], set: &GearSet) -> Result<Option<RunningIn>, String> {
+    let energy = values[RUN_IN_ENERGY];
+    if !(energy >= 0.0 && energy.is_finite()) {
+        return Err(format!("run_in_energy = {energy}: must be a finite energy >= 0 J (0: no running-in)"));
+    }
+    if energy == 0.0 {
+        return Ok(None);
+    }
+    if !(values[R_ETA] >= 0.0 && values[R_ETA] < 1.0) {
+        return Err(format!("r_eta = {}: must be in [0, 1)", values[R_ETA]));
+    }
+    let r_loading = table(values, values[R_N_POINTS], R_X_1, R_S_1, "run-in table r_x_.., r_S_..")?;
+    if r_loading.stroke() != set.law.stroke() {
+        let last = values[R_N_POINTS] as usize - 1;
+        return Err(format!(
+            "{} = {} m: the run-in table must end at the stroke of the tables as delivered, {} m",
+            R_X[last],
+            r_loading.stroke(),
+            set.law.stroke()
+        ));
+    }
+    let delivered = read_lines(values, GEAR, &SINGLE)?;
+    let ri = RunningIn { delivered, run_in: (r_loading.clone(), r_loading.scaled(1.0 - values[R_ETA])), energy };
+    let k_b = set.law.k_b;
+    ri.law(1.0, k_b).map_err(|e| format!("run-in table r_x_.., r_S_..: {}", e.replace("k_b =", "k_b (shared) =")))?;
+    Ok(Some(ri))
 }
 
 /// Element k's plasticity of `sides` car sides in series: each yields at S_s and

@@ -255,7 +255,7 @@ fn data_from(loading: &Curve, s: &Spec, k_k: f64) -> GearData {
 
 /// Coupling parameters of fitted data.
 pub fn params_of(d: &GearData) -> CouplingParams {
-    let mut values: Vec<f64> = variables(d).iter().map(|v| v.start).collect();
+    let mut values: Vec<f64> = variables(d, d, false).iter().map(|v| v.start).collect();
     values[crate::coupling::Q] = 0.0;
     super::super::tabulated::params(&values).expect("fitted presets are valid")
 }

@@ -152,6 +152,29 @@ fn calibration_html(meta: &ModelMeta) -> String {
 
 include!("fitted.rs");
 
+/// The gears the monograph gives as delivered and run in (chapter 1): each as-delivered
+/// preset runs in towards its run-in partner's tables.
+pub const RUNNING_IN: [(&str, &str); 6] = [
+    ("DraftGear_Sh1TM_AsDelivered", "DraftGear_Sh1TM_RunIn"),
+    ("DraftGear_Sh2V_AsDelivered", "DraftGear_Sh2V_RunIn"),
+    ("DraftGear_Sh2T_AsDelivered", "DraftGear_Sh2T_RunIn"),
+    ("DraftGear_PMK110A_AsDelivered", "DraftGear_PMK110A_RunIn"),
+    ("DraftGear_Sh6TO4_AsDelivered", "DraftGear_Sh6TO4_RunIn"),
+    ("DraftGear_PF4_AsDelivered", "DraftGear_PF4_RunIn"),
+];
+
+/// The preset whose tables preset `i` runs in to (`i` itself: it does not run in).
+pub const fn running_in_target(i: usize) -> usize {
+    let mut j = 0;
+    while j < RUNNING_IN.len() {
+        if crate::fmi::meta::str_eq(SPECS[i].id, RUNNING_IN[j].0) {
+            return index(RUNNING_IN[j].1);
+        }
+        j += 1;
+    }
+    i
+}
+
 const N_PRESETS: usize = SPECS.len();
 
 const PLACEHOLDER: ModelMeta = ModelMeta {
@@ -170,7 +193,8 @@ static VARS: [[Variable; N_VARS]; N_PRESETS] = {
     let mut a = [[INTERFACE[0]; N_VARS]; N_PRESETS];
     let mut i = 0;
     while i < N_PRESETS {
-        a[i] = variables(&FITTED[i]);
+        let r = running_in_target(i);
+        a[i] = variables(&FITTED[i], &FITTED[r], r != i);
         i += 1;
     }
     a

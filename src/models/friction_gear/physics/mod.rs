@@ -113,6 +113,8 @@ pub struct GearSet {
     /// Number a_i of these gears in series.
     pub count: f64,
     pub thermal: ThermalParams,
+    /// How the law runs in as friction work accumulates (None: it stays as it is).
+    pub running_in: Option<RunningIn>,
 }
 
 /// Plastic deformation of element k beyond its elastic limit, (I.6)-(I.8): Prandtl's
@@ -153,7 +155,7 @@ impl CouplingParams {
     /// `n` identical gears (1: car against a rigid stop; 2: two cars).
     pub fn single(gear: GearLaw, n: f64, k_k: f64, beta_k: f64, gap: f64, thermal: ThermalParams) -> Self {
         CouplingParams {
-            gears: vec![GearSet { law: gear, count: n, thermal }],
+            gears: vec![GearSet { law: gear, count: n, thermal, running_in: None }],
             k_k,
             beta_k,
             beta_k_q: 0.0,
@@ -210,6 +212,9 @@ pub struct GearState {
     pub jumps: u64,
     /// Housing of one gear of the set.
     pub housing: ThermalNode,
+    /// The share α of the way from the as-delivered to the run-in law that the set's
+    /// law has taken (0 without running-in).
+    pub run_in: f64,
     /// Scratch of the current sub-step: (x, y, jumps) at its start, friction work of
     /// one gear in it.
     before: (f64, f64, u64),
@@ -321,6 +326,7 @@ impl Coupling {
                 friction: 0.0,
                 jumps: 0,
                 housing: ThermalNode::new(t_start),
+                run_in: 0.0,
                 before: (0.0, 0.0, 0),
                 slip: 0.0,
                 seg_y: 0.0,
@@ -550,6 +556,7 @@ impl Coupling {
         }
         self.q = q;
         self.finish_step(viscous, plastic, dt);
+        self.run_in();
     }
 
     /// Books a step's dissipation (each gear's `slip`, element k's viscous and plastic
@@ -579,7 +586,9 @@ impl Coupling {
 
 mod collision;
 mod exact;
+mod running_in;
 mod series;
 mod state;
 
 pub use collision::{two_car_collision, Impact};
+pub use running_in::RunningIn;

@@ -23,12 +23,13 @@ impl Coupling {
             v.extend([g.x, g.y, g.branch as i32 as f64, g.friction, g.jumps as f64, g.housing.temperature, g.housing.heat_lost]);
         }
         v.extend(self.track.save(self.sets.len()));
+        v.extend(self.sets.iter().map(|g| g.run_in));
         v
     }
 
     /// Restores [`Coupling::save`]'s numbers; rejects impossible states.
     pub fn load(&mut self, s: &[f64]) -> Result<(), String> {
-        let n = 12 + 9 * self.sets.len() + 11;
+        let n = 12 + 10 * self.sets.len() + 11;
         if s.len() != n {
             return Err(format!("expected {n} state values, got {}", s.len()));
         }
@@ -50,8 +51,21 @@ impl Coupling {
             (g.x, g.y, g.branch, g.friction, g.jumps) = (c[0], c[1], branch, c[3], c[4] as u64);
             g.housing = ThermalNode::restored(c[5], c[6]);
         }
-        let track = super::exact::Track::load(&s[12 + 7 * self.sets.len()..], self.sets.len())?;
-        self.sets = sets;
+        let tail = n - self.sets.len();
+        let track = super::exact::Track::load(&s[12 + 7 * self.sets.len()..tail], self.sets.len())?;
+        if self.p.gears.iter().any(|g| g.running_in.is_some()) {
+            // The laws at the state's running-in, all or none.
+            let (params, before) = (self.p.gears.clone(), self.sets.clone());
+            self.sets = sets;
+            if let Err(e) = self.set_running_in(&s[tail..]) {
+                (self.p.gears, self.sets) = (params, before);
+                return Err(e);
+            }
+        } else if s[tail..].iter().any(|&a| a != 0.0) {
+            return Err("state holds a running-in share for a gear that does not run in".into());
+        } else {
+            self.sets = sets;
+        }
         self.track = track;
         (self.sigma, self.q_k, self.rate_k, self.s, self.q, self.work, self.viscous, self.power) =
             (s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7]);

@@ -353,13 +353,24 @@ fn drop_hammer_measures_e_kn_and_e_km_after_running_in() {
     assert!((kn / 60e3 - 1.0).abs() < 0.01 && km > kn);
     let pmk = run("DraftGear_PMK110A_RunIn").get("E_kn").unwrap();
     assert!((70e3..=85e3).contains(&pmk), "PMK-110A E_kn {pmk}");
+    // The gear as delivered: one specimen through the programme. Its few first drops
+    // measure about 25 kJ; the running-in cycles run it in to the run-in gear's 60 kJ.
     let delivered = run("DraftGear_Sh2V_AsDelivered");
-    assert!(delivered.get("E_kn").unwrap().is_nan());
-    let f = delivered.figures.iter().find(|f| f.key == "E_kn").unwrap();
-    assert!(f.reason.contains("closes under"), "{}", f.reason);
-    let km = delivered.get("E_km").unwrap();
-    assert!((km / 25e3 - 1.0).abs() < 0.1, "as delivered E_km {km}");
-    assert!(delivered.figures.iter().any(|f| f.key == "E_km" && f.label.contains("full stroke")));
+    let (e0, kn_d) = (delivered.get("E0").unwrap(), delivered.get("E_kn").unwrap());
+    println!("Sh-2-V as delivered: E0 {:.2} kJ, E_kn after running-in {:.2} kJ", e0 * 1e-3, kn_d * 1e-3);
+    assert!((e0 / 25e3 - 1.0).abs() < 0.1, "as delivered E0 {e0}");
+    assert!((kn_d / kn - 1.0).abs() < 0.01, "run in by the programme: E_kn {kn_d} against the run-in preset's {kn}");
+    // The first cycle changes the gear: its early drops compress it further than the
+    // same drops of the next cycle.
+    let drops = delivered.traces.iter().find(|t| t.name == "drops").unwrap();
+    let stroke_at = |phase: f64| drops.rows.iter().find(|r| r[0] == phase).unwrap()[2];
+    assert!(stroke_at(1.0) > 1.1 * stroke_at(2.0), "cycle 1 {} m, cycle 2 {} m", stroke_at(1.0), stroke_at(2.0));
+    // Wear and ultimate load: the model has no wear law beyond running-in, so a run-in
+    // gear keeps its capacities to the bisection's resolution.
+    for key in ["dE_kn_wear", "dE_km_wear", "dE_kn_ultimate", "dE_km_ultimate"] {
+        assert!(sh2v.get(key).unwrap().abs() < 2e-3, "{key} = {}", sh2v.get(key).unwrap());
+    }
+    assert!(sh2v.get("E_wear").unwrap() >= 50e6 && sh2v.get("P_ultimate").unwrap() >= 3.3e6);
 }
 
 #[test]
@@ -376,13 +387,16 @@ fn each_procedure_ends_with_a_verdict_on_the_monographs_criteria() {
     assert_eq!(ok.passed(), Some(true));
     // A standard's criteria replace them; an undetermined figure gives no overall verdict.
     let c = |key: &str, min: Option<f64>, max: Option<f64>| Criterion { key: key.into(), min, max, source: "test".into() };
-    r.judge(&[c("E0", Some(20e3), None), c("E_km", None, Some(30e3))]);
+    r.judge(&[c("E0", Some(20e3), None), c("E_km", None, Some(100e3))]);
     assert_eq!(r.passed(), Some(true));
-    r.judge(&[c("E_kn", Some(1.0), None)]);
-    assert_eq!((r.passed(), r.verdicts[0].passed), (None, None));
-    assert!(r.verdicts[0].why.contains("closes under"), "{}", r.verdicts[0].why);
     r.judge(&[c("no_such", Some(1.0), None)]);
     assert!(r.verdicts[0].why.contains("no such figure"));
+    // A gear that closes under 2 MN has no E_kn: no overall verdict on it.
+    let no_wear = drop_hammer::DropHammer { wear_energy: 0.0, ultimate_drops: 0, ..Default::default() };
+    let mut rubber = drop_hammer::run(&mut device("DraftGear_R2P_Dynamic"), &no_wear, &()).unwrap();
+    rubber.judge(&[c("E_kn", Some(1.0), None)]);
+    assert_eq!((rubber.passed(), rubber.verdicts[0].passed), (None, None));
+    assert!(rubber.verdicts[0].why.contains("closes under"), "{}", rubber.verdicts[0].why);
     let s = static_test::run(&mut device("DraftGear_Sh2V_RunIn"), &static_test::StaticTest { hold_time: 10.0, ..Default::default() }, &())
         .unwrap();
     assert!(s.passed().is_none() && s.markdown().contains("## Verdict: none"));

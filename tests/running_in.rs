@@ -1,6 +1,6 @@
 //! Running-in of the as-delivered presets (chapter 1, 10.1.2): the characteristic moves
 //! from the as-delivered tables to the run-in tables as friction work accumulates,
-//! α = 1 − e^(−W_f/E_r), renewed at each return to rest.
+//! α = 1 − e^(−(W_f/E_r)ⁿ), renewed at each return to rest.
 
 use railfmu::models::friction_gear::catalogue::{index, VARIANTS};
 use railfmu::models::friction_gear::curve::Curve;
@@ -58,19 +58,20 @@ fn the_loading_line_is_the_blend_of_friction_work_before_each_cycle() {
         // Loadings to 60 mm: below closure for both tables.
         let depth = 0.060;
         let mut last_alpha = -1.0;
-        for k in 0..12 {
+        for k in 0..30 {
             let w_f = c.friction_work();
-            let alpha = -(-w_f / e_r).exp_m1();
+            let alpha = -(-(w_f / e_r).powi(3)).exp_m1();
             let peak = cycle(&mut c, depth, 600, 1e-3, k % 2 == 1);
             // The top of the loading: the gear at its deepest compression.
             let x = depth - peak / 1e10;
             let expected = (1.0 - alpha) * delivered.eval(x) + alpha * run_in.eval(x);
             assert!((peak / expected - 1.0).abs() < 1e-6, "{id}, cycle {k}: peak {peak} N, the blend at alpha = {alpha} gives {expected} N");
-            assert!(alpha > last_alpha, "{id}: running-in must go on");
-            assert_eq!(c.sets[0].run_in, -(-c.friction_work() / e_r).exp_m1(), "{id}: renewed at the return to rest");
+            assert!(alpha > last_alpha || (alpha == 0.0 && k == 0), "{id}: running-in must go on");
+            assert_eq!(c.sets[0].run_in, -(-(c.friction_work() / e_r).powf(3.0)).exp_m1(), "{id}: renewed at the return to rest");
+            assert_eq!(v[tabulated::RUN_IN_EXPONENT], 3.0);
             last_alpha = alpha;
         }
-        assert!(last_alpha > 0.5, "{id}: alpha = {last_alpha} after 12 loadings");
+        assert!(last_alpha > 0.5, "{id}: alpha = {last_alpha} after 30 loadings");
     }
 }
 
@@ -167,6 +168,7 @@ fn run_in_parameters_are_validated_by_name() {
     assert!(with(tabulated::RUN_IN_ENERGY, -1.0).contains("run_in_energy"));
     assert!(with(tabulated::RUN_IN_ENERGY, f64::NAN).contains("run_in_energy"));
     assert!(with(tabulated::R_ETA, 1.0).contains("r_eta"));
+    assert!(with(tabulated::RUN_IN_EXPONENT, 0.0).contains("run_in_exponent"));
     let last = tabulated::R_X_1 + base[tabulated::R_N_POINTS] as usize - 1;
     assert!(with(last, 0.2).contains("r_x_"), "{}", with(last, 0.2));
     // No running-in: the run-in table is not used, nor checked.

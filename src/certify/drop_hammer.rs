@@ -9,15 +9,29 @@
 //!   introduced by the drop under which the force reaches 2 MN, and the maximum E_km, at
 //!   3 MN or at the full stroke, whichever comes first; each found by bisection on the
 //!   height between the drops of the last running-in cycle that bracket it.
+//! * Wear (line 2735): basic cycles until the energy introduced in all (running-in
+//!   included) reaches the rated 50 MJ; E_kn and E_km again, and their change.
+//! * Ultimate load (lines 2741-2745): from 10 mm above the height that closes the gear,
+//!   raised by 10 mm until the force reaches 3.3 MN, then 20 drops from that height;
+//!   E_kn and E_km again.
 //! * The thermal limits, 600 kJ in any 30 min and 800 kJ in any hour (sliding windows, as
 //!   the endurance test keeps them): drops are spaced, and pauses inserted, on the test's
-//!   time line (each drop is simulated on a gear at rest at room temperature).
+//!   time line.
+//!
+//! One instance of the gear goes through the whole programme, as one specimen goes
+//! through the machine: what a drop does to it (running-in, wear, residual deformation)
+//! stays for the next. After each drop the weight is lifted off and the gear comes back
+//! to rest. The bisections for E_kn, E_km and the search for a first drop that does not
+//! close are probes: drops from a saved state of the instance, which is put back after
+//! each. The cooling between drops is not simulated (the friction characteristics do
+//! not depend on the housing temperature); the time line keeps the limits.
 //!
 //! The weight's motion is integrated by velocity Verlet with gravity; body 1 of the
 //! coupling is the anvil, body 2 the weight: q = −d (d the weight's travel from
 //! contact), force P = −S on the weight, upwards.
 
 use super::static_test::stroke_of;
+use super::rig::Snapshot;
 use super::{Carried, CrossCheck, Device, Plot, Progress, Report, Rig, Series, Table};
 
 #[derive(Clone, Debug)]
@@ -40,6 +54,13 @@ pub struct DropHammer {
     pub interval: f64,
     pub limits: Vec<(f64, f64)>,
     pub stroke: Option<f64>,
+    /// Energy introduced in all by the end of the wear stage [J] (0: no wear stage).
+    pub wear_energy: f64,
+    /// Drops from the ultimate-load height (0: no ultimate-load stage), the force that
+    /// sets that height [N], and its height step [m].
+    pub ultimate_drops: usize,
+    pub ultimate_force: f64,
+    pub ultimate_increment: f64,
 }
 
 impl Default for DropHammer {
@@ -57,6 +78,10 @@ impl Default for DropHammer {
             // 600 kJ in any 30 min and the 800 kJ per hour recommended (10.1.2).
             limits: vec![(600e3, 1800.0), (800e3, 3600.0)],
             stroke: None,
+            wear_energy: 50e6,
+            ultimate_drops: 20,
+            ultimate_force: 3.3e6,
+            ultimate_increment: 0.01,
         }
     }
 }
@@ -90,7 +115,8 @@ const HEIGHT_RESOLUTION: f64 = 1e-4;
 /// turns true, narrowed by bisection on the height; None if no drop reaches it, the
 /// first drop alone (and a default below it) if the first already does.
 fn bracket(
-    device: &Device,
+    rig: &mut Rig,
+    from: &Snapshot,
     p: &DropHammer,
     st_k: f64,
     series: &[Drop],
@@ -102,7 +128,7 @@ fn bracket(
     }
     let (mut lo, mut hi) = (series[j - 1].clone(), series[j].clone());
     while hi.height - lo.height > HEIGHT_RESOLUTION {
-        let (d, _) = drop_once(device, p, st_k, 0.5 * (lo.height + hi.height), false)?;
+        let d = probe(rig, from, p, st_k, 0.5 * (lo.height + hi.height))?;
         if reached(&d) {
             hi = d;
         } else {
@@ -117,21 +143,20 @@ fn energy_at(lo: &Drop, hi: &Drop, at: impl Fn(&Drop) -> f64, value: f64) -> f64
     super::interpolate(&[(at(lo), lo.energy), (at(hi), hi.energy)], value).unwrap_or(hi.energy)
 }
 
-/// Simulates one drop from `height` on a fresh instance.
-pub fn drop_once(device: &Device, p: &DropHammer, st_k: f64, height: f64, record: bool) -> Result<(Drop, Option<(Table, Table)>), String> {
-    let mut rig = Rig::new(device, "drop")?;
-    if record {
-        rig.record();
-    }
+/// One drop from `height` on the gear as the programme has left it, then the weight
+/// lifted off and the gear back at rest.
+pub fn drop_on(rig: &mut Rig, p: &DropHammer, st_k: f64, height: f64) -> Result<Drop, String> {
     let (g, h) = (p.weight, p.step);
     let m = g / p.gravity;
+    // The energies are the instance's totals: this drop's are their change.
+    let held = rig.last.e_abs + rig.last.e_stored;
     let mut body = Carried { m, weight: g, z: 0.0, zd: (2.0 * p.gravity * height).sqrt(), s: rig.last.s };
     let mut r = Drop { height, ..Default::default() };
     let mut loading = true;
     let mut t_top = f64::INFINITY;
     let steps = (2.0 / h).ceil() as usize;
     for k in 0..steps {
-        let s = body.step(&mut rig, h, 0.0)?;
+        let s = body.step(rig, h, 0.0)?;
         let (d, vd, force) = (body.z, body.zd, -s.s);
         let x = rig.stroke(-d);
         if loading && d > r.travel {
@@ -140,7 +165,7 @@ pub fn drop_once(device: &Device, p: &DropHammer, st_k: f64, height: f64, record
             }
             r.travel = d;
             let input = g * (height + d) - 0.5 * m * vd * vd;
-            r.balance = (s.e_abs + s.e_stored) / input - 1.0;
+            r.balance = (s.e_abs + s.e_stored - held) / input - 1.0;
         } else if loading && d < r.travel {
             loading = false;
             t_top = k as f64 * h;
@@ -155,7 +180,88 @@ pub fn drop_once(device: &Device, p: &DropHammer, st_k: f64, height: f64, record
         }
     }
     r.energy = (height + r.stroke.min(st_k)) * g;
-    Ok((r, rig.recorded()))
+    lift_off(rig, -body.z, h)?;
+    Ok(r)
+}
+
+/// Lifts the weight off the gear from input `q` (at a steady rate over 50 ms) and
+/// leaves the gear 50 ms at rest, so that it is back at its free length.
+fn lift_off(rig: &mut Rig, q: f64, h: f64) -> Result<(), String> {
+    let n = (0.05 / h).ceil() as usize;
+    let v = -q / (n as f64 * h);
+    for k in 0..n {
+        rig.step(q + v * k as f64 * h, v, h)?;
+    }
+    for _ in 0..n {
+        rig.step(0.0, 0.0, h)?;
+    }
+    Ok(())
+}
+
+/// A drop from `height` on the gear as it was at `from`, which it is put back to.
+fn probe(rig: &mut Rig, from: &Snapshot, p: &DropHammer, st_k: f64, height: f64) -> Result<Drop, String> {
+    rig.restore(from)?;
+    let d = drop_on(rig, p, st_k, height)?;
+    rig.restore(from)?;
+    Ok(d)
+}
+
+/// One basic cycle (line 2729): drops from one increment upwards, raised by one
+/// increment, until the gear closes or the force reaches `cycle_force`.
+fn basic_cycle(rig: &mut Rig, p: &DropHammer, st_k: f64, guard: usize) -> Result<Vec<Drop>, String> {
+    let mut cycle = vec![];
+    let mut h = p.increment;
+    for _ in 0..guard {
+        let d = drop_on(rig, p, st_k, h)?;
+        let end = d.closed || d.p_max >= p.cycle_force;
+        cycle.push(d);
+        if end {
+            break;
+        }
+        h += p.increment;
+    }
+    Ok(cycle)
+}
+
+/// E_kn (2 MN) and E_km (3 MN or the full stroke) of the gear as it is now, by
+/// bisection between the drops of `cycle` (its last basic cycle) that bracket them,
+/// written as figures `E_kn{suffix}`, `E_km{suffix}`; their values.
+fn capacities_of(rig: &mut Rig, p: &DropHammer, st_k: f64, cycle: &[Drop], r: &mut Report, suffix: &str, stage: &str) -> Result<(f64, f64), String> {
+    let from = rig.snapshot()?;
+    let lower = "the first drop of the last basic cycle already passes it: a smaller --increment";
+    let kn_label = format!("nominal energy capacity E_kn (2 MN) {stage}");
+    let km_label = format!("maximum energy capacity E_km {stage}");
+    let (kn_key, km_key) = (format!("E_kn{suffix}"), format!("E_km{suffix}"));
+    let mut kn = f64::NAN;
+    match bracket(rig, &from, p, st_k, cycle, &|d: &Drop| d.p_max >= 2.0e6 || d.closed)? {
+        Some((lo, _)) if lo.height.is_nan() => r.undetermined(&kn_key, &kn_label, "J", "kJ", 1e-3, lower),
+        Some((_, hi)) if hi.closed && hi.p_max < 2.0e6 => {
+            let why = format!("the gear closes under {:.3} MN, before the 2 MN that define it", hi.p_max * 1e-6);
+            r.undetermined(&kn_key, &kn_label, "J", "kJ", 1e-3, &why)
+        }
+        Some((lo, hi)) => {
+            kn = energy_at(&lo, &hi, |d| d.p_max, 2.0e6);
+            r.figure(&kn_key, &kn_label, kn, "J", "kJ", 1e-3)
+        }
+        None => r.undetermined(&kn_key, &kn_label, "J", "kJ", 1e-3, "no drop of the last cycle reaches 2 MN"),
+    }
+    let mut km = f64::NAN;
+    match bracket(rig, &from, p, st_k, cycle, &|d: &Drop| d.p_max >= 3.0e6 || d.closed)? {
+        Some((lo, _)) if lo.height.is_nan() => r.undetermined(&km_key, &km_label, "J", "kJ", 1e-3, lower),
+        Some((lo, hi)) => {
+            km = if hi.closed && hi.p_max < 3.0e6 {
+                energy_at(&lo, &hi, |d| d.stroke, st_k * (1.0 - 1e-6))
+            } else {
+                energy_at(&lo, &hi, |d| d.p_max, 3.0e6)
+            };
+            let by = if hi.closed && hi.p_max < 3.0e6 { "at the full stroke" } else { "at 3 MN" };
+            r.figure(&km_key, &format!("{km_label} ({by})"), km, "J", "kJ", 1e-3);
+        }
+        None => r.undetermined(&km_key, &km_label, "J", "kJ", 1e-3, "no drop of the last cycle reaches 3 MN or the full stroke"),
+    }
+    rig.restore(&from)?;
+    rig.forget(from)?;
+    Ok((kn, km))
 }
 
 /// Runs the drop-hammer test.
@@ -191,31 +297,44 @@ pub fn run(device: &mut Device, p: &DropHammer, progress: &dyn Progress) -> Resu
             p.rated_energy
         ));
     }
+    for (name, v) in [("--ultimate-force", p.ultimate_force), ("--ultimate-increment", p.ultimate_increment)] {
+        if !(v > 0.0 && v.is_finite()) {
+            return Err(format!("{name} = {v}: must be a finite number > 0"));
+        }
+    }
+    if !(p.wear_energy >= 0.0 && p.wear_energy.is_finite()) {
+        return Err(format!("--wear-energy = {}: must be a finite energy >= 0 J (0: no wear stage)", p.wear_energy));
+    }
+    // The one specimen of the programme.
+    let mut rig = Rig::new(device, "drop-hammer")?;
+    let fresh = rig.snapshot()?;
     // A first drop that already closes the gear measures nothing (E0 would be the
     // rated energy it was started from): start lower until the first drop stays open.
     let mut lowered = 0;
-    while h > p.increment && drop_once(device, p, st_k, h, false)?.0.closed {
+    while h > p.increment && probe(&mut rig, &fresh, p, st_k, h)?.closed {
         h = (0.5 * h).max(p.increment);
         lowered += 1;
     }
+    rig.forget(fresh)?;
     if lowered > 0 {
         r.notes.push(format!(
             "The first drop from H0 = (0.7·E_rated/G − St_k) closed the gear: the series starts {lowered} halvings lower, from {h:.3} m (--rated-energy is above this gear's capacity)."
         ));
     }
-    let (mut delivered, mut rec) = (vec![], None);
+    // The series as delivered, recorded from the start: the cross-check files.
+    rig.record();
+    let mut delivered = vec![];
     for i in 0..guard {
         progress.update(i as u64, guard as u64, "capacity as delivered");
-        // Each drop recorded: the closing one gives the cross-check files.
-        let (d, recorded) = drop_once(device, p, st_k, h, true)?;
+        let d = drop_on(&mut rig, p, st_k, h)?;
         let closed = d.closed;
         delivered.push(d);
-        rec = recorded;
         if closed {
             break;
         }
         h += p.increment;
     }
+    let rec = rig.recorded();
     let closing = delivered.last().cloned().unwrap_or_default();
     if !closing.closed {
         return Err(format!("the gear did not close from heights up to {h:.2} m"));
@@ -226,23 +345,14 @@ pub fn run(device: &mut Device, p: &DropHammer, progress: &dyn Progress) -> Resu
             closing.height
         ));
     }
+    let introduced = |drops: &[Drop]| drops.iter().map(|d| d.energy).sum::<f64>();
     // Running-in cycles.
     let mut cycles: Vec<Vec<Drop>> = vec![];
     let mut capacities: Vec<f64> = vec![];
     let mut run_in = None;
     while cycles.len() < p.max_cycles && run_in.is_none() {
-        let mut cycle = vec![];
-        let mut h = p.increment;
-        for _ in 0..guard {
-            progress.update(cycles.len() as u64, p.max_cycles as u64, "running-in cycles");
-            let (d, _) = drop_once(device, p, st_k, h, false)?;
-            let end = d.closed || d.p_max >= p.cycle_force;
-            cycle.push(d);
-            if end {
-                break;
-            }
-            h += p.increment;
-        }
+        progress.update(cycles.len() as u64, p.max_cycles as u64, "running-in cycles");
+        let cycle = basic_cycle(&mut rig, p, st_k, guard)?;
         capacities.push(cycle.last().map_or(0.0, |d| d.energy));
         cycles.push(cycle);
         if capacities.len() >= 3 {
@@ -253,8 +363,68 @@ pub fn run(device: &mut Device, p: &DropHammer, progress: &dyn Progress) -> Resu
             }
         }
     }
+    let last_cycle = cycles.last().cloned().unwrap_or_default();
+    let (kn, km) = capacities_of(&mut rig, p, st_k, &last_cycle, &mut r, "", "after running-in")?;
+    // Wear: basic cycles until the energy introduced in all reaches the rated energy.
+    let mut wear: Vec<Vec<Drop>> = vec![];
+    let so_far = introduced(&delivered) + cycles.iter().map(|c| introduced(c)).sum::<f64>();
+    let mut total = so_far;
+    while total < p.wear_energy {
+        progress.update(((total - so_far) / 1e3) as u64, ((p.wear_energy - so_far) / 1e3) as u64, "wear cycles (kJ introduced)");
+        let cycle = basic_cycle(&mut rig, p, st_k, guard)?;
+        total += introduced(&cycle);
+        wear.push(cycle);
+    }
+    let (mut kn_ref, mut km_ref) = (kn, km);
+    if let Some(last) = wear.last().cloned() {
+        let (kn_w, km_w) = capacities_of(&mut rig, p, st_k, &last, &mut r, "_wear", &format!("after {:.1} MJ introduced", total * 1e-6))?;
+        r.figure("E_wear", "energy introduced by the end of the wear stage", total, "J", "MJ", 1e-6);
+        r.figure("wear_cycles", "basic cycles of the wear stage", wear.len() as f64, "", "", 1.0);
+        r.figure("dE_kn_wear", "change of E_kn over the wear stage", kn_w / kn - 1.0, "", "%", 100.0);
+        r.figure("dE_km_wear", "change of E_km over the wear stage", km_w / km - 1.0, "", "%", 100.0);
+        (kn_ref, km_ref) = (kn_w, km_w);
+    }
+    // Ultimate load: 10 mm above the closing height, raised until the force reaches the
+    // ultimate force, then the drops from there.
+    let mut ultimate: Vec<Drop> = vec![];
+    if p.ultimate_drops > 0 {
+        let basis = wear.last().unwrap_or(&last_cycle);
+        let close = basis.iter().find(|d| d.closed).map_or(basis.last().map_or(p.increment, |d| d.height), |d| d.height);
+        let mut h = close + p.ultimate_increment;
+        let mut climb = vec![];
+        loop {
+            progress.update(climb.len() as u64, guard as u64, "ultimate-load height");
+            let d = drop_on(&mut rig, p, st_k, h)?;
+            let reached = d.p_max >= p.ultimate_force;
+            climb.push(d);
+            if reached {
+                break;
+            }
+            if climb.len() >= guard || h > MAX_HEIGHT {
+                return Err(format!(
+                    "the ultimate-load force {:.2} MN is not reached from heights up to {h:.2} m (largest force {:.3} MN)",
+                    p.ultimate_force * 1e-6,
+                    climb.iter().map(|d| d.p_max).fold(0.0, f64::max) * 1e-6
+                ));
+            }
+            h += p.ultimate_increment;
+        }
+        r.figure("H_ultimate", "ultimate-load drop height", h, "m", "m", 1.0);
+        for k in 0..p.ultimate_drops {
+            progress.update(k as u64, p.ultimate_drops as u64, "ultimate-load drops");
+            ultimate.push(drop_on(&mut rig, p, st_k, h)?);
+        }
+        r.figure("P_ultimate", "largest force of the ultimate-load drops", ultimate.iter().map(|d| d.p_max).fold(0.0, f64::max), "N", "MN", 1e-6);
+        ultimate.splice(0..0, climb);
+        progress.update(0, 1, "capacities after the ultimate load");
+        let after = basic_cycle(&mut rig, p, st_k, guard)?;
+        let (kn_u, km_u) = capacities_of(&mut rig, p, st_k, &after, &mut r, "_ultimate", "after the ultimate-load drops")?;
+        r.figure("dE_kn_ultimate", "change of E_kn over the ultimate-load drops", kn_u / kn_ref - 1.0, "", "%", 100.0);
+        r.figure("dE_km_ultimate", "change of E_km over the ultimate-load drops", km_u / km_ref - 1.0, "", "%", 100.0);
+        ultimate.extend(after);
+    }
     // The thermal limit on the test's time line.
-    let all: Vec<&Drop> = delivered.iter().chain(cycles.iter().flatten()).collect();
+    let all: Vec<&Drop> = delivered.iter().chain(cycles.iter().flatten()).chain(wear.iter().flatten()).chain(&ultimate).collect();
     let (mut t, mut pauses, mut times) = (0.0f64, 0, vec![]);
     for d in &all {
         let ready = heat.ready(t, d.energy);
@@ -285,41 +455,15 @@ pub fn run(device: &mut Device, p: &DropHammer, progress: &dyn Progress) -> Resu
     r.figure("cycles", "running-in cycles", cycles.len() as f64, "", "", 1.0);
     r.figure("run_in_after", "running-in criterion met after cycle", run_in.map_or(f64::NAN, |c| c as f64), "", "", 1.0);
     r.figure("E_cycle", "energy capacity of the last running-in cycle", capacities.last().copied().unwrap_or(f64::NAN), "J", "kJ", 1e-3);
-    // E_kn at 2 MN, E_km at 3 MN or at the full stroke, after running-in.
-    let last_cycle = cycles.last().cloned().unwrap_or_default();
-    let lower = "the first drop of the last running-in cycle already passes it: a smaller --increment";
-    let (kn_label, km_label) = ("nominal energy capacity after running-in E_kn (2 MN)", "maximum energy capacity after running-in E_km");
-    match bracket(device, p, st_k, &last_cycle, &|d: &Drop| d.p_max >= 2.0e6 || d.closed)? {
-        Some((lo, _)) if lo.height.is_nan() => r.undetermined("E_kn", kn_label, "J", "kJ", 1e-3, lower),
-        Some((_, hi)) if hi.closed && hi.p_max < 2.0e6 => {
-            let why = format!("the gear closes under {:.3} MN, before the 2 MN that define it", hi.p_max * 1e-6);
-            r.undetermined("E_kn", kn_label, "J", "kJ", 1e-3, &why)
-        }
-        Some((lo, hi)) => r.figure("E_kn", kn_label, energy_at(&lo, &hi, |d| d.p_max, 2.0e6), "J", "kJ", 1e-3),
-        None => r.undetermined("E_kn", kn_label, "J", "kJ", 1e-3, "no drop of the last cycle reaches 2 MN"),
-    }
-    match bracket(device, p, st_k, &last_cycle, &|d: &Drop| d.p_max >= 3.0e6 || d.closed)? {
-        Some((lo, _)) if lo.height.is_nan() => r.undetermined("E_km", km_label, "J", "kJ", 1e-3, lower),
-        Some((lo, hi)) => {
-            let e = if hi.closed && hi.p_max < 3.0e6 {
-                energy_at(&lo, &hi, |d| d.stroke, st_k * (1.0 - 1e-6))
-            } else {
-                energy_at(&lo, &hi, |d| d.p_max, 3.0e6)
-            };
-            let by = if hi.closed && hi.p_max < 3.0e6 { "at the full stroke" } else { "at 3 MN" };
-            r.figure("E_km", &format!("{km_label} ({by})"), e, "J", "kJ", 1e-3);
-        }
-        None => r.undetermined("E_km", km_label, "J", "kJ", 1e-3, "no drop of the last cycle reaches 3 MN or the full stroke"),
-    }
     r.figure("drops", "drops in all", all.len() as f64, "", "", 1.0);
     r.figure("duration", "test duration with the thermal-limit pauses", t, "s", "h", 1.0 / 3600.0);
     r.figure("pauses", "cooling pauses (600 kJ per 30 min, 800 kJ per hour)", pauses as f64, "", "", 1.0);
     let mut table = Table::new(
         "drops",
-        &["phase (0 as delivered, n running-in cycle)", "H [m]", "St [m]", "P_max [N]", "W_a [J]", "E [J]", "closed", "time [s]"],
+        &["phase (0 as delivered, n basic cycle: running-in, then wear; the last the ultimate load)", "H [m]", "St [m]", "P_max [N]", "W_a [J]", "E [J]", "closed", "time [s]"],
     );
     let mut at = times.iter();
-    for (phase, drops) in std::iter::once(&delivered).chain(cycles.iter()).enumerate() {
+    for (phase, drops) in std::iter::once(&delivered).chain(cycles.iter()).chain(wear.iter()).chain(std::iter::once(&ultimate)).enumerate() {
         for d in drops {
             let time = at.next().copied().unwrap_or(f64::NAN);
             table.rows.push(vec![phase as f64, d.height, d.stroke, d.p_max, d.w_a, d.energy, d.closed as u8 as f64, time]);
@@ -360,7 +504,7 @@ pub fn run(device: &mut Device, p: &DropHammer, progress: &dyn Progress) -> Resu
         });
     }
     r.notes.push(
-        "Each drop starts from a gear at rest at its start temperature: the model's wear and heating between drops are not carried over."
+        "One instance of the gear goes through the whole programme: what each drop does to it (running-in, wear) stays for the next; the cooling between drops is not simulated."
             .into(),
     );
     if let Some((inputs, reference)) = rec {

@@ -128,6 +128,27 @@ impl Rig {
         Ok(self.last)
     }
 
+    /// The instance's state now (FMU state, time, last outputs), to come back to.
+    pub fn snapshot(&mut self) -> Result<Snapshot, String> {
+        let (st, state) = self.slave.get_state(None)?;
+        self.slave.check(st, "fmi2GetFMUstate")?;
+        Ok(Snapshot { state, t: self.t, last: self.last })
+    }
+
+    /// Puts the instance back to a [`Rig::snapshot`] (the recording, if any, goes on).
+    pub fn restore(&mut self, snap: &Snapshot) -> Result<(), String> {
+        let st = self.slave.set_state(&snap.state)?;
+        self.slave.check(st, "fmi2SetFMUstate")?;
+        (self.t, self.last) = (snap.t, snap.last);
+        Ok(())
+    }
+
+    /// Frees a snapshot's FMU state.
+    pub fn forget(&mut self, snap: Snapshot) -> Result<(), String> {
+        let st = self.slave.free_state(snap.state)?;
+        self.slave.check(st, "fmi2FreeFMUstate")
+    }
+
     /// The gear stroke after the last step: the FMU's `x_gear` where it has one, else
     /// the coupling compression −q.
     pub fn stroke(&self, q: f64) -> f64 {
@@ -137,6 +158,13 @@ impl Rig {
             self.last.x_gear
         }
     }
+}
+
+/// A rig's instance state, time and last outputs.
+pub struct Snapshot {
+    state: crate::import::State,
+    t: f64,
+    last: Sample,
 }
 
 /// A body of mass `m` carried by the FMU under its weight `weight` [N], moving along the

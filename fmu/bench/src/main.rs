@@ -63,6 +63,8 @@ pub(crate) fn procedure_options(c: Command) -> Command {
     .arg(number("rate", "static/endurance: press or pulsator rate [m/s]"))
     .arg(number("hold", "static: time the 1.2 MN force is held [s] (default 1800)"))
     .arg(number("rated-energy", "drop-hammer: rated capacity as delivered E0 for the first height [J] (default 30e3)"))
+    .arg(number("wear-energy", "drop-hammer: energy introduced in all by the end of the wear stage [J] (default 50e6; 0: no wear stage)"))
+    .arg(number("ultimate-drops", "drop-hammer: drops from the ultimate-load height (default 20; 0: no ultimate-load stage)"))
     .arg(number("hammer-mass", "collision: hammer car [kg] (default 100e3)"))
     .arg(number("test-mass", "collision: test car [kg] (default 100e3)"))
     .arg(number("coupler-mass", "collision: the two coupler heads [kg] (default 500)"))
@@ -281,6 +283,13 @@ pub(crate) fn run_procedure(
             let mut p = certify::drop_hammer::DropHammer { stroke: f("stroke"), ..Default::default() };
             p.step = f("step").unwrap_or(p.step);
             p.rated_energy = f("rated-energy").unwrap_or(p.rated_energy);
+            p.wear_energy = f("wear-energy").unwrap_or(p.wear_energy);
+            if let Some(n) = f("ultimate-drops") {
+                if !(n >= 0.0 && n.fract() == 0.0 && n <= 1e4) {
+                    return Err(format!("--ultimate-drops = {n}: must be a whole number of drops from 0 to 10000"));
+                }
+                p.ultimate_drops = n as usize;
+            }
             certify::drop_hammer::run(test, &p, progress)?
         }
         "collision" => {

@@ -230,18 +230,23 @@ pub const R_N_POINTS: usize = RUN_IN_ENERGY + 1;
 pub const R_X_1: usize = R_N_POINTS + 1;
 pub const R_S_1: usize = R_X_1 + MAX_POINTS;
 pub const R_ETA: usize = R_S_1 + MAX_POINTS;
-pub const N_VARS: usize = R_ETA + 1;
+pub const RUN_IN_EXPONENT: usize = R_ETA + 1;
+pub const N_VARS: usize = RUN_IN_EXPONENT + 1;
 
 /// Names of the run-in table's parameters.
 const R_X: [&str; MAX_POINTS] = numbered!("r_", "x_");
 const R_S: [&str; MAX_POINTS] = numbered!("r_", "S_");
 
-/// The friction work through which a gear as delivered runs in to 95 % of the way
-/// (α = 1 − e^(−W/E_r) = 0.95): η of the 0.5 MJ of impacts that 10.1.2 introduces
-/// before the collision test (line 2785), the energy after which the method takes a
-/// spring-friction gear as run in.
+/// The default exponent n of the running-in curve α = 1 − e^(−(W_f/E_r)ⁿ).
+pub const RUN_IN_EXPONENT_DEFAULT: f64 = 3.0;
+
+/// The default running-in energy E_r of a gear with absorption coefficient η: 95 % of
+/// the way (α = 0.95, (W_f/E_r)ⁿ = ln 20) after the friction work η·0.5 MJ of the
+/// 0.5 MJ of impacts that 10.1.2 introduces before the collision test (line 2785), the
+/// energy after which the method takes a spring-friction gear as run in. With n = 3 the
+/// few drops of the as-delivered series (η·0.1 MJ) move it 2.4 % of the way.
 pub const fn running_in_energy(eta: f64) -> f64 {
-    eta * 0.5e6 / 2.995_732_273_553_991 // ln 20
+    eta * 0.5e6 / 1.441_779_164_749_446 // (ln 20)^(1/3)
 }
 
 /// The running-in block at `at`: the energy E_r of `d` (0: the gear does not run in)
@@ -255,7 +260,8 @@ const fn running_in_parameters<const N: usize>(v: &mut [Variable; N], at: usize,
         "J",
         "kJ",
         "Running-in energy E_r of one gear: friction work over which the characteristic covers 1 - 1/e of the way from the \
-tables above (as delivered) to the run-in table r_* (alpha = 1 - exp(-W_f/E_r), renewed each time the gear is back at rest); 0: no running-in",
+tables above (as delivered) to the run-in table r_* (alpha = 1 - exp(-(W_f/E_r)^n), renewed each time the gear is back at rest); 0: no running-in. \
+Default: 95 % of the way after the friction work eta*0.5 MJ (the 0.5 MJ of impacts of 10.1.2 before the collision test)",
     );
     v[at + 1] = Variable::integer_parameter(
         "r_n_points",
@@ -281,6 +287,16 @@ tables above (as delivered) to the run-in table r_* (alpha = 1 - exp(-W_f/E_r), 
         "",
         "",
         "Irreversible energy absorption coefficient of the run-in gear: its unloading line is (1-r_eta) times its loading table",
+    );
+    v[at + 3 + 2 * MAX_POINTS] = Variable::parameter(
+        "run_in_exponent",
+        RUN_IN_EXPONENT_DEFAULT,
+        0.1,
+        10.0,
+        "",
+        "",
+        "Exponent n of the running-in curve alpha = 1 - exp(-(W_f/E_r)^n); 3 (the default): the few drops of the as-delivered series \
+(0.1 MJ) move the gear 2.4 % of the way, 0.5 MJ of impacts 95 %",
     );
 }
 
@@ -505,6 +521,7 @@ const _: () = assert!(
         && vr_of(&SINGLE_LAYOUT, "r_x_1") == R_X_1
         && vr_of(&SINGLE_LAYOUT, "r_S_1") == R_S_1
         && vr_of(&SINGLE_LAYOUT, "r_eta") == R_ETA
+        && vr_of(&SINGLE_LAYOUT, "run_in_exponent") == RUN_IN_EXPONENT
 );
 
 /// The variable table of a preset `d`; `r`: the run-in tables it runs in to (`d` itself:
@@ -574,7 +591,11 @@ fn read_running_in(values: &[f64], set: &GearSet) -> Result<Option<RunningIn>, S
         ));
     }
     let delivered = read_lines(values, GEAR, &SINGLE)?;
-    let ri = RunningIn { delivered, run_in: (r_loading.clone(), r_loading.scaled(1.0 - values[R_ETA])), energy };
+    let exponent = values[RUN_IN_EXPONENT];
+    if !(0.1..=10.0).contains(&exponent) {
+        return Err(format!("run_in_exponent = {exponent}: must be in [0.1, 10]"));
+    }
+    let ri = RunningIn { delivered, run_in: (r_loading.clone(), r_loading.scaled(1.0 - values[R_ETA])), energy, exponent };
     let k_b = set.law.k_b;
     ri.law(1.0, k_b).map_err(|e| format!("run-in table r_x_.., r_S_..: {}", e.replace("k_b =", "k_b (shared) =")))?;
     Ok(Some(ri))

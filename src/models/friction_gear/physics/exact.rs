@@ -309,7 +309,7 @@ impl Coupling {
         }
         self.q = q;
         self.finish_step(viscous, plastic, dt);
-        self.run_in();
+        self.run_in(false);
     }
 
     /// Σ a_i·x_i plus the plastic residual of the loaded side: the path coordinate X.
@@ -854,7 +854,7 @@ impl Coupling {
         self.s = 0.0;
         self.rate_k = -self.p.k_k * self.q_k / self.p.beta_k;
         // Back at rest: the law runs in here, at the event (its stored energy is zero).
-        self.run_in();
+        self.run_in(true);
     }
 
     /// Out of contact from input `q` moving at `qd` for at most `rest` seconds: element

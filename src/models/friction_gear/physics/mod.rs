@@ -556,7 +556,7 @@ impl Coupling {
         }
         self.q = q;
         self.finish_step(viscous, plastic, dt);
-        self.run_in();
+        self.run_in(false);
     }
 
     /// Books a step's dissipation (each gear's `slip`, element k's viscous and plastic

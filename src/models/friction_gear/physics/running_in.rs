@@ -4,10 +4,14 @@
 //! surfaces run in through the friction work they do, so the characteristic moves from
 //! the as-delivered law towards the run-in law as that work accumulates:
 //!
-//! `S(x) = (1 − α)·S_delivered(x) + α·S_run_in(x)`, `α = 1 − e^(−W_f/E_r)`,
+//! `S(x) = (1 − α)·S_delivered(x) + α·S_run_in(x)`, `α = 1 − e^(−(W_f/E_r)ⁿ)`,
 //!
-//! with `W_f` the friction work of one gear and `E_r` its running-in energy (loading
-//! and unloading lines alike). The law is renewed each time the gear is back at rest
+//! with `W_f` the friction work of one gear, `E_r` its running-in energy and `n` the
+//! exponent (loading and unloading lines alike). The monograph gives two figures of the
+//! pace, both in 10.1.2: the capacity as delivered is measured by a series of a few
+//! drops (about 0.1 MJ, line 2712), so it must not run the gear in; and 0.5 MJ of
+//! impacts runs a gear in before the collision test (line 2785). n = 3 meets both
+//! (see `tabulated::running_in_energy`); n = 1 is plain exponential wear-in. The law is renewed each time the gear is back at rest
 //! (x = y = 0, no force): there its stored energy is zero under either law, so the
 //! change moves no energy, and it happens at an event of the motion, not at a host's
 //! communication point. Running-in takes hundreds of kilojoules, so one renewal per
@@ -27,6 +31,8 @@ pub struct RunningIn {
     /// Running-in energy E_r of one gear [J]: the friction work over which the
     /// characteristic covers 1 − 1/e of the way.
     pub energy: f64,
+    /// The exponent n of the running-in curve.
+    pub exponent: f64,
 }
 
 /// The smallest change of α for which the law is renewed (a cycle of a few joules of
@@ -34,9 +40,9 @@ pub struct RunningIn {
 const MIN_CHANGE: f64 = 1e-6;
 
 impl RunningIn {
-    /// The share α = 1 − e^(−W_f/E_r) of the way after friction work `w` of one gear.
+    /// The share α = 1 − e^(−(W_f/E_r)ⁿ) of the way after friction work `w` of one gear.
     pub fn share(&self, w: f64) -> f64 {
-        -(-w / self.energy).exp_m1()
+        -(-(w / self.energy).powf(self.exponent)).exp_m1()
     }
 
     /// The law α of the way from as delivered to run in, with transition stiffness `k_b`.
@@ -53,15 +59,16 @@ impl RunningIn {
 }
 
 impl Coupling {
-    /// Renews the law of every gear set at rest whose friction work has moved α on.
-    pub(super) fn run_in(&mut self) {
+    /// Renews the law of every gear set at rest whose friction work has moved α on;
+    /// `pending`: inside a step, whose friction (each gear's `slip`) is not booked yet.
+    pub(super) fn run_in(&mut self, pending: bool) {
         let mut renewed = false;
         for (set, g) in self.p.gears.iter_mut().zip(self.sets.iter_mut()) {
             let Some(ri) = &set.running_in else { continue };
             if g.x != 0.0 || g.y != 0.0 {
                 continue;
             }
-            let alpha = ri.share(g.friction / set.count);
+            let alpha = ri.share(g.friction / set.count + if pending { g.slip } else { 0.0 });
             if alpha - g.run_in < MIN_CHANGE {
                 continue;
             }

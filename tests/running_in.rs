@@ -65,7 +65,10 @@ fn the_loading_line_is_the_blend_of_friction_work_before_each_cycle() {
             // The top of the loading: the gear at its deepest compression.
             let x = depth - peak / 1e10;
             let expected = (1.0 - alpha) * delivered.eval(x) + alpha * run_in.eval(x);
-            assert!((peak / expected - 1.0).abs() < 1e-6, "{id}, cycle {k}: peak {peak} N, the blend at alpha = {alpha} gives {expected} N");
+            assert!(
+                (peak / expected - 1.0).abs() < 1e-6,
+                "{id}, cycle {k}: peak {peak} N, the blend at alpha = {alpha} gives {expected} N"
+            );
             assert!(alpha > last_alpha || (alpha == 0.0 && k == 0), "{id}: running-in must go on");
             assert_eq!(c.sets[0].run_in, -(-(c.friction_work() / e_r).powf(3.0)).exp_m1(), "{id}: renewed at the return to rest");
             assert_eq!(v[tabulated::RUN_IN_EXPONENT], 3.0);

@@ -30,8 +30,8 @@
 //! coupling is the anvil, body 2 the weight: q = −d (d the weight's travel from
 //! contact), force P = −S on the weight, upwards.
 
-use super::static_test::stroke_of;
 use super::rig::Snapshot;
+use super::static_test::stroke_of;
 use super::{Carried, CrossCheck, Device, Plot, Progress, Report, Rig, Series, Table};
 
 #[derive(Clone, Debug)]
@@ -226,7 +226,15 @@ fn basic_cycle(rig: &mut Rig, p: &DropHammer, st_k: f64, guard: usize) -> Result
 /// E_kn (2 MN) and E_km (3 MN or the full stroke) of the gear as it is now, by
 /// bisection between the drops of `cycle` (its last basic cycle) that bracket them,
 /// written as figures `E_kn{suffix}`, `E_km{suffix}`; their values.
-fn capacities_of(rig: &mut Rig, p: &DropHammer, st_k: f64, cycle: &[Drop], r: &mut Report, suffix: &str, stage: &str) -> Result<(f64, f64), String> {
+fn capacities_of(
+    rig: &mut Rig,
+    p: &DropHammer,
+    st_k: f64,
+    cycle: &[Drop],
+    r: &mut Report,
+    suffix: &str,
+    stage: &str,
+) -> Result<(f64, f64), String> {
     let from = rig.snapshot()?;
     let lower = "the first drop of the last basic cycle already passes it: a smaller --increment";
     let kn_label = format!("nominal energy capacity E_kn (2 MN) {stage}");
@@ -414,7 +422,14 @@ pub fn run(device: &mut Device, p: &DropHammer, progress: &dyn Progress) -> Resu
             progress.update(k as u64, p.ultimate_drops as u64, "ultimate-load drops");
             ultimate.push(drop_on(&mut rig, p, st_k, h)?);
         }
-        r.figure("P_ultimate", "largest force of the ultimate-load drops", ultimate.iter().map(|d| d.p_max).fold(0.0, f64::max), "N", "MN", 1e-6);
+        r.figure(
+            "P_ultimate",
+            "largest force of the ultimate-load drops",
+            ultimate.iter().map(|d| d.p_max).fold(0.0, f64::max),
+            "N",
+            "MN",
+            1e-6,
+        );
         ultimate.splice(0..0, climb);
         progress.update(0, 1, "capacities after the ultimate load");
         let after = basic_cycle(&mut rig, p, st_k, guard)?;
@@ -460,10 +475,20 @@ pub fn run(device: &mut Device, p: &DropHammer, progress: &dyn Progress) -> Resu
     r.figure("pauses", "cooling pauses (600 kJ per 30 min, 800 kJ per hour)", pauses as f64, "", "", 1.0);
     let mut table = Table::new(
         "drops",
-        &["phase (0 as delivered, n basic cycle: running-in, then wear; the last the ultimate load)", "H [m]", "St [m]", "P_max [N]", "W_a [J]", "E [J]", "closed", "time [s]"],
+        &[
+            "phase (0 as delivered, n basic cycle: running-in, then wear; the last the ultimate load)",
+            "H [m]",
+            "St [m]",
+            "P_max [N]",
+            "W_a [J]",
+            "E [J]",
+            "closed",
+            "time [s]",
+        ],
     );
     let mut at = times.iter();
-    for (phase, drops) in std::iter::once(&delivered).chain(cycles.iter()).chain(wear.iter()).chain(std::iter::once(&ultimate)).enumerate() {
+    for (phase, drops) in std::iter::once(&delivered).chain(cycles.iter()).chain(wear.iter()).chain(std::iter::once(&ultimate)).enumerate()
+    {
         for d in drops {
             let time = at.next().copied().unwrap_or(f64::NAN);
             table.rows.push(vec![phase as f64, d.height, d.stroke, d.p_max, d.w_a, d.energy, d.closed as u8 as f64, time]);

@@ -493,6 +493,8 @@ const SAMPLE: GearData = GearData {
     spring: [(0.0, 0.0); MAX_POINTS],
     n_s: 0,
 };
+// A const, not a static: the compile-time checks below read it.
+#[allow(clippy::large_const_arrays)]
 const SINGLE_LAYOUT: [Variable; N_VARS] = variables(&SAMPLE, &SAMPLE, false);
 const _: () = assert!(
     vr_of(&SINGLE_LAYOUT, "T_housing") == T_HOUSING

@@ -171,7 +171,7 @@ fn fmu_collisions_match_the_closed_forms() {
     let mut gear = common::device(meta.model_identifier);
     gear.set("n_gears", 1.0).unwrap();
     let p = certify::collision::CarCollision { hammer_mass: 85e3, test_mass: 85e3, ..Default::default() };
-    let (im, _) = certify::collision::impact(&gear, &gear, &p, None, 2.5, false).unwrap();
+    let (im, _) = certify::collision::impact(&gear, &gear, &p, None, 2.5, false, None).unwrap();
     let e = estimate(&a, 85e3, 1.25, None);
     println!("bench master at 2.5 m/s: P_max {:.4} MN (estimate {:.4}), balance {:.1e}", im.p_max * 1e-6, e.s_m * 1e-6, im.balance);
     assert!((im.p_max / e.s_m - 1.0).abs() < 0.01);

@@ -136,7 +136,7 @@ fn fmu_errors_end_the_procedure_with_the_fmus_message() {
 fn collision_report_gives_the_return_time() {
     let reference = device("DraftGear_Sh2V_RunIn");
     let p = certify::collision::CarCollision::default();
-    let back = |id: &str| certify::collision::impact(&reference, &device(id), &p, None, 1.5, false).unwrap().0;
+    let back = |id: &str| certify::collision::impact(&reference, &device(id), &p, None, 1.5, false, None).unwrap().0;
     let (gas, friction) = (back("HydroGasGear_GA500"), back("DraftGear_Sh2V_RunIn"));
     println!(
         "return to 1 mm: GA-500 {:.3} s (stroke {:.1} mm, impact over after {:.3} s), Sh-2-V {:.3} s",
@@ -170,6 +170,28 @@ fn collision_figures_are_found_between_impacts_not_on_the_speed_grid() {
     }
     // The nominal capacity is the quasi-static 77.5 kJ at 2 MN of the preset.
     assert!((fine.get("E_n").unwrap() / 77.5e3 - 1.0).abs() < 5e-3);
+}
+
+#[test]
+fn the_collision_test_runs_an_as_delivered_gear_in_first() {
+    // Line 2785: spring-friction gears are run in with not less than 0.5 MJ before the
+    // collisions. Sh-2-V as delivered (about 25 kJ, closing below 2 MN) is then within a
+    // few per cent of the run-in preset; without it, it stays as delivered.
+    use certify::collision::CarCollision;
+    let run_in = collision_with("DraftGear_Sh2V_RunIn", CarCollision::default()).unwrap();
+    assert!(run_in.get("run_in_energy").is_none(), "a gear that does not run in is not run in");
+    let delivered = collision_with("DraftGear_Sh2V_AsDelivered", CarCollision::default()).unwrap();
+    let introduced = delivered.get("run_in_energy").unwrap();
+    assert!((0.5e6..0.6e6).contains(&introduced), "{introduced}");
+    for k in ["E_n", "V_n", "E_m", "V_m"] {
+        let (a, b) = (delivered.get(k).unwrap(), run_in.get(k).unwrap());
+        println!("{k}: {a:.4} after {:.3} MJ of running-in, {b:.4} of the run-in preset", introduced * 1e-6);
+        assert!((a / b - 1.0).abs() < 0.05, "{k}: {a} against {b}");
+    }
+    let fresh = collision_with("DraftGear_Sh2V_AsDelivered", CarCollision { run_in: 0.0, ..Default::default() }).unwrap();
+    assert!(fresh.get("E_n").unwrap().is_nan() && (fresh.get("E_m").unwrap() / 25e3 - 1.0).abs() < 0.05);
+    let e = collision_with("DraftGear_Sh2V_AsDelivered", CarCollision { run_in: -1.0, ..Default::default() }).unwrap_err();
+    assert!(e.contains("--run-in"), "{e}");
 }
 
 #[test]

@@ -27,7 +27,7 @@
 //! chapter 6); NaN when it is not back within `t_max`.
 
 use super::static_test::area;
-use super::{interpolate, CrossCheck, Device, Plot, Progress, Report, Rig, Series, Table};
+use super::{interpolate, CrossCheck, Device, Plot, Progress, Report, Rig, SavedState, Series, Table};
 
 #[derive(Clone, Debug)]
 pub struct CarCollision {
@@ -51,6 +51,10 @@ pub struct CarCollision {
     /// The range of the reference gear's nominal energy capacity [J] (10.1.2: a
     /// mass-produced gear of 40...60 kJ, line 2800); None: not checked.
     pub reference_capacity: Option<(f64, f64)>,
+    /// Energy introduced in the impact machine before the campaign [J] (line 2785: not
+    /// less than 0.5 MJ for spring-friction gears), for a test gear that runs in (one
+    /// with a `run_in_energy` parameter above 0); 0: none.
+    pub run_in: f64,
 }
 
 impl Default for CarCollision {
@@ -68,6 +72,7 @@ impl Default for CarCollision {
             t_max: 3.0,
             stroke: None,
             reference_capacity: Some((40e3, 60e3)),
+            run_in: 0.5e6,
         }
     }
 }
@@ -239,7 +244,8 @@ pub const BALANCE_TOLERANCE: f64 = 1e-2;
 /// The figures' speeds are bracketed to this [m/s].
 const SPEED_RESOLUTION: f64 = 1e-4;
 
-/// Runs one impact at `speed` on fresh instances of both gears.
+/// Runs one impact at `speed` on a fresh reference gear and a test gear fresh or in
+/// the state `start` (the specimen after its preliminary running-in).
 pub fn impact(
     reference: &Device,
     test: &Device,
@@ -247,9 +253,15 @@ pub fn impact(
     st_k: Option<f64>,
     speed: f64,
     record: bool,
+    start: Option<&SavedState>,
 ) -> Result<(Impact, Option<(Table, Table)>), String> {
     let mut rr = Rig::new(reference, "reference")?;
     let mut rt = Rig::new(test, "test")?;
+    if let Some(saved) = start {
+        rt.start_from(saved)?;
+    }
+    // The test gear's energies so far: the impact's are their change.
+    let (held_abs, held) = (rt.last.e_abs, rt.last.e_abs + rt.last.e_stored);
     if record {
         rt.record();
     }
@@ -297,13 +309,46 @@ pub fn impact(
     im.stroke_test = im.trace.get(top).map_or(0.0, |r| r[1]);
     let line: Vec<(f64, f64)> = std::iter::once((0.0, 0.0)).chain(im.trace.iter().take(top + 1).map(|r| (r[1], r[2]))).collect();
     im.w_a = area(&line);
-    im.e_abs = rt.last.e_abs;
+    im.e_abs = rt.last.e_abs - held_abs;
     im.duration = im.trace.last().map_or(0.0, |r| r[0]);
     let ke0 = 0.5 * p.hammer_mass * speed * speed;
     let ke1: f64 = (0..3).map(|i| 0.5 * b.m[i] * b.v[i] * b.v[i]).sum();
-    let work = rr.last.e_abs + rr.last.e_stored + rt.last.e_abs + rt.last.e_stored;
+    let work = rr.last.e_abs + rr.last.e_stored + rt.last.e_abs + rt.last.e_stored - held;
     im.balance = (ke0 - ke1 - work) / ke0;
     Ok((im, rt.recorded()))
+}
+
+/// The name of the specimen's FMU state (`fmi2SerializeFMUstate` bytes) in the results.
+pub const SPECIMEN_STATE: &str = "test_gear_state.fmustate";
+
+/// Runs the test gear in before the campaign (line 2785: "not less than 0.5 MJ ...
+/// directly in a car or in the impact machine"): drops of 10.1.2's 12.8 t weight on the
+/// gear as it is fitted in its car (its element k in series), the basic cycle's heights
+/// from 0.02 m up by 0.02 m and again from the start after each closure, until the
+/// energy introduced reaches `p.run_in`. Returns the specimen's state, the drops and
+/// the energy.
+fn preliminary_run_in(test: &Device, p: &CarCollision, st_k: Option<f64>) -> Result<(SavedState, usize, f64), String> {
+    use super::drop_hammer::{drop_on, DropHammer};
+    let machine = DropHammer { step: p.step, ..Default::default() };
+    let st_k = st_k.unwrap_or(f64::INFINITY);
+    let mut rig = Rig::new(test, "running-in")?;
+    let (mut energy, mut drops, mut h) = (0.0, 0, machine.increment);
+    while energy < p.run_in {
+        let d = drop_on(&mut rig, &machine, st_k, h)?;
+        if d.balance.abs() > BALANCE_TOLERANCE || d.balance.is_nan() {
+            return Err(format!(
+                "the energy balance of a running-in drop from {h:.2} m is off by {:.3e}: the communication step {} s is too long for this gear",
+                d.balance, p.step
+            ));
+        }
+        energy += d.energy;
+        drops += 1;
+        h = if d.closed || d.p_max >= machine.cycle_force { machine.increment } else { h + machine.increment };
+        if drops > 100_000 {
+            return Err(format!("--run-in = {} J: not introduced in 100000 drops", p.run_in));
+        }
+    }
+    Ok((rig.saved()?, drops, energy))
 }
 
 /// Runs the campaign.
@@ -368,15 +413,44 @@ pub fn run(reference: &mut Device, test: &mut Device, p: &CarCollision, progress
             r.setting(&format!("{which} parameter {n}"), v);
         }
     }
+    if !(p.run_in >= 0.0 && p.run_in.is_finite()) {
+        return Err(format!("--run-in = {}: must be a finite energy >= 0 J (0: no preliminary running-in)", p.run_in));
+    }
+    // The specimen: run in first where the gear runs in (line 2785).
+    let start = match test.value("run_in_energy") {
+        Some(e_r) if e_r > 0.0 && p.run_in > 0.0 => {
+            progress.update(0, 1, "preliminary running-in");
+            let (saved, drops, energy) = preliminary_run_in(test, p, st_k)?;
+            r.setting(
+                "preliminary running-in",
+                format!(
+                    "{:.3} MJ introduced by {drops} drops of the 12.8 t weight of 10.1.2 on the test gear as fitted in its car (line 2785: not less than 0.5 MJ); every impact starts from this specimen",
+                    energy * 1e-6
+                ),
+            );
+            r.figure("run_in_energy", "energy introduced in the preliminary running-in", energy, "J", "MJ", 1e-6);
+            r.figure("run_in_time", "time of the specimen's state after the preliminary running-in", saved.t, "s", "s", 1.0);
+            r.files.push((SPECIMEN_STATE.into(), saved.bytes.clone()));
+            Some(saved)
+        }
+        _ => None,
+    };
     let mut impacts: Vec<Impact> = vec![];
     let mut rec = None;
     for i in 0..p.max_impacts {
         progress.update(i as u64, p.max_impacts as u64, "impacts");
         let speed = speed_of(p, i);
-        let (im, recorded) = impact(reference, test, p, st_k, speed, true)?;
+        // The cross-check files hold a fresh instance's impact (other tools start there).
+        let (im, recorded) = impact(reference, test, p, st_k, speed, start.is_none(), start.as_ref())?;
+        let recorded = match (&start, i) {
+            (Some(_), 0) => impact(reference, test, p, st_k, speed, true, None)?.1,
+            _ => recorded,
+        };
         let done = im.p_max >= p.p_stop;
         impacts.push(im);
-        rec = recorded;
+        if recorded.is_some() {
+            rec = recorded;
+        }
         if done {
             break;
         }
@@ -408,7 +482,7 @@ the communication step {} s is too long for these gears, the integration is unst
         }
         let (mut lo, mut hi) = (impacts[j - 1].clone(), impacts[j].clone());
         while hi.speed - lo.speed > SPEED_RESOLUTION {
-            let (im, _) = impact(reference, test, p, st_k, 0.5 * (lo.speed + hi.speed), false)?;
+            let (im, _) = impact(reference, test, p, st_k, 0.5 * (lo.speed + hi.speed), false, start.as_ref())?;
             if im.balance.abs() > BALANCE_TOLERANCE || im.balance.is_nan() {
                 return Err(format!(
                     "the energy balance of the impact at {:.4} m/s is off by {:.3e} (more than {BALANCE_TOLERANCE:e}): the communication step {} s is too long for these gears; nothing is reported",

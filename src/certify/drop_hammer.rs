@@ -208,7 +208,7 @@ fn probe(rig: &mut Rig, from: &Snapshot, p: &DropHammer, st_k: f64, height: f64)
 
 /// One basic cycle (line 2729): drops from one increment upwards, raised by one
 /// increment, until the gear closes or the force reaches `cycle_force`.
-fn basic_cycle(rig: &mut Rig, p: &DropHammer, st_k: f64, guard: usize) -> Result<Vec<Drop>, String> {
+pub fn basic_cycle(rig: &mut Rig, p: &DropHammer, st_k: f64, guard: usize) -> Result<Vec<Drop>, String> {
     let mut cycle = vec![];
     let mut h = p.increment;
     for _ in 0..guard {

@@ -38,7 +38,7 @@ pub fn monograph_criteria(procedure: &str) -> Vec<Criterion> {
         _ => vec![],
     }
 }
-pub use rig::{Carried, Rig, Sample};
+pub use rig::{Carried, Rig, Sample, SavedState};
 
 /// Reports progress of long campaigns: `done` of `total` units, with a message.
 pub trait Progress {

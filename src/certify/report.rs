@@ -149,6 +149,8 @@ pub struct Report {
     pub no_verdict: Vec<String>,
     /// Parameter settings of the FMU under test (for the cross-check replay).
     pub parameters: Vec<(String, f64)>,
+    /// Files written beside the report: (name, bytes), such as a specimen's FMU state.
+    pub files: Vec<(String, Vec<u8>)>,
 }
 
 impl Report {

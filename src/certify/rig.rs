@@ -143,6 +143,31 @@ impl Rig {
         Ok(())
     }
 
+    /// The instance's state as bytes (`fmi2SerializeFMUstate`) and its time: a specimen
+    /// another instance (or another tool, through fmpy) can start from.
+    pub fn saved(&mut self) -> Result<SavedState, String> {
+        let snap = self.snapshot()?;
+        let (st, bytes) = self.slave.serialize(&snap.state)?;
+        self.slave.check(st, "fmi2SerializeFMUstate")?;
+        let t = snap.t;
+        self.forget(snap)?;
+        Ok(SavedState { bytes, t })
+    }
+
+    /// Puts this instance into a [`Rig::saved`] state (of an instance of the same FMU).
+    pub fn start_from(&mut self, saved: &SavedState) -> Result<(), String> {
+        let (st, state) = self.slave.deserialize(&saved.bytes)?;
+        self.slave.check(st, "fmi2DeSerializeFMUstate")?;
+        let state = state.ok_or("fmi2DeSerializeFMUstate gave no state")?;
+        let st = self.slave.set_state(&state)?;
+        self.slave.check(st, "fmi2SetFMUstate")?;
+        let st = self.slave.free_state(state)?;
+        self.slave.check(st, "fmi2FreeFMUstate")?;
+        self.t = saved.t;
+        self.last = self.read()?;
+        Ok(())
+    }
+
     /// Frees a snapshot's FMU state.
     pub fn forget(&mut self, snap: Snapshot) -> Result<(), String> {
         let st = self.slave.free_state(snap.state)?;
@@ -158,6 +183,13 @@ impl Rig {
             self.last.x_gear
         }
     }
+}
+
+/// An instance's state as `fmi2SerializeFMUstate` bytes, and the time it was at.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SavedState {
+    pub bytes: Vec<u8>,
+    pub t: f64,
 }
 
 /// A rig's instance state, time and last outputs.

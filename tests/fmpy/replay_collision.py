@@ -50,6 +50,16 @@ class Gear:
         self.t = 0.0
         self.force, self.x = self.read()
 
+    def start_from(self, path, t):
+        """Puts the instance into a serialized FMU state taken at time `t` (the specimen
+        after the bench's preliminary running-in)."""
+        with open(path, "rb") as f:
+            state = self.s.deSerializeFMUstate(f.read())
+        self.s.setFMUstate(state)
+        self.s.freeFMUstate(state)
+        self.t = t
+        self.force, self.x = self.read()
+
     def read(self):
         vrs = [self.vs] + ([self.vx] if self.vx is not None else [])
         out = self.s.getReal(vrs)
@@ -97,11 +107,13 @@ def record_band(force, h, band=125.0):
     return run(run(force)[::-1])[::-1]
 
 
-def impact(cfg, test_fmu, speed):
+def impact(cfg, test_fmu, speed, results_dir="."):
     """One impact: (P_max in the record's band, P_max of the model, stroke test, stroke
-    reference, W_a)."""
+    reference, W_a). A test gear the bench ran in first starts from its saved state."""
     ref = Gear(cfg["reference"], cfg["reference_sets"], "reference")
     test = Gear(test_fmu, cfg["test_sets"], "test")
+    if "test_state" in cfg:
+        test.start_from(f"{results_dir}/{cfg['test_state']}", cfg["test_state_time"])
     mh, mc, mt, h = cfg["hammer_mass"], cfg["coupler_mass"], cfg["test_mass"], cfg["step"]
     xh = xc = xt = 0.0
     vh, vc, vt = speed, 0.0, 0.0
@@ -146,7 +158,7 @@ def replay(results_dir):
     worst, rows = 0.0, []
     for row in table["rows"]:
         speed = row[cols.index("speed [m/s]")]
-        mine = impact(cfg, results["fmu"], speed)
+        mine = impact(cfg, results["fmu"], speed, results_dir)
         theirs = [row[i] for i in idx]
         diff = max(abs(a - b) / max(abs(b), 1e-30) for a, b in zip(mine, theirs))
         worst = max(worst, diff)

@@ -32,6 +32,20 @@ def test_collision_replayed_through_fmpy_agrees_to_1e9(tmp_path):
     assert len(rows) >= 5 and worst <= TOLERANCE
 
 
+def test_a_gear_run_in_before_the_collisions_is_replayed_from_its_saved_state(tmp_path):
+    """Line 2785: the bench runs an as-delivered gear in (0.5 MJ of drops) and starts every
+    impact from that specimen, whose FMU state it writes; fmpy deserializes it into its
+    own instance and replays the impacts to 1e-9."""
+    out = tmp_path / "collision"
+    r = bench("collision", fmu_path("DraftGear_Sh2V_AsDelivered"), "-o", out, "--v-start", 1.0, "--v-step", 0.5, "--p-stop", 2.2e6)
+    assert r.returncode == 0, r.stderr
+    results = json.loads((out / "results.json").read_text())
+    assert results["config"]["test_state"] == "test_gear_state.fmustate" and (out / "test_gear_state.fmustate").stat().st_size > 0
+    worst, rows = replay(out)
+    print(f"{len(rows)} impacts of the run-in specimen replayed, largest relative difference {worst:.1e}")
+    assert len(rows) >= 3 and worst <= TOLERANCE
+
+
 @pytest.mark.parametrize("procedure,model,extra,plots", [
     ("static", "DraftGear_Sh2V_RunIn", ["--hold", 20], ["force_stroke.png"]),
     ("drop-hammer", "DraftGear_Sh2V_AsDelivered", [], ["force_stroke.png", "energy_force.png"]),

@@ -66,6 +66,7 @@ pub(crate) fn procedure_options(c: Command) -> Command {
     .arg(number("wear-energy", "drop-hammer: energy introduced in all by the end of the wear stage [J] (default 50e6; 0: no wear stage)"))
     .arg(number("ultimate-drops", "drop-hammer: drops from the ultimate-load height (default 20; 0: no ultimate-load stage)"))
     .arg(number("hammer-mass", "collision: hammer car [kg] (default 100e3)"))
+    .arg(number("run-in", "collision: energy of the preliminary running-in of a test gear that runs in [J] (default 0.5e6; 0: none)"))
     .arg(number("test-mass", "collision: test car [kg] (default 100e3)"))
     .arg(number("coupler-mass", "collision: the two coupler heads [kg] (default 500)"))
     .arg(number("v-start", "collision: first speed [m/s] (default 0.83)"))
@@ -313,6 +314,7 @@ pub(crate) fn run_procedure(
             p.v_start = f("v-start").unwrap_or(p.v_start);
             p.v_step = f("v-step").or(p.v_step);
             p.p_stop = f("p-stop").unwrap_or(p.p_stop);
+            p.run_in = f("run-in").unwrap_or(p.run_in);
             if let Some(n) = f("max-impacts") {
                 if !((2.0..=10_000.0).contains(&n) && n.fract() == 0.0) {
                     return Err(format!("--max-impacts = {n}: must be a whole number from 2 to 10000"));
@@ -335,6 +337,11 @@ pub(crate) fn run_procedure(
                 config.insert(k.into(), json!(v));
             }
             config.insert("stroke".into(), json!(p.stroke.or_else(|| test.structural_stroke())));
+            if let Some(t0) = r.get("run_in_time") {
+                // The specimen after its preliminary running-in: every impact starts there.
+                config.insert("test_state".into(), json!(certify::collision::SPECIMEN_STATE));
+                config.insert("test_state_time".into(), json!(t0));
+            }
             r
         }
         "damper" => {
@@ -447,6 +454,11 @@ pub(crate) fn write(r: &mut Report, out: &Path, config: Map<String, Value>) -> R
         files.push(name);
     }
     plot::render_all(&mut r.plots, &mut r.notes, out, &mut files)?;
+    for (name, bytes) in &r.files {
+        let p = out.join(name);
+        std::fs::write(&p, bytes).map_err(|x| e(&p, x))?;
+        files.push(name.clone());
+    }
     if let Some(x) = &r.crosscheck {
         let dir = out.join("crosscheck");
         std::fs::create_dir_all(&dir).map_err(|y| e(&dir, y))?;

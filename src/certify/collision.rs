@@ -255,11 +255,30 @@ pub fn impact(
     record: bool,
     start: Option<&SavedState>,
 ) -> Result<(Impact, Option<(Table, Table)>), String> {
-    let mut rr = Rig::new(reference, "reference")?;
     let mut rt = Rig::new(test, "test")?;
     if let Some(saved) = start {
         rt.start_from(saved)?;
     }
+    impact_on(reference, &mut rt, p, st_k, speed, record)
+}
+
+/// Time over which the parted cars are brought back together after an impact, and
+/// the time the test gear then rests, before the next impact [s].
+const REJOIN: f64 = 0.05;
+
+/// One impact at `speed` on a fresh reference gear and the test gear `rt` as it is (the
+/// specimen of the campaign); afterwards the cars are brought back to the gear's free
+/// position (its q from where they parted to 0 at a steady rate over 50 ms, then 50 ms
+/// at rest), so that the specimen is ready for the next impact.
+pub fn impact_on(
+    reference: &Device,
+    rt: &mut Rig,
+    p: &CarCollision,
+    st_k: Option<f64>,
+    speed: f64,
+    record: bool,
+) -> Result<(Impact, Option<(Table, Table)>), String> {
+    let mut rr = Rig::new(reference, "reference")?;
     // The test gear's energies so far: the impact's are their change.
     let (held_abs, held) = (rt.last.e_abs, rt.last.e_abs + rt.last.e_stored);
     if record {
@@ -271,7 +290,7 @@ pub fn impact(
     let mut loaded = false;
     let steps = (p.t_max / h).ceil() as usize;
     for k in 1..=steps {
-        b.step(&mut rr, &mut rt, h)?;
+        b.step(&mut rr, rt, h)?;
         let (fr, ft) = (b.fr, b.ft);
         let t = k as f64 * h;
         let (x_t, x_r) = (rt.stroke(b.x[2] - b.x[1]), rr.stroke(b.x[1] - b.x[0]));
@@ -298,7 +317,7 @@ pub fn impact(
             im.return_time = t - t_top;
             break;
         }
-        b.step(&mut rr, &mut rt, h)?;
+        b.step(&mut rr, rt, h)?;
         t += h;
     }
     // The force as 10.1.2's recorder has it (0...125 Hz), from the rest before the impact.
@@ -315,6 +334,16 @@ pub fn impact(
     let ke1: f64 = (0..3).map(|i| 0.5 * b.m[i] * b.v[i] * b.v[i]).sum();
     let work = rr.last.e_abs + rr.last.e_stored + rt.last.e_abs + rt.last.e_stored - held;
     im.balance = (ke0 - ke1 - work) / ke0;
+    // The cars back together: the specimen at rest for the next impact.
+    let q = b.x[2] - b.x[1];
+    let n = (REJOIN / h).ceil() as usize;
+    let v = -q / (n as f64 * h);
+    for k in 0..n {
+        rt.step(q + v * k as f64 * h, v, h)?;
+    }
+    for _ in 0..n {
+        rt.step(0.0, 0.0, h)?;
+    }
     Ok((im, rt.recorded()))
 }
 
@@ -435,13 +464,23 @@ pub fn run(reference: &mut Device, test: &mut Device, p: &CarCollision, progress
         }
         _ => None,
     };
+    // The specimen: one instance of the test gear through the campaign, each impact
+    // leaving it as the next finds it; the state before each impact is kept for the
+    // bisections between impacts.
+    let mut specimen = Rig::new(test, "test")?;
+    if let Some(saved) = &start {
+        specimen.start_from(saved)?;
+    }
     let mut impacts: Vec<Impact> = vec![];
+    let mut before: Vec<super::rig::Snapshot> = vec![];
     let mut rec = None;
     for i in 0..p.max_impacts {
         progress.update(i as u64, p.max_impacts as u64, "impacts");
         let speed = speed_of(p, i);
+        before.push(specimen.snapshot()?);
         // The cross-check files hold a fresh instance's impact (other tools start there).
-        let (im, recorded) = impact(reference, test, p, st_k, speed, start.is_none(), start.as_ref())?;
+        let fresh = start.is_none() && i == 0;
+        let (im, recorded) = impact_on(reference, &mut specimen, p, st_k, speed, fresh)?;
         let recorded = match (&start, i) {
             (Some(_), 0) => impact(reference, test, p, st_k, speed, true, None)?.1,
             _ => recorded,
@@ -475,14 +514,16 @@ the communication step {} s is too long for these gears, the integration is unst
     }
     // The figures at their defining force or closure, between the two impacts that
     // bracket it: bisection on the collision speed (not the campaign's grid).
-    let at = |reached: &dyn Fn(&Impact) -> bool| -> Result<Option<(Impact, Impact)>, String> {
+    let mut at = |reached: &dyn Fn(&Impact) -> bool| -> Result<Option<(Impact, Impact)>, String> {
         let Some(j) = impacts.iter().position(reached) else { return Ok(None) };
         if j == 0 {
             return Ok(Some((Impact { speed: f64::NAN, ..Default::default() }, impacts[0].clone())));
         }
         let (mut lo, mut hi) = (impacts[j - 1].clone(), impacts[j].clone());
         while hi.speed - lo.speed > SPEED_RESOLUTION {
-            let (im, _) = impact(reference, test, p, st_k, 0.5 * (lo.speed + hi.speed), false, start.as_ref())?;
+            // A probe: the specimen as the campaign's impact j found it, put back after.
+            specimen.restore(&before[j])?;
+            let (im, _) = impact_on(reference, &mut specimen, p, st_k, 0.5 * (lo.speed + hi.speed), false)?;
             if im.balance.abs() > BALANCE_TOLERANCE || im.balance.is_nan() {
                 return Err(format!(
                     "the energy balance of the impact at {:.4} m/s is off by {:.3e} (more than {BALANCE_TOLERANCE:e}): the communication step {} s is too long for these gears; nothing is reported",
@@ -689,5 +730,11 @@ the communication step {} s is too long for these gears, the integration is unst
     // The monograph's criteria (a standard's replace them: `Report::judge`).
     let criteria = super::monograph_criteria(&r.procedure);
     r.judge(&criteria);
+    for snap in before {
+        specimen.forget(snap)?;
+    }
+    r.notes.push(
+        "One instance of the test gear goes through the campaign: each impact finds it as the last left it (the cars brought back together over 50 ms and 50 ms at rest between impacts); the bisections between impacts are probes from the state before the upper impact.".into(),
+    );
     Ok(r)
 }

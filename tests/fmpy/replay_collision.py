@@ -23,6 +23,10 @@ from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 
 TOLERANCE = 1e-9
+# The bench's constants (src/certify/collision.rs): within RETURNED [m] a gear is back at
+# rest; the parted cars are brought together over REJOIN [s], then rest as long.
+RETURNED = 1e-3
+REJOIN = 0.05
 
 
 class Gear:
@@ -107,19 +111,18 @@ def record_band(force, h, band=125.0):
     return run(run(force)[::-1])[::-1]
 
 
-def impact(cfg, test_fmu, speed, results_dir="."):
-    """One impact: (P_max in the record's band, P_max of the model, stroke test, stroke
-    reference, W_a). A test gear the bench ran in first starts from its saved state."""
-    ref = Gear(cfg["reference"], cfg["reference_sets"], "reference")
-    test = Gear(test_fmu, cfg["test_sets"], "test")
-    if "test_state" in cfg:
-        test.start_from(f"{results_dir}/{cfg['test_state']}", cfg["test_state_time"])
+def impact(cfg, ref, test, speed):
+    """One impact of the fresh reference gear `ref` on the specimen `test` as it is, the
+    cars then brought back together (REJOIN) as the bench does it: (P_max in the
+    record's band, P_max of the model, stroke test, stroke reference, W_a)."""
     mh, mc, mt, h = cfg["hammer_mass"], cfg["coupler_mass"], cfg["test_mass"], cfg["step"]
     xh = xc = xt = 0.0
     vh, vc, vt = speed, 0.0, 0.0
     fr, ft = ref.force, test.force
     p_max, stroke_ref, trace, loaded = 0.0, 0.0, [], False
-    for _ in range(math.ceil(cfg["t_max"] / h)):
+
+    def verlet():
+        nonlocal xh, xc, xt, vh, vc, vt, fr, ft
         vh2 = vh + fr / mh * (0.5 * h)
         vc2 = vc + (ft - fr) / mc * (0.5 * h)
         vt2 = vt + (-ft / mt) * (0.5 * h)
@@ -131,6 +134,11 @@ def impact(cfg, test_fmu, speed, results_dir="."):
         vh = vh2 + fr / mh * (0.5 * h)
         vc = vc2 + (ft - fr) / mc * (0.5 * h)
         vt = vt2 + (-ft / mt) * (0.5 * h)
+
+    steps = math.ceil(cfg["t_max"] / h)
+    k = 0
+    for k in range(1, steps + 1):
+        verlet()
         x_t, x_r = test.stroke(xt - xc), ref.stroke(xc - xh)
         trace.append((x_t, -ft))
         p_max = max(p_max, -ft)
@@ -138,12 +146,25 @@ def impact(cfg, test_fmu, speed, results_dir="."):
         loaded = loaded or ft <= -1.0
         if loaded and ft > -1.0:
             break
+    # On until the test gear is back within 1 mm (the bench's return time), as it steps.
+    t = k * h
+    while t < cfg["t_max"]:
+        if test.stroke(xt - xc) <= RETURNED:
+            break
+        verlet()
+        t += h
+    # The cars back together, the specimen at rest for the next impact.
+    q = xt - xc
+    n = math.ceil(REJOIN / h)
+    v = -q / (n * h)
+    for j in range(n):
+        test.step(q + v * j * h, v, h)
+    for _ in range(n):
+        test.step(0.0, 0.0, h)
     # The loading line up to the largest stroke (the last one, if it repeats).
     top = max(range(len(trace)), key=lambda i: (trace[i][0], i))
     line = [(0.0, 0.0)] + trace[: top + 1]
     w_a = abs(sum(0.5 * (a[1] + b[1]) * (b[0] - a[0]) for a, b in zip(line, line[1:])))
-    ref.close()
-    test.close()
     recorded = max(record_band([0.0] + [f for _, f in trace], h))
     return recorded, p_max, trace[top][0], stroke_ref, w_a
 
@@ -156,13 +177,21 @@ def replay(results_dir):
     cols = table["columns"]
     idx = [cols.index(c) for c in ("P_max [N]", "P_max unfiltered [N]", "St test [m]", "St reference [m]", "W_a [J]")]
     worst, rows = 0.0, []
+    # One specimen through the campaign, in the campaign's order; a fresh reference gear
+    # for each impact.
+    test = Gear(results["fmu"], cfg["test_sets"], "test")
+    if "test_state" in cfg:
+        test.start_from(f"{results_dir}/{cfg['test_state']}", cfg["test_state_time"])
     for row in table["rows"]:
         speed = row[cols.index("speed [m/s]")]
-        mine = impact(cfg, results["fmu"], speed, results_dir)
+        ref = Gear(cfg["reference"], cfg["reference_sets"], "reference")
+        mine = impact(cfg, ref, test, speed)
+        ref.close()
         theirs = [row[i] for i in idx]
         diff = max(abs(a - b) / max(abs(b), 1e-30) for a, b in zip(mine, theirs))
         worst = max(worst, diff)
         rows.append((speed, mine, theirs, diff))
+    test.close()
     return worst, rows
 
 

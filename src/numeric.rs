@@ -37,6 +37,31 @@ pub fn simpson(a: f64, b: f64, m: usize, mut f: impl FnMut(f64) -> f64) -> f64 {
     }
 }
 
+/// Variable-step BDF2 for y' = f(y): `y₁ − y₀ = c·(y₀ − y₋₁) + γ·h·f(y₁)`, with
+/// ω = h/h_last the ratio to the step before: (c, γ) = (ω²/(1 + 2ω), (1 + ω)/(1 + 2ω)).
+pub fn bdf2_coefficients(omega: f64) -> (f64, f64) {
+    (omega * omega / (1.0 + 2.0 * omega), (1.0 + omega) / (1.0 + 2.0 * omega))
+}
+
+/// The local error of a variable-step BDF2 step of length `h` that moved y by `dy`, from
+/// the two steps before it (lengths `h_trail`, travels `dy_trail`, the latest first):
+/// (1 + ω)²/(6ω(1 + 2ω))·h³·|y‴| ((2/9)·h³·|y‴| for equal steps), y‴ = 6·Δ³y from the
+/// third divided difference over the four points.
+pub fn bdf2_error(h: f64, dy: f64, h_trail: [f64; 2], dy_trail: [f64; 2]) -> f64 {
+    let ([h1, h2], [d1, d2]) = (h_trail, dy_trail);
+    let omega = h / h1;
+    let ts = [-(h1 + h2), -h1, 0.0, h];
+    let ys = [-(d1 + d2), -d1, 0.0, dy];
+    (1.0 + omega).powi(2) / (omega * (1.0 + 2.0 * omega)) * h.powi(3) * third_divided_difference(ts, ys).abs()
+}
+
+/// The third divided difference of four points.
+fn third_divided_difference(t: [f64; 4], y: [f64; 4]) -> f64 {
+    let d1: [f64; 3] = std::array::from_fn(|i| (y[i + 1] - y[i]) / (t[i + 1] - t[i]));
+    let d2: [f64; 2] = std::array::from_fn(|i| (d1[i + 1] - d1[i]) / (t[i + 2] - t[i]));
+    (d2[1] - d2[0]) / (t[3] - t[0])
+}
+
 /// What one attempted sub-step of [`error_controlled`] did.
 pub enum Substep {
     /// Taken, with its local error estimate and the power of h the error grows with (2

@@ -158,3 +158,103 @@ fn the_result_does_not_depend_on_how_the_calls_split_the_step() {
     println!("VGM: calls of 1 ms against 0.1 ms: peak {:+.4} %, rebound {:+.4} %", 100.0 * dp, 100.0 * dr);
     assert!(dp.abs() < 2e-3 && dr.abs() < 1e-3, "VGM: {dp:.2e} {dr:.2e}");
 }
+
+/// The damper FMUs' model through the FMU interface, along the straight lines between
+/// the path's points every millisecond (the host's steps), each step in `sub` equal calls;
+/// (largest |S| at the steps' ends, E_abs at the end).
+fn drive_damper<M: railfmu::fmi::model::CouplingModel>(
+    meta: &railfmu::fmi::meta::ModelMeta,
+    tolerance: f64,
+    sub: usize,
+    t_end: f64,
+    inputs: impl Fn(f64) -> Vec<f64>,
+) -> (f64, f64) {
+    let h = 1e-3;
+    let mut values = meta.start_values();
+    values[meta.vr("tolerance").unwrap() as usize] = tolerance;
+    values[meta.vr("h_max").unwrap() as usize] = h / sub as f64;
+    let mut m = M::new(&values).unwrap();
+    let (s, e_abs) = (meta.vr("S").unwrap() as usize, meta.vr("E_abs").unwrap() as usize);
+    let mut peak: f64 = 0.0;
+    let mut last = inputs(0.0);
+    for k in 1..=(t_end / h).round() as usize {
+        let next = inputs(k as f64 * h);
+        for j in 1..=sub {
+            let f = j as f64 / sub as f64;
+            let u: Vec<f64> = last.iter().zip(&next).map(|(a, b)| if j == sub { *b } else { a + (b - a) * f }).collect();
+            m.substep(&u, h / sub as f64);
+        }
+        last = next;
+        m.write_outputs(&mut values);
+        peak = peak.max(values[s].abs());
+    }
+    (peak, values[e_abs])
+}
+
+#[test]
+fn the_dampers_error_control_matches_a_fine_grid() {
+    // Measured against 1 us sub-steps along the same host path, peak and E_abs (BDF2,
+    // tolerance 1e-8 m): the bench drive +5.6e-5, +5.5e-5 (the old 0.1 ms grid -7.3e-5,
+    // -1.5e-4); the jerky path +6.0e-5, +8.4e-5 (-1.1e-3, -2.0e-3); the inclined
+    // damper's swing +6.4e-5, +4.5e-5.
+    use railfmu::models::hydraulic::fmu::HydraulicDamper;
+    use railfmu::models::hydraulic::fmu::{inclined, DAMPER_META, DAMPER_TOLERANCE};
+    // The damper bench's drive (25 mm at 1.5 Hz) and a jerky path with reversals.
+    let w = 2.0 * std::f64::consts::PI * 1.5;
+    let bench = |t: f64| vec![0.025 * (w * t).sin(), 0.0];
+    let jerky = |t: f64| vec![0.02 * (7.0 * t).sin() + 0.01 * (31.0 * t).sin().powi(3), 0.0];
+    for (name, path) in [("bench drive", &bench as &dyn Fn(f64) -> Vec<f64>), ("jerky path", &jerky)] {
+        let (p_c, e_c) = drive_damper::<HydraulicDamper>(&DAMPER_META, DAMPER_TOLERANCE, 1, 2.0, path);
+        let (p_g, e_g) = drive_damper::<HydraulicDamper>(&DAMPER_META, 0.0, 1000, 2.0, path);
+        let (p_o, e_o) = drive_damper::<HydraulicDamper>(&DAMPER_META, 0.0, 10, 2.0, path);
+        println!(
+            "HydraulicDamper, {name}: peak {:+.2e}, E_abs {:+.2e} against 1 us sub-steps (the old 0.1 ms grid: {:+.2e}, {:+.2e})",
+            p_c / p_g - 1.0,
+            e_c / e_g - 1.0,
+            p_o / p_g - 1.0,
+            e_o / e_g - 1.0
+        );
+        // Within 1.5e-4, and never further off than the old default grid.
+        for (c, o) in [(p_c / p_g - 1.0, p_o / p_g - 1.0), (e_c / e_g - 1.0, e_o / e_g - 1.0)] {
+            assert!(c.abs() < 1.5e-4 && c.abs() <= o.abs(), "{name}: {c:.2e} (the old grid {o:.2e})");
+        }
+    }
+    // The inclined damper along a lateral and vertical swing: its axial path is curved
+    // within each host step.
+    let swing = |t: f64| vec![0.03 * (9.0 * t).sin(), 0.0, 0.05 * (5.0 * t).sin(), 0.0];
+    let (p_c, e_c) = drive_damper::<inclined::InclinedDamper>(&inclined::META, DAMPER_TOLERANCE, 1, 2.0, swing);
+    let (p_g, e_g) = drive_damper::<inclined::InclinedDamper>(&inclined::META, 0.0, 1000, 2.0, swing);
+    println!("InclinedDamper: peak {:+.2e}, E_abs {:+.2e} against 1 us sub-steps", p_c / p_g - 1.0, e_c / e_g - 1.0);
+    assert!((p_c / p_g - 1.0).abs() < 1.5e-4 && (e_c / e_g - 1.0).abs() < 1.5e-4);
+}
+
+#[test]
+fn the_damper_takes_about_one_and_a_half_sub_steps_per_millisecond() {
+    // The do_step bench's drive (0.15 m at 0.5 Hz, |sin|: a reversal every second), hosts
+    // whose q jumps at every step (v the path's derivative) or not (v its secant);
+    // measured 3014 and 4067 sub-steps in 2000 steps, and one per call at rest.
+    use railfmu::fmi::model::CouplingModel;
+    use railfmu::models::hydraulic::fmu::{HydraulicDamper, DAMPER_META};
+    let values = DAMPER_META.start_values();
+    for (tangent, most) in [(false, 3200), (true, 4300)] {
+        let mut m = HydraulicDamper::new(&values).unwrap();
+        let (w, h) = (std::f64::consts::PI, 1e-3);
+        let path = |t: f64| 0.15 * (w * t).sin().abs();
+        for k in 0..2000 {
+            let t = k as f64 * h;
+            let q = path(t);
+            let v = if tangent { 0.15 * w * (w * t).cos() * (w * t).sin().signum() } else { (path(t + h) - q) / h };
+            m.substep(&[q, v], 0.0);
+            m.substep(&[q + v * h, v], h);
+        }
+        let n = m.damper().substeps;
+        println!("tangent host {tangent}: {n} sub-steps in 2000 steps of 1 ms");
+        assert!(n <= most, "{n} sub-steps");
+        let before = m.damper().substeps;
+        let q = m.damper().input();
+        for _ in 0..1000 {
+            m.substep(&[q, 0.0], h);
+        }
+        assert!(m.damper().substeps - before <= 1100, "at rest: {}", m.damper().substeps - before);
+    }
+}

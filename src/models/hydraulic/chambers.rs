@@ -185,13 +185,6 @@ struct Scratch {
     gas: Vec<Option<GasState>>,
 }
 
-/// The third divided difference of four points.
-fn third_divided_difference(t: [f64; 4], y: [f64; 4]) -> f64 {
-    let d1: [f64; 3] = std::array::from_fn(|i| (y[i + 1] - y[i]) / (t[i + 1] - t[i]));
-    let d2: [f64; 2] = std::array::from_fn(|i| (d1[i + 1] - d1[i]) / (t[i + 2] - t[i]));
-    (d2[1] - d2[0]) / (t[3] - t[0])
-}
-
 /// State of the member.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Member {
@@ -504,7 +497,7 @@ impl Member {
         // Euler, which also starts the trail.
         let omega = dt / self.h_trail[0];
         let bdf = dt > 0.0 && self.h_trail[0] > 0.0 && omega <= 2.0 && direction == self.dir_trail && direction != 0.0;
-        let (c, gamma) = if bdf { (omega * omega / (1.0 + 2.0 * omega), (1.0 + omega) / (1.0 + 2.0 * omega)) } else { (0.0, 1.0) };
+        let (c, gamma) = if bdf { crate::numeric::bdf2_coefficients(omega) } else { (0.0, 1.0) };
         let frame = Frame { dt, sr: &w.sr, kr: &w.kr, c, gamma };
         // (4.3) with the plunger at x: S = k*·(u − x), S_0 = (S + S_{N+1})/(1 ± κ_0); its
         // slope in x leaves out the after-plunger chamber's (the root stays bracketed).
@@ -542,11 +535,7 @@ impl Member {
             for (i, (&q_end, ch)) in w.next.iter().zip(&self.p.chambers).enumerate() {
                 let dq = q_end - self.q[i];
                 let e = if full_trail {
-                    let [d1, d2] = self.trail[i].dq;
-                    let ts = [-(h1 + h2), -h1, 0.0, dt];
-                    let ys = [-(d1 + d2), -d1, 0.0, dq];
-                    // (1 + ω)²/(ω(1 + 2ω))·h³·|Δ³q|: 4/3 for equal steps, (2/9)·h³·|q‴|.
-                    (1.0 + omega).powi(2) / (omega * (1.0 + 2.0 * omega)) * dt.powi(3) * third_divided_difference(ts, ys).abs()
+                    crate::numeric::bdf2_error(dt, dq, [h1, h2], self.trail[i].dq)
                 } else {
                     0.5 * (dq - w.start[i] * dt).abs()
                 };

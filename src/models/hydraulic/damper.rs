@@ -6,7 +6,9 @@
 //! Over a sub-step the damper's rate is taken at its end (backward Euler), which has a
 //! closed form: with `A = k_k·(q' − q_d)` (the force if the plunger stood still) and
 //! `b = k_k·dt/√β`, `|S'| = ((√(b² + 4|A|) − b)/2)²`, `sign S' = sign A`. An
-//! instantaneous move (dt = 0) finds the plunger rigid.
+//! instantaneous move (dt = 0) finds the plunger rigid. The sub-steps are error
+//! controlled ([`Damper::advance`]): cost grows with what the damper does, not with
+//! the simulated time.
 //!
 //! β follows the oil: given directly (β at the reference temperature, scaled with the
 //! density ρ(T)/ρ(T_ref), the resistance coefficient being taken constant), or from the
@@ -19,6 +21,7 @@
 
 use super::oil::Oil;
 use super::orifice::{self, Port};
+use crate::numeric::{self, Substep};
 use crate::thermal::{ThermalNode, ThermalParams};
 
 /// Ports that set β by (4.28) instead of a given β.
@@ -70,6 +73,15 @@ pub struct Damper {
     pub oil: ThermalNode,
     /// The first departure of the port flow from its correlation's range, for one warning.
     pub range_note: Option<String>,
+    /// The sub-step the error control proposes for the next call [s] (0: none yet).
+    next_h: f64,
+    /// BDF2's trail: the plunger's last two travels [m], their sub-steps [s] (0: none)
+    /// and the force's sign over each, the latest first.
+    trail: [f64; 2],
+    h_trail: [f64; 2],
+    sign_trail: [f64; 2],
+    /// Sub-steps taken so far (a diagnostic of the error control's cost).
+    pub substeps: u64,
 }
 
 impl Damper {
@@ -85,6 +97,11 @@ impl Damper {
             power: 0.0,
             oil: ThermalNode::new(t_start),
             range_note: None,
+            next_h: 0.0,
+            trail: [0.0; 2],
+            h_trail: [0.0; 2],
+            sign_trail: [0.0; 2],
+            substeps: 0,
         }
     }
 
@@ -93,6 +110,10 @@ impl Damper {
     }
     pub fn stroke(&self) -> f64 {
         self.q_d
+    }
+    /// The input q the damper was last moved to.
+    pub fn input(&self) -> f64 {
+        self.q
     }
     pub fn structure_deformation(&self) -> f64 {
         self.q - self.q_d
@@ -137,12 +158,66 @@ impl Damper {
         }
     }
 
+    /// Moves over `dt` seconds along the input path `q_at(fraction of dt)` (`q_at(1.0)`
+    /// its end): in error-controlled implicit sub-steps for `tol` > 0 [m of plunger
+    /// stroke], else in one backward-Euler step. The sub-steps are variable-step BDF2 on
+    /// the trail of the last two (the member's scheme, [`crate::numeric::bdf2_error`]),
+    /// backward Euler where the force changes sign; smooth motion takes about one per
+    /// millisecond, a start or a reversal is stepped finely.
+    pub fn advance(&mut self, q_at: impl Fn(f64) -> f64, dt: f64, tol: f64) {
+        if dt == 0.0 || tol <= 0.0 {
+            return self.move_to(q_at(1.0), dt);
+        }
+        // At most 2-fold growth, also from the last sub-step of the previous call: BDF2's
+        // zero-stability.
+        let proposed = if self.h_trail[0] > 0.0 { self.next_h.min(2.0 * self.h_trail[0]) } else { self.next_h };
+        self.next_h = numeric::error_controlled(dt, tol, proposed, 2.0, |fraction, h, bound| {
+            let q = q_at(fraction);
+            // BDF2 on the trail while the force keeps its sign (the square-root law kinks
+            // where it changes) and the sub-step grows at most 2-fold; else backward Euler,
+            // which also starts the trail.
+            let dir = (q - self.q_d).signum();
+            let omega = h / self.h_trail[0];
+            let bdf = self.h_trail[0] > 0.0 && omega <= 2.0 && self.sign_trail[0] == dir;
+            let (c, gamma) = if bdf { numeric::bdf2_coefficients(omega) } else { (0.0, 1.0) };
+            let (s, q_d) = self.solve_with(q, h, c * self.trail[0], gamma);
+            let dq = q_d - self.q_d;
+            // The local error: BDF2's from the third divided difference over the trail
+            // (order 3), else half the departure from the explicit Euler step (order 2).
+            let full = bdf && self.h_trail[1] > 0.0 && self.sign_trail[1] == dir;
+            let (err, order) =
+                if full { (numeric::bdf2_error(h, dq, self.h_trail, self.trail), 3) } else { (0.5 * (dq - self.v_d * h).abs(), 2) };
+            if err > bound {
+                return Substep::Refused(err);
+            }
+            self.commit(q, h, s, q_d);
+            self.substeps += 1;
+            self.trail = [dq, self.trail[0]];
+            self.h_trail = [h, self.h_trail[0]];
+            self.sign_trail = [dir, self.sign_trail[0]];
+            Substep::Taken(err, order)
+        });
+    }
+
     /// Moves to input `q` over `dt` seconds (0: instantaneously, the plunger rigid).
     pub fn move_to(&mut self, q: f64, dt: f64) {
         if dt == 0.0 && q == self.q {
             return;
         }
-        let a = self.p.k_k * (q - self.q_d);
+        let (s, q_d) = self.solve(q, dt);
+        self.commit(q, dt, s, q_d);
+    }
+
+    /// The force and plunger stroke at input `q` after `dt` (backward Euler, closed form).
+    fn solve(&mut self, q: f64, dt: f64) -> (f64, f64) {
+        self.solve_with(q, dt, 0.0, 1.0)
+    }
+
+    /// [`Damper::solve`] for the implicit step `q_d' = q_d + carry + γ·dt·q̇_d'` (BDF2's
+    /// form; carry 0 and γ = 1: backward Euler), in the same closed form with
+    /// `A = k_k·(q' − q_d − carry)` and `b = γ·k_k·dt/√β`.
+    fn solve_with(&mut self, q: f64, dt: f64, carry: f64, gamma: f64) -> (f64, f64) {
+        let a = self.p.k_k * (q - self.q_d - carry);
         let s = if dt > 0.0 && a != 0.0 {
             let (beta, port) = self.beta_and_port(a);
             // A nozzle flow beyond (4.30)'s range (10² < Re_p < 1.5·10⁵): noted once. Below it
@@ -156,13 +231,17 @@ impl Damper {
                     ));
                 }
             }
-            let b = self.p.k_k * dt / beta.sqrt();
+            let b = gamma * self.p.k_k * dt / beta.sqrt();
             let z = 0.5 * ((b * b + 4.0 * a.abs()).sqrt() - b);
             a.signum() * z * z
         } else {
             a
         };
-        let q_d = q - s / self.p.k_k;
+        (s, q - s / self.p.k_k)
+    }
+
+    /// Takes the sub-step [`Damper::solve`] found.
+    fn commit(&mut self, q: f64, dt: f64, s: f64, q_d: f64) {
         // Work and dissipation by the trapezoid rule: W = E_abs + E_stored exactly.
         let work = 0.5 * (self.s + s) * (q - self.q);
         let heat = 0.5 * (self.s + s) * (q_d - self.q_d);
@@ -179,17 +258,22 @@ impl Damper {
     }
 
     pub fn save(&self) -> Vec<f64> {
-        vec![self.q_d, self.v_d, self.q, self.s, self.work, self.dissipated, self.power, self.oil.temperature, self.oil.heat_lost]
+        let (t, lost) = (self.oil.temperature, self.oil.heat_lost);
+        let mut v = vec![self.q_d, self.v_d, self.q, self.s, self.work, self.dissipated, self.power, t, lost, self.next_h];
+        v.extend(self.trail.iter().chain(&self.h_trail).chain(&self.sign_trail));
+        v
     }
 
     pub fn load(&mut self, s: &[f64]) -> Result<(), String> {
-        let &[q_d, v_d, q, f, work, dissipated, power, t, lost] = s else {
-            return Err(format!("expected 9 state values, got {}", s.len()));
+        let &[q_d, v_d, q, f, work, dissipated, power, t, lost, next_h, d1, d2, h1, h2, s1, s2] = s else {
+            return Err(format!("expected 16 state values, got {}", s.len()));
         };
-        if s.iter().any(|x| !x.is_finite()) || t <= 0.0 {
+        let sign = |x: f64| [-1.0, 0.0, 1.0].contains(&x);
+        if s.iter().any(|x| !x.is_finite()) || t <= 0.0 || next_h < 0.0 || h1 < 0.0 || h2 < 0.0 || !sign(s1) || !sign(s2) {
             return Err("state outside the model's domain".into());
         }
         (self.q_d, self.v_d, self.q, self.s, self.work, self.dissipated, self.power) = (q_d, v_d, q, f, work, dissipated, power);
+        (self.next_h, self.trail, self.h_trail, self.sign_trail) = (next_h, [d1, d2], [h1, h2], [s1, s2]);
         self.oil = ThermalNode::restored(t, lost);
         Ok(())
     }

@@ -190,7 +190,12 @@ impl Motion {
         let reach = turn.unwrap_or(rest);
         let x_reach = self.x(reach);
         let (mut span, mut x_end) = if (x_reach - target) * dir >= 0.0 {
-            (crossing(|t| self.gap_and_rate(t, target, dir), reach), target)
+            // Started where the tangent at s = 0 meets the target (no exponential: X(0)
+            // and Ẋ(0) are known): close when the event comes early in the step, as
+            // where a host's small jump is walked back.
+            let rate0 = (self.lambda * self.d + self.wd - self.b) * dir;
+            let guess = if rate0 > 0.0 { (target - self.x0) * dir / rate0 } else { reach };
+            (crossing(|t| self.gap_and_rate(t, target, dir), reach, guess), target)
         } else {
             (reach, x_reach)
         };
@@ -224,14 +229,14 @@ fn vertical_stretch(path: &Combined, j: usize) -> (usize, usize, f64, f64) {
 }
 
 /// The first time in [0, hi] where `g` reaches 0, for `g(0) < 0 ≤ g(hi)` and `g`
-/// monotone there, `g` giving its value and first two derivatives: Halley's method from
-/// `hi` (one exponential and a line: convex or concave, so it closes in from one side;
-/// third order, so from the step's end it converges in two or three evaluations where
-/// Newton took four or five), kept inside the shrinking bracket (bisection where a step
-/// would leave it). Returns a time where `g ≥ 0`.
-fn crossing(g: impl Fn(f64) -> (f64, f64, f64), hi: f64) -> f64 {
+/// monotone there, `g` giving its value and first two derivatives: Halley's method
+/// (third order; `g` is one exponential and a line, convex or concave, so it closes in
+/// from one side in two or three evaluations) from `start` if that lies inside (0, hi),
+/// else from `hi`, kept inside the shrinking bracket (bisection where a step would
+/// leave it). Returns a time where `g ≥ 0`.
+fn crossing(g: impl Fn(f64) -> (f64, f64, f64), hi: f64, start: f64) -> f64 {
     let (mut lo, mut hi) = (0.0, hi);
-    let mut s = hi;
+    let mut s = if start > 0.0 && start < hi { start } else { hi };
     for _ in 0..60 {
         let (v, dv, d2v) = g(s);
         if v >= 0.0 {
@@ -890,14 +895,14 @@ impl Coupling {
                 break;
             }
             if g(0.0) < 0.0 && g(end) >= 0.0 {
-                let s = crossing(g3, end);
+                let s = crossing(g3, end, end);
                 if hit.is_none_or(|(h, _)| s < h) {
                     hit = Some((s, sigma));
                 }
             } else if let Some(t) = turn.filter(|&t| g(0.0) >= 0.0 && g(t) < 0.0 && g(rest) >= 0.0) {
                 // Touching as the bodies part (g(0) is rounding at the rest point): g dips
                 // below 0 and comes back within the step; the contact is where it does.
-                let s = t + crossing(|s| g3(t + s), rest - t);
+                let s = t + crossing(|s| g3(t + s), rest - t, rest - t);
                 if hit.is_none_or(|(h, _)| s < h) {
                     hit = Some((s, sigma));
                 }

@@ -20,7 +20,7 @@ pub const LENGTH: usize = vr_of(&TABLE, "L");
 pub const H0: usize = vr_of(&TABLE, "h0");
 pub const D0: usize = vr_of(&TABLE, "d0");
 pub const OIL_AT: usize = vr_of(&TABLE, "beta_c");
-pub const N_VARS: usize = 33;
+pub const N_VARS: usize = 34;
 
 use crate::coupling::input;
 
@@ -112,6 +112,7 @@ pub struct InclinedDamper {
     h0: f64,
     d0: f64,
     h_max: f64,
+    tolerance: f64,
     /// Last (h0 + Delta, d0 + delta).
     arm: (f64, f64),
 }
@@ -128,12 +129,13 @@ impl CouplingModel for InclinedDamper {
         &VARIANTS
     }
     fn new(values: &[f64]) -> Result<Self, String> {
-        let (p, t_start, h_max) = read_oil(values, OIL_AT, None)?;
+        let (p, run) = read_oil(values, OIL_AT, None)?;
+        let (t_start, h_max, tolerance) = (run.t_start, run.h_max, run.tolerance);
         let (h0, d0) = (values[H0], values[D0]);
         if h0.hypot(d0) <= 0.0 {
             return Err(format!("h0 = {h0} m, d0 = {d0} m: the fixing points must not coincide"));
         }
-        let mut m = InclinedDamper { d: Damper::new(p, 0.0, t_start), h0, d0, h_max, arm: (h0, d0) };
+        let mut m = InclinedDamper { d: Damper::new(p, 0.0, t_start), h0, d0, h_max, tolerance, arm: (h0, d0) };
         let l0 = m.length(0.0, 0.0);
         let q0 = m.length(values[Q_Z], values[Q_Y]) - l0;
         m.d = Damper::new(m.d.p, q0, t_start);
@@ -145,9 +147,14 @@ impl CouplingModel for InclinedDamper {
     }
     fn substep(&mut self, inputs: &[f64], dt: f64) {
         let (dz, dy) = (inputs[0], inputs[2]);
-        let q = self.length(dz, dy) - self.h0.hypot(self.d0);
-        self.arm = (self.h0 + dz, self.d0 + dy);
-        self.d.move_to(q, dt);
+        let l0 = self.h0.hypot(self.d0);
+        let q = self.length(dz, dy) - l0;
+        // The axial coordinate along the straight path of the fixing points over the call
+        // (L is not linear in time where Delta and delta are).
+        let (a0, a1) = (self.arm, (self.h0 + dz, self.d0 + dy));
+        self.arm = a1;
+        let q_at = |f: f64| if f == 1.0 { q } else { (a0.0 + (a1.0 - a0.0) * f).hypot(a0.1 + (a1.1 - a0.1) * f) - l0 };
+        self.d.advance(q_at, dt, self.tolerance);
     }
     fn write_outputs(&self, values: &mut [f64]) {
         let d = &self.d;

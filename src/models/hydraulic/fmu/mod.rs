@@ -29,6 +29,7 @@ pub mod oil {
     pub const T_AMBIENT: usize = 14;
     pub const T_START: usize = 15;
     pub const H_MAX: usize = 16;
+    pub const TOLERANCE: usize = 17;
 }
 
 /// Appends `x` to a table under construction at `*at` (the tables are built in order;
@@ -123,11 +124,31 @@ const fn oil_block<const N: usize>(v: &mut [Variable; N], at: usize) {
     v[at + oil::ALPHA] = Variable::parameter("alpha", 2.0, 0.0, 1e6, "W/K", "", "Heat-transfer coefficient alpha to ambient (4.39)");
     v[at + oil::T_AMBIENT] = Variable::parameter("T_ambient", 293.15, 150.0, 500.0, "K", "degC", "Ambient temperature t_ext (4.41)");
     v[at + oil::T_START] = Variable::parameter("T_start", 293.15, 150.0, 1000.0, "K", "degC", "Oil temperature at the start");
-    v[at + oil::H_MAX] = Variable::parameter("h_max", 1e-4, 1e-7, 1e-2, "s", "ms", "Largest internal sub-step");
+    v[at + oil::H_MAX] = Variable::parameter("h_max", 1e-3, 1e-7, 1e-2, "s", "ms", "Largest internal sub-step");
+    v[at + oil::TOLERANCE] = Variable::parameter(
+        "tolerance",
+        DAMPER_TOLERANCE,
+        0.0,
+        1e-3,
+        "m",
+        "mm",
+        "Local error bound of one sub-step on the plunger stroke q_d (error control); 0: fixed sub-steps of h_max",
+    );
 }
-const OIL_N: usize = 17;
+const OIL_N: usize = 18;
 
-fn read_oil(values: &[f64], at: usize, ports: Option<Ports>) -> Result<(DamperParams, f64, f64), String> {
+/// The dampers' default error bound [m]: peak forces and absorbed energies within 1e-4 of
+/// a 1 µs grid on the bench's paths (`tests/hydraulic.rs`).
+pub const DAMPER_TOLERANCE: f64 = 1e-8;
+
+/// The dampers' run settings: start temperature, largest sub-step, error bound.
+pub struct Run {
+    pub t_start: f64,
+    pub h_max: f64,
+    pub tolerance: f64,
+}
+
+fn read_oil(values: &[f64], at: usize, ports: Option<Ports>) -> Result<(DamperParams, Run), String> {
     for (name, off) in [
         ("beta_c", oil::BETA_C),
         ("beta_e", oil::BETA_E),
@@ -164,7 +185,11 @@ fn read_oil(values: &[f64], at: usize, ports: Option<Ports>) -> Result<(DamperPa
             ambient: values[at + oil::T_AMBIENT],
         },
     };
-    Ok((p, values[at + oil::T_START], values[at + oil::H_MAX]))
+    let tolerance = values[at + oil::TOLERANCE];
+    if !(tolerance >= 0.0 && tolerance.is_finite()) {
+        return Err(format!("tolerance = {tolerance} m: must be a finite length >= 0 (0: fixed sub-steps of h_max)"));
+    }
+    Ok((p, Run { t_start: values[at + oil::T_START], h_max: values[at + oil::H_MAX], tolerance }))
 }
 
 // ---- HydraulicDamper: one direction, the common coupling interface ----
@@ -193,7 +218,7 @@ pub const ALPHA: usize = OIL_AT + oil::ALPHA;
 pub const T_AMBIENT: usize = OIL_AT + oil::T_AMBIENT;
 pub const T_START: usize = OIL_AT + oil::T_START;
 pub const H_MAX: usize = OIL_AT + oil::H_MAX;
-pub const N_VARS: usize = 37;
+pub const N_VARS: usize = 38;
 
 const fn damper_variables() -> [Variable; N_VARS] {
     let mut v = coupling::table::<N_VARS>(&[coupling::INTERFACE[0]; N_VARS - 7]);
@@ -290,7 +315,7 @@ reaches about 80 degC under the 0.15 m/s bench drive.</li><li>Oil: AMG-10 by GOS
     },
 };
 
-fn damper_params(values: &[f64]) -> Result<(DamperParams, f64, f64), String> {
+fn damper_params(values: &[f64]) -> Result<(DamperParams, Run), String> {
     let ports = if values[PLUNGER_AREA] > 0.0 {
         for (name, vr) in [("port_area_c", PORT_C), ("port_area_e", PORT_E), ("port_d_h", PORT_D_H)] {
             if values[vr] <= 0.0 {
@@ -313,11 +338,19 @@ fn damper_params(values: &[f64]) -> Result<(DamperParams, f64, f64), String> {
     read_oil(values, OIL_AT, ports)
 }
 
+impl HydraulicDamper {
+    /// The damper model inside.
+    pub fn damper(&self) -> &Damper {
+        &self.d
+    }
+}
+
 /// The `HydraulicDamper` FMU model.
 #[derive(Clone, Debug)]
 pub struct HydraulicDamper {
     d: Damper,
     h_max: f64,
+    tolerance: f64,
     /// The port flow's departure from its correlation's range, once warned.
     warned: bool,
     events: Vec<crate::fmi::Event>,
@@ -329,14 +362,16 @@ impl CouplingModel for HydraulicDamper {
         &VARIANTS
     }
     fn new(values: &[f64]) -> Result<Self, String> {
-        let (p, t_start, h_max) = damper_params(values)?;
-        Ok(HydraulicDamper { d: Damper::new(p, values[coupling::Q], t_start), h_max, warned: false, events: Vec::new() })
+        let (p, run) = damper_params(values)?;
+        let d = Damper::new(p, values[coupling::Q], run.t_start);
+        Ok(HydraulicDamper { d, h_max: run.h_max, tolerance: run.tolerance, warned: false, events: Vec::new() })
     }
     fn max_substep(&self) -> f64 {
         self.h_max
     }
     fn substep(&mut self, inputs: &[f64], dt: f64) {
-        self.d.move_to(inputs[0], dt);
+        let (q0, q1) = (self.d.input(), inputs[0]);
+        self.d.advance(|f| if f == 1.0 { q1 } else { q0 + (q1 - q0) * f }, dt, self.tolerance);
         if let (false, Some(note)) = (self.warned, &self.d.range_note) {
             self.warned = true;
             self.events.push(crate::fmi::Event::warning(format!("{note} (warned once)")));

@@ -101,6 +101,9 @@ pub struct Instance<M: CouplingModel> {
     /// inputs) of its rate input, if any.
     inputs: Vec<usize>,
     rates: Vec<Option<usize>>,
+    /// Value references of the outputs written at every step (not deferred): those
+    /// checked to be finite after each step.
+    stepped_outputs: Vec<usize>,
 }
 
 impl<M: CouplingModel> Instance<M> {
@@ -109,6 +112,9 @@ impl<M: CouplingModel> Instance<M> {
         let inputs: Vec<usize> = m.inputs().collect();
         let rates =
             inputs.iter().map(|&i| m.variables[i].rate.and_then(|r| inputs.iter().position(|&j| m.variables[j].name == r))).collect();
+        let stepped_outputs = (0..m.variables.len())
+            .filter(|&i| m.variables[i].causality == Causality::Output && !M::DEFERRED_OUTPUTS.contains(&i))
+            .collect();
         Instance {
             logger,
             meta,
@@ -127,6 +133,7 @@ impl<M: CouplingModel> Instance<M> {
             consistency_warned: false,
             inputs,
             rates,
+            stepped_outputs,
         }
     }
 
@@ -391,8 +398,12 @@ fmi2DoStep, so that every call returns in bounded time): split the step, or rais
         // Never a silently wrong number: an output that is not finite ends the step with
         // an error naming it (the model left its domain without saying why); a deferred
         // output is checked when it is read.
-        if let Err(f) = finite_outputs(self.meta, &self.values, |i| !M::DEFERRED_OUTPUTS.contains(&i)) {
-            return error(format!("fmi2DoStep from t = {current} s: {}", f.message));
+        // One pass over the outputs written (nearly always all finite), the named search
+        // only when one is not.
+        let all_finite = self.stepped_outputs.iter().fold(0.0, |acc, &i| acc + self.values[i] * 0.0) == 0.0;
+        if !all_finite {
+            finite_outputs(self.meta, &self.values, |i| !M::DEFERRED_OUTPUTS.contains(&i))
+                .or_else(|f| error(format!("fmi2DoStep from t = {current} s: {}", f.message)))?;
         }
         let events = model.take_events();
         self.time = current + h;
@@ -537,11 +548,6 @@ fn write_deferred<M: CouplingModel>(meta: &ModelMeta, model: &M, values: &mut [f
 
 /// An error naming the first output picked by `which` (a value reference) that is not finite.
 fn finite_outputs(meta: &ModelMeta, values: &[f64], which: impl Fn(usize) -> bool) -> Outcome<()> {
-    // Nearly always every value is finite: one branch-free pass (x·0 is NaN only for a
-    // non-finite x) spares the search by causality at every step.
-    if values.iter().fold(0.0, |acc, &x| acc + x * 0.0) == 0.0 {
-        return Ok(());
-    }
     let bad = meta.variables.iter().enumerate().find(|&(i, v)| v.causality == Causality::Output && which(i) && !values[i].is_finite());
     match bad {
         Some((i, v)) => error(format!("output {} = {} (the model left its domain)", v.name, values[i])),

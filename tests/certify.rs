@@ -461,3 +461,38 @@ fn drop_hammer_keeps_600_kj_per_30_min_and_800_kj_per_hour_in_every_window() {
     }
     assert!(r.get("pauses").unwrap() > 0.0, "5 s between drops of up to 170 kJ needs pauses");
 }
+
+#[test]
+fn the_damper_bench_cools_reports_an_unreached_hot_test_and_checks_the_rates() {
+    // Issue 14 (6), 10.1.1: the oil at most 80 degC (the drive stops to cool it), the
+    // hot test reported as not reached where the oil never gets to 80 degC, the cold
+    // test at the climatic version's lowest temperature, both forces and the area, and
+    // the real rates within ±5 % of the control rates.
+    use certify::damper_rig::{climate_minimum, Bench};
+    let r = certify::damper::run(&mut device("HydraulicDamper"), &Bench::default(), &()).unwrap();
+    for k in ["V1", "V2", "V3", "V4"] {
+        let t = r.get(&format!("T_max_{k}")).unwrap();
+        assert!(t <= 353.15 + 1e-9, "{k}: {t} K");
+        assert!(r.get(&format!("rate_dev_{k}")).unwrap().abs() < 1e-3);
+    }
+    assert!(r.notes.iter().any(|n| n.contains("0.6 m/s: the drive stopped")), "{:?}", r.notes);
+    assert_eq!(r.passed(), Some(true), "the ±5 % rate criteria");
+    for k in ["hot_change", "hot_change_comp", "hot_change_area", "cold_change", "cold_change_comp", "cold_change_area"] {
+        assert!(r.get(k).unwrap().is_finite(), "{k}");
+    }
+    assert!(r.get("hot_change").unwrap() < 0.0 && r.get("cold_change_comp").unwrap() > 0.0);
+    // A damper that loses its heat too fast never reaches 80 degC: not determined.
+    let mut cool = device("HydraulicDamper");
+    cool.set("alpha", 50.0).unwrap();
+    let r = certify::damper::run(&mut cool, &Bench::default(), &()).unwrap();
+    assert!(r.get("hot_change").unwrap().is_nan());
+    let f = r.figures.iter().find(|f| f.key == "hot_change").unwrap();
+    assert!(f.reason.contains("not reached"), "{}", f.reason);
+    // The temperate version's -45 degC changes the force less than -60 degC.
+    let u = Bench { cold: climate_minimum("U").unwrap(), ..Bench::default() };
+    let r45 = certify::damper::run(&mut device("HydraulicDamper"), &u, &()).unwrap();
+    let r60 = certify::damper::run(&mut device("HydraulicDamper"), &Bench::default(), &()).unwrap();
+    assert!(r45.get("cold_change").unwrap() < r60.get("cold_change").unwrap());
+    assert_eq!(climate_minimum("uhl"), Some(213.15));
+    assert!(climate_minimum("T").is_none());
+}

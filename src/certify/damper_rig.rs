@@ -3,7 +3,10 @@
 //! external bench host. The procedure that reports it is [`super::damper`].
 //!
 //! The fixing heads move harmonically, q = a·sin(ω t), with the velocity amplitude at
-//! each control rate V (ω = V/a). After the 30 s bleed, one cycle is recorded:
+//! each control rate V (ω = V/a), in whole cycles. The bench cools the oil as 10.1.1
+//! asks (at most 80 °C): where the next cycle would heat the oil past it (by the last
+//! cycle's rise) the drive stops until the oil has cooled 10 K below (the damper's own
+//! heat loss at rest). After the 30 s bleed, one cycle is recorded:
 //! * the working diagram P(S): force against the damper's extension, and its area (the
 //!   energy of one cycle);
 //! * the power characteristic P(V) by the first method: force against the current rate
@@ -19,6 +22,13 @@ use crate::coupling::{Q, S, V};
 /// The control rates of Table 10.1 [m/s].
 pub const CONTROL_RATES: [f64; 4] = [0.075, 0.15, 0.3, 0.6];
 
+/// The hot test's oil temperature and the bench's cooling limit, 80 °C (10.1.1) [K].
+pub const HOT: f64 = 353.15;
+
+/// Longest bleed of the hot test [s]: a damper whose oil is not at 80 °C by then is
+/// reported as not reaching it.
+pub const HOT_BLEED_CAP: f64 = 7200.0;
+
 /// Bench settings.
 #[derive(Clone, Debug)]
 pub struct Bench {
@@ -30,14 +40,41 @@ pub struct Bench {
     pub step: f64,
     /// Velocity bins of the continuous P(V) per control rate.
     pub bins: usize,
-    /// Keep bleeding (whole cycles, up to two hours) until the oil reaches this
+    /// Keep bleeding (whole cycles, up to [`HOT_BLEED_CAP`]) until the oil reaches this
     /// temperature [K]: the hot test of 10.1.1 (80 °C at V2).
     pub heat_to: Option<f64>,
+    /// The bench's cooling (10.1.1: the oil kept at or below 80 °C): when the oil is
+    /// above this [K] at the end of a cycle the drive stops until the oil has cooled
+    /// 10 K below it; None: no cooling.
+    pub cool_above: Option<f64>,
+    /// The control rates V1...V4 [m/s] (Table 10.1).
+    pub rates: [f64; 4],
+    /// The cold test's temperature [K]: the lowest of the damper's climatic version.
+    pub cold: f64,
 }
 
 impl Default for Bench {
     fn default() -> Self {
-        Bench { amplitude: 0.025, bleed: 30.0, step: 1e-3, bins: 10, heat_to: None }
+        Bench {
+            amplitude: 0.025,
+            bleed: 30.0,
+            step: 1e-3,
+            bins: 10,
+            heat_to: None,
+            cool_above: Some(HOT),
+            rates: CONTROL_RATES,
+            cold: 213.15,
+        }
+    }
+}
+
+/// The lowest working temperature of a climatic version (GOST 15150-69) [K]: U
+/// (temperate) −45 °C, UHL and HL (cold) −60 °C.
+pub fn climate_minimum(version: &str) -> Option<f64> {
+    match version.to_ascii_uppercase().as_str() {
+        "U" => Some(228.15),
+        "UHL" | "HL" => Some(213.15),
+        _ => None,
     }
 }
 
@@ -54,50 +91,108 @@ pub struct RateResult {
     pub area: f64,
     /// First method: (|v|, mean force in extension, mean force in compression) per bin.
     pub pv: Vec<(f64, f64, f64)>,
-    /// Oil temperature at the end [K], where the FMU has `T_oil`.
+    /// Oil temperature at the end [K], where the FMU has `T_oil`, and the highest it had.
     pub t_oil: Option<f64>,
+    pub t_max: Option<f64>,
+    /// Cooling stops of the drive, and their time in all [s].
+    pub pauses: usize,
+    pub paused: f64,
+    /// The greatest drive rate of the recorded cycle as sampled [m/s] (10.1.1: within
+    /// ±5 % of the control rate).
+    pub real_rate: f64,
 }
 
 impl Bench {
-    /// Runs one control rate on a fresh instance of the damper with its settings.
+    /// Runs one control rate on a fresh instance of the damper with its settings: whole
+    /// cycles of bleeding (until the oil is hot enough, for the hot test), the drive
+    /// stopped at the end of a cycle while the oil is above the cooling limit, then one
+    /// recorded cycle.
     pub fn run_rate(&self, dut: &Device, rate: f64) -> Result<RateResult, String> {
         let mut s = dut.instance(&format!("bench-{rate}"))?;
         let t_oil_vr = oil_temperature(dut);
         let (a, h) = (self.amplitude, self.step);
         let w = rate / a;
         let period = 2.0 * std::f64::consts::PI / w;
-        // Bleed for whole cycles (until the oil is hot enough, for the hot test), then
-        // record one.
         let n_cycle = (period / h).round() as usize;
-        let mut n_bleed = ((self.bleed / period).ceil() * period / h).round() as usize;
-        let mut cycle = Vec::with_capacity(n_cycle);
+        let bleed_cycles = (self.bleed / period).ceil() as usize;
         let mut t = 0.0;
-        let mut k = 0;
-        while k < n_bleed + n_cycle {
-            let (q, v) = (a * (w * t).sin(), a * w * (w * t).cos());
-            let st = s.set_real(&[Q as u32, V as u32], &[q, v])?;
-            s.check(st, "fmi2SetReal")?;
-            let st = s.do_step(t, h)?;
-            s.check(st, "fmi2DoStep")?;
-            t += h;
-            if k >= n_bleed {
-                let (st, out) = s.get_real(&[S as u32])?;
-                s.check(st, "fmi2GetReal")?;
-                cycle.push((t, a * (w * t).sin(), a * w * (w * t).cos(), out[0]));
+        let (mut pauses, mut paused, mut t_max) = (0, 0.0, f64::NEG_INFINITY);
+        let oil = |s: &mut crate::import::Slave| -> Result<Option<f64>, String> {
+            match t_oil_vr {
+                Some(vr) => Ok(Some(s.get_real(&[vr])?.1[0])),
+                None => Ok(None),
             }
-            k += 1;
-            if k == n_bleed {
-                if let (Some(target), Some(vr)) = (self.heat_to, t_oil_vr) {
-                    if s.get_real(&[vr])?.1[0] < target && t < 7200.0 {
-                        n_bleed += n_cycle;
+        };
+        let mut cycle = Vec::with_capacity(n_cycle);
+        let (mut done, mut driven, mut last_temp): (usize, usize, Option<f64>) = (0, 0, None);
+        loop {
+            let heating = match (self.heat_to, oil(&mut s)?) {
+                (Some(target), Some(temp)) => temp < target && t < HOT_BLEED_CAP,
+                _ => false,
+            };
+            let record = done >= bleed_cycles && !heating;
+            // The bench's cooling: the drive stops until the oil has cooled 10 K below
+            // the limit, where the next cycle would heat it past the limit by the last
+            // cycle's rise; never in the hot test, which heats to it.
+            let now = oil(&mut s)?;
+            let rise = match (now, last_temp) {
+                (Some(a), Some(b)) => (a - b).max(0.0),
+                _ => 0.0,
+            };
+            if let (Some(limit), Some(temp), None) = (self.cool_above, now, self.heat_to) {
+                if temp + rise > limit {
+                    pauses += 1;
+                    let t0 = t;
+                    // Held where the drive stopped (the drive's phase goes on after it).
+                    let q_held = a * (w * driven as f64 * h).sin();
+                    while oil(&mut s)?.is_some_and(|x| x > limit - 10.0) {
+                        if t - t0 > 36_000.0 {
+                            return Err(format!(
+                                "V = {rate} m/s: the oil does not cool below {:.1} degC at rest within 10 h",
+                                limit - 10.0 - 273.15
+                            ));
+                        }
+                        let st = s.set_real(&[Q as u32, V as u32], &[q_held, 0.0])?;
+                        s.check(st, "fmi2SetReal")?;
+                        let st = s.do_step(t, 1.0)?;
+                        s.check(st, "fmi2DoStep")?;
+                        t += 1.0;
+                    }
+                    paused += t - t0;
+                }
+            }
+            last_temp = oil(&mut s)?;
+            let t_start = t;
+            for k in 0..n_cycle {
+                // The drive's own time: continuous over cycles and pauses.
+                let tau = driven as f64 * h;
+                driven += 1;
+                let (q, v) = (a * (w * tau).sin(), a * w * (w * tau).cos());
+                let st = s.set_real(&[Q as u32, V as u32], &[q, v])?;
+                s.check(st, "fmi2SetReal")?;
+                let st = s.do_step(t, h)?;
+                s.check(st, "fmi2DoStep")?;
+                t += h;
+                if record {
+                    let (st, out) = s.get_real(&[S as u32])?;
+                    s.check(st, "fmi2GetReal")?;
+                    let tau = tau + h;
+                    cycle.push((t - t_start, a * (w * tau).sin(), a * w * (w * tau).cos(), out[0]));
+                }
+                if k % 64 == 0 {
+                    if let Some(x) = oil(&mut s)? {
+                        t_max = t_max.max(x);
                     }
                 }
             }
+            done += 1;
+            if record {
+                break;
+            }
         }
-        let t_oil = match t_oil_vr {
-            Some(vr) => Some(s.get_real(&[vr])?.1[0]),
-            None => None,
-        };
+        let t_oil = oil(&mut s)?;
+        let t_max = t_oil.map(|x| t_max.max(x));
+        let real_rate = cycle.iter().map(|c| c.2.abs()).fold(0.0, f64::max);
         let p_extension = cycle.iter().filter(|c| c.2 > 0.0).max_by(|x, y| x.2.total_cmp(&y.2)).map_or(0.0, |c| c.3);
         let p_compression = cycle.iter().filter(|c| c.2 < 0.0).min_by(|x, y| x.2.total_cmp(&y.2)).map_or(0.0, |c| c.3);
         // Area of the closed loop P(S) over the recorded cycle.
@@ -123,14 +218,14 @@ impl Bench {
             .enumerate()
             .map(|(i, s)| ((i as f64 + 0.5) / self.bins as f64 * rate, s.0 / s.1.max(1) as f64, s.2 / s.3.max(1) as f64))
             .collect();
-        Ok(RateResult { rate, cycle, p_extension, p_compression, area, pv, t_oil })
+        Ok(RateResult { rate, cycle, p_extension, p_compression, area, pv, t_oil, t_max, pauses, paused, real_rate })
     }
 }
 
 /// The hot test of 10.1.1: bleeding at V2 = 0.15 m/s until the oil has reached
 /// `temperature`, then one recorded cycle.
 pub fn heated(bench: &Bench, dut: &Device, temperature: f64) -> Result<RateResult, String> {
-    Bench { heat_to: Some(temperature), ..bench.clone() }.run_rate(dut, CONTROL_RATES[1])
+    Bench { heat_to: Some(temperature), ..bench.clone() }.run_rate(dut, bench.rates[1])
 }
 
 /// The cold test of 10.1.1 (and any other start temperature): the damper comes out of
@@ -140,7 +235,7 @@ pub fn at_temperature(bench: &Bench, dut: &Device, temperature: f64) -> Result<R
     let mut cold = dut.clone();
     cold.set("T_start", temperature)?;
     // No bleed: the damper is tested as it comes out of the oven or the climatic chamber.
-    Bench { bleed: 0.0, ..bench.clone() }.run_rate(&cold, CONTROL_RATES[1])
+    Bench { bleed: 0.0, ..bench.clone() }.run_rate(&cold, bench.rates[1])
 }
 
 /// The damper's oil temperature output: `T_oil`, else its first temperature output.

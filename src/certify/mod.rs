@@ -35,6 +35,10 @@ pub fn monograph_criteria(procedure: &str) -> Vec<Criterion> {
     match procedure {
         "drop-hammer" => vec![c("E0", Some(30e3), None, "10.1.2, line 2712: rated 30 kJ")],
         "endurance" => vec![c("P_change", Some(-0.2), Some(0.2), "10.1.2, line 2759: at most 20 %")],
+        "damper" => ["V1", "V2", "V3", "V4"]
+            .iter()
+            .map(|k| c(&format!("rate_dev_{k}"), Some(-0.05), Some(0.05), "10.1.1: real rates within ±5 % of the control rates"))
+            .collect(),
         _ => vec![],
     }
 }

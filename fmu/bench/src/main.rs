@@ -66,6 +66,16 @@ pub(crate) fn procedure_options(c: Command) -> Command {
     .arg(number("wear-energy", "drop-hammer: energy introduced in all by the end of the wear stage [J] (default 50e6; 0: no wear stage)"))
     .arg(number("ultimate-drops", "drop-hammer: drops from the ultimate-load height (default 20; 0: no ultimate-load stage)"))
     .arg(number("hammer-mass", "collision: hammer car [kg] (default 100e3)"))
+    .arg(Arg::new("rates").long("rates").value_name("V1,V2,V3,V4").help(
+        "damper: the control rates [m/s] (default Table 10.1's axle-box row 0.075,0.15,0.3,0.6; the print lost the second-stage row)",
+    ))
+    .arg(
+        Arg::new("climate")
+            .long("climate")
+            .value_name("VERSION")
+            .help("damper: climatic version for the cold test: U (-45 degC), UHL or HL (-60 degC, the default)"),
+    )
+    .arg(number("cold-temperature", "damper: the cold test's temperature [K] (default 213.15)"))
     .arg(number("run-in", "collision: energy of the preliminary running-in of a test gear that runs in [J] (default 0.5e6; 0: none)"))
     .arg(number("test-mass", "collision: test car [kg] (default 100e3)"))
     .arg(number("coupler-mass", "collision: the two coupler heads [kg] (default 500)"))
@@ -349,6 +359,20 @@ pub(crate) fn run_procedure(
             b.step = f("step").unwrap_or(b.step);
             b.amplitude = f("amplitude").unwrap_or(b.amplitude);
             b.bleed = f("bleed").unwrap_or(b.bleed);
+            if let Some(list) = m.get_one::<String>("rates") {
+                let v: Vec<f64> = list
+                    .split(',')
+                    .map(|x| x.trim().parse::<f64>())
+                    .collect::<Result<_, _>>()
+                    .map_err(|e| format!("--rates {list}: {e}"))?;
+                b.rates =
+                    v.try_into().map_err(|v: Vec<f64>| format!("--rates {list}: four control rates V1,V2,V3,V4 [m/s], got {}", v.len()))?;
+            }
+            if let Some(c) = m.get_one::<String>("climate") {
+                b.cold =
+                    certify::damper_rig::climate_minimum(c).ok_or_else(|| format!("--climate {c}: U (-45 degC) or UHL, HL (-60 degC)"))?;
+            }
+            b.cold = f("cold-temperature").unwrap_or(b.cold);
             certify::damper::run(test, &b, progress)?
         }
         "endurance" => {

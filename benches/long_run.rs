@@ -1,8 +1,10 @@
 //! Long runs (robustness issue, section 8), not timed tests: a friction gear through 10⁶
 //! random load cycles and a hydraulic damper through 10⁷ steps, through the packaged
 //! binaries. Each must keep W = E_abs + E_stored to 1e-6 of W, return to its rest
-//! position (no drift), and cost the same per step at the end as at the start.
-//! Run: `cargo bench --bench long_run [-- cycles steps]` (after packaging).
+//! position (no drift), and cost the same per step at the end as at the start. Then the
+//! damper's bench endurance test of 10.1.1 (2·10⁶ cycles at 25 mm, its wall time).
+//! Run: `cargo bench --bench long_run [-- cycles steps damper_cycles]` (after packaging;
+//! damper_cycles 0 skips the endurance test).
 
 #[path = "../tests/common/mod.rs"]
 mod common;
@@ -134,9 +136,32 @@ fn main() {
     let args: Vec<usize> = std::env::args().skip(1).filter_map(|a| a.parse().ok()).collect();
     let cycles = args.first().copied().unwrap_or(1_000_000);
     let steps = args.get(1).copied().unwrap_or(10_000_000);
-    let ok = [friction_gear(cycles), hydraulic_damper(steps)];
+    let damper_cycles = args.get(2).copied().unwrap_or(2_000_000);
+    let ok = [friction_gear(cycles), hydraulic_damper(steps), damper_endurance(damper_cycles as u64)];
     if ok.contains(&false) {
         eprintln!("long run: a check failed (balance <= 1e-6 of W, back at rest, cost ratio < 1.25)");
         std::process::exit(1);
     }
+}
+
+/// The damper endurance programme of 10.1.1 (single frequency) on the packaged damper.
+fn damper_endurance(cycles: u64) -> bool {
+    if cycles == 0 {
+        return true;
+    }
+    use railfmu::certify::{damper_endurance, Device};
+    let mut d = Device::open(&common::fmu_path(DAMPER_META.model_identifier)).unwrap();
+    let base = damper_endurance::DamperEndurance::single();
+    let p = damper_endurance::DamperEndurance { cycles, check_every: (cycles * base.check_every / base.cycles).max(1), ..base };
+    let t0 = Instant::now();
+    let r = damper_endurance::run(&mut d, &p, &()).unwrap();
+    let wall = t0.elapsed().as_secs_f64();
+    println!(
+        "damper endurance: {cycles} cycles in {wall:.1} s wall ({:.1} h on the bench, {:.0} cooling stops): V2 force change {:+.3} %, area {:+.3} %",
+        r.get("duration").unwrap() / 3600.0,
+        r.get("pauses").unwrap(),
+        100.0 * r.get("dP_ext_V2").unwrap(),
+        100.0 * r.get("dArea").unwrap()
+    );
+    r.get("T_max").is_none_or(|t| t <= 353.15 + 1e-6)
 }

@@ -496,3 +496,25 @@ fn the_damper_bench_cools_reports_an_unreached_hot_test_and_checks_the_rates() {
     assert_eq!(climate_minimum("uhl"), Some(213.15));
     assert!(climate_minimum("T").is_none());
 }
+
+#[test]
+fn the_damper_endurance_test_checks_its_specimen_and_holds_80_degc() {
+    // 10.1.1's endurance programme, shortened: single frequency (25 mm at 1.6 Hz) and
+    // double frequency (1.6 + 4.8 Hz at 0.15 + 0.15 m/s), checks at a quarter of it, the
+    // oil at most 80 degC by the bench's cooling stops.
+    use certify::damper_endurance::{run, DamperEndurance};
+    for (base, cycles) in [(DamperEndurance::single(), 4000), (DamperEndurance::double(), 2000)] {
+        let p = DamperEndurance { cycles, check_every: cycles / 4, ..base };
+        let r = run(&mut device("HydraulicDamper"), &p, &()).unwrap();
+        assert_eq!(r.table("checks").unwrap().rows.len(), 5, "{:?}", p.mode);
+        assert!(r.get("T_max").unwrap() <= 353.15 + 1e-9 && r.get("pauses").unwrap() >= 1.0, "{:?}", p.mode);
+        // The damper has no wear: its V2 force changes only with the oil temperature
+        // at the checks (hotter, thinner: lower), a few per cent.
+        let d = r.get("dP_ext_V2").unwrap();
+        assert!(d < 0.0 && d > -0.1, "{d}");
+    }
+    let bad = DamperEndurance { check_every: 10, cycles: 5, ..DamperEndurance::single() };
+    assert!(run(&mut device("HydraulicDamper"), &bad, &()).unwrap_err().contains("checks"));
+    let e = run(&mut device("DraftGear_Sh2V_RunIn"), &DamperEndurance::single(), &()).unwrap_err();
+    assert!(e.contains("needs a damper"), "{e}");
+}

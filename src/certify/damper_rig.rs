@@ -142,23 +142,10 @@ impl Bench {
             if let (Some(limit), Some(temp), None) = (self.cool_above, now, self.heat_to) {
                 if temp + rise > limit {
                     pauses += 1;
-                    let t0 = t;
                     // Held where the drive stopped (the drive's phase goes on after it).
                     let q_held = a * (w * driven as f64 * h).sin();
-                    while oil(&mut s)?.is_some_and(|x| x > limit - 10.0) {
-                        if t - t0 > 36_000.0 {
-                            return Err(format!(
-                                "V = {rate} m/s: the oil does not cool below {:.1} degC at rest within 10 h",
-                                limit - 10.0 - 273.15
-                            ));
-                        }
-                        let st = s.set_real(&[Q as u32, V as u32], &[q_held, 0.0])?;
-                        s.check(st, "fmi2SetReal")?;
-                        let st = s.do_step(t, 1.0)?;
-                        s.check(st, "fmi2DoStep")?;
-                        t += 1.0;
-                    }
-                    paused += t - t0;
+                    let vr = t_oil_vr.expect("a temperature was read");
+                    paused += cool_down(&mut s, &mut t, vr, limit, q_held).map_err(|e| format!("V = {rate} m/s: {e}"))?;
                 }
             }
             last_temp = oil(&mut s)?;
@@ -220,6 +207,23 @@ impl Bench {
             .collect();
         Ok(RateResult { rate, cycle, p_extension, p_compression, area, pv, t_oil, t_max, pauses, paused, real_rate })
     }
+}
+
+/// The bench's cooling stop: the damper held at `q_held` (at rest) in 1 s steps until
+/// its oil (output `vr`) has cooled 10 K below `limit`; the time it took [s].
+pub fn cool_down(s: &mut crate::import::Slave, t: &mut f64, vr: u32, limit: f64, q_held: f64) -> Result<f64, String> {
+    let t0 = *t;
+    while s.get_real(&[vr])?.1[0] > limit - 10.0 {
+        if *t - t0 > 36_000.0 {
+            return Err(format!("the oil does not cool below {:.1} degC at rest within 10 h", limit - 10.0 - 273.15));
+        }
+        let st = s.set_real(&[Q as u32, V as u32], &[q_held, 0.0])?;
+        s.check(st, "fmi2SetReal")?;
+        let st = s.do_step(*t, 1.0)?;
+        s.check(st, "fmi2DoStep")?;
+        *t += 1.0;
+    }
+    Ok(*t - t0)
 }
 
 /// The hot test of 10.1.1: bleeding at V2 = 0.15 m/s until the oil has reached

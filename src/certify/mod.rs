@@ -12,6 +12,7 @@ pub mod collision;
 pub mod compare;
 pub mod consist;
 pub mod damper;
+pub mod damper_endurance;
 pub mod damper_rig;
 mod device;
 pub mod drop_hammer;

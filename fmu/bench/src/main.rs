@@ -18,7 +18,7 @@ mod identify;
 mod plot;
 mod train;
 
-pub(crate) const PROCEDURES: [&str; 6] = ["static", "drop-hammer", "collision", "damper", "endurance", "frf"];
+pub(crate) const PROCEDURES: [&str; 7] = ["static", "drop-hammer", "collision", "damper", "damper-endurance", "endurance", "frf"];
 
 pub(crate) fn number(name: &'static str, help: &'static str) -> Arg {
     Arg::new(name).long(name).value_name("NUMBER").value_parser(clap::value_parser!(f64)).help(help)
@@ -76,6 +76,17 @@ pub(crate) fn procedure_options(c: Command) -> Command {
             .help("damper: climatic version for the cold test: U (-45 degC), UHL or HL (-60 degC, the default)"),
     )
     .arg(number("cold-temperature", "damper: the cold test's temperature [K] (default 213.15)"))
+    .arg(
+        Arg::new("mode")
+            .long("mode")
+            .value_name("single|double")
+            .help("damper-endurance: 2e6 cycles at 25 mm (single, the default) or 1e6 cycles of 1.6 + 4.8 Hz at 0.15 + 0.15 m/s (double)"),
+    )
+    .arg(number("cycles", "damper-endurance: cycles in all (default 2e6 single, 1e6 double; the checks at a quarter of them)"))
+    .arg(number(
+        "frequency",
+        "damper-endurance: the single mode's frequency [Hz] (default 1.6, our choice: the method gives the amplitude only)",
+    ))
     .arg(number("run-in", "collision: energy of the preliminary running-in of a test gear that runs in [J] (default 0.5e6; 0: none)"))
     .arg(number("test-mass", "collision: test car [kg] (default 100e3)"))
     .arg(number("coupler-mass", "collision: the two coupler heads [kg] (default 500)"))
@@ -374,6 +385,26 @@ pub(crate) fn run_procedure(
             }
             b.cold = f("cold-temperature").unwrap_or(b.cold);
             certify::damper::run(test, &b, progress)?
+        }
+        "damper-endurance" => {
+            let mut p = match m.get_one::<String>("mode").map(String::as_str) {
+                None | Some("single") => certify::damper_endurance::DamperEndurance::single(),
+                Some("double") => certify::damper_endurance::DamperEndurance::double(),
+                Some(other) => return Err(format!("--mode {other}: single (2e6 cycles at 25 mm) or double (1e6 cycles, 1.6 + 4.8 Hz)")),
+            };
+            p.step = f("step").unwrap_or(p.step);
+            if let Some(c) = f("cycles") {
+                if !(c >= 1.0 && c.fract() == 0.0 && c <= 1e9) {
+                    return Err(format!("--cycles = {c}: a whole number of cycles from 1 to 1e9"));
+                }
+                // The checks keep their share of the programme (4 intervals).
+                p.check_every = ((c as u64) * p.check_every / p.cycles).max(1);
+                p.cycles = c as u64;
+            }
+            if let (Some(fr), certify::damper_endurance::Mode::Single { frequency, .. }) = (f("frequency"), &mut p.mode) {
+                *frequency = fr;
+            }
+            certify::damper_endurance::run(test, &p, progress)?
         }
         "endurance" => {
             let mut p = certify::endurance::Endurance { stroke: f("stroke"), nominal_energy: f("nominal-energy"), ..Default::default() };

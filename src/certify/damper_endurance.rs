@@ -1,0 +1,247 @@
+//! The damper's bench endurance test (10.1.1): one specimen driven until the base number
+//! of loadings, its oil kept at or below 80 °C by the bench's cooling stops, its
+//! working diagram and control force checked at intervals.
+//! * Single frequency: 2·10⁶ cycles at 25 mm amplitude, checked every 5·10⁵ cycles. The
+//!   method gives the amplitude, not the frequency: 1.6 Hz by default (the double
+//!   mode's lower frequency; our choice), `frequency` to set another.
+//! * Double frequency: 10⁶ cycles of the lower frequency 1.6 Hz with 4.8 Hz on top, each
+//!   at 0.15 m/s (0.3 m/s in all), checked every 2.5·10⁵ cycles.
+//!
+//! A check is one cycle of the endurance drive recorded (its working diagram's area and
+//! the forces at the greatest rates), and one cycle of the bench's V2 drive (0.15 m/s at
+//! 25 mm) for the control forces. The figures are the changes of these against the
+//! first check. The drive runs at `step`: results do not depend on the host's step, and
+//! the cost grows with the damper's events, so 2·10⁶ cycles take minutes, not days
+//! (`cargo bench --bench long_run`; the tests run a few thousand).
+
+use super::damper_rig::{cool_down, oil_temperature, HOT};
+use super::{Device, Plot, Progress, Report, Series, Table};
+use crate::coupling::{Q, S, V};
+
+/// The loading mode of the endurance test.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Mode {
+    /// One frequency [Hz] at the amplitude [m].
+    Single { frequency: f64, amplitude: f64 },
+    /// Two frequencies [Hz], each at the rate amplitude [m/s].
+    Double { low: f64, high: f64, rate: f64 },
+}
+
+#[derive(Clone, Debug)]
+pub struct DamperEndurance {
+    pub mode: Mode,
+    /// Cycles of the (lower) frequency in all, and between checks.
+    pub cycles: u64,
+    pub check_every: u64,
+    /// Communication step [s].
+    pub step: f64,
+}
+
+impl DamperEndurance {
+    /// 10.1.1's single-frequency programme.
+    pub fn single() -> Self {
+        DamperEndurance { mode: Mode::Single { frequency: 1.6, amplitude: 0.025 }, cycles: 2_000_000, check_every: 500_000, step: 2e-3 }
+    }
+    /// 10.1.1's double-frequency programme.
+    pub fn double() -> Self {
+        DamperEndurance { mode: Mode::Double { low: 1.6, high: 4.8, rate: 0.15 }, cycles: 1_000_000, check_every: 250_000, step: 1e-3 }
+    }
+
+    /// Period of one (lower-frequency) cycle [s] and the drive (q, v) at time τ into it.
+    fn drive(&self) -> (f64, impl Fn(f64) -> (f64, f64)) {
+        let tau = 2.0 * std::f64::consts::PI;
+        let mode = self.mode;
+        let period = match mode {
+            Mode::Single { frequency, .. } => 1.0 / frequency,
+            Mode::Double { low, .. } => 1.0 / low,
+        };
+        (period, move |t: f64| match mode {
+            Mode::Single { frequency, amplitude } => {
+                let w = tau * frequency;
+                (amplitude * (w * t).sin(), amplitude * w * (w * t).cos())
+            }
+            Mode::Double { low, high, rate } => {
+                let (w1, w2) = (tau * low, tau * high);
+                (rate / w1 * (w1 * t).sin() + rate / w2 * (w2 * t).sin(), rate * ((w1 * t).cos() + (w2 * t).cos()))
+            }
+        })
+    }
+}
+
+impl Default for DamperEndurance {
+    fn default() -> Self {
+        DamperEndurance::single()
+    }
+}
+
+/// One check: (cycle, area of the endurance drive's diagram [J], its forces at the
+/// greatest rates [N], the V2 control forces [N], oil temperature [K]).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+struct Check {
+    cycle: u64,
+    area: f64,
+    p_ext: f64,
+    p_comp: f64,
+    v2_ext: f64,
+    v2_comp: f64,
+    t_oil: f64,
+}
+
+pub fn run(device: &mut Device, p: &DamperEndurance, progress: &dyn Progress) -> Result<Report, String> {
+    device.check_interface()?;
+    device.require_kind(crate::fmi::meta::DeviceKind::Damper, "the damper endurance test of 10.1.1")?;
+    let ok = |x: f64| x > 0.0 && x.is_finite();
+    let mode_ok = match p.mode {
+        Mode::Single { frequency, amplitude } => ok(frequency) && ok(amplitude),
+        Mode::Double { low, high, rate } => ok(low) && ok(high) && ok(rate) && high > low,
+    };
+    if !mode_ok || !ok(p.step) || p.cycles == 0 || p.check_every == 0 || p.check_every > p.cycles {
+        return Err(format!(
+            "damper endurance: {:?}, {} cycles checked every {}, step {} s: frequencies, amplitudes and the step must be > 0 (the higher frequency above the lower), and the checks at most the cycles",
+            p.mode, p.cycles, p.check_every, p.step
+        ));
+    }
+    let (period, drive) = p.drive();
+    let n = (period / p.step).round().max(8.0) as usize;
+    let h = period / n as f64;
+    let mut r = Report::new(
+        "damper-endurance",
+        "Hydraulic damper bench endurance test (monograph 10.1.1)",
+        &device.model,
+        &device.path.display().to_string(),
+    );
+    r.setting("mode", format!("{:?}", p.mode));
+    r.setting("cycles", format!("{} (checked every {})", p.cycles, p.check_every));
+    r.setting("communication step", format!("{h} s ({n} per cycle)"));
+    r.setting("cooling", "the drive stops at the end of a cycle where the next would heat the oil past 80 degC, until 10 K below");
+    for (name, v) in &device.sets {
+        r.setting(&format!("parameter {name}"), v);
+    }
+    let oil = oil_temperature(device);
+    let mut s = device.instance("damper-endurance")?;
+    let mut t = 0.0;
+    let (mut pauses, mut paused, mut t_max, mut last_t) = (0u64, 0.0, f64::NEG_INFINITY, None::<f64>);
+    let mut checks: Vec<Check> = vec![];
+    let step = |s: &mut crate::import::Slave, t: &mut f64, q: f64, v: f64, h: f64| -> Result<f64, String> {
+        let st = s.set_real(&[Q as u32, V as u32], &[q, v])?;
+        s.check(st, "fmi2SetReal")?;
+        let st = s.do_step(*t, h)?;
+        s.check(st, "fmi2DoStep")?;
+        *t += h;
+        Ok(s.get_real(&[S as u32])?.1[0])
+    };
+    let read_oil = |s: &mut crate::import::Slave| -> Result<f64, String> {
+        match oil {
+            Some(vr) => Ok(s.get_real(&[vr])?.1[0]),
+            None => Ok(f64::NAN),
+        }
+    };
+    for cycle in 0..=p.cycles {
+        if cycle % 1000 == 0 {
+            progress.update(cycle, p.cycles, "cycles");
+        }
+        // The bench's cooling stop (at the drive's rest position, q = 0 at a cycle's start).
+        let now = read_oil(&mut s)?;
+        if let (Some(vr), true) = (oil, now.is_finite()) {
+            let rise = last_t.map_or(0.0, |b: f64| (now - b).max(0.0));
+            if now + rise > HOT {
+                pauses += 1;
+                paused += cool_down(&mut s, &mut t, vr, HOT, 0.0)?;
+            }
+        }
+        last_t = Some(read_oil(&mut s)?);
+        let checking = cycle % p.check_every == 0;
+        if checking {
+            // The endurance drive's cycle recorded, then one V2 cycle for the control forces.
+            let mut c = Check { cycle, ..Default::default() };
+            let mut last = (0.0, 0.0);
+            let (mut best_e, mut best_c) = (0.0, 0.0);
+            for k in 1..=n {
+                let (q0, v0) = drive((k - 1) as f64 * h);
+                let f = step(&mut s, &mut t, q0, v0, h)?;
+                let (q1, v1) = drive(k as f64 * h);
+                c.area += 0.5 * (last.1 + f) * (q1 - last.0);
+                last = (q1, f);
+                if v1 > best_e {
+                    (best_e, c.p_ext) = (v1, f);
+                }
+                if v1 < best_c {
+                    (best_c, c.p_comp) = (v1, f);
+                }
+            }
+            let (a, v2) = (0.025, super::damper_rig::CONTROL_RATES[1]);
+            let w = v2 / a;
+            let m = ((2.0 * std::f64::consts::PI / w) / p.step).round().max(8.0) as usize;
+            let hv = 2.0 * std::f64::consts::PI / w / m as f64;
+            let (mut best_e, mut best_c) = (0.0, 0.0);
+            for k in 0..m {
+                let tau = k as f64 * hv;
+                let f = step(&mut s, &mut t, a * (w * tau).sin(), a * w * (w * tau).cos(), hv)?;
+                let v = a * w * (w * (tau + hv)).cos();
+                if v > best_e {
+                    (best_e, c.v2_ext) = (v, f);
+                }
+                if v < best_c {
+                    (best_c, c.v2_comp) = (v, f);
+                }
+            }
+            c.t_oil = read_oil(&mut s)?;
+            checks.push(c);
+            if cycle == p.cycles {
+                break;
+            }
+        }
+        for k in 0..n {
+            let (q, v) = drive(k as f64 * h);
+            step(&mut s, &mut t, q, v, h)?;
+            if k % 64 == 0 {
+                t_max = f64::max(t_max, read_oil(&mut s)?);
+            }
+        }
+    }
+    let first = checks[0];
+    let last = *checks.last().expect("the first check is made");
+    let change = |a: f64, b: f64| b / a - 1.0;
+    r.figure("cycles", "cycles of the (lower) frequency", p.cycles as f64, "", "", 1.0);
+    r.figure("dArea", "change of the working diagram's area, last check against the first", change(first.area, last.area), "", "%", 100.0);
+    r.figure("dP_ext_V2", "change of the V2 control force in extension", change(first.v2_ext, last.v2_ext), "", "%", 100.0);
+    r.figure("dP_comp_V2", "change of the V2 control force in compression", change(first.v2_comp, last.v2_comp), "", "%", 100.0);
+    if t_max.is_finite() {
+        r.temperature("T_max", "highest oil temperature", t_max);
+    }
+    r.figure("pauses", "cooling stops", pauses as f64, "", "", 1.0);
+    r.figure("duration", "test duration with the cooling stops", t, "s", "h", 1.0 / 3600.0);
+    r.figure("cooling_time", "time of the cooling stops", paused, "s", "h", 1.0 / 3600.0);
+    let mut table = Table::new(
+        "checks",
+        &["cycle", "area [J]", "P extension [N]", "P compression [N]", "V2 P extension [N]", "V2 P compression [N]", "T_oil [K]"],
+    );
+    table.rows = checks.iter().map(|c| vec![c.cycle as f64, c.area, c.p_ext, c.p_comp, c.v2_ext, c.v2_comp, c.t_oil]).collect();
+    r.tables.push(table);
+    r.plots.push(Plot {
+        file: "checks.png".into(),
+        title: "V2 control forces at the checks".into(),
+        x_label: "cycles, thousands".into(),
+        y_label: "force P, kN".into(),
+        series: vec![
+            Series {
+                label: "extension".into(),
+                points: checks.iter().map(|c| (c.cycle as f64 * 1e-3, c.v2_ext * 1e-3)).collect(),
+                dots: true,
+            },
+            Series {
+                label: "compression".into(),
+                points: checks.iter().map(|c| (c.cycle as f64 * 1e-3, c.v2_comp * 1e-3)).collect(),
+                dots: true,
+            },
+        ],
+    });
+    r.notes.push(
+        "The damper models have no wear law: their characteristics change over the test only through the oil temperature at the checks."
+            .into(),
+    );
+    progress.update(p.cycles, p.cycles, "done");
+    let criteria = super::monograph_criteria(&r.procedure);
+    r.judge(&criteria);
+    Ok(r)
+}

@@ -118,7 +118,7 @@ impl Track {
 
 /// Element k's motion on one straight piece of the coupling's path, from the piece's
 /// point (X₀, F₀) at the segment's start: `k(s) = A + B·s + D·e^(−λs)`.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 struct Motion {
     x0: f64,
     f0: f64,
@@ -127,6 +127,9 @@ struct Motion {
     b: f64,
     d: f64,
     wd: f64,
+    /// The last (s, e^(−λs) − 1) evaluated: a segment's walk and its end meet at the
+    /// same time, where the exponential is then computed once.
+    last: std::cell::Cell<(f64, f64)>,
 }
 
 /// e^(−z) − 1 for z ≥ 0, without the call where e^(−z) is below the precision of 1
@@ -144,17 +147,28 @@ impl Motion {
     fn on_piece(x0: f64, f0: f64, m: f64, w0: f64, wd: f64, k_k: f64, beta: f64) -> Motion {
         let b = m * wd / (k_k + m);
         let a = (f0 + m * (w0 - x0) - beta * b) / (k_k + m);
-        Motion { x0, f0, m, lambda: (k_k + m) / beta, b, d: (w0 - x0) - a, wd }
+        Motion { x0, f0, m, lambda: (k_k + m) / beta, b, d: (w0 - x0) - a, wd, last: std::cell::Cell::new((f64::NAN, 0.0)) }
+    }
+
+    /// e^(−λs) − 1, remembered for the last s.
+    fn em1(&self, s: f64) -> f64 {
+        let (at, value) = self.last.get();
+        if at == s {
+            return value;
+        }
+        let value = decay_m1(self.lambda * s);
+        self.last.set((s, value));
+        value
     }
 
     /// The coupling's path coordinate X(s).
     fn x(&self, s: f64) -> f64 {
-        self.x0 - self.d * decay_m1(self.lambda * s) + (self.wd - self.b) * s
+        self.x0 - self.d * self.em1(s) + (self.wd - self.b) * s
     }
 
     /// X(s) − target, Ẋ(s) and Ẍ(s), times `dir`, with one exponential.
     fn gap_and_rate(&self, s: f64, target: f64, dir: f64) -> (f64, f64, f64) {
-        let em1 = decay_m1(self.lambda * s);
+        let em1 = self.em1(s);
         let c = self.wd - self.b;
         let transient = self.lambda * self.d * (1.0 + em1);
         ((self.x0 - self.d * em1 + c * s - target) * dir, (transient + c) * dir, -self.lambda * transient * dir)
@@ -167,7 +181,7 @@ impl Motion {
     /// At the end `s` of a segment: element k's rate k̇ = B − λ·D·e^(−λs) and
     /// ∫₀ˢ k̇² ds, with one exponential.
     fn end(&self, s: f64) -> (f64, f64) {
-        let e1 = -decay_m1(self.lambda * s);
+        let e1 = -self.em1(s);
         let e2 = e1 * (2.0 - e1);
         let rate = self.b - self.lambda * self.d * (1.0 - e1);
         let squared = self.b * self.b * s - 2.0 * self.b * self.d * e1 + 0.5 * self.lambda * self.d * self.d * e2;

@@ -16,6 +16,8 @@ fn member(chambers: Vec<Chamber>, kappa_0: f64) -> Member {
         k_liquid: None,
         thermal: ThermalParams { capacity: 1e4, conductance: 5.0, ambient: 293.15 },
         tolerance: 0.0,
+        beta_expansion: 0.0,
+        beta_t_ref: 293.15,
     };
     Member::new(p, 293.15)
 }
@@ -163,4 +165,33 @@ fn the_after_plunger_chamber_does_not_depend_on_the_sub_step() {
         assert!((x / y - 1.0).abs() < 1e-3, "{x} vs {y}");
     }
     assert!(a.0 > 0.0 && a.1 > 0.0, "the member works both ways: {a:?}");
+}
+
+#[test]
+fn the_channels_beta_follows_the_oil_temperature_through_the_density() {
+    // Issue 14: beta_i(T) = beta_i*rho(T)/rho(T_ref), (4.28) with xi constant. A member
+    // (no return force, no seal friction) started 50 K above T_ref at a steady rate: its
+    // force beta*v^2 is the factor 1/(1 + e*50 K) below the member held at T_ref (the oil
+    // barely warms in the short run).
+    use railfmu::models::hydraulic::fmu::member as hm;
+    let force = |follows: f64| {
+        let mut values = hm::META.start_values();
+        values[hm::BETA_FOLLOWS_T] = follows;
+        // No return force and no seal friction: the force is the channel's beta*v^2.
+        for name in ["S_R0_1", "k_R_1", "kappa_1", "kappa_0"] {
+            values[hm::META.vr(name).unwrap() as usize] = 0.0;
+        }
+        let t_hot = values[hm::T_REF] + 50.0;
+        let mut m = Member::new(hm::read(&values).unwrap(), t_hot);
+        let (v, h) = (0.2, 1e-4);
+        for k in 1..=2000 {
+            m.move_to(-v * k as f64 * h, h);
+        }
+        (m.force(), m.oil.temperature - t_hot)
+    };
+    let ((held, _), (warm, rise)) = (force(0.0), force(1.0));
+    let expected = 1.0 / (1.0 + 8.5e-4 * 50.0);
+    println!("force ratio {:.5} (expected {expected:.5}), oil rise {rise:.3} K", warm / held);
+    assert!(rise < 1.0);
+    assert!((warm / held / expected - 1.0).abs() < 2e-3, "{} against {expected}", warm / held);
 }

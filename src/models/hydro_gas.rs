@@ -267,6 +267,10 @@ pub fn member(values: &[f64]) -> Result<Member, String> {
         k_liquid: Some(values[K_LIQUID]),
         thermal: ThermalParams { capacity: values[C_OIL], conductance: values[ALPHA], ambient: values[T_AMBIENT] },
         tolerance: values[TOLERANCE],
+        // Chapter 5's resistances are given at the gear's state; their temperature
+        // dependence is the gas's (chapter 7), not a β(T) of the oil.
+        beta_expansion: 0.0,
+        beta_t_ref: t_start,
     };
     Ok(Member::new(p, t_start))
 }

@@ -137,9 +137,19 @@ pub struct MemberParams {
     /// Bound [m] on the local error of one sub-step in the plunger position (see
     /// [`Member::move_to`]); 0: one sub-step per call, as the caller splits them.
     pub tolerance: f64,
+    /// How the channels' β_i follow the oil temperature: β_i·ρ(T)/ρ(T_ref) with the
+    /// oil's volumetric expansion [1/K] and T_ref [K] (the damper's reading of a given β,
+    /// (4.28) with ξ constant); expansion 0: β_i held.
+    pub beta_expansion: f64,
+    pub beta_t_ref: f64,
 }
 
 impl MemberParams {
+    /// ρ(T)/ρ(T_ref), the factor on every β of the member at oil temperature `t`.
+    pub fn beta_factor(&self, t: f64) -> f64 {
+        1.0 / (1.0 + self.beta_expansion * (t - self.beta_t_ref))
+    }
+
     /// Series stiffness k* of element k and the liquid column at oil temperature `t`.
     pub fn k_series(&self, t: f64) -> f64 {
         // (4.25)-(4.26): k_lq = Ē·F0/l with Ē = E_lq(p̄, t) + p̄.
@@ -354,6 +364,7 @@ impl Member {
     /// c' = c − dt·z give a·z² + dt·z − (c − x) = 0 for the outflow rate z.
     fn rear_after(&self, x: f64, dt: f64) -> (f64, f64) {
         let Some(beta) = self.p.rear_beta else { return (0.0, 0.0) };
+        let beta = beta * self.p.beta_factor(self.oil.temperature);
         let c = self.rear;
         if c <= x {
             return (x.max(0.0), 0.0);
@@ -376,7 +387,7 @@ impl Member {
         } else {
             return 0.0;
         };
-        let beta = c.profile.map_or(c.beta, |p| p.beta(x, filling));
+        let beta = c.profile.map_or(c.beta, |p| p.beta(x, filling)) * self.p.beta_factor(self.oil.temperature);
         let speed = (excess / beta).sqrt();
         if filling {
             speed
@@ -407,6 +418,9 @@ impl Member {
             return (if q < c.stroke && q > 0.0 { drift } else { 0.0 }, 0.0, 0.0);
         };
         let (beta, beta_x) = c.profile.map_or((c.beta, 0.0), |p| (p.beta(x, filling), p.slope(x, filling)));
+        // The oil temperature at the sub-step's start (explicit: it changes slowly).
+        let factor = self.p.beta_factor(self.oil.temperature);
+        let (beta, beta_x) = (beta * factor, beta_x * factor);
         let b = kr * seal * g2;
         let w = crate::numeric::stable_root(beta, b, excess * g2);
         let den = 2.0 * beta * w + b;

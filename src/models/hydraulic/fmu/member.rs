@@ -39,8 +39,11 @@ pub const T_START: usize = vr_of(&TABLE, "T_start");
 pub const H_MAX: usize = vr_of(&TABLE, "h_max");
 pub const TOLERANCE: usize = vr_of(&TABLE, "tolerance");
 pub const BETA_REAR: usize = vr_of(&TABLE, "beta_rear");
+pub const BETA_FOLLOWS_T: usize = vr_of(&TABLE, "beta_follows_T");
+pub const EXPANSION: usize = vr_of(&TABLE, "expansion");
+pub const T_REF: usize = vr_of(&TABLE, "T_ref");
 pub const S_REAR: usize = vr_of(&TABLE, "S_rear");
-pub const N_VARS: usize = 44;
+pub const N_VARS: usize = 47;
 
 const NAMES: [[&str; CHAMBER]; 2] = [
     ["n_1", "beta_1", "stroke_1", "kappa_1", "return_1", "S_R0_1", "k_R_1", "l_gas_1", "n_gas_1"],
@@ -171,6 +174,31 @@ const fn variables() -> [Variable; N_VARS] {
         &mut at,
         Variable::output("S_rear", "N", "kN", Some(0.0), true, "Force S_N+1 of the compressed after-plunger chamber (4.34)"),
     );
+    put(
+        &mut v,
+        &mut at,
+        Variable::integer_parameter(
+            "beta_follows_T",
+            1,
+            0,
+            1,
+            "1: every beta_i (and beta_rear) follows the oil temperature through rho(T)/rho(T_ref), (4.28) with xi constant; 0: held",
+        ),
+    );
+    put(
+        &mut v,
+        &mut at,
+        Variable::parameter(
+            "expansion",
+            8.5e-4,
+            0.0,
+            1e-2,
+            "1/K",
+            "",
+            "Oil: volumetric thermal expansion coefficient (8.5e-4 1/K chosen for a mineral oil)",
+        ),
+    );
+    put(&mut v, &mut at, Variable::parameter("T_ref", 293.15, 150.0, 500.0, "K", "degC", "Temperature at which the beta_i are given"));
     assert!(at == N_VARS, "the table holds N_VARS variables");
     v
 }
@@ -204,9 +232,10 @@ stiffness; sub-steps by error control, local error of the plunger position below
 0.005 % of a 10 us grid)."),
         ],
         defaults: "<ul><li>One chamber of 60 mm stroke, beta 200 kN s2/m2, spring return 20 kN + 1 MN/m; a second (gas) chamber type \
-is there with n_2 = 0 (off). All chosen to show the model, not a catalogued absorber.</li><li>The channels' beta_i are numbers \
-and do not follow the oil temperature T_oil (which the member computes from its dissipation, (4.39)-(4.41)); the liquid column's \
-modulus is taken at T_start.</li></ul>",
+is there with n_2 = 0 (off). All chosen to show the model, not a catalogued absorber.</li><li>The channels' beta_i (and beta_rear) are given at \
+T_ref and follow the oil temperature T_oil (which the member computes from its dissipation, (4.39)-(4.41)) through the density, \
+beta_i*rho(T)/rho(T_ref) with the expansion 8.5e-4 1/K, as the damper's given beta does; beta_follows_T = 0 holds them. The \
+liquid column's modulus is taken at T_start.</li></ul>",
         example: "A car running at 1 m/s into a stop through the member: the force rises with beta*v^2 while the chamber fills, then the \
 return spring brings the piston back after the car has stopped.",
         computed: None,
@@ -264,6 +293,8 @@ pub fn read(values: &[f64]) -> Result<MemberParams, String> {
         k_liquid: None,
         thermal: ThermalParams { capacity: values[C_OIL], conductance: values[ALPHA], ambient: values[T_AMBIENT] },
         tolerance: values[TOLERANCE],
+        beta_expansion: if values[BETA_FOLLOWS_T] != 0.0 { values[EXPANSION] } else { 0.0 },
+        beta_t_ref: values[T_REF],
     })
 }
 

@@ -467,7 +467,7 @@ fn the_damper_bench_cools_reports_an_unreached_hot_test_and_checks_the_rates() {
     // Issue 14 (6), 10.1.1: the oil at most 80 degC (the drive stops to cool it), the
     // hot test reported as not reached where the oil never gets to 80 degC, the cold
     // test at the climatic version's lowest temperature, both forces and the area, and
-    // the real rates within ±5 % of the control rates.
+    // the sampled drive rates against the ±5 % of 10.1.1.
     use certify::damper_rig::{climate_minimum, Bench};
     let r = certify::damper::run(&mut device("HydraulicDamper"), &Bench::default(), &()).unwrap();
     for k in ["V1", "V2", "V3", "V4"] {
@@ -476,7 +476,8 @@ fn the_damper_bench_cools_reports_an_unreached_hot_test_and_checks_the_rates() {
         assert!(r.get(&format!("rate_dev_{k}")).unwrap().abs() < 1e-3);
     }
     assert!(r.notes.iter().any(|n| n.contains("0.6 m/s: the drive stopped")), "{:?}", r.notes);
-    assert_eq!(r.passed(), Some(true), "the ±5 % rate criteria");
+    // The simulated drive meets the control rates; no verdict rests on them.
+    assert_eq!(r.passed(), None);
     for k in ["hot_change", "hot_change_comp", "hot_change_area", "cold_change", "cold_change_comp", "cold_change_area"] {
         assert!(r.get(k).unwrap().is_finite(), "{k}");
     }
@@ -513,8 +514,34 @@ fn the_damper_endurance_test_checks_its_specimen_and_holds_80_degc() {
         let d = r.get("dP_ext_V2").unwrap();
         assert!(d < 0.0 && d > -0.1, "{d}");
     }
+    // A programme that is not a whole number of check intervals ends with a check.
+    let odd = DamperEndurance { cycles: 1000, check_every: 300, ..DamperEndurance::single() };
+    let r = run(&mut device("HydraulicDamper"), &odd, &()).unwrap();
+    let cycles: Vec<f64> = r.table("checks").unwrap().rows.iter().map(|row| row[0]).collect();
+    assert_eq!(cycles, [0.0, 300.0, 600.0, 900.0, 1000.0]);
     let bad = DamperEndurance { check_every: 10, cycles: 5, ..DamperEndurance::single() };
     assert!(run(&mut device("HydraulicDamper"), &bad, &()).unwrap_err().contains("checks"));
     let e = run(&mut device("DraftGear_Sh2V_RunIn"), &DamperEndurance::single(), &()).unwrap_err();
     assert!(e.contains("needs a damper"), "{e}");
+}
+
+#[test]
+fn procedures_on_one_specimen_refuse_an_fmu_without_fmu_states() {
+    // The drop-hammer programme and the collision campaign carry one instance and probe
+    // it from saved states: an FMU that declares no canGetAndSetFMUstate is refused with
+    // the reason (a preliminary running-in also needs canSerializeFMUstate).
+    let mut d = device("DraftGear_Sh2V_RunIn");
+    d.states = certify::States::default();
+    let e = certify::drop_hammer::run(&mut d, &Default::default(), &()).unwrap_err();
+    assert!(e.contains("canGetAndSetFMUstate") && e.contains("drop-hammer"), "{e}");
+    let e = collision_with_device(d, certify::collision::CarCollision::default()).unwrap_err();
+    assert!(e.contains("canGetAndSetFMUstate") && e.contains("collision"), "{e}");
+    let mut d = device("DraftGear_Sh2V_AsDelivered");
+    d.states.serialize = false;
+    let e = collision_with_device(d, certify::collision::CarCollision::default()).unwrap_err();
+    assert!(e.contains("canSerializeFMUstate"), "{e}");
+}
+
+fn collision_with_device(mut test: certify::Device, p: certify::collision::CarCollision) -> Result<certify::Report, String> {
+    certify::collision::run(&mut device("DraftGear_Sh2V_RunIn"), &mut test, &p, &())
 }

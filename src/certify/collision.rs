@@ -55,6 +55,9 @@ pub struct CarCollision {
     /// less than 0.5 MJ for spring-friction gears), for a test gear that runs in (one
     /// with a `run_in_energy` parameter above 0); 0: none.
     pub run_in: f64,
+    /// Time the specimen rests between impacts [s] (the cars brought back and started
+    /// again; our choice: 10 min), as the model cools at rest.
+    pub rest: f64,
 }
 
 impl Default for CarCollision {
@@ -73,6 +76,7 @@ impl Default for CarCollision {
             stroke: None,
             reference_capacity: Some((40e3, 60e3)),
             run_in: 0.5e6,
+            rest: 600.0,
         }
     }
 }
@@ -335,16 +339,11 @@ pub fn impact_on(
     let work = rr.last.e_abs + rr.last.e_stored + rt.last.e_abs + rt.last.e_stored - held;
     im.balance = (ke0 - ke1 - work) / ke0;
     // The cars back together: the specimen at rest for the next impact.
-    let q = b.x[2] - b.x[1];
-    let n = (REJOIN / h).ceil() as usize;
-    let v = -q / (n as f64 * h);
-    for k in 0..n {
-        rt.step(q + v * k as f64 * h, v, h)?;
-    }
-    for _ in 0..n {
-        rt.step(0.0, 0.0, h)?;
-    }
-    Ok((im, rt.recorded()))
+    rt.return_to_rest(b.x[2] - b.x[1], REJOIN, h)?;
+    let recorded = rt.recorded();
+    // Between impacts the specimen rests (the cars are brought back for the next run).
+    rt.rest(p.rest)?;
+    Ok((im, recorded))
 }
 
 /// The name of the specimen's FMU state (`fmi2SerializeFMUstate` bytes) in the results.
@@ -353,17 +352,17 @@ pub const SPECIMEN_STATE: &str = "test_gear_state.fmustate";
 /// Runs the test gear in before the campaign (line 2785: "not less than 0.5 MJ ...
 /// directly in a car or in the impact machine"): drops of 10.1.2's 12.8 t weight on the
 /// gear as it is fitted in its car (its element k in series), the basic cycle's heights
-/// from 0.02 m up by 0.02 m and again from the start after each closure, until the
-/// energy introduced reaches `p.run_in`. Returns the specimen's state, the drops and
-/// the energy.
+/// from 0.02 m up by 0.02 m and again from the start after each closure, on the drop
+/// test's time line (its interval and thermal limits), until the energy introduced
+/// reaches `p.run_in`. Returns the specimen's state, the drops and the energy.
 fn preliminary_run_in(test: &Device, p: &CarCollision, st_k: Option<f64>) -> Result<(SavedState, usize, f64), String> {
-    use super::drop_hammer::{drop_on, DropHammer};
+    use super::drop_hammer::{DropHammer, Machine};
     let machine = DropHammer { step: p.step, ..Default::default() };
     let st_k = st_k.unwrap_or(f64::INFINITY);
-    let mut rig = Rig::new(test, "running-in")?;
+    let mut m = Machine::new(Rig::new(test, "running-in")?, &machine, st_k)?;
     let (mut energy, mut drops, mut h) = (0.0, 0, machine.increment);
     while energy < p.run_in {
-        let d = drop_on(&mut rig, &machine, st_k, h)?;
+        let d = m.drop(h)?;
         if d.balance.abs() > BALANCE_TOLERANCE || d.balance.is_nan() {
             return Err(format!(
                 "the energy balance of a running-in drop from {h:.2} m is off by {:.3e}: the communication step {} s is too long for this gear",
@@ -377,7 +376,7 @@ fn preliminary_run_in(test: &Device, p: &CarCollision, st_k: Option<f64>) -> Res
             return Err(format!("--run-in = {} J: not introduced in 100000 drops", p.run_in));
         }
     }
-    Ok((rig.saved()?, drops, energy))
+    Ok((m.rig.saved()?, drops, energy))
 }
 
 /// Runs the campaign.
@@ -442,10 +441,19 @@ pub fn run(reference: &mut Device, test: &mut Device, p: &CarCollision, progress
             r.setting(&format!("{which} parameter {n}"), v);
         }
     }
+    if !(p.rest >= 0.0 && p.rest.is_finite()) {
+        return Err(format!("--rest = {} s: must be a finite time >= 0", p.rest));
+    }
     if !(p.run_in >= 0.0 && p.run_in.is_finite()) {
         return Err(format!("--run-in = {}: must be a finite energy >= 0 J (0: no preliminary running-in)", p.run_in));
     }
     // The specimen: run in first where the gear runs in (line 2785).
+    let runs_in = test.value("run_in_energy").is_some_and(|e_r| e_r > 0.0) && p.run_in > 0.0;
+    test.require_states(
+        runs_in,
+        "the collision campaign",
+        "one instance of the test gear goes through it, and its bisections are impacts from saved states",
+    )?;
     let start = match test.value("run_in_energy") {
         Some(e_r) if e_r > 0.0 && p.run_in > 0.0 => {
             progress.update(0, 1, "preliminary running-in");
@@ -521,7 +529,8 @@ the communication step {} s is too long for these gears, the integration is unst
         }
         let (mut lo, mut hi) = (impacts[j - 1].clone(), impacts[j].clone());
         while hi.speed - lo.speed > SPEED_RESOLUTION {
-            // A probe: the specimen as the campaign's impact j found it, put back after.
+            // A probe: from the specimen as the campaign's impact j found it (the campaign
+            // is over: the probes leave it where the last one ends).
             specimen.restore(&before[j])?;
             let (im, _) = impact_on(reference, &mut specimen, p, st_k, 0.5 * (lo.speed + hi.speed), false)?;
             if im.balance.abs() > BALANCE_TOLERANCE || im.balance.is_nan() {

@@ -9,12 +9,12 @@
 //!
 //! A check is one cycle of the endurance drive recorded (its working diagram's area and
 //! the forces at the greatest rates), and one cycle of the bench's V2 drive (0.15 m/s at
-//! 25 mm) for the control forces. The figures are the changes of these against the
+//! 25 mm) for the control forces; the last check is at the end of the programme. The figures are the changes of these against the
 //! first check. The drive runs at `step`: results do not depend on the host's step, and
 //! the cost grows with the damper's events, so 2·10⁶ cycles take minutes, not days
 //! (`cargo bench --bench long_run`; the tests run a few thousand).
 
-use super::damper_rig::{cool_down, oil_temperature, HOT};
+use super::damper_rig::{oil_temperature, Bench, Cooling, HOT};
 use super::{Device, Plot, Progress, Report, Series, Table};
 use crate::coupling::{Q, S, V};
 
@@ -120,8 +120,10 @@ pub fn run(device: &mut Device, p: &DamperEndurance, progress: &dyn Progress) ->
     let oil = oil_temperature(device);
     let mut s = device.instance("damper-endurance")?;
     let mut t = 0.0;
-    let (mut pauses, mut paused, mut t_max, mut last_t) = (0u64, 0.0, f64::NEG_INFINITY, None::<f64>);
+    let mut t_max = f64::NEG_INFINITY;
+    let mut cooling = Cooling::new(HOT);
     let mut checks: Vec<Check> = vec![];
+    // One step of the drive; the force after it.
     let step = |s: &mut crate::import::Slave, t: &mut f64, q: f64, v: f64, h: f64| -> Result<f64, String> {
         let st = s.set_real(&[Q as u32, V as u32], &[q, v])?;
         s.check(st, "fmi2SetReal")?;
@@ -130,31 +132,36 @@ pub fn run(device: &mut Device, p: &DamperEndurance, progress: &dyn Progress) ->
         *t += h;
         Ok(s.get_real(&[S as u32])?.1[0])
     };
-    let read_oil = |s: &mut crate::import::Slave| -> Result<f64, String> {
-        match oil {
-            Some(vr) => Ok(s.get_real(&[vr])?.1[0]),
-            None => Ok(f64::NAN),
+    // Before each cycle (every drive, endurance or V2, starts at q = 0): the bench's
+    // cooling stop where needed; and the oil's highest temperature seen.
+    let mut before = |s: &mut crate::import::Slave, t: &mut f64, t_max: &mut f64| -> Result<(), String> {
+        if let Some(vr) = oil {
+            cooling.before_cycle(s, t, vr, 0.0)?;
+            *t_max = t_max.max(s.get_real(&[vr])?.1[0]);
         }
+        Ok(())
     };
+    let sample = |s: &mut crate::import::Slave, t_max: &mut f64| -> Result<(), String> {
+        if let Some(vr) = oil {
+            *t_max = t_max.max(s.get_real(&[vr])?.1[0]);
+        }
+        Ok(())
+    };
+    let v2 = Bench::default();
+    let (a2, w2) = (v2.amplitude, v2.rates[1] / v2.amplitude);
+    let m = ((2.0 * std::f64::consts::PI / w2) / p.step).round().max(8.0) as usize;
+    let hv = 2.0 * std::f64::consts::PI / w2 / m as f64;
+    let mut force = 0.0;
     for cycle in 0..=p.cycles {
         if cycle % 1000 == 0 {
             progress.update(cycle, p.cycles, "cycles");
         }
-        // The bench's cooling stop (at the drive's rest position, q = 0 at a cycle's start).
-        let now = read_oil(&mut s)?;
-        if let (Some(vr), true) = (oil, now.is_finite()) {
-            let rise = last_t.map_or(0.0, |b: f64| (now - b).max(0.0));
-            if now + rise > HOT {
-                pauses += 1;
-                paused += cool_down(&mut s, &mut t, vr, HOT, 0.0)?;
-            }
-        }
-        last_t = Some(read_oil(&mut s)?);
-        let checking = cycle % p.check_every == 0;
-        if checking {
-            // The endurance drive's cycle recorded, then one V2 cycle for the control forces.
+        if cycle % p.check_every == 0 || cycle == p.cycles {
+            // The endurance drive's cycle recorded, then one V2 cycle for the control
+            // forces (each after its cooling check).
+            before(&mut s, &mut t, &mut t_max)?;
             let mut c = Check { cycle, ..Default::default() };
-            let mut last = (0.0, 0.0);
+            let mut last = (drive(0.0).0, force);
             let (mut best_e, mut best_c) = (0.0, 0.0);
             for k in 1..=n {
                 let (q0, v0) = drive((k - 1) as f64 * h);
@@ -168,37 +175,42 @@ pub fn run(device: &mut Device, p: &DamperEndurance, progress: &dyn Progress) ->
                 if v1 < best_c {
                     (best_c, c.p_comp) = (v1, f);
                 }
+                if k % 64 == 0 {
+                    sample(&mut s, &mut t_max)?;
+                }
             }
-            let (a, v2) = (0.025, super::damper_rig::CONTROL_RATES[1]);
-            let w = v2 / a;
-            let m = ((2.0 * std::f64::consts::PI / w) / p.step).round().max(8.0) as usize;
-            let hv = 2.0 * std::f64::consts::PI / w / m as f64;
+            before(&mut s, &mut t, &mut t_max)?;
             let (mut best_e, mut best_c) = (0.0, 0.0);
             for k in 0..m {
                 let tau = k as f64 * hv;
-                let f = step(&mut s, &mut t, a * (w * tau).sin(), a * w * (w * tau).cos(), hv)?;
-                let v = a * w * (w * (tau + hv)).cos();
+                force = step(&mut s, &mut t, a2 * (w2 * tau).sin(), a2 * w2 * (w2 * tau).cos(), hv)?;
+                let v = a2 * w2 * (w2 * (tau + hv)).cos();
                 if v > best_e {
-                    (best_e, c.v2_ext) = (v, f);
+                    (best_e, c.v2_ext) = (v, force);
                 }
                 if v < best_c {
-                    (best_c, c.v2_comp) = (v, f);
+                    (best_c, c.v2_comp) = (v, force);
+                }
+                if k % 64 == 0 {
+                    sample(&mut s, &mut t_max)?;
                 }
             }
-            c.t_oil = read_oil(&mut s)?;
+            c.t_oil = oil.map_or(Ok(f64::NAN), |vr| s.get_real(&[vr]).map(|x| x.1[0]))?;
             checks.push(c);
-            if cycle == p.cycles {
-                break;
-            }
         }
+        if cycle == p.cycles {
+            break;
+        }
+        before(&mut s, &mut t, &mut t_max)?;
         for k in 0..n {
             let (q, v) = drive(k as f64 * h);
-            step(&mut s, &mut t, q, v, h)?;
+            force = step(&mut s, &mut t, q, v, h)?;
             if k % 64 == 0 {
-                t_max = f64::max(t_max, read_oil(&mut s)?);
+                sample(&mut s, &mut t_max)?;
             }
         }
     }
+    let (pauses, paused) = (cooling.stops, cooling.time);
     let first = checks[0];
     let last = *checks.last().expect("the first check is made");
     let change = |a: f64, b: f64| b / a - 1.0;

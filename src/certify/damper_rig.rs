@@ -116,7 +116,7 @@ impl Bench {
         let n_cycle = (period / h).round() as usize;
         let bleed_cycles = (self.bleed / period).ceil() as usize;
         let mut t = 0.0;
-        let (mut pauses, mut paused, mut t_max) = (0, 0.0, f64::NEG_INFINITY);
+        let mut t_max = f64::NEG_INFINITY;
         let oil = |s: &mut crate::import::Slave| -> Result<Option<f64>, String> {
             match t_oil_vr {
                 Some(vr) => Ok(Some(s.get_real(&[vr])?.1[0])),
@@ -124,31 +124,20 @@ impl Bench {
             }
         };
         let mut cycle = Vec::with_capacity(n_cycle);
-        let (mut done, mut driven, mut last_temp): (usize, usize, Option<f64>) = (0, 0, None);
+        let (mut done, mut driven) = (0, 0usize);
+        let mut cooling = self.cool_above.map(Cooling::new);
         loop {
             let heating = match (self.heat_to, oil(&mut s)?) {
                 (Some(target), Some(temp)) => temp < target && t < HOT_BLEED_CAP,
                 _ => false,
             };
             let record = done >= bleed_cycles && !heating;
-            // The bench's cooling: the drive stops until the oil has cooled 10 K below
-            // the limit, where the next cycle would heat it past the limit by the last
-            // cycle's rise; never in the hot test, which heats to it.
-            let now = oil(&mut s)?;
-            let rise = match (now, last_temp) {
-                (Some(a), Some(b)) => (a - b).max(0.0),
-                _ => 0.0,
-            };
-            if let (Some(limit), Some(temp), None) = (self.cool_above, now, self.heat_to) {
-                if temp + rise > limit {
-                    pauses += 1;
-                    // Held where the drive stopped (the drive's phase goes on after it).
-                    let q_held = a * (w * driven as f64 * h).sin();
-                    let vr = t_oil_vr.expect("a temperature was read");
-                    paused += cool_down(&mut s, &mut t, vr, limit, q_held).map_err(|e| format!("V = {rate} m/s: {e}"))?;
-                }
+            // The bench's cooling; never in the hot test, which heats to the limit.
+            if let (Some(c), Some(vr), None) = (cooling.as_mut(), t_oil_vr, self.heat_to) {
+                // Held where the drive stopped (the drive's phase goes on after it).
+                let q_held = a * (w * driven as f64 * h).sin();
+                c.before_cycle(&mut s, &mut t, vr, q_held).map_err(|e| format!("V = {rate} m/s: {e}"))?;
             }
-            last_temp = oil(&mut s)?;
             let t_start = t;
             for k in 0..n_cycle {
                 // The drive's own time: continuous over cycles and pauses.
@@ -205,7 +194,40 @@ impl Bench {
             .enumerate()
             .map(|(i, s)| ((i as f64 + 0.5) / self.bins as f64 * rate, s.0 / s.1.max(1) as f64, s.2 / s.3.max(1) as f64))
             .collect();
+        let (pauses, paused) = cooling.map_or((0, 0.0), |c| (c.stops, c.time));
         Ok(RateResult { rate, cycle, p_extension, p_compression, area, pv, t_oil, t_max, pauses, paused, real_rate })
+    }
+}
+
+/// The bench's cooling (10.1.1: the oil at most 80 °C): before each cycle, where the
+/// cycle would heat the oil past the limit by the last cycle's rise, the drive stops
+/// until the oil has cooled 10 K below it.
+#[derive(Clone, Debug)]
+pub struct Cooling {
+    pub limit: f64,
+    /// The oil temperature at the start of the last cycle.
+    last: Option<f64>,
+    /// Stops so far, and their time in all [s].
+    pub stops: usize,
+    pub time: f64,
+}
+
+impl Cooling {
+    pub fn new(limit: f64) -> Cooling {
+        Cooling { limit, last: None, stops: 0, time: 0.0 }
+    }
+
+    /// Before a cycle of the damper `s` (oil temperature output `vr`) at time `t`, the
+    /// drive at `q_held`: a stop where needed.
+    pub fn before_cycle(&mut self, s: &mut crate::import::Slave, t: &mut f64, vr: u32, q_held: f64) -> Result<(), String> {
+        let now = s.get_real(&[vr])?.1[0];
+        let rise = self.last.map_or(0.0, |b| (now - b).max(0.0));
+        if now + rise > self.limit {
+            self.stops += 1;
+            self.time += cool_down(s, t, vr, self.limit, q_held)?;
+        }
+        self.last = Some(s.get_real(&[vr])?.1[0]);
+        Ok(())
     }
 }
 

@@ -37,6 +37,8 @@ pub struct Device {
     /// The device kind the FMU declares (railfmu's vendor annotation); None for an FMU
     /// that declares none (another tool's).
     pub kind: Option<DeviceKind>,
+    /// The FMU-state capabilities it declares.
+    pub states: States,
 }
 
 /// The variables of the coupling interface the bench needs, and what it can use.
@@ -59,13 +61,29 @@ impl Device {
             .map_err(|e| format!("{name}: {e}"))?;
         // The importer's own reading of the description is lossy (no units, bounds or
         // enumeration items): the bench reads what it needs itself.
-        let (model, guid, vars, kind) = parse(&xml).map_err(|e| format!("{name}: modelDescription.xml: {e}"))?;
+        let (model, guid, vars, kind, states) = parse(&xml).map_err(|e| format!("{name}: modelDescription.xml: {e}"))?;
         let lib = Library::open(fmu)?;
         let binary = lib.binary()?;
         if !binary.exists() {
             return Err(format!("{name}: no binaries/linux64/{model}.so: the bench runs linux64 binaries"));
         }
-        Ok(Device { path: fmu.to_path_buf(), model, guid, vars, binary, lib, sets: vec![], kind })
+        Ok(Device { path: fmu.to_path_buf(), model, guid, vars, binary, lib, sets: vec![], kind, states })
+    }
+
+    /// Refuses a device that cannot get and set (and, with `serialize`, serialize) FMU
+    /// states, which `procedure` needs, with a message that says why.
+    pub fn require_states(&self, serialize: bool, procedure: &str, why: &str) -> Result<(), String> {
+        let missing = if !self.states.get_and_set {
+            Some("canGetAndSetFMUstate")
+        } else if serialize && !self.states.serialize {
+            Some("canSerializeFMUstate")
+        } else {
+            None
+        };
+        match missing {
+            Some(flag) => Err(format!("{}: {procedure} needs an FMU with {flag}=\"true\" ({why})", self.path.display())),
+            None => Ok(()),
+        }
     }
 
     /// Refuses a device without the coupling interface, or one that declares another
@@ -190,13 +208,22 @@ impl Device {
     }
 }
 
-/// modelIdentifier, GUID and scalar variables of a model description.
-type Parsed = (String, String, Vec<VarInfo>, Option<DeviceKind>);
+/// modelIdentifier, GUID and scalar variables of a model description, its device kind,
+/// and whether it can get and set (and serialize) FMU states.
+type Parsed = (String, String, Vec<VarInfo>, Option<DeviceKind>, States);
+
+/// The FMU-state capabilities a model description declares.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct States {
+    pub get_and_set: bool,
+    pub serialize: bool,
+}
 
 fn parse(xml: &str) -> Result<Parsed, String> {
     let mut r = quick_xml::Reader::from_str(xml);
     let (mut model, mut guid, mut vars) = (None, None, Vec::<VarInfo>::new());
     let (mut in_var, mut in_railfmu, mut kind) = (false, false, None);
+    let mut states = States::default();
     loop {
         let ev = r.read_event().map_err(|e| e.to_string())?;
         let (e, empty) = match &ev {
@@ -218,7 +245,11 @@ fn parse(xml: &str) -> Result<Parsed, String> {
         };
         match e.name().as_ref() {
             b"fmiModelDescription" => guid = attr("guid"),
-            b"CoSimulation" => model = attr("modelIdentifier"),
+            b"CoSimulation" => {
+                model = attr("modelIdentifier");
+                let yes = |key: &str| attr(key).as_deref() == Some("true");
+                states = States { get_and_set: yes("canGetAndSetFMUstate"), serialize: yes("canSerializeFMUstate") };
+            }
             b"Tool" => in_railfmu = !empty && attr("name").as_deref() == Some("railfmu"),
             b"DeviceKind" if in_railfmu => {
                 let name = attr("value").unwrap_or_default();
@@ -242,7 +273,7 @@ fn parse(xml: &str) -> Result<Parsed, String> {
             _ => {}
         }
     }
-    Ok((model.ok_or("no CoSimulation modelIdentifier")?, guid.ok_or("no guid")?, vars, kind))
+    Ok((model.ok_or("no CoSimulation modelIdentifier")?, guid.ok_or("no guid")?, vars, kind, states))
 }
 
 #[cfg(test)]
@@ -263,7 +294,10 @@ mod tests {
         // Another tool's export: no kind, taken by every procedure.
         assert_eq!(parse(&with(theirs)).unwrap().3, None);
         assert_eq!(parse(&format!("{HEAD}{VARS}")).unwrap().3, None);
-        let (model, _, vars, _) = parse(&format!("{HEAD}{VARS}")).unwrap();
+        let (model, _, vars, _, states) = parse(&format!("{HEAD}{VARS}")).unwrap();
+        assert_eq!(states, States::default(), "no capability declared");
+        let can = HEAD.replace(r#"modelIdentifier="M""#, r#"modelIdentifier="M" canGetAndSetFMUstate="true" canSerializeFMUstate="true""#);
+        assert_eq!(parse(&format!("{can}{VARS}")).unwrap().4, States { get_and_set: true, serialize: true });
         assert_eq!((model.as_str(), vars.len(), vars[0].kind.as_str()), ("M", 1, "Real"));
         assert!(parse(&with(r#"<Tool name="railfmu"><DeviceKind value="car"/></Tool>"#))
             .unwrap_err()

@@ -15,16 +15,16 @@
 //!   raised by 10 mm until the force reaches 3.3 MN, then 20 drops from that height;
 //!   E_kn and E_km again.
 //! * The thermal limits, 600 kJ in any 30 min and 800 kJ in any hour (sliding windows, as
-//!   the endurance test keeps them): drops are spaced, and pauses inserted, on the test's
-//!   time line.
+//!   the endurance test keeps them): drops are spaced by the interval, and pauses
+//!   inserted, on the test's time line ([`Machine`]).
 //!
 //! One instance of the gear goes through the whole programme, as one specimen goes
-//! through the machine: what a drop does to it (running-in, wear, residual deformation)
-//! stays for the next. After each drop the weight is lifted off and the gear comes back
-//! to rest. The bisections for E_kn, E_km and the search for a first drop that does not
+//! through the machine: what a drop does to it (running-in, wear, residual deformation,
+//! heat) stays for the next. After each drop the weight is lifted off, and the gear
+//! rests until the next drop (the interval and the pauses), cooling as the model cools
+//! at rest. The bisections for E_kn, E_km and the search for a first drop that does not
 //! close are probes: drops from a saved state of the instance, which is put back after
-//! each. The cooling between drops is not simulated (the friction characteristics do
-//! not depend on the housing temperature); the time line keeps the limits.
+//! each.
 //!
 //! The weight's motion is integrated by velocity Verlet with gravity; body 1 of the
 //! coupling is the anvil, body 2 the weight: q = −d (d the weight's travel from
@@ -180,22 +180,10 @@ pub fn drop_on(rig: &mut Rig, p: &DropHammer, st_k: f64, height: f64) -> Result<
         }
     }
     r.energy = (height + r.stroke.min(st_k)) * g;
-    lift_off(rig, -body.z, h)?;
+    // The weight lifted off over 50 ms and the gear 50 ms at rest, back at its free
+    // length (from the contact point where the weight has left: the gear does not pull).
+    rig.return_to_rest((-body.z).min(0.0), 0.05, h)?;
     Ok(r)
-}
-
-/// Lifts the weight off the gear from input `q` (at a steady rate over 50 ms) and
-/// leaves the gear 50 ms at rest, so that it is back at its free length.
-fn lift_off(rig: &mut Rig, q: f64, h: f64) -> Result<(), String> {
-    let n = (0.05 / h).ceil() as usize;
-    let v = -q / (n as f64 * h);
-    for k in 0..n {
-        rig.step(q + v * k as f64 * h, v, h)?;
-    }
-    for _ in 0..n {
-        rig.step(0.0, 0.0, h)?;
-    }
-    Ok(())
 }
 
 /// A drop from `height` on the gear as it was at `from`, which it is put back to.
@@ -206,13 +194,47 @@ fn probe(rig: &mut Rig, from: &Snapshot, p: &DropHammer, st_k: f64, height: f64)
     Ok(d)
 }
 
+/// The impact machine with its specimen: each drop on the test's time line, the gear
+/// resting between drops (the interval, and the pauses the thermal limits need, with the
+/// next drop's energy bounded by (H + St_k)·G), as the model cools at rest.
+pub struct Machine<'a> {
+    pub rig: Rig,
+    p: &'a DropHammer,
+    st_k: f64,
+    heat: super::endurance::HeatWindows,
+    /// The time of each drop on the specimen's clock [s], and the cooling pauses.
+    pub times: Vec<f64>,
+    pub pauses: usize,
+}
+
+impl<'a> Machine<'a> {
+    pub fn new(rig: Rig, p: &'a DropHammer, st_k: f64) -> Result<Machine<'a>, String> {
+        Ok(Machine { rig, p, st_k, heat: super::endurance::HeatWindows::new(&p.limits)?, times: vec![], pauses: 0 })
+    }
+
+    /// One drop from `height` when the time line allows it.
+    pub fn drop(&mut self, height: f64) -> Result<Drop, String> {
+        let earliest = self.times.last().map_or(self.rig.t, |&t| (t + self.p.interval).max(self.rig.t));
+        let at = self.heat.ready(earliest, (height + self.st_k) * self.p.weight);
+        if at > earliest {
+            self.pauses += 1;
+        }
+        self.rig.rest(at - self.rig.t)?;
+        let d = drop_on(&mut self.rig, self.p, self.st_k, height)?;
+        self.heat.add(at, d.energy);
+        self.times.push(at);
+        Ok(d)
+    }
+}
+
 /// One basic cycle (line 2729): drops from one increment upwards, raised by one
 /// increment, until the gear closes or the force reaches `cycle_force`.
-pub fn basic_cycle(rig: &mut Rig, p: &DropHammer, st_k: f64, guard: usize) -> Result<Vec<Drop>, String> {
+pub fn basic_cycle(m: &mut Machine, guard: usize) -> Result<Vec<Drop>, String> {
+    let p = m.p;
     let mut cycle = vec![];
     let mut h = p.increment;
     for _ in 0..guard {
-        let d = drop_on(rig, p, st_k, h)?;
+        let d = m.drop(h)?;
         let end = d.closed || d.p_max >= p.cycle_force;
         cycle.push(d);
         if end {
@@ -294,7 +316,8 @@ pub fn run(device: &mut Device, p: &DropHammer, progress: &dyn Progress) -> Resu
             return Err(format!("{name} = {v}: must be a finite number > 0"));
         }
     }
-    let mut heat = super::endurance::HeatWindows::new(&p.limits)?;
+    // The thermal limits checked before anything runs.
+    super::endurance::HeatWindows::new(&p.limits)?;
     // Enough drops to climb from the lowest height to the highest.
     let guard = 200usize.max(((MAX_HEIGHT + st_k) / p.increment).ceil() as usize + 1);
     // Energy capacity as delivered.
@@ -313,6 +336,11 @@ pub fn run(device: &mut Device, p: &DropHammer, progress: &dyn Progress) -> Resu
     if !(p.wear_energy >= 0.0 && p.wear_energy.is_finite()) {
         return Err(format!("--wear-energy = {}: must be a finite energy >= 0 J (0: no wear stage)", p.wear_energy));
     }
+    device.require_states(
+        false,
+        "the drop-hammer programme",
+        "one instance goes through it, and its bisections are drops from saved states",
+    )?;
     // The one specimen of the programme.
     let mut rig = Rig::new(device, "drop-hammer")?;
     let fresh = rig.snapshot()?;
@@ -324,17 +352,23 @@ pub fn run(device: &mut Device, p: &DropHammer, progress: &dyn Progress) -> Resu
         lowered += 1;
     }
     rig.forget(fresh)?;
+    let mut m = Machine::new(rig, p, st_k)?;
     if lowered > 0 {
         r.notes.push(format!(
             "The first drop from H0 = (0.7·E_rated/G − St_k) closed the gear: the series starts {lowered} halvings lower, from {h:.3} m (--rated-energy is above this gear's capacity)."
         ));
     }
-    // The series as delivered, recorded from the start: the cross-check files.
-    rig.record();
+    // The series as delivered; its first drop, from the fresh instance at a uniform
+    // step, gives the cross-check files (the rests between drops take longer steps).
+    m.rig.record();
     let mut delivered = vec![];
+    let mut rec = None;
     for i in 0..guard {
         progress.update(i as u64, guard as u64, "capacity as delivered");
-        let d = drop_on(&mut rig, p, st_k, h)?;
+        let d = m.drop(h)?;
+        if i == 0 {
+            rec = m.rig.recorded();
+        }
         let closed = d.closed;
         delivered.push(d);
         if closed {
@@ -342,7 +376,6 @@ pub fn run(device: &mut Device, p: &DropHammer, progress: &dyn Progress) -> Resu
         }
         h += p.increment;
     }
-    let rec = rig.recorded();
     let closing = delivered.last().cloned().unwrap_or_default();
     if !closing.closed {
         return Err(format!("the gear did not close from heights up to {h:.2} m"));
@@ -360,7 +393,7 @@ pub fn run(device: &mut Device, p: &DropHammer, progress: &dyn Progress) -> Resu
     let mut run_in = None;
     while cycles.len() < p.max_cycles && run_in.is_none() {
         progress.update(cycles.len() as u64, p.max_cycles as u64, "running-in cycles");
-        let cycle = basic_cycle(&mut rig, p, st_k, guard)?;
+        let cycle = basic_cycle(&mut m, guard)?;
         capacities.push(cycle.last().map_or(0.0, |d| d.energy));
         cycles.push(cycle);
         if capacities.len() >= 3 {
@@ -372,20 +405,20 @@ pub fn run(device: &mut Device, p: &DropHammer, progress: &dyn Progress) -> Resu
         }
     }
     let last_cycle = cycles.last().cloned().unwrap_or_default();
-    let (kn, km) = capacities_of(&mut rig, p, st_k, &last_cycle, &mut r, "", "after running-in")?;
+    let (kn, km) = capacities_of(&mut m.rig, p, st_k, &last_cycle, &mut r, "", "after running-in")?;
     // Wear: basic cycles until the energy introduced in all reaches the rated energy.
     let mut wear: Vec<Vec<Drop>> = vec![];
     let so_far = introduced(&delivered) + cycles.iter().map(|c| introduced(c)).sum::<f64>();
     let mut total = so_far;
     while total < p.wear_energy {
         progress.update(((total - so_far) / 1e3) as u64, ((p.wear_energy - so_far) / 1e3) as u64, "wear cycles (kJ introduced)");
-        let cycle = basic_cycle(&mut rig, p, st_k, guard)?;
+        let cycle = basic_cycle(&mut m, guard)?;
         total += introduced(&cycle);
         wear.push(cycle);
     }
     let (mut kn_ref, mut km_ref) = (kn, km);
     if let Some(last) = wear.last().cloned() {
-        let (kn_w, km_w) = capacities_of(&mut rig, p, st_k, &last, &mut r, "_wear", &format!("after {:.1} MJ introduced", total * 1e-6))?;
+        let (kn_w, km_w) = capacities_of(&mut m.rig, p, st_k, &last, &mut r, "_wear", &format!("after {:.1} MJ introduced", total * 1e-6))?;
         r.figure("E_wear", "energy introduced by the end of the wear stage", total, "J", "MJ", 1e-6);
         r.figure("wear_cycles", "basic cycles of the wear stage", wear.len() as f64, "", "", 1.0);
         r.figure("dE_kn_wear", "change of E_kn over the wear stage", kn_w / kn - 1.0, "", "%", 100.0);
@@ -402,7 +435,7 @@ pub fn run(device: &mut Device, p: &DropHammer, progress: &dyn Progress) -> Resu
         let mut climb = vec![];
         loop {
             progress.update(climb.len() as u64, guard as u64, "ultimate-load height");
-            let d = drop_on(&mut rig, p, st_k, h)?;
+            let d = m.drop(h)?;
             let reached = d.p_max >= p.ultimate_force;
             climb.push(d);
             if reached {
@@ -420,7 +453,7 @@ pub fn run(device: &mut Device, p: &DropHammer, progress: &dyn Progress) -> Resu
         r.figure("H_ultimate", "ultimate-load drop height", h, "m", "m", 1.0);
         for k in 0..p.ultimate_drops {
             progress.update(k as u64, p.ultimate_drops as u64, "ultimate-load drops");
-            ultimate.push(drop_on(&mut rig, p, st_k, h)?);
+            ultimate.push(m.drop(h)?);
         }
         r.figure(
             "P_ultimate",
@@ -432,25 +465,15 @@ pub fn run(device: &mut Device, p: &DropHammer, progress: &dyn Progress) -> Resu
         );
         ultimate.splice(0..0, climb);
         progress.update(0, 1, "capacities after the ultimate load");
-        let after = basic_cycle(&mut rig, p, st_k, guard)?;
-        let (kn_u, km_u) = capacities_of(&mut rig, p, st_k, &after, &mut r, "_ultimate", "after the ultimate-load drops")?;
+        let after = basic_cycle(&mut m, guard)?;
+        let (kn_u, km_u) = capacities_of(&mut m.rig, p, st_k, &after, &mut r, "_ultimate", "after the ultimate-load drops")?;
         r.figure("dE_kn_ultimate", "change of E_kn over the ultimate-load drops", kn_u / kn_ref - 1.0, "", "%", 100.0);
         r.figure("dE_km_ultimate", "change of E_km over the ultimate-load drops", km_u / km_ref - 1.0, "", "%", 100.0);
         ultimate.extend(after);
     }
-    // The thermal limit on the test's time line.
+    // The time line the specimen went through (the machine kept the thermal limits).
     let all: Vec<&Drop> = delivered.iter().chain(cycles.iter().flatten()).chain(wear.iter().flatten()).chain(&ultimate).collect();
-    let (mut t, mut pauses, mut times) = (0.0f64, 0, vec![]);
-    for d in &all {
-        let ready = heat.ready(t, d.energy);
-        if ready > t {
-            pauses += 1;
-            t = ready;
-        }
-        heat.add(t, d.energy);
-        times.push(t);
-        t += p.interval;
-    }
+    let (t, pauses, times) = (m.rig.t, m.pauses, m.times.clone());
     let worst = all.iter().map(|d| d.balance.abs()).fold(0.0, f64::max);
     if let Some(bad) = all.iter().find(|d| d.balance.abs() > super::collision::BALANCE_TOLERANCE || d.balance.is_nan()) {
         return Err(format!(
@@ -529,7 +552,7 @@ pub fn run(device: &mut Device, p: &DropHammer, progress: &dyn Progress) -> Resu
         });
     }
     r.notes.push(
-        "One instance of the gear goes through the whole programme: what each drop does to it (running-in, wear) stays for the next; the cooling between drops is not simulated."
+        "One instance of the gear goes through the whole programme: what each drop does to it (running-in, wear, heat) stays for the next; between drops it rests on the time line (the interval and the cooling pauses)."
             .into(),
     );
     if let Some((inputs, reference)) = rec {

@@ -24,7 +24,7 @@ pub mod static_test;
 pub mod train;
 pub mod wedge_drop;
 
-pub use device::{Device, VarInfo};
+pub use device::{Device, States, VarInfo};
 pub use report::{Criterion, CrossCheck, Figure, Plot, Report, Series, Table, Verdict};
 
 /// The criteria the monograph states for a procedure's figures (10.1.2): the drop test's
@@ -36,10 +36,6 @@ pub fn monograph_criteria(procedure: &str) -> Vec<Criterion> {
     match procedure {
         "drop-hammer" => vec![c("E0", Some(30e3), None, "10.1.2, line 2712: rated 30 kJ")],
         "endurance" => vec![c("P_change", Some(-0.2), Some(0.2), "10.1.2, line 2759: at most 20 %")],
-        "damper" => ["V1", "V2", "V3", "V4"]
-            .iter()
-            .map(|k| c(&format!("rate_dev_{k}"), Some(-0.05), Some(0.05), "10.1.1: real rates within ±5 % of the control rates"))
-            .collect(),
         _ => vec![],
     }
 }

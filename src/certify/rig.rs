@@ -128,6 +128,32 @@ impl Rig {
         Ok(self.last)
     }
 
+    /// Brings the coupling from input `q` back to its free position, q = 0, at a steady
+    /// rate over `time`, then leaves it as long at rest (steps of `h`).
+    pub fn return_to_rest(&mut self, q: f64, time: f64, h: f64) -> Result<(), String> {
+        let n = (time / h).ceil().max(1.0) as usize;
+        let v = -q / (n as f64 * h);
+        for k in 0..n {
+            self.step(q + v * k as f64 * h, v, h)?;
+        }
+        for _ in 0..n {
+            self.step(0.0, 0.0, h)?;
+        }
+        Ok(())
+    }
+
+    /// Rests at q = 0 for `time` [s] (steps of at most 1 s): the specimen between tests,
+    /// cooling as the model cools at rest.
+    pub fn rest(&mut self, time: f64) -> Result<(), String> {
+        let mut left = time;
+        while left > 0.0 {
+            let h = left.min(1.0);
+            self.step(0.0, 0.0, h)?;
+            left -= h;
+        }
+        Ok(())
+    }
+
     /// The instance's state now (FMU state, time, last outputs), to come back to.
     pub fn snapshot(&mut self) -> Result<Snapshot, String> {
         let (st, state) = self.slave.get_state(None)?;

@@ -161,6 +161,12 @@ def impact(cfg, ref, test, speed):
         test.step(q + v * j * h, v, h)
     for _ in range(n):
         test.step(0.0, 0.0, h)
+    # The rest between impacts, in steps of at most 1 s.
+    left = cfg.get("rest", 0.0)
+    while left > 0.0:
+        dt = min(left, 1.0)
+        test.step(0.0, 0.0, dt)
+        left -= dt
     # The loading line up to the largest stroke (the last one, if it repeats).
     top = max(range(len(trace)), key=lambda i: (trace[i][0], i))
     line = [(0.0, 0.0)] + trace[: top + 1]

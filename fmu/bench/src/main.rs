@@ -87,6 +87,7 @@ pub(crate) fn procedure_options(c: Command) -> Command {
         "frequency",
         "damper-endurance: the single mode's frequency [Hz] (default 1.6, our choice: the method gives the amplitude only)",
     ))
+    .arg(number("rest", "collision: time the specimen rests between impacts [s] (default 600)"))
     .arg(number("run-in", "collision: energy of the preliminary running-in of a test gear that runs in [J] (default 0.5e6; 0: none)"))
     .arg(number("test-mass", "collision: test car [kg] (default 100e3)"))
     .arg(number("coupler-mass", "collision: the two coupler heads [kg] (default 500)"))
@@ -336,6 +337,7 @@ pub(crate) fn run_procedure(
             p.v_step = f("v-step").or(p.v_step);
             p.p_stop = f("p-stop").unwrap_or(p.p_stop);
             p.run_in = f("run-in").unwrap_or(p.run_in);
+            p.rest = f("rest").unwrap_or(p.rest);
             if let Some(n) = f("max-impacts") {
                 if !((2.0..=10_000.0).contains(&n) && n.fract() == 0.0) {
                     return Err(format!("--max-impacts = {n}: must be a whole number from 2 to 10000"));
@@ -354,6 +356,7 @@ pub(crate) fn run_procedure(
                 ("coupler_mass", p.coupler_mass),
                 ("step", p.step),
                 ("t_max", p.t_max),
+                ("rest", p.rest),
             ] {
                 config.insert(k.into(), json!(v));
             }
@@ -401,8 +404,12 @@ pub(crate) fn run_procedure(
                 p.check_every = ((c as u64) * p.check_every / p.cycles).max(1);
                 p.cycles = c as u64;
             }
-            if let (Some(fr), certify::damper_endurance::Mode::Single { frequency, .. }) = (f("frequency"), &mut p.mode) {
-                *frequency = fr;
+            match (f("frequency"), &mut p.mode) {
+                (Some(fr), certify::damper_endurance::Mode::Single { frequency, .. }) => *frequency = fr,
+                (Some(fr), _) => {
+                    return Err(format!("--frequency {fr}: only for --mode single (the double mode's frequencies are 10.1.1's)"))
+                }
+                (None, _) => {}
             }
             certify::damper_endurance::run(test, &p, progress)?
         }

@@ -261,7 +261,7 @@ const fn running_in_parameters<const N: usize>(v: &mut [Variable; N], at: usize,
         "kJ",
         "Running-in energy E_r of one gear: friction work over which the characteristic covers 1 - 1/e of the way from the \
 tables above (as delivered) to the run-in table r_* (alpha = 1 - exp(-(W_f/E_r)^n), renewed each time the gear is back at rest); 0: no running-in. \
-Default: 95 % of the way after the friction work eta*0.5 MJ (the 0.5 MJ of impacts of 10.1.2 before the collision test)",
+Default: 95 % of the way after the friction work eta*0.5 MJ with n = 3 (the 0.5 MJ of impacts of 10.1.2 before the collision test)",
     );
     v[at + 1] = Variable::integer_parameter(
         "r_n_points",

@@ -361,7 +361,8 @@ impl Gear {
             if self.last_dt > 0.0 {
                 err += 0.5 * (rate - self.last_rate).abs() * dt * dt / self.last_dt * g1.volume / (p.plunger_area * g1.moles);
             }
-            if err > bound {
+            // (a NaN estimate is no evidence of a small error: refused where it can be)
+            if err > bound || (err.is_nan() && bound.is_finite()) {
                 return Ok(Err(err));
             }
         }

@@ -555,7 +555,8 @@ impl Member {
                 };
                 err += ch.count * e;
             }
-            if err > bound {
+            // (a NaN estimate is no evidence of a small error: refused where it can be)
+            if err > bound || (err.is_nan() && bound.is_finite()) {
                 self.scratch = w;
                 return Err(err);
             }

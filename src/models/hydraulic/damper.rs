@@ -76,7 +76,7 @@ pub struct Damper {
     /// The sub-step the error control proposes for the next call [s] (0: none yet).
     next_h: f64,
     /// BDF2's trail: the plunger's last two travels [m], their sub-steps [s] (0: none)
-    /// and the force's sign over each, the latest first.
+    /// and the sign of the force at the end of each, the latest first.
     trail: [f64; 2],
     h_trail: [f64; 2],
     sign_trail: [f64; 2],
@@ -176,18 +176,24 @@ impl Damper {
             // BDF2 on the trail while the force keeps its sign (the square-root law kinks
             // where it changes) and the sub-step grows at most 2-fold; else backward Euler,
             // which also starts the trail.
-            let dir = (q - self.q_d).signum();
             let omega = h / self.h_trail[0];
-            let bdf = self.h_trail[0] > 0.0 && omega <= 2.0 && self.sign_trail[0] == dir;
-            let (c, gamma) = if bdf { numeric::bdf2_coefficients(omega) } else { (0.0, 1.0) };
-            let (s, q_d) = self.solve_with(q, h, c * self.trail[0], gamma);
+            let mut bdf = self.h_trail[0] > 0.0 && omega <= 2.0 && self.sign_trail[0] != 0.0;
+            let (mut c, mut gamma) = if bdf { numeric::bdf2_coefficients(omega) } else { (0.0, 1.0) };
+            let (mut s, mut q_d) = self.solve_with(q, h, c * self.trail[0], gamma);
+            if bdf && s.signum() != self.sign_trail[0] {
+                // The force changes sign within the step: backward Euler across the kink.
+                (bdf, c, gamma) = (false, 0.0, 1.0);
+                (s, q_d) = self.solve_with(q, h, c, gamma);
+            }
+            let dir = s.signum();
             let dq = q_d - self.q_d;
             // The local error: BDF2's from the third divided difference over the trail
             // (order 3), else half the departure from the explicit Euler step (order 2).
             let full = bdf && self.h_trail[1] > 0.0 && self.sign_trail[1] == dir;
             let (err, order) =
                 if full { (numeric::bdf2_error(h, dq, self.h_trail, self.trail), 3) } else { (0.5 * (dq - self.v_d * h).abs(), 2) };
-            if err > bound {
+            // (a NaN estimate is no evidence of a small error: refused where it can be)
+            if err > bound || (err.is_nan() && bound.is_finite()) {
                 return Substep::Refused(err);
             }
             self.commit(q, h, s, q_d);

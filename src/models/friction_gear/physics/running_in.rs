@@ -74,10 +74,13 @@ impl Coupling {
             }
             // Both ends were checked when the set was made, and every law between
             // them is valid (its slopes and forces are weighted means of theirs).
-            if let Ok(law) = ri.law(alpha, set.law.k_b) {
-                set.law = law;
-                g.run_in = alpha;
-                renewed = true;
+            match ri.law(alpha, set.law.k_b) {
+                Ok(law) => {
+                    set.law = law;
+                    g.run_in = alpha;
+                    renewed = true;
+                }
+                Err(e) => debug_assert!(false, "a law between two valid ones failed: {e}"),
             }
         }
         if renewed {

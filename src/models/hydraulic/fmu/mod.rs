@@ -132,13 +132,13 @@ const fn oil_block<const N: usize>(v: &mut [Variable; N], at: usize) {
         1e-3,
         "m",
         "mm",
-        "Local error bound of one sub-step on the plunger stroke q_d (error control); 0: fixed sub-steps of h_max",
+        "Local error bound of one sub-step on the plunger stroke q_d (error control); 0: fixed backward-Euler sub-steps of h_max (h_max = 1e-4: the grid of earlier versions)",
     );
 }
 const OIL_N: usize = 18;
 
-/// The dampers' default error bound [m]: peak forces and absorbed energies within 1e-4 of
-/// a 1 µs grid on the bench's paths (`tests/hydraulic.rs`).
+/// The dampers' default error bound [m]: peak forces and absorbed energies within
+/// 8.4e-5 of 1 µs sub-steps on the bench's paths (`tests/error_control.rs`, bound 1.5e-4).
 pub const DAMPER_TOLERANCE: f64 = 1e-8;
 
 /// The dampers' run settings: start temperature, largest sub-step, error bound.

@@ -2,6 +2,8 @@
 //! from the as-delivered tables to the run-in tables as friction work accumulates,
 //! α = 1 − e^(−(W_f/E_r)ⁿ), renewed at each return to rest.
 
+mod common;
+
 use railfmu::models::friction_gear::catalogue::{index, VARIANTS};
 use railfmu::models::friction_gear::curve::Curve;
 use railfmu::models::friction_gear::physics::Coupling;
@@ -102,13 +104,8 @@ fn a_gear_as_delivered_ends_on_its_run_in_partner() {
 #[test]
 fn energy_balance_holds_through_the_law_changes_on_random_paths() {
     let v = values("DraftGear_Sh2V_AsDelivered");
-    let mut state = 0x2545_f491_4f6c_dd1d_u64;
-    let mut rand = move || {
-        state ^= state << 13;
-        state ^= state >> 7;
-        state ^= state << 17;
-        (state >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut rng = common::suite::Rng(0x2545_f491_4f6c_dd1d);
+    let mut rand = move || rng.next();
     for exact in [false, true] {
         let mut c = Coupling::new(tabulated::params(&v).unwrap(), 0.0, 293.15);
         let mut q = 0.0;

@@ -263,22 +263,17 @@ const fn running_in_parameters<const N: usize>(v: &mut [Variable; N], at: usize,
 tables above (as delivered) to the run-in table r_* (alpha = 1 - exp(-(W_f/E_r)^n), renewed each time the gear is back at rest); 0: no running-in. \
 Default: 95 % of the way after the friction work eta*0.5 MJ with n = 3 (the 0.5 MJ of impacts of 10.1.2 before the collision test)",
     );
-    v[at + 1] = Variable::integer_parameter(
-        "r_n_points",
-        r.n as i32,
-        2,
-        MAX_POINTS as i32,
-        "Junction points of the run-in loading table (used when run_in_energy > 0); its last x is the stroke",
+    table_block(
+        v,
+        at + 1,
+        ("r_n_points", R_X, R_S),
+        (r.n, 2, &r.loading),
+        (
+            "Junction points of the run-in loading table (used when run_in_energy > 0); its last x is the stroke",
+            "Run-in loading table junction point: gear compression",
+            "Run-in loading table junction point: force",
+        ),
     );
-    let mut j = 0;
-    while j < MAX_POINTS {
-        [v[at + 2 + j], v[at + 2 + MAX_POINTS + j]] = junction(
-            (R_X[j], R_S[j]),
-            r.loading[j],
-            ("Run-in loading table junction point: gear compression", "Run-in loading table junction point: force"),
-        );
-        j += 1;
-    }
     v[at + 2 + 2 * MAX_POINTS] = Variable::parameter(
         "r_eta",
         r.eta,
@@ -315,23 +310,33 @@ pub const SPRING_BLOCK: usize = 1 + 2 * MAX_POINTS;
 
 /// Writes a spring part's block at value reference `at`.
 const fn spring_parameters<const N: usize>(v: &mut [Variable; N], at: usize, n: &SpringNames, d: &GearData) {
-    v[at] = Variable::integer_parameter(
-        n.n_points,
-        d.n_s as i32,
-        0,
-        MAX_POINTS as i32,
-        "Junction points of an elastic spring part in series with each gear (TsNII-N6's spring part); 0: none",
+    table_block(
+        v,
+        at,
+        (n.n_points, n.x, n.s),
+        (d.n_s, 0, &d.spring),
+        (
+            "Junction points of an elastic spring part in series with each gear (TsNII-N6's spring part); 0: none",
+            "Spring part junction point: its compression (the first at 0, the last where it is solid)",
+            "Spring part junction point: its force, the same loading and unloading",
+        ),
     );
+}
+
+/// A table's block at `at`: the number of its junction points used (`count`, at least
+/// `min`), then its x and its S column (`points`), with their names and descriptions.
+#[allow(clippy::type_complexity)]
+const fn table_block<const N: usize>(
+    v: &mut [Variable; N],
+    at: usize,
+    names: (&'static str, [&'static str; MAX_POINTS], [&'static str; MAX_POINTS]),
+    table: (usize, i32, &[(f64, f64); MAX_POINTS]),
+    about: (&'static str, &'static str, &'static str),
+) {
+    v[at] = Variable::integer_parameter(names.0, table.0 as i32, table.1, MAX_POINTS as i32, about.0);
     let mut j = 0;
     while j < MAX_POINTS {
-        [v[at + 1 + j], v[at + 1 + MAX_POINTS + j]] = junction(
-            (n.x[j], n.s[j]),
-            d.spring[j],
-            (
-                "Spring part junction point: its compression (the first at 0, the last where it is solid)",
-                "Spring part junction point: its force, the same loading and unloading",
-            ),
-        );
+        [v[at + 1 + j], v[at + 1 + MAX_POINTS + j]] = junction((names.1[j], names.2[j]), table.2[j], (about.1, about.2));
         j += 1;
     }
 }

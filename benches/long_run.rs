@@ -4,7 +4,7 @@
 //! position (no drift), and cost the same per step at the end as at the start. Then the
 //! damper's bench endurance test of 10.1.1 (2·10⁶ cycles at 25 mm, its wall time).
 //! Run: `cargo bench --bench long_run [-- cycles steps damper_cycles]` (after packaging;
-//! damper_cycles 0 skips the endurance test).
+//! 0 skips a part).
 
 #[path = "../tests/common/mod.rs"]
 mod common;
@@ -137,7 +137,8 @@ fn main() {
     let cycles = args.first().copied().unwrap_or(1_000_000);
     let steps = args.get(1).copied().unwrap_or(10_000_000);
     let damper_cycles = args.get(2).copied().unwrap_or(2_000_000);
-    let ok = [friction_gear(cycles), hydraulic_damper(steps), damper_endurance(damper_cycles as u64)];
+    // 0 skips a part.
+    let ok = [cycles == 0 || friction_gear(cycles), steps == 0 || hydraulic_damper(steps), damper_endurance(damper_cycles as u64)];
     if ok.contains(&false) {
         eprintln!("long run: a check failed (balance <= 1e-6 of W, back at rest, cost ratio < 1.25)");
         std::process::exit(1);

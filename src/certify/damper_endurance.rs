@@ -14,7 +14,7 @@
 //! the cost grows with the damper's events, so 2·10⁶ cycles take minutes, not days
 //! (`cargo bench --bench long_run`; the tests run a few thousand).
 
-use super::damper_rig::{oil_temperature, Bench, Cooling, HOT};
+use super::damper_rig::{diagram, oil_temperature, Bench, Cooling, HOT};
 use super::{Device, Plot, Progress, Report, Series, Table};
 use crate::coupling::{Q, S, V};
 
@@ -141,74 +141,62 @@ pub fn run(device: &mut Device, p: &DamperEndurance, progress: &dyn Progress) ->
         }
         Ok(())
     };
-    let sample = |s: &mut crate::import::Slave, t_max: &mut f64| -> Result<(), String> {
-        if let Some(vr) = oil {
-            *t_max = t_max.max(s.get_real(&[vr])?.1[0]);
+    // One cycle of a drive (n steps of h from τ = 0), the oil's highest temperature
+    // sampled; with `record`, the samples (S, v, P) at the steps' ends. The force after it.
+    let cycle = |s: &mut crate::import::Slave,
+                 t: &mut f64,
+                 t_max: &mut f64,
+                 drive: &dyn Fn(f64) -> (f64, f64),
+                 (n, h): (usize, f64),
+                 samples: Option<&mut Vec<(f64, f64, f64)>>|
+     -> Result<f64, String> {
+        let mut force = 0.0;
+        let mut record = samples;
+        for k in 0..n {
+            let (q, v) = drive(k as f64 * h);
+            force = step(s, t, q, v, h)?;
+            if let Some(out) = record.as_deref_mut() {
+                let (q1, v1) = drive((k + 1) as f64 * h);
+                out.push((q1, v1, force));
+            }
+            if let (0, Some(vr)) = (k % 64, oil) {
+                *t_max = t_max.max(s.get_real(&[vr])?.1[0]);
+            }
         }
-        Ok(())
+        Ok(force)
     };
     let v2 = Bench::default();
     let (a2, w2) = (v2.amplitude, v2.rates[1] / v2.amplitude);
     let m = ((2.0 * std::f64::consts::PI / w2) / p.step).round().max(8.0) as usize;
     let hv = 2.0 * std::f64::consts::PI / w2 / m as f64;
+    let v2_drive = |tau: f64| (a2 * (w2 * tau).sin(), a2 * w2 * (w2 * tau).cos());
     let mut force = 0.0;
-    for cycle in 0..=p.cycles {
-        if cycle % 1000 == 0 {
-            progress.update(cycle, p.cycles, "cycles");
+    let mut samples = Vec::with_capacity(n.max(m));
+    for cycle_no in 0..=p.cycles {
+        if cycle_no % 1000 == 0 {
+            progress.update(cycle_no, p.cycles, "cycles");
         }
-        if cycle % p.check_every == 0 || cycle == p.cycles {
-            // The endurance drive's cycle recorded, then one V2 cycle for the control
-            // forces (each after its cooling check).
+        if cycle_no % p.check_every == 0 || cycle_no == p.cycles {
+            // The endurance drive's cycle recorded (its diagram from the force it starts
+            // with), then one V2 cycle for the control forces (each after its cooling check).
             before(&mut s, &mut t, &mut t_max)?;
-            let mut c = Check { cycle, ..Default::default() };
-            let mut last = (drive(0.0).0, force);
-            let (mut best_e, mut best_c) = (0.0, 0.0);
-            for k in 1..=n {
-                let (q0, v0) = drive((k - 1) as f64 * h);
-                let f = step(&mut s, &mut t, q0, v0, h)?;
-                let (q1, v1) = drive(k as f64 * h);
-                c.area += 0.5 * (last.1 + f) * (q1 - last.0);
-                last = (q1, f);
-                if v1 > best_e {
-                    (best_e, c.p_ext) = (v1, f);
-                }
-                if v1 < best_c {
-                    (best_c, c.p_comp) = (v1, f);
-                }
-                if k % 64 == 0 {
-                    sample(&mut s, &mut t_max)?;
-                }
-            }
+            let mut c = Check { cycle: cycle_no, ..Default::default() };
+            samples.clear();
+            let start = (drive(0.0).0, force);
+            cycle(&mut s, &mut t, &mut t_max, &drive, (n, h), Some(&mut samples))?;
+            (c.p_ext, c.p_comp, c.area) = diagram(Some(start), &samples);
             before(&mut s, &mut t, &mut t_max)?;
-            let (mut best_e, mut best_c) = (0.0, 0.0);
-            for k in 0..m {
-                let tau = k as f64 * hv;
-                force = step(&mut s, &mut t, a2 * (w2 * tau).sin(), a2 * w2 * (w2 * tau).cos(), hv)?;
-                let v = a2 * w2 * (w2 * (tau + hv)).cos();
-                if v > best_e {
-                    (best_e, c.v2_ext) = (v, force);
-                }
-                if v < best_c {
-                    (best_c, c.v2_comp) = (v, force);
-                }
-                if k % 64 == 0 {
-                    sample(&mut s, &mut t_max)?;
-                }
-            }
+            samples.clear();
+            cycle(&mut s, &mut t, &mut t_max, &v2_drive, (m, hv), Some(&mut samples))?;
+            (c.v2_ext, c.v2_comp, _) = diagram(None, &samples);
             c.t_oil = oil.map_or(Ok(f64::NAN), |vr| s.get_real(&[vr]).map(|x| x.1[0]))?;
             checks.push(c);
         }
-        if cycle == p.cycles {
+        if cycle_no == p.cycles {
             break;
         }
         before(&mut s, &mut t, &mut t_max)?;
-        for k in 0..n {
-            let (q, v) = drive(k as f64 * h);
-            force = step(&mut s, &mut t, q, v, h)?;
-            if k % 64 == 0 {
-                sample(&mut s, &mut t_max)?;
-            }
-        }
+        force = cycle(&mut s, &mut t, &mut t_max, &drive, (n, h), None)?;
     }
     let (pauses, paused) = (cooling.stops, cooling.time);
     let first = checks[0];

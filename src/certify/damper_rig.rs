@@ -169,13 +169,8 @@ impl Bench {
         let t_oil = oil(&mut s)?;
         let t_max = t_oil.map(|x| t_max.max(x));
         let real_rate = cycle.iter().map(|c| c.2.abs()).fold(0.0, f64::max);
-        let p_extension = cycle.iter().filter(|c| c.2 > 0.0).max_by(|x, y| x.2.total_cmp(&y.2)).map_or(0.0, |c| c.3);
-        let p_compression = cycle.iter().filter(|c| c.2 < 0.0).min_by(|x, y| x.2.total_cmp(&y.2)).map_or(0.0, |c| c.3);
-        // Area of the closed loop P(S) over the recorded cycle.
-        let mut area = 0.0;
-        for w2 in cycle.windows(2) {
-            area += 0.5 * (w2[0].3 + w2[1].3) * (w2[1].1 - w2[0].1);
-        }
+        let samples: Vec<(f64, f64, f64)> = cycle.iter().map(|c| (c.1, c.2, c.3)).collect();
+        let (p_extension, p_compression, area) = diagram(None, &samples);
         // First method: bins of |v| in each stroke, accelerating and decelerating zones
         // averaged (both fall into the same bin).
         let mut sums = vec![(0.0, 0usize, 0.0, 0usize); self.bins];
@@ -197,6 +192,24 @@ impl Bench {
         let (pauses, paused) = cooling.map_or((0, 0.0), |c| (c.stops, c.time));
         Ok(RateResult { rate, cycle, p_extension, p_compression, area, pv, t_oil, t_max, pauses, paused, real_rate })
     }
+}
+
+/// A recorded cycle's figures from its samples (S, v, P), in order: the forces at the
+/// greatest rate of each stroke (the second method) and the area of the closed loop
+/// P(S), from `start` (S, P) where the cycle's start is known, else from the first
+/// sample.
+pub fn diagram(start: Option<(f64, f64)>, samples: &[(f64, f64, f64)]) -> (f64, f64, f64) {
+    let p_extension = samples.iter().filter(|c| c.1 > 0.0).max_by(|x, y| x.1.total_cmp(&y.1)).map_or(0.0, |c| c.2);
+    let p_compression = samples.iter().filter(|c| c.1 < 0.0).min_by(|x, y| x.1.total_cmp(&y.1)).map_or(0.0, |c| c.2);
+    let points = start.into_iter().chain(samples.iter().map(|c| (c.0, c.2)));
+    let (mut area, mut last) = (0.0, None::<(f64, f64)>);
+    for (x, f) in points {
+        if let Some((x0, f0)) = last {
+            area += 0.5 * (f0 + f) * (x - x0);
+        }
+        last = Some((x, f));
+    }
+    (p_extension, p_compression, area)
 }
 
 /// The bench's cooling (10.1.1: the oil at most 80 °C): before each cycle, where the

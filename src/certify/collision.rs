@@ -340,10 +340,7 @@ pub fn impact_on(
     im.balance = (ke0 - ke1 - work) / ke0;
     // The cars back together: the specimen at rest for the next impact.
     rt.return_to_rest(b.x[2] - b.x[1], REJOIN, h)?;
-    let recorded = rt.recorded();
-    // Between impacts the specimen rests (the cars are brought back for the next run).
-    rt.rest(p.rest)?;
-    Ok((im, recorded))
+    Ok((im, rt.recorded()))
 }
 
 /// The name of the specimen's FMU state (`fmi2SerializeFMUstate` bytes) in the results.
@@ -489,6 +486,9 @@ pub fn run(reference: &mut Device, test: &mut Device, p: &CarCollision, progress
         // The cross-check files hold a fresh instance's impact (other tools start there).
         let fresh = start.is_none() && i == 0;
         let (im, recorded) = impact_on(reference, &mut specimen, p, st_k, speed, fresh)?;
+        // Between the campaign's impacts the specimen rests (the cars are brought back for
+        // the next run); a probe or a lone impact needs no rest after it.
+        specimen.rest(p.rest)?;
         let recorded = match (&start, i) {
             (Some(_), 0) => impact(reference, test, p, st_k, speed, true, None)?.1,
             _ => recorded,

@@ -21,7 +21,7 @@
 //! Σ(E_abs + E_stored) of the couplings up to the master's own O(h²) error, which is
 //! measured and reported.
 
-use super::{Device, Progress, Rig};
+use super::{Device, Progress, Rig, Sample};
 
 /// One vehicle of the consist.
 #[derive(Clone, Debug, PartialEq)]
@@ -95,6 +95,14 @@ pub struct TrainRun {
     pub coupling_energy: f64,
     /// (traction + brakes − ΔE_kin − Σ(E_abs + E_stored)) / the energy turned over.
     pub balance: f64,
+    /// The part of ΔE_kin the master's scheme makes by itself [J], exactly: per step and
+    /// body, ΔE_kin exceeds the work of the mid-step external force F_e and of the
+    /// couplings' mean force F̄ over the body's displacement h·v_half by
+    /// h²/(2m)·(F_e + F̄)·(F̄ − F₀) (F₀: the couplings' force at the step's start). It
+    /// sums to a bounded O(h²) term (for forces linear in the step, the telescoping
+    /// h²/(8m)·(F₁² − F₀²) + h²/(4m)·F_e·(F₁ − F₀) of velocity Verlet); the balance less
+    /// it is the FMUs' own W = E_abs + E_stored.
+    pub scheme_term: f64,
     /// Speeds of the vehicles at the end [m/s].
     pub speeds: Vec<f64>,
 }
@@ -251,6 +259,7 @@ pub fn run(train: &Train, progress: &dyn Progress) -> Result<TrainRun, String> {
     let mut fc = vec![0.0; n_body];
     coupling_forces(&elements, &s, &mut fc);
     let mut fe = vec![0.0; n_body];
+    let (mut s_mean, mut fc_mean) = (s.clone(), vec![0.0; n_body]);
     let report_every = (steps / 200).max(1);
     for step in 0..steps {
         let t = step as f64 * h;
@@ -275,11 +284,13 @@ pub fn run(train: &Train, progress: &dyn Progress) -> Result<TrainRun, String> {
         let half: Vec<f64> = (0..n_body).map(|i| v_star[i] + 0.5 * h * fe[i] / mass[i]).collect();
         for (i, e) in elements.iter_mut().enumerate() {
             let rate = half[e.front] - half[e.rear];
+            let before = e.rig.last;
             let sample = e.rig.step(e.q, rate, h).map_err(|err| {
                 let which = coupling_element.iter().rposition(|&c| c <= i).map_or(i + 1, |k| k + 1);
                 format!("coupling {which} ({} - {}) at t = {t} s: {err}", train.vehicles[which - 1].name, train.vehicles[which].name)
             })?;
             s[i] = sample.s;
+            s_mean[i] = mean_force(&before, &sample, rate * h);
             e.q += rate * h;
         }
         for (i, veh) in train.vehicles.iter().enumerate() {
@@ -287,10 +298,16 @@ pub fn run(train: &Train, progress: &dyn Progress) -> Result<TrainRun, String> {
             out.traction_work += tr * half[i] * h;
             out.brake_work += (fe[i] - tr) * half[i] * h;
         }
-        coupling_forces(&elements, &s, &mut fc);
+        // The step's kick by the couplings is their impulse over the step, h·S̄ (the
+        // first half-kick gave h/2·S₀ of it): momentum and, to the scheme's term below,
+        // energy as the FMUs' own paths have them, events inside the step included.
+        coupling_forces(&elements, &s_mean, &mut fc_mean);
         for i in 0..n_body {
-            v[i] = half[i] + 0.5 * h * (fe[i] + fc[i]) / mass[i];
+            let f0 = fc[i];
+            v[i] = half[i] + 0.5 * h * fe[i] / mass[i] + h * (fc_mean[i] - 0.5 * f0) / mass[i];
+            out.scheme_term += h * h / (2.0 * mass[i]) * (fe[i] + fc_mean[i]) * (fc_mean[i] - f0);
         }
+        coupling_forces(&elements, &s, &mut fc);
         let t1 = t + h;
         for (k, &c) in coupling_element.iter().enumerate() {
             let f = s[c];
@@ -317,6 +334,23 @@ pub fn run(train: &Train, progress: &dyn Progress) -> Result<TrainRun, String> {
     let turned = out.traction_work.abs() + out.brake_work.abs() + out.kinetic_start + out.kinetic_end;
     out.balance = (external - (out.kinetic_end - out.kinetic_start) - out.coupling_energy) / turned.max(1.0);
     Ok(out)
+}
+
+/// A coupling's mean force over a step in which its input moved by `dq` along a
+/// straight line [N]: its work's change over `dq`, ΔW/Δq with W = E_abs + E_stored
+/// (= ∫S dq, exactly along the FMU's own path, kinks inside the step included); the
+/// trapezoid of the end forces where the work is not known or `dq` too small for the
+/// quotient to be accurate to 1e-6 of the force.
+pub fn mean_force(before: &Sample, after: &Sample, dq: f64) -> f64 {
+    let trapezoid = 0.5 * (before.s + after.s);
+    let (w0, w1) = (before.e_abs + before.e_stored, after.e_abs + after.e_stored);
+    let rounding = 4.0 * f64::EPSILON * (w0.abs() + w1.abs());
+    let tolerance = 1e-6 * before.s.abs().max(after.s.abs()).max(1.0);
+    if w0.is_finite() && w1.is_finite() && dq != 0.0 && rounding <= tolerance * dq.abs() {
+        (w1 - w0) / dq
+    } else {
+        trapezoid
+    }
 }
 
 /// The coupling forces on the bodies: S pulls the front body back, the rear forward.

@@ -362,10 +362,10 @@ impl<M: CouplingModel> Instance<M> {
         let Some(model) = self.model.as_mut() else {
             return Err(Failure { status: Status::Fatal, message: "no model in step mode (internal error)".into() });
         };
-        model.substep(&u0, 0.0);
         // Equal sub-steps no longer than the model's bound: the same grid for one long
         // step as for many short ones, so results do not depend on the host's step.
         // (the small tolerance keeps h = 100·h_max at 100 sub-steps despite rounding)
+        // Refused before the model moves at all.
         let n = (h / model.max_substep() * (1.0 - 1e-12)).ceil().max(1.0);
         if n > MAX_SUBSTEPS || !(current + h).is_finite() {
             return error(format!(
@@ -374,6 +374,8 @@ fmi2DoStep, so that every call returns in bounded time): split the step, or rais
                 model.max_substep()
             ));
         }
+        // The jump to the inputs set here (a model steps the whole step after it).
+        model.substep(&u0, 0.0);
         let dt = h / n;
         let mut u = u0.clone();
         for k in 1..=(n as u64) {

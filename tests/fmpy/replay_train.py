@@ -7,13 +7,46 @@ RESULTS_DIR is the command's results folder: its results.json names the FMUs and
 settings, the vehicles, the links, the scenario and the step. The master (see
 src/certify/consist.rs): velocity Verlet; half kick by the couplings, traction and
 brakes at mid-step, the couplings given q at the step start (carried on as q + v·h)
-and the half-step velocity. Prints the largest relative difference; exits 1 if it exceeds 1e-9.
+and the half-step velocity; the step's kick by a coupling is its impulse, its mean
+force ΔW/Δq (W = E_abs + E_stored) over the step. Prints the largest relative
+difference; exits 1 if it exceeds 1e-9.
 """
 
 import json
 import sys
 
 from replay_collision import TOLERANCE, Gear
+
+EPSILON = sys.float_info.epsilon
+
+
+class Coupling(Gear):
+    """A coupling FMU whose work W = E_abs + E_stored is read after every step."""
+
+    def __init__(self, path, sets, name):
+        super().__init__(path, sets, name)
+        by_name = {v.name: v for v in self.md.modelVariables}
+        self.ve = [by_name[n].valueReference for n in ("E_abs", "E_stored") if n in by_name]
+        self.work = self.read_work()
+
+    def read_work(self):
+        if len(self.ve) < 2:
+            return float("nan")
+        e = self.s.getReal(self.ve)
+        return e[0] + e[1]
+
+    def step_mean(self, q, v, h):
+        """One step; (end force, mean force over the step) as consist::mean_force."""
+        s0, w0 = self.force, self.work
+        s1 = self.step(q, v, h)
+        self.work = w1 = self.read_work()
+        dq = v * h
+        rounding = 4.0 * EPSILON * (abs(w0) + abs(w1))
+        tolerance = 1e-6 * max(abs(s0), abs(s1), 1.0)
+        finite = w0 == w0 and w1 == w1 and abs(w0) != float("inf") and abs(w1) != float("inf")
+        if finite and dq != 0.0 and rounding <= tolerance * abs(dq):
+            return s1, (w1 - w0) / dq
+        return s1, 0.5 * (s0 + s1)
 
 BRAKE_CREEP = 0.01
 
@@ -39,14 +72,14 @@ def run(cfg):
         first.append(len(elements))
         if "device" in link:
             d = cfg["devices"][link["device"]]
-            elements.append([Gear(d["fmu"], d["set"], f"coupling-{k}"), k, k + 1, 0.0])
+            elements.append([Coupling(d["fmu"], d["set"], f"coupling-{k}"), k, k + 1, 0.0])
         else:
             head = len(mass)
             mass.append(link["head_mass"])
             v.append(0.5 * (v[k] + v[k + 1]))
             a, b = cfg["devices"][link["rear_of_front"]], cfg["devices"][link["front_of_rear"]]
-            elements.append([Gear(a["fmu"], a["set"], f"coupling-{k}-a"), k, head, 0.0])
-            elements.append([Gear(b["fmu"], b["set"], f"coupling-{k}-b"), head, k + 1, 0.0])
+            elements.append([Coupling(a["fmu"], a["set"], f"coupling-{k}-a"), k, head, 0.0])
+            elements.append([Coupling(b["fmu"], b["set"], f"coupling-{k}-b"), head, k + 1, 0.0])
     n_body, n_veh = len(mass), len(veh)
     shares = 0.0
     for w in veh:
@@ -88,14 +121,16 @@ def run(cfg):
                 f -= w["brake"] * factor * min(max(v_star[i] / BRAKE_CREEP, -1.0), 1.0)
             fe[i] = f
         half = [v_star[i] + 0.5 * h * fe[i] / mass[i] for i in range(n_body)]
+        s_mean = [0.0] * len(elements)
         for j, e in enumerate(elements):
             g, a, b, q = e
             rate = half[a] - half[b]
-            s[j] = g.step(q, rate, h)
+            s[j], s_mean[j] = g.step_mean(q, rate, h)
             e[3] = q + rate * h
-        fc = forces(s)
+        fc_mean = forces(s_mean)
         for i in range(n_body):
-            v[i] = half[i] + 0.5 * h * (fe[i] + fc[i]) / mass[i]
+            v[i] = half[i] + 0.5 * h * fe[i] / mass[i] + h * (fc_mean[i] - 0.5 * fc[i]) / mass[i]
+        fc = forces(s)
         for k, c in enumerate(first):
             tmax[k] = max(tmax[k], s[c])
             cmax[k] = max(cmax[k], -s[c])

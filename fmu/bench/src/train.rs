@@ -275,7 +275,10 @@ fn report(file: &TrainFile, train: &Train, r: &consist::TrainRun, wall: f64, pat
     rep.setting("couplings", &file.couplings);
     rep.setting("step [s]", train.step);
     rep.setting("duration [s]", train.duration);
-    rep.setting("master", "velocity Verlet; couplings get q at the step start and the half-step velocity");
+    rep.setting(
+        "master",
+        "velocity Verlet; couplings get q at the step start and the half-step velocity, and kick with their impulse over the step (mean force dW/dq)",
+    );
     let (kt, tt) = r.max_tension.iter().enumerate().fold((0, (0.0, 0.0)), |a, (k, &p)| if p.0 > a.1 .0 { (k, p) } else { a });
     let (kc, tc) = r.max_compression.iter().enumerate().fold((0, (0.0, 0.0)), |a, (k, &p)| if p.0 > a.1 .0 { (k, p) } else { a });
     rep.figure("max_tension", &format!("largest tension (coupling {}, t = {:.3} s)", kt + 1, tt.1), tt.0, "N", "kN", 1e-3);
@@ -286,6 +289,15 @@ fn report(file: &TrainFile, train: &Train, r: &consist::TrainRun, wall: f64, pat
     rep.figure("kinetic_end", "kinetic energy at the end", r.kinetic_end, "J", "kJ", 1e-3);
     rep.figure("coupling_energy", "couplings: sum of (E_abs + E_stored)", r.coupling_energy, "J", "kJ", 1e-3);
     rep.figure("energy_balance", "energy balance error (of the energy turned over)", r.balance, "", "", 1.0);
+    let turned = r.traction_work.abs() + r.brake_work.abs() + r.kinetic_start + r.kinetic_end;
+    rep.figure(
+        "energy_balance_beyond_scheme",
+        "energy balance error less the master scheme's own exact O(h^2) term (of the energy turned over)",
+        r.balance + r.scheme_term / turned.max(1.0),
+        "",
+        "",
+        1.0,
+    );
     rep.figure("wall_time", "wall time of the run", wall, "s", "s", 1.0);
     rep.figure("real_time_factor", "simulated time per wall time", train.duration / wall, "", "", 1.0);
     let mut peaks = Table::new("largest_forces", &["coupling", "max tension [N]", "at [s]", "max compression [N]", "at [s]"]);
@@ -340,12 +352,13 @@ fn report(file: &TrainFile, train: &Train, r: &consist::TrainRun, wall: f64, pat
         rep.notes.push("An FMU has no E_abs or E_stored output: no energy balance.".into());
     }
     rep.notes.push(format!(
-        "Energy: locomotives {:.1} kJ + brakes {:.1} kJ = kinetic {:+.1} kJ + couplings {:.1} kJ, to {:.1e} of the energy turned over (the master's own O(h^2) error).",
+        "Energy: locomotives {:.1} kJ + brakes {:.1} kJ = kinetic {:+.1} kJ + couplings {:.1} kJ, to {:.1e} of the energy turned over: the master's own O(h^2) term, {:.1e} without it.",
         r.traction_work * 1e-3,
         r.brake_work * 1e-3,
         (r.kinetic_end - r.kinetic_start) * 1e-3,
         r.coupling_energy * 1e-3,
-        r.balance
+        r.balance,
+        r.balance + r.scheme_term / turned.max(1.0)
     ));
     rep
 }

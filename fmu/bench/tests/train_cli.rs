@@ -105,6 +105,33 @@ fn the_shunting_example_keeps_its_energy_and_writes_every_file() {
     assert!(std::fs::read_to_string(out.join("report.md")).unwrap().contains("energy balance"));
 }
 
+/// The 100-car Sh-2-V example at a 10 ms and a 1 ms master step (about 3 s of wall
+/// time together): the energy balance within 1e-5 of the energy turned over at both
+/// (it was 1.7e-5 at 10 ms with the end forces' trapezoid as the couplings' kick), the
+/// balance less the scheme's own term at rounding (the FMUs' W = E_abs + E_stored
+/// along their own paths), and the peaks of the two steps within 0.5 %.
+#[test]
+fn the_100_car_train_balances_its_energy_at_10_ms_and_1_ms() {
+    let example = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/trains/traction_100_sh2v.toml");
+    let text = std::fs::read_to_string(&example).unwrap();
+    let fmu_line = format!("fmu = \"{}\"", fmu("DraftGear_Sh2V_RunIn"));
+    let text = text.lines().map(|l| if l.starts_with("fmu = ") { fmu_line.clone() } else { l.to_string() }).collect::<Vec<_>>().join("\n");
+    let mut peaks = vec![];
+    for step in ["1e-2", "1e-3"] {
+        let toml = text.replace("step = 1e-3", &format!("step = {step}"));
+        let (v, _) = run_train(&format!("train100-{step}"), &toml);
+        let (balance, beyond) = (figure(&v, "energy_balance"), figure(&v, "energy_balance_beyond_scheme"));
+        eprintln!("h = {step}: balance {balance:e}, less the scheme's term {beyond:e}");
+        assert!(balance.abs() <= 1e-5, "h = {step}: {balance}");
+        assert!(beyond.abs() <= 1e-11, "h = {step}: {beyond}");
+        peaks.push((figure(&v, "max_tension"), figure(&v, "max_compression")));
+    }
+    let (a, b) = (peaks[0], peaks[1]);
+    for (x, y) in [(a.0, b.0), (a.1, b.1)] {
+        assert!((x / y - 1.0).abs() < 5e-3, "peaks {x} at 10 ms against {y} at 1 ms");
+    }
+}
+
 #[test]
 fn own_gears_put_each_vehicles_gear_and_the_coupler_heads_in_series() {
     // Two vehicles, each with its own Sh-2-V gear (n_gears = 1 each): the coupling is the

@@ -133,10 +133,14 @@ struct Motion {
 }
 
 /// e^(−z) − 1 for z ≥ 0, without the call where e^(−z) is below the precision of 1
-/// (most evaluations: element k relaxes within microseconds on a stiff piece).
+/// (most evaluations: element k relaxes within microseconds on a stiff piece), and with
+/// the cheaper e^(−z) where the difference to 1 loses no digit that matters (z ≥ 1/2:
+/// the result is at least 0.39 in magnitude, so its relative error stays at rounding).
 fn decay_m1(z: f64) -> f64 {
     if z > 40.0 {
         -1.0
+    } else if z >= 0.5 {
+        (-z).exp() - 1.0
     } else {
         (-z).exp_m1()
     }
@@ -818,7 +822,9 @@ impl Coupling {
         let k_new = w - x;
         let r = sig * self.rate_k;
         self.set_contact(k_new, f, r);
-        self.finish_step(held * (k_new - k_old), 0.0, 0.0);
+        // Stuck: no friction, no plastic work; the dashpot's work is booked by the step
+        // that follows (the stored energy's change is the same summed over both).
+        self.jump_viscous += held * (k_new - k_old);
         true
     }
 

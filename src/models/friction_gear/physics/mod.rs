@@ -299,6 +299,10 @@ pub struct Coupling {
     stored_last: f64,
     /// Viscous dissipation in element k [J].
     viscous: f64,
+    /// Viscous dissipation of a jump on a stuck excursion not yet booked: the step that
+    /// always follows a jump books it with its own, so the jump costs no stored-energy
+    /// evaluation (0 between steps, so not part of the FMU state).
+    jump_viscous: f64,
     /// Residual (plastic) deformation of element k on the tension [0] and compression
     /// [1] side [m], ≥ 0; and the work it absorbed [J].
     residual: [f64; 2],
@@ -344,6 +348,7 @@ impl Coupling {
             work: 0.0,
             stored_last: 0.0,
             viscous: 0.0,
+            jump_viscous: 0.0,
             residual: [0.0; 2],
             plastic_work: 0.0,
             power: 0.0,
@@ -562,6 +567,7 @@ impl Coupling {
     /// Books a step's dissipation (each gear's `slip`, element k's viscous and plastic
     /// work) into the energies and the housings.
     fn finish_step(&mut self, viscous: f64, plastic: f64, dt: f64) {
+        let viscous = viscous + std::mem::take(&mut self.jump_viscous);
         self.viscous += viscous;
         self.plastic_work += plastic;
         let mut friction_all = 0.0;

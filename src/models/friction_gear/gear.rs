@@ -56,6 +56,8 @@ pub struct GearLaw {
     /// Per interval [ys_i, ys_i+1]: (∫ from 0 to ys_i, value at ys_i, slope) of P and of R.
     p_lin: Vec<(f64, f64, f64)>,
     r_lin: Vec<(f64, f64, f64)>,
+    /// One branch both ways (a spring part: no dead zone, no friction).
+    elastic: bool,
 }
 
 /// Lower non-decreasing envelope of a curve: min over x' ≥ x of S(x').
@@ -150,7 +152,58 @@ impl GearLaw {
             cum_p += 0.5 * (p0 + p1) * dy;
             cum_r += 0.5 * (r0 + r1) * dy;
         }
-        Ok(GearLaw { loading, unloading, k_b, ys, p_lin, r_lin })
+        let elastic = loading == unloading;
+        Ok(GearLaw { loading, unloading, k_b, ys, p_lin, r_lin, elastic })
+    }
+
+    /// One branch both ways: the gear moves on it, never sticks (a spring part).
+    pub fn is_elastic(&self) -> bool {
+        self.elastic
+    }
+
+    /// For an elastic gear: the force where its rest line F = k_b·x meets the branch;
+    /// below it the gear sits on the rest line (y = 0), at and above it on the branch.
+    pub fn elastic_entry(&self) -> f64 {
+        let p = self.loading.points();
+        let ((xa, fa), (xb, fb)) = (p[0], p[1]);
+        let m = (fb - fa) / (xb - xa);
+        self.k_b * (fa - m * xa) / (self.k_b - m)
+    }
+
+    /// For an elastic gear at force `f` moving the way `dir` (+1: up): the piece of its
+    /// branch it moves on, as (slope, force at the far end of the piece, the entry
+    /// force for the first piece going down); None where that piece is flat or the gear
+    /// is not on its branch (on its rest line it sticks like any gear).
+    pub fn elastic_piece(&self, f: f64, dir: f64) -> Option<(f64, f64)> {
+        let entry = self.elastic_entry();
+        if f < entry || (f == entry && dir < 0.0) {
+            return None;
+        }
+        let p = self.loading.points();
+        let j = p.windows(2).position(|w| if dir > 0.0 { f >= w[0].1 && f < w[1].1 } else { f > w[0].1 && f <= w[1].1 })?;
+        let ((xa, fa), (xb, fb)) = (p[j], p[j + 1]);
+        let m = (fb - fa) / (xb - xa);
+        let far = if dir > 0.0 {
+            fb
+        } else if j == 0 {
+            entry
+        } else {
+            fa
+        };
+        (m > 0.0).then_some((m, far))
+    }
+
+    /// For an elastic gear: its compression at force `f` on the branch (within the
+    /// branch's force range; the first piece that reaches `f`).
+    pub fn elastic_compression(&self, f: f64) -> f64 {
+        let p = self.loading.points();
+        let j = p.windows(2).position(|w| f <= w[1].1).unwrap_or(p.len() - 2);
+        let ((xa, fa), (xb, fb)) = (p[j], p[j + 1]);
+        if fb > fa {
+            (xa + (f - fa) / (fb - fa) * (xb - xa)).clamp(xa, xb)
+        } else {
+            xb
+        }
     }
 
     /// The stroke Δ.

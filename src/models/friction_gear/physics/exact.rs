@@ -54,8 +54,10 @@ pub struct Track {
 
 /// The stuck piece a turn leads onto, from the state's place P on the track (`at`,
 /// `inside` of the track) to the far end where the first gear (or element k's yield)
-/// leaves it. Every gear keeps its slip y there, so the piece is straight with slope
-/// 1/Σ(a_i/k_b,i). Back at P the track holds again; at the far end it is built anew.
+/// leaves it. Every gear keeps its slip y there, and an elastic gear (a spring part)
+/// moves along one straight piece of its branch, so the piece is straight with slope
+/// 1/(Σ a_i/k_b,i + Σ a_j/m_j). Back at P the track holds again (an elastic gear's
+/// place is its force's); at the far end it is built anew.
 /// The turns a host's small jumps make at every communication point cost no path.
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Excursion {
@@ -63,6 +65,14 @@ struct Excursion {
     f_p: f64,
     x_far: f64,
     f_far: f64,
+}
+
+impl Excursion {
+    /// dF/dX along the piece: Σ a_i/k_b,i of the stuck gears and the elastic gears'
+    /// a_i/slope_i, inverted (the piece is straight).
+    fn slope(&self) -> f64 {
+        (self.f_far - self.f_p) / (self.x_far - self.x_p)
+    }
 }
 
 impl PartialEq for Track {
@@ -696,21 +706,28 @@ impl Coupling {
     }
 
     /// The stuck piece from the state's place (X, F) = (x_p, f_p) in direction `dir`,
-    /// if every gear can stick there (none closed).
+    /// if every gear can stick there (none closed), an elastic gear (a spring part) on
+    /// its branch moving along one piece of it.
     fn excursion_from(&self, x_p: f64, f_p: f64, dir: f64) -> Option<Excursion> {
-        if self.stuck_compliance() == 0.0 {
-            // Every gear closed: the state is on a vertical stretch, not a stuck line.
-            return None;
-        }
-        // Where the first gear leaves its stuck line: the end of its path's first piece.
-        // A closed gear stays solid while the force is above its own closure force.
+        // Where the first gear leaves its stuck line (or an elastic one its piece): the
+        // end of its path's first piece. A closed gear stays solid while the force is
+        // above its own closure force.
         let mut f_far = if dir > 0.0 { f64::INFINITY } else { 0.0 };
+        let mut compliance = 0.0;
         for (set, g) in self.p.gears.iter().zip(&self.sets) {
+            let f_set = set.law.k_b * (g.x - g.y);
             if g.branch == Branch::Closed {
                 if dir < 0.0 {
-                    f_far = f_far.max(set.law.k_b * (g.x - g.y));
+                    f_far = f_far.max(f_set);
                 }
                 continue;
+            }
+            if set.law.is_elastic() {
+                if let Some((m, f_end)) = set.law.elastic_piece(f_set, dir) {
+                    compliance += set.count / m;
+                    f_far = if dir > 0.0 { f_far.min(f_end) } else { f_far.max(f_end) };
+                    continue;
+                }
             }
             let mut end = None;
             let first = |_: (f64, f64), b: (f64, f64), piece: Piece| {
@@ -726,7 +743,12 @@ impl Coupling {
             if !stuck {
                 return None;
             }
+            compliance += set.count / set.law.k_b;
             f_far = if dir > 0.0 { f_far.min(f) } else { f_far.max(f) };
+        }
+        if compliance == 0.0 {
+            // Every gear closed: the state is on a vertical stretch, not a stuck line.
+            return None;
         }
         if let (Some(pl), true) = (&self.p.plastic, dir > 0.0) {
             f_far = f_far.min(self.yield_force(pl).0);
@@ -734,19 +756,21 @@ impl Coupling {
         if !f_far.is_finite() || (f_far - f_p) * dir <= 0.0 {
             return None;
         }
-        let x_far = x_p + (f_far - f_p) * self.stuck_compliance();
+        let x_far = x_p + (f_far - f_p) * compliance;
         Some(Excursion { x_p, f_p, x_far, f_far })
     }
 
-    /// dX/dF with every gear stuck (a closed one solid): Σ a_i/k_b,i.
-    fn stuck_compliance(&self) -> f64 {
-        self.p.gears.iter().zip(&self.sets).filter(|(_, g)| g.branch != Branch::Closed).map(|(s, _)| s.count / s.law.k_b).sum()
-    }
-
-    /// Every gear at force `f` on its stuck line (a closed one stays so).
-    fn place_stuck(&mut self, f: f64) {
+    /// Every gear at force `f` on its stuck line (a closed one stays so, an elastic one
+    /// on its branch moves along it, loading for `dir` > 0).
+    fn place_stuck(&mut self, f: f64, dir: f64) {
         for (set, g) in self.p.gears.iter().zip(self.sets.iter_mut()) {
             if g.branch == Branch::Closed {
+                continue;
+            }
+            if set.law.is_elastic() && f >= set.law.elastic_entry() {
+                g.x = set.law.elastic_compression(f);
+                g.y = g.x - f / set.law.k_b;
+                g.branch = if dir > 0.0 { Branch::Loading } else { Branch::Unloading };
                 continue;
             }
             g.x = (g.y + f / set.law.k_b).clamp(0.0, set.law.stroke());
@@ -757,7 +781,7 @@ impl Coupling {
     /// [`Coupling::segment`] on an excursion: one straight piece from P to the far end.
     fn segment_off_track(&mut self, ex: Excursion, w0: f64, wd: f64, rest: f64, viscous: &mut f64) -> f64 {
         let (kk, beta) = (self.p.k_k, self.p.beta_k);
-        let m = 1.0 / self.stuck_compliance();
+        let m = ex.slope();
         let x_now = self.x_total();
         let f_now = ex.f_p + m * (x_now - ex.x_p);
         let f_hold = kk * (w0 - x_now) + beta * wd;
@@ -784,7 +808,7 @@ impl Coupling {
         } else {
             mo.force_at(x_end)
         };
-        self.place_stuck(f_end);
+        self.place_stuck(f_end, dir);
         let (k_rate, rate_squared) = mo.end(span);
         *viscous += beta * rate_squared;
         self.set_contact(w0 + wd * span - x_end, f_end, k_rate);
@@ -803,7 +827,7 @@ impl Coupling {
     /// [`Coupling::jump`] on an excursion; false (nothing changed) if it leaves it.
     fn jump_off_track(&mut self, ex: Excursion, w: f64, held: f64) -> bool {
         let kk = self.p.k_k;
-        let m = 1.0 / self.stuck_compliance();
+        let m = ex.slope();
         let x_now = self.x_total();
         let f_now = ex.f_p + m * (x_now - ex.x_p);
         let x = (kk * w + held - f_now + m * x_now) / (m + kk);
@@ -816,7 +840,7 @@ impl Coupling {
             g.slip = 0.0;
         }
         let f = f_now + m * (x - x_now);
-        self.place_stuck(f);
+        self.place_stuck(f, if x > x_now { 1.0 } else { -1.0 });
         let sig = self.sigma;
         let k_old = sig * self.q_k;
         let k_new = w - x;

@@ -4,7 +4,8 @@
 //! point (its q jumps at every step by ½·a·h²) and one whose v is the secant to the next
 //! point (no jumps, as the coupling interface asks).
 //! Run: `cargo bench --bench do_step` (after packaging); `cargo bench --bench do_step --
-//! Friction Wedge` runs only the FMUs whose identifier contains one of the words.
+//! Friction Wedge` runs only the FMUs whose identifier contains one of the words;
+//! `every-preset` among the words takes every FMU of the catalogue, not one per binary.
 
 #[path = "../tests/common/mod.rs"]
 mod common;
@@ -13,7 +14,7 @@ use std::time::Instant;
 
 use railfmu::fmi::meta::ModelMeta;
 use railfmu::import::Slave;
-use railfmu::models::{one_per_binary, spring_damper};
+use railfmu::models::{catalogue, one_per_binary, spring_damper};
 
 /// How the host feeds the inputs.
 #[derive(Clone, Copy, PartialEq)]
@@ -73,7 +74,9 @@ fn run(meta: &ModelMeta, h: f64, n: usize, host: Host, repeats: usize, reals: &[
 
 fn main() {
     // cargo passes `--bench` to a harness-less bench; the other words filter the FMUs.
-    let only: Vec<String> = std::env::args().skip(1).filter(|a| !a.starts_with("--")).collect();
+    let mut only: Vec<String> = std::env::args().skip(1).filter(|a| !a.starts_with("--")).collect();
+    let every_preset = only.iter().any(|w| w == "every-preset");
+    only.retain(|w| w != "every-preset");
     let wanted = |id: &str| only.is_empty() || only.iter().any(|w| id.contains(w.as_str()));
     println!(
         "{:<34} {:>8} {:>11} {:>18} {:>12} {:>18} {:>14}",
@@ -98,7 +101,8 @@ fn main() {
                 secant / trivial_secant
             );
         };
-        for meta in one_per_binary().into_iter().map(|e| e.meta).filter(|m| wanted(m.model_identifier)) {
+        let fmus = if every_preset { catalogue() } else { one_per_binary() };
+        for meta in fmus.into_iter().map(|e| e.meta).filter(|m| wanted(m.model_identifier)) {
             row(meta.model_identifier, &[], meta);
             // The friction couplings step exactly by default (h_max = 0); their old grid
             // of 10 us sub-steps, for the comparison.

@@ -16,7 +16,7 @@ fn params(friction: Friction) -> SpatialParams {
 }
 
 /// The FMU's default sub-step.
-const H_MAX: f64 = 2.5e-4;
+const H_MAX: f64 = 5e-4;
 
 /// The static compression of the defaults (206 kN on c(1 + μ) and c_0 in series).
 const STATIC: f64 = 0.0502;
@@ -239,7 +239,7 @@ fn a_set_without_friction_is_refused() {
 fn inside_the_dead_zone_a_step_of_any_length_is_one_exact_step() {
     // Straight pieces on a 10 ms grid inside the friction circle: a host at 10 ms, 1 ms
     // or 0.1 ms sees the same exact response at the common instants, and the stuck set
-    // never moves. With slides in between, the slides' backward-Euler sub-steps (0.25 ms,
+    // never moves. With slides in between, the slides' backward-Euler sub-steps (0.5 ms,
     // or the host's step where that is shorter) leave differences of their order: 5e-3
     // of the peak at an instant.
     let p = params(Friction::Coupled);
@@ -321,4 +321,26 @@ fn the_axle_box_and_disc_damper_variants() {
         assert!((up - (series * depth + f_0 * 6e7 / (4e6 + 6e7))).abs() < 1e-6 * up, "loading {up}");
         assert!((down - expected_down).abs() < 1e-6 * up, "{down} against {expected_down}");
     }
+}
+
+#[test]
+fn a_sliding_wedge_ends_each_sub_step_on_the_friction_circle_of_its_end() {
+    // The implicit return mapping: after a slide the friction vector f = (Z − c·Δ_s,
+    // Y − c₁·δ_s) lies on the circle of radius F = μ·c·Δ_s + F₀ taken at the slide's end
+    // (F rises with the slide's vertical part), to the solver's tolerance. A sub-step of
+    // the host's length (h = h_max) so that each step is one slide.
+    let p = params(Friction::Coupled);
+    let mut slides = 0;
+    let mut worst: f64 = 0.0;
+    run(p, 5e-4, 2.0, combined, |_, s| {
+        if s.motion() == Motion::Sliding {
+            let (f, x) = (s.force(), s.set_deflection());
+            let friction = ((f.x - p.c * x.x).powi(2) + (f.y - p.c_1 * x.y).powi(2)).sqrt();
+            worst = worst.max((friction / p.friction_limit(x.x) - 1.0).abs());
+            slides += 1;
+        }
+    });
+    println!("{slides} slides: |f|/F - 1 at most {worst:.1e}");
+    assert!(slides > 500, "the path slides");
+    assert!(worst < 1e-9, "{worst:e}");
 }

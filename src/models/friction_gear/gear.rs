@@ -230,6 +230,16 @@ impl GearLaw {
         if y0 == y1 {
             return 0.0;
         }
+        // Within one interval (nearly every step): the trapezoid of the linear R, with
+        // one search.
+        let top = *self.ys.last().unwrap();
+        let (a, b) = (y0.clamp(0.0, top), y1.clamp(0.0, top));
+        let i = self.ys.partition_point(|&v| v <= a).saturating_sub(1).min(self.r_lin.len() - 1);
+        if b >= self.ys[i] && b <= self.ys[i + 1] {
+            let (_, r0, m) = self.r_lin[i];
+            let (ra, rb) = (r0 + m * (a - self.ys[i]), r0 + m * (b - self.ys[i]));
+            return (0.5 * (ra + rb) * (b - a)).abs();
+        }
         (self.integral(&self.r_lin, y1) - self.integral(&self.r_lin, y0)).abs()
     }
 

@@ -132,6 +132,9 @@ pub struct Spatial {
     /// The lateral position at which the bolster last met the set (it lands with the
     /// set's springs straight, wherever it is laterally): δ is measured from it inside.
     offset: f64,
+    /// The last slide's length λ [m] (0: none yet): the next slide's first guess, which
+    /// a steady slide repeats nearly, so its solve takes a step or two.
+    lambda_last: f64,
 }
 
 impl Spatial {
@@ -152,6 +155,7 @@ impl Spatial {
             motion: Motion::Lifted,
             k_free: Vector2::zeros(),
             offset: 0.0,
+            lambda_last: 0.0,
         };
         // Vertical first (the car lowered onto the set), then the lateral offset.
         s.move_to(delta, 0.0, 0.0);
@@ -353,19 +357,9 @@ impl Spatial {
         match p.friction {
             Friction::Coupled => {
                 if f_t.norm() > g0 {
-                    // Fixed point on the limit: contracts by μ·c/(K_z + c) < μ.
-                    // Each pass starts Newton from the last length, so that after the
-                    // first it takes a step or two.
-                    let (mut slip_now, mut lambda) = slip(f_t, d, g0, None);
-                    for _ in 0..50 {
-                        let g = p.friction_limit(start.x + slip_now.x);
-                        let (next, l) = slip(f_t, d, g, Some(lambda));
-                        let done = (next - slip_now).norm() <= 1e-12 * next.norm();
-                        (slip_now, lambda) = (next, l);
-                        if done {
-                            break;
-                        }
-                    }
+                    let guess = (self.lambda_last > 0.0).then_some(self.lambda_last);
+                    let (slip_now, lambda) = slip_on_limit(f_t, d, &p, start.x, guess);
+                    self.lambda_last = lambda;
                     set = start + slip_now;
                 }
             }
@@ -452,13 +446,13 @@ impl Spatial {
         v.extend(self.force.iter());
         v.extend([self.work, self.friction, self.viscous, self.released, self.power, self.motion as u8 as f64]);
         v.extend(self.k_free.iter());
-        v.push(self.offset);
+        v.extend([self.offset, self.lambda_last]);
         v
     }
 
     pub fn load(&mut self, s: &[f64]) -> Result<(), String> {
-        if s.len() != 17 {
-            return Err(format!("expected 17 state values, got {}", s.len()));
+        if s.len() != 18 {
+            return Err(format!("expected 18 state values, got {}", s.len()));
         }
         if s.iter().any(|x| !x.is_finite()) {
             return Err("state holds a non-finite value".into());
@@ -486,8 +480,52 @@ impl Spatial {
         self.motion = motion;
         self.k_free = Vector2::new(s[14], s[15]);
         self.offset = s[16];
+        if s[17] < 0.0 {
+            return Err("state outside the model's domain (slide length)".into());
+        }
+        self.lambda_last = s[17];
         Ok(())
     }
+}
+
+/// The wedge's slip from the stuck trial `f_t` on the friction limit taken at the
+/// sub-step's end, F = F₀ + μ·c·(Δ_s + slip_z) (implicit: the vertical slip raises the
+/// limit): Newton on the slide length λ of [`slip`]'s equation with the limit updated
+/// from each iterate (the limit's dependence contracts by μ·c/(K_z + c) < μ, so both
+/// settle together), from `guess` (the last slide's λ) if given. Returns the slip and λ.
+fn slip_on_limit(f_t: Vector2<f64>, d: Vector2<f64>, p: &SpatialParams, start_z: f64, guess: Option<f64>) -> (Vector2<f64>, f64) {
+    let norm = f_t.norm();
+    let mut g = p.friction_limit(start_z);
+    let mut lambda = guess.unwrap_or((norm - g).max(0.0) / d.max());
+    if g <= 0.0 {
+        // No friction at the start (Δ_s = 0, F₀ = 0): the frictionless slip first, then
+        // the limit it leads to.
+        let (free, l) = slip(f_t, d, 0.0, None);
+        g = p.friction_limit(start_z + free.x);
+        if g <= 0.0 {
+            return (free, l);
+        }
+        lambda = l;
+    }
+    for _ in 0..100 {
+        let (lo, hi) = ((norm - g).max(0.0) / d.max(), norm / d.min());
+        lambda = lambda.clamp(lo, hi);
+        let den = d * lambda + Vector2::repeat(g);
+        let r = f_t.component_div(&den);
+        let phi = r.norm_squared() - 1.0;
+        let dphi = -2.0 * r.component_mul(&r).component_mul(&d).component_div(&den).sum();
+        let next = (lambda - phi / dphi).clamp(lo, hi);
+        if !next.is_finite() {
+            break;
+        }
+        let g_next = p.friction_limit(start_z + next * f_t.x / (d.x * next + g));
+        let done = (next - lambda).abs() <= 1e-10 * next && (g_next - g).abs() <= 1e-14 * g;
+        (lambda, g) = (next, g_next);
+        if done {
+            break;
+        }
+    }
+    (f_t.component_div(&(d * lambda + Vector2::repeat(g))) * lambda, lambda)
 }
 
 /// The wedge's slip from the stuck trial `f_t` (|f_t| > `limit`): Δp = λ·n with

@@ -250,9 +250,11 @@ impl GearPath {
     /// piece at constant force) and the piece, or `None` beyond a grasp release. Beyond
     /// a closure the compression stays at the stroke (no piece).
     fn at(&self, f: f64) -> Option<(f64, f64, Option<Piece>)> {
-        let mut k = 0;
-        while k < self.pieces.len() {
-            let ((xa, fa), (xb, fb)) = (self.v[k], self.v[k + 1]);
+        // The first piece that reaches f (forces do not fall along the path): the only
+        // one that can start at or below it.
+        let k = self.v.get(1..).map_or(0, |rest| rest.partition_point(|p| p.1 < f)).min(self.pieces.len());
+        if let Some((&(xa, fa), &(xb, fb))) = self.v.get(k).zip(self.v.get(k + 1)) {
+            let mut k = k;
             if fa <= f && f <= fb {
                 let lo = if fb == fa { xa } else { xa + (f - fa) / (fb - fa) * (xb - xa) };
                 let (mut hi, mut piece) = (if fb == fa { xb } else { lo }, self.pieces[k]);
@@ -267,7 +269,6 @@ impl GearPath {
                 }
                 return Some((lo, hi, Some(piece)));
             }
-            k += 1;
         }
         let last = *self.v.last()?;
         if self.pieces.is_empty() && f == last.1 {

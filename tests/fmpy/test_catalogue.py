@@ -54,6 +54,36 @@ def test_quasi_static_energy_capacity_within_5_percent(preset):
         assert abs(err) < 0.05
 
 
+def test_the_gear_returns_no_more_than_its_support_stores(preset):
+    """A support set that stores E (PMK-110A's springs: 12 kJ, line 431) pushes the gear
+    back with no more than E: compressed quasi-statically to closure and released to
+    rest, the gear gives back at most E of the work it took."""
+    f, claims = preset
+    for c in claims:
+        if c["kind"] != "returned_at_most":
+            continue
+        # The gear's own return: element k (the car's structure) nearly rigid, since it
+        # gives its elastic energy back too.
+        s = f.slave(ints={"n_gears": 1}, reals={"beta_k": 0.0, "k_k": 1e12})
+        vq, vv, vw, vb = (f.vr[n] for n in ["q", "v", "W", "branch"])
+        speed, h, t, q = 0.01, 1e-3, 0.0, 0.0
+        w_closed = None
+        for direction in (-1.0, 1.0):
+            while True:
+                q_next = min(q + direction * speed * h, 0.0)
+                s.setReal([vq, vv], [q, (q_next - q) / h])
+                s.doStep(currentCommunicationPoint=t, communicationStepSize=h)
+                t, q = t + h, q_next
+                if direction < 0 and s.getInteger([vb])[0] == CLOSED:
+                    w_closed = s.getReal([vw])[0]
+                    break
+                if direction > 0 and q == 0.0:
+                    break
+        returned = w_closed - s.getReal([vw])[0]
+        print(f"{f.md.coSimulation.modelIdentifier} line {c['line']}: {returned / 1e3:.2f} kJ returned of {w_closed / 1e3:.1f} kJ, at most {c['energy'] / 1e3:.1f} kJ")
+        assert 0.0 < returned <= c["energy"]
+
+
 def test_collision_reaches_the_stated_force_at_the_stated_speed(preset):
     f, claims = preset
     for c in claims:

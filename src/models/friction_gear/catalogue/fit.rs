@@ -447,6 +447,17 @@ pub fn evaluate(s: &Spec, d: &GearData) -> Vec<Row> {
                     let f = c.area(stroke) / (c.eval(stroke) * stroke);
                     (format!("{value:.2}"), format!("{f:.3}"), Some(f / value - 1.0))
                 }
+                Claim::ReturnedAtMost { energy } => {
+                    // The unloading line's area, and what the contact stiffness k_b gives
+                    // back first (the drop from S_l to S_u along the stuck line, at most
+                    // S_l²/2k_b).
+                    let back = (1.0 - whole_eta(d)) * c.area(stroke) + c.eval(stroke).powi(2) / (2.0 * d.k_b);
+                    (
+                        format!("at most {:.1} kJ returned", energy * 1e-3),
+                        format!("{:.1} kJ returned from closure", back * 1e-3),
+                        if back <= energy { None } else { Some(back / energy - 1.0) },
+                    )
+                }
                 Claim::Eta { value } => {
                     let eta = whole_eta(d);
                     (format!("{value:.2}"), format!("{eta:.3}"), Some(eta / value - 1.0))
@@ -557,8 +568,23 @@ one (\"enough for\").\n\n",
             s.choices
         ));
     }
+    md.push_str(NOT_IN_THE_CATALOGUE);
     md
 }
+
+/// The gears of chapter 1 that have no preset here, and why.
+const NOT_IN_THE_CATALOGUE: &str = "
+## Chapter 1's gears without a preset
+
+| gear | lines | what the text gives | why no preset |
+|---|---|---|---|
+| Sh-6-TO-4U | 448-450 | its assembly only: Sh-6-TO-4 with the housing and removable bottom held by dowels instead of the coupling bolt (the print calls it an option of itself: OCR for Sh-6-TO-4) | no figure of its own; the friction unit is Sh-6-TO-4's: use `DraftGear_Sh6TO4_*` |
+| PMKP-110's polymer support | 406-431 | five polyester elastomer blocks in place of PMK-110A's springs, over 20 kJ instead of 12 kJ | no stiffness or hysteresis of the blocks; the gear as a whole is `DraftGear_PMKP110`, whose 18 kJ returned from closure agrees with a support of over 20 kJ. The 12 kJ of PMK-110A's spring set bounds that preset's return (its eta) |
+| PGF / PGF-4 (hydro-friction) | 489-520 | PF-type friction unit with a hydraulic booster in the support set, a differential valve limiting its pressure; 2 MN at 3.36 m/s (105 t cars), 2.5 MN at 2.35 m/s (180 t locomotive against a braked cut of unstated mass), 140...150 kJ under 2 MN, 170 kJ under 2.5 MN (collision capacities) | needs the booster model (a rate-dependent force, small quasi-statically, capped by the valve) beside the friction engine: not built yet |
+| H-60 / H-100 (Cardwell Westinghouse) | 522-544 | plate friction unit with a hydraulic insert and a spring-loaded valve; strokes 82.5 / 121.2 mm; 110...120 / 130...140 kJ under 2.25 MN (line 535 gives H-60 100 kJ under about 2.3 MN) | as PGF: the booster |
+| DC-12A, EPA-120 / APE-120I, SR-24, 73ZW (elastomer) | 641-731 | e.g. DC-12A 120 kJ at 1.6 MN over 110 mm; EPA-120 152 / 183 kJ (2.4 MN) dynamic, 105 kJ static; SR-24 117 kJ under 2.25 MN, 3.18 MN at 3.12 m/s; 73ZW 90 mm, 130 kJ dynamic, 200 kN initial, 1 MN static | rate-dependent (throttled elastomer): the (9.9) model's family, not the friction engine; not fitted yet |
+| Freightmaster (hydraulic) | 733-749 | strokes 178 / 254 / 381 mm; 2.23 MN at 4.73 / 5.8 m/s (no car mass) | a hydraulic end-of-car gear; no car mass for its speeds |
+";
 
 /// The statements to check through the packaged FMUs, as JSON (`fmu/catalogue_claims.json`,
 /// read by the fmpy suite): preset id → list of claims with SI numbers.
@@ -581,6 +607,9 @@ pub fn claims_json() -> String {
                 )),
                 Claim::ClosesAt { mass, speed } => {
                     Some(format!("{{\"kind\": \"closes_at\", \"mass\": {mass:?}, \"speed\": {speed:?}, \"line\": {}}}", st.line))
+                }
+                Claim::ReturnedAtMost { energy } => {
+                    Some(format!("{{\"kind\": \"returned_at_most\", \"energy\": {energy:?}, \"line\": {}}}", st.line))
                 }
                 _ => None,
             })

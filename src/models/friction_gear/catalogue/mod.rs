@@ -99,6 +99,11 @@ pub enum Claim {
     Fullness { value: f64 },
     /// Irreversible absorption coefficient η.
     Eta { value: f64 },
+    /// The support set (springs, polymer blocks) stores `energy` [J] at most: the gear
+    /// returns no more than it on release from closure (the area under the unloading
+    /// line, (1 − η) of the capacity at closure, and the contact stiffness's S²/2k_b) —
+    /// the springs are what pushes it back.
+    ReturnedAtMost { energy: f64 },
 }
 
 /// One statement with where it stands.

@@ -3,6 +3,10 @@
 
 use super::*;
 
+/// PMK-110A's η: its 12 kJ spring set (line 431) bounds what the gear returns from
+/// closure (see the run-in preset's choices).
+const ETA_PMK110A: f64 = 0.935;
+
 pub const SPECS: [Spec; 20] = [
     Spec {
         id: "DraftGear_Sh1TM_RunIn",
@@ -114,27 +118,33 @@ pub const SPECS: [Spec; 20] = [
         id: "DraftGear_PMK110A_RunIn",
         name: "PMK-110A, run in",
         summary: "PMK-110A spring-friction draft gear with metal-ceramic friction plates, run in (110 mm stroke).",
-        choices: "77.5 kJ at 2 MN (middle of 70...85 kJ).",
+        choices: "77.5 kJ at 2 MN (middle of 70...85 kJ). eta = 0.935, not the hexagon gears' 0.8: the line extended to the stroke holds 166 kJ at closure, and the gear's spring set, which pushes it back, stores 12 kJ (line 431), so at most 12 kJ can come back, 0.9 kJ of them from the contact stiffness k_b: eta >= 0.933. With 0.8 the gear would return 34 kJ.",
         stroke: 0.110,
         shape: Shape::Capacities { s0: S0_FRICTION, at: &[(2.0e6, 77.5e3)] },
-        eta: ETA_FRICTION,
+        eta: ETA_PMK110A,
         k_b: K_B_FRICTION,
         car: Car::EightWheel,
         c_housing: C_HOUSING,
-        statements: &[st(Claim::Capacity { force: 2.0e6, energy: 77.5e3 }, 404, "run in: 70...85 kJ under 2 MN")],
+        statements: &[
+            st(Claim::Capacity { force: 2.0e6, energy: 77.5e3 }, 404, "run in: 70...85 kJ under 2 MN"),
+            st(Claim::ReturnedAtMost { energy: 12e3 }, 431, "its spring set holds 12 kJ"),
+        ],
     },
     Spec {
         id: "DraftGear_PMK110A_AsDelivered",
         name: "PMK-110A, as delivered",
         summary: "PMK-110A draft gear as delivered.",
-        choices: "Straight loading line with the stated capacity at closure.",
+        choices: "Straight loading line with the stated capacity at closure; eta as the run-in preset (the same spring set).",
         stroke: 0.110,
         shape: Shape::ClosureEnergy { s0: S0_FRICTION, energy: 35e3 },
-        eta: ETA_FRICTION,
+        eta: ETA_PMK110A,
         k_b: K_B_FRICTION,
         car: Car::EightWheel,
         c_housing: C_HOUSING,
-        statements: &[st(Claim::ClosureEnergy { energy: 35e3 }, 404, "as delivered about 35 kJ")],
+        statements: &[
+            st(Claim::ClosureEnergy { energy: 35e3 }, 404, "as delivered about 35 kJ"),
+            st(Claim::ReturnedAtMost { energy: 12e3 }, 431, "its spring set holds 12 kJ"),
+        ],
     },
     Spec {
         id: "DraftGear_PMKP110",

@@ -264,8 +264,74 @@ fn port_resistance_in_the_pressure_drops_reynolds_number() {
         }
         warnings
     };
-    assert!(warnings_of(213.15, 0.02).is_empty());
-    let warnings = warnings_of(353.15, 10.0);
-    println!("{warnings:?}");
-    assert!(warnings.len() == 1 && warnings[0].contains("(4.30)"), "{warnings:?}");
+    // Outside the formula's range, one warning that says so and names the continuation:
+    // the slow cold flow below (4.30)'s 10^2 (laminar, 1.6 kN), the fast hot one beyond its
+    // 1.5e5 (10 m/s at 80 degC, the outlet held up).
+    for (t, v) in [(213.15, 0.02), (353.15, 10.0)] {
+        let warnings = warnings_of(t, v);
+        println!("{warnings:?}");
+        assert!(warnings.len() == 1 && warnings[0].contains("(4.30)") && warnings[0].contains("continuation"), "{warnings:?}");
+    }
+}
+
+/// (4.31)-(4.33) for a thin-wall port, each in its own Re_p range, through the damper at
+/// steady rates against a hand computation written here apart from the model: Re_p by
+/// fixed-point iteration of Re_p = Re_u·√ξ(Re_p) (the model bisects), then
+/// S = ½·ρ·ξ·u²·F0 with u = F0·v/f.
+#[test]
+fn thin_wall_ports_in_each_regime_against_hand_values() {
+    use railfmu::fmi::CouplingModel;
+    use railfmu::models::hydraulic::fmu::{HydraulicDamper, DAMPER_META};
+    use railfmu::models::hydraulic::oil::AMG10;
+    let vr = |n: &str| DAMPER_META.vr(n).unwrap() as usize;
+    let (f0, f, d, t) = (2e-3, 5e-6, 2.5e-3, 293.15);
+    let (nu, rho) = (AMG10.viscosity(t), AMG10.density(t));
+    let xi_by_hand = |re: f64| {
+        if re < 300.0 {
+            (1.4 + 1.5 / re).powi(2)
+        } else if re < 1e4 {
+            (0.592 + 0.27 * re.powf(-1.0 / 6.0)).powi(-2)
+        } else {
+            (0.592 + 5.5 / re.sqrt()).powi(-2)
+        }
+    };
+    for (v, regime) in [(0.002, "(4.31)"), (0.05, "(4.32)"), (0.5, "(4.33)")] {
+        let u = f0 * v / f;
+        let re_u = u * d / nu;
+        let mut re = re_u;
+        for _ in 0..200 {
+            re = re_u * xi_by_hand(re).sqrt();
+        }
+        let xi = xi_by_hand(re);
+        let hand = 0.5 * rho * xi * u * u * f0;
+        let mut vals: Vec<f64> = DAMPER_META.variables.iter().map(|x| x.start).collect();
+        for (n, x) in [
+            ("plunger_area", f0),
+            ("port_area_c", f),
+            ("port_area_e", f),
+            ("port_kind", 0.0),
+            ("port_d_h", d),
+            ("T_start", t),
+            ("C_oil", 1e12),
+        ] {
+            vals[vr(n)] = x;
+        }
+        let mut m = HydraulicDamper::new(&vals).unwrap();
+        let (dt, mut q) = (1e-3, 0.0);
+        for _ in 0..3000 {
+            q += v * dt;
+            m.substep(&[q, v], dt);
+        }
+        let mut out = vec![0.0; DAMPER_META.variables.len()];
+        m.write_outputs(&mut out);
+        let s = out[railfmu::coupling::S];
+        println!("{regime}: v {v} m/s, Re_p {re:.1}, xi {xi:.4}: damper {s:.4} N, by hand {hand:.4} N");
+        let range_ok = match regime {
+            "(4.31)" => (25.0..300.0).contains(&re),
+            "(4.32)" => (300.0..1e4).contains(&re),
+            _ => re > 1e4,
+        };
+        assert!(range_ok, "{regime}: Re_p {re} is not in its range");
+        assert!((s / hand - 1.0).abs() < 1e-6, "{regime}: {s} N against {hand} N");
+    }
 }

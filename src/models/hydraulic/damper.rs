@@ -138,8 +138,13 @@ impl Damper {
         self.beta_and_port(dir).0
     }
 
-    /// β and, with ports, how their ξ was found.
+    /// β and, with ports, how their ξ was found, at the last sub-step's plunger rate.
     fn beta_and_port(&self, dir: f64) -> (f64, Option<orifice::PortXi>) {
+        self.beta_at(dir, self.v_d)
+    }
+
+    /// β and how the ports' ξ was found, for a force of sign `dir` and plunger rate `v_d`.
+    fn beta_at(&self, dir: f64, v_d: f64) -> (f64, Option<orifice::PortXi>) {
         let p = &self.p;
         let t = if p.follows_temperature { self.oil.temperature } else { p.t_ref };
         match &p.ports {
@@ -150,7 +155,7 @@ impl Damper {
             Some(ports) => {
                 let area = if dir > 0.0 { ports.area_e } else { ports.area_c };
                 // Port velocity from continuity; ξ in Re_p (4.30)-(4.33).
-                let u = ports.plunger_area * self.v_d.abs() / area;
+                let u = ports.plunger_area * v_d.abs() / area;
                 let shape = orifice::Shape { kind: ports.kind, d_h: ports.d_h, l_over_d: ports.l_over_d, lambda: ports.lambda };
                 let port = orifice::port_xi(&shape, u, p.oil.viscosity(t), p.oil.density(t), ports.p_out);
                 (orifice::beta(ports.plunger_area, area, p.oil.density(t), port.xi), Some(port))
@@ -225,25 +230,86 @@ impl Damper {
     fn solve_with(&mut self, q: f64, dt: f64, carry: f64, gamma: f64) -> (f64, f64) {
         let a = self.p.k_k * (q - self.q_d - carry);
         let s = if dt > 0.0 && a != 0.0 {
-            let (beta, port) = self.beta_and_port(a);
-            // A nozzle flow beyond (4.30)'s range (10² < Re_p < 1.5·10⁵): noted once. Below it
-            // the formula continues into the laminar (Poiseuille-like) flow, which is
-            // physical, and every start from rest passes there: no note.
-            if let Some(f) = port.filter(|f| f.re_p > orifice::NOZZLE_RE.1 && !f.thin_wall) {
-                if self.range_note.is_none() && self.p.ports.is_some_and(|p| p.kind == Port::Nozzle) {
-                    self.range_note = Some(format!(
-                        "nozzle flow at Re_p = {:.3e} lies beyond the range of (4.30), 1e2 < Re_p < 1.5e5; xi = {:.3} by its continuation",
-                        f.re_p, f.xi
-                    ));
+            // The plunger rate v at the step's end and the force: S = A − K·v through element
+            // k (K = γ·k_k·dt) and S = β(v)·v² through the port.
+            let k = gamma * self.p.k_k * dt;
+            let closed = |beta: f64| {
+                let b = k / beta.sqrt();
+                let z = 0.5 * ((b * b + 4.0 * a.abs()).sqrt() - b);
+                z * z
+            };
+            let (s, port) = if self.p.ports.is_none() {
+                (closed(self.beta_and_port(a).0), None)
+            } else {
+                // With ports β depends on v through ξ(Re_p): r(v) = β(v)·v² − (|A| − K·v)
+                // rises with v (the port's pressure drop grows with its flow), from −|A| at
+                // v = 0 to ≥ 0 at v = |A|/K: regula falsi (Illinois) on that bracket, from
+                // the closed form at the last sub-step's β.
+                let r = |v: f64| {
+                    let (beta, _) = self.beta_at(a, v);
+                    beta * v * v - (a.abs() - k * v)
+                };
+                let (mut lo, mut hi) = ((0.0, -a.abs()), (a.abs() / k, 0.0));
+                hi.1 = r(hi.0);
+                let mut v = ((a.abs() - closed(self.beta_and_port(a).0)) / k).clamp(lo.0, hi.0);
+                let mut side = 0;
+                for _ in 0..100 {
+                    let rv = r(v);
+                    if rv == 0.0 || (hi.0 - lo.0) <= 1e-13 * hi.0 {
+                        break;
+                    }
+                    if rv < 0.0 {
+                        lo = (v, rv);
+                        if side == -1 {
+                            hi.1 *= 0.5;
+                        }
+                        side = -1;
+                    } else {
+                        hi = (v, rv);
+                        if side == 1 {
+                            lo.1 *= 0.5;
+                        }
+                        side = 1;
+                    }
+                    v = lo.0 - lo.1 * (hi.0 - lo.0) / (hi.1 - lo.1);
+                    if !(v > lo.0 && v < hi.0) {
+                        v = 0.5 * (lo.0 + hi.0);
+                    }
                 }
+                let (_, port) = self.beta_at(a, v);
+                (a.abs() - k * v, port)
+            };
+            if let Some(f) = port {
+                self.note_range(&f, s);
             }
-            let b = gamma * self.p.k_k * dt / beta.sqrt();
-            let z = 0.5 * ((b * b + 4.0 * a.abs()).sqrt() - b);
-            a.signum() * z * z
+            a.signum() * s.max(0.0)
         } else {
             a
         };
         (s, q - s / self.p.k_k)
+    }
+
+    /// A port flow outside the range of its correlation, noted once (the FMU logs it as
+    /// one fmi2Warning): (4.30) holds for 10² < Re_p < 1.5·10⁵, (4.31)-(4.33) from 25 on;
+    /// outside, the formula in use is continued (into the laminar flow below, which is
+    /// physical). A start from rest passes below the range at a negligible force: the
+    /// note waits for a force of 1 kN.
+    fn note_range(&mut self, f: &orifice::PortXi, force: f64) {
+        let Some(ports) = self.p.ports else { return };
+        if self.range_note.is_some() || f.in_range || force < 1e3 {
+            return;
+        }
+        let (what, range) = match (ports.kind, f.thin_wall) {
+            (Port::Nozzle, false) => ("nozzle flow", "(4.30)'s 1e2 < Re_p < 1.5e5"),
+            (Port::Nozzle, true) => ("nozzle flow below 0.42 of its inlet pressure (thin-wall xi)", "1e2 < Re_p < 1.5e5"),
+            (Port::Diaphragm, _) => ("thin-wall port flow", "(4.31)'s Re_p >= 25"),
+        };
+        self.range_note = Some(format!(
+            "{what} at Re_p = {:.3e} (force {:.3} kN) lies outside {range}; xi = {:.3} by the formula's continuation",
+            f.re_p,
+            force * 1e-3,
+            f.xi
+        ));
     }
 
     /// Takes the sub-step [`Damper::solve`] found.

@@ -78,7 +78,8 @@ pub fn port_xi(shape: &Shape, u: f64, nu: f64, rho: f64, p_out: f64) -> PortXi {
         }
         let g = |x: f64| 2.0 * x - 2.0 * re_u.ln() - xi(x.exp()).ln();
         let (mut lo, mut hi) = ((1e-6f64).ln(), (1e12f64).ln());
-        for _ in 0..100 {
+        // 64 halvings of the 41.4-wide bracket in ln Re_p: to rounding.
+        for _ in 0..64 {
             let mid = 0.5 * (lo + hi);
             if g(mid) < 0.0 {
                 lo = mid

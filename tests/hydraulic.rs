@@ -15,6 +15,11 @@ fn params(beta_c: f64, beta_e: f64, k_k: f64, c: f64, alpha: f64, follows: bool)
         follows_temperature: follows,
         ports: None,
         k_k,
+        beta_k: 0.0,
+        relief_c: f64::INFINITY,
+        relief_e: f64::INFINITY,
+        stroke_c: f64::INFINITY,
+        stroke_e: f64::INFINITY,
         oil: AMG10,
         thermal: ThermalParams { capacity: c, conductance: alpha, ambient: 293.15 },
     }
@@ -334,4 +339,119 @@ fn thin_wall_ports_in_each_regime_against_hand_values() {
         assert!(range_ok, "{regime}: Re_p {re} is not in its range");
         assert!((s / hand - 1.0).abs() < 1e-6, "{regime}: {s} N against {hand} N");
     }
+}
+
+/// The damper FMU with `sets` over its defaults, driven along `path(t)` at step `h` for
+/// `t_end`; calls `each(t, outputs)` after every step.
+fn drive_damper(sets: &[(&str, f64)], h: f64, t_end: f64, path: impl Fn(f64) -> f64, mut each: impl FnMut(f64, &[f64])) -> Vec<f64> {
+    use railfmu::fmi::CouplingModel;
+    use railfmu::models::hydraulic::fmu::{HydraulicDamper, DAMPER_META};
+    let mut vals: Vec<f64> = DAMPER_META.variables.iter().map(|x| x.start).collect();
+    for (n, x) in sets {
+        vals[DAMPER_META.vr(n).unwrap() as usize] = *x;
+    }
+    let mut m = HydraulicDamper::new(&vals).unwrap();
+    let mut out = vec![0.0; DAMPER_META.variables.len()];
+    let n = (t_end / h).round() as usize;
+    for k in 1..=n {
+        let (t0, t1) = ((k - 1) as f64 * h, k as f64 * h);
+        let v = (path(t1) - path(t0)) / h;
+        m.substep(&[path(t0), v], 0.0);
+        m.substep(&[path(t1), v], h);
+        m.write_outputs(&mut out);
+        each(t1, &out);
+    }
+    out
+}
+
+fn out_of(out: &[f64], name: &str) -> f64 {
+    out[railfmu::models::hydraulic::fmu::DAMPER_META.vr(name).unwrap() as usize]
+}
+
+/// (4.5) element k with its viscous term: a plunger held by an enormous β is element k
+/// alone, S = k_k·q + β_k·q̇ to the step's rounding; with a working plunger W = E_abs +
+/// E_stored holds on a random path and the oil takes only the plunger's heat (element
+/// k's dashpot heats the car, not the oil); results do not depend on the host's step.
+#[test]
+fn element_k_with_its_viscous_term() {
+    let w = 2.0 * std::f64::consts::PI * 1.5;
+    let sine = |t: f64| -0.01 * (w * t).sin();
+    let (kk, bk) = (2e7, 3e4);
+    let mut worst: f64 = 0.0;
+    drive_damper(&[("beta_c", 1e16), ("beta_e", 1e16), ("k_k", kk), ("beta_k", bk)], 1e-4, 1.0, sine, |t, o| {
+        let kelvin = kk * sine(t) + bk * (-0.01 * w * (w * t).cos());
+        worst = worst.max((out_of(o, "S") - kelvin).abs() / 2e5);
+    });
+    println!("locked plunger: S against k_k q + beta_k v within {worst:.1e} of 200 kN");
+    assert!(worst < 1e-3, "{worst:e}");
+    // A random path with a working plunger.
+    let knots: Vec<f64> = (0..40).map(|i| 0.02 * (((i * 7919) % 97) as f64 / 97.0 - 0.5)).collect();
+    let path = |t: f64| {
+        let x = t / 0.05;
+        let i = (x.floor() as usize).min(knots.len() - 2);
+        knots[i] + (knots[i + 1] - knots[i]) * (x - i as f64)
+    };
+    let run = |h: f64| drive_damper(&[("beta_k", bk), ("k_k", kk), ("C_oil", 1e4), ("alpha", 0.0)], h, 1.9, path, |_, _| {});
+    let (coarse, fine) = (run(1e-3), run(1e-5));
+    let (wk, abs, st) = (out_of(&coarse, "W"), out_of(&coarse, "E_abs"), out_of(&coarse, "E_stored"));
+    println!("W {wk:.3} J, E_abs {abs:.3} J, E_stored {st:.3} J");
+    assert!((wk - abs - st).abs() <= 1e-9 * wk.abs().max(1.0));
+    let oil_heat = 1e4 * (out_of(&coarse, "T_oil") - 293.15);
+    println!("oil heat {oil_heat:.3} J of E_abs {abs:.3} J");
+    assert!(oil_heat > 0.0 && oil_heat < abs * (1.0 - 1e-3), "element k's dashpot heats the car, not the oil");
+    for name in ["E_abs", "S"] {
+        let (a, b) = (out_of(&coarse, name), out_of(&fine, name));
+        println!("{name}: 1 ms {a:.6e}, 10 us {b:.6e}");
+        assert!((a - b).abs() <= 2e-3 * b.abs().max(1e3), "{name}: {a} against {b}");
+    }
+}
+
+/// A relief valve: beyond its force the plunger gives way at that force, in both
+/// directions, and the energy balance holds through it.
+#[test]
+fn a_relief_valve_caps_the_force() {
+    // ±50 mm at 5 Hz: 1.57 m/s at the middle, 247 kN with the default beta.
+    let w = 2.0 * std::f64::consts::PI * 5.0;
+    let fast = |t: f64| 0.05 * (w * t).sin();
+    let (mut most_c, mut most_e) = (0.0f64, 0.0f64);
+    let out = drive_damper(&[("S_relief_c", 60e3), ("S_relief_e", 40e3)], 1e-3, 1.0, fast, |_, o| {
+        let s = out_of(o, "S");
+        most_c = most_c.max(-s);
+        most_e = most_e.max(s);
+    });
+    println!("largest forces with the relief valve: {:.3} kN compression, {:.3} kN extension", most_c * 1e-3, most_e * 1e-3);
+    assert!(most_c <= 60e3 * (1.0 + 1e-12) && most_c > 0.999 * 60e3, "{most_c}");
+    assert!(most_e <= 40e3 * (1.0 + 1e-12) && most_e > 0.999 * 40e3, "{most_e}");
+    let (wk, abs, st) = (out_of(&out, "W"), out_of(&out, "E_abs"), out_of(&out, "E_stored"));
+    assert!((wk - abs - st).abs() <= 1e-9 * wk.abs());
+}
+
+/// Stops: the plunger rests at q_d = −stroke_c and +stroke_e, element k takes the motion
+/// beyond (S = k_k·(q − stop)); a start beyond a stop is refused by name.
+#[test]
+fn the_plunger_rests_at_its_stops() {
+    use railfmu::fmi::CouplingModel;
+    use railfmu::models::hydraulic::fmu::{HydraulicDamper, DAMPER_META};
+    let kk = 2e7;
+    let ramp = |t: f64| if t < 1.0 { -0.08 * t } else { -0.08 + 0.16 * (t - 1.0) };
+    let (mut deepest, mut highest, mut beyond) = (0.0f64, 0.0f64, 0.0f64);
+    let out = drive_damper(&[("stroke_c", 0.05), ("stroke_e", 0.03), ("k_k", kk)], 1e-3, 1.7, ramp, |t, o| {
+        let (q_d, s) = (out_of(o, "q_d"), out_of(o, "S"));
+        deepest = deepest.min(q_d);
+        highest = highest.max(q_d);
+        if (0.9..0.95).contains(&t) {
+            // Held at the compression stop: the force is element k's over the rest.
+            beyond = beyond.max((s - kk * (ramp(t) + 0.05)).abs());
+        }
+    });
+    println!("plunger between {deepest:.6} and {highest:.6} m; at the stop S - k_k (q - stop) within {beyond:.3e} N");
+    assert!((-0.05..-0.05 + 1e-9).contains(&deepest) && highest <= 0.03 && highest > 0.03 - 1e-9);
+    assert!(beyond < 1e-6 * kk * 0.03, "{beyond}");
+    let (wk, abs, st) = (out_of(&out, "W"), out_of(&out, "E_abs"), out_of(&out, "E_stored"));
+    assert!((wk - abs - st).abs() <= 1e-9 * wk.abs());
+    let mut vals: Vec<f64> = DAMPER_META.variables.iter().map(|x| x.start).collect();
+    vals[DAMPER_META.vr("stroke_c").unwrap() as usize] = 0.01;
+    vals[DAMPER_META.vr("q").unwrap() as usize] = -0.02;
+    let e = HydraulicDamper::new(&vals).map(|_| ()).expect_err("a start beyond the stop is refused");
+    assert!(e.starts_with("stroke_c = 0.01"), "{e}");
 }

@@ -52,6 +52,16 @@ pub struct DamperParams {
     pub follows_temperature: bool,
     pub ports: Option<Ports>,
     pub k_k: f64,
+    /// Element k's viscous coefficient β_k [N·s/m] (4.5): `S = k_k·q_k + β_k·q̇_k`.
+    pub beta_k: f64,
+    /// The force at which the relief valve opens, in compression and extension [N]
+    /// (infinite: none): beyond it the plunger gives way at that force.
+    pub relief_c: f64,
+    pub relief_e: f64,
+    /// The plunger's stroke from its start towards compression and extension [m]
+    /// (infinite: none): at a stop it rests and element k takes the motion.
+    pub stroke_c: f64,
+    pub stroke_e: f64,
     pub oil: Oil,
     pub thermal: ThermalParams,
 }
@@ -65,6 +75,9 @@ pub struct Damper {
     /// Its rate over the last sub-step [m/s].
     v_d: f64,
     q: f64,
+    /// The input's rate over the last sub-step [m/s] (element k's dashpot keeps its force
+    /// β_k·(q̇ − q̇_d) through a move in no time).
+    v_in: f64,
     s: f64,
     work: f64,
     dissipated: f64,
@@ -85,12 +98,25 @@ pub struct Damper {
 }
 
 impl Damper {
+    /// A damper whose plunger starts at `q0`, within its stops: an error naming the stop
+    /// otherwise.
+    pub fn starting_at(p: DamperParams, q0: f64, t_start: f64) -> Result<Damper, String> {
+        if q0 < -p.stroke_c || q0 > p.stroke_e {
+            let (name, stroke) = if q0 < 0.0 { ("stroke_c", p.stroke_c) } else { ("stroke_e", p.stroke_e) };
+            return Err(format!(
+                "{name} = {stroke} m: the plunger starts at q_d = q = {q0} m, beyond its stop (the stops lie at q_d = -stroke_c and +stroke_e)"
+            ));
+        }
+        Ok(Damper::new(p, q0, t_start))
+    }
+
     pub fn new(p: DamperParams, q0: f64, t_start: f64) -> Damper {
         Damper {
             p,
             q_d: q0,
             v_d: 0.0,
             q: q0,
+            v_in: 0.0,
             s: 0.0,
             work: 0.0,
             dissipated: 0.0,
@@ -130,6 +156,12 @@ impl Damper {
     pub fn stored(&self) -> f64 {
         let q_k = self.q - self.q_d;
         0.5 * self.p.k_k * q_k * q_k
+    }
+
+    /// The plunger's stops [m]: q_d within [q_d0 − stroke_c, q_d0 + stroke_e] about its
+    /// start, which is 0 for a damper started at q = 0 (the stops are about q_d = 0).
+    fn stops(&self) -> (f64, f64) {
+        (-self.p.stroke_c, self.p.stroke_e)
     }
 
     /// β for a force of sign `dir` (> 0 extension) at the current oil temperature and
@@ -228,17 +260,24 @@ impl Damper {
     /// form; carry 0 and γ = 1: backward Euler), in the same closed form with
     /// `A = k_k·(q' − q_d − carry)` and `b = γ·k_k·dt/√β`.
     fn solve_with(&mut self, q: f64, dt: f64, carry: f64, gamma: f64) -> (f64, f64) {
-        let a = self.p.k_k * (q - self.q_d - carry);
-        let s = if dt > 0.0 && a != 0.0 {
-            // The plunger rate v at the step's end and the force: S = A − K·v through element
-            // k (K = γ·k_k·dt) and S = β(v)·v² through the port.
-            let k = gamma * self.p.k_k * dt;
+        let p = self.p;
+        if dt == 0.0 {
+            // In no time the plunger is rigid; element k's spring takes the move and its
+            // dashpot keeps its force.
+            return (p.k_k * (q - self.q_d) + p.beta_k * (self.v_in - self.v_d), self.q_d);
+        }
+        // Through element k: S = A − K·v for the plunger rate v at the step's end, with
+        // q_d' = q_d + carry + γ·dt·v and the input's own rate over the step.
+        let v_in = (q - self.q) / dt;
+        let a = p.k_k * (q - self.q_d - carry) + p.beta_k * v_in;
+        let k = gamma * p.k_k * dt + p.beta_k;
+        let mut v = if a != 0.0 {
             let closed = |beta: f64| {
                 let b = k / beta.sqrt();
                 let z = 0.5 * ((b * b + 4.0 * a.abs()).sqrt() - b);
                 z * z
             };
-            let (s, port) = if self.p.ports.is_none() {
+            let (s, port) = if p.ports.is_none() {
                 (closed(self.beta_and_port(a).0), None)
             } else {
                 // With ports β depends on v through ξ(Re_p): r(v) = β(v)·v² − (|A| − K·v)
@@ -282,11 +321,18 @@ impl Damper {
             if let Some(f) = port {
                 self.note_range(&f, s);
             }
-            a.signum() * s.max(0.0)
+            // The relief valve: beyond its force the plunger gives way at that force.
+            let relief = if a > 0.0 { p.relief_e } else { p.relief_c };
+            let s = s.max(0.0).min(relief);
+            a.signum() * (a.abs() - s) / k
         } else {
-            a
+            0.0
         };
-        (s, q - s / self.p.k_k)
+        // The stops: the plunger rests at one, element k takes the rest of the motion.
+        let (lo, hi) = self.stops();
+        let q_d = (self.q_d + carry + gamma * dt * v).clamp(lo, hi);
+        v = (q_d - self.q_d - carry) / (gamma * dt);
+        (a - k * v, q_d)
     }
 
     /// A port flow outside the range of its correlation, noted once (the FMU logs it as
@@ -314,18 +360,25 @@ impl Damper {
 
     /// Takes the sub-step [`Damper::solve`] found.
     fn commit(&mut self, q: f64, dt: f64, s: f64, q_d: f64) {
-        // Work and dissipation by the trapezoid rule: W = E_abs + E_stored exactly.
+        // Work by the trapezoid rule, and what of it is not stored is dissipated: W =
+        // E_abs + E_stored exactly. The plunger's part, the trapezoid of the force over
+        // its stroke, heats the oil; the rest is element k's dashpot (4.5), in the car.
         let work = 0.5 * (self.s + s) * (q - self.q);
         let heat = 0.5 * (self.s + s) * (q_d - self.q_d);
+        let stored_before = self.stored();
         if dt > 0.0 {
             self.v_d = (q_d - self.q_d) / dt;
-            self.power = heat / dt;
+            self.v_in = (q - self.q) / dt;
         }
-        self.work += work;
-        self.dissipated += heat;
         self.q_d = q_d;
         self.q = q;
         self.s = s;
+        let absorbed = work - (self.stored() - stored_before);
+        if dt > 0.0 {
+            self.power = absorbed / dt;
+        }
+        self.work += work;
+        self.dissipated += absorbed;
         self.oil.step(&self.p.thermal, heat, dt);
     }
 
@@ -333,18 +386,24 @@ impl Damper {
         let (t, lost) = (self.oil.temperature, self.oil.heat_lost);
         let mut v = vec![self.q_d, self.v_d, self.q, self.s, self.work, self.dissipated, self.power, t, lost, self.next_h];
         v.extend(self.trail.iter().chain(&self.h_trail).chain(&self.sign_trail));
+        v.push(self.v_in);
         v
     }
 
     pub fn load(&mut self, s: &[f64]) -> Result<(), String> {
-        let &[q_d, v_d, q, f, work, dissipated, power, t, lost, next_h, d1, d2, h1, h2, s1, s2] = s else {
-            return Err(format!("expected 16 state values, got {}", s.len()));
+        let &[q_d, v_d, q, f, work, dissipated, power, t, lost, next_h, d1, d2, h1, h2, s1, s2, v_in] = s else {
+            return Err(format!("expected 17 state values, got {}", s.len()));
         };
         let sign = |x: f64| [-1.0, 0.0, 1.0].contains(&x);
         if s.iter().any(|x| !x.is_finite()) || t <= 0.0 || next_h < 0.0 || h1 < 0.0 || h2 < 0.0 || !sign(s1) || !sign(s2) {
             return Err("state outside the model's domain".into());
         }
+        let (lo, hi) = self.stops();
+        if !(lo..=hi).contains(&q_d) {
+            return Err(format!("state outside the model's domain: plunger at {q_d} m, beyond its stops [{lo}, {hi}] m"));
+        }
         (self.q_d, self.v_d, self.q, self.s, self.work, self.dissipated, self.power) = (q_d, v_d, q, f, work, dissipated, power);
+        self.v_in = v_in;
         (self.next_h, self.trail, self.h_trail, self.sign_trail) = (next_h, [d1, d2], [h1, h2], [s1, s2]);
         self.oil = ThermalNode::restored(t, lost);
         Ok(())

@@ -490,9 +490,12 @@ impl Spatial {
 
 /// The wedge's slip from the stuck trial `f_t` on the friction limit taken at the
 /// sub-step's end, F = F₀ + μ·c·(Δ_s + slip_z) (implicit: the vertical slip raises the
-/// limit): Newton on the slide length λ of [`slip`]'s equation with the limit updated
-/// from each iterate (the limit's dependence contracts by μ·c/(K_z + c) < μ, so both
-/// settle together), from `guess` (the last slide's λ) if given. Returns the slip and λ.
+/// limit). The slip is Δp = λ·n with f_t = (λ·D + F·I)·n, |n| = 1, so the slide length
+/// λ solves φ(λ) = Σ f_i²/(λ·d_i + F)² − 1 = 0: convex and decreasing, ≥ 0 at
+/// (|f| − F)/d_max and ≤ 0 at |f|/d_min, where Newton (kept in that bracket) converges
+/// from either side. The limit is updated from each iterate (its dependence contracts by
+/// μ·c/(K_z + c) < μ, so both settle together), from `guess` (the last slide's λ) if
+/// given. Returns the slip and λ.
 fn slip_on_limit(f_t: Vector2<f64>, d: Vector2<f64>, p: &SpatialParams, start_z: f64, guess: Option<f64>) -> (Vector2<f64>, f64) {
     let norm = f_t.norm();
     let mut g = p.friction_limit(start_z);
@@ -500,7 +503,8 @@ fn slip_on_limit(f_t: Vector2<f64>, d: Vector2<f64>, p: &SpatialParams, start_z:
     if g <= 0.0 {
         // No friction at the start (Δ_s = 0, F₀ = 0): the frictionless slip first, then
         // the limit it leads to.
-        let (free, l) = slip(f_t, d, 0.0, None);
+        let free = f_t.component_div(&d);
+        let l = free.norm();
         g = p.friction_limit(start_z + free.x);
         if g <= 0.0 {
             return (free, l);
@@ -526,37 +530,4 @@ fn slip_on_limit(f_t: Vector2<f64>, d: Vector2<f64>, p: &SpatialParams, start_z:
         }
     }
     (f_t.component_div(&(d * lambda + Vector2::repeat(g))) * lambda, lambda)
-}
-
-/// The wedge's slip from the stuck trial `f_t` (|f_t| > `limit`): Δp = λ·n with
-/// f_t = (λ·D + limit·I)·n, |n| = 1; and λ. `guess`: a λ to start from.
-fn slip(f_t: Vector2<f64>, d: Vector2<f64>, limit: f64, guess: Option<f64>) -> (Vector2<f64>, f64) {
-    if limit <= 0.0 {
-        let p = f_t.component_div(&d);
-        return (p, p.norm());
-    }
-    // φ(λ) = Σ f_i²/(λ·d_i + F)² − 1 is convex and decreasing, ≥ 0 at
-    // λ_lo = (|f| − F)/d_max and ≤ 0 at λ_hi = |f|/d_min. Newton from the left climbs to
-    // the root without overshoot; from the right its first step lands left of the root
-    // (the tangent of a convex function lies below it). Kept in the bracket.
-    let norm = f_t.norm();
-    let (lo, hi) = ((norm - limit).max(0.0) / d.max(), norm / d.min());
-    let mut lambda = guess.unwrap_or(lo).clamp(lo, hi);
-    for _ in 0..60 {
-        let den = d * lambda + Vector2::repeat(limit);
-        let r = f_t.component_div(&den);
-        let phi = r.norm_squared() - 1.0;
-        let dphi = -2.0 * r.component_mul(&r).component_mul(&d).component_div(&den).sum();
-        let next = (lambda - phi / dphi).clamp(lo, hi);
-        if !next.is_finite() {
-            break;
-        }
-        // Quadratic convergence: a step of 1e-8 leaves an error of about 1e-16.
-        let done = (next - lambda).abs() <= 1e-8 * next;
-        lambda = next;
-        if done {
-            break;
-        }
-    }
-    (f_t.component_div(&(d * lambda + Vector2::repeat(limit))) * lambda, lambda)
 }

@@ -20,7 +20,7 @@ pub const LENGTH: usize = vr_of(&TABLE, "L");
 pub const H0: usize = vr_of(&TABLE, "h0");
 pub const D0: usize = vr_of(&TABLE, "d0");
 pub const OIL_AT: usize = vr_of(&TABLE, "beta_c");
-pub const N_VARS: usize = 34;
+pub const N_VARS: usize = 39;
 
 use crate::coupling::input;
 
@@ -97,6 +97,7 @@ projected back on Z and Y, coupling the two oscillations.",
             ("(4.36)", "Axial rate L' = ((h0+Delta)*Delta' + (d0+delta)*delta')/L; axial force beta*L'*|L'| through element k."),
             ("(4.37)", "S_z = S*(h0+Delta)/L, S_y = S*(d0+delta)/L."),
             ("(4.38)-(4.41)", "Oil temperature as in HydraulicDamper."),
+            ("(4.5), relief, stops", "Element k's beta_k, the relief valve S_relief_c/e and the plunger's stops stroke_c/e on the axial motion, as in HydraulicDamper."),
         ],
         defaults: "<ul><li><b>h0</b> = 0.4 m, <b>d0</b> = 0.3 m: a damper inclined at 37 degrees from the vertical (chosen).</li>\
 <li>Damper and oil as HydraulicDamper.</li></ul>",
@@ -138,7 +139,7 @@ impl CouplingModel for InclinedDamper {
         let mut m = InclinedDamper { d: Damper::new(p, 0.0, t_start), h0, d0, h_max, tolerance, arm: (h0, d0) };
         let l0 = m.length(0.0, 0.0);
         let q0 = m.length(values[Q_Z], values[Q_Y]) - l0;
-        m.d = Damper::new(m.d.p, q0, t_start);
+        m.d = Damper::starting_at(m.d.p, q0, t_start)?;
         m.arm = (h0 + values[Q_Z], d0 + values[Q_Y]);
         Ok(m)
     }

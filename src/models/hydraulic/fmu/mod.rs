@@ -30,6 +30,11 @@ pub mod oil {
     pub const T_START: usize = 15;
     pub const H_MAX: usize = 16;
     pub const TOLERANCE: usize = 17;
+    pub const BETA_K: usize = 18;
+    pub const RELIEF_C: usize = 19;
+    pub const RELIEF_E: usize = 20;
+    pub const STROKE_C: usize = 21;
+    pub const STROKE_E: usize = 22;
 }
 
 /// Appends `x` to a table under construction at `*at` (the tables are built in order;
@@ -134,8 +139,46 @@ const fn oil_block<const N: usize>(v: &mut [Variable; N], at: usize) {
         "mm",
         "Local error bound of one sub-step on the plunger stroke q_d (error control); 0: fixed backward-Euler sub-steps of h_max (h_max = 1e-4: the grid of earlier versions)",
     );
+    v[at + oil::BETA_K] = Variable::parameter(
+        "beta_k",
+        0.0,
+        0.0,
+        1e10,
+        "N.s/m",
+        "kN.s/m",
+        "Viscous coefficient beta_k of element k (4.5): S = k_k*q_k + beta_k*dq_k/dt; 0: a spring",
+    );
+    v[at + oil::RELIEF_C] = Variable::parameter(
+        "S_relief_c",
+        0.0,
+        0.0,
+        1e10,
+        "N",
+        "kN",
+        "Force at which a relief valve opens in compression: beyond it the plunger gives way at that force; 0: no relief valve",
+    );
+    v[at + oil::RELIEF_E] = Variable::parameter(
+        "S_relief_e",
+        0.0,
+        0.0,
+        1e10,
+        "N",
+        "kN",
+        "Force at which a relief valve opens in extension; 0: no relief valve",
+    );
+    v[at + oil::STROKE_C] = Variable::parameter(
+        "stroke_c",
+        0.0,
+        0.0,
+        10.0,
+        "m",
+        "mm",
+        "Plunger stroke towards compression from q_d = 0 (the plunger where q = 0) to its stop, where it rests and element k takes the motion; 0: no stop",
+    );
+    v[at + oil::STROKE_E] =
+        Variable::parameter("stroke_e", 0.0, 0.0, 10.0, "m", "mm", "Plunger stroke towards extension from q_d = 0 to its stop; 0: no stop");
 }
-const OIL_N: usize = 18;
+const OIL_N: usize = 23;
 
 /// The dampers' default error bound [m]: peak forces and absorbed energies within
 /// 8.4e-5 of 1 µs sub-steps on the bench's paths (`tests/error_control.rs`, bound 1.5e-4).
@@ -146,6 +189,15 @@ pub struct Run {
     pub t_start: f64,
     pub h_max: f64,
     pub tolerance: f64,
+}
+
+/// A limit given as 0 for "none": infinite.
+fn none_if_zero(x: f64) -> f64 {
+    if x == 0.0 {
+        f64::INFINITY
+    } else {
+        x
+    }
 }
 
 fn read_oil(values: &[f64], at: usize, ports: Option<Ports>) -> Result<(DamperParams, Run), String> {
@@ -178,6 +230,11 @@ fn read_oil(values: &[f64], at: usize, ports: Option<Ports>) -> Result<(DamperPa
         follows_temperature: values[at + oil::BETA_FOLLOWS_T] != 0.0,
         ports,
         k_k: values[at + oil::K_K],
+        beta_k: values[at + oil::BETA_K],
+        relief_c: none_if_zero(values[at + oil::RELIEF_C]),
+        relief_e: none_if_zero(values[at + oil::RELIEF_E]),
+        stroke_c: none_if_zero(values[at + oil::STROKE_C]),
+        stroke_e: none_if_zero(values[at + oil::STROKE_E]),
         oil,
         thermal: ThermalParams {
             capacity: values[at + oil::C_OIL],
@@ -218,7 +275,7 @@ pub const ALPHA: usize = OIL_AT + oil::ALPHA;
 pub const T_AMBIENT: usize = OIL_AT + oil::T_AMBIENT;
 pub const T_START: usize = OIL_AT + oil::T_START;
 pub const H_MAX: usize = OIL_AT + oil::H_MAX;
-pub const N_VARS: usize = 38;
+pub const N_VARS: usize = 43;
 
 const fn damper_variables() -> [Variable; N_VARS] {
     let mut v = coupling::table::<N_VARS>(&[coupling::INTERFACE[0]; N_VARS - 7]);
@@ -300,7 +357,8 @@ with the structure element k so the force cannot jump, and the oil temperature o
 dissipated power and cools to ambient; beta follows the oil through its density, or comes from the port geometry by (4.28)-(4.33).",
         source: "Manashkin, Myamlin, Prikhodko (2007), chapter 4 (lines 1135-1412); AMG-10 properties from GOST 6794-75.",
         equations: &[
-            ("(4.4)-(4.6)", "Element k in series: S = k_k*q_k, q_k = q - q_d."),
+            ("(4.4)-(4.6)", "Element k in series: S = k_k*q_k + beta_k*q_k', q_k = q - q_d (beta_k = 0 by default: a spring); its dashpot's heat goes to the car, not to the oil; in no time it keeps its force."),
+            ("relief, stops", "S_relief_c/e: beyond that force the plunger gives way at it (a relief valve); stroke_c/e: the plunger rests at q_d = -stroke_c, +stroke_e and element k takes the motion beyond (0: none)."),
             ("(4.28)", "beta = 0.5*F0^3*rho*xi/f^2 from the port when plunger_area > 0."),
             ("(4.30)-(4.33)", "xi of nozzles and thin-wall ports in Re_p = (d/nu) sqrt(2 dp/rho), solved with dp and with the plunger rate at the sub-step's end (regula falsi on the rate); a nozzle whose outlet p_out falls below 0.42 of its inlet takes at least the thin wall's xi; (4.33) read with the exponent -2. Outside a formula's range (nozzle 1e2 < Re_p < 1.5e5, thin wall Re_p >= 25) the formula is continued (below: into the laminar flow) and one fmi2Warning says so, once the force exceeds 1 kN (a start from rest passes there at no force)."),
             ("(4.35)", "S = beta*q_d'*|q_d'|, backward Euler per sub-step in closed form."),
@@ -363,7 +421,7 @@ impl CouplingModel for HydraulicDamper {
     }
     fn new(values: &[f64]) -> Result<Self, String> {
         let (p, run) = damper_params(values)?;
-        let d = Damper::new(p, values[coupling::Q], run.t_start);
+        let d = Damper::starting_at(p, values[coupling::Q], run.t_start)?;
         Ok(HydraulicDamper { d, h_max: run.h_max, tolerance: run.tolerance, warned: false, events: Vec::new() })
     }
     fn max_substep(&self) -> f64 {

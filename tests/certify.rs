@@ -122,9 +122,12 @@ fn fmu_errors_end_the_procedure_with_the_fmus_message() {
     assert!(e.contains("fmi2SetReal returned Error") && e.contains("NaN"), "{e}");
     let e = rig.step(0.0, 0.0, -1.0).unwrap_err();
     assert!(e.contains("fmi2DoStep"), "{e}");
-    // An FMU without the coupling interface is refused before anything runs.
-    let e = certify::Rig::new(&device("InclinedDamper"), "x").err().unwrap();
-    assert!(e.contains("missing Real input `q`") && e.contains("input `v`"), "{e}");
+    // An FMU with neither the coupling interface nor an inclined damper's fixing points
+    // is refused before anything runs, naming both; an inclined damper is driven at its
+    // fixing points.
+    let e = certify::Rig::new(&device("WedgeSpringSet3D"), "x").err().unwrap();
+    assert!(e.contains("missing Real input `q`") && e.contains("input `v`") && e.contains("Delta, Delta_dot, S_z"), "{e}");
+    assert!(certify::Rig::new(&device("InclinedDamper"), "x").is_ok());
 }
 
 /// Chapter 6 names the GA-500's slow return as its second weakness: the collision report
@@ -544,4 +547,33 @@ fn procedures_on_one_specimen_refuse_an_fmu_without_fmu_states() {
 
 fn collision_with_device(mut test: certify::Device, p: certify::collision::CarCollision) -> Result<certify::Report, String> {
     certify::collision::run(&mut device("DraftGear_Sh2V_RunIn"), &mut test, &p, &())
+}
+
+#[test]
+fn an_inclined_damper_is_benched_at_its_fixing_points() {
+    // 10.1.1: the damper fixed on the bench "in the position of its installation", the
+    // endurance test "imitating the permissible oblique setting of the fixing heads".
+    // InclinedDamper is driven at its fixing points along Z and measured along the
+    // drive (S_z): upright (d0 = 0) it is HydraulicDamper to rounding; set
+    // obliquely (h0 = 0.4 m, d0 = 0.3 m, 36.9 deg) its axis moves at cos θ of the drive
+    // and its force acts at cos θ on it, β·(V·cos θ)²·cos θ = 0.512 of the upright force
+    // at small amplitude (25 mm on a 500 mm arm).
+    use certify::damper_rig::Bench;
+    let bench = Bench { bleed: 0.0, ..Bench::default() };
+    let upright = {
+        let mut d = device("InclinedDamper");
+        d.set("d0", 0.0).unwrap();
+        bench.run_rate(&d, 0.15).unwrap()
+    };
+    let reference = bench.run_rate(&device("HydraulicDamper"), 0.15).unwrap();
+    for (a, b) in [(upright.p_extension, reference.p_extension), (upright.p_compression, reference.p_compression)] {
+        assert!((a / b - 1.0).abs() < 1e-12, "{a} against {b}");
+    }
+    let oblique = bench.run_rate(&device("InclinedDamper"), 0.15).unwrap();
+    let ratio = oblique.p_extension / reference.p_extension;
+    println!("oblique (36.9 deg) against upright at 0.15 m/s: {ratio:.5} (cos^3 = 0.512)");
+    assert!((ratio / 0.512 - 1.0).abs() < 0.01, "{ratio}");
+    // A device without either interface is refused, naming what is missing.
+    let e = certify::damper::run(&mut device("WedgeSpringSet3D"), &bench, &()).unwrap_err();
+    assert!(e.contains("Delta, Delta_dot, S_z") || e.contains("declares itself"), "{e}");
 }

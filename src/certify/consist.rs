@@ -103,6 +103,11 @@ pub struct TrainRun {
     /// h²/(8m)·(F₁² − F₀²) + h²/(4m)·F_e·(F₁ − F₀) of velocity Verlet); the balance less
     /// it is the FMUs' own W = E_abs + E_stored.
     pub scheme_term: f64,
+    /// Σ over couplings and steps of ΔW − ½(S₀ + S₁)·Δq [J]: the couplings' own work
+    /// (E_abs + E_stored) against the trapezoid of their end forces, a check on the FMUs
+    /// that the master's kick (which uses their work) cannot make: O(h²) for an FMU whose
+    /// W is ∫S dq, large for one whose energies are wrong.
+    pub trapezoid_gap: f64,
     /// Speeds of the vehicles at the end [m/s].
     pub speeds: Vec<f64>,
 }
@@ -291,6 +296,8 @@ pub fn run(train: &Train, progress: &dyn Progress) -> Result<TrainRun, String> {
             })?;
             s[i] = sample.s;
             s_mean[i] = mean_force(&before, &sample, rate * h);
+            let dw = (sample.e_abs + sample.e_stored) - (before.e_abs + before.e_stored);
+            out.trapezoid_gap += dw - 0.5 * (before.s + sample.s) * rate * h;
             e.q += rate * h;
         }
         for (i, veh) in train.vehicles.iter().enumerate() {

@@ -10,9 +10,10 @@ use super::damper_rig::{at_temperature, heated, oil_temperature, Bench, RateResu
 use super::{CrossCheck, Device, Plot, Progress, Report, Rig, Series, Table};
 
 pub fn run(device: &mut Device, bench: &Bench, progress: &dyn Progress) -> Result<Report, String> {
-    device.check_interface()?;
+    let (_, mount) = device.drive_interface()?;
     device.require_kind(crate::fmi::meta::DeviceKind::Damper, "the damper bench of 10.1.1")?;
     let mut r = Report::new("damper", "Hydraulic damper bench test (monograph 10.1.1)", &device.model, &device.path.display().to_string());
+    r.setting("mount", device.mount_description(mount));
     r.setting("amplitude", format!("{} mm", bench.amplitude * 1e3));
     r.setting("bleed", format!("{} s", bench.bleed));
     r.setting("communication step", format!("{} s", bench.step));

@@ -16,7 +16,6 @@
 
 use super::damper_rig::{diagram, oil_temperature, Bench, Cooling, HOT};
 use super::{Device, Plot, Progress, Report, Series, Table};
-use crate::coupling::{Q, S, V};
 
 /// The loading mode of the endurance test.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -88,7 +87,7 @@ struct Check {
 }
 
 pub fn run(device: &mut Device, p: &DamperEndurance, progress: &dyn Progress) -> Result<Report, String> {
-    device.check_interface()?;
+    let ([vq, vv, vs], mount) = device.drive_interface()?;
     device.require_kind(crate::fmi::meta::DeviceKind::Damper, "the damper endurance test of 10.1.1")?;
     let ok = |x: f64| x > 0.0 && x.is_finite();
     let mode_ok = match p.mode {
@@ -110,6 +109,7 @@ pub fn run(device: &mut Device, p: &DamperEndurance, progress: &dyn Progress) ->
         &device.model,
         &device.path.display().to_string(),
     );
+    r.setting("mount", device.mount_description(mount));
     r.setting("mode", format!("{:?}", p.mode));
     r.setting("cycles", format!("{} (checked every {})", p.cycles, p.check_every));
     r.setting("communication step", format!("{h} s ({n} per cycle)"));
@@ -121,16 +121,16 @@ pub fn run(device: &mut Device, p: &DamperEndurance, progress: &dyn Progress) ->
     let mut s = device.instance("damper-endurance")?;
     let mut t = 0.0;
     let mut t_max = f64::NEG_INFINITY;
-    let mut cooling = Cooling::new(HOT);
+    let mut cooling = Cooling::new(HOT, [vq, vv]);
     let mut checks: Vec<Check> = vec![];
     // One step of the drive; the force after it.
     let step = |s: &mut crate::import::Slave, t: &mut f64, q: f64, v: f64, h: f64| -> Result<f64, String> {
-        let st = s.set_real(&[Q as u32, V as u32], &[q, v])?;
+        let st = s.set_real(&[vq, vv], &[q, v])?;
         s.check(st, "fmi2SetReal")?;
         let st = s.do_step(*t, h)?;
         s.check(st, "fmi2DoStep")?;
         *t += h;
-        Ok(s.get_real(&[S as u32])?.1[0])
+        Ok(s.get_real(&[vs])?.1[0])
     };
     // Before each cycle (every drive, endurance or V2, starts at q = 0): the bench's
     // cooling stop where needed; and the oil's highest temperature seen.

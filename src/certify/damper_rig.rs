@@ -17,7 +17,6 @@
 //! Forces follow the monograph's sign: P > 0 resists extension, P < 0 compression.
 
 use super::Device;
-use crate::coupling::{Q, S, V};
 
 /// The control rates of Table 10.1 [m/s].
 pub const CONTROL_RATES: [f64; 4] = [0.075, 0.15, 0.3, 0.6];
@@ -108,6 +107,7 @@ impl Bench {
     /// stopped at the end of a cycle while the oil is above the cooling limit, then one
     /// recorded cycle.
     pub fn run_rate(&self, dut: &Device, rate: f64) -> Result<RateResult, String> {
+        let ([vq, vv, vs], _) = dut.drive_interface()?;
         let mut s = dut.instance(&format!("bench-{rate}"))?;
         let t_oil_vr = oil_temperature(dut);
         let (a, h) = (self.amplitude, self.step);
@@ -125,7 +125,7 @@ impl Bench {
         };
         let mut cycle = Vec::with_capacity(n_cycle);
         let (mut done, mut driven) = (0, 0usize);
-        let mut cooling = self.cool_above.map(Cooling::new);
+        let mut cooling = self.cool_above.map(|limit| Cooling::new(limit, [vq, vv]));
         loop {
             let heating = match (self.heat_to, oil(&mut s)?) {
                 (Some(target), Some(temp)) => temp < target && t < HOT_BLEED_CAP,
@@ -144,13 +144,13 @@ impl Bench {
                 let tau = driven as f64 * h;
                 driven += 1;
                 let (q, v) = (a * (w * tau).sin(), a * w * (w * tau).cos());
-                let st = s.set_real(&[Q as u32, V as u32], &[q, v])?;
+                let st = s.set_real(&[vq, vv], &[q, v])?;
                 s.check(st, "fmi2SetReal")?;
                 let st = s.do_step(t, h)?;
                 s.check(st, "fmi2DoStep")?;
                 t += h;
                 if record {
-                    let (st, out) = s.get_real(&[S as u32])?;
+                    let (st, out) = s.get_real(&[vs])?;
                     s.check(st, "fmi2GetReal")?;
                     let tau = tau + h;
                     cycle.push((t - t_start, a * (w * tau).sin(), a * w * (w * tau).cos(), out[0]));
@@ -218,6 +218,8 @@ pub fn diagram(start: Option<(f64, f64)>, samples: &[(f64, f64, f64)]) -> (f64, 
 #[derive(Clone, Debug)]
 pub struct Cooling {
     pub limit: f64,
+    /// The drive's displacement and rate inputs.
+    drive: [u32; 2],
     /// The oil temperature at the start of the last cycle.
     last: Option<f64>,
     /// Stops so far, and their time in all [s].
@@ -226,8 +228,10 @@ pub struct Cooling {
 }
 
 impl Cooling {
-    pub fn new(limit: f64) -> Cooling {
-        Cooling { limit, last: None, stops: 0, time: 0.0 }
+    /// Cooling to `limit` [K] for a damper driven through the inputs `drive` (its
+    /// displacement and rate).
+    pub fn new(limit: f64, drive: [u32; 2]) -> Cooling {
+        Cooling { limit, drive, last: None, stops: 0, time: 0.0 }
     }
 
     /// Before a cycle of the damper `s` (oil temperature output `vr`) at time `t`, the
@@ -237,7 +241,7 @@ impl Cooling {
         let rise = self.last.map_or(0.0, |b| (now - b).max(0.0));
         if now + rise > self.limit {
             self.stops += 1;
-            self.time += cool_down(s, t, vr, self.limit, q_held)?;
+            self.time += cool_down(s, t, vr, self.limit, q_held, self.drive)?;
         }
         self.last = Some(s.get_real(&[vr])?.1[0]);
         Ok(())
@@ -246,13 +250,13 @@ impl Cooling {
 
 /// The bench's cooling stop: the damper held at `q_held` (at rest) in 1 s steps until
 /// its oil (output `vr`) has cooled 10 K below `limit`; the time it took [s].
-pub fn cool_down(s: &mut crate::import::Slave, t: &mut f64, vr: u32, limit: f64, q_held: f64) -> Result<f64, String> {
+pub fn cool_down(s: &mut crate::import::Slave, t: &mut f64, vr: u32, limit: f64, q_held: f64, drive: [u32; 2]) -> Result<f64, String> {
     let t0 = *t;
     while s.get_real(&[vr])?.1[0] > limit - 10.0 {
         if *t - t0 > 36_000.0 {
             return Err(format!("the oil does not cool below {:.1} degC at rest within 10 h", limit - 10.0 - 273.15));
         }
-        let st = s.set_real(&[Q as u32, V as u32], &[q_held, 0.0])?;
+        let st = s.set_real(&drive, &[q_held, 0.0])?;
         s.check(st, "fmi2SetReal")?;
         let st = s.do_step(*t, 1.0)?;
         s.check(st, "fmi2DoStep")?;

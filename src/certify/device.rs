@@ -41,6 +41,25 @@ pub struct Device {
     pub states: States,
 }
 
+/// How a procedure drives a device.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Mount {
+    /// The coupling interface: q and v in, S out.
+    Coupling,
+    /// An inclined damper's fixing points (InclinedDamper): the drive moves them apart
+    /// along Z (Delta, Delta_dot), the force is read along the drive (S_z); the damper's
+    /// axis lies as its geometry (h0, d0) puts it, so an oblique setting of its fixing
+    /// heads (10.1.1) is a d0 ≠ 0.
+    FixingPointsZ,
+}
+
+/// The fixing-point interface of an inclined damper, driven along Z.
+const FIXING_POINTS_Z: [(&str, &str, &str); 3] = [
+    ("Delta", "input", "relative displacement of the fixing points along Z [m]"),
+    ("Delta_dot", "input", "its rate [m/s]"),
+    ("S_z", "output", "the force along Z [N]"),
+];
+
 /// The variables of the coupling interface the bench needs, and what it can use.
 const REQUIRED: [(&str, &str, &str); 3] = [
     ("q", "input", "relative displacement [m], compression negative"),
@@ -90,7 +109,13 @@ impl Device {
     /// kind than `kind`, for `procedure` (a device that declares none is taken: an export
     /// of another tool).
     pub fn require_kind(&self, kind: DeviceKind, procedure: &str) -> Result<(), String> {
-        self.check_interface()?;
+        // A damper may also be mounted at an inclined damper's fixing points; every other
+        // device takes the coupling interface.
+        if kind == DeviceKind::Damper {
+            self.drive_interface()?;
+        } else {
+            self.check_interface()?;
+        }
         match self.kind {
             Some(k) if k != kind => Err(format!(
                 "{} ({}) declares itself a {}: {procedure} needs a {}",
@@ -117,6 +142,42 @@ impl Device {
         let missing: Vec<String> =
             REQUIRED.iter().filter(|r| found(r).is_none()).map(|(n, c, what)| format!("{c} `{n}` ({what})")).collect();
         Err(format!("{} ({}) does not follow the coupling interface: missing Real {}", self.path.display(), self.model, missing.join(", ")))
+    }
+
+    /// The value references a rig drives (displacement, rate, force) and how: the
+    /// coupling interface where the FMU has it, else an inclined damper's fixing points
+    /// along Z; an error naming what is missing otherwise.
+    pub fn drive_interface(&self) -> Result<([u32; 3], Mount), String> {
+        let coupling = self.check_interface();
+        if let Ok(vrs) = coupling {
+            return Ok((vrs, Mount::Coupling));
+        }
+        let found = |(n, c, _): &(&str, &str, &str)| self.var(n).filter(|v| v.causality == *c && v.kind == "Real").map(|v| v.vr);
+        if let [Some(d), Some(dd), Some(s)] = FIXING_POINTS_Z.map(|r| found(&r)) {
+            return Ok(([d, dd, s], Mount::FixingPointsZ));
+        }
+        coupling
+            .map(|vrs| (vrs, Mount::Coupling))
+            .map_err(|e| format!("{e} (nor the fixing-point interface Delta, Delta_dot, S_z of an inclined damper)"))
+    }
+
+    /// A parameter's value for the instances: the bench's setting, else its start value.
+    pub fn value_of(&self, name: &str) -> Option<f64> {
+        self.sets.iter().find(|(n, _)| n == name).map(|s| s.1).or_else(|| self.var(name).and_then(|v| v.start))
+    }
+
+    /// How the device is mounted, for a report.
+    pub fn mount_description(&self, mount: Mount) -> String {
+        match mount {
+            Mount::Coupling => "the coupling interface: q and v driven, S measured".into(),
+            Mount::FixingPointsZ => {
+                let (h0, d0) = (self.value_of("h0").unwrap_or(f64::NAN), self.value_of("d0").unwrap_or(f64::NAN));
+                format!(
+                    "the fixing points driven apart along Z (Delta, Delta_dot), the force S_z measured along the drive; the axis at h0 = {h0} m, d0 = {d0} m, {:.1} deg from the drive (an oblique setting of the fixing heads: d0)",
+                    d0.atan2(h0).to_degrees()
+                )
+            }
+        }
     }
 
     /// Sets parameter `name` for every instance; fails for unknown names and for

@@ -24,7 +24,7 @@ pub mod static_test;
 pub mod train;
 pub mod wedge_drop;
 
-pub use device::{Device, States, VarInfo};
+pub use device::{Device, Mount, States, VarInfo};
 pub use report::{Criterion, CrossCheck, Figure, Plot, Report, Series, Table, Verdict};
 
 /// The criteria the monograph states for a procedure's figures (10.1.2): the drop test's

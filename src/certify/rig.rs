@@ -41,7 +41,7 @@ impl Rig {
 
     /// A rig around an instance of `device` made otherwise (start values set).
     pub fn from_slave(device: &Device, slave: Slave) -> Result<Rig, String> {
-        let [vq, vv, vs] = device.check_interface()?;
+        let ([vq, vv, vs], _) = device.drive_interface()?;
         let mut optional = vec![];
         for (i, names) in [&["E_abs"][..], &["E_stored"], &["x_gear", "x_gear_1"]].iter().enumerate() {
             if let Some((v, _)) = device.output_of(names) {

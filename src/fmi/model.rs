@@ -24,8 +24,7 @@ pub trait CouplingModel: Clone + Send + 'static {
 
     /// Moves the model from its current inputs to `inputs` (values in input
     /// declaration order) over `dt` seconds, along a straight line. `dt == 0` is an
-    /// instantaneous displacement: rate-dependent forces take no part in it; the layer
-    /// always follows it with the sub-steps of positive length of the same doStep.
+    /// instantaneous displacement: rate-dependent forces take no part in it.
     fn substep(&mut self, inputs: &[f64], dt: f64);
 
     /// Writes the outputs into the value table (all but [`CouplingModel::DEFERRED_OUTPUTS`]).

@@ -69,7 +69,7 @@ def test_the_gear_returns_no_more_than_its_support_stores(preset):
         speed, h, t, q = 0.01, 1e-3, 0.0, 0.0
         w_closed = None
         for direction in (-1.0, 1.0):
-            while True:
+            for _ in range(200_000):
                 q_next = min(q + direction * speed * h, 0.0)
                 s.setReal([vq, vv], [q, (q_next - q) / h])
                 s.doStep(currentCommunicationPoint=t, communicationStepSize=h)
@@ -79,6 +79,8 @@ def test_the_gear_returns_no_more_than_its_support_stores(preset):
                     break
                 if direction > 0 and q == 0.0:
                     break
+            else:
+                raise AssertionError(f"no {'closure' if direction < 0 else 'return to rest'} within 200 s")
         returned = w_closed - s.getReal([vw])[0]
         print(f"{f.md.coSimulation.modelIdentifier} line {c['line']}: {returned / 1e3:.2f} kJ returned of {w_closed / 1e3:.1f} kJ, at most {c['energy'] / 1e3:.1f} kJ")
         assert 0.0 < returned <= c["energy"]

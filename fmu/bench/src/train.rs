@@ -298,6 +298,14 @@ fn report(file: &TrainFile, train: &Train, r: &consist::TrainRun, wall: f64, pat
         "",
         1.0,
     );
+    rep.figure(
+        "couplings_work_against_trapezoid",
+        "couplings' work (E_abs + E_stored) less the trapezoid of their end forces (of the energy turned over)",
+        r.trapezoid_gap / turned.max(1.0),
+        "",
+        "",
+        1.0,
+    );
     rep.figure("wall_time", "wall time of the run", wall, "s", "s", 1.0);
     rep.figure("real_time_factor", "simulated time per wall time", train.duration / wall, "", "", 1.0);
     let mut peaks = Table::new("largest_forces", &["coupling", "max tension [N]", "at [s]", "max compression [N]", "at [s]"]);

@@ -108,8 +108,9 @@ fn the_shunting_example_keeps_its_energy_and_writes_every_file() {
 /// The 100-car Sh-2-V example at a 10 ms and a 1 ms master step (about 3 s of wall
 /// time together): the energy balance within 1e-5 of the energy turned over at both
 /// (it was 1.7e-5 at 10 ms with the end forces' trapezoid as the couplings' kick), the
-/// balance less the scheme's own term at rounding (the FMUs' W = E_abs + E_stored
-/// along their own paths), and the peaks of the two steps within 0.5 %.
+/// balance less the scheme's own term at rounding (the kick uses the FMUs' own work),
+/// the couplings' work against the trapezoid of their forces within 1e-5, and the peaks
+/// of the two steps within 0.5 %.
 #[test]
 fn the_100_car_train_balances_its_energy_at_10_ms_and_1_ms() {
     let example = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/trains/traction_100_sh2v.toml");
@@ -124,6 +125,11 @@ fn the_100_car_train_balances_its_energy_at_10_ms_and_1_ms() {
         eprintln!("h = {step}: balance {balance:e}, less the scheme's term {beyond:e}");
         assert!(balance.abs() <= 1e-5, "h = {step}: {balance}");
         assert!(beyond.abs() <= 1e-11, "h = {step}: {beyond}");
+        // The FMUs' own check, which the kick by their work cannot make: their work
+        // against the trapezoid of their end forces (O(h²) for W = ∫S dq).
+        let gap = figure(&v, "couplings_work_against_trapezoid");
+        eprintln!("h = {step}: couplings' work against the trapezoid {gap:e}");
+        assert!(gap.abs() <= 1e-5, "h = {step}: {gap}");
         peaks.push((figure(&v, "max_tension"), figure(&v, "max_compression")));
     }
     let (a, b) = (peaks[0], peaks[1]);

@@ -165,9 +165,16 @@ impl GearLaw {
     /// below it the gear sits on the rest line (y = 0), at and above it on the branch.
     pub fn elastic_entry(&self) -> f64 {
         let p = self.loading.points();
-        let ((xa, fa), (xb, fb)) = (p[0], p[1]);
-        let m = (fb - fa) / (xb - xa);
-        self.k_b * (fa - m * xa) / (self.k_b - m)
+        for w in p.windows(2) {
+            let ((xa, fa), (xb, fb)) = (w[0], w[1]);
+            let m = (fb - fa) / (xb - xa);
+            let x = (fa - m * xa) / (self.k_b - m);
+            if x <= xb {
+                return self.k_b * x.max(xa);
+            }
+        }
+        let (xs, fs) = p[p.len() - 1];
+        fs.min(self.k_b * xs)
     }
 
     /// For an elastic gear at force `f` moving the way `dir` (+1: up): the piece of its
@@ -193,14 +200,21 @@ impl GearLaw {
         (m > 0.0).then_some((m, far))
     }
 
-    /// For an elastic gear: its compression at force `f` on the branch (within the
-    /// branch's force range; the first piece that reaches `f`).
-    pub fn elastic_compression(&self, f: f64) -> f64 {
+    /// For an elastic gear: its compression at force `f` on the branch, within the
+    /// branch's force range: the leftmost place with that force moving up (`dir` > 0),
+    /// the rightmost moving down (they differ only across a flat).
+    pub fn elastic_compression(&self, f: f64, dir: f64) -> f64 {
         let p = self.loading.points();
-        let j = p.windows(2).position(|w| f <= w[1].1).unwrap_or(p.len() - 2);
+        let j = if dir > 0.0 {
+            p.windows(2).position(|w| f <= w[1].1).unwrap_or(p.len() - 2)
+        } else {
+            p.windows(2).rposition(|w| f >= w[0].1).unwrap_or(0)
+        };
         let ((xa, fa), (xb, fb)) = (p[j], p[j + 1]);
         if fb > fa {
             (xa + (f - fa) / (fb - fa) * (xb - xa)).clamp(xa, xb)
+        } else if dir > 0.0 {
+            xa
         } else {
             xb
         }

@@ -1,12 +1,17 @@
 //! Quadratic hydraulic damper (4.35) in series with the structure element k (4.4)-(4.6),
 //! with the oil temperature of (4.38)-(4.41), plain Rust.
 //!
-//! The plunger stroke q_d and element k share the force: `S = k_k·(q − q_d)` and
-//! `S = β·q̇_d·|q̇_d|` (β_e in extension, β_c in compression), so the force cannot jump.
-//! Over a sub-step the damper's rate is taken at its end (backward Euler), which has a
-//! closed form: with `A = k_k·(q' − q_d)` (the force if the plunger stood still) and
-//! `b = k_k·dt/√β`, `|S'| = ((√(b² + 4|A|) − b)/2)²`, `sign S' = sign A`. An
-//! instantaneous move (dt = 0) finds the plunger rigid. The sub-steps are error
+//! The plunger stroke q_d and element k share the force: `S = k_k·q_k + β_k·q̇_k`,
+//! `q_k = q − q_d` (4.5; β_k = 0: a spring) and `S = β·q̇_d·|q̇_d|` (β_e in extension, β_c
+//! in compression). Over a sub-step the damper's rate v is taken at its end (backward
+//! Euler, or BDF2 with `q_d' = q_d + carry + γ·dt·v`), so that through element k
+//! `S = A − K·v` with `A = k_k·(q' − q_d − carry) + β_k·q̇` (the force if the plunger
+//! stood still, q̇ the input's rate) and `K = γ·k_k·dt + β_k`; with the damper's law that
+//! has a closed form, `|S'| = ((√(b² + 4|A|) − b)/2)²`, `b = K/√β`, `sign S' = sign A`.
+//! A relief valve caps |S| (the plunger gives way at that force), stops hold the plunger
+//! at q_d = −stroke_c and +stroke_e (element k takes the motion beyond). An
+//! instantaneous move (dt = 0) finds the plunger rigid, element k's dashpot keeping its
+//! force. The sub-steps are error
 //! controlled ([`Damper::advance`]): cost grows with what the damper does, not with
 //! the simulated time.
 //!
@@ -58,8 +63,9 @@ pub struct DamperParams {
     /// (infinite: none): beyond it the plunger gives way at that force.
     pub relief_c: f64,
     pub relief_e: f64,
-    /// The plunger's stroke from its start towards compression and extension [m]
-    /// (infinite: none): at a stop it rests and element k takes the motion.
+    /// The plunger's stroke from q_d = 0 (the plunger where q = 0) towards compression
+    /// and extension [m] (infinite: none): at a stop it rests and element k takes the
+    /// motion.
     pub stroke_c: f64,
     pub stroke_e: f64,
     pub oil: Oil,
@@ -158,8 +164,7 @@ impl Damper {
         0.5 * self.p.k_k * q_k * q_k
     }
 
-    /// The plunger's stops [m]: q_d within [q_d0 − stroke_c, q_d0 + stroke_e] about its
-    /// start, which is 0 for a damper started at q = 0 (the stops are about q_d = 0).
+    /// The plunger's stops [m]: q_d within [−stroke_c, +stroke_e].
     fn stops(&self) -> (f64, f64) {
         (-self.p.stroke_c, self.p.stroke_e)
     }
@@ -257,8 +262,9 @@ impl Damper {
     }
 
     /// [`Damper::solve`] for the implicit step `q_d' = q_d + carry + γ·dt·q̇_d'` (BDF2's
-    /// form; carry 0 and γ = 1: backward Euler), in the same closed form with
-    /// `A = k_k·(q' − q_d − carry)` and `b = γ·k_k·dt/√β`.
+    /// form; carry 0 and γ = 1: backward Euler), in the module's closed form with
+    /// `A = k_k·(q' − q_d − carry) + β_k·q̇` and `K = γ·k_k·dt + β_k`; then the relief
+    /// valve and the stops.
     fn solve_with(&mut self, q: f64, dt: f64, carry: f64, gamma: f64) -> (f64, f64) {
         let p = self.p;
         if dt == 0.0 {
@@ -330,8 +336,11 @@ impl Damper {
         };
         // The stops: the plunger rests at one, element k takes the rest of the motion.
         let (lo, hi) = self.stops();
-        let q_d = (self.q_d + carry + gamma * dt * v).clamp(lo, hi);
-        v = (q_d - self.q_d - carry) / (gamma * dt);
+        let free = self.q_d + carry + gamma * dt * v;
+        let q_d = free.clamp(lo, hi);
+        if q_d != free {
+            v = (q_d - self.q_d - carry) / (gamma * dt);
+        }
         (a - k * v, q_d)
     }
 

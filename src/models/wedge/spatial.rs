@@ -472,6 +472,9 @@ impl Spatial {
         if (lifted && (s[0] != 0.0 || s[1] != 0.0 || s[2] - s[14] > 0.0)) || (!lifted && (s[2] <= 0.0 || s[14] != 0.0 || s[15] != 0.0)) {
             return Err("state outside the model's domain (contact)".into());
         }
+        if s[17] < 0.0 {
+            return Err("state outside the model's domain (slide length)".into());
+        }
         self.set = Vector2::new(s[0], s[1]);
         self.input = Vector2::new(s[2], s[3]);
         self.rate_k = Vector2::new(s[4], s[5]);
@@ -480,9 +483,6 @@ impl Spatial {
         self.motion = motion;
         self.k_free = Vector2::new(s[14], s[15]);
         self.offset = s[16];
-        if s[17] < 0.0 {
-            return Err("state outside the model's domain (slide length)".into());
-        }
         self.lambda_last = s[17];
         Ok(())
     }
@@ -511,7 +511,9 @@ fn slip_on_limit(f_t: Vector2<f64>, d: Vector2<f64>, p: &SpatialParams, start_z:
         }
         lambda = l;
     }
-    for _ in 0..100 {
+    // The limit's part converges linearly, by μ·c/(K_z + c) per pass (10⁻³ at the
+    // defaults; up to 0.9 at the parameters' bounds, which takes a few hundred).
+    for _ in 0..1000 {
         let (lo, hi) = ((norm - g).max(0.0) / d.max(), norm / d.min());
         lambda = lambda.clamp(lo, hi);
         let den = d * lambda + Vector2::repeat(g);

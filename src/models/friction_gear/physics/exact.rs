@@ -768,9 +768,15 @@ impl Coupling {
                 continue;
             }
             if set.law.is_elastic() && f >= set.law.elastic_entry() {
-                g.x = set.law.elastic_compression(f);
-                g.y = g.x - f / set.law.k_b;
-                g.branch = if dir > 0.0 { Branch::Loading } else { Branch::Unloading };
+                g.x = set.law.elastic_compression(f, dir);
+                g.y = (g.x - f / set.law.k_b).max(0.0);
+                g.branch = if f == 0.0 && g.x == 0.0 {
+                    Branch::Gap
+                } else if dir > 0.0 {
+                    Branch::Loading
+                } else {
+                    Branch::Unloading
+                };
                 continue;
             }
             g.x = (g.y + f / set.law.k_b).clamp(0.0, set.law.stroke());
@@ -846,9 +852,7 @@ impl Coupling {
         let k_new = w - x;
         let r = sig * self.rate_k;
         self.set_contact(k_new, f, r);
-        // Stuck: no friction, no plastic work; the dashpot's work is booked by the step
-        // that follows (the stored energy's change is the same summed over both).
-        self.jump_viscous += held * (k_new - k_old);
+        self.finish_step(held * (k_new - k_old), 0.0, 0.0);
         true
     }
 

@@ -250,11 +250,9 @@ impl GearPath {
     /// piece at constant force) and the piece, or `None` beyond a grasp release. Beyond
     /// a closure the compression stays at the stroke (no piece).
     fn at(&self, f: f64) -> Option<(f64, f64, Option<Piece>)> {
-        // The first piece that reaches f (forces do not fall along the path): the only
-        // one that can start at or below it.
-        let k = self.v.get(1..).map_or(0, |rest| rest.partition_point(|p| p.1 < f)).min(self.pieces.len());
-        if let Some((&(xa, fa), &(xb, fb))) = self.v.get(k).zip(self.v.get(k + 1)) {
-            let mut k = k;
+        let mut k = 0;
+        while k < self.pieces.len() {
+            let ((xa, fa), (xb, fb)) = (self.v[k], self.v[k + 1]);
             if fa <= f && f <= fb {
                 let lo = if fb == fa { xa } else { xa + (f - fa) / (fb - fa) * (xb - xa) };
                 let (mut hi, mut piece) = (if fb == fa { xb } else { lo }, self.pieces[k]);
@@ -269,6 +267,7 @@ impl GearPath {
                 }
                 return Some((lo, hi, Some(piece)));
             }
+            k += 1;
         }
         let last = *self.v.last()?;
         if self.pieces.is_empty() && f == last.1 {
@@ -300,10 +299,6 @@ pub struct Coupling {
     stored_last: f64,
     /// Viscous dissipation in element k [J].
     viscous: f64,
-    /// Viscous dissipation of a jump on a stuck excursion not yet booked: the step that
-    /// always follows a jump books it with its own, so the jump costs no stored-energy
-    /// evaluation (0 between steps, so not part of the FMU state).
-    jump_viscous: f64,
     /// Residual (plastic) deformation of element k on the tension [0] and compression
     /// [1] side [m], ≥ 0; and the work it absorbed [J].
     residual: [f64; 2],
@@ -349,7 +344,6 @@ impl Coupling {
             work: 0.0,
             stored_last: 0.0,
             viscous: 0.0,
-            jump_viscous: 0.0,
             residual: [0.0; 2],
             plastic_work: 0.0,
             power: 0.0,
@@ -568,7 +562,6 @@ impl Coupling {
     /// Books a step's dissipation (each gear's `slip`, element k's viscous and plastic
     /// work) into the energies and the housings.
     fn finish_step(&mut self, viscous: f64, plastic: f64, dt: f64) {
-        let viscous = viscous + std::mem::take(&mut self.jump_viscous);
         self.viscous += viscous;
         self.plastic_work += plastic;
         let mut friction_all = 0.0;

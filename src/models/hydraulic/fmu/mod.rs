@@ -362,7 +362,7 @@ dissipated power and cools to ambient; beta follows the oil through its density,
             ("(4.28)", "beta = 0.5*F0^3*rho*xi/f^2 from the port when plunger_area > 0."),
             ("(4.30)-(4.33)", "xi of nozzles and thin-wall ports in Re_p = (d/nu) sqrt(2 dp/rho), solved with dp and with the plunger rate at the sub-step's end (regula falsi on the rate); a nozzle whose outlet p_out falls below 0.42 of its inlet takes at least the thin wall's xi; (4.33) read with the exponent -2. Outside a formula's range (nozzle 1e2 < Re_p < 1.5e5, thin wall Re_p >= 25) the formula is continued (below: into the laminar flow) and one fmi2Warning says so, once the force exceeds 1 kN (a start from rest passes there at no force)."),
             ("(4.35)", "S = beta*q_d'*|q_d'|, backward Euler per sub-step in closed form."),
-            ("(4.38)-(4.41)", "Dissipated power heats the oil node (capacity C_oil), which loses alpha*(T - T_ambient)."),
+            ("(4.38)-(4.41)", "The plunger's dissipated power heats the oil node (capacity C_oil), which loses alpha*(T - T_ambient); element k's dashpot (beta_k) heats the car, so it is in E_abs and P_diss but not in the oil."),
         ],
         defaults: "<ul><li><b>beta_c = beta_e</b> = 100 kN s2/m2: 9 kN at 0.3 m/s, the order of a bogie vertical damper (chosen).</li>\
 <li><b>k_k</b> = 5 MN/m: fixings with rubber bushes (chosen).</li><li><b>C_oil</b> = 3.2 kJ/K, <b>alpha</b> = 2 W/K (chosen): the oil \

@@ -455,3 +455,39 @@ fn the_plunger_rests_at_its_stops() {
     let e = HydraulicDamper::new(&vals).map(|_| ()).expect_err("a start beyond the stop is refused");
     assert!(e.starts_with("stroke_c = 0.01"), "{e}");
 }
+
+/// (4.25)-(4.26) in the damper: a liquid column of l = 0.1 m under a 20 cm² plunger at a
+/// mean pressure of 10 MPa, adiabatic, at 20 °C: by hand E_lq = 18.4·10²·(1 − 4.4·10⁻³·20)
+/// ·(1 + 8.2·10⁻³·10) = 1815.6 MPa (4.12), Ē = 1825.6 MPa, k_lq = Ē·F0/l = 36.51 MN/m, in
+/// series with k_k = 50 MN/m: 21.10 MN/m. A plunger held by an enormous β shows exactly
+/// that stiffness; element k's dashpot with a column is refused by name.
+#[test]
+fn the_liquid_column_in_series_with_element_k() {
+    use railfmu::fmi::CouplingModel;
+    use railfmu::models::hydraulic::fmu::{HydraulicDamper, DAMPER_META};
+    let e_ad = 18.4e2 * (1.0 - 4.4e-3 * 20.0) * (1.0 + 8.2e-3 * 10.0) * 1e6;
+    let k_lq = (e_ad + 10e6) * 2e-3 / 0.1;
+    let k_star = 1.0 / (1.0 / 5e7 + 1.0 / k_lq);
+    println!("by hand: E_lq {:.1} MPa, k_lq {:.3} MN/m, k* {:.3} MN/m", e_ad * 1e-6, k_lq * 1e-6, k_star * 1e-6);
+    let sets = [
+        ("beta_c", 1e22),
+        ("beta_e", 1e22),
+        ("k_k", 5e7),
+        ("liquid_length", 0.1),
+        ("column_area", 2e-3),
+        ("mean_pressure", 10e6),
+        ("adiabatic", 1.0),
+    ];
+    let out = drive_damper(&sets, 1e-3, 0.1, |t| -0.01 * t / 0.1, |_, _| {});
+    let (s, q) = (out_of(&out, "S"), -0.01);
+    println!("locked plunger at q = {q} m: S {:.3} kN, k* x q {:.3} kN", s * 1e-3, k_star * q * 1e-3);
+    assert!((s / (k_star * q) - 1.0).abs() < 1e-6, "{s} against {}", k_star * q);
+    let stored = out_of(&out, "E_stored");
+    assert!((stored / (0.5 * k_star * q * q) - 1.0).abs() < 1e-6, "both springs' energy: {stored}");
+    let mut vals: Vec<f64> = DAMPER_META.variables.iter().map(|x| x.start).collect();
+    for (n, x) in [("liquid_length", 0.1), ("beta_k", 1e4)] {
+        vals[DAMPER_META.vr(n).unwrap() as usize] = x;
+    }
+    let e = HydraulicDamper::new(&vals).map(|_| ()).expect_err("a dashpot with a column is refused");
+    assert!(e.starts_with("beta_k = 10000"), "{e}");
+}

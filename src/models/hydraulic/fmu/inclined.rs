@@ -20,7 +20,7 @@ pub const LENGTH: usize = vr_of(&TABLE, "L");
 pub const H0: usize = vr_of(&TABLE, "h0");
 pub const D0: usize = vr_of(&TABLE, "d0");
 pub const OIL_AT: usize = vr_of(&TABLE, "beta_c");
-pub const N_VARS: usize = 39;
+pub const N_VARS: usize = 43;
 
 use crate::coupling::input;
 
@@ -97,7 +97,7 @@ projected back on Z and Y, coupling the two oscillations.",
             ("(4.36)", "Axial rate L' = ((h0+Delta)*Delta' + (d0+delta)*delta')/L; axial force beta*L'*|L'| through element k."),
             ("(4.37)", "S_z = S*(h0+Delta)/L, S_y = S*(d0+delta)/L."),
             ("(4.38)-(4.41)", "Oil temperature as in HydraulicDamper."),
-            ("(4.5), relief, stops", "Element k's beta_k, the relief valve S_relief_c/e and the plunger's stops stroke_c/e on the axial motion, as in HydraulicDamper."),
+            ("(4.5), (4.25)-(4.26), relief, stops", "Element k's beta_k, the liquid column (liquid_length, column_area, mean_pressure, adiabatic), the relief valve S_relief_c/e and the plunger's stops stroke_c/e on the axial motion, as in HydraulicDamper."),
         ],
         defaults: "<ul><li><b>h0</b> = 0.4 m, <b>d0</b> = 0.3 m: a damper inclined at 37 degrees from the vertical (chosen).</li>\
 <li>Damper and oil as HydraulicDamper.</li></ul>",

@@ -35,6 +35,10 @@ pub mod oil {
     pub const RELIEF_E: usize = 20;
     pub const STROKE_C: usize = 21;
     pub const STROKE_E: usize = 22;
+    pub const LIQUID_LENGTH: usize = 23;
+    pub const COLUMN_AREA: usize = 24;
+    pub const MEAN_PRESSURE: usize = 25;
+    pub const ADIABATIC: usize = 26;
 }
 
 /// Appends `x` to a table under construction at `*at` (the tables are built in order;
@@ -177,8 +181,35 @@ const fn oil_block<const N: usize>(v: &mut [Variable; N], at: usize) {
     );
     v[at + oil::STROKE_E] =
         Variable::parameter("stroke_e", 0.0, 0.0, 10.0, "m", "mm", "Plunger stroke towards extension from q_d = 0 to its stop; 0: no stop");
+    v[at + oil::LIQUID_LENGTH] = Variable::parameter(
+        "liquid_length",
+        0.0,
+        0.0,
+        10.0,
+        "m",
+        "mm",
+        "Length l of the liquid column under the plunger, compressed in series with element k (4.25)-(4.26): k_lq = (E_lq + p_mean)*F0/l; 0: incompressible",
+    );
+    v[at + oil::COLUMN_AREA] =
+        Variable::parameter("column_area", 2e-3, 0.0, 1.0, "m2", "cm2", "Area F0 of the liquid column (the plunger's) for k_lq (4.26)");
+    v[at + oil::MEAN_PRESSURE] = Variable::parameter(
+        "mean_pressure",
+        10e6,
+        0.0,
+        1e9,
+        "Pa",
+        "MPa",
+        "Expected mean pressure p_mean of the column for its modulus (4.25); E_lq of AMG-10 at it and at T_start",
+    );
+    v[at + oil::ADIABATIC] = Variable::integer_parameter(
+        "adiabatic",
+        1,
+        0,
+        1,
+        "Liquid modulus of the column: 1 adiabatic (4.12), impacts; 0 isothermal (4.11), slow loading",
+    );
 }
-const OIL_N: usize = 23;
+const OIL_N: usize = 27;
 
 /// The dampers' default error bound [m]: peak forces and absorbed energies within
 /// 8.4e-5 of 1 µs sub-steps on the bench's paths (`tests/error_control.rs`, bound 1.5e-4).
@@ -223,13 +254,34 @@ fn read_oil(values: &[f64], at: usize, ports: Option<Ports>) -> Result<(DamperPa
         t_ref: values[at + oil::RHO_T_REF],
         expansion: values[at + oil::EXPANSION],
     };
+    // (4.25)-(4.26): the liquid column in series with element k, k_lq = Ē·F0/l with
+    // Ē = E_lq(p̄) + p̄ of AMG-10 at the start temperature; the two springs in series are
+    // one, k* = k_k·k_lq/(k_k + k_lq). Element k's dashpot and the column in series would
+    // need a state of their own: not modelled, refused.
+    let (l, f0, p_mean) = (values[at + oil::LIQUID_LENGTH], values[at + oil::COLUMN_AREA], values[at + oil::MEAN_PRESSURE]);
+    let mut k_k = values[at + oil::K_K];
+    if l > 0.0 {
+        if f0 <= 0.0 {
+            return Err(format!("column_area = {f0} m2: a liquid column (liquid_length = {l} m) needs its area > 0"));
+        }
+        if values[at + oil::BETA_K] > 0.0 {
+            return Err(format!(
+                "beta_k = {} N.s/m with liquid_length = {l} m: element k's dashpot in series with the liquid column is not modelled; give one of them",
+                values[at + oil::BETA_K]
+            ));
+        }
+        let t = values[at + oil::T_START].clamp(213.15, 423.15);
+        let e = crate::models::hydraulic::compressibility::modulus_si(values[at + oil::ADIABATIC] != 0.0, p_mean, t);
+        let k_lq = (e + p_mean) * f0 / l;
+        k_k = 1.0 / (1.0 / k_k + 1.0 / k_lq);
+    }
     let p = DamperParams {
         beta_c: values[at + oil::BETA_C],
         beta_e: values[at + oil::BETA_E],
         t_ref: values[at + oil::T_REF],
         follows_temperature: values[at + oil::BETA_FOLLOWS_T] != 0.0,
         ports,
-        k_k: values[at + oil::K_K],
+        k_k,
         beta_k: values[at + oil::BETA_K],
         relief_c: none_if_zero(values[at + oil::RELIEF_C]),
         relief_e: none_if_zero(values[at + oil::RELIEF_E]),
@@ -275,7 +327,7 @@ pub const ALPHA: usize = OIL_AT + oil::ALPHA;
 pub const T_AMBIENT: usize = OIL_AT + oil::T_AMBIENT;
 pub const T_START: usize = OIL_AT + oil::T_START;
 pub const H_MAX: usize = OIL_AT + oil::H_MAX;
-pub const N_VARS: usize = 43;
+pub const N_VARS: usize = 47;
 
 const fn damper_variables() -> [Variable; N_VARS] {
     let mut v = coupling::table::<N_VARS>(&[coupling::INTERFACE[0]; N_VARS - 7]);
@@ -358,6 +410,7 @@ dissipated power and cools to ambient; beta follows the oil through its density,
         source: "Manashkin, Myamlin, Prikhodko (2007), chapter 4 (lines 1135-1412); AMG-10 properties from GOST 6794-75.",
         equations: &[
             ("(4.4)-(4.6)", "Element k in series: S = k_k*q_k + beta_k*q_k', q_k = q - q_d (beta_k = 0 by default: a spring); its dashpot's heat goes to the car, not to the oil; in no time it keeps its force."),
+            ("(4.25)-(4.26)", "liquid_length > 0: the liquid column k_lq = (E_lq + p_mean)*F0/l (E_lq of AMG-10 by (4.11) or (4.12) at p_mean and T_start) in series with element k, k* = k_k*k_lq/(k_k + k_lq): q_k and E_stored are then both springs'."),
             ("relief, stops", "S_relief_c/e: beyond that force the plunger gives way at it (a relief valve); stroke_c/e: the plunger rests at q_d = -stroke_c, +stroke_e and element k takes the motion beyond (0: none)."),
             ("(4.28)", "beta = 0.5*F0^3*rho*xi/f^2 from the port when plunger_area > 0."),
             ("(4.30)-(4.33)", "xi of nozzles and thin-wall ports in Re_p = (d/nu) sqrt(2 dp/rho), solved with dp and with the plunger rate at the sub-step's end (regula falsi on the rate); a nozzle whose outlet p_out falls below 0.42 of its inlet takes at least the thin wall's xi; (4.33) read with the exponent -2. Outside a formula's range (nozzle 1e2 < Re_p < 1.5e5, thin wall Re_p >= 25) the formula is continued (below: into the laminar flow) and one fmi2Warning says so, once the force exceeds 1 kN (a start from rest passes there at no force)."),

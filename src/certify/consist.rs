@@ -221,7 +221,7 @@ pub fn run(train: &Train, progress: &dyn Progress) -> Result<TrainRun, String> {
         let name = |what: &str| format!("coupling {} ({} - {}){what}", k + 1, train.vehicles[k].name, train.vehicles[k + 1].name);
         let make = |dev: usize, label: String| -> Result<Rig, String> {
             let d = train.devices.get(dev).ok_or_else(|| format!("{label}: no device {dev}"))?;
-            Rig::from_slave(d, d.instance(&label)?).map_err(|e| format!("{label}: {e}"))
+            Rig::from_slave(d, d.instance(&label)?).map(Rig::energies_only).map_err(|e| format!("{label}: {e}"))
         };
         coupling_element.push(elements.len());
         match link {

@@ -66,6 +66,13 @@ impl Rig {
         Ok(rig)
     }
 
+    /// Reads only the force and the energies after each step from now on (a train has no
+    /// use for the stroke and the temperature, and reads them millions of times).
+    pub fn energies_only(mut self) -> Rig {
+        self.optional.retain(|(_, i)| *i < 2);
+        self
+    }
+
     /// Records every step from now on: inputs (time, q, v) and outputs (time, S, …).
     pub fn record(&mut self) {
         let inputs = Table::new("inputs", &["time", "q", "v"]);

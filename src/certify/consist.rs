@@ -101,7 +101,8 @@ pub struct TrainRun {
     /// h²/(2m)·(F_e + F̄)·(F̄ − F₀) (F₀: the couplings' force at the step's start). It
     /// sums to a bounded O(h²) term (for forces linear in the step, the telescoping
     /// h²/(8m)·(F₁² − F₀²) + h²/(4m)·F_e·(F₁ − F₀) of velocity Verlet); the balance less
-    /// it is the FMUs' own W = E_abs + E_stored.
+    /// it is the master's bookkeeping to rounding (the kick uses the couplings' own work:
+    /// [`TrainRun::trapezoid_gap`] is the check on the FMUs).
     pub scheme_term: f64,
     /// Σ over couplings and steps of ΔW − ½(S₀ + S₁)·Δq [J]: the couplings' own work
     /// (E_abs + E_stored) against the trapezoid of their end forces, a check on the FMUs

@@ -231,19 +231,8 @@ fn port_resistance_in_the_pressure_drops_reynolds_number() {
     use railfmu::models::hydraulic::fmu::{HydraulicDamper, DAMPER_META};
     let vr = |n: &str| DAMPER_META.vr(n).unwrap() as usize;
     let force = |t: f64, p_out: f64, v: f64| {
-        let mut vals: Vec<f64> = DAMPER_META.variables.iter().map(|x| x.start).collect();
-        for (n, x) in [("plunger_area", 2e-3), ("port_kind", 1.0), ("T_start", t), ("p_out", p_out), ("C_oil", 1e8)] {
-            vals[vr(n)] = x;
-        }
-        let mut m = HydraulicDamper::new(&vals).unwrap();
-        let (dt, mut q) = (1e-4, 0.0);
-        for _ in 0..20_000 {
-            q += v * dt;
-            m.substep(&[q, v], dt);
-        }
-        let mut out = vec![0.0; DAMPER_META.variables.len()];
-        m.write_outputs(&mut out);
-        out[railfmu::coupling::S]
+        let sets = [("plunger_area", 2e-3), ("port_kind", 1.0), ("T_start", t), ("p_out", p_out), ("C_oil", 1e8)];
+        out_of(&drive_damper(&sets, 1e-4, 2.0, |time| v * time, |_, _| {}), "S")
     };
     for (t, p_out, v, want) in
         [(213.15, 1e8, 0.02, 1.575e3), (213.15, 1e8, 0.15, 18.75e3), (293.15, 1e8, 0.6, 77.44e3), (293.15, 0.1e6, 0.6, 127.86e3)]
@@ -285,10 +274,7 @@ fn port_resistance_in_the_pressure_drops_reynolds_number() {
 /// S = ½·ρ·ξ·u²·F0 with u = F0·v/f.
 #[test]
 fn thin_wall_ports_in_each_regime_against_hand_values() {
-    use railfmu::fmi::CouplingModel;
-    use railfmu::models::hydraulic::fmu::{HydraulicDamper, DAMPER_META};
     use railfmu::models::hydraulic::oil::AMG10;
-    let vr = |n: &str| DAMPER_META.vr(n).unwrap() as usize;
     let (f0, f, d, t) = (2e-3, 5e-6, 2.5e-3, 293.15);
     let (nu, rho) = (AMG10.viscosity(t), AMG10.density(t));
     let xi_by_hand = |re: f64| {
@@ -309,8 +295,7 @@ fn thin_wall_ports_in_each_regime_against_hand_values() {
         }
         let xi = xi_by_hand(re);
         let hand = 0.5 * rho * xi * u * u * f0;
-        let mut vals: Vec<f64> = DAMPER_META.variables.iter().map(|x| x.start).collect();
-        for (n, x) in [
+        let sets = [
             ("plunger_area", f0),
             ("port_area_c", f),
             ("port_area_e", f),
@@ -318,18 +303,8 @@ fn thin_wall_ports_in_each_regime_against_hand_values() {
             ("port_d_h", d),
             ("T_start", t),
             ("C_oil", 1e12),
-        ] {
-            vals[vr(n)] = x;
-        }
-        let mut m = HydraulicDamper::new(&vals).unwrap();
-        let (dt, mut q) = (1e-3, 0.0);
-        for _ in 0..3000 {
-            q += v * dt;
-            m.substep(&[q, v], dt);
-        }
-        let mut out = vec![0.0; DAMPER_META.variables.len()];
-        m.write_outputs(&mut out);
-        let s = out[railfmu::coupling::S];
+        ];
+        let s = out_of(&drive_damper(&sets, 1e-3, 3.0, |time| v * time, |_, _| {}), "S");
         println!("{regime}: v {v} m/s, Re_p {re:.1}, xi {xi:.4}: damper {s:.4} N, by hand {hand:.4} N");
         let range_ok = match regime {
             "(4.31)" => (25.0..300.0).contains(&re),

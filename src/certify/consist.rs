@@ -113,6 +113,14 @@ pub struct TrainRun {
     pub speeds: Vec<f64>,
 }
 
+impl TrainRun {
+    /// The energy turned over [J] (at least 1 J), the measure of the balance's errors:
+    /// the work of locomotives and brakes and the kinetic energies at both ends.
+    pub fn turned_over(&self) -> f64 {
+        (self.traction_work.abs() + self.brake_work.abs() + self.kinetic_start + self.kinetic_end).max(1.0)
+    }
+}
+
 /// Below this speed a brake's force is proportional to the speed [m/s].
 const BRAKE_CREEP: f64 = 0.01;
 
@@ -339,8 +347,7 @@ pub fn run(train: &Train, progress: &dyn Progress) -> Result<TrainRun, String> {
     let e_end: f64 = elements.iter().map(|e| e.rig.last.e_abs + e.rig.last.e_stored).sum();
     out.coupling_energy = e_end - e0;
     let external = out.traction_work + out.brake_work;
-    let turned = out.traction_work.abs() + out.brake_work.abs() + out.kinetic_start + out.kinetic_end;
-    out.balance = (external - (out.kinetic_end - out.kinetic_start) - out.coupling_energy) / turned.max(1.0);
+    out.balance = (external - (out.kinetic_end - out.kinetic_start) - out.coupling_energy) / out.turned_over();
     Ok(out)
 }
 

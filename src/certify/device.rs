@@ -135,13 +135,19 @@ impl Device {
     /// The value references of q, v and S; fails with every missing piece of the
     /// coupling interface named.
     pub fn check_interface(&self) -> Result<[u32; 3], String> {
-        let found = |(n, c, _): &(&str, &str, &str)| self.var(n).filter(|v| v.causality == *c && v.kind == "Real").map(|v| v.vr);
-        if let [Some(q), Some(v), Some(s)] = REQUIRED.map(|r| found(&r)) {
+        let found = self.interface(&REQUIRED);
+        if let [Some(q), Some(v), Some(s)] = found {
             return Ok([q, v, s]);
         }
         let missing: Vec<String> =
-            REQUIRED.iter().filter(|r| found(r).is_none()).map(|(n, c, what)| format!("{c} `{n}` ({what})")).collect();
+            REQUIRED.iter().zip(found).filter(|(_, f)| f.is_none()).map(|((n, c, what), _)| format!("{c} `{n}` ({what})")).collect();
         Err(format!("{} ({}) does not follow the coupling interface: missing Real {}", self.path.display(), self.model, missing.join(", ")))
+    }
+
+    /// The value references of an interface's Real variables (name, causality), each
+    /// where the FMU has it.
+    fn interface(&self, table: &[(&str, &str, &str); 3]) -> [Option<u32>; 3] {
+        table.map(|(n, c, _)| self.var(n).filter(|v| v.causality == c && v.kind == "Real").map(|v| v.vr))
     }
 
     /// The value references a rig drives (displacement, rate, force) and how: the
@@ -152,8 +158,7 @@ impl Device {
         if let Ok(vrs) = coupling {
             return Ok((vrs, Mount::Coupling));
         }
-        let found = |(n, c, _): &(&str, &str, &str)| self.var(n).filter(|v| v.causality == *c && v.kind == "Real").map(|v| v.vr);
-        if let [Some(d), Some(dd), Some(s)] = FIXING_POINTS_Z.map(|r| found(&r)) {
+        if let [Some(d), Some(dd), Some(s)] = self.interface(&FIXING_POINTS_Z) {
             return Ok(([d, dd, s], Mount::FixingPointsZ));
         }
         coupling

@@ -289,11 +289,11 @@ fn report(file: &TrainFile, train: &Train, r: &consist::TrainRun, wall: f64, pat
     rep.figure("kinetic_end", "kinetic energy at the end", r.kinetic_end, "J", "kJ", 1e-3);
     rep.figure("coupling_energy", "couplings: sum of (E_abs + E_stored)", r.coupling_energy, "J", "kJ", 1e-3);
     rep.figure("energy_balance", "energy balance error (of the energy turned over)", r.balance, "", "", 1.0);
-    let turned = r.traction_work.abs() + r.brake_work.abs() + r.kinetic_start + r.kinetic_end;
+    let turned = r.turned_over();
     rep.figure(
         "energy_balance_beyond_scheme",
         "energy balance error less the master scheme's own exact O(h^2) term (of the energy turned over)",
-        r.balance + r.scheme_term / turned.max(1.0),
+        r.balance + r.scheme_term / turned,
         "",
         "",
         1.0,
@@ -301,7 +301,7 @@ fn report(file: &TrainFile, train: &Train, r: &consist::TrainRun, wall: f64, pat
     rep.figure(
         "couplings_work_against_trapezoid",
         "couplings' work (E_abs + E_stored) less the trapezoid of their end forces (of the energy turned over)",
-        r.trapezoid_gap / turned.max(1.0),
+        r.trapezoid_gap / turned,
         "",
         "",
         1.0,
@@ -366,7 +366,7 @@ fn report(file: &TrainFile, train: &Train, r: &consist::TrainRun, wall: f64, pat
         (r.kinetic_end - r.kinetic_start) * 1e-3,
         r.coupling_energy * 1e-3,
         r.balance,
-        r.balance + r.scheme_term / turned.max(1.0)
+        r.balance + r.scheme_term / turned
     ));
     rep
 }

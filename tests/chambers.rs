@@ -1,6 +1,7 @@
 //! The general multi-chamber member (4.3)-(4.27).
 
 use railfmu::models::hydraulic::chambers::{Chamber, Member, MemberParams, Return};
+use railfmu::models::hydraulic::rear::Rear;
 use railfmu::thermal::ThermalParams;
 
 fn member(chambers: Vec<Chamber>, kappa_0: f64) -> Member {
@@ -12,7 +13,7 @@ fn member(chambers: Vec<Chamber>, kappa_0: f64) -> Member {
         adiabatic: true,
         mean_pressure: 10e6,
         kappa_0,
-        rear_beta: None,
+        rear: None,
         k_liquid: None,
         thermal: ThermalParams { capacity: 1e4, conductance: 5.0, ambient: 293.15 },
         tolerance: 0.0,
@@ -85,13 +86,14 @@ fn pistons_stay_between_their_stops_4_27() {
     assert!((heat - m.dissipated()).abs() < 1e-6 * m.dissipated());
 }
 
-/// A member with one spring chamber and the after-plunger chamber (4.34). The return
+/// A member with one spring chamber and the after-plunger chamber (4.34), refilled from
+/// the reservoir through a non-return valve. The return
 /// spring is weak, so that on the way back the chamber's piston (at most
 /// √(S_R/β) = 0.012 m/s) lags behind the plunger and chamber O stays unloaded.
 fn double_acting(rear_beta: f64) -> Member {
     let ret = Return::Spring { s0: 10.0, k: 100.0 };
     let mut m = member(vec![Chamber { count: 1.0, beta: 1e5, stroke: 1.0, kappa: 0.0, ret, profile: None }], 0.0);
-    m.p.rear_beta = Some(rear_beta);
+    m.p.rear = Some(Rear { beta_out: rear_beta, beta_in: None, area_ratio: 1.0 });
     m
 }
 
@@ -194,4 +196,164 @@ fn the_channels_beta_follows_the_oil_temperature_through_the_density() {
     println!("force ratio {:.5} (expected {expected:.5}), oil rise {rise:.3} K", warm / held);
     assert!(rise < 1.0);
     assert!((warm / held / expected - 1.0).abs() < 2e-3, "{} against {expected}", warm / held);
+}
+
+/// A member with one weak spring chamber (resistance `beta_1`) and the after-plunger
+/// chamber fed from chamber O (the monograph's (4.34)) through `beta_in`, of area ratio `r`.
+fn fed_from_o(r: f64, kappa_0: f64, beta_1: f64, beta_in: f64) -> Member {
+    let ret = Return::Spring { s0: 10.0, k: 100.0 };
+    let mut m = member(vec![Chamber { count: 1.0, beta: beta_1, stroke: 1.0, kappa: 0.0, ret, profile: None }], kappa_0);
+    m.p.rear = Some(Rear { beta_out: 4e5, beta_in: Some(beta_in), area_ratio: r });
+    m
+}
+
+/// Root of a function rising on [lo, hi], by bisection.
+fn rising_root(mut lo: f64, mut hi: f64, f: impl Fn(f64) -> f64) -> f64 {
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if f(mid) < 0.0 {
+            lo = mid
+        } else {
+            hi = mid
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+#[test]
+fn the_after_plunger_chamber_fed_from_chamber_o_shares_the_flow_and_with_a_rod_is_pressurised() {
+    // Steady compression at v for 50 mm. The liquid the plunger displaces splits between
+    // chamber 1 (β_1 = 1e5) and the after-plunger chamber (β_in = 2e5), whose capacity grows
+    // by r·v: its inflow ċ = r·v·(1 + ε) at constant strain ε = σ/(E·F0), chamber 1 takes
+    // v − ċ. Then p_O·F0 = S_0 = S_R1 + β_1·(v − ċ)², the rear σ = S_0 − β_in·ċ² (where
+    // positive, else the chamber is not full and ċ = √(S_0/β_in)), and
+    // S = (1 + κ_0)·(S_0 − r·σ) (4.3). A resistive chamber 1 (the reservoir's valve) and
+    // a free channel into the rear: with a rod the rear must be pressurised.
+    let (beta_1, beta_in, kappa_0) = (2e6, 5e4, 0.02);
+    for r in [1.0, 0.8, 0.5] {
+        for v in [0.15f64, 0.6] {
+            let mut m = fed_from_o(r, kappa_0, beta_1, beta_in);
+            let dt = 1e-5;
+            let n = (0.05 / v / dt).round() as usize;
+            for i in 1..=n {
+                m.move_to(-v * dt * i as f64, dt);
+            }
+            let s_r1 = m.p.chambers[0].ret.force(m.q[0]);
+            let e_f0 = m.p.modulus(293.15) * m.p.plunger_area;
+            // The rear chamber compressed: solve for σ, ċ = r·v·(1 + σ/EF0).
+            let compressed = |sigma: f64| {
+                let c_dot = r * v * (1.0 + sigma / e_f0);
+                let s0 = s_r1 + beta_1 * (v - c_dot).powi(2);
+                (s0 - beta_in * c_dot * c_dot) - sigma
+            };
+            let sigma = rising_root(-1e9, 1e9, |s| -compressed(s));
+            let (s0, sigma) = if sigma > 0.0 {
+                let c_dot = r * v * (1.0 + sigma / e_f0);
+                (s_r1 + beta_1 * (v - c_dot).powi(2), sigma)
+            } else {
+                // Not full: √(S_0/β_in) + √((S_0 − S_R1)/β_1) = v.
+                let s0 = rising_root(s_r1, 1e9, |s0| (s0 / beta_in).sqrt() + ((s0 - s_r1) / beta_1).sqrt() - v);
+                (s0, 0.0)
+            };
+            let expected = (1.0 + kappa_0) * (s0 - r * sigma);
+            let err = -m.force() / expected - 1.0;
+            println!(
+                "r {r}, v {v}: S {:.1} N vs {expected:.1} N ({err:.1e}); rear pressure {:.3} MPa vs {:.3} MPa",
+                -m.force(),
+                m.rear_pressure() / 1e6,
+                sigma / m.p.plunger_area / 1e6
+            );
+            assert!(err.abs() < 2e-3, "r {r}, v {v}: {} vs {expected}", -m.force());
+            assert!((m.rear_force() - r * sigma).abs() <= 2e-3 * s0, "rear force {} vs {}", m.rear_force(), r * sigma);
+            if r == 1.0 {
+                assert_eq!(m.rear_force(), 0.0, "a through rod's chamber takes its liquid without compression");
+            } else {
+                assert!(m.rear_force() > 0.5 * (1.0 + kappa_0) * s0 * r, "a rod's chamber is pressurised in compression");
+            }
+            assert!((m.work() - m.dissipated() - m.stored()).abs() < 1e-9 * m.work());
+        }
+    }
+}
+
+#[test]
+fn the_after_plunger_chamber_fed_from_chamber_o_resists_the_return_stroke() {
+    // Back at v after 50 mm: the chamber's liquid returns to chamber O through β_out and
+    // the return spring of chamber 1 (at most √(S_R/β_1) = 0.012 m/s) cannot fill chamber
+    // O: it is unloaded, and the member pulls with (1 + κ_0)·r·σ, σ = β_out·(ċ)², the
+    // outflow ċ = r·v·(1 + ε) as the capacity shrinks at constant strain.
+    let kappa_0 = 0.02;
+    for r in [1.0, 0.7] {
+        for v in [0.15f64, 0.6] {
+            let mut m = fed_from_o(r, kappa_0, 1e5, 2e5);
+            let dt = 1e-5;
+            let mut u = 0.0;
+            for _ in 0..((0.05 / v / dt).round() as usize) {
+                u += v * dt;
+                m.move_to(-u, dt);
+            }
+            // The chamber holds about 0.4 of the 50 mm (chamber 1 took the rest): it is
+            // compressed once the plunger is back within that, and then pulls.
+            for _ in 0..((0.045 / v / dt).round() as usize) {
+                u -= v * dt;
+                m.move_to(-u, dt);
+            }
+            let e_f0 = m.p.modulus(293.15) * m.p.plunger_area;
+            let sigma = m.rear_pressure() * m.p.plunger_area;
+            let expected = (1.0 + kappa_0) * r * 4e5 * (r * v * (1.0 + sigma / e_f0)).powi(2);
+            let err = m.force() / expected - 1.0;
+            println!("r {r}, v {v}: pull {:.1} N vs {expected:.1} N ({err:.1e})", m.force());
+            assert!(err.abs() < 5e-3, "r {r}, v {v}: {} vs {expected}", m.force());
+            assert!((m.work() - m.dissipated() - m.stored()).abs() < 1e-9 * m.work().abs());
+        }
+    }
+}
+
+#[test]
+fn the_after_plunger_chamber_keeps_the_energy_balance_and_its_results_on_random_paths() {
+    // W = E_abs + E_stored to 1e-9 of the work turned over, in both readings and with a
+    // rod, on random piecewise-linear paths; the heat falls only by the first-order error
+    // of a sub-step where a piston starts or turns (the member without the rear chamber
+    // does the same where chamber 1 leaves its friction band; measured up to 2e-7 at
+    // 1e-5 s, 1e-10 at 1e-6 s), bounded here at 1e-6 of
+    // the work turned over; 1e-5 s against 1e-6 s sub-steps agree.
+    let mut seed = 0x2545_f491_4f6c_dd1du64;
+    let mut next = move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    for case in 0..6 {
+        let beta_in = if case % 2 == 0 { Some(2e5) } else { None };
+        let r = [1.0, 0.6, 0.85][case % 3];
+        let knots: Vec<(f64, f64)> = (0..8).map(|_| (0.05 + 0.1 * next(), 0.06 * next())).collect();
+        let run = |dt: f64| {
+            let ret = Return::Gas { s0: 2e3, l: 0.3, n: 1.3 };
+            let mut m = member(vec![Chamber { count: 1.0, beta: 1e5, stroke: 0.07, kappa: 0.03, ret, profile: None }], 0.02);
+            m.p.rear = Some(Rear { beta_out: 4e5, beta_in, area_ratio: r });
+            let (mut u0, mut turned, mut heat, mut fall) = (0.0, 0.0, 0.0f64, 0.0f64);
+            for &(span, u1) in &knots {
+                let n = (span / dt).round() as usize;
+                for i in 1..=n {
+                    let s_before = m.force();
+                    let u = u0 + (u1 - u0) * i as f64 / n as f64;
+                    m.move_to(-u, dt);
+                    turned += 0.5 * (s_before.abs() + m.force().abs()) * ((u1 - u0) / n as f64).abs();
+                    fall = fall.max(heat - m.dissipated());
+                    heat = m.dissipated();
+                }
+                u0 = u1;
+            }
+            let balance = (m.work() - m.dissipated() - m.stored()).abs() / turned;
+            (balance, m.dissipated(), fall / turned)
+        };
+        let (a, b) = (run(1e-5), run(1e-6));
+        println!(
+            "case {case} ({beta_in:?}, r {r}): balance {:.1e}, E_abs {:.2} / {:.2} J, largest fall of the heat {:.1e} / {:.1e} of the work turned over",
+            a.0, a.1, b.1, a.2, b.2
+        );
+        assert!(a.0 < 1e-9 && b.0 < 1e-9, "case {case}: {} {}", a.0, b.0);
+        assert!(a.2 < 1e-6 && b.2 < 1e-6, "case {case}: the heat fell by {:.1e} / {:.1e}", a.2, b.2);
+        assert!((a.1 / b.1 - 1.0).abs() < 2e-3, "case {case}: E_abs {} vs {}", a.1, b.1);
+    }
 }

@@ -263,7 +263,7 @@ pub fn member(values: &[f64]) -> Result<Member, String> {
         adiabatic: true,
         mean_pressure: 0.0,
         kappa_0: values[KAPPA_0],
-        rear_beta: None,
+        rear: None,
         k_liquid: Some(values[K_LIQUID]),
         thermal: ThermalParams { capacity: values[C_OIL], conductance: values[ALPHA], ambient: values[T_AMBIENT] },
         tolerance: values[TOLERANCE],

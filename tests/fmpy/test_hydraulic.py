@@ -41,11 +41,19 @@ def test_inclined_damper_steps_and_projects():
 
 @pytest.mark.parametrize("name,value,culprit", [("beta_c", -1.0, "beta_c = -1"), ("k_k", 0.0, "k_k = 0"), ("nu_2_T", 323.15, "nu_1_T = nu_2_T")])
 def test_bad_parameters_are_named(name, value, culprit):
-    f = Fmu("HydraulicDamper")
+    check_named_error("HydraulicDamper", {name: value}, culprit)
+
+
+def test_an_after_plunger_chamber_wider_than_the_plunger_is_named():
+    check_named_error("HydraulicMember", {"beta_rear": 4e5, "rear_area": 0.02}, "rear_area = 0.02")
+
+
+def check_named_error(model, reals, culprit):
+    f = Fmu(model)
     s = f.instantiate()
     s.setupExperiment(startTime=0.0)
     s.enterInitializationMode()
-    s.setReal([f.vr[name]], [value])
+    s.setReal([f.vr[n] for n in reals], list(reals.values()))
     with pytest.raises(FMICallException):
         s.exitInitializationMode()
     assert culprit in s.messages[-1][2], s.messages
@@ -67,7 +75,8 @@ def test_hydraulic_member_absorbs_a_collision_within_its_strokes():
 
 
 def test_hydraulic_member_with_after_plunger_chamber_works_both_ways():
-    """(4.34): with beta_rear the member resists extension too, independent of the step."""
+    """(4.34): with beta_rear the member resists extension too, independent of the step
+    (the after-plunger chamber fed from chamber O, as the defaults have it)."""
     f = Fmu("HydraulicMember")
     a, w = 0.025, 2 * math.pi * 2.0
 
@@ -89,9 +98,10 @@ def test_hydraulic_member_with_after_plunger_chamber_works_both_ways():
     print(f"compression {-lo_a / 1e3:.3f} / {-lo_b / 1e3:.3f} kN, extension {hi_a / 1e3:.3f} / {hi_b / 1e3:.3f} kN, "
           f"E_abs {e_a:.2f} / {e_b:.2f} J")
     assert lo_b < 0 < hi_b, "compression and extension resisted"
-    # The pull is the after-plunger chamber's force less chamber O's (4.3), which the
-    # return spring of chamber 1 loads as it pushes its liquid back.
-    assert 0 < hi_b <= rear_b * (1 + 1e-12)
+    # The pull is the after-plunger chamber's force with the seal friction added (4.3),
+    # less chamber O's, which the return spring of chamber 1 loads as it pushes its
+    # liquid back.
+    assert 0 < hi_b <= rear_b * (1 + f.start("kappa_0")) * (1 + 1e-12)
     for x, y in [(lo_a, lo_b), (hi_a, hi_b), (e_a, e_b)]:
         assert abs(x - y) < 0.01 * abs(y)
     assert bal_a < 1e-9 and bal_b < 1e-9

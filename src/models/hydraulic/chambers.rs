@@ -8,21 +8,25 @@
 //! * liquid column and element k in series: `u = S/k* + Σ a_i q_i` with
 //!   `k* = k_k·k_lq/(k_k + k_lq)`, `k_lq = Ē·F0/l`, `Ē = E_lq + p̄` (4.25)-(4.26), E_lq of
 //!   AMG-10 by (4.11) (isothermal) or (4.12) (adiabatic) at the expected mean pressure p̄;
-//! * plunger seal friction (4.3): `S_0 = S/(1 + κ_0·sign u̇)`;
+//! * plunger seal friction (4.3): `S_0 = S/(1 + κ_0·sign u̇)`, with the after-plunger
+//!   chamber `S_0 = S/(1 + κ_0·sign u̇·sign S) + S_{N+1}`;
 //! * each chamber (4.27): `q̇_i = ±√(|S_0 − S_i|/β_i)` beyond the friction band
 //!   `S_Ri(1 ± κ_i)`, zero inside it, held at its stops 0 and Δ_i;
 //! * return mechanisms `S_Ri(q_i)`: a preloaded linear spring, or a gas volume
 //!   compressed polytropically (the form of (5.6)): `S_R0·(l_g/(l_g − q_i))^n`;
-//! * the compressed after-plunger chamber N+1 (4.34), optional: its force
-//!   `S_{N+1} = E_fl·F0·(q*/x − 1)` for liquid content q* above the plunger position x
-//!   enters (4.3) as `S_0 = (S + S_{N+1})/(1 + κ_0·sign u̇)`.
+//! * the after-plunger chamber N+1 (4.34), optional ([`super::rear`]): area r·F0,
+//!   capacity r·x at plunger position x, force `S_{N+1} = r·E_fl·F0·(c/(r·x) − 1)` for a
+//!   liquid content c beyond its capacity; fed from chamber O through its channel (the
+//!   monograph's reading, its content then part of chamber O's balance) or refilled from
+//!   the reservoir through a non-return valve.
 //!
-//! Reading of (4.34), which the monograph leaves open: the chamber behind the plunger
-//! opens as the plunger advances (capacity x, reduced) and fills freely through a
-//! non-return valve, so it never holds less liquid than its capacity and exerts no force
-//! while the plunger advances. When the plunger returns faster than the chamber's liquid
-//! q* can leave through its channel (resistance β_{N+1}, rate `√(S_{N+1}/β_{N+1})`), the
-//! liquid is compressed, and the member resists extension: a double-acting damper.
+//! Reading of (4.3) with the after-plunger chamber: the seal friction is taken on the
+//! coupling's share S and opposes the plunger's motion,
+//! `S_0 = S/(1 + κ_0·sign u̇·sign S) + S_{N+1}`. For S ≥ 0 that is the printed form wherever S_{N+1} = 0; the printed
+//! bracket (S + S_{N+1})/(1 ± κ_0) would make the friction grow with the rear chamber's
+//! own pressure and, on the return stroke, feed it back into that chamber's outflow (a
+//! rate law without a unique solution), and under tension (S < 0, which only the rear
+//! chamber can give) it would lower the pull the friction has to add to.
 //!
 //! Stepping: the chamber rates are taken at the end of each sub-step (implicit), the
 //! return forces linearised there by their stiffness (a gas spring along its mode's
@@ -36,6 +40,7 @@
 //! return mechanisms push the pistons back.
 
 use super::compressibility;
+use super::rear::{Rear, RearEnd};
 use crate::gas::{GasSpec, GasState};
 use crate::numeric::Substep;
 use crate::thermal::{ThermalNode, ThermalParams};
@@ -128,9 +133,8 @@ pub struct MemberParams {
     pub mean_pressure: f64,
     /// Plunger seal friction κ_0.
     pub kappa_0: f64,
-    /// Resistance coefficient β_{N+1} of the after-plunger chamber's outflow (4.34),
-    /// reduced to the plunger; `None`: no such chamber.
-    pub rear_beta: Option<f64>,
+    /// The after-plunger chamber N+1 (4.34); `None`: no such chamber.
+    pub rear: Option<Rear>,
     /// The liquid column's stiffness k_lq given directly (6.1) instead of E_lq·F0/l.
     pub k_liquid: Option<f64>,
     pub thermal: ThermalParams,
@@ -207,9 +211,10 @@ pub struct Member {
     k: f64,
     /// E_fl·F0 of the after-plunger chamber (4.34), at the start temperature like k*.
     e_f0: f64,
-    /// Liquid content q* of the after-plunger chamber (reduced) and its force S_{N+1}.
+    /// Liquid content c of the after-plunger chamber (reduced) and its reduced force σ
+    /// (4.34) (the pressure times F0).
     pub rear: f64,
-    rear_force: f64,
+    rear_sigma: f64,
     /// Compressive force S [N] (negative: the after-plunger chamber resists extension)
     /// and coupling compression u [m].
     s: f64,
@@ -250,7 +255,7 @@ impl Member {
             k,
             e_f0,
             rear: 0.0,
-            rear_force: 0.0,
+            rear_sigma: 0.0,
             s: 0.0,
             u: 0.0,
             work: 0.0,
@@ -335,9 +340,14 @@ impl Member {
     pub fn power(&self) -> f64 {
         self.power
     }
-    /// Force S_{N+1} of the after-plunger chamber (4.34) [N].
+    /// Force S_{N+1} of the after-plunger chamber (4.34) on the plunger's rear face
+    /// [N]: its pressure times F_{N+1}.
     pub fn rear_force(&self) -> f64 {
-        self.rear_force
+        self.p.rear.map_or(0.0, |r| r.area_ratio * self.rear_sigma)
+    }
+    /// Pressure in the after-plunger chamber [Pa].
+    pub fn rear_pressure(&self) -> f64 {
+        self.rear_sigma / self.p.plunger_area
     }
     /// Plunger position x (reduced): coupling compression less the series element.
     pub fn plunger(&self) -> f64 {
@@ -345,7 +355,7 @@ impl Member {
     }
 
     /// Elastic energy: element k and liquid, the return mechanisms and the compressed
-    /// after-plunger liquid (½·E·ε²·F0·x = ½·S_{N+1}²·x/(E·F0)).
+    /// after-plunger liquid (½·E·ε²·r·F0·x = ½·σ²·r·x/(E·F0)).
     pub fn stored(&self) -> f64 {
         self.stored_mechanical() + self.gas_stored().unwrap_or(f64::NAN)
     }
@@ -354,25 +364,33 @@ impl Member {
     fn stored_mechanical(&self) -> f64 {
         let k = self.k;
         let chambers: f64 = self.p.chambers.iter().zip(&self.q).map(|(c, &q)| c.count * (c.ret.energy(q) - c.ret.energy(0.0))).sum();
-        let rear = 0.5 * self.rear_force * self.rear_force * self.plunger().max(0.0) / self.e_f0;
+        let rear = self.p.rear.map_or(0.0, |r| r.energy(self.rear_sigma, self.plunger(), self.e_f0));
         0.5 * self.s * self.s / k + chambers + rear
     }
 
-    /// (4.34) The after-plunger chamber at the end of a sub-step with the plunger at `x`:
-    /// its liquid content and force. Filling through the valve is free; the outflow
-    /// `√(S/β)` is implicit: with a = x·β/(E·F0), the content c' = x + a·z² and
-    /// c' = c − dt·z give a·z² + dt·z − (c − x) = 0 for the outflow rate z.
-    fn rear_after(&self, x: f64, dt: f64) -> (f64, f64) {
-        let Some(beta) = self.p.rear_beta else { return (0.0, 0.0) };
-        let beta = beta * self.p.beta_factor(self.oil.temperature);
-        let c = self.rear;
-        if c <= x {
-            return (x.max(0.0), 0.0);
+    /// (4.34) The after-plunger chamber at the end of a sub-step with the plunger at `x`
+    /// ([`Rear::end`]): chamber O loaded with the coupling's share `share` of S_0 (slope
+    /// `share_x`), or unloaded (`None`).
+    fn rear_end(&self, rear: &Rear, x: f64, dt: f64, share: Option<(f64, f64)>) -> RearEnd {
+        let factor = self.p.beta_factor(self.oil.temperature);
+        let (drive, drive_x, gamma) = match share {
+            Some((a, a_x)) if rear.beta_in.is_some() => (a, a_x, 1.0 - rear.area_ratio),
+            _ => (0.0, 0.0, 1.0),
+        };
+        rear.end(self.rear, x, dt, drive, drive_x, gamma, self.e_f0, factor)
+    }
+
+    /// The after-plunger chamber's rate at the start of a sub-step with plunger-side force
+    /// `s0`: (4.27) form against chamber O (fed from it) or the reservoir; 0 while it
+    /// fills freely.
+    fn rear_rate(&self, r: &Rear, s0: f64) -> f64 {
+        let factor = self.p.beta_factor(self.oil.temperature);
+        let delta = if r.beta_in.is_some() { s0 - self.rear_sigma } else { -self.rear_sigma };
+        match r.beta_in {
+            Some(b) if delta > 0.0 => (delta / (b * factor)).sqrt(),
+            _ if delta < 0.0 => -(-delta / (r.beta_out * factor)).sqrt(),
+            _ => 0.0,
         }
-        let a = x.max(1e-12) * beta / self.e_f0;
-        let d = c - x;
-        let z = crate::numeric::stable_root(a, dt, d);
-        (x + a * z * z, beta * z * z)
     }
 
     /// (4.27) The rate of chamber `i`'s piston at plunger-side force `s0`, return force
@@ -505,7 +523,12 @@ impl Member {
         w.next.resize(n, 0.0);
         let k = self.k;
         let direction = crate::coupling::direction(self.u, u);
-        let friction = 1.0 + self.p.kappa_0 * direction;
+        // (4.3): the seal friction on the coupling's share S, opposing the plunger.
+        let kappa_0 = self.p.kappa_0;
+        let share = |s: f64| {
+            let friction = 1.0 + kappa_0 * direction * if s < 0.0 { -1.0 } else { 1.0 };
+            (s / friction, -k / friction)
+        };
         // BDF2 on the trail of the last sub-steps while the plunger keeps its direction
         // and the sub-step grows at most 2-fold (BDF2's zero-stability); else backward
         // Euler, which also starts the trail.
@@ -513,29 +536,47 @@ impl Member {
         let bdf = dt > 0.0 && self.h_trail[0] > 0.0 && omega <= 2.0 && direction == self.dir_trail && direction != 0.0;
         let (c, gamma) = if bdf { crate::numeric::bdf2_coefficients(omega) } else { (0.0, 1.0) };
         let frame = Frame { dt, sr: &w.sr, kr: &w.kr, c, gamma };
-        // (4.3) with the plunger at x: S = k*·(u − x), S_0 = (S + S_{N+1})/(1 ± κ_0); its
-        // slope in x leaves out the after-plunger chamber's (the root stays bracketed).
-        let s0_of = |x: f64| (k * (u - x) + self.rear_after(x, dt).1) / friction;
-        let s0_x = -k / friction;
+        // (4.3) with the plunger at x and chamber O loaded: S = k*·(u − x), S_0 = its share
+        // plus S_{N+1}, with the slope in x and the after-plunger chamber's end state.
+        let rear = self.p.rear;
+        let fed = rear.is_some_and(|r| r.beta_in.is_some());
+        let loaded = |x: f64| {
+            let (a, a_x) = share(k * (u - x));
+            match &rear {
+                None => (a, a_x, RearEnd::default()),
+                Some(r) => {
+                    let e = self.rear_end(r, x, dt, Some((a, a_x)));
+                    (a + r.area_ratio * e.sigma, a_x + r.area_ratio * e.sigma_x, e)
+                }
+            }
+        };
+        // The rear chamber's content in chamber O's balance (fed from O only).
+        let in_balance = |e: &RearEnd| if fed { (e.content, e.content_x) } else { (0.0, 0.0) };
         // The chambers' rates at the start of the sub-step (its own friction direction):
         // the first guess of the plunger's travel, and the error estimate below.
-        let (x0, s0_start) = (self.plunger(), (self.s + self.rear_force) / friction);
+        let r_start = rear.map_or(0.0, |r| r.area_ratio);
+        let (x0, s0_start) = (self.plunger(), share(self.s).0 + r_start * self.rear_sigma);
         w.start.clear();
         w.start.extend((0..n).map(|i| self.rate(i, s0_start, x0, w.sr[i], self.q[i])));
         let guess: f64 =
             (0..n).map(|i| self.p.chambers[i].count * (self.q[i] + w.start[i] * dt).clamp(0.0, self.p.chambers[i].stroke)).sum();
         // Where chamber O's pressure vanishes (S_0 = 0): u without an after-plunger
-        // chamber, else between u and the chamber's content.
-        let x_free = if self.p.rear_beta.is_some() && self.rear > u { bisect(u, self.rear, |x| s0_of(x) > 0.0) } else { u };
-        let x = if self.balance(x_free, 0.0, 0.0, &frame, &mut w.next).0 >= 0.0 {
-            x_free // lifted off: the chambers' pistons are ahead of the plunger
+        // chamber, else between u and where its content no longer fills it.
+        let full_at = rear.map_or(u, |r| self.rear / r.area_ratio);
+        let x_free = if rear.is_some() && full_at > u { bisect(u, full_at, |x| loaded(x).0 > 0.0) } else { u };
+        let unloaded = rear.map(|r| self.rear_end(&r, x_free, dt, None)).unwrap_or_default();
+        let (x, rear_end) = if self.balance(x_free, 0.0, 0.0, &frame, &mut w.next).0 + in_balance(&unloaded).0 >= 0.0 {
+            (x_free, unloaded) // lifted off: the chambers' pistons are ahead of the plunger
         } else {
             let x = root_decreasing(-1e-12, x_free, guess, |x| {
-                let s0 = s0_of(x);
-                self.balance(x, s0.max(0.0), if s0 > 0.0 { s0_x } else { 0.0 }, &frame, &mut w.next)
+                let (s0, s0_x, e) = loaded(x);
+                let (c, c_x) = in_balance(&e);
+                let (b, b_x) = self.balance(x, s0.max(0.0), if s0 > 0.0 { s0_x } else { 0.0 }, &frame, &mut w.next);
+                (b + c, b_x + c_x)
             });
-            self.balance(x, s0_of(x).max(0.0), 0.0, &frame, &mut w.next);
-            x
+            let (s0, _, e) = loaded(x);
+            self.balance(x, s0.max(0.0), 0.0, &frame, &mut w.next);
+            (x, e)
         };
         // The local error: for backward Euler the start rates against the travel the
         // sub-step took, ½·|Δq − ṙ₀·h|; for BDF2 with three sub-steps behind it its local
@@ -545,6 +586,7 @@ impl Member {
         let full_trail = bdf && h2 > 0.0 && self.dir_trail_2 == direction;
         let order = if full_trail { 3 } else { 2 };
         let mut err = 0.0;
+        let mut order = order;
         if dt > 0.0 {
             for (i, (&q_end, ch)) in w.next.iter().zip(&self.p.chambers).enumerate() {
                 let dq = q_end - self.q[i];
@@ -555,13 +597,21 @@ impl Member {
                 };
                 err += ch.count * e;
             }
+            // The after-plunger chamber's content, backward Euler: ½·|Δc − ċ(start)·h|
+            // (where it flows; free filling follows the capacity exactly).
+            if let Some(r) = &rear {
+                let e = 0.5 * (rear_end.content - self.rear - self.rear_rate(r, s0_start) * dt).abs();
+                if e > err {
+                    order = 2;
+                }
+                err += e;
+            }
             // (a NaN estimate is no evidence of a small error: refused where it can be)
             if err > bound || (err.is_nan() && bound.is_finite()) {
                 self.scratch = w;
                 return Err(err);
             }
         }
-        let (rear, rear_force) = self.rear_after(x, dt);
         let s_new = k * (u - x);
         let work = 0.5 * (self.s + s_new) * (u - self.u);
         let stored_old = self.stored_mechanical();
@@ -610,7 +660,7 @@ impl Member {
             // (one within the tolerance, a host's rounding, leaves it).
             (self.h_trail, self.dir_trail, self.dir_trail_2) = ([0.0; 2], 0.0, 0.0);
         }
-        (self.rear, self.rear_force) = (rear, rear_force);
+        (self.rear, self.rear_sigma) = (rear_end.content, rear_end.sigma);
         self.s = s_new;
         self.u = u;
         // Throttling and seal friction: what the work did not store or give to the gas;
@@ -638,7 +688,7 @@ impl Member {
             self.oil.temperature,
             self.oil.heat_lost,
             self.rear,
-            self.rear_force,
+            self.rear_sigma,
             self.next_dt,
             self.h_trail[0],
             self.h_trail[1],
@@ -687,7 +737,7 @@ impl Member {
             *q = x;
         }
         (self.s, self.u, self.work, self.dissipated, self.power) = (s[0], s[1], s[2], s[3], s[4]);
-        (self.rear, self.rear_force, self.next_dt) = (s[7], s[8], s[9]);
+        (self.rear, self.rear_sigma, self.next_dt) = (s[7], s[8], s[9]);
         (self.h_trail, self.dir_trail, self.dir_trail_2) = ([s[10], s[11]], s[12], s[13]);
         for (t, d) in self.trail.iter_mut().zip(trail.chunks(2)) {
             t.dq = [d[0], d[1]];

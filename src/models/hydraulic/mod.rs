@@ -7,3 +7,4 @@ pub mod damper;
 pub mod fmu;
 pub mod oil;
 pub mod orifice;
+pub mod rear;

@@ -2,6 +2,7 @@
 
 use super::*;
 use crate::models::hydraulic::chambers::{Chamber, Member, MemberParams, Return};
+use crate::models::hydraulic::rear::Rear;
 
 /// Offsets of a chamber block's parameters from its first value reference (the order in
 /// which `chamber_block` declares them and the reader takes them).
@@ -43,7 +44,10 @@ pub const BETA_FOLLOWS_T: usize = vr_of(&TABLE, "beta_follows_T");
 pub const EXPANSION: usize = vr_of(&TABLE, "expansion");
 pub const T_REF: usize = vr_of(&TABLE, "T_ref");
 pub const S_REAR: usize = vr_of(&TABLE, "S_rear");
-pub const N_VARS: usize = 47;
+pub const BETA_REAR_IN: usize = vr_of(&TABLE, "beta_rear_in");
+pub const REAR_AREA: usize = vr_of(&TABLE, "rear_area");
+pub const P_REAR: usize = vr_of(&TABLE, "p_rear");
+pub const N_VARS: usize = 50;
 
 const NAMES: [[&str; CHAMBER]; 2] = [
     ["n_1", "beta_1", "stroke_1", "kappa_1", "return_1", "S_R0_1", "k_R_1", "l_gas_1", "n_gas_1"],
@@ -166,14 +170,48 @@ const fn variables() -> [Variable; N_VARS] {
             1e12,
             "N.s2/m2",
             "kN.s2/m2",
-            "Resistance coefficient of the after-plunger chamber's outflow (4.34), reduced; 0: no after-plunger chamber",
+            "Resistance coefficient beta_out of the after-plunger chamber's outflow (4.34), reduced; 0: no after-plunger chamber",
         ),
     );
     put(
         &mut v,
         &mut at,
-        Variable::output("S_rear", "N", "kN", Some(0.0), true, "Force S_N+1 of the compressed after-plunger chamber (4.34)"),
+        Variable::output(
+            "S_rear",
+            "N",
+            "kN",
+            Some(0.0),
+            true,
+            "Force S_N+1 of the after-plunger chamber on the plunger's rear face (4.3), (4.34)",
+        ),
     );
+    put(
+        &mut v,
+        &mut at,
+        Variable::parameter(
+            "beta_rear_in",
+            1e5,
+            0.0,
+            1e12,
+            "N.s2/m2",
+            "kN.s2/m2",
+            "Resistance coefficient of the channel from chamber O into the after-plunger chamber, reduced (4.27), (4.34); 0: the chamber is refilled from the reservoir through a non-return valve instead",
+        ),
+    );
+    put(
+        &mut v,
+        &mut at,
+        Variable::parameter(
+            "rear_area",
+            0.0,
+            0.0,
+            1.0,
+            "m2",
+            "cm2",
+            "Area F_N+1 of the after-plunger chamber (the plunger less its rod), at most plunger_area; 0: plunger_area (a through rod)",
+        ),
+    );
+    put(&mut v, &mut at, Variable::output("p_rear", "Pa", "MPa", Some(0.0), true, "Pressure in the after-plunger chamber (4.34)"));
     put(
         &mut v,
         &mut at,
@@ -219,11 +257,11 @@ pub static META: ModelMeta = ModelMeta {
     docs: ModelDocs {
         summary: "A plunger presses liquid from chamber O through throttling channels into up to two types of chambers (a_i each), each with a \
 return mechanism (spring or gas), a stroke and seal friction; the liquid column's compressibility and element k are in series. Works in \
-compression (q &lt; 0); it lifts off when the chambers' pistons are ahead of the coupling, and the return mechanisms push them back. With beta_rear &gt; 0 the after-plunger chamber (4.34) fills through a non-return valve as the plunger advances and is compressed when the plunger returns faster than its liquid can leave: the member then also resists extension, about beta_rear*v^2.",
+compression (q &lt; 0); it lifts off when the chambers' pistons are ahead of the coupling, and the return mechanisms push them back. With beta_rear &gt; 0 the after-plunger chamber (4.34) of area rear_area takes part: fed from chamber O through its channel (beta_rear_in), it takes the liquid the plunger's rear side makes room for; with a rod (rear_area &lt; plunger_area) a compression also pressurises it, and on the return stroke its liquid goes back to chamber O through beta_rear: the member then also resists extension, about beta_rear*v^2 for a through rod. With beta_rear_in = 0 it is refilled from the reservoir through a non-return valve instead.",
         source: "Manashkin, Myamlin, Prikhodko (2007), chapter 4 (lines 1155-1315); gas return in the form of (5.6).",
         equations: &[
-            ("(4.3)", "Plunger seal friction and the after-plunger chamber: S_0 = (S + S_N+1)/(1 + kappa_0*sign(dq/dt))."),
-            ("(4.34)", "After-plunger chamber: S_N+1 = E_fl*F0*(q*/x - 1) while its liquid q* exceeds the plunger position x; outflow sqrt(S_N+1/beta_rear)."),
+            ("(4.3)", "Plunger seal friction and the after-plunger chamber: S_0 = S/(1 + kappa_0*sign(dq/dt)*sign(S)) + S_N+1 (read: the friction on the coupling's share, opposing the plunger; the printed form where S_N+1 = 0)."),
+            ("(4.34)", "After-plunger chamber of area F_N+1 = r*F0, capacity r*x (reduced, x the plunger position): reduced force sigma = E_fl*F0*(c/(r*x) - 1) while its liquid content c exceeds the capacity, S_N+1 = r*sigma on the plunger; rates sqrt((p_O*F0 - sigma)/beta_rear_in) in from chamber O, sqrt((sigma - p_O*F0)/beta_rear) back, c part of chamber O's volume balance."),
             ("(4.11)-(4.12), (4.25)-(4.26)", "Liquid column k_lq = (E_lq + p_mean)*F0/l in series with element k, E_lq of AMG-10 at the mean pressure p_mean."),
             ("(4.27)", "Chamber rates sqrt(|S_0 - S_i|/beta_i) beyond the friction band, stop conditions at 0 and Delta_i."),
             ("(5.6)", "Gas return S_R0*(l/(l - q))^n."),
@@ -289,13 +327,27 @@ pub fn read(values: &[f64]) -> Result<MemberParams, String> {
         adiabatic: values[ADIABATIC] != 0.0,
         mean_pressure: values[MEAN_PRESSURE],
         kappa_0: values[KAPPA_0],
-        rear_beta: if values[BETA_REAR] > 0.0 { Some(values[BETA_REAR]) } else { None },
+        rear: rear(values)?,
         k_liquid: None,
         thermal: ThermalParams { capacity: values[C_OIL], conductance: values[ALPHA], ambient: values[T_AMBIENT] },
         tolerance: values[TOLERANCE],
         beta_expansion: if values[BETA_FOLLOWS_T] != 0.0 { values[EXPANSION] } else { 0.0 },
         beta_t_ref: values[T_REF],
     })
+}
+
+/// The after-plunger chamber (4.34) from `beta_rear`, `beta_rear_in` and `rear_area`.
+fn rear(values: &[f64]) -> Result<Option<Rear>, String> {
+    if values[BETA_REAR] <= 0.0 {
+        return Ok(None);
+    }
+    let (area, f0) = (values[REAR_AREA], values[PLUNGER_AREA]);
+    if area > f0 {
+        return Err(format!("rear_area = {area} m2: must not exceed plunger_area = {f0} m2 (the rear face is the plunger less its rod)"));
+    }
+    let area_ratio = if area > 0.0 { area / f0 } else { 1.0 };
+    let beta_in = if values[BETA_REAR_IN] > 0.0 { Some(values[BETA_REAR_IN]) } else { None };
+    Ok(Some(Rear { beta_out: values[BETA_REAR], beta_in, area_ratio }))
 }
 
 /// The `HydraulicMember` FMU model.
@@ -336,6 +388,7 @@ impl CouplingModel for HydraulicMember {
         values[Q_2] = if self.present[1] { *qs.next().unwrap_or(&0.0) } else { 0.0 };
         values[K_SERIES] = m.k_series();
         values[S_REAR] = m.rear_force();
+        values[P_REAR] = m.rear_pressure();
     }
     fn save_state(&self) -> Vec<f64> {
         self.m.save()

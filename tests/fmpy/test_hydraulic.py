@@ -106,3 +106,30 @@ def test_hydraulic_member_with_after_plunger_chamber_works_both_ways():
         assert abs(x - y) < 0.01 * abs(y)
     assert bal_a < 1e-9 and bal_b < 1e-9
     f.cleanup()
+
+
+def test_a_chambers_values_on_its_own_piston_are_reduced_to_the_plunger():
+    """(4.7), (4.23): chamber 1 given on its own piston of area F_1 = 0.4*F0 (force 8 kN,
+    stiffness 0.16 MN/m, stroke 150 mm) is the default chamber given reduced (20 kN,
+    1 MN/m, 60 mm); its piston travels F0/F_1 times the reduced displacement."""
+    f = Fmu("HydraulicMember")
+    f0 = f.start("plunger_area")
+    own = {"area_1": 0.4 * f0, "S_R0_1": 0.4 * f.start("S_R0_1"), "k_R_1": 0.16 * f.start("k_R_1"), "stroke_1": f.start("stroke_1") / 0.4}
+
+    def run(reals):
+        s = f.slave(reals=reals)
+        t, h, rows = 0.0, 1e-3, []
+        for _ in range(400):
+            q = -0.04 * math.sin(math.pi * t / 0.4) ** 2
+            s.setReal([f.vr["q"], f.vr["v"]], [q, 0.0])
+            s.doStep(currentCommunicationPoint=t, communicationStepSize=h)
+            t += h
+            rows.append(s.getReal([f.vr["S"], f.vr["q_1"], f.vr["q_1_piston"], f.vr["E_abs"]]))
+        return rows
+
+    reduced, given = run({}), run(own)
+    for (sa, qa, pa, ea), (sb, qb, pb, eb) in zip(reduced, given):
+        assert abs(sa - sb) <= 1e-9 * max(abs(sa), 1.0) and abs(ea - eb) <= 1e-9 * max(ea, 1.0)
+        assert qa == pa and abs(pb - qb / 0.4) <= 1e-12 * max(pb, 1e-9)
+    assert max(r[1] for r in given) > 0.01, "the chamber's piston moved"
+    f.cleanup()

@@ -16,12 +16,15 @@ pub mod chamber {
     pub const K_R: usize = 6;
     pub const L_GAS: usize = 7;
     pub const N_GAS: usize = 8;
+    pub const AREA: usize = 9;
 }
 
 pub const T_OIL: usize = vr_of(&TABLE, "T_oil");
 pub const Q_AMBIENT: usize = vr_of(&TABLE, "Q_ambient");
 pub const Q_1: usize = vr_of(&TABLE, "q_1");
 pub const Q_2: usize = vr_of(&TABLE, "q_2");
+pub const Q_1_PISTON: usize = vr_of(&TABLE, "q_1_piston");
+pub const Q_2_PISTON: usize = vr_of(&TABLE, "q_2_piston");
 pub const K_SERIES: usize = vr_of(&TABLE, "k_series");
 pub const K_K: usize = vr_of(&TABLE, "k_k");
 pub const PLUNGER_AREA: usize = vr_of(&TABLE, "plunger_area");
@@ -29,9 +32,9 @@ pub const LIQUID_LENGTH: usize = vr_of(&TABLE, "liquid_length");
 pub const ADIABATIC: usize = vr_of(&TABLE, "adiabatic");
 pub const MEAN_PRESSURE: usize = vr_of(&TABLE, "mean_pressure");
 pub const KAPPA_0: usize = vr_of(&TABLE, "kappa_0");
-/// Chamber blocks: count, beta, stroke, kappa, return kind, S_R0, k_R, l_gas, n_gas.
+/// Chamber blocks: count, beta, stroke, kappa, return kind, S_R0, k_R, l_gas, n_gas, area.
 pub const CHAMBER_1: usize = vr_of(&TABLE, "n_1");
-pub const CHAMBER: usize = 9;
+pub const CHAMBER: usize = 10;
 pub const CHAMBER_2: usize = vr_of(&TABLE, "n_2");
 pub const C_OIL: usize = vr_of(&TABLE, "C_oil");
 pub const ALPHA: usize = vr_of(&TABLE, "alpha");
@@ -47,11 +50,11 @@ pub const S_REAR: usize = vr_of(&TABLE, "S_rear");
 pub const BETA_REAR_IN: usize = vr_of(&TABLE, "beta_rear_in");
 pub const REAR_AREA: usize = vr_of(&TABLE, "rear_area");
 pub const P_REAR: usize = vr_of(&TABLE, "p_rear");
-pub const N_VARS: usize = 50;
+pub const N_VARS: usize = 54;
 
 const NAMES: [[&str; CHAMBER]; 2] = [
-    ["n_1", "beta_1", "stroke_1", "kappa_1", "return_1", "S_R0_1", "k_R_1", "l_gas_1", "n_gas_1"],
-    ["n_2", "beta_2", "stroke_2", "kappa_2", "return_2", "S_R0_2", "k_R_2", "l_gas_2", "n_gas_2"],
+    ["n_1", "beta_1", "stroke_1", "kappa_1", "return_1", "S_R0_1", "k_R_1", "l_gas_1", "n_gas_1", "area_1"],
+    ["n_2", "beta_2", "stroke_2", "kappa_2", "return_2", "S_R0_2", "k_R_2", "l_gas_2", "n_gas_2", "area_2"],
 ];
 
 /// The defaults of one chamber type.
@@ -83,7 +86,7 @@ const fn chamber_block(v: &mut [Variable; N_VARS], at: usize, n: &[&'static str;
         1.0,
         "m",
         "mm",
-        "Stroke Delta_i of the chamber's piston, reduced (4.23), (4.27)",
+        "Stroke Delta_i of the chamber's piston (4.27): on its own area where area_i > 0, else reduced (4.23)",
     );
     v[at + chamber::KAPPA] = Variable::parameter(n[chamber::KAPPA], 0.02, 0.0, 0.9, "", "", "Seal friction coefficient kappa_i (4.27)");
     v[at + chamber::RETURN] = Variable::integer_parameter(
@@ -93,8 +96,24 @@ const fn chamber_block(v: &mut [Variable; N_VARS], at: usize, n: &[&'static str;
         1,
         "Return mechanism: 0 linear spring S_R0 + k_R*q; 1 gas S_R0*(l_gas/(l_gas - q))^n_gas (5.6)",
     );
-    v[at + chamber::S_R0] = Variable::parameter(n[chamber::S_R0], s0, 0.0, 1e8, "N", "kN", "Initial (reduced) return force S_R0");
-    v[at + chamber::K_R] = Variable::parameter(n[chamber::K_R], 1e6, 0.0, 1e12, "N/m", "MN/m", "Spring stiffness k_R (return 0)");
+    v[at + chamber::S_R0] = Variable::parameter(
+        n[chamber::S_R0],
+        s0,
+        0.0,
+        1e8,
+        "N",
+        "kN",
+        "Initial return force S_R0: S*_R on the chamber's piston where area_i > 0, else reduced to the plunger (4.7)",
+    );
+    v[at + chamber::K_R] = Variable::parameter(
+        n[chamber::K_R],
+        1e6,
+        0.0,
+        1e12,
+        "N/m",
+        "MN/m",
+        "Spring stiffness k_R (return 0): on the chamber's piston where area_i > 0, else reduced",
+    );
     v[at + chamber::L_GAS] = Variable::parameter(
         n[chamber::L_GAS],
         0.2,
@@ -102,10 +121,19 @@ const fn chamber_block(v: &mut [Variable; N_VARS], at: usize, n: &[&'static str;
         100.0,
         "m",
         "mm",
-        "Reduced gas column length V_0/F_0 (return 1); must exceed the stroke",
+        "Gas column length (return 1): V_0/F_i where area_i > 0, else reduced V_0/F_0; must exceed the stroke",
     );
     v[at + chamber::N_GAS] =
         Variable::parameter(n[chamber::N_GAS], 1.3, 1.0, 2.0, "", "", "Polytropic index n (return 1): 1 isothermal, 1.4 adiabatic");
+    v[at + chamber::AREA] = Variable::parameter(
+        n[chamber::AREA],
+        0.0,
+        0.0,
+        1.0,
+        "m2",
+        "cm2",
+        "Area F_i of the chamber's piston (4.7): its stroke, return force, stiffness and gas length are then given on its own piston and reduced to the plunger; 0: they are given reduced",
+    );
 }
 
 const fn variables() -> [Variable; N_VARS] {
@@ -119,6 +147,23 @@ const fn variables() -> [Variable; N_VARS] {
         Variable::output("q_1", "m", "mm", Some(0.0), true, "Reduced piston displacement in the chambers of type 1 (4.23)"),
     );
     put(&mut v, &mut at, Variable::output("q_2", "m", "mm", Some(0.0), true, "Reduced piston displacement in the chambers of type 2"));
+    put(
+        &mut v,
+        &mut at,
+        Variable::output(
+            "q_1_piston",
+            "m",
+            "mm",
+            Some(0.0),
+            true,
+            "Travel of the pistons of type 1 on their own area, F0*q_1/F_1 (4.23) (q_1 where area_1 = 0)",
+        ),
+    );
+    put(
+        &mut v,
+        &mut at,
+        Variable::output("q_2_piston", "m", "mm", Some(0.0), true, "Travel of the pistons of type 2 on their own area, F0*q_2/F_2 (4.23)"),
+    );
     put(
         &mut v,
         &mut at,
@@ -262,6 +307,7 @@ compression (q &lt; 0); it lifts off when the chambers' pistons are ahead of the
         equations: &[
             ("(4.3)", "Plunger seal friction and the after-plunger chamber: S_0 = S/(1 + kappa_0*sign(dq/dt)*sign(S)) + S_N+1 (read: the friction on the coupling's share, opposing the plunger; the printed form where S_N+1 = 0)."),
             ("(4.34)", "After-plunger chamber of area F_N+1 = r*F0, capacity r*x (reduced, x the plunger position): reduced force sigma = E_fl*F0*(c/(r*x) - 1) while its liquid content c exceeds the capacity, S_N+1 = r*sigma on the plunger; rates sqrt((p_O*F0 - sigma)/beta_rear_in) in from chamber O, sqrt((sigma - p_O*F0)/beta_rear) back, c part of chamber O's volume balance."),
+            ("(4.7), (4.23)", "A chamber's values given on its own piston (area_i &gt; 0) reduced to the plunger: S_R = S*_R*F0/F_i, q_i = F_i*q*_i/F0 (stroke, gas length), k_R = k*_R*(F0/F_i)^2; beta_i is always the channel's resistance reduced to the plunger (4.28)."),
             ("(4.11)-(4.12), (4.25)-(4.26)", "Liquid column k_lq = (E_lq + p_mean)*F0/l in series with element k, E_lq of AMG-10 at the mean pressure p_mean."),
             ("(4.27)", "Chamber rates sqrt(|S_0 - S_i|/beta_i) beyond the friction band, stop conditions at 0 and Delta_i."),
             ("(5.6)", "Gas return S_R0*(l/(l - q))^n."),
@@ -288,8 +334,9 @@ pub fn read(values: &[f64]) -> Result<MemberParams, String> {
         if values[at + chamber::COUNT] == 0.0 {
             continue;
         }
+        let g = Reduction::of(values, at)?;
         let ret = if values[at + chamber::RETURN] == 0.0 {
-            Return::Spring { s0: values[at + chamber::S_R0], k: values[at + chamber::K_R] }
+            Return::Spring { s0: g.force * values[at + chamber::S_R0], k: g.stiffness * values[at + chamber::K_R] }
         } else {
             if values[at + chamber::L_GAS] <= values[at + chamber::STROKE] {
                 return Err(format!(
@@ -300,12 +347,16 @@ pub fn read(values: &[f64]) -> Result<MemberParams, String> {
                     values[at + chamber::STROKE]
                 ));
             }
-            Return::Gas { s0: values[at + chamber::S_R0], l: values[at + chamber::L_GAS], n: values[at + chamber::N_GAS] }
+            Return::Gas {
+                s0: g.force * values[at + chamber::S_R0],
+                l: g.length * values[at + chamber::L_GAS],
+                n: values[at + chamber::N_GAS],
+            }
         };
         chambers.push(Chamber {
             count: values[at + chamber::COUNT],
             beta: values[at + chamber::BETA],
-            stroke: values[at + chamber::STROKE],
+            stroke: g.length * values[at + chamber::STROKE],
             kappa: values[at + chamber::KAPPA],
             ret,
             profile: None,
@@ -336,6 +387,41 @@ pub fn read(values: &[f64]) -> Result<MemberParams, String> {
     })
 }
 
+/// (4.7), (4.23): the factors that reduce a chamber's values given on its own piston
+/// (area F_i) to the plunger (area F0): forces by F0/F_i, lengths by F_i/F0, stiffnesses
+/// by (F0/F_i)²; all 1 where the values are given reduced (area 0).
+struct Reduction {
+    force: f64,
+    length: f64,
+    stiffness: f64,
+}
+
+impl Reduction {
+    fn of(values: &[f64], at: usize) -> Result<Reduction, String> {
+        let (area, f0) = (values[at + chamber::AREA], values[PLUNGER_AREA]);
+        if area == 0.0 || f0 <= 0.0 {
+            // (f0 ≤ 0 is named below, with the member's other sizes.)
+            return Ok(Reduction { force: 1.0, length: 1.0, stiffness: 1.0 });
+        }
+        let ratio = f0 / area;
+        if !(1e-3..=1e3).contains(&ratio) {
+            let name = if at == CHAMBER_1 { "area_1" } else { "area_2" };
+            return Err(format!("{name} = {area} m2: its ratio to plunger_area = {f0} m2 must lie within 1e-3...1e3"));
+        }
+        Ok(Reduction { force: ratio, length: 1.0 / ratio, stiffness: ratio * ratio })
+    }
+
+    /// The factor from a reduced travel to the piston's own (F0/F_i).
+    fn piston(values: &[f64], at: usize) -> f64 {
+        let area = values[at + chamber::AREA];
+        if area > 0.0 {
+            values[PLUNGER_AREA] / area
+        } else {
+            1.0
+        }
+    }
+}
+
 /// The after-plunger chamber (4.34) from `beta_rear`, `beta_rear_in` and `rear_area`.
 fn rear(values: &[f64]) -> Result<Option<Rear>, String> {
     if values[BETA_REAR] <= 0.0 {
@@ -355,8 +441,10 @@ fn rear(values: &[f64]) -> Result<Option<Rear>, String> {
 pub struct HydraulicMember {
     m: Member,
     h_max: f64,
-    /// Which chamber types are present (for the q_1, q_2 outputs).
+    /// Which chamber types are present (for the q_1, q_2 outputs), and each type's factor
+    /// from reduced to its own piston's travel.
     present: [bool; 2],
+    to_piston: [f64; 2],
 }
 
 impl CouplingModel for HydraulicMember {
@@ -367,9 +455,10 @@ impl CouplingModel for HydraulicMember {
     fn new(values: &[f64]) -> Result<Self, String> {
         let p = read(values)?;
         let present = [values[CHAMBER_1] != 0.0, values[CHAMBER_2] != 0.0];
+        let to_piston = [Reduction::piston(values, CHAMBER_1), Reduction::piston(values, CHAMBER_2)];
         let mut m = Member::new(p, values[T_START]);
         m.move_to(values[coupling::Q], 0.0);
-        Ok(HydraulicMember { m, h_max: values[H_MAX], present })
+        Ok(HydraulicMember { m, h_max: values[H_MAX], present, to_piston })
     }
     fn max_substep(&self) -> f64 {
         self.h_max
@@ -386,6 +475,8 @@ impl CouplingModel for HydraulicMember {
         let mut qs = m.q.iter();
         values[Q_1] = if self.present[0] { *qs.next().unwrap_or(&0.0) } else { 0.0 };
         values[Q_2] = if self.present[1] { *qs.next().unwrap_or(&0.0) } else { 0.0 };
+        values[Q_1_PISTON] = self.to_piston[0] * values[Q_1];
+        values[Q_2_PISTON] = self.to_piston[1] * values[Q_2];
         values[K_SERIES] = m.k_series();
         values[S_REAR] = m.rear_force();
         values[P_REAR] = m.rear_pressure();

@@ -224,7 +224,10 @@ fn bench_10_1_1_through_the_packaged_fmu() {
 /// 0.02 m/s and 18.8 kN at 0.15 m/s (the old u·d/ν gave 27.7 and 52.0 kN); at 20 °C and
 /// 0.6 m/s 77.5 kN with the nozzle's ξ = 1.58, 124.9 kN with the thin wall's. Measured:
 /// 1.575, 18.75, 77.44 and 127.86 kN (the thin wall's ξ here is (4.32) at the solved Re_p,
-/// 2.6 % above the review's).
+/// 2.6 % above the review's), with the density at the atmosphere. The first three hold
+/// the outlet at 100 MPa (to keep the nozzle's ξ), where the outlet liquid is denser by
+/// ε_ad(p_i) of (4.16) (4.9): 3.1 % at −60 °C, 4.4 % at 20 °C; Re_p does not depend on ρ
+/// (Re_p = u·d·√ξ/ν), so the force rises by exactly that factor.
 #[test]
 fn port_resistance_in_the_pressure_drops_reynolds_number() {
     use railfmu::fmi::CouplingModel;
@@ -237,12 +240,17 @@ fn port_resistance_in_the_pressure_drops_reynolds_number() {
     for (t, p_out, v, want) in
         [(213.15, 1e8, 0.02, 1.575e3), (213.15, 1e8, 0.15, 18.75e3), (293.15, 1e8, 0.6, 77.44e3), (293.15, 0.1e6, 0.6, 127.86e3)]
     {
+        let denser = 1.0 + railfmu::models::hydraulic::compressibility::eps_ad((p_out - 101_325.0f64).max(0.0) * 1e-6, t - 273.15);
+        let want = want * denser;
         let s = force(t, p_out, v);
         println!("T {t} K, p_out {p_out:e} Pa, {v} m/s: {:.2} kN", s * 1e-3);
         assert!((s / want - 1.0).abs() < 2e-3, "{s} against {want}");
     }
-    // The back-pressure rule does not lower a laminar nozzle's resistance.
-    assert!((force(213.15, 0.1e6, 0.02) / force(213.15, 1e8, 0.02) - 1.0).abs() < 1e-9);
+    // The back-pressure rule does not lower a laminar nozzle's resistance: only the outlet
+    // liquid's density differs.
+    let denser = 1.0 + railfmu::models::hydraulic::compressibility::eps_ad((1e8 - 101_325.0) * 1e-6, -60.0);
+    let ratio = force(213.15, 0.1e6, 0.02) * denser / force(213.15, 1e8, 0.02);
+    assert!((ratio - 1.0).abs() < 1e-8, "{ratio}");
     // A fast, hot flow beyond (4.30)'s range (10 m/s at 80 degC with the outlet held up):
     // one warning that says so; the slow cold flow below it (laminar) gets none.
     let warnings_of = |t: f64, v: f64| {
@@ -465,4 +473,28 @@ fn the_liquid_column_in_series_with_element_k() {
     }
     let e = HydraulicDamper::new(&vals).map(|_| ()).expect_err("a dashpot with a column is refused");
     assert!(e.starts_with("beta_k = 10000"), "{e}");
+}
+
+/// (4.29) through the damper: a second thin-wall section equal to the port passes the same
+/// flow at the same Re_p, so at a steady rate the force is exactly twice the port's alone;
+/// a second section given by one area only is refused by name.
+#[test]
+fn a_second_section_in_series_adds_its_drop_4_29() {
+    let base = [("plunger_area", 2e-3), ("port_kind", 0.0), ("C_oil", 1e12)];
+    for v in [0.01, 0.15, 0.6] {
+        let one = out_of(&drive_damper(&base, 1e-3, 3.0, |time| v * time, |_, _| {}), "S");
+        let mut sets = base.to_vec();
+        sets.extend([("port2_area_c", 5e-6), ("port2_area_e", 5e-6), ("port2_kind", 0.0), ("port2_d_h", 2.5e-3)]);
+        let two = out_of(&drive_damper(&sets, 1e-3, 3.0, |time| v * time, |_, _| {}), "S");
+        println!("v {v}: {:.4} N with one section, {:.4} N with two", one, two);
+        assert!((two / one - 2.0).abs() < 1e-6, "v {v}: {two} vs 2 x {one}");
+    }
+    use railfmu::fmi::CouplingModel;
+    use railfmu::models::hydraulic::fmu::{HydraulicDamper, DAMPER_META};
+    let mut vals: Vec<f64> = DAMPER_META.variables.iter().map(|x| x.start).collect();
+    for (n, x) in [("plunger_area", 2e-3), ("port2_area_c", 5e-6)] {
+        vals[DAMPER_META.vr(n).unwrap() as usize] = x;
+    }
+    let err = HydraulicDamper::new(&vals).unwrap_err();
+    assert!(err.contains("port2_area_e = 0"), "{err}");
 }

@@ -25,7 +25,7 @@
 //! says must be integrated for a series of impacts; for C → 0 it is (4.39) itself.
 
 use super::oil::Oil;
-use super::orifice::{self, Port};
+use super::orifice::{self, Port, Section};
 use crate::numeric::{self, Substep};
 use crate::thermal::{ThermalNode, ThermalParams};
 
@@ -34,17 +34,29 @@ use crate::thermal::{ThermalNode, ThermalParams};
 pub struct Ports {
     /// Plunger area F0 [m²].
     pub plunger_area: f64,
-    /// Port area in compression and in extension [m²].
-    pub area_c: f64,
-    pub area_e: f64,
-    pub kind: Port,
-    /// Port length over hydraulic diameter, and the hydraulic diameter [m].
-    pub l_over_d: f64,
-    pub d_h: f64,
-    /// Wall friction coefficient λ of a nozzle (4.30).
-    pub lambda: f64,
-    /// Pressure on the ports' outlet side [Pa] (the back-pressure rule after (4.33)).
+    /// The channel's port, and a second section in series after it (4.29).
+    pub port: Section,
+    pub second: Option<Section>,
+    /// Pressure on the ports' outlet side [Pa] (absolute: the back-pressure rule after
+    /// (4.33)); its excess over the atmosphere sets the density ρ_i (4.9).
     pub p_out: f64,
+    /// Whether the outlet liquid's compression is adiabatic ((4.16)) or isothermal
+    /// ((4.14)) for ρ_i.
+    pub adiabatic: bool,
+}
+
+/// The atmospheric pressure [Pa] over which (4.9) counts the excess p_i.
+const ATMOSPHERE: f64 = 101_325.0;
+
+impl Ports {
+    /// (4.9) with ε of (4.14)/(4.16): the density ρ_i = ρ·(1 + ε(p_i, t)) of the liquid in
+    /// the outlet chamber, p_i the excess of p_out over the atmosphere ((4.18) is its
+    /// first-order form ρ·(1 + p_i/E)).
+    pub fn density(&self, rho: f64, t: f64) -> f64 {
+        let (p, t_c) = ((self.p_out - ATMOSPHERE).max(0.0) * 1e-6, t.clamp(213.15, 423.15) - 273.15);
+        let eps = if self.adiabatic { super::compressibility::eps_ad(p, t_c) } else { super::compressibility::eps_iso(p, t_c) };
+        rho * (1.0 + eps)
+    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -190,12 +202,13 @@ impl Damper {
                 (b * p.oil.density(t) / p.oil.density(p.t_ref), None)
             }
             Some(ports) => {
-                let area = if dir > 0.0 { ports.area_e } else { ports.area_c };
-                // Port velocity from continuity; ξ in Re_p (4.30)-(4.33).
-                let u = ports.plunger_area * v_d.abs() / area;
-                let shape = orifice::Shape { kind: ports.kind, d_h: ports.d_h, l_over_d: ports.l_over_d, lambda: ports.lambda };
-                let port = orifice::port_xi(&shape, u, p.oil.viscosity(t), p.oil.density(t), ports.p_out);
-                (orifice::beta(ports.plunger_area, area, p.oil.density(t), port.xi), Some(port))
+                // Port velocities from continuity; ξ in Re_p (4.30)-(4.33), the sections
+                // in series (4.29), the outlet liquid's density (4.9).
+                let list = [ports.port, ports.second.unwrap_or(ports.port)];
+                let sections = if ports.second.is_some() { &list[..] } else { &list[..1] };
+                let rho = ports.density(p.oil.density(t), t);
+                let (beta, port) = orifice::series_beta(ports.plunger_area, sections, dir > 0.0, v_d, p.oil.viscosity(t), rho, ports.p_out);
+                (beta, Some(port))
             }
         }
     }
@@ -350,11 +363,10 @@ impl Damper {
     /// physical). A start from rest passes below the range at a negligible force: the
     /// note waits for a force of 1 kN.
     fn note_range(&mut self, f: &orifice::PortXi, force: f64) {
-        let Some(ports) = self.p.ports else { return };
-        if self.range_note.is_some() || f.in_range || force < 1e3 {
+        if self.p.ports.is_none() || self.range_note.is_some() || f.in_range || force < 1e3 {
             return;
         }
-        let (what, range) = match (ports.kind, f.thin_wall) {
+        let (what, range) = match (f.kind, f.thin_wall) {
             (Port::Nozzle, false) => ("nozzle flow", "(4.30)'s 1e2 < Re_p < 1.5e5"),
             (Port::Nozzle, true) => ("nozzle flow below 0.42 of its inlet pressure (thin-wall xi)", "1e2 < Re_p < 1.5e5"),
             (Port::Diaphragm, _) => ("thin-wall port flow", "(4.31)'s Re_p >= 25"),

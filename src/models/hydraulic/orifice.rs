@@ -61,6 +61,8 @@ pub struct PortXi {
     pub thin_wall: bool,
     /// Whether Re_p lies where the correlation in use holds.
     pub in_range: bool,
+    /// The port's kind.
+    pub kind: Port,
 }
 
 /// ξ of a port through which the liquid (kinematic viscosity ν, density ρ) passes at the
@@ -93,7 +95,7 @@ pub fn port_xi(shape: &Shape, u: f64, nu: f64, rho: f64, p_out: f64) -> PortXi {
     let flow = |xi_of: &dyn Fn(f64) -> f64, range: (f64, f64), thin_wall: bool| {
         let re_p = solve(xi_of);
         let xi = xi_of(re_p);
-        PortXi { xi, re_p, dp: 0.5 * rho * xi * u * u, thin_wall, in_range: re_p > range.0 && re_p < range.1 }
+        PortXi { xi, re_p, dp: 0.5 * rho * xi * u * u, thin_wall, in_range: re_p > range.0 && re_p < range.1, kind: shape.kind }
     };
     match shape.kind {
         Port::Diaphragm => flow(&xi_diaphragm, (DIAPHRAGM_RE_MIN, f64::INFINITY), false),
@@ -113,6 +115,40 @@ pub fn port_xi(shape: &Shape, u: f64, nu: f64, rho: f64, p_out: f64) -> PortXi {
 /// (4.28) with one port: β = 0.5·F0³·ρ·(μ·f)⁻², μ = ξ^(−1/2), so β = 0.5·F0³·ρ·ξ/f².
 pub fn beta(plunger_area: f64, port_area: f64, rho: f64, xi: f64) -> f64 {
     0.5 * plunger_area.powi(3) * rho * xi / (port_area * port_area)
+}
+
+/// One section of a throttling channel: its port area in compression and in extension
+/// [m²] and its shape.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Section {
+    pub area_c: f64,
+    pub area_e: f64,
+    pub shape: Shape,
+}
+
+/// (4.29) with (4.28): β of a channel of sections in series, the liquid passing them in
+/// their order into the outlet pressure `p_out`, at plunger rate `v` [m/s] (`extension`:
+/// the extension areas). Each section k passes the same volume flow F0·v at its own
+/// velocity u_k = F0·v/f_k, so its ξ_k is found in its own Re_p, with its own outlet
+/// pressure (p_out plus the drops of the sections after it: the back-pressure rule of a
+/// nozzle judged where it discharges), and the drops add:
+/// Δp = Σ ρ·ξ_k·u_k²/2, i.e. ξ = Σ (f_m/f_k)²·ξ_k over the smallest area f_m (4.29) and
+/// β = 0.5·F0³·ρ·Σ ξ_k/f_k². Returns β and the section the range note should name: the
+/// first outside its correlation's range, else the one with the largest drop.
+pub fn series_beta(plunger_area: f64, sections: &[Section], extension: bool, v: f64, nu: f64, rho: f64, p_out: f64) -> (f64, PortXi) {
+    let (mut beta_sum, mut p_down) = (0.0, p_out);
+    let mut named: Option<PortXi> = None;
+    for section in sections.iter().rev() {
+        let area = if extension { section.area_e } else { section.area_c };
+        let port = port_xi(&section.shape, plunger_area * v.abs() / area, nu, rho, p_down);
+        beta_sum += beta(plunger_area, area, rho, port.xi);
+        p_down += port.dp;
+        named = match named {
+            Some(n) if !n.in_range || (port.in_range && n.dp >= port.dp) => Some(n),
+            _ => Some(port),
+        };
+    }
+    (beta_sum, named.expect("a channel has at least one section"))
 }
 
 #[cfg(test)]
@@ -166,6 +202,34 @@ mod tests {
         let low = port_xi(&NOZZLE, u, nu, rho, 0.1e6);
         assert!(!open.thin_wall && open.xi > 1.57 && open.xi < 1.7, "{open:?}");
         assert!(low.thin_wall && low.xi > 2.0 && low.xi < 2.8, "{low:?}");
+    }
+
+    #[test]
+    fn sections_in_series_add_their_drops_4_29() {
+        // Two equal thin-wall sections pass the same flow at the same Re_p: exactly twice
+        // the one's β (thin-wall ξ has no back-pressure rule).
+        let (nu, rho, f0) = (2e-5, 850.0, 2e-3);
+        let thin = Section { area_c: 5e-6, area_e: 4e-6, shape: Shape { kind: Port::Diaphragm, ..NOZZLE } };
+        for v in [0.01, 0.15, 0.6] {
+            let (one, _) = series_beta(f0, &[thin], false, v, nu, rho, 0.1e6);
+            let (two, _) = series_beta(f0, &[thin, thin], false, v, nu, rho, 0.1e6);
+            assert!((two / one - 2.0).abs() < 1e-12, "v {v}: {two} vs 2 x {one}");
+            // A wide second section adds its (f_m/f_k)² share of (4.29) and nothing more.
+            let wide = Section { area_c: 50e-6, area_e: 50e-6, ..thin };
+            let (with_wide, _) = series_beta(f0, &[thin, wide], false, v, nu, rho, 0.1e6);
+            let wide_alone = series_beta(f0, &[wide], false, v, nu, rho, 0.1e6).0;
+            assert!((with_wide - one - wide_alone).abs() < 1e-9 * with_wide && wide_alone < 0.02 * one);
+        }
+        // A nozzle discharging into the outlet at 0.1 MPa falls under the 0.42 rule at 0.6
+        // m/s; followed by an equal thin-wall section its outlet is that section's inlet,
+        // above 0.42 of its own: it keeps the nozzle's ξ.
+        let nozzle = Section { area_c: 5e-6, area_e: 5e-6, shape: NOZZLE };
+        let (_, alone) = series_beta(f0, &[nozzle], false, 0.6, nu, rho, 0.1e6);
+        let behind = port_xi(&NOZZLE, f0 * 0.6 / 5e-6, nu, rho, 0.1e6 + port_xi(&thin.shape, f0 * 0.6 / 5e-6, nu, rho, 0.1e6).dp);
+        let (b, _) = series_beta(f0, &[nozzle, thin], false, 0.6, nu, rho, 0.1e6);
+        let thin_b = series_beta(f0, &[thin], false, 0.6, nu, rho, 0.1e6).0;
+        assert!(alone.thin_wall && !behind.thin_wall, "{alone:?} {behind:?}");
+        assert!((b - thin_b - beta(f0, 5e-6, rho, behind.xi)).abs() < 1e-9 * b);
     }
 
     #[test]

@@ -3,7 +3,7 @@
 
 use super::damper::{Damper, DamperParams, Ports};
 use super::oil::{Oil, AMG10};
-use super::orifice::Port;
+use super::orifice::{Port, Section, Shape};
 use crate::coupling;
 use crate::fmi::meta::{vr_of, ModelDocs, ModelMeta, Variable};
 use crate::fmi::CouplingModel;
@@ -206,7 +206,7 @@ const fn oil_block<const N: usize>(v: &mut [Variable; N], at: usize) {
         1,
         0,
         1,
-        "Liquid modulus of the column: 1 adiabatic (4.12), impacts; 0 isothermal (4.11), slow loading",
+        "Liquid modulus of the column, and the compression of the ports' outlet liquid for its density (4.9): 1 adiabatic (4.12), (4.16), impacts; 0 isothermal (4.11), (4.14), slow loading",
     );
 }
 const OIL_N: usize = 27;
@@ -316,6 +316,11 @@ pub const PORT_L_OVER_D: usize = vr_of(&DAMPER_TABLE, "port_l_over_d");
 pub const PORT_D_H: usize = vr_of(&DAMPER_TABLE, "port_d_h");
 pub const LAMBDA: usize = vr_of(&DAMPER_TABLE, "lambda");
 pub const P_OUT: usize = vr_of(&DAMPER_TABLE, "p_out");
+pub const PORT2_C: usize = vr_of(&DAMPER_TABLE, "port2_area_c");
+pub const PORT2_E: usize = vr_of(&DAMPER_TABLE, "port2_area_e");
+pub const PORT2_KIND: usize = vr_of(&DAMPER_TABLE, "port2_kind");
+pub const PORT2_L_OVER_D: usize = vr_of(&DAMPER_TABLE, "port2_l_over_d");
+pub const PORT2_D_H: usize = vr_of(&DAMPER_TABLE, "port2_d_h");
 pub const OIL_AT: usize = vr_of(&DAMPER_TABLE, "beta_c");
 pub const BETA_C: usize = OIL_AT;
 pub const BETA_E: usize = OIL_AT + oil::BETA_E;
@@ -327,7 +332,7 @@ pub const ALPHA: usize = OIL_AT + oil::ALPHA;
 pub const T_AMBIENT: usize = OIL_AT + oil::T_AMBIENT;
 pub const T_START: usize = OIL_AT + oil::T_START;
 pub const H_MAX: usize = OIL_AT + oil::H_MAX;
-pub const N_VARS: usize = 47;
+pub const N_VARS: usize = 52;
 
 const fn damper_variables() -> [Variable; N_VARS] {
     let mut v = coupling::table::<N_VARS>(&[coupling::INTERFACE[0]; N_VARS - 7]);
@@ -381,9 +386,34 @@ const fn damper_variables() -> [Variable; N_VARS] {
             1e8,
             "Pa",
             "MPa",
-            "Pressure on the ports' outlet side: below 0.42 of the inlet a nozzle takes the thin wall's xi (after (4.33))",
+            "Pressure on the ports' outlet side (absolute): below 0.42 of the inlet a nozzle takes the thin wall's xi (after (4.33)); its excess over the atmosphere sets the outlet liquid's density rho_i (4.9)",
         ),
     );
+    put(
+        &mut v,
+        &mut at,
+        Variable::parameter(
+            "port2_area_c",
+            0.0,
+            0.0,
+            1.0,
+            "m2",
+            "mm2",
+            "Area of a second section in series after the port, in compression (4.29); 0 (with port2_area_e): none",
+        ),
+    );
+    put(&mut v, &mut at, Variable::parameter("port2_area_e", 0.0, 0.0, 1.0, "m2", "mm2", "Area of the second section in extension (4.29)"));
+    put(
+        &mut v,
+        &mut at,
+        Variable::integer_parameter("port2_kind", 0, 0, 1, "Second section: 0 thin-wall diaphragm (4.31)-(4.33); 1 nozzle (4.30)"),
+    );
+    put(
+        &mut v,
+        &mut at,
+        Variable::parameter("port2_l_over_d", 2.0, 0.0, 1000.0, "", "", "Second section: length over hydraulic diameter (4.30)"),
+    );
+    put(&mut v, &mut at, Variable::parameter("port2_d_h", 2.5e-3, 0.0, 1.0, "m", "mm", "Second section: hydraulic diameter"));
     oil_block(&mut v, at);
     at += OIL_N;
     assert!(at == N_VARS, "the table holds N_VARS variables");
@@ -412,7 +442,8 @@ dissipated power and cools to ambient; beta follows the oil through its density,
             ("(4.4)-(4.6)", "Element k in series: S = k_k*q_k + beta_k*q_k', q_k = q - q_d (beta_k = 0 by default: a spring); its dashpot's heat goes to the car, not to the oil; in no time it keeps its force."),
             ("(4.25)-(4.26)", "liquid_length > 0: the liquid column k_lq = (E_lq + p_mean)*F0/l (E_lq of AMG-10 by (4.11) or (4.12) at p_mean and T_start) in series with element k, k* = k_k*k_lq/(k_k + k_lq): q_k and E_stored are then both springs'."),
             ("relief, stops", "S_relief_c/e: beyond that force the plunger gives way at it (a relief valve); stroke_c/e: the plunger rests at q_d = -stroke_c, +stroke_e and element k takes the motion beyond (0: none)."),
-            ("(4.28)", "beta = 0.5*F0^3*rho*xi/f^2 from the port when plunger_area > 0."),
+            ("(4.28)", "beta = 0.5*F0^3*rho_i*xi/f^2 from the port when plunger_area > 0, rho_i = rho*(1 + eps(p_i)) (4.9) the outlet liquid's density at the excess p_i of p_out over the atmosphere, eps of AMG-10 by (4.14) or (4.16) as `adiabatic` says."),
+            ("(4.29)", "A second section in series (port2_*): each section's xi in its own Re_p at its own velocity F0*v/f_k and with its own outlet pressure (the back-pressure rule where it discharges), the drops added: beta = 0.5*F0^3*rho_i*sum(xi_k/f_k^2)."),
             ("(4.30)-(4.33)", "xi of nozzles and thin-wall ports in Re_p = (d/nu) sqrt(2 dp/rho), solved with dp and with the plunger rate at the sub-step's end (regula falsi on the rate); a nozzle whose outlet p_out falls below 0.42 of its inlet takes at least the thin wall's xi; (4.33) read with the exponent -2. Outside a formula's range (nozzle 1e2 < Re_p < 1.5e5, thin wall Re_p >= 25) the formula is continued (below: into the laminar flow) and one fmi2Warning says so, once the force exceeds 1 kN (a start from rest passes there at no force)."),
             ("(4.35)", "S = beta*q_d'*|q_d'|, backward Euler per sub-step in closed form."),
             ("(4.38)-(4.41)", "The plunger's dissipated power heats the oil node (capacity C_oil), which loses alpha*(T - T_ambient); element k's dashpot (beta_k) heats the car, so it is in E_abs and P_diss but not in the oil."),
@@ -433,15 +464,33 @@ fn damper_params(values: &[f64]) -> Result<(DamperParams, Run), String> {
                 return Err(format!("{name} = {}: must be > 0 when plunger_area > 0", values[vr]));
             }
         }
+        let section = |[c, e, kind, l_over_d, d_h]: [usize; 5]| Section {
+            area_c: values[c],
+            area_e: values[e],
+            shape: Shape {
+                kind: if values[kind] == 0.0 { Port::Diaphragm } else { Port::Nozzle },
+                d_h: values[d_h],
+                l_over_d: values[l_over_d],
+                lambda: values[LAMBDA],
+            },
+        };
+        let second = match (values[PORT2_C] > 0.0, values[PORT2_E] > 0.0) {
+            (false, false) => None,
+            (true, true) if values[PORT2_D_H] > 0.0 => Some(section([PORT2_C, PORT2_E, PORT2_KIND, PORT2_L_OVER_D, PORT2_D_H])),
+            (true, true) => return Err(format!("port2_d_h = {}: must be > 0 with a second section", values[PORT2_D_H])),
+            _ => {
+                return Err(format!(
+                    "port2_area_c = {}, port2_area_e = {}: a second section needs both areas > 0 (both 0: none)",
+                    values[PORT2_C], values[PORT2_E]
+                ))
+            }
+        };
         Some(Ports {
             plunger_area: values[PLUNGER_AREA],
-            area_c: values[PORT_C],
-            area_e: values[PORT_E],
-            kind: if values[PORT_KIND] == 0.0 { Port::Diaphragm } else { Port::Nozzle },
-            l_over_d: values[PORT_L_OVER_D],
-            d_h: values[PORT_D_H],
-            lambda: values[LAMBDA],
+            port: section([PORT_C, PORT_E, PORT_KIND, PORT_L_OVER_D, PORT_D_H]),
+            second,
             p_out: values[P_OUT],
+            adiabatic: values[OIL_AT + oil::ADIABATIC] != 0.0,
         })
     } else {
         None

@@ -357,3 +357,36 @@ fn the_after_plunger_chamber_keeps_the_energy_balance_and_its_results_on_random_
         assert!((a.1 / b.1 - 1.0).abs() < 2e-3, "case {case}: E_abs {} vs {}", a.1, b.1);
     }
 }
+
+#[test]
+fn a_tabulated_channel_resistance_follows_the_plunger_position() {
+    // β_1(x) from a table (the table type of (9.18)): 1e5 at x = 0, 4e5 at 30 mm, 2e5 at
+    // 60 mm, held beyond. Driven at a steady rate v the damping force is β(x)·ẋ² wherever
+    // the plunger is (ẋ its own rate: it lags v by the series element's share while β
+    // changes, ẋ = q̇_1).
+    use railfmu::models::beta_table::BetaTable;
+    use railfmu::models::hydraulic::chambers::Profile;
+    let name = |i: usize| format!("x_{i}");
+    let table = BetaTable::new(3, &[0.0, 0.03, 0.06], &[1e5, 4e5, 2e5], 1.0, name, name).unwrap();
+    let ret = Return::Spring { s0: 10.0, k: 100.0 };
+    let chamber = Chamber { count: 1.0, beta: 1.0, stroke: 1.0, kappa: 0.0, ret, profile: Some(Profile::Table(table)) };
+    for v in [0.15f64, 0.6] {
+        let mut m = member(vec![chamber.clone()], 0.0);
+        let dt = 1e-5;
+        let (mut checked, mut q_last) = (0, 0.0);
+        for i in 1..=((0.08 / v / dt).round() as usize) {
+            m.move_to(-v * dt * i as f64, dt);
+            let (x, rate) = (m.plunger(), (m.q[0] - q_last) / dt);
+            q_last = m.q[0];
+            if i % 500 == 0 && x > 0.002 {
+                let damping = -m.force() - m.p.chambers[0].ret.force(m.q[0]);
+                let expected = table.value(x) * rate * rate;
+                // (the sub-steps' BDF2 end rate differs from Δq/h at second order)
+                assert!((damping / expected - 1.0).abs() < 1e-4, "v {v}, x {x}: {damping} vs {expected}");
+                assert!((rate / v - 1.0).abs() < 0.02, "the plunger follows the drive within its lag");
+                checked += 1;
+            }
+        }
+        assert!(checked >= 5);
+    }
+}

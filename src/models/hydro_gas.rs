@@ -29,7 +29,7 @@ use crate::coupling;
 use crate::fmi::meta::{vr_of, ModelDocs, ModelMeta, Variable};
 use crate::fmi::{CouplingModel, Event};
 use crate::gas::{GasSpec, Law, RangeWatch, Thermal};
-use crate::models::hydraulic::chambers::{BetaProfile, Chamber, Member, MemberParams, Return};
+use crate::models::hydraulic::chambers::{BetaProfile, Chamber, Member, MemberParams, Profile, Return};
 use crate::thermal::ThermalParams;
 
 const fn par(name: &'static str, start: f64, min: f64, max: f64, unit: &'static str, display: &'static str, d: &'static str) -> Variable {
@@ -252,7 +252,7 @@ pub fn member(values: &[f64]) -> Result<Member, String> {
             stroke,
             kappa: values[c.kappa],
             ret: Return::RealGas(Box::new(g)),
-            profile,
+            profile: profile.map(Profile::Polynomial),
         });
     }
     let p = MemberParams {

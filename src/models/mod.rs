@@ -2,6 +2,7 @@
 //! the one registration of every family ([`families!`]).
 
 pub mod approx_hydro_gas;
+pub mod beta_table;
 pub mod friction_gear;
 pub mod gas_mass_gear;
 pub mod hydraulic;

@@ -48,12 +48,20 @@ def test_an_after_plunger_chamber_wider_than_the_plunger_is_named():
     check_named_error("HydraulicMember", {"beta_rear": 4e5, "rear_area": 0.02}, "rear_area = 0.02")
 
 
+def test_a_beta_table_out_of_order_is_named():
+    check_named_error("HydraulicMember", {"table_n": 3, "table_x_2": 0.0}, "table_x_2 = 0 m must be above table_x_1")
+
+
 def check_named_error(model, reals, culprit):
     f = Fmu(model)
     s = f.instantiate()
     s.setupExperiment(startTime=0.0)
     s.enterInitializationMode()
-    s.setReal([f.vr[n] for n in reals], list(reals.values()))
+    ints = {n: x for n, x in reals.items() if isinstance(x, int)}
+    floats = {n: x for n, x in reals.items() if n not in ints}
+    s.setReal([f.vr[n] for n in floats], list(floats.values()))
+    if ints:
+        s.setInteger([f.vr[n] for n in ints], list(ints.values()))
     with pytest.raises(FMICallException):
         s.exitInitializationMode()
     assert culprit in s.messages[-1][2], s.messages

@@ -240,21 +240,10 @@ impl ApproximatedHydroGasGear {
         match values[BETA_MODE] as i64 {
             0 => Ok(Resistance::Proportional),
             1 => {
-                let n = values[N_BETA] as usize;
-                let (mut q, mut beta) = ([0.0; TABLE_POINTS], [0.0; TABLE_POINTS]);
-                for i in 0..n {
-                    (q[i], beta[i]) = (values[BETA_Q_1 + i], values[BETA_1 + i]);
-                    if i > 0 && q[i] <= q[i - 1] {
-                        return Err(format!(
-                            "beta_q_{} = {} m must be above beta_q_{} = {} m (the beta(q) table must increase in q)",
-                            i + 1,
-                            q[i],
-                            i,
-                            q[i - 1]
-                        ));
-                    }
-                }
-                Ok(Resistance::Table { n, q, beta })
+                let n = (values[N_BETA] as usize).min(TABLE_POINTS);
+                let (q, beta) = (&values[BETA_Q_1..BETA_Q_1 + n], &values[BETA_1..BETA_1 + n]);
+                let table = crate::models::beta_table::BetaTable::new(n, q, beta, 0.0, |i| format!("beta_q_{i}"), |i| format!("beta_{i}"))?;
+                Ok(Resistance::Table(table))
             }
             _ => {
                 let (m, force, q_bar) = (values[OPT_MASS], values[OPT_FORCE], values[OPT_STROKE]);

@@ -63,7 +63,7 @@ impl Approx {
 pub const BETA_CAP: f64 = 1e12;
 
 /// Points of a tabulated β(q).
-pub const TABLE_POINTS: usize = 6;
+pub const TABLE_POINTS: usize = crate::models::beta_table::POINTS;
 
 /// The hydraulic resistance of one gear.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -72,7 +72,7 @@ pub enum Resistance {
     Proportional,
     /// (9.18): β(q)·v|v| added to the gas force, β linear between the first `n` points
     /// (q strictly increasing) and constant beyond them.
-    Table { n: usize, q: [f64; TABLE_POINTS], beta: [f64; TABLE_POINTS] },
+    Table(crate::models::beta_table::BetaTable),
     /// (9.24): the optimal β_opt(q) = 0.5·m·(1 − S_R(q)/S̄)/(q̄ − q) for a collision of mass
     /// m that the gear is to take at the constant force S̄ over its stroke q̄.
     Optimal { m: f64, force: f64, stroke: f64 },
@@ -83,18 +83,7 @@ impl Resistance {
     pub fn beta(&self, a: &Approx, q: f64) -> f64 {
         match *self {
             Resistance::Proportional => f64::NAN,
-            Resistance::Table { n, q: ref qs, beta: ref bs } => {
-                let (qs, bs) = (&qs[..n], &bs[..n]);
-                if q <= qs[0] {
-                    return bs[0];
-                }
-                if q >= qs[n - 1] {
-                    return bs[n - 1];
-                }
-                let i = qs.partition_point(|&x| x <= q) - 1;
-                let w = (q - qs[i]) / (qs[i + 1] - qs[i]);
-                bs[i] + w * (bs[i + 1] - bs[i])
-            }
+            Resistance::Table(ref t) => t.value(q),
             Resistance::Optimal { m, force, stroke } => {
                 let gap = stroke - q;
                 let beta = 0.5 * m * (1.0 - a.gas_force(q) / force) / gap;

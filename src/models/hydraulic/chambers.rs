@@ -42,6 +42,7 @@
 use super::compressibility;
 use super::rear::{Rear, RearEnd};
 use crate::gas::{GasSpec, GasState};
+use crate::models::beta_table::BetaTable;
 use crate::numeric::Substep;
 use crate::thermal::{ThermalNode, ThermalParams};
 
@@ -105,6 +106,31 @@ impl BetaProfile {
     }
 }
 
+/// A channel resistance that depends on the plunger position x: (6.6) by direction, or
+/// a table β(x) (the text after (4.33): β_i a function of q_O; the table type of (9.18)).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Profile {
+    Polynomial(BetaProfile),
+    Table(BetaTable),
+}
+
+impl Profile {
+    pub fn beta(&self, x: f64, filling: bool) -> f64 {
+        match self {
+            Profile::Polynomial(p) => p.beta(x, filling),
+            Profile::Table(t) => t.value(x),
+        }
+    }
+
+    /// dβ/dx of [`Profile::beta`].
+    pub fn slope(&self, x: f64, filling: bool) -> f64 {
+        match self {
+            Profile::Polynomial(p) => p.slope(x, filling),
+            Profile::Table(t) => t.slope(x),
+        }
+    }
+}
+
 /// One chamber type (a_i identical chambers).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Chamber {
@@ -116,8 +142,8 @@ pub struct Chamber {
     /// Seal friction coefficient κ_i.
     pub kappa: f64,
     pub ret: Return,
-    /// A position- and direction-dependent resistance (6.6) in place of `beta`.
-    pub profile: Option<BetaProfile>,
+    /// A position-dependent resistance ((6.6) or a table) in place of `beta`.
+    pub profile: Option<Profile>,
 }
 
 #[derive(Clone, Debug, PartialEq)]

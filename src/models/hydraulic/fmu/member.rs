@@ -1,7 +1,8 @@
 //! The `HydraulicMember` FMU: the general multi-chamber member (4.3)-(4.34).
 
 use super::*;
-use crate::models::hydraulic::chambers::{Chamber, Member, MemberParams, Return};
+use crate::models::beta_table::BetaTable;
+use crate::models::hydraulic::chambers::{Chamber, Member, MemberParams, Profile, Return};
 use crate::models::hydraulic::rear::Rear;
 
 /// Offsets of a chamber block's parameters from its first value reference (the order in
@@ -50,7 +51,14 @@ pub const S_REAR: usize = vr_of(&TABLE, "S_rear");
 pub const BETA_REAR_IN: usize = vr_of(&TABLE, "beta_rear_in");
 pub const REAR_AREA: usize = vr_of(&TABLE, "rear_area");
 pub const P_REAR: usize = vr_of(&TABLE, "p_rear");
-pub const N_VARS: usize = 54;
+pub const TABLE_N: usize = vr_of(&TABLE, "table_n");
+pub const TABLE_X_1: usize = vr_of(&TABLE, "table_x_1");
+pub const TABLE_BETA_1: usize = vr_of(&TABLE, "table_beta_1");
+pub const N_VARS: usize = 67;
+
+const BETA_POINTS: usize = crate::models::beta_table::POINTS;
+const TABLE_X: [&str; BETA_POINTS] = ["table_x_1", "table_x_2", "table_x_3", "table_x_4", "table_x_5", "table_x_6"];
+const TABLE_BETA: [&str; BETA_POINTS] = ["table_beta_1", "table_beta_2", "table_beta_3", "table_beta_4", "table_beta_5", "table_beta_6"];
 
 const NAMES: [[&str; CHAMBER]; 2] = [
     ["n_1", "beta_1", "stroke_1", "kappa_1", "return_1", "S_R0_1", "k_R_1", "l_gas_1", "n_gas_1", "area_1"],
@@ -261,6 +269,51 @@ const fn variables() -> [Variable; N_VARS] {
         &mut v,
         &mut at,
         Variable::integer_parameter(
+            "table_n",
+            0,
+            0,
+            BETA_POINTS as i32,
+            "Points of a beta_1(x) table in use: the channel of chamber type 1 then has the resistance of the table at the plunger position x (2-6 points; 0: beta_1 constant)",
+        ),
+    );
+    let mut i = 0;
+    while i < BETA_POINTS {
+        put(
+            &mut v,
+            &mut at,
+            Variable::parameter(
+                TABLE_X[i],
+                0.02 * i as f64,
+                0.0,
+                10.0,
+                "m",
+                "mm",
+                "beta_1(x) table: plunger position of the point (strictly increasing)",
+            ),
+        );
+        i += 1;
+    }
+    let mut i = 0;
+    while i < BETA_POINTS {
+        put(
+            &mut v,
+            &mut at,
+            Variable::parameter(
+                TABLE_BETA[i],
+                2e5,
+                1.0,
+                1e12,
+                "N.s2/m2",
+                "kN.s2/m2",
+                "beta_1(x) table: resistance at the point, reduced to the plunger",
+            ),
+        );
+        i += 1;
+    }
+    put(
+        &mut v,
+        &mut at,
+        Variable::integer_parameter(
             "beta_follows_T",
             1,
             0,
@@ -310,6 +363,7 @@ compression (q &lt; 0); it lifts off when the chambers' pistons are ahead of the
             ("(4.7), (4.23)", "A chamber's values given on its own piston (area_i &gt; 0) reduced to the plunger: S_R = S*_R*F0/F_i, q_i = F_i*q*_i/F0 (stroke, gas length), k_R = k*_R*(F0/F_i)^2; beta_i is always the channel's resistance reduced to the plunger (4.28)."),
             ("(4.11)-(4.12), (4.25)-(4.26)", "Liquid column k_lq = (E_lq + p_mean)*F0/l in series with element k, E_lq of AMG-10 at the mean pressure p_mean."),
             ("(4.27)", "Chamber rates sqrt(|S_0 - S_i|/beta_i) beyond the friction band, stop conditions at 0 and Delta_i."),
+            ("beta_1(x)", "table_n &gt; 0: chamber type 1's channel resistance from a table against the plunger position x (the text after (4.33): beta_i may depend on q_O), linear between its points and constant beyond; the table type of chapter 9's (9.18)."),
             ("(5.6)", "Gas return S_R0*(l/(l - q))^n."),
             ("stepping", "Implicit sub-steps (BDF2, backward Euler where the plunger turns), the return forces linearised by their \
 stiffness; sub-steps by error control, local error of the plunger position below `tolerance` (1e-7 m: a 1 m/s impact's peak force within \
@@ -359,7 +413,7 @@ pub fn read(values: &[f64]) -> Result<MemberParams, String> {
             stroke: g.length * values[at + chamber::STROKE],
             kappa: values[at + chamber::KAPPA],
             ret,
-            profile: None,
+            profile: if i == 0 { beta_table(values)?.map(Profile::Table) } else { None },
         });
     }
     if chambers.is_empty() {
@@ -385,6 +439,17 @@ pub fn read(values: &[f64]) -> Result<MemberParams, String> {
         beta_expansion: if values[BETA_FOLLOWS_T] != 0.0 { values[EXPANSION] } else { 0.0 },
         beta_t_ref: values[T_REF],
     })
+}
+
+/// The β_1(x) table of chamber type 1's channel, if one is in use.
+fn beta_table(values: &[f64]) -> Result<Option<BetaTable>, String> {
+    let n = values[TABLE_N] as usize;
+    if n == 0 {
+        return Ok(None);
+    }
+    let n = n.min(BETA_POINTS);
+    let (x, beta) = (&values[TABLE_X_1..TABLE_X_1 + n], &values[TABLE_BETA_1..TABLE_BETA_1 + n]);
+    BetaTable::new(values[TABLE_N] as usize, x, beta, 1.0, |i| format!("table_x_{i}"), |i| format!("table_beta_{i}")).map(Some)
 }
 
 /// (4.7), (4.23): the factors that reduce a chamber's values given on its own piston

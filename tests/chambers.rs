@@ -14,6 +14,7 @@ fn member(chambers: Vec<Chamber>, kappa_0: f64) -> Member {
         mean_pressure: 10e6,
         kappa_0,
         rear: None,
+        exact_column: false,
         k_liquid: None,
         thermal: ThermalParams { capacity: 1e4, conductance: 5.0, ambient: 293.15 },
         tolerance: 0.0,
@@ -388,5 +389,127 @@ fn a_tabulated_channel_resistance_follows_the_plunger_position() {
             }
         }
         assert!(checked >= 5);
+    }
+}
+
+/// A member with the exact column (4.21)-(4.22) of length 0.3 m and one chamber.
+fn exact(chamber: Chamber) -> Member {
+    let mut m = member(vec![chamber], 0.0);
+    m.p.exact_column = true;
+    m.p.liquid_length = 0.3;
+    m
+}
+
+#[test]
+fn the_exact_column_4_22_against_a_hand_computation() {
+    // The chamber held (stroke 0): only element k (1e9 N/m) and the column of 0.3 m
+    // compress. Chamber O at excess pressure p holds its liquid at V0/(1 + ε(p)), ε of
+    // (4.16) written here by hand: ε = ln(1 + 8.2e-3·p)/(8.2e-3·E_ad(0, t)) [p in MPa],
+    // E_ad(0, 20 °C) = 1840·(1 − 0.088). The coupling compression for a force S = p·F0 is
+    // S/k_k + l·ε/(1 + ε); the member must give back S there. Compared with the linear
+    // column (4.25) at the mean pressure p/2 (Ē = E_ad(p/2) + p/2).
+    let held = Chamber { count: 1.0, beta: 1e5, stroke: 0.0, kappa: 0.0, ret: Return::Spring { s0: 1e3, k: 1e6 }, profile: None };
+    let (f0, l, k_k) = (0.01, 0.3, 1e9);
+    let e0 = 1840.0 * (1.0 - 4.4e-3 * 20.0);
+    for p_mpa in [10.0f64, 50.0, 100.0, 200.0] {
+        let eps = (1.0 + 8.2e-3 * p_mpa).ln() / (8.2e-3 * e0);
+        let s = p_mpa * 1e6 * f0;
+        let u = s / k_k + l * eps / (1.0 + eps);
+        let mut m = exact(held.clone());
+        let n = 2000;
+        for i in 1..=n {
+            m.move_to(-u * i as f64 / n as f64, 1e-4);
+        }
+        let err = -m.force() / s - 1.0;
+        // The linear column at the mean pressure, for comparison.
+        let mut lin = member(vec![held.clone()], 0.0);
+        lin.p.liquid_length = l;
+        lin.p.mean_pressure = 0.5 * p_mpa * 1e6;
+        let lin = Member::new(lin.p.clone(), 293.15);
+        let s_linear = lin.k_series() * u;
+        println!(
+            "p {p_mpa} MPa: exact {:.6e} N vs hand {s:.6e} N ({err:.1e}); linear (4.25) at p/2 {:+.2} %",
+            -m.force(),
+            100.0 * (s_linear / s - 1.0)
+        );
+        assert!(err.abs() < 1e-9, "p {p_mpa} MPa: {} vs {s}", -m.force());
+        // The stored energy: element k's and the column's l·F0·G(p), G = ∫p dε/(1 + ε)²
+        // (a fine sum here).
+        let steps = 100_000;
+        let mut g = 0.0;
+        for k in 0..steps {
+            let (a, b) = (p_mpa * k as f64 / steps as f64, p_mpa * (k + 1) as f64 / steps as f64);
+            let eps_of = |p: f64| (1.0 + 8.2e-3 * p).ln() / (8.2e-3 * e0);
+            g += 0.5 * (a + b) * 1e6 * (1.0 / (1.0 + eps_of(a)) - 1.0 / (1.0 + eps_of(b)));
+        }
+        let stored = 0.5 * s * s / k_k + l * f0 * g;
+        assert!((m.stored() / stored - 1.0).abs() < 1e-7, "stored {} vs {stored}", m.stored());
+    }
+}
+
+#[test]
+fn the_exact_column_returns_its_work_and_keeps_the_balance_on_random_paths() {
+    // Held chamber: loading to 180 MPa stores the work (the column's G(p) is the integral
+    // of its force law: what the trapezoid sum of the work leaves as "absorbed" at the
+    // peak is the rule's error), and back returns it. A working chamber on
+    // random paths: W = E_abs + E_stored, the heat never falls by more than 1e-6 of the
+    // work turned over, 1e-5 s against 1e-6 s sub-steps.
+    let held = Chamber { count: 1.0, beta: 1e5, stroke: 0.0, kappa: 0.0, ret: Return::Spring { s0: 1e3, k: 1e6 }, profile: None };
+    let mut m = exact(held);
+    let u_max = 0.0205;
+    let n = 20_000;
+    let (mut peak, mut at_peak, mut p_peak) = (0.0f64, 0.0, 0.0);
+    for i in (0..=n).chain((0..n).rev()) {
+        m.move_to(-u_max * i as f64 / n as f64, 1e-4);
+        if m.stored() > peak {
+            (peak, at_peak, p_peak) = (m.stored(), m.dissipated(), -m.force() / m.p.plunger_area);
+        }
+    }
+    println!(
+        "elastic cycle: peak stored {peak:.3} J at {:.1} MPa, absorbed {at_peak:.3e} J there, {:.3e} J after the return",
+        p_peak * 1e-6,
+        m.dissipated()
+    );
+    assert!(peak > 1e3 && at_peak.abs() < 1e-6 * peak && m.dissipated().abs() < 1e-6 * peak, "{at_peak}, {} of {peak}", m.dissipated());
+    assert!(m.force().abs() < 1e-6);
+
+    let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+    let mut next = move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    for case in 0..4 {
+        let knots: Vec<(f64, f64)> = (0..8).map(|_| (0.02 + 0.08 * next(), 0.08 * next())).collect();
+        let run = |dt: f64| {
+            let ret = Return::Gas { s0: 2e4, l: 0.3, n: 1.3 };
+            let mut m = exact(Chamber { count: 1.0, beta: 3e6, stroke: 0.07, kappa: 0.03, ret, profile: None });
+            let (mut u0, mut turned, mut heat, mut fall, mut p_max) = (0.0, 0.0, 0.0f64, 0.0f64, 0.0f64);
+            for &(span, u1) in &knots {
+                let n = (span / dt).round() as usize;
+                for i in 1..=n {
+                    let s_before = m.force();
+                    m.move_to(-(u0 + (u1 - u0) * i as f64 / n as f64), dt);
+                    turned += 0.5 * (s_before.abs() + m.force().abs()) * ((u1 - u0) / n as f64).abs();
+                    fall = fall.max(heat - m.dissipated());
+                    heat = m.dissipated();
+                    p_max = p_max.max(-m.force() / m.p.plunger_area);
+                }
+                u0 = u1;
+            }
+            ((m.work() - m.dissipated() - m.stored()).abs() / turned, m.dissipated(), fall / turned, p_max)
+        };
+        let (a, b) = (run(1e-5), run(1e-6));
+        println!(
+            "case {case}: balance {:.1e}, E_abs {:.3} / {:.3} J, heat fall {:.1e}, peak pressure {:.1} MPa",
+            a.0,
+            a.1,
+            b.1,
+            a.2,
+            a.3 * 1e-6
+        );
+        assert!(a.0 < 1e-9 && b.0 < 1e-9 && a.2 < 1e-6 && b.2 < 1e-6, "case {case}: {a:?} {b:?}");
+        assert!((a.1 / b.1 - 1.0).abs() < 2e-3, "case {case}: E_abs {} vs {}", a.1, b.1);
     }
 }

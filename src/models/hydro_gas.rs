@@ -264,6 +264,7 @@ pub fn member(values: &[f64]) -> Result<Member, String> {
         mean_pressure: 0.0,
         kappa_0: values[KAPPA_0],
         rear: None,
+        exact_column: false,
         k_liquid: Some(values[K_LIQUID]),
         thermal: ThermalParams { capacity: values[C_OIL], conductance: values[ALPHA], ambient: values[T_AMBIENT] },
         tolerance: values[TOLERANCE],

@@ -141,3 +141,26 @@ def test_a_chambers_values_on_its_own_piston_are_reduced_to_the_plunger():
         assert qa == pa and abs(pb - qb / 0.4) <= 1e-12 * max(pb, 1e-9)
     assert max(r[1] for r in given) > 0.01, "the chamber's piston moved"
     f.cleanup()
+
+
+def test_hydraulic_member_with_the_exact_column_in_a_collision():
+    """(4.21)-(4.22): a 20 t car at 1 m/s into the member with the exact liquid column
+    (0.3 m): W = E_abs + E_stored, the car's energy accounted for, the host's step
+    immaterial, and close to the linear column (4.25) of the same length at its mean
+    pressure; a column shorter than the chambers' displacement is refused by name."""
+    from conftest import collision
+
+    f = Fmu("HydraulicMember")
+    results = {}
+    for form, h in [(1, 1e-3), (1, 1e-4), (0, 1e-4)]:
+        s = f.slave(reals={"liquid_length": 0.3}, ints={"column_form": form})
+        r = collision(f, s, 20e3, 20e3, 1.0, h, t_max=2.0)
+        W, E, Es = s.getReal([f.vr["W"], f.vr["E_abs"], f.vr["E_stored"]])
+        assert abs(W - E - Es) < 1e-6 * abs(W)
+        assert abs(r["ke0"] - r["ke1"] - E - Es) < 0.01 * r["ke0"]
+        results[(form, h)] = (r["peak"], E)
+    (pa, ea), (pb, eb), (pl, el) = results[(1, 1e-3)], results[(1, 1e-4)], results[(0, 1e-4)]
+    print(f"exact column: peak {pa / 1e3:.3f} / {pb / 1e3:.3f} kN, E_abs {ea:.2f} / {eb:.2f} J; linear: {pl / 1e3:.3f} kN, {el:.2f} J")
+    assert abs(pa - pb) < 0.005 * pb and abs(ea - eb) < 0.005 * eb
+    assert abs(pl - pb) < 0.05 * pb
+    check_named_error("HydraulicMember", {"column_form": 1}, "liquid_length = 0.05 m: with column_form = 1")

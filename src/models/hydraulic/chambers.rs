@@ -163,6 +163,9 @@ pub struct MemberParams {
     pub rear: Option<Rear>,
     /// The liquid column's stiffness k_lq given directly (6.1) instead of E_lq·F0/l.
     pub k_liquid: Option<f64>,
+    /// The liquid column by its exact compression (4.21)-(4.22) (see [`Member::series`])
+    /// instead of the linear (4.25)-(4.26).
+    pub exact_column: bool,
     pub thermal: ThermalParams,
     /// Bound [m] on the local error of one sub-step in the plunger position (see
     /// [`Member::move_to`]); 0: one sub-step per call, as the caller splits them.
@@ -237,6 +240,8 @@ pub struct Member {
     k: f64,
     /// E_fl·F0 of the after-plunger chamber (4.34), at the start temperature like k*.
     e_f0: f64,
+    /// The start temperature, at which the liquid's compressibility is taken.
+    t0: f64,
     /// Liquid content c of the after-plunger chamber (reduced) and its reduced force σ
     /// (4.34) (the pressure times F0).
     pub rear: f64,
@@ -280,6 +285,7 @@ impl Member {
             q: vec![0.0; n],
             k,
             e_f0,
+            t0: t_start,
             rear: 0.0,
             rear_sigma: 0.0,
             s: 0.0,
@@ -346,9 +352,69 @@ impl Member {
     pub fn force(&self) -> f64 {
         -self.s
     }
-    /// The series stiffness k* in use.
+    /// The series stiffness k* in use (with the exact column its tangent at the present
+    /// force).
     pub fn k_series(&self) -> f64 {
-        self.k
+        if !self.p.exact_column {
+            return self.k;
+        }
+        let (_, d_s) = self.column(self.s, self.plunger());
+        1.0 / d_s
+    }
+
+    /// The exact column (4.21)-(4.22), its displacement D(S, x) and ∂D/∂S: with x the
+    /// liquid displaced into the chambers (reduced), chamber O keeps the mass of the
+    /// column l − x at its pressure p = S/F0, so the plunger stands at
+    /// `D = x + (l − x)·ε(p)/(1 + ε(p))` ahead of it (ε of (4.13)-(4.16), the liquid at rest
+    /// at the atmosphere), and element k adds S/k_k. Read from mass conservation
+    /// ρ_O·(l − x_p) + Σ ρ_i·q_i = ρ⁰·l with the chambers' liquid uncompressed (ρ_i = ρ⁰): it
+    /// gives q_O = Σ(ρ_i/ρ_O)·q_i + l·(1 − ρ⁰/ρ_O), which is (4.24) except the factor
+    /// ρ⁰/ρ_O that (4.24) has once more on the q_i (its m_O takes the liquid that left at
+    /// the initial density). Beyond x = l the column has no length left.
+    fn column(&self, s: f64, x: f64) -> (f64, f64) {
+        let p = &self.p;
+        let (eps, slope) = compressibility::strain_si(p.adiabatic, s.max(0.0) / p.plunger_area, self.t0);
+        let length = (p.liquid_length - x).max(0.0);
+        let d = s / p.k_k + x + length * eps / (1.0 + eps);
+        // (at S = 0 the slope from above: the column starts at its modulus at 0)
+        let d_s = 1.0 / p.k_k + if s >= 0.0 { length * slope / (p.plunger_area * (1.0 + eps) * (1.0 + eps)) } else { 0.0 };
+        (d, d_s)
+    }
+
+    /// Element k and the liquid column in series at coupling compression `u` with the
+    /// liquid displaced `x`: the force S and dS/dx. Linear: S = k*·(u − x). Exact: the
+    /// root of D(S, x) = u, which rises and flattens in S (the liquid stiffens), in its
+    /// bracket 0 < S ≤ k_k·(u − x): Newton from the linear guess, bisecting where a step
+    /// would leave the bracket.
+    fn series(&self, u: f64, x: f64) -> (f64, f64) {
+        if !self.p.exact_column {
+            return (self.k * (u - x), -self.k);
+        }
+        if u - x <= 0.0 {
+            return (self.p.k_k * (u - x), -self.p.k_k);
+        }
+        let (mut lo, mut hi) = (0.0, self.p.k_k * (u - x));
+        let mut s = (self.k * (u - x)).clamp(lo, hi);
+        for _ in 0..100 {
+            let (d, d_s) = self.column(s, x);
+            if d > u {
+                hi = s;
+            } else {
+                lo = s;
+            }
+            let newton = s - (d - u) / d_s;
+            let next = if newton > lo && newton < hi { newton } else { 0.5 * (lo + hi) };
+            if (next - s).abs() <= 1e-15 * s.abs().max(1.0) || hi - lo <= 1e-15 * hi {
+                s = next;
+                break;
+            }
+            s = next;
+        }
+        // ∂D/∂x = 1 − ε/(1 + ε) inside the column, 1 beyond it.
+        let (_, d_s) = self.column(s, x);
+        let (eps, _) = compressibility::strain_si(self.p.adiabatic, s / self.p.plunger_area, self.t0);
+        let d_x = if x < self.p.liquid_length { 1.0 / (1.0 + eps) } else { 1.0 };
+        (s, -d_x / d_s)
     }
     pub fn work(&self) -> f64 {
         self.work
@@ -375,9 +441,20 @@ impl Member {
     pub fn rear_pressure(&self) -> f64 {
         self.rear_sigma / self.p.plunger_area
     }
-    /// Plunger position x (reduced): coupling compression less the series element.
+    /// Plunger position x (reduced): coupling compression less the series element (with
+    /// the exact column: the liquid displaced, D(S, x) = u inverted).
     pub fn plunger(&self) -> f64 {
-        self.u - self.s / self.k
+        if !self.p.exact_column {
+            return self.u - self.s / self.k;
+        }
+        let ahead = self.u - self.s / self.p.k_k;
+        let (eps, _) = compressibility::strain_si(self.p.adiabatic, self.s.max(0.0) / self.p.plunger_area, self.t0);
+        let x = ahead * (1.0 + eps) - self.p.liquid_length * eps;
+        if x <= self.p.liquid_length {
+            x
+        } else {
+            ahead
+        }
     }
 
     /// Elastic energy: element k and liquid, the return mechanisms and the compressed
@@ -388,10 +465,20 @@ impl Member {
 
     /// Stored energy except the real-gas chambers': cheap, for every sub-step.
     fn stored_mechanical(&self) -> f64 {
-        let k = self.k;
         let chambers: f64 = self.p.chambers.iter().zip(&self.q).map(|(c, &q)| c.count * (c.ret.energy(q) - c.ret.energy(0.0))).sum();
-        let rear = self.p.rear.map_or(0.0, |r| r.energy(self.rear_sigma, self.plunger(), self.e_f0));
-        0.5 * self.s * self.s / k + chambers + rear
+        let x = self.plunger();
+        let rear = self.p.rear.map_or(0.0, |r| r.energy(self.rear_sigma, x, self.e_f0));
+        let series = if self.p.exact_column {
+            // Element k, and the column l − x compressed to p (its uncompressed volume
+            // F0·(l − x) times G(p)); liquid that leaves takes its share to the throttle.
+            let p = &self.p;
+            let column = (p.liquid_length - x).max(0.0) * p.plunger_area;
+            0.5 * self.s * self.s / p.k_k
+                + column * compressibility::compression_work_si(p.adiabatic, self.s.max(0.0) / p.plunger_area, self.t0)
+        } else {
+            0.5 * self.s * self.s / self.k
+        };
+        series + chambers + rear
     }
 
     /// (4.34) The after-plunger chamber at the end of a sub-step with the plunger at `x`
@@ -547,13 +634,12 @@ impl Member {
         w.kr.extend((0..n).map(|i| if dt > 0.0 { self.return_stiffness(i) } else { 0.0 }));
         w.next.clear();
         w.next.resize(n, 0.0);
-        let k = self.k;
         let direction = crate::coupling::direction(self.u, u);
         // (4.3): the seal friction on the coupling's share S, opposing the plunger.
         let kappa_0 = self.p.kappa_0;
-        let share = |s: f64| {
+        let share = |(s, s_x): (f64, f64)| {
             let friction = 1.0 + kappa_0 * direction * if s < 0.0 { -1.0 } else { 1.0 };
-            (s / friction, -k / friction)
+            (s / friction, s_x / friction)
         };
         // BDF2 on the trail of the last sub-steps while the plunger keeps its direction
         // and the sub-step grows at most 2-fold (BDF2's zero-stability); else backward
@@ -567,7 +653,7 @@ impl Member {
         let rear = self.p.rear;
         let fed = rear.is_some_and(|r| r.beta_in.is_some());
         let loaded = |x: f64| {
-            let (a, a_x) = share(k * (u - x));
+            let (a, a_x) = share(self.series(u, x));
             match &rear {
                 None => (a, a_x, RearEnd::default()),
                 Some(r) => {
@@ -581,7 +667,7 @@ impl Member {
         // The chambers' rates at the start of the sub-step (its own friction direction):
         // the first guess of the plunger's travel, and the error estimate below.
         let r_start = rear.map_or(0.0, |r| r.area_ratio);
-        let (x0, s0_start) = (self.plunger(), share(self.s).0 + r_start * self.rear_sigma);
+        let (x0, s0_start) = (self.plunger(), share((self.s, 0.0)).0 + r_start * self.rear_sigma);
         w.start.clear();
         w.start.extend((0..n).map(|i| self.rate(i, s0_start, x0, w.sr[i], self.q[i])));
         let guess: f64 =
@@ -638,7 +724,7 @@ impl Member {
                 return Err(err);
             }
         }
-        let s_new = k * (u - x);
+        let s_new = self.series(u, x).0;
         let work = 0.5 * (self.s + s_new) * (u - self.u);
         let stored_old = self.stored_mechanical();
         // The real-gas chambers: work done on the gas (trapezoid of F0·p over the piston's

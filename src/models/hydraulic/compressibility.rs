@@ -35,6 +35,67 @@ pub fn modulus_si(adiabatic: bool, p: f64, t: f64) -> f64 {
     1e6 * if adiabatic { e_ad(p_mpa, t_c) } else { e_iso(p_mpa, t_c) }
 }
 
+/// The excess pressure [Pa] up to which (4.14) is used: the monograph judges its fits at
+/// 100 MPa, and beyond about 190 MPa (4.14) would have the liquid expand under pressure.
+/// Past it the isothermal strain goes on at its tangent modulus there.
+pub const ISO_RANGE: f64 = 100e6;
+
+/// The relative volume change ε(p) of (4.13)-(4.16) and dε/dp [1/Pa], in SI: excess
+/// pressure `p` [Pa] (none at p ≤ 0), temperature `t` [K], held within −60...150 °C
+/// like the moduli.
+pub fn strain_si(adiabatic: bool, p: f64, t: f64) -> (f64, f64) {
+    let t_c = t.clamp(213.15, 423.15) - 273.15;
+    if p <= 0.0 {
+        return (0.0, 1e-6 / if adiabatic { e_ad(0.0, t_c) } else { e_iso(0.0, t_c) });
+    }
+    if adiabatic {
+        return (eps_ad(p * 1e-6, t_c), 1e-6 / e_ad(p * 1e-6, t_c));
+    }
+    let p_mpa = p.min(ISO_RANGE) * 1e-6;
+    let (eps, slope) = (eps_iso(p_mpa, t_c), 1e-6 / e_iso(p_mpa, t_c));
+    (eps + slope * (p - ISO_RANGE).max(0.0), slope)
+}
+
+/// G(p) = ∫₀^p p'·ε'(p')/(1 + ε(p'))² dp' [Pa]: the work of compressing the liquid from
+/// the atmosphere to the excess pressure `p`, per unit of its uncompressed volume
+/// (−∫p dV/V₀ with V = V₀/(1 + ε)). Eight-point Gauss-Legendre in s = ln(1 + p/P_s),
+/// P_s = 1/8.2·10⁻³ MPa, which takes out the curvature of (4.12)'s 1 + 8.2·10⁻³p (the
+/// plain rule in p loses 4e-7 at 500 MPa): within 1e-13 of G for −60...150 °C and
+/// 0.1...500 MPa against a 40 000-interval Simpson sum; the isothermal integral split
+/// where its strain changes form.
+pub fn compression_work_si(adiabatic: bool, p: f64, t: f64) -> f64 {
+    if p <= 0.0 {
+        return 0.0;
+    }
+    let f = |x: f64| {
+        let (eps, slope) = strain_si(adiabatic, x, t);
+        x * slope / ((1.0 + eps) * (1.0 + eps))
+    };
+    if !adiabatic && p > ISO_RANGE {
+        stretched_gauss(0.0, ISO_RANGE, f) + stretched_gauss(ISO_RANGE, p, f)
+    } else {
+        stretched_gauss(0.0, p, f)
+    }
+}
+
+/// ∫_a^b f dp by eight-point Gauss-Legendre in s = ln(1 + p/P_s) (dp = (P_s + p) ds).
+fn stretched_gauss(a: f64, b: f64, f: impl Fn(f64) -> f64) -> f64 {
+    const P_S: f64 = 1e6 / 8.2e-3;
+    const NODES: [(f64, f64); 4] = [
+        (0.183_434_642_495_649_8, 0.362_683_783_378_361_97),
+        (0.525_532_409_916_329, 0.313_706_645_877_886_9),
+        (0.796_666_477_413_626_7, 0.222_381_034_453_374_43),
+        (0.960_289_856_497_536_2, 0.101_228_536_290_377_06),
+    ];
+    let (s_a, s_b) = ((a / P_S).ln_1p(), (b / P_S).ln_1p());
+    let (mid, half) = (0.5 * (s_a + s_b), 0.5 * (s_b - s_a));
+    let at = |s: f64| {
+        let p = P_S * s.exp_m1();
+        f(p) * (P_S + p)
+    };
+    half * NODES.iter().map(|&(x, w)| w * (at(mid - half * x) + at(mid + half * x))).sum::<f64>()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -48,5 +109,27 @@ mod tests {
                 assert!((d * e(p, 20.0) - 1.0).abs() < 1e-6, "p = {p}");
             }
         }
+    }
+
+    #[test]
+    fn compression_work_is_the_integral_of_p_dv() {
+        // −∫p dV/V₀ with V/V₀ = 1/(1 + ε): a fine trapezoid sum of p·Δ(1 − 1/(1 + ε)).
+        for adiabatic in [true, false] {
+            for p_end in [10e6, 100e6, 300e6] {
+                let n = 200_000;
+                let (mut sum, mut last) = (0.0, 0.0);
+                for k in 1..=n {
+                    let p = p_end * k as f64 / n as f64;
+                    let shrink = 1.0 - 1.0 / (1.0 + strain_si(adiabatic, p, 293.15).0);
+                    sum += (p - 0.5 * p_end / n as f64) * (shrink - last);
+                    last = shrink;
+                }
+                let g = compression_work_si(adiabatic, p_end, 293.15);
+                assert!((g / sum - 1.0).abs() < 1e-8, "{adiabatic} {p_end}: {g} vs {sum}");
+            }
+        }
+        // Continuous where the isothermal strain changes form.
+        let (a, b) = (strain_si(false, ISO_RANGE * (1.0 - 1e-12), 293.15), strain_si(false, ISO_RANGE * (1.0 + 1e-12), 293.15));
+        assert!((a.0 - b.0).abs() < 1e-12 && (a.1 - b.1).abs() < 1e-15);
     }
 }

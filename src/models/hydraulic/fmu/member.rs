@@ -54,7 +54,8 @@ pub const P_REAR: usize = vr_of(&TABLE, "p_rear");
 pub const TABLE_N: usize = vr_of(&TABLE, "table_n");
 pub const TABLE_X_1: usize = vr_of(&TABLE, "table_x_1");
 pub const TABLE_BETA_1: usize = vr_of(&TABLE, "table_beta_1");
-pub const N_VARS: usize = 67;
+pub const COLUMN_FORM: usize = vr_of(&TABLE, "column_form");
+pub const N_VARS: usize = 68;
 
 const BETA_POINTS: usize = crate::models::beta_table::POINTS;
 const TABLE_X: [&str; BETA_POINTS] = ["table_x_1", "table_x_2", "table_x_3", "table_x_4", "table_x_5", "table_x_6"];
@@ -335,6 +336,17 @@ const fn variables() -> [Variable; N_VARS] {
         ),
     );
     put(&mut v, &mut at, Variable::parameter("T_ref", 293.15, 150.0, 500.0, "K", "degC", "Temperature at which the beta_i are given"));
+    put(
+        &mut v,
+        &mut at,
+        Variable::integer_parameter(
+            "column_form",
+            0,
+            0,
+            1,
+            "Liquid column of chamber O: 0 linear (4.25)-(4.26), modulus at mean_pressure; 1 exact compression (4.21)-(4.22), the column l - x at its own pressure (liquid_length must exceed the chambers' full displacement)",
+        ),
+    );
     assert!(at == N_VARS, "the table holds N_VARS variables");
     v
 }
@@ -361,6 +373,10 @@ compression (q &lt; 0); it lifts off when the chambers' pistons are ahead of the
             ("(4.3)", "Plunger seal friction and the after-plunger chamber: S_0 = S/(1 + kappa_0*sign(dq/dt)*sign(S)) + S_N+1 (read: the friction on the coupling's share, opposing the plunger; the printed form where S_N+1 = 0)."),
             ("(4.34)", "After-plunger chamber of area F_N+1 = r*F0, capacity r*x (reduced, x the plunger position): reduced force sigma = E_fl*F0*(c/(r*x) - 1) while its liquid content c exceeds the capacity, S_N+1 = r*sigma on the plunger; rates sqrt((p_O*F0 - sigma)/beta_rear_in) in from chamber O, sqrt((sigma - p_O*F0)/beta_rear) back, c part of chamber O's volume balance."),
             ("(4.7), (4.23)", "A chamber's values given on its own piston (area_i &gt; 0) reduced to the plunger: S_R = S*_R*F0/F_i, q_i = F_i*q*_i/F0 (stroke, gas length), k_R = k*_R*(F0/F_i)^2; beta_i is always the channel's resistance reduced to the plunger (4.28)."),
+            ("(4.21)-(4.22)", "column_form = 1: the plunger stands D = x + (l - x)*eps(p)/(1 + eps(p)) + S/k_k ahead, x the liquid displaced \
+into the chambers, p = S/F0, eps of AMG-10 by (4.14) or (4.16) (p/E in (4.22) read as the relative volume change, the secant modulus); \
+the column stores (l - x)*F0*G(p), G = integral of p*deps/(1 + eps)^2. From mass conservation; (4.24) has the factor rho0/rho_O once more on \
+the chambers' displacements."),
             ("(4.11)-(4.12), (4.25)-(4.26)", "Liquid column k_lq = (E_lq + p_mean)*F0/l in series with element k, E_lq of AMG-10 at the mean pressure p_mean."),
             ("(4.27)", "Chamber rates sqrt(|S_0 - S_i|/beta_i) beyond the friction band, stop conditions at 0 and Delta_i."),
             ("beta_1(x)", "table_n &gt; 0: chamber type 1's channel resistance from a table against the plunger position x (the text after (4.33): beta_i may depend on q_O), linear between its points and constant beyond; the table type of chapter 9's (9.18)."),
@@ -424,7 +440,18 @@ pub fn read(values: &[f64]) -> Result<MemberParams, String> {
             return Err(format!("{name} = {}: must be > 0", values[vr]));
         }
     }
+    let exact_column = values[COLUMN_FORM] != 0.0;
+    if exact_column {
+        let full: f64 = chambers.iter().map(|c| c.count * c.stroke).sum();
+        if values[LIQUID_LENGTH] <= full {
+            return Err(format!(
+                "liquid_length = {} m: with column_form = 1 it must exceed the chambers' full displacement sum(n_i*stroke_i) = {full} m (the plunger would reach the partition)",
+                values[LIQUID_LENGTH]
+            ));
+        }
+    }
     Ok(MemberParams {
+        exact_column,
         chambers,
         k_k: values[K_K],
         plunger_area: values[PLUNGER_AREA],

@@ -344,3 +344,72 @@ fn a_sliding_wedge_ends_each_sub_step_on_the_friction_circle_of_its_end() {
     assert!(slides > 500, "the path slides");
     assert!(worst < 1e-9, "{worst:e}");
 }
+
+#[test]
+fn pressed_against_its_stops_a_step_of_any_length_is_one_exact_step() {
+    // The set driven into both structural stops (Δ past Δ_M = 80 mm, δ past δ_M = 30 mm)
+    // and kept there on straight pieces of a 10 ms grid: it holds its place, and a host
+    // at 10 ms, 1 ms or 0.1 ms sees the same exact response at the common instants (the
+    // elements alone deform, linearly in the inputs).
+    let p = params(Friction::Coupled);
+    let w = 2.0 * std::f64::consts::PI;
+    let knot = |t: f64| (0.11 + 0.004 * (w * 1.3 * t).sin(), -0.05 + 0.003 * (w * 0.8 * t).sin());
+    let path = |t: f64| {
+        let k0 = (t / 0.01 + 1e-9).floor() * 0.01;
+        let f = ((t - k0) / 0.01).clamp(0.0, 1.0);
+        let (a, b) = (knot(k0), knot(k0 + 0.01));
+        (a.0 + (b.0 - a.0) * f, a.1 + (b.1 - a.1) * f)
+    };
+    let forces = |h: f64| {
+        let mut s = Spatial::new(p, STATIC, 0.0);
+        // Into the stops slowly, then the pieces.
+        for k in 1..=1000 {
+            let f = k as f64 / 1000.0;
+            s.advance(STATIC + (knot(0.0).0 - STATIC) * f, knot(0.0).1 * f, 1e-3, H_MAX);
+        }
+        let (n, every) = ((1.0 / h).round() as usize, (0.01 / h).round() as usize);
+        let mut out = vec![];
+        for k in 1..=n {
+            let u = path(k as f64 * h);
+            s.advance(u.0, u.1, h, H_MAX);
+            if k % every == 0 {
+                out.push((s.force(), s.set_deflection(), s.motion()));
+            }
+        }
+        out
+    };
+    let runs: Vec<_> = [1e-2, 1e-3, 1e-4].iter().map(|&h| forces(h)).collect();
+    assert!(runs[2].iter().all(|r| r.1.x == p.delta_m && r.1.y == -p.lateral_m && r.2 == Motion::Stuck), "held at both stops");
+    for r in &runs[..2] {
+        let worst = r.iter().zip(&runs[2]).map(|(a, b)| (a.0 - b.0).amax()).fold(0.0, f64::max);
+        let scale = runs[2][0].0.amax();
+        println!("at the stops: worst force difference to 0.1 ms {worst:.2e} N of {scale:.3e} N");
+        assert!(worst < 1e-9 * scale, "{worst} N between host steps");
+    }
+}
+
+#[test]
+fn at_a_stop_the_other_direction_slides_with_the_whole_friction_limit() {
+    // Δ past Δ_M (the springs solid), δ driven to and fro within ±δ_M: the lateral slide
+    // meets the whole friction limit F = μ·c·Δ_M + F₀, |Y − c₁·δ_s| = F while it slides.
+    let p = params(Friction::Coupled);
+    let limit = p.friction_limit(p.delta_m);
+    let mut s = Spatial::new(p, STATIC, 0.0);
+    for k in 1..=1000 {
+        s.advance(STATIC + (0.1 - STATIC) * k as f64 / 1000.0, 0.0, 1e-3, H_MAX);
+    }
+    let (mut slides, mut worst) = (0, 0.0f64);
+    let w = 2.0 * std::f64::consts::PI;
+    for k in 1..=2000 {
+        let t = k as f64 * 1e-3;
+        s.advance(0.1, 0.02 * (w * t).sin(), 1e-3, H_MAX);
+        assert_eq!(s.set_deflection().x, p.delta_m, "the springs stay solid");
+        if s.motion() == Motion::Sliding {
+            let friction = s.force().y - p.c_1 * s.set_deflection().y;
+            worst = worst.max((friction.abs() / limit - 1.0).abs());
+            slides += 1;
+        }
+    }
+    println!("{slides} lateral slides at the vertical stop: |Y - c1*delta_s|/F - 1 at most {worst:.1e}");
+    assert!(slides > 500 && worst < 1e-12, "{slides} {worst:e}");
+}

@@ -15,7 +15,8 @@
 //!   both motions stop together when the force vector enters the dead zone, and both
 //!   resume together when it leaves it.
 //! * Structural limits: Δ_s ∈ [0, Δ_M] (springs solid beyond Δ_M) and |δ_s| ≤ δ_M;
-//!   at a limit that direction rests on its stop and only the other one slides.
+//!   at a limit that direction rests on its stop and only the other one slides, with
+//!   the whole friction limit against it.
 //! * Δ ≤ 0: the bolster has lifted off, Z = Y = 0, the set springs back.
 //! * (3.13) `Z_D = Z − Z_ST`.
 //!
@@ -239,12 +240,15 @@ impl Spatial {
     }
 
     /// Moves to inputs (Δ, δ) along a straight line over `dt` seconds, event by event:
-    /// while the wedge is stuck the response is linear in the inputs (the set holds, the
-    /// elements follow: `Z = c₀·(k + β·k̇)` with k̇ the input's rate), so a stuck stretch is
-    /// one exact step to the moment the friction demand reaches the circle (a quadratic
-    /// in time), the reaction reaches 0 or Δ reaches 0; a sliding or lifted stretch takes
-    /// backward-Euler sub-steps no longer than `h_max` from there. A step without events
-    /// inside the dead zone costs one evaluation, whatever its length.
+    /// while the set holds its place (the wedge stuck, or pressed against its structural
+    /// stops with the other direction stuck or at a stop too, [`Spatial::holds`]) the
+    /// response is linear in the inputs (the elements follow: `Z = c₀·(k + β·k̇)` with k̇
+    /// the input's rate), so such a stretch is one exact step to the moment the friction
+    /// demand, linear in time, leaves that region (the circle, the limits or the lines
+    /// where the push on a stop turns), the reaction reaches 0 or Δ reaches 0; a sliding
+    /// or lifted stretch takes backward-Euler sub-steps no longer than `h_max` from
+    /// there. A step without events where the set holds costs one evaluation, whatever
+    /// its length.
     pub fn advance(&mut self, delta: f64, lateral: f64, dt: f64, h_max: f64) {
         if dt <= 0.0 {
             return self.move_to(delta, lateral, dt);
@@ -257,7 +261,7 @@ impl Spatial {
         let (mut s, mut exited) = (0.0, false);
         while s < dt {
             let rest = dt - s;
-            let stuck = if exited { None } else { self.stuck_for(rate, rest) };
+            let stuck = if exited { None } else { self.held_for(rate, rest) };
             let (span, exit) = match stuck {
                 Some(t) if t > 0.0 => (t, t < rest),
                 // Sliding, lifted, or leaving right now: a grid sub-step.
@@ -270,10 +274,10 @@ impl Spatial {
         }
     }
 
-    /// In contact with the wedge stuck: how long it stays so along inputs moving at
-    /// `rate`, up to `rest` (`rest` itself: no event before it); None if it slides or
-    /// is lifted, or (axle-box variant) a direction is elastic.
-    fn stuck_for(&self, rate: Vector2<f64>, rest: f64) -> Option<f64> {
+    /// In contact with the set holding its place ([`Spatial::holds`]): how long it stays
+    /// so along inputs moving at `rate`, up to `rest` (`rest` itself: no event before
+    /// it); None if it slides or is lifted, or (axle-box variant) a direction is elastic.
+    fn held_for(&self, rate: Vector2<f64>, rest: f64) -> Option<f64> {
         let p = &self.p;
         if self.motion != Motion::Stuck || p.friction == Friction::Vertical {
             return None;
@@ -284,31 +288,39 @@ impl Spatial {
         let a = stiff.component_mul(&(k0 + beta.component_mul(&rate))) - springs.component_mul(&self.set);
         let b = stiff.component_mul(&rate);
         let g = p.friction_limit(self.set.x);
+        // Where the demand crosses a border of the region where the set holds (the friction
+        // circle or the two limits, and with a stop the lines f_i = 0): the region is the
+        // same between two crossings, so the first span whose middle leaves it ends the
+        // stretch.
+        let mut borders = [f64::INFINITY; 10];
+        let (bb, ab, aa) = (b.norm_squared(), a.dot(&b), a.norm_squared() - g * g);
+        if bb > 0.0 && ab * ab - bb * aa >= 0.0 {
+            let root = (ab * ab - bb * aa).sqrt();
+            borders[0] = (-ab - root) / bb;
+            borders[1] = (-ab + root) / bb;
+        }
+        for i in 0..2 {
+            if b[i] != 0.0 {
+                borders[2 + 3 * i] = -a[i] / b[i];
+                borders[3 + 3 * i] = (g - a[i]) / b[i];
+                borders[4 + 3 * i] = (-g - a[i]) / b[i];
+            }
+        }
+        borders.sort_unstable_by(f64::total_cmp);
         let mut end = rest;
+        let mut from = 0.0;
+        for t in borders.into_iter().filter(|&t| t > 0.0 && t < rest).chain([rest]) {
+            if !self.holds(a + b * (0.5 * (from + t)), g) {
+                end = from;
+                break;
+            }
+            from = t;
+        }
         let mut first = |t: f64| {
             if t >= 0.0 && t < end {
                 end = t;
             }
         };
-        match p.friction {
-            Friction::Coupled => {
-                let (bb, ab, aa) = (b.norm_squared(), a.dot(&b), a.norm_squared() - g * g);
-                if aa > 0.0 {
-                    first(0.0);
-                } else if bb > 0.0 {
-                    first((-ab + (ab * ab - bb * aa).max(0.0).sqrt()) / bb);
-                }
-            }
-            _ => {
-                for i in 0..2 {
-                    if a[i].abs() > g {
-                        first(0.0);
-                    } else if b[i] != 0.0 {
-                        first((g * b[i].signum() - a[i]) / b[i]);
-                    }
-                }
-            }
-        }
         // The reaction reaching 0 (the contact opens) and Δ reaching 0 (lift-off).
         let z0 = stiff.x * (k0.x + beta.x * rate.x);
         if rate.x < 0.0 {
@@ -316,6 +328,27 @@ impl Spatial {
             first(-self.input.x / rate.x);
         }
         Some(end)
+    }
+
+    /// Whether the set keeps its place under the friction demand `f` with the limit `g`:
+    /// inside the friction circle (two independent mechanisms: each within g), or pushed
+    /// against a structural stop where it rests, the other direction within the limit or
+    /// at a stop of its own (what [`Spatial::move_to`]'s return mapping and stops leave
+    /// unmoved).
+    fn holds(&self, f: Vector2<f64>, g: f64) -> bool {
+        let p = &self.p;
+        let bounds = [(0.0, p.delta_m), (-p.lateral_m, p.lateral_m)];
+        let pinned = |i: usize| {
+            let (lo, hi) = bounds[i];
+            (self.set[i] >= hi && f[i] > 0.0) || (self.set[i] <= lo && f[i] < 0.0)
+        };
+        let within = |i: usize| f[i].abs() <= g;
+        match p.friction {
+            Friction::Coupled => f.norm() <= g || (pinned(0) && (within(1) || pinned(1))) || (pinned(1) && within(0)),
+            Friction::Independent => (within(0) || pinned(0)) && (within(1) || pinned(1)),
+            // The lateral direction elastic: it never holds by friction.
+            Friction::Vertical => false,
+        }
     }
 
     /// Moves to inputs (Δ, δ) over `dt` seconds. In no time (dt = 0: a host's jump,
@@ -353,10 +386,31 @@ impl Spatial {
         // the vertical slip ΔΔ_s adds μ·c·ΔΔ_s to it.
         let g0 = p.friction_limit(start.x);
         let mu_c = p.mu * p.c;
+        let bounds = [(0.0, p.delta_m), (-p.lateral_m, p.lateral_m)];
+        let lateral_limit = |x: f64| if p.friction == Friction::Vertical { 0.0 } else { p.friction_limit(x) };
+        // A set resting at its stop in direction i (`rest`): direction j = 1 − i slides
+        // alone against the friction limit (taken at the stopped Δ_s), up to its own stops.
+        let slide_alone = |mut rest: Vector2<f64>, j: usize| {
+            let f = demand(&rest)[j];
+            let lim = if j == 1 { lateral_limit(rest.x) } else { g0 };
+            if f.abs() > lim {
+                // Vertically the limit grows with the slip, as above.
+                let grow = if j == 0 { mu_c * f.signum() } else { 0.0 };
+                rest[j] += (f - lim * f.signum()) / (d[j] + grow);
+            }
+            rest[j] = rest[j].clamp(bounds[j].0, bounds[j].1);
+            rest
+        };
         let mut set = start;
         match p.friction {
             Friction::Coupled => {
-                if f_t.norm() > g0 {
+                let pressed = |i: usize| (start[i] >= bounds[i].1 && f_t[i] > 0.0) || (start[i] <= bounds[i].0 && f_t[i] < 0.0);
+                if self.holds(f_t, g0) {
+                } else if pressed(0) || pressed(1) {
+                    // The demand presses the set against a stop: the other direction
+                    // slides alone, with all the friction against it.
+                    set = slide_alone(start, if pressed(0) { 1 } else { 0 });
+                } else {
                     let guess = (self.lambda_last > 0.0).then_some(self.lambda_last);
                     let (slip_now, lambda) = slip_on_limit(f_t, d, &p, start.x, guess);
                     self.lambda_last = lambda;
@@ -377,24 +431,13 @@ impl Spatial {
             }
         }
         // The structural limits: a direction at its stop rests there, the other one
-        // slides alone against the friction limit (taken at the stopped Δ_s).
-        let bounds = [(0.0, p.delta_m), (-p.lateral_m, p.lateral_m)];
-        let lateral_limit = |x: f64| if p.friction == Friction::Vertical { 0.0 } else { p.friction_limit(x) };
+        // slides alone.
         for i in 0..2 {
             let (lo, hi) = bounds[i];
             if set[i] < lo || set[i] > hi {
-                let j = 1 - i;
                 let mut rest = start;
                 rest[i] = set[i].clamp(lo, hi);
-                let f = demand(&rest)[j];
-                let lim = if j == 1 { lateral_limit(rest.x) } else { g0 };
-                if f.abs() > lim {
-                    // Vertically the limit grows with the slip, as above.
-                    let grow = if j == 0 { mu_c * f.signum() } else { 0.0 };
-                    rest[j] += (f - lim * f.signum()) / (d[j] + grow);
-                }
-                rest[j] = rest[j].clamp(bounds[j].0, bounds[j].1);
-                set = rest;
+                set = slide_alone(rest, 1 - i);
             }
         }
         let force = kk.component_mul(&(to - set)) + e;
@@ -488,6 +531,65 @@ impl Spatial {
     }
 }
 
+/// [`slip_on_limit`] with the limit eliminated: for a slide length λ the limit at the
+/// end, g = G₀ + μ·c·λ·f_z/(λ·d_z + g) (G₀ = F₀ + μ·c·Δ_s at the start), is the positive
+/// root of g² + (λ·d_z − G₀)·g − λ·(G₀·d_z + μ·c·f_z) = 0, so φ(λ) = Σ f_i²/(λ·d_i +
+/// g(λ))² − 1 is one function of λ, decreasing (|g′| < μ·c < d_z) from φ(0) > 0 to
+/// φ(|f|/d_min) ≤ 0: Newton in that bracket, bisecting where a step would leave it, a
+/// few steps from the last slide's λ. None where the limit would fall to F₀ (Δ_s
+/// reaching 0) or has no start (G₀ ≤ 0): the iteration of [`slip_on_limit`] takes those.
+fn slip_with_limit_in_closed_form(
+    f_t: Vector2<f64>,
+    d: Vector2<f64>,
+    p: &SpatialParams,
+    start_z: f64,
+    guess: Option<f64>,
+) -> Option<(Vector2<f64>, f64)> {
+    let (g0, mu_c) = (p.friction_limit(start_z), p.mu * p.c);
+    if g0 <= 0.0 || (g0 <= p.f_0 && f_t.x < 0.0) {
+        return None;
+    }
+    // g(λ) and g′(λ).
+    let limit = |lambda: f64| {
+        let (b, c) = (lambda * d.x - g0, lambda * (g0 * d.x + mu_c * f_t.x));
+        let disc = b * b + 4.0 * c;
+        if disc < 0.0 {
+            return None;
+        }
+        let root = disc.sqrt();
+        let g = if b > 0.0 { 2.0 * c / (b + root) } else { 0.5 * (root - b) };
+        let slope = (g0 * d.x + mu_c * f_t.x - g * d.x) / (2.0 * g + b);
+        (g > p.f_0 || (g >= p.f_0 && f_t.x >= 0.0)).then_some((g, slope))
+    };
+    let (mut lo, mut hi) = (0.0, f_t.norm() / d.min());
+    let mut lambda = guess.unwrap_or(0.5 * hi).clamp(lo, hi);
+    for _ in 0..100 {
+        let (g, g_x) = limit(lambda)?;
+        let den = d * lambda + Vector2::repeat(g);
+        let r = f_t.component_div(&den);
+        let phi = r.norm_squared() - 1.0;
+        if phi == 0.0 {
+            break;
+        }
+        if phi > 0.0 {
+            lo = lambda;
+        } else {
+            hi = lambda;
+        }
+        let dphi = -2.0 * r.component_mul(&r).component_mul(&(d + Vector2::repeat(g_x))).component_div(&den).sum();
+        let newton = lambda - phi / dphi;
+        let next = if newton > lo && newton < hi { newton } else { 0.5 * (lo + hi) };
+        let done = (next - lambda).abs() <= 1e-13 * next || hi - lo <= 1e-13 * hi;
+        lambda = next;
+        if done {
+            break;
+        }
+    }
+    let (g, _) = limit(lambda)?;
+    let slip = f_t.component_div(&(d * lambda + Vector2::repeat(g))) * lambda;
+    Some((slip, lambda))
+}
+
 /// The wedge's slip from the stuck trial `f_t` on the friction limit taken at the
 /// sub-step's end, F = F₀ + μ·c·(Δ_s + slip_z) (implicit: the vertical slip raises the
 /// limit). The slip is Δp = λ·n with f_t = (λ·D + F·I)·n, |n| = 1, so the slide length
@@ -497,6 +599,9 @@ impl Spatial {
 /// μ·c/(K_z + c) < μ, so both settle together), from `guess` (the last slide's λ) if
 /// given. Returns the slip and λ.
 fn slip_on_limit(f_t: Vector2<f64>, d: Vector2<f64>, p: &SpatialParams, start_z: f64, guess: Option<f64>) -> (Vector2<f64>, f64) {
+    if let Some(found) = slip_with_limit_in_closed_form(f_t, d, p, start_z, guess) {
+        return found;
+    }
     let norm = f_t.norm();
     let mut g = p.friction_limit(start_z);
     let mut lambda = guess.unwrap_or((norm - g).max(0.0) / d.max());

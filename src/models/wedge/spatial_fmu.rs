@@ -64,7 +64,7 @@ const VARIABLES: [Variable; 28] = [
         1e-2,
         "s",
         "ms",
-        "Largest internal sub-step while the wedge slides (backward Euler with its return mapping; stuck stretches are stepped exactly from event to event); 0.5 ms keeps peaks and the absorbed energy within 5e-4 of the converged solution on +-8 mm and +-40 mm paths (within 1.6e-3 on a +-150 mm drive through the limits); 0.25 ms within 2e-4 (5.5e-4) at twice the cost of a slide, 1 ms within 7e-4 (3.6e-3) at half of it",
+        "Largest internal sub-step while the wedge slides (backward Euler with its return mapping; stretches where the set holds, stuck or pressed against its stops, are stepped exactly from event to event); 0.5 ms keeps peaks and the absorbed energy within 5e-4 of the converged solution on +-8 mm and +-40 mm paths (within 1.6e-3 on a +-150 mm drive through the limits); 0.25 ms within 2e-4 (7e-4) at twice the cost of a slide, 1 ms within 7e-4 (3.6e-3) at half of it",
     ),
 ];
 
@@ -116,7 +116,7 @@ one-directional host the plane behaviour.",
 <li><b>c_0</b> = 60 MN/m, <b>c_10</b> = 30 MN/m: structure and track in series (chosen).</li>\
 <li><b>d</b> = 0.35: the decrement of 3.2 [115]; <b>Z_ST</b> = 206 kN: a quarter of a loaded gondola's sprung weight.</li>\
 <li><b>Delta_M</b> = 80 mm, <b>delta_M</b> = 30 mm: structural limits (chosen).</li>\
-<li><b>h_max</b> = 0.5 ms: backward Euler sub-steps while the wedge slides; against 1 us sub-steps the peaks of Z and Y and the absorbed energy are within 3e-4 on a combined +-8 mm / +-6 mm path and within 5e-4 on +-40 mm / +-12 mm; within 1.6e-3 on a +-150 mm drive through the structural limits and lift-off (0.25 ms: 5.5e-4 there, 1 ms: 3.6e-3).</li></ul>",
+<li><b>h_max</b> = 0.5 ms: backward Euler sub-steps while the wedge slides; against 1 us sub-steps the peaks of Z and Y and the absorbed energy are within 3e-4 on a combined +-8 mm / +-6 mm path and within 5e-4 on +-40 mm / +-12 mm; within 1.6e-3 on a +-150 mm drive through the structural limits and lift-off (0.25 ms: 7e-4 there, 1 ms: 3.6e-3).</li></ul>",
     example: "Vertical oscillation with a lateral one of another frequency: the coupled wedge dissipates less in each direction than two \
 independent mechanisms of the same mu (the circle's limit is shared), and whenever the force vector falls inside the circle both \
 motions of the set stop together.",

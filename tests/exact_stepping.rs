@@ -109,7 +109,7 @@ fn cases() -> Vec<(String, CouplingParams)> {
     let thermal = ThermalParams { capacity: 6e4, conductance: 8.0, ambient: 293.15 };
     out.push(("grasping table".into(), CouplingParams::single(law.clone(), 1.0, 1e8, 5e4, 0.0, thermal)));
     let sh2v = preset("DraftGear_Sh2V_RunIn");
-    let grasp = GearSet { law, count: 1.0, thermal, running_in: None };
+    let grasp = GearSet { law, count: 1.0, thermal, running_in: None, booster: None };
     out.push((
         "pair grasping + Sh2V".into(),
         CouplingParams { gears: vec![grasp, GearSet { count: 1.0, ..sh2v.gears[0].clone() }], ..sh2v },

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from fmpy.fmi1 import FMICallException
 
-from conftest import collision
+from conftest import Fmu, collision
 
 
 def params(gear):
@@ -196,3 +196,27 @@ def test_friction_heat_warms_the_housings(gear):
     print(f"E_abs {c['absorbed']:.1f} J, housings {heat:.1f} J, dT {t - t0:.4f} K")
     assert abs(heat - c["absorbed"]) < 1e-9 * c["absorbed"]
     assert t > t0
+
+
+def test_a_booster_in_a_catalogue_gear_absorbs_at_impact_rates_and_balances():
+    """A hydraulic booster (booster_beta, booster_valve) in the run-in PF-4, the gear PGF
+    is built on: two 100 t cars at 2.5 m/s take less stroke and a lower peak than the
+    plain gear, the energies balance, the host's step does not matter; a booster beside
+    a plastic element k or a spring part is refused by name."""
+    from test_hydraulic import check_named_error
+
+    f = Fmu("DraftGear_PF4_RunIn")
+    boost = {"booster_beta": 4e5, "booster_valve": 6e5}
+    plain = collision(f, f.slave(), 100e3, 100e3, 2.5, 1e-3)
+    runs = [collision(f, f.slave(reals=boost), 100e3, 100e3, 2.5, h) for h in (1e-3, 1e-4)]
+    for c in [plain] + runs:
+        err = abs(c["ke0"] - c["ke1"] - c["absorbed"]) / c["ke0"]
+        assert err < 5e-3, err
+    a, b = runs
+    print(f"peak {plain['peak'] / 1e6:.3f} MN plain, {a['peak'] / 1e6:.4f} / {b['peak'] / 1e6:.4f} MN with boosters; "
+          f"gear {plain['max_gear'] * 1e3:.2f} / {a['max_gear'] * 1e3:.2f} mm")
+    assert a["max_gear"] < plain["max_gear"] and a["peak"] < plain["peak"]
+    assert abs(a["peak"] - b["peak"]) < 0.005 * b["peak"] and abs(a["max_gear"] - b["max_gear"]) < 0.005 * b["max_gear"]
+    check_named_error("DraftGear_PF4_RunIn", dict(boost, S_s=1.5e6), "booster_beta = 400000")
+    check_named_error("DraftGear_TsNIIN6", boost, "a booster needs a single gear type")
+    f.cleanup()

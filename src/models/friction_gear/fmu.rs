@@ -4,7 +4,7 @@
 
 use std::marker::PhantomData;
 
-use super::physics::{Branch, Coupling, CouplingParams, I4_GRID};
+use super::physics::{Booster, Branch, Coupling, CouplingParams, I4_GRID};
 use crate::coupling;
 use crate::fmi::meta::{ModelMeta, Variable};
 use crate::fmi::{CouplingModel, Event};
@@ -61,6 +61,54 @@ pub const BETA_K_Q_VARIABLE: Variable = Variable::parameter(
     "Viscous coefficient of (I.4) of one car side of element k: S = k_k*q_k + beta_k_q*|q_k|*dq_k/dt (with beta_k of (I.5) \
 beside it), no viscous jump at first contact; > 0 steps on the grid (h_max, or 10 us when h_max = 0): (I.4) has no closed form",
 );
+
+/// The hydraulic booster of every one-gear-type friction coupling: its coefficient and
+/// its valve's force.
+pub const BOOSTER_VARIABLES: [Variable; 2] = [
+    Variable::parameter(
+        "booster_beta",
+        0.0,
+        0.0,
+        1e10,
+        "N.s2/m2",
+        "kN.s2/m2",
+        "Hydraulic booster inside each gear, in parallel with its friction unit (hydro-friction gears PGF, H-60/H-100): its force beta_h*(dx/dt)^2 while the gear compresses, none on release; > 0 steps on the grid (h_max, or 10 us when h_max = 0); 0: no booster",
+    ),
+    Variable::parameter(
+        "booster_valve",
+        0.0,
+        0.0,
+        1e8,
+        "N",
+        "kN",
+        "Force at which the booster's differential valve opens and holds it (its slot widens); 0: no valve, the quadratic law throughout",
+    ),
+];
+
+/// The booster of a one-gear-type coupling `p` from its two parameters at `at`, checked:
+/// it needs a single gear type without element k's plasticity (the series solution that
+/// takes it walks one gear's path).
+pub fn read_booster(values: &[f64], at: usize, p: &mut CouplingParams) -> Result<(), String> {
+    let (beta, valve) = (values[at], values[at + 1]);
+    if !(beta >= 0.0 && beta.is_finite() && valve >= 0.0 && valve.is_finite()) {
+        return Err(format!("booster_beta = {beta} N.s2/m2, booster_valve = {valve} N: both must be finite and >= 0"));
+    }
+    if beta == 0.0 {
+        return Ok(());
+    }
+    if p.gears.len() > 1 {
+        return Err(format!(
+            "booster_beta = {beta} N.s2/m2: a booster needs a single gear type (this coupling has a spring part or a second gear)"
+        ));
+    }
+    if p.plastic.is_some() {
+        return Err(format!(
+            "booster_beta = {beta} N.s2/m2: a booster with element k's plasticity (S_s > 0) is not modelled; give one of them"
+        ));
+    }
+    p.gears[0].booster = Some(Booster { beta, valve: if valve > 0.0 { valve } else { f64::INFINITY } });
+    Ok(())
+}
 
 /// [`Layout::slack_centre`] from the layout's `slack_one_sided` and `gap`.
 pub fn slack_centre_of(values: &[f64], one_sided: usize, gap: usize) -> f64 {
@@ -119,8 +167,8 @@ impl<L: Layout> CouplingModel for GearCoupling<L> {
     fn new(values: &[f64]) -> Result<Self, String> {
         let p = L::params(values)?;
         let (t_start, h_max) = L::run(values);
-        // (I.4) has no closed form along a piece of path: its couplings take the grid.
-        let h_max = if h_max == 0.0 && p.beta_k_q > 0.0 { I4_GRID } else { h_max };
+        // (I.4) and a booster have no closed form along a piece of path: the grid.
+        let h_max = if h_max == 0.0 && p.needs_grid() { I4_GRID } else { h_max };
         let slack_centre = L::slack_centre(values);
         let coupling = Coupling::new(p, values[coupling::Q] - slack_centre, t_start);
         let mut m = GearCoupling {

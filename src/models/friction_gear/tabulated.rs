@@ -192,7 +192,7 @@ fn read_block(values: &[f64], at: usize, n: &BlockNames, ambient: f64) -> Result
     }
     let law = GearLaw::new(loading, unloading, values[at + B_K_B]).map_err(|e| e.replace("k_b =", &format!("{} =", n.k_b)))?;
     let thermal = ThermalParams { capacity: values[at + B_C_HOUSING], conductance: values[at + B_G_HOUSING], ambient };
-    Ok(GearSet { law, count: 1.0, thermal, running_in: None })
+    Ok(GearSet { law, count: 1.0, thermal, running_in: None, booster: None })
 }
 
 // The one-gear-type layout: value references after the common interface (0..=6), each
@@ -231,7 +231,9 @@ pub const R_X_1: usize = R_N_POINTS + 1;
 pub const R_S_1: usize = R_X_1 + MAX_POINTS;
 pub const R_ETA: usize = R_S_1 + MAX_POINTS;
 pub const RUN_IN_EXPONENT: usize = R_ETA + 1;
-pub const N_VARS: usize = RUN_IN_EXPONENT + 1;
+/// The booster's two parameters.
+pub const BOOSTER: usize = RUN_IN_EXPONENT + 1;
+pub const N_VARS: usize = BOOSTER + 2;
 
 /// Names of the run-in table's parameters.
 const R_X: [&str; MAX_POINTS] = numbered!("r_", "x_");
@@ -375,7 +377,7 @@ fn read_spring(values: &[f64], at: usize, names: &SpringNames, gear: &GearSet, k
     let line = Curve::new((0..n).map(|j| (x(j), s(j))).collect()).map_err(|e| format!("spring part {}..: {e}", names.x[0]))?;
     let law = GearLaw::new(line.clone(), line, gear.law.k_b)
         .map_err(|e| format!("spring part: {}", e.replace("k_b =", &format!("{k_b} =")).replace("loading branch", "spring part")))?;
-    Ok(Some(GearSet { law, count: gear.count, thermal: gear.thermal, running_in: None }))
+    Ok(Some(GearSet { law, count: gear.count, thermal: gear.thermal, running_in: None, booster: None }))
 }
 
 /// S_s at or above this switches plasticity of element k off.
@@ -560,6 +562,8 @@ pub const fn variables(d: &GearData, r: &GearData, runs_in: bool) -> [Variable; 
     v[SLACK] = super::fmu::SLACK_VARIABLE;
     v[BETA_K_Q] = super::fmu::BETA_K_Q_VARIABLE;
     running_in_parameters(&mut v, RUN_IN_ENERGY, d, r, runs_in);
+    v[BOOSTER] = super::fmu::BOOSTER_VARIABLES[0];
+    v[BOOSTER + 1] = super::fmu::BOOSTER_VARIABLES[1];
     v
 }
 
@@ -571,7 +575,9 @@ pub fn params(values: &[f64]) -> Result<CouplingParams, String> {
     let mut set = GearSet { count: values[N_GEARS], ..read_block(values, GEAR, &SINGLE, values[T_AMBIENT])? };
     set.running_in = read_running_in(values, &set)?;
     let spring = read_spring(values, N_POINTS_S, &SPRING, &set, "k_b")?;
-    coupling_of(std::iter::once(set).chain(spring).collect(), values, K_K, BETA_K_Q, values[N_GEARS])
+    let mut p = coupling_of(std::iter::once(set).chain(spring).collect(), values, K_K, BETA_K_Q, values[N_GEARS])?;
+    super::fmu::read_booster(values, BOOSTER, &mut p)?;
+    Ok(p)
 }
 
 /// The running-in of the single layout's gear, None for run_in_energy = 0; both ends
@@ -775,6 +781,7 @@ pub const fn docs(summary: &'static str, defaults: &'static str) -> ModelDocs {
             ("(I.1)-(I.3)", "a identical gears, the slack delta and element k in series; free play |q| &lt;= delta/2, or 0 &lt;= q &lt;= delta as (I.2) writes it (slack_one_sided = 1)."),
             ("(I.5)", "Element k: S = k_k*q_k + beta_k*dq_k/dt, solved in closed form on each straight piece of the path, from event to event."),
             ("(I.4)", "Optional (beta_k_q > 0): S = k_k*q_k + beta_k_q*|q_k|*dq_k/dt, no viscous jump at first contact; on the backward-Euler grid with |q_k| at each sub-step's start (10 us unless h_max says otherwise)."),
+        ("booster", "Optional in the one-gear-type presets (booster_beta &gt; 0, chapter 1's hydro-friction gears PGF, H-60/H-100): in each gear a hydraulic booster in parallel with the friction unit, beta_h*(dx/dt)^2 while the gear compresses, held at booster_valve once the differential valve opens, nothing on release; implicit on the backward-Euler grid (10 us unless h_max says otherwise). Its heat goes to the gear's housing and E_friction."),
             ("(I.6)-(I.8)", "Residual deformation of element k beyond S_s (off by default): Prandtl hardening with k_ks, the residual widening the free play on its side; the Bauschinger term moves the elastic range with the residual, so the other side yields at S_s - H*delta_s."),
             ("(2.1)-(2.2)", "Hysteresis state: loading, unloading, stuck (slope k_b) and closure branches."),
             ("(2.6), (2.10)", "Unloading branch (1-eta)*S_l or its own table; its lower non-decreasing envelope is used."),

@@ -305,8 +305,8 @@ impl Coupling {
     /// β_k = 0 or dt = 0 the model is rate-independent over the step and
     /// [`Coupling::move_to`]'s one series solution is already exact.
     pub fn advance(&mut self, q: f64, dt: f64) {
-        if self.p.beta_k_q > 0.0 {
-            // (I.4) has no closed form along a piece: the grid.
+        if self.p.needs_grid() {
+            // (I.4) and a booster have no closed form along a piece: the grid.
             let (q0, n) = (self.q, (dt / super::I4_GRID).ceil().max(1.0));
             for k in 1..=n as usize {
                 self.move_to(q0 + (q - q0) * k as f64 / n, dt / n);

@@ -115,6 +115,54 @@ pub struct GearSet {
     pub thermal: ThermalParams,
     /// How the law runs in as friction work accumulates (None: it stays as it is).
     pub running_in: Option<RunningIn>,
+    /// A hydraulic booster inside each gear of the set (None: a plain friction gear).
+    pub booster: Option<Booster>,
+}
+
+/// The hydraulic booster of a hydro-friction gear (PGF, H-60/H-100 of chapter 1, lines
+/// 496-545): in parallel with the friction unit inside each gear, it resists the gear's
+/// compression rate ẋ with the port's β_h·ẋ² (4.35) until the pressure reaches what the
+/// differential valve is set for, beyond which the valve's slot opens and holds the
+/// force at S_v; on release its liquid returns through the valve freely (no force).
+/// Quasi-static loading meets almost no resistance, an impact a large one, as the
+/// chapter describes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Booster {
+    /// β_h [N·s²/m²].
+    pub beta: f64,
+    /// The force S_v at which the differential valve opens [N] (infinite: none).
+    pub valve: f64,
+}
+
+impl Booster {
+    /// The booster's force at compression rate `rate` [m/s].
+    pub fn force(&self, rate: f64) -> f64 {
+        if rate <= 0.0 {
+            0.0
+        } else {
+            (self.beta * rate * rate).min(self.valve)
+        }
+    }
+}
+
+/// A gear's booster over one backward-Euler sub-step of `dt` from compression `from`:
+/// its force at compression x, β_h·((x − from)/dt)² up to the valve, none for x ≤ from.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Boost {
+    beta_dt2: f64,
+    valve: f64,
+    from: f64,
+}
+
+impl Boost {
+    fn force(&self, x: f64) -> f64 {
+        let d = x - self.from;
+        if d <= 0.0 {
+            0.0
+        } else {
+            (self.beta_dt2 * d * d).min(self.valve)
+        }
+    }
 }
 
 /// Plastic deformation of element k beyond its elastic limit, (I.6)-(I.8): Prandtl's
@@ -155,7 +203,7 @@ impl CouplingParams {
     /// `n` identical gears (1: car against a rigid stop; 2: two cars).
     pub fn single(gear: GearLaw, n: f64, k_k: f64, beta_k: f64, gap: f64, thermal: ThermalParams) -> Self {
         CouplingParams {
-            gears: vec![GearSet { law: gear, count: n, thermal, running_in: None }],
+            gears: vec![GearSet { law: gear, count: n, thermal, running_in: None, booster: None }],
             k_k,
             beta_k,
             beta_k_q: 0.0,
@@ -163,6 +211,12 @@ impl CouplingParams {
             plastic: None,
             compression_only: false,
         }
+    }
+
+    /// Whether the coupling has a rate-dependent part without a closed form along a
+    /// piece of path ((I.4)'s viscous term, a gear's booster): it steps on a grid.
+    pub fn needs_grid(&self) -> bool {
+        self.beta_k_q > 0.0 || self.gears.iter().any(|g| g.booster.is_some())
     }
 
     /// The first gear set's characteristic.
@@ -223,11 +277,13 @@ pub struct GearState {
     seg_y: f64,
 }
 
-/// Series line F(X) = K·(w − X) − c.
+/// Series line F(X) = K·(w − X) − c, and the booster the gear's friction unit shares
+/// the force with while it loads (one gear set only).
 struct Series {
     kk: f64,
     w: f64,
     c: f64,
+    boost: Option<Boost>,
 }
 
 impl Series {
@@ -480,7 +536,13 @@ impl Coupling {
             // (I.5) by backward Euler: F = k_k·q_k' + β_k·(q_k' − q_k)/dt. In no time
             // (dt = 0) the structure keeps its rate, and its viscous force with it.
             let (kk, c) = if dt > 0.0 { (self.p.k_k + beta / dt, beta / dt * q_k_old) } else { (self.p.k_k, -beta * rate_old) };
-            let line = |sigma: f64| Series { kk, w: sigma * u, c: sigma * c };
+            // The booster of a single gear set: in no time it holds (rigid up to its valve).
+            let boost = self.p.gears[0].booster.filter(|_| self.sets.len() == 1).map(|b| Boost {
+                beta_dt2: if dt > 0.0 { b.beta / (dt * dt) } else { f64::INFINITY },
+                valve: b.valve,
+                from: self.sets[0].x,
+            });
+            let line = |sigma: f64| Series { kk, w: sigma * u, c: sigma * c, boost };
             if !self.solve(&line(self.sigma)) {
                 // The force passes through zero: each side unloads to rest, the other
                 // side loads from rest.
@@ -532,6 +594,20 @@ impl Coupling {
         for (set, g) in self.p.gears.iter().zip(self.sets.iter_mut()) {
             g.slip += set.law.friction_work(g.before.1, g.y);
         }
+        // The booster's heat in one gear: its force at the sub-step's end over the gear's
+        // travel (backward Euler, as it was solved); it goes to the gear's housing.
+        let boost_heat = match self.p.gears[0].booster.filter(|_| self.sets.len() == 1 && !free) {
+            Some(b) => {
+                let travel = self.sets[0].x - self.sets[0].before.0;
+                let rate = if dt > 0.0 { travel / dt } else { f64::INFINITY };
+                if travel > 0.0 {
+                    b.force(rate) * travel
+                } else {
+                    0.0
+                }
+            }
+            None => 0.0,
+        };
         if balance || any_jump {
             // A grasp release or a contact that opens under load: the dissipation follows
             // from the energy balance of the sub-step (no slip formula holds through a
@@ -547,13 +623,15 @@ impl Coupling {
                 (g.x, g.y) = *n;
             }
             self.q_k = q_k_now;
-            let total = (work - (self.stored() - stored_old) - viscous - plastic).max(0.0);
+            let boosters = self.p.gears[0].count * boost_heat;
+            let total = (work - (self.stored() - stored_old) - viscous - plastic - boosters).max(0.0);
             let weight = |g: &GearState, set: &GearSet| if any_jump { (g.jumps != g.before.2) as u8 as f64 } else { set.count };
             let sum: f64 = self.sets.iter().zip(&self.p.gears).map(|(g, set)| weight(g, set)).sum();
             for (g, set) in self.sets.iter_mut().zip(&self.p.gears) {
                 g.slip = total * weight(g, set) / sum / set.count;
             }
         }
+        self.sets[0].slip += boost_heat;
         self.q = q;
         self.finish_step(viscous, plastic, dt);
         self.run_in(false);

@@ -221,15 +221,36 @@ impl Coupling {
             let up = line.force(a * g.x) >= kb * (g.x - g.y);
             let mut found = None;
             let mut last_piece = Piece::Stuck(g.y);
+            // While the gear loads, its booster takes part of the common force: the
+            // friction unit carries the line's force less the booster's.
+            let boost = line.boost.filter(|_| up);
+            let carried = |x: f64| line.force(a * x) - boost.map_or(0.0, |b| b.force(x));
             let visit = |(xa, fa): (f64, f64), (xb, fb): (f64, f64), piece| {
                 last_piece = piece;
-                let beyond = if up { line.force(a * xb) > fb } else { line.force(a * xb) < fb };
+                let beyond = if up { carried(xb) > fb } else { line.force(a * xb) < fb };
                 if !beyond {
                     let x = if xb == xa {
                         xa
                     } else {
                         let m = (fb - fa) / (xb - xa);
-                        let x = (line.kk * line.w - line.c - fa + m * xa) / (m + a * line.kk);
+                        let free = line.kk * line.w - line.c - fa + m * xa;
+                        let x = match boost {
+                            // A + Mx + β'(x − x₀)² = free on the piece (the booster's
+                            // quadratic while its valve is shut, a constant once open).
+                            Some(b) if b.beta_dt2.is_finite() => {
+                                let slope = m + a * line.kk;
+                                let z = crate::numeric::stable_root(b.beta_dt2, slope, free - slope * b.from);
+                                if b.beta_dt2 * z * z <= b.valve {
+                                    b.from + z
+                                } else {
+                                    (free - b.valve) / slope
+                                }
+                            }
+                            // In no time: held up to the valve, then the valve's force.
+                            Some(b) if b.valve.is_finite() => (free - b.valve) / (m + a * line.kk),
+                            Some(b) => b.from,
+                            None => free / (m + a * line.kk),
+                        };
                         if up {
                             x.clamp(xa, xb)
                         } else {

@@ -513,3 +513,33 @@ fn the_exact_column_returns_its_work_and_keeps_the_balance_on_random_paths() {
         assert!((a.1 / b.1 - 1.0).abs() < 2e-3, "case {case}: E_abs {} vs {}", a.1, b.1);
     }
 }
+
+#[test]
+fn under_error_control_the_after_plunger_chamber_costs_what_its_flow_needs() {
+    // The FMU's error control (tolerance 1e-7 m) with the after-plunger chamber in either
+    // reading, 1 ms calls through a 1 m/s stroke and back: the sub-steps stay few (a chamber
+    // filling freely with the plunger is no error of the step), and the forces are those
+    // of 1 us fixed sub-steps.
+    for beta_in in [None, Some(2e5)] {
+        let run = |tolerance: f64, dt: f64| {
+            let mut m = double_acting(4e5);
+            m.p.rear = Some(Rear { beta_out: 4e5, beta_in, area_ratio: 0.8 });
+            m.p.tolerance = tolerance;
+            let n = (0.1 / dt).round() as usize;
+            let mut peak: f64 = 0.0;
+            for i in 1..=n {
+                let t = i as f64 * dt;
+                m.move_to(-(0.05 - 0.05 * (std::f64::consts::PI * t / 0.05).cos()) * 0.5, dt);
+                peak = peak.max(m.force().abs());
+            }
+            (peak, m.substeps, m.dissipated())
+        };
+        let (controlled, fine) = (run(1e-7, 1e-3), run(0.0, 1e-6));
+        println!(
+            "{beta_in:?}: peak {:.2} N in {} sub-steps (1 us grid {:.2} N), E_abs {:.4} / {:.4} J",
+            controlled.0, controlled.1, fine.0, controlled.2, fine.2
+        );
+        assert!(controlled.1 < 20_000, "{beta_in:?}: {} sub-steps for 100 calls", controlled.1);
+        assert!((controlled.0 / fine.0 - 1.0).abs() < 2e-3 && (controlled.2 / fine.2 - 1.0).abs() < 2e-3, "{controlled:?} vs {fine:?}");
+    }
+}

@@ -348,9 +348,10 @@ fn a_sliding_wedge_ends_each_sub_step_on_the_friction_circle_of_its_end() {
 #[test]
 fn pressed_against_its_stops_a_step_of_any_length_is_one_exact_step() {
     // The set driven into both structural stops (Δ past Δ_M = 80 mm, δ past δ_M = 30 mm)
-    // and kept there on straight pieces of a 10 ms grid: it holds its place, and a host
-    // at 10 ms, 1 ms or 0.1 ms sees the same exact response at the common instants (the
-    // elements alone deform, linearly in the inputs).
+    // and kept there on straight pieces of a 10 ms grid: it holds its place, each host
+    // step is one exact evaluation (10 ms: not 20 sub-steps of h_max), and a host at
+    // 10 ms, 1 ms or 0.1 ms sees the same response at the common instants (the elements
+    // alone deform, linearly in the inputs).
     let p = params(Friction::Coupled);
     let w = 2.0 * std::f64::consts::PI;
     let knot = |t: f64| (0.11 + 0.004 * (w * 1.3 * t).sin(), -0.05 + 0.003 * (w * 0.8 * t).sin());
@@ -369,6 +370,7 @@ fn pressed_against_its_stops_a_step_of_any_length_is_one_exact_step() {
         }
         let (n, every) = ((1.0 / h).round() as usize, (0.01 / h).round() as usize);
         let mut out = vec![];
+        let before = s.substeps;
         for k in 1..=n {
             let u = path(k as f64 * h);
             s.advance(u.0, u.1, h, H_MAX);
@@ -376,6 +378,8 @@ fn pressed_against_its_stops_a_step_of_any_length_is_one_exact_step() {
                 out.push((s.force(), s.set_deflection(), s.motion()));
             }
         }
+        // One exact step per host step, however long (a grid would take h/h_max).
+        assert_eq!(s.substeps - before, n as u64, "h = {h}: held at the stops, each step is one evaluation");
         out
     };
     let runs: Vec<_> = [1e-2, 1e-3, 1e-4].iter().map(|&h| forces(h)).collect();

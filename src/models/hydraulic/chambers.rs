@@ -32,7 +32,10 @@
 //! return forces linearised there by their stiffness (a gas spring along its mode's
 //! path), the after-plunger chamber's outflow in closed form; variable-step BDF2 on the
 //! last sub-steps while the plunger keeps its direction, backward Euler where it turns.
-//! The plunger position then solves chamber O's volume balance `x = Σ a_i q_i`,
+//! The plunger position then solves chamber O's volume balance `x = Σ a_i q_i` (the
+//! plunger coordinate q_O = Σ q_i the monograph uses once the column's compression is
+//! counted in the series element, after (4.26); the after-plunger chamber's capacity and a
+//! β(x) table are taken in it),
 //! decreasing in x, by Newton's method kept in its bracket. The sub-steps follow an
 //! error control ([`Member::move_to`]): at rest one spans a whole call, during an impact
 //! they shrink to what the flow needs. Chamber O cannot hold tension: when the chambers'
@@ -458,7 +461,7 @@ impl Member {
     }
 
     /// Elastic energy: element k and liquid, the return mechanisms and the compressed
-    /// after-plunger liquid (½·E·ε²·r·F0·x = ½·σ²·r·x/(E·F0)).
+    /// after-plunger liquid ([`Rear::energy`]).
     pub fn stored(&self) -> f64 {
         self.stored_mechanical() + self.gas_stored().unwrap_or(f64::NAN)
     }
@@ -467,7 +470,7 @@ impl Member {
     fn stored_mechanical(&self) -> f64 {
         let chambers: f64 = self.p.chambers.iter().zip(&self.q).map(|(c, &q)| c.count * (c.ret.energy(q) - c.ret.energy(0.0))).sum();
         let x = self.plunger();
-        let rear = self.p.rear.map_or(0.0, |r| r.energy(self.rear_sigma, x, self.e_f0));
+        let rear = self.p.rear.map_or(0.0, |r| r.energy(self.rear, x, self.e_f0));
         let series = if self.p.exact_column {
             // Element k, and the column l − x compressed to p (its uncompressed volume
             // F0·(l − x) times G(p)); liquid that leaves takes its share to the throttle.
@@ -710,8 +713,10 @@ impl Member {
                 err += ch.count * e;
             }
             // The after-plunger chamber's content, backward Euler: ½·|Δc − ċ(start)·h|
-            // (where it flows; free filling follows the capacity exactly).
-            if let Some(r) = &rear {
+            // where it flows through a channel; refilled freely from the reservoir it
+            // follows the capacity r·x, whose error the chambers' estimate holds.
+            let filling_freely = |r: &Rear| r.beta_in.is_none() && self.rear_sigma == 0.0 && rear_end.sigma == 0.0;
+            if let Some(r) = rear.as_ref().filter(|r| !filling_freely(r)) {
                 let e = 0.5 * (rear_end.content - self.rear - self.rear_rate(r, s0_start) * dt).abs();
                 if e > err {
                     order = 2;

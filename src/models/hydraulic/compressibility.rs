@@ -35,10 +35,16 @@ pub fn modulus_si(adiabatic: bool, p: f64, t: f64) -> f64 {
     1e6 * if adiabatic { e_ad(p_mpa, t_c) } else { e_iso(p_mpa, t_c) }
 }
 
-/// The excess pressure [Pa] up to which (4.14) is used: the monograph judges its fits at
-/// 100 MPa, and beyond about 190 MPa (4.14) would have the liquid expand under pressure.
-/// Past it the isothermal strain goes on at its tangent modulus there.
-pub const ISO_RANGE: f64 = 100e6;
+/// The excess pressure [Pa] up to which (4.14) is used at the temperature `t` [K]: the
+/// monograph judges its fits at 100 MPa, and (4.11)'s modulus runs to infinity where
+/// 67 + 0.44·t° − 0.4·p vanishes (190 MPa at 20 °C, 101.5 MPa at −60 °C); the range
+/// ends at 100 MPa or where the modulus has doubled from its value at 0, the lower
+/// (94.75 MPa at 20 °C, 50.75 MPa at −60 °C). Past it the isothermal strain goes on at
+/// its tangent modulus there.
+pub fn iso_range(t: f64) -> f64 {
+    let t_c = t.clamp(213.15, 423.15) - 273.15;
+    (1e6 * (67.0 + 0.44 * t_c) / 0.8).min(100e6)
+}
 
 /// The relative volume change ε(p) of (4.13)-(4.16) and dε/dp [1/Pa], in SI: excess
 /// pressure `p` [Pa] (none at p ≤ 0), temperature `t` [K], held within −60...150 °C
@@ -51,9 +57,10 @@ pub fn strain_si(adiabatic: bool, p: f64, t: f64) -> (f64, f64) {
     if adiabatic {
         return (eps_ad(p * 1e-6, t_c), 1e-6 / e_ad(p * 1e-6, t_c));
     }
-    let p_mpa = p.min(ISO_RANGE) * 1e-6;
+    let range = iso_range(t);
+    let p_mpa = p.min(range) * 1e-6;
     let (eps, slope) = (eps_iso(p_mpa, t_c), 1e-6 / e_iso(p_mpa, t_c));
-    (eps + slope * (p - ISO_RANGE).max(0.0), slope)
+    (eps + slope * (p - range).max(0.0), slope)
 }
 
 /// G(p) = ∫₀^p p'·ε'(p')/(1 + ε(p'))² dp' [Pa]: the work of compressing the liquid from
@@ -71,8 +78,9 @@ pub fn compression_work_si(adiabatic: bool, p: f64, t: f64) -> f64 {
         let (eps, slope) = strain_si(adiabatic, x, t);
         x * slope / ((1.0 + eps) * (1.0 + eps))
     };
-    if !adiabatic && p > ISO_RANGE {
-        stretched_gauss(0.0, ISO_RANGE, f) + stretched_gauss(ISO_RANGE, p, f)
+    let range = iso_range(t);
+    if !adiabatic && p > range {
+        stretched_gauss(0.0, range, f) + stretched_gauss(range, p, f)
     } else {
         stretched_gauss(0.0, p, f)
     }
@@ -129,7 +137,9 @@ mod tests {
             }
         }
         // Continuous where the isothermal strain changes form.
-        let (a, b) = (strain_si(false, ISO_RANGE * (1.0 - 1e-12), 293.15), strain_si(false, ISO_RANGE * (1.0 + 1e-12), 293.15));
+        let r = iso_range(293.15);
+        assert!((r - 94.75e6).abs() < 1.0 && (iso_range(213.15) - 50.75e6).abs() < 1.0 && iso_range(423.15) == 100e6);
+        let (a, b) = (strain_si(false, r * (1.0 - 1e-12), 293.15), strain_si(false, r * (1.0 + 1e-12), 293.15));
         assert!((a.0 - b.0).abs() < 1e-12 && (a.1 - b.1).abs() < 1e-15);
     }
 }

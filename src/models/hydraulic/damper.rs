@@ -53,9 +53,7 @@ impl Ports {
     /// the outlet chamber, p_i the excess of p_out over the atmosphere ((4.18) is its
     /// first-order form ρ·(1 + p_i/E)).
     pub fn density(&self, rho: f64, t: f64) -> f64 {
-        let (p, t_c) = ((self.p_out - ATMOSPHERE).max(0.0) * 1e-6, t.clamp(213.15, 423.15) - 273.15);
-        let eps = if self.adiabatic { super::compressibility::eps_ad(p, t_c) } else { super::compressibility::eps_iso(p, t_c) };
-        rho * (1.0 + eps)
+        rho * (1.0 + super::compressibility::strain_si(self.adiabatic, self.p_out - ATMOSPHERE, t).0)
     }
 }
 

@@ -134,7 +134,8 @@ pub struct Section {
 /// nozzle judged where it discharges), and the drops add:
 /// Δp = Σ ρ·ξ_k·u_k²/2, i.e. ξ = Σ (f_m/f_k)²·ξ_k over the smallest area f_m (4.29) and
 /// β = 0.5·F0³·ρ·Σ ξ_k/f_k². Returns β and the section the range note should name: the
-/// first outside its correlation's range, else the one with the largest drop.
+/// one nearest the outlet outside its correlation's range, else the one with the largest
+/// drop.
 pub fn series_beta(plunger_area: f64, sections: &[Section], extension: bool, v: f64, nu: f64, rho: f64, p_out: f64) -> (f64, PortXi) {
     let (mut beta_sum, mut p_down) = (0.0, p_out);
     let mut named: Option<PortXi> = None;

@@ -38,6 +38,17 @@ pub struct RearEnd {
     pub sigma_x: f64,
 }
 
+/// A rate's slope from implicit differentiation, numerator over denominator; 0 where the
+/// rate law is flat in the rate itself (a through rod's outflow at rest, γ = 0): the
+/// caller's Newton steps then bisect instead of stalling.
+fn slope(num: f64, den: f64) -> f64 {
+    if den > 0.0 {
+        num / den
+    } else {
+        0.0
+    }
+}
+
 /// The smallest capacity [m] the strain is taken over: at x → 0 the chamber holds no
 /// liquid, and any content left is squeezed out within the sub-step.
 const CAPACITY_MIN: f64 = 1e-12;
@@ -54,9 +65,16 @@ impl Rear {
         e_f0 * (c / self.capacity(x) - 1.0).max(0.0)
     }
 
-    /// Elastic energy of the compressed liquid: ½·E·ε²·(r·x·F0) = ½·σ²·(r·x)/(E·F0).
-    pub fn energy(&self, sigma: f64, x: f64, e_f0: f64) -> f64 {
-        0.5 * sigma * sigma * self.capacity(x) / e_f0
+    /// Elastic energy of content `c` compressed into the capacity at `x`: the work of the
+    /// force law σ = E·F0·(c/cap − 1) squeezing it from its own volume,
+    /// E·F0·∫_cap^c (c/s − 1) ds = E·F0·(c·ln(c/cap) − (c − cap)) (½·σ²·cap/(E·F0) to
+    /// second order in the strain).
+    pub fn energy(&self, c: f64, x: f64, e_f0: f64) -> f64 {
+        let cap = self.capacity(x);
+        if c <= cap {
+            return 0.0;
+        }
+        e_f0 * (c * (c / cap).ln() - (c - cap))
     }
 
     /// The end of a sub-step of `dt` from content `c` with the plunger at `x`, backward
@@ -89,7 +107,7 @@ impl Rear {
             let w = crate::numeric::stable_root(beta_out, s_z, s_c);
             let (content, sigma, sigma_xc) = linear(-w);
             // β_out·w² = σ(c − dt·w): dw/dx = σ_x/(2β_out·w + s_z).
-            let w_x = sigma_xc / (2.0 * beta_out * w + s_z);
+            let w_x = slope(sigma_xc, 2.0 * beta_out * w + s_z);
             return RearEnd { content, sigma, content_x: -dt * w_x, sigma_x: 2.0 * beta_out * w * w_x };
         };
         if dt == 0.0 {
@@ -107,19 +125,19 @@ impl Rear {
             }
             let z = crate::numeric::stable_root(beta_in, gamma * s_z, drive - gamma * s_c);
             let (content, sigma, sigma_xc) = linear(z);
-            let z_x = (drive_x - gamma * sigma_xc) / (2.0 * beta_in * z + gamma * s_z);
+            let z_x = slope(drive_x - gamma * sigma_xc, 2.0 * beta_in * z + gamma * s_z);
             return RearEnd { content, sigma, content_x: dt * z_x, sigma_x: sigma_xc + s_z * z_x };
         }
         // Outflow to chamber O (only from a compressed chamber: σ(c) > drive/γ ≥ 0).
         let w = crate::numeric::stable_root(beta_out, gamma * s_z, gamma * s_c - drive);
         let (content, sigma, sigma_xc) = linear(-w);
         if sigma < 0.0 {
-            // Only with drive < 0, which chamber O's own balance excludes: no outflow
-            // beyond the capacity.
-            return RearEnd { content: cap.min(c), sigma: 0.0, content_x: 0.0, sigma_x: 0.0 };
+            // Only with drive < 0 (a share of S_0 under tension, which r·σ outweighs):
+            // no outflow beyond the capacity.
+            return RearEnd { content: cap.min(c), sigma: 0.0, content_x: if cap < c { cap_x } else { 0.0 }, sigma_x: 0.0 };
         }
         // β_out·w² = γ·σ(c − dt·w) − drive.
-        let w_x = (gamma * sigma_xc - drive_x) / (2.0 * beta_out * w + gamma * s_z);
+        let w_x = slope(gamma * sigma_xc - drive_x, 2.0 * beta_out * w + gamma * s_z);
         RearEnd { content, sigma, content_x: -dt * w_x, sigma_x: sigma_xc - s_z * w_x }
     }
 }

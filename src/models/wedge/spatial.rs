@@ -31,10 +31,12 @@
 //! `Z = K_z·(Δ − Δ_s) + e_z` with `K_z = c₀(1 + β_z/dt)`, and a return mapping for the
 //! wedge: the stuck trial `f_t`; if |f_t| > F, the slip `Δp = λ·n` with
 //! `f_t = (λ·D + F·I)·n`, `D = diag(K_z + c, K_y + c₁)`, whose length solves
-//! `Σ f_i²/(λ·d_i + F)² = 1` (convex and decreasing in λ: Newton from λ = 0 converges
-//! monotonically), iterated on the friction limit taken at the sub-step's end (F grows with
-//! the slip's vertical part; the iteration contracts by μ·c/(K_z + c)). Stuck is stuck:
-//! no regularisation, so no chatter at any host step. Energy: each sub-step adds the
+//! `Σ f_i²/(λ·d_i + F)² = 1` with the friction limit taken at the sub-step's end (F grows
+//! with the slip's vertical part): F eliminated in closed form, one Newton iteration in λ
+//! (the fixed-point iteration on F, contracting by μ·c/(K_z + c), where the closed form
+//! does not hold). A set pressed against a stop slides in the other direction alone.
+//! Stuck is stuck: no regularisation, so no chatter at any host step. Energy: each
+//! sub-step adds the
 //! change of the stored energy plus the friction heat F·λ and the viscous work
 //! β·c·Δ̇_k²·dt to W, so W = E_abs + E_stored holds as an identity.
 //!
@@ -136,6 +138,9 @@ pub struct Spatial {
     /// The last slide's length λ [m] (0: none yet): the next slide's first guess, which
     /// a steady slide repeats nearly, so its solve takes a step or two.
     lambda_last: f64,
+    /// Sub-steps [`Spatial::advance`] has taken (a diagnostic of the exact stepping's
+    /// cost; not part of the FMU state).
+    pub substeps: u64,
 }
 
 impl Spatial {
@@ -157,6 +162,7 @@ impl Spatial {
             k_free: Vector2::zeros(),
             offset: 0.0,
             lambda_last: 0.0,
+            substeps: 0,
         };
         // Vertical first (the car lowered onto the set), then the lateral offset.
         s.move_to(delta, 0.0, 0.0);
@@ -269,6 +275,7 @@ impl Spatial {
             };
             let next = if span >= rest { dt } else { s + span };
             self.move_to(at(next).x, at(next).y, next - s);
+            self.substeps += 1;
             exited = exit;
             s = next;
         }
@@ -321,8 +328,12 @@ impl Spatial {
                 end = t;
             }
         };
-        // The reaction reaching 0 (the contact opens) and Δ reaching 0 (lift-off).
+        // The reaction reaching 0 (the contact opens; at once where the new rate leaves
+        // it at or below 0) and Δ reaching 0 (lift-off).
         let z0 = stiff.x * (k0.x + beta.x * rate.x);
+        if z0 <= 0.0 {
+            first(0.0);
+        }
         if rate.x < 0.0 {
             first(-z0 / (stiff.x * rate.x));
             first(-self.input.x / rate.x);
@@ -337,17 +348,25 @@ impl Spatial {
     /// unmoved).
     fn holds(&self, f: Vector2<f64>, g: f64) -> bool {
         let p = &self.p;
-        let bounds = [(0.0, p.delta_m), (-p.lateral_m, p.lateral_m)];
-        let pinned = |i: usize| {
-            let (lo, hi) = bounds[i];
-            (self.set[i] >= hi && f[i] > 0.0) || (self.set[i] <= lo && f[i] < 0.0)
-        };
+        let pinned = |i: usize| self.pressed(f, i);
         let within = |i: usize| f[i].abs() <= g;
         match p.friction {
             Friction::Coupled => f.norm() <= g || (pinned(0) && (within(1) || pinned(1))) || (pinned(1) && within(0)),
             Friction::Independent => (within(0) || pinned(0)) && (within(1) || pinned(1)),
             // The lateral direction elastic: it never holds by friction.
             Friction::Vertical => false,
+        }
+    }
+
+    /// Whether the demand `f` presses the set against a structural stop in direction `i`:
+    /// the springs solid at Δ_M, the lateral limits ±δ_M. (At Δ_s = 0 a demand below 0 is
+    /// a reaction below 0: the contact opens, nothing holds.)
+    fn pressed(&self, f: Vector2<f64>, i: usize) -> bool {
+        let p = &self.p;
+        if i == 0 {
+            self.set.x >= p.delta_m && f.x > 0.0
+        } else {
+            (self.set.y >= p.lateral_m && f.y > 0.0) || (self.set.y <= -p.lateral_m && f.y < 0.0)
         }
     }
 
@@ -404,7 +423,7 @@ impl Spatial {
         let mut set = start;
         match p.friction {
             Friction::Coupled => {
-                let pressed = |i: usize| (start[i] >= bounds[i].1 && f_t[i] > 0.0) || (start[i] <= bounds[i].0 && f_t[i] < 0.0);
+                let pressed = |i: usize| self.pressed(f_t, i);
                 if self.holds(f_t, g0) {
                 } else if pressed(0) || pressed(1) {
                     // The demand presses the set against a stop: the other direction
@@ -534,10 +553,11 @@ impl Spatial {
 /// [`slip_on_limit`] with the limit eliminated: for a slide length λ the limit at the
 /// end, g = G₀ + μ·c·λ·f_z/(λ·d_z + g) (G₀ = F₀ + μ·c·Δ_s at the start), is the positive
 /// root of g² + (λ·d_z − G₀)·g − λ·(G₀·d_z + μ·c·f_z) = 0, so φ(λ) = Σ f_i²/(λ·d_i +
-/// g(λ))² − 1 is one function of λ, decreasing (|g′| < μ·c < d_z) from φ(0) > 0 to
-/// φ(|f|/d_min) ≤ 0: Newton in that bracket, bisecting where a step would leave it, a
-/// few steps from the last slide's λ. None where the limit would fall to F₀ (Δ_s
-/// reaching 0) or has no start (G₀ ≤ 0): the iteration of [`slip_on_limit`] takes those.
+/// g(λ))² − 1 is one function of λ, decreasing wherever d_i + g′ > 0 (always while the
+/// slip loads the set, g′ ≥ 0) from φ(0) > 0 to φ(|f|/d_min) ≤ 0: Newton in that
+/// bracket, bisecting where a step would leave it, a few steps from the last slide's λ.
+/// None where the limit would fall to F₀ (Δ_s reaching 0), falls faster than the set's
+/// stiffness, or has no start (G₀ ≤ 0): the iteration of [`slip_on_limit`] takes those.
 fn slip_with_limit_in_closed_form(
     f_t: Vector2<f64>,
     d: Vector2<f64>,
@@ -575,6 +595,11 @@ fn slip_with_limit_in_closed_form(
             lo = lambda;
         } else {
             hi = lambda;
+        }
+        if d.min() + g_x <= 0.0 {
+            // A limit falling faster than the set's stiffness (an unloading slip near
+            // Δ_s = 0): φ need not fall, the iteration takes it.
+            return None;
         }
         let dphi = -2.0 * r.component_mul(&r).component_mul(&(d + Vector2::repeat(g_x))).component_div(&den).sum();
         let newton = lambda - phi / dphi;

@@ -441,6 +441,12 @@ pub fn read(values: &[f64]) -> Result<MemberParams, String> {
         }
     }
     let exact_column = values[COLUMN_FORM] != 0.0;
+    if exact_column && values[BETA_REAR] > 0.0 && values[BETA_REAR_IN] > 0.0 {
+        return Err(format!(
+            "column_form = 1 with beta_rear_in = {}: the exact column with an after-plunger chamber fed from chamber O is not modelled (the chamber's content adds to the plunger's travel without a bound on it); give the linear column or beta_rear_in = 0",
+            values[BETA_REAR_IN]
+        ));
+    }
     if exact_column {
         let full: f64 = chambers.iter().map(|c| c.count * c.stroke).sum();
         if values[LIQUID_LENGTH] <= full {
@@ -473,6 +479,9 @@ fn beta_table(values: &[f64]) -> Result<Option<BetaTable>, String> {
     let n = values[TABLE_N] as usize;
     if n == 0 {
         return Ok(None);
+    }
+    if values[CHAMBER_1 + chamber::COUNT] == 0.0 {
+        return Err(format!("table_n = {n}: the beta_1(x) table is chamber type 1's, which is off (n_1 = 0)"));
     }
     let n = n.min(BETA_POINTS);
     let (x, beta) = (&values[TABLE_X_1..TABLE_X_1 + n], &values[TABLE_BETA_1..TABLE_BETA_1 + n]);

@@ -411,7 +411,15 @@ const fn damper_variables() -> [Variable; N_VARS] {
     put(
         &mut v,
         &mut at,
-        Variable::parameter("port2_l_over_d", 2.0, 0.0, 1000.0, "", "", "Second section: length over hydraulic diameter (4.30)"),
+        Variable::parameter(
+            "port2_l_over_d",
+            2.0,
+            0.0,
+            1000.0,
+            "",
+            "",
+            "Second section: length over hydraulic diameter (4.30); its wall friction is lambda's, shared with the port",
+        ),
     );
     put(&mut v, &mut at, Variable::parameter("port2_d_h", 2.5e-3, 0.0, 1.0, "m", "mm", "Second section: hydraulic diameter"));
     oil_block(&mut v, at);

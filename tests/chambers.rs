@@ -1,5 +1,7 @@
 //! The general multi-chamber member (4.3)-(4.27).
 
+mod common;
+
 use railfmu::models::hydraulic::chambers::{Chamber, Member, MemberParams, Return};
 use railfmu::models::hydraulic::rear::Rear;
 use railfmu::thermal::ThermalParams;
@@ -314,16 +316,11 @@ fn the_after_plunger_chamber_keeps_the_energy_balance_and_its_results_on_random_
     // W = E_abs + E_stored to 1e-9 of the work turned over, in both readings and with a
     // rod, on random piecewise-linear paths; the heat falls only by the first-order error
     // of a sub-step where a piston starts or turns (the member without the rear chamber
-    // does the same where chamber 1 leaves its friction band; measured up to 2e-7 at
-    // 1e-5 s, 1e-10 at 1e-6 s), bounded here at 1e-6 of
+    // does the same where chamber 1 leaves its friction band; measured up to 1.5e-7 at
+    // 1e-5 s, 7.1e-8 at 1e-6 s), bounded here at 1e-6 of
     // the work turned over; 1e-5 s against 1e-6 s sub-steps agree.
-    let mut seed = 0x2545_f491_4f6c_dd1du64;
-    let mut next = move || {
-        seed ^= seed << 13;
-        seed ^= seed >> 7;
-        seed ^= seed << 17;
-        (seed >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut rng = common::suite::Rng(7);
+    let mut next = move || rng.next();
     for case in 0..6 {
         let beta_in = if case % 2 == 0 { Some(2e5) } else { None };
         let r = [1.0, 0.6, 0.85][case % 3];
@@ -473,13 +470,8 @@ fn the_exact_column_returns_its_work_and_keeps_the_balance_on_random_paths() {
     assert!(peak > 1e3 && at_peak.abs() < 1e-6 * peak && m.dissipated().abs() < 1e-6 * peak, "{at_peak}, {} of {peak}", m.dissipated());
     assert!(m.force().abs() < 1e-6);
 
-    let mut seed = 0x9e37_79b9_7f4a_7c15u64;
-    let mut next = move || {
-        seed ^= seed << 13;
-        seed ^= seed >> 7;
-        seed ^= seed << 17;
-        (seed >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut rng = common::suite::Rng(11);
+    let mut next = move || rng.next();
     for case in 0..4 {
         let knots: Vec<(f64, f64)> = (0..8).map(|_| (0.02 + 0.08 * next(), 0.08 * next())).collect();
         let run = |dt: f64| {

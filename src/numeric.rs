@@ -10,6 +10,53 @@ pub fn stable_root(a: f64, b: f64, d: f64) -> f64 {
     2.0 * d / (b + (b * b + 4.0 * a * d).sqrt())
 }
 
+/// A root of `f` in the bracket [a.0, b.0], where f(a.0) = a.1 and f(b.0) = b.1 have
+/// opposite signs, by the Illinois variant of regula falsi: from `first` (a point of the
+/// bracket; None: the secant of its ends), each point's f replaces the end of its sign,
+/// and an end kept twice in a row has its f halved, which keeps the convergence
+/// superlinear where plain regula falsi stalls on one side. Stops at an exact zero, when
+/// `done(a, b, f)` says so for the bracket's ends and the point's f, or after 200
+/// points; returns the last point.
+pub fn illinois(
+    mut a: (f64, f64),
+    mut b: (f64, f64),
+    first: Option<f64>,
+    mut f: impl FnMut(f64) -> f64,
+    done: impl Fn(f64, f64, f64) -> bool,
+) -> f64 {
+    let secant = |a: (f64, f64), b: (f64, f64)| {
+        let x = a.0 - a.1 * (b.0 - a.0) / (b.1 - a.1);
+        if (x > a.0 && x < b.0) || (x < a.0 && x > b.0) {
+            x
+        } else {
+            0.5 * (a.0 + b.0)
+        }
+    };
+    let mut x = first.unwrap_or_else(|| secant(a, b));
+    let mut side = 0;
+    for _ in 0..200 {
+        let fx = f(x);
+        if fx == 0.0 || done(a.0, b.0, fx) {
+            return x;
+        }
+        if (fx > 0.0) == (a.1 > 0.0) {
+            a = (x, fx);
+            if side == -1 {
+                b.1 *= 0.5;
+            }
+            side = -1;
+        } else {
+            b = (x, fx);
+            if side == 1 {
+                a.1 *= 0.5;
+            }
+            side = 1;
+        }
+        x = secant(a, b);
+    }
+    x
+}
+
 /// Composite Simpson's rule for ∫ₐᵇ f over `m` intervals (`m` even, at least 2), with
 /// the first error `f` returns.
 pub fn try_simpson<E>(a: f64, b: f64, m: usize, mut f: impl FnMut(f64) -> Result<f64, E>) -> Result<f64, E> {
@@ -138,6 +185,16 @@ mod tests {
             assert!(y >= 0.0 && (a * y * y + b * y - d).abs() <= 1e-12 * d.max(1e-300), "{a} {b} {d}: {y}");
         }
         assert_eq!(super::stable_root(1.0, 0.0, 0.0), 0.0);
+    }
+
+    #[test]
+    fn illinois_finds_roots_of_either_slope() {
+        // x³ = 2 rising on [0, 2], and falling (2 − x³) from a given first point.
+        let rising = super::illinois((0.0, -2.0), (2.0, 6.0), None, |x| x * x * x - 2.0, |a, b, _| (b - a).abs() <= 1e-15);
+        let falling = super::illinois((0.0, 2.0), (2.0, -6.0), Some(1.0), |x| 2.0 - x * x * x, |a, b, _| (b - a).abs() <= 1e-15);
+        for x in [rising, falling] {
+            assert!((x - 2f64.cbrt()).abs() < 1e-14, "{x}");
+        }
     }
 
     #[test]

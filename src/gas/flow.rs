@@ -20,12 +20,13 @@
 //! as the outlet pressure drops).
 //!
 //! The maximum over σ (the search of Figure 8.4) depends on the co-volume fraction
-//! β = b·ρ/μ only: [`critical_ratio`] finds it by golden section. For the ideal gas it is
+//! β = b·ρ/μ only: [`critical_ratio`] finds it where the flux's slope vanishes. For the ideal gas it is
 //! (2/(k+1))^(k/(k−1)) = 0.5283 at k = 1.4; the monograph's 0.538 (line 2066) is the
 //! value for k = 1.343.
 
 use super::laws::{GasError, GasLaw};
 use super::nitrogen::{K_ADIABATIC, R};
+use crate::numeric;
 
 /// The source side of a jet: pressure [Pa], mass density [kg/m³] and the co-volume b
 /// [m³/mol] of (8.30)-(8.31), with the molar mass μ [kg/mol].
@@ -81,7 +82,7 @@ impl Jet {
 /// co-volume fraction `beta`: the root of d ln(ρ·v)/dσ = (1 − β)/(k·σ·(1 − β + β·s)) +
 /// h'(σ)/(2·h(σ)) = 0, with s = σ^(1/k) and h the head of [`Jet::velocity`] (the flux
 /// rises from σ = 0, falls to 0 at σ = 1, one maximum between), by the Illinois variant
-/// of regula falsi in ln σ, to 1e-12.
+/// of regula falsi ([`numeric::illinois`]) in ln σ, to 1e-12.
 pub fn critical_ratio(beta: f64) -> f64 {
     let e = (K - 1.0) / K;
     let slope = |l: f64| {
@@ -99,32 +100,7 @@ pub fn critical_ratio(beta: f64) -> f64 {
         (a, b) = (1e-6f64.ln(), (1.0 - 1e-9f64).ln());
         (fa, fb) = (slope(a), slope(b));
     }
-    let mut side = 0;
-    for _ in 0..200 {
-        let c = (a * fb - b * fa) / (fb - fa);
-        let c = if c > a && c < b { c } else { 0.5 * (a + b) };
-        let fc = slope(c);
-        if fc == 0.0 {
-            return c.exp();
-        }
-        if fc > 0.0 {
-            (a, fa) = (c, fc);
-            if side == -1 {
-                fb *= 0.5;
-            }
-            side = -1;
-        } else {
-            (b, fb) = (c, fc);
-            if side == 1 {
-                fa *= 0.5;
-            }
-            side = 1;
-        }
-        if (b - a).abs() <= 1e-12 || fc.abs() <= 1e-15 {
-            return c.exp();
-        }
-    }
-    (0.5 * (a + b)).exp()
+    numeric::illinois((a, fa), (b, fb), None, slope, |a, b, f| (b - a).abs() <= 1e-12 || f.abs() <= 1e-15).exp()
 }
 
 /// A flow through a channel at one instant.

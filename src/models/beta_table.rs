@@ -48,6 +48,23 @@ impl BetaTable {
         Ok(t)
     }
 
+    /// The table an FMU's value table holds: `n` points, their q from value reference
+    /// `q_at` on and their β from `beta_at` on, checked as [`BetaTable::new`] checks them.
+    #[allow(clippy::too_many_arguments)]
+    pub fn from_values(
+        values: &[f64],
+        n: f64,
+        q_at: usize,
+        beta_at: usize,
+        beta_min: f64,
+        q_name: impl Fn(usize) -> String,
+        beta_name: impl Fn(usize) -> String,
+    ) -> Result<BetaTable, String> {
+        let n = n as usize;
+        let held = n.min(POINTS);
+        BetaTable::new(n, &values[q_at..q_at + held], &values[beta_at..beta_at + held], beta_min, q_name, beta_name)
+    }
+
     /// β at `q`.
     pub fn value(&self, q: f64) -> f64 {
         let (qs, bs) = (&self.q[..self.n], &self.beta[..self.n]);

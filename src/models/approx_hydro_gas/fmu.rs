@@ -240,9 +240,15 @@ impl ApproximatedHydroGasGear {
         match values[BETA_MODE] as i64 {
             0 => Ok(Resistance::Proportional),
             1 => {
-                let n = (values[N_BETA] as usize).min(TABLE_POINTS);
-                let (q, beta) = (&values[BETA_Q_1..BETA_Q_1 + n], &values[BETA_1..BETA_1 + n]);
-                let table = crate::models::beta_table::BetaTable::new(n, q, beta, 0.0, |i| format!("beta_q_{i}"), |i| format!("beta_{i}"))?;
+                let table = crate::models::beta_table::BetaTable::from_values(
+                    values,
+                    values[N_BETA],
+                    BETA_Q_1,
+                    BETA_1,
+                    0.0,
+                    |i| format!("beta_q_{i}"),
+                    |i| format!("beta_{i}"),
+                )?;
                 Ok(Resistance::Table(table))
             }
             _ => {

@@ -189,7 +189,9 @@ impl MemberParams {
     /// Series stiffness k* of element k and the liquid column at oil temperature `t`.
     pub fn k_series(&self, t: f64) -> f64 {
         // (4.25)-(4.26): k_lq = Ē·F0/l with Ē = E_lq(p̄, t) + p̄.
-        let k_lq = self.k_liquid.unwrap_or_else(|| (self.modulus(t) + self.mean_pressure) * self.plunger_area / self.liquid_length);
+        let k_lq = self.k_liquid.unwrap_or_else(|| {
+            compressibility::column_stiffness_si(self.adiabatic, self.mean_pressure, t, self.plunger_area, self.liquid_length)
+        });
         // In the harmonic form a column too short to compress (k_lq = ∞) leaves k_k.
         1.0 / (1.0 / self.k_k + 1.0 / k_lq)
     }
@@ -198,9 +200,7 @@ impl MemberParams {
     /// column takes Ē = E_lq + p̄ ([`MemberParams::k_series`], (4.25)), the after-plunger
     /// chamber E_lq itself (its own pressure, not the mean, compresses it).
     pub fn modulus(&self, t: f64) -> f64 {
-        // (4.11)-(4.12) are fits for the working range; outside -60...150 degC they are
-        // held at its ends (the adiabatic fit would turn negative near 227 degC).
-        compressibility::modulus_si(self.adiabatic, self.mean_pressure, t.clamp(213.15, 423.15))
+        compressibility::modulus_si(self.adiabatic, self.mean_pressure, t)
     }
 }
 
@@ -361,11 +361,12 @@ impl Member {
         if !self.p.exact_column {
             return self.k;
         }
-        let (_, d_s) = self.column(self.s, self.plunger());
+        let (_, d_s, _) = self.column(self.s, self.plunger());
         1.0 / d_s
     }
 
-    /// The exact column (4.21)-(4.22), its displacement D(S, x) and ∂D/∂S: with x the
+    /// The exact column (4.21)-(4.22), its displacement D(S, x), ∂D/∂S and the strain ε
+    /// it is at: with x the
     /// liquid displaced into the chambers (reduced), chamber O keeps the mass of the
     /// column l − x at its pressure p = S/F0, so the plunger stands at
     /// `D = x + (l − x)·ε(p)/(1 + ε(p))` ahead of it (ε of (4.13)-(4.16), the liquid at rest
@@ -374,14 +375,14 @@ impl Member {
     /// gives q_O = Σ(ρ_i/ρ_O)·q_i + l·(1 − ρ⁰/ρ_O), which is (4.24) except the factor
     /// ρ⁰/ρ_O that (4.24) has once more on the q_i (its m_O takes the liquid that left at
     /// the initial density). Beyond x = l the column has no length left.
-    fn column(&self, s: f64, x: f64) -> (f64, f64) {
+    fn column(&self, s: f64, x: f64) -> (f64, f64, f64) {
         let p = &self.p;
         let (eps, slope) = compressibility::strain_si(p.adiabatic, s.max(0.0) / p.plunger_area, self.t0);
         let length = (p.liquid_length - x).max(0.0);
         let d = s / p.k_k + x + length * eps / (1.0 + eps);
         // (at S = 0 the slope from above: the column starts at its modulus at 0)
         let d_s = 1.0 / p.k_k + if s >= 0.0 { length * slope / (p.plunger_area * (1.0 + eps) * (1.0 + eps)) } else { 0.0 };
-        (d, d_s)
+        (d, d_s, eps)
     }
 
     /// Element k and the liquid column in series at coupling compression `u` with the
@@ -399,7 +400,7 @@ impl Member {
         let (mut lo, mut hi) = (0.0, self.p.k_k * (u - x));
         let mut s = (self.k * (u - x)).clamp(lo, hi);
         for _ in 0..100 {
-            let (d, d_s) = self.column(s, x);
+            let (d, d_s, _) = self.column(s, x);
             if d > u {
                 hi = s;
             } else {
@@ -414,8 +415,7 @@ impl Member {
             s = next;
         }
         // ∂D/∂x = 1 − ε/(1 + ε) inside the column, 1 beyond it.
-        let (_, d_s) = self.column(s, x);
-        let (eps, _) = compressibility::strain_si(self.p.adiabatic, s / self.p.plunger_area, self.t0);
+        let (_, d_s, eps) = self.column(s, x);
         let d_x = if x < self.p.liquid_length { 1.0 / (1.0 + eps) } else { 1.0 };
         (s, -d_x / d_s)
     }
@@ -494,19 +494,6 @@ impl Member {
             _ => (0.0, 0.0, 1.0),
         };
         rear.end(self.rear, x, dt, drive, drive_x, gamma, self.e_f0, factor)
-    }
-
-    /// The after-plunger chamber's rate at the start of a sub-step with plunger-side force
-    /// `s0`: (4.27) form against chamber O (fed from it) or the reservoir; 0 while it
-    /// fills freely.
-    fn rear_rate(&self, r: &Rear, s0: f64) -> f64 {
-        let factor = self.p.beta_factor(self.oil.temperature);
-        let delta = if r.beta_in.is_some() { s0 - self.rear_sigma } else { -self.rear_sigma };
-        match r.beta_in {
-            Some(b) if delta > 0.0 => (delta / (b * factor)).sqrt(),
-            _ if delta < 0.0 => -(-delta / (r.beta_out * factor)).sqrt(),
-            _ => 0.0,
-        }
     }
 
     /// (4.27) The rate of chamber `i`'s piston at plunger-side force `s0`, return force
@@ -656,12 +643,13 @@ impl Member {
         let rear = self.p.rear;
         let fed = rear.is_some_and(|r| r.beta_in.is_some());
         let loaded = |x: f64| {
-            let (a, a_x) = share(self.series(u, x));
+            let series = self.series(u, x);
+            let (a, a_x) = share(series);
             match &rear {
-                None => (a, a_x, RearEnd::default()),
+                None => (a, a_x, RearEnd::default(), series.0),
                 Some(r) => {
                     let e = self.rear_end(r, x, dt, Some((a, a_x)));
-                    (a + r.area_ratio * e.sigma, a_x + r.area_ratio * e.sigma_x, e)
+                    (a + r.area_ratio * e.sigma, a_x + r.area_ratio * e.sigma_x, e, series.0)
                 }
             }
         };
@@ -680,18 +668,18 @@ impl Member {
         let full_at = rear.map_or(u, |r| self.rear / r.area_ratio);
         let x_free = if rear.is_some() && full_at > u { bisect(u, full_at, |x| loaded(x).0 > 0.0) } else { u };
         let unloaded = rear.map(|r| self.rear_end(&r, x_free, dt, None)).unwrap_or_default();
-        let (x, rear_end) = if self.balance(x_free, 0.0, 0.0, &frame, &mut w.next).0 + in_balance(&unloaded).0 >= 0.0 {
-            (x_free, unloaded) // lifted off: the chambers' pistons are ahead of the plunger
+        let (rear_end, s_new) = if self.balance(x_free, 0.0, 0.0, &frame, &mut w.next).0 + in_balance(&unloaded).0 >= 0.0 {
+            (unloaded, self.series(u, x_free).0) // lifted off: the chambers' pistons are ahead of the plunger
         } else {
             let x = root_decreasing(-1e-12, x_free, guess, |x| {
-                let (s0, s0_x, e) = loaded(x);
+                let (s0, s0_x, e, _) = loaded(x);
                 let (c, c_x) = in_balance(&e);
                 let (b, b_x) = self.balance(x, s0.max(0.0), if s0 > 0.0 { s0_x } else { 0.0 }, &frame, &mut w.next);
                 (b + c, b_x + c_x)
             });
-            let (s0, _, e) = loaded(x);
+            let (s0, _, e, s) = loaded(x);
             self.balance(x, s0.max(0.0), 0.0, &frame, &mut w.next);
-            (x, e)
+            (e, s)
         };
         // The local error: for backward Euler the start rates against the travel the
         // sub-step took, ½·|Δq − ṙ₀·h|; for BDF2 with three sub-steps behind it its local
@@ -717,7 +705,8 @@ impl Member {
             // follows the capacity r·x, whose error the chambers' estimate holds.
             let filling_freely = |r: &Rear| r.beta_in.is_none() && self.rear_sigma == 0.0 && rear_end.sigma == 0.0;
             if let Some(r) = rear.as_ref().filter(|r| !filling_freely(r)) {
-                let e = 0.5 * (rear_end.content - self.rear - self.rear_rate(r, s0_start) * dt).abs();
+                let factor = self.p.beta_factor(self.oil.temperature);
+                let e = 0.5 * (rear_end.content - self.rear - r.rate(s0_start, self.rear_sigma, factor) * dt).abs();
                 if e > err {
                     order = 2;
                 }
@@ -729,7 +718,6 @@ impl Member {
                 return Err(err);
             }
         }
-        let s_new = self.series(u, x).0;
         let work = 0.5 * (self.s + s_new) * (u - self.u);
         let stored_old = self.stored_mechanical();
         // The real-gas chambers: work done on the gas (trapezoid of F0·p over the piston's

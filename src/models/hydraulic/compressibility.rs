@@ -29,10 +29,24 @@ pub fn eps_ad_approx(p: f64, t: f64) -> f64 {
     p / e_ad(0.0, t)
 }
 
-/// A modulus in Pa at pressure `p` [Pa] and temperature `t` [K].
+/// The temperature [°C] the fits are taken at for `t` [K]: (4.11)-(4.12) are fits for
+/// the working range, and outside −60...150 °C they are held at its ends (the adiabatic
+/// fit would turn negative near 227 °C).
+fn fit_temperature(t: f64) -> f64 {
+    t.clamp(213.15, 423.15) - 273.15
+}
+
+/// A modulus in Pa at pressure `p` [Pa] and temperature `t` [K] (held within the fits'
+/// −60...150 °C).
 pub fn modulus_si(adiabatic: bool, p: f64, t: f64) -> f64 {
-    let (p_mpa, t_c) = (p * 1e-6, t - 273.15);
+    let (p_mpa, t_c) = (p * 1e-6, fit_temperature(t));
     1e6 * if adiabatic { e_ad(p_mpa, t_c) } else { e_iso(p_mpa, t_c) }
+}
+
+/// (4.25)-(4.26) the stiffness k_lq = Ē·F0/l of a liquid column of `area` F0 and
+/// `length` l, Ē = E_lq(p̄, t) + p̄ at its expected mean pressure `p_mean` [Pa].
+pub fn column_stiffness_si(adiabatic: bool, p_mean: f64, t: f64, area: f64, length: f64) -> f64 {
+    (modulus_si(adiabatic, p_mean, t) + p_mean) * area / length
 }
 
 /// The excess pressure [Pa] up to which (4.14) is used at the temperature `t` [K]: the
@@ -42,15 +56,14 @@ pub fn modulus_si(adiabatic: bool, p: f64, t: f64) -> f64 {
 /// (94.75 MPa at 20 °C, 50.75 MPa at −60 °C). Past it the isothermal strain goes on at
 /// its tangent modulus there.
 pub fn iso_range(t: f64) -> f64 {
-    let t_c = t.clamp(213.15, 423.15) - 273.15;
-    (1e6 * (67.0 + 0.44 * t_c) / 0.8).min(100e6)
+    (1e6 * (67.0 + 0.44 * fit_temperature(t)) / 0.8).min(100e6)
 }
 
 /// The relative volume change ε(p) of (4.13)-(4.16) and dε/dp [1/Pa], in SI: excess
 /// pressure `p` [Pa] (none at p ≤ 0), temperature `t` [K], held within −60...150 °C
 /// like the moduli.
 pub fn strain_si(adiabatic: bool, p: f64, t: f64) -> (f64, f64) {
-    let t_c = t.clamp(213.15, 423.15) - 273.15;
+    let t_c = fit_temperature(t);
     if p <= 0.0 {
         return (0.0, 1e-6 / if adiabatic { e_ad(0.0, t_c) } else { e_iso(0.0, t_c) });
     }

@@ -299,39 +299,15 @@ impl Damper {
             } else {
                 // With ports β depends on v through ξ(Re_p): r(v) = β(v)·v² − (|A| − K·v)
                 // rises with v (the port's pressure drop grows with its flow), from −|A| at
-                // v = 0 to ≥ 0 at v = |A|/K: regula falsi (Illinois) on that bracket, from
+                // v = 0 to ≥ 0 at v = |A|/K: [`numeric::illinois`] on that bracket, from
                 // the closed form at the last sub-step's β.
                 let r = |v: f64| {
                     let (beta, _) = self.beta_at(a, v);
                     beta * v * v - (a.abs() - k * v)
                 };
-                let (mut lo, mut hi) = ((0.0, -a.abs()), (a.abs() / k, 0.0));
-                hi.1 = r(hi.0);
-                let mut v = ((a.abs() - closed(self.beta_and_port(a).0)) / k).clamp(lo.0, hi.0);
-                let mut side = 0;
-                for _ in 0..100 {
-                    let rv = r(v);
-                    if rv == 0.0 || (hi.0 - lo.0) <= 1e-13 * hi.0 {
-                        break;
-                    }
-                    if rv < 0.0 {
-                        lo = (v, rv);
-                        if side == -1 {
-                            hi.1 *= 0.5;
-                        }
-                        side = -1;
-                    } else {
-                        hi = (v, rv);
-                        if side == 1 {
-                            lo.1 *= 0.5;
-                        }
-                        side = 1;
-                    }
-                    v = lo.0 - lo.1 * (hi.0 - lo.0) / (hi.1 - lo.1);
-                    if !(v > lo.0 && v < hi.0) {
-                        v = 0.5 * (lo.0 + hi.0);
-                    }
-                }
+                let (lo, hi) = ((0.0, -a.abs()), (a.abs() / k, r(a.abs() / k)));
+                let first = ((a.abs() - closed(self.beta_and_port(a).0)) / k).clamp(lo.0, hi.0);
+                let v = numeric::illinois(lo, hi, Some(first), r, |lo, hi, _| hi - lo <= 1e-13 * hi);
                 let (_, port) = self.beta_at(a, v);
                 (a.abs() - k * v, port)
             };

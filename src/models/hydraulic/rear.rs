@@ -77,6 +77,18 @@ impl Rear {
         e_f0 * (c * (c / cap).ln() - (c - cap))
     }
 
+    /// The chamber's rate (4.27) with plunger-side force `s0` and its own force `sigma`:
+    /// against chamber O (fed from it) or the reservoir's zero pressure; 0 while it fills
+    /// freely. `factor` scales both β (the oil temperature).
+    pub fn rate(&self, s0: f64, sigma: f64, factor: f64) -> f64 {
+        let delta = if self.beta_in.is_some() { s0 - sigma } else { -sigma };
+        match self.beta_in {
+            Some(b) if delta > 0.0 => (delta / (b * factor)).sqrt(),
+            _ if delta < 0.0 => -(-delta / (self.beta_out * factor)).sqrt(),
+            _ => 0.0,
+        }
+    }
+
     /// The end of a sub-step of `dt` from content `c` with the plunger at `x`, backward
     /// Euler in the content: c' = c + dt·z with the rate z of (4.27) at the end,
     /// `β·z·|z| = Δ`, where the pressure difference Δ = p_O·F0 − σ(c') is written

@@ -425,6 +425,7 @@ impl Spatial {
             Friction::Coupled => {
                 let pressed = |i: usize| self.pressed(f_t, i);
                 if self.holds(f_t, g0) {
+                    // The set keeps its place.
                 } else if pressed(0) || pressed(1) {
                     // The demand presses the set against a stop: the other direction
                     // slides alone, with all the friction against it.

@@ -135,13 +135,10 @@ pub struct Booster {
 }
 
 impl Booster {
-    /// The booster's force at compression rate `rate` [m/s].
-    pub fn force(&self, rate: f64) -> f64 {
-        if rate <= 0.0 {
-            0.0
-        } else {
-            (self.beta * rate * rate).min(self.valve)
-        }
+    /// The booster over one backward-Euler sub-step of `dt` from compression `from`; in
+    /// no time it holds (rigid up to its valve).
+    fn over(&self, dt: f64, from: f64) -> Boost {
+        Boost { beta_dt2: if dt > 0.0 { self.beta / (dt * dt) } else { f64::INFINITY }, valve: self.valve, from }
     }
 }
 
@@ -536,12 +533,8 @@ impl Coupling {
             // (I.5) by backward Euler: F = k_k·q_k' + β_k·(q_k' − q_k)/dt. In no time
             // (dt = 0) the structure keeps its rate, and its viscous force with it.
             let (kk, c) = if dt > 0.0 { (self.p.k_k + beta / dt, beta / dt * q_k_old) } else { (self.p.k_k, -beta * rate_old) };
-            // The booster of a single gear set: in no time it holds (rigid up to its valve).
-            let boost = self.p.gears[0].booster.filter(|_| self.sets.len() == 1).map(|b| Boost {
-                beta_dt2: if dt > 0.0 { b.beta / (dt * dt) } else { f64::INFINITY },
-                valve: b.valve,
-                from: self.sets[0].x,
-            });
+            // The booster of a single gear set.
+            let boost = self.p.gears[0].booster.filter(|_| self.sets.len() == 1).map(|b| b.over(dt, self.sets[0].x));
             let line = |sigma: f64| Series { kk, w: sigma * u, c: sigma * c, boost };
             if !self.solve(&line(self.sigma)) {
                 // The force passes through zero: each side unloads to rest, the other
@@ -596,18 +589,14 @@ impl Coupling {
         }
         // The booster's heat in one gear: its force at the sub-step's end over the gear's
         // travel (backward Euler, as it was solved); it goes to the gear's housing.
-        let boost_heat = match self.p.gears[0].booster.filter(|_| self.sets.len() == 1 && !free) {
-            Some(b) => {
-                let travel = self.sets[0].x - self.sets[0].before.0;
-                let rate = if dt > 0.0 { travel / dt } else { f64::INFINITY };
-                if travel > 0.0 {
-                    b.force(rate) * travel
-                } else {
-                    0.0
-                }
+        let boost_heat = self.p.gears[0].booster.filter(|_| self.sets.len() == 1 && !free).map_or(0.0, |b| {
+            let (from, to) = (self.sets[0].before.0, self.sets[0].x);
+            if to > from {
+                b.over(dt, from).force(to) * (to - from)
+            } else {
+                0.0
             }
-            None => 0.0,
-        };
+        });
         if balance || any_jump {
             // A grasp release or a contact that opens under load: the dissipation follows
             // from the energy balance of the sub-step (no slip formula holds through a

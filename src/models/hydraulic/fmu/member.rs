@@ -483,9 +483,8 @@ fn beta_table(values: &[f64]) -> Result<Option<BetaTable>, String> {
     if values[CHAMBER_1 + chamber::COUNT] == 0.0 {
         return Err(format!("table_n = {n}: the beta_1(x) table is chamber type 1's, which is off (n_1 = 0)"));
     }
-    let n = n.min(BETA_POINTS);
-    let (x, beta) = (&values[TABLE_X_1..TABLE_X_1 + n], &values[TABLE_BETA_1..TABLE_BETA_1 + n]);
-    BetaTable::new(values[TABLE_N] as usize, x, beta, 1.0, |i| format!("table_x_{i}"), |i| format!("table_beta_{i}")).map(Some)
+    BetaTable::from_values(values, values[TABLE_N], TABLE_X_1, TABLE_BETA_1, 1.0, |i| format!("table_x_{i}"), |i| format!("table_beta_{i}"))
+        .map(Some)
 }
 
 /// (4.7), (4.23): the factors that reduce a chamber's values given on its own piston

@@ -270,9 +270,8 @@ fn read_oil(values: &[f64], at: usize, ports: Option<Ports>) -> Result<(DamperPa
                 values[at + oil::BETA_K]
             ));
         }
-        let t = values[at + oil::T_START].clamp(213.15, 423.15);
-        let e = crate::models::hydraulic::compressibility::modulus_si(values[at + oil::ADIABATIC] != 0.0, p_mean, t);
-        let k_lq = (e + p_mean) * f0 / l;
+        let adiabatic = values[at + oil::ADIABATIC] != 0.0;
+        let k_lq = crate::models::hydraulic::compressibility::column_stiffness_si(adiabatic, p_mean, values[at + oil::T_START], f0, l);
         k_k = 1.0 / (1.0 / k_k + 1.0 / k_lq);
     }
     let p = DamperParams {

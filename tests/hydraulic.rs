@@ -231,8 +231,7 @@ fn bench_10_1_1_through_the_packaged_fmu() {
 #[test]
 fn port_resistance_in_the_pressure_drops_reynolds_number() {
     use railfmu::fmi::CouplingModel;
-    use railfmu::models::hydraulic::fmu::{HydraulicDamper, DAMPER_META};
-    let vr = |n: &str| DAMPER_META.vr(n).unwrap() as usize;
+    use railfmu::models::hydraulic::fmu::HydraulicDamper;
     let force = |t: f64, p_out: f64, v: f64| {
         let sets = [("plunger_area", 2e-3), ("port_kind", 1.0), ("T_start", t), ("p_out", p_out), ("C_oil", 1e8)];
         out_of(&drive_damper(&sets, 1e-4, 2.0, |time| v * time, |_, _| {}), "S")
@@ -254,10 +253,7 @@ fn port_resistance_in_the_pressure_drops_reynolds_number() {
     // A fast, hot flow beyond (4.30)'s range (10 m/s at 80 degC with the outlet held up):
     // one warning that says so; the slow cold flow below it (laminar) gets none.
     let warnings_of = |t: f64, v: f64| {
-        let mut vals: Vec<f64> = DAMPER_META.variables.iter().map(|x| x.start).collect();
-        for (n, x) in [("plunger_area", 2e-3), ("port_kind", 1.0), ("T_start", t), ("p_out", 1e8)] {
-            vals[vr(n)] = x;
-        }
+        let vals = damper_values(&[("plunger_area", 2e-3), ("port_kind", 1.0), ("T_start", t), ("p_out", 1e8)]);
         let mut m = HydraulicDamper::new(&vals).unwrap();
         let mut warnings = vec![];
         for i in 1..=2000 {
@@ -329,11 +325,7 @@ fn thin_wall_ports_in_each_regime_against_hand_values() {
 fn drive_damper(sets: &[(&str, f64)], h: f64, t_end: f64, path: impl Fn(f64) -> f64, mut each: impl FnMut(f64, &[f64])) -> Vec<f64> {
     use railfmu::fmi::CouplingModel;
     use railfmu::models::hydraulic::fmu::{HydraulicDamper, DAMPER_META};
-    let mut vals: Vec<f64> = DAMPER_META.variables.iter().map(|x| x.start).collect();
-    for (n, x) in sets {
-        vals[DAMPER_META.vr(n).unwrap() as usize] = *x;
-    }
-    let mut m = HydraulicDamper::new(&vals).unwrap();
+    let mut m = HydraulicDamper::new(&damper_values(sets)).unwrap();
     let mut out = vec![0.0; DAMPER_META.variables.len()];
     let n = (t_end / h).round() as usize;
     for k in 1..=n {
@@ -345,6 +337,16 @@ fn drive_damper(sets: &[(&str, f64)], h: f64, t_end: f64, path: impl Fn(f64) -> 
         each(t1, &out);
     }
     out
+}
+
+/// The damper FMU's start values with `sets` over them.
+fn damper_values(sets: &[(&str, f64)]) -> Vec<f64> {
+    use railfmu::models::hydraulic::fmu::DAMPER_META;
+    let mut vals = DAMPER_META.start_values();
+    for (n, x) in sets {
+        vals[DAMPER_META.vr(n).unwrap() as usize] = *x;
+    }
+    vals
 }
 
 fn out_of(out: &[f64], name: &str) -> f64 {
@@ -414,7 +416,7 @@ fn a_relief_valve_caps_the_force() {
 #[test]
 fn the_plunger_rests_at_its_stops() {
     use railfmu::fmi::CouplingModel;
-    use railfmu::models::hydraulic::fmu::{HydraulicDamper, DAMPER_META};
+    use railfmu::models::hydraulic::fmu::HydraulicDamper;
     let kk = 2e7;
     let ramp = |t: f64| if t < 1.0 { -0.08 * t } else { -0.08 + 0.16 * (t - 1.0) };
     let (mut deepest, mut highest, mut beyond) = (0.0f64, 0.0f64, 0.0f64);
@@ -432,10 +434,9 @@ fn the_plunger_rests_at_its_stops() {
     assert!(beyond < 1e-6 * kk * 0.03, "{beyond}");
     let (wk, abs, st) = (out_of(&out, "W"), out_of(&out, "E_abs"), out_of(&out, "E_stored"));
     assert!((wk - abs - st).abs() <= 1e-9 * wk.abs());
-    let mut vals: Vec<f64> = DAMPER_META.variables.iter().map(|x| x.start).collect();
-    vals[DAMPER_META.vr("stroke_c").unwrap() as usize] = 0.01;
-    vals[DAMPER_META.vr("q").unwrap() as usize] = -0.02;
-    let e = HydraulicDamper::new(&vals).map(|_| ()).expect_err("a start beyond the stop is refused");
+    let e = HydraulicDamper::new(&damper_values(&[("stroke_c", 0.01), ("q", -0.02)]))
+        .map(|_| ())
+        .expect_err("a start beyond the stop is refused");
     assert!(e.starts_with("stroke_c = 0.01"), "{e}");
 }
 
@@ -447,7 +448,7 @@ fn the_plunger_rests_at_its_stops() {
 #[test]
 fn the_liquid_column_in_series_with_element_k() {
     use railfmu::fmi::CouplingModel;
-    use railfmu::models::hydraulic::fmu::{HydraulicDamper, DAMPER_META};
+    use railfmu::models::hydraulic::fmu::HydraulicDamper;
     let e_ad = 18.4e2 * (1.0 - 4.4e-3 * 20.0) * (1.0 + 8.2e-3 * 10.0) * 1e6;
     let k_lq = (e_ad + 10e6) * 2e-3 / 0.1;
     let k_star = 1.0 / (1.0 / 5e7 + 1.0 / k_lq);
@@ -467,11 +468,9 @@ fn the_liquid_column_in_series_with_element_k() {
     assert!((s / (k_star * q) - 1.0).abs() < 1e-6, "{s} against {}", k_star * q);
     let stored = out_of(&out, "E_stored");
     assert!((stored / (0.5 * k_star * q * q) - 1.0).abs() < 1e-6, "both springs' energy: {stored}");
-    let mut vals: Vec<f64> = DAMPER_META.variables.iter().map(|x| x.start).collect();
-    for (n, x) in [("liquid_length", 0.1), ("beta_k", 1e4)] {
-        vals[DAMPER_META.vr(n).unwrap() as usize] = x;
-    }
-    let e = HydraulicDamper::new(&vals).map(|_| ()).expect_err("a dashpot with a column is refused");
+    let e = HydraulicDamper::new(&damper_values(&[("liquid_length", 0.1), ("beta_k", 1e4)]))
+        .map(|_| ())
+        .expect_err("a dashpot with a column is refused");
     assert!(e.starts_with("beta_k = 10000"), "{e}");
 }
 
@@ -490,11 +489,7 @@ fn a_second_section_in_series_adds_its_drop_4_29() {
         assert!((two / one - 2.0).abs() < 1e-6, "v {v}: {two} vs 2 x {one}");
     }
     use railfmu::fmi::CouplingModel;
-    use railfmu::models::hydraulic::fmu::{HydraulicDamper, DAMPER_META};
-    let mut vals: Vec<f64> = DAMPER_META.variables.iter().map(|x| x.start).collect();
-    for (n, x) in [("plunger_area", 2e-3), ("port2_area_c", 5e-6)] {
-        vals[DAMPER_META.vr(n).unwrap() as usize] = x;
-    }
-    let err = HydraulicDamper::new(&vals).unwrap_err();
+    use railfmu::models::hydraulic::fmu::HydraulicDamper;
+    let err = HydraulicDamper::new(&damper_values(&[("plunger_area", 2e-3), ("port2_area_c", 5e-6)])).unwrap_err();
     assert!(err.contains("port2_area_e = 0"), "{err}");
 }

@@ -154,16 +154,13 @@ impl Device {
     /// coupling interface where the FMU has it, else an inclined damper's fixing points
     /// along Z; an error naming what is missing otherwise.
     pub fn drive_interface(&self) -> Result<([u32; 3], Mount), String> {
-        let coupling = self.check_interface();
-        if let Ok(vrs) = coupling {
-            return Ok((vrs, Mount::Coupling));
+        match self.check_interface() {
+            Ok(vrs) => Ok((vrs, Mount::Coupling)),
+            Err(e) => match self.interface(&FIXING_POINTS_Z) {
+                [Some(d), Some(dd), Some(s)] => Ok(([d, dd, s], Mount::FixingPointsZ)),
+                _ => Err(format!("{e} (nor the fixing-point interface Delta, Delta_dot, S_z of an inclined damper)")),
+            },
         }
-        if let [Some(d), Some(dd), Some(s)] = self.interface(&FIXING_POINTS_Z) {
-            return Ok(([d, dd, s], Mount::FixingPointsZ));
-        }
-        coupling
-            .map(|vrs| (vrs, Mount::Coupling))
-            .map_err(|e| format!("{e} (nor the fixing-point interface Delta, Delta_dot, S_z of an inclined damper)"))
     }
 
     /// A parameter's value for the instances: the bench's setting, else its start value.

@@ -2,7 +2,8 @@
 //! within tolerance, and the tabulated characteristic's grasp releases (2.9).
 
 use railfmu::models::friction_gear::catalogue::{
-    calibration_markdown, claims_json, evaluate, fit_all, fitted_source, Claim, FITTED, SPECS,
+    calibration_markdown, capacity, claims_json, evaluate, fit_all, fitted_source, impact, index, params_of, whole_loading, Claim, FITTED,
+    PAIRS, SPECS,
 };
 use railfmu::models::friction_gear::curve::Curve;
 use railfmu::models::friction_gear::gear::GearLaw;
@@ -25,14 +26,55 @@ fn every_preset_meets_its_statements() {
     for (s, d) in SPECS.iter().zip(FITTED.iter()) {
         for (row, st) in evaluate(s, d).iter().zip(s.statements) {
             // Speeds: one structure stiffness per car class cannot meet the eight-wheel
-            // statements closer than about 5 % together (CALIBRATION.md); the rest are
-            // fitted and exact.
-            let tol = if matches!(st.claim, Claim::Collision { .. } | Claim::ClosesAt { .. }) { 0.055 } else { 1e-3 };
+            // statements closer than about 5 % together (CALIBRATION.md); the energies a
+            // booster gear's collisions leave are measured, not fitted (issue 13's ±5 %);
+            // the rest are fitted and exact.
+            let tol = match st.claim {
+                Claim::Collision { .. } | Claim::ClosesAt { .. } => 0.055,
+                Claim::CollisionWork { .. } | Claim::AgainstCut { .. } => 0.05,
+                _ => 1e-3,
+            };
             if let Some(e) = row.error {
                 assert!(e.abs() <= tol, "{}: {} ({}): {} vs {}", s.id, row.statement, row.line, row.preset, row.stated);
             }
         }
     }
+}
+
+/// The measure of the booster gear's capacity claims: without a booster (a force that
+/// does not depend on the rate) each gear's work up to a collision's peak is the area
+/// under the quasi-static loading line up to the peak force; PGF-4's booster, on the
+/// same friction unit, takes 1.4 times it to the same 2 MN, and none of it
+/// quasi-statically.
+#[test]
+fn a_collision_s_gear_work_to_its_peak_is_the_loading_area_unless_a_booster_adds_to_it() {
+    let pf4 = FITTED[index("DraftGear_PF4_RunIn")];
+    for speed in [2.0, 2.8, 3.2] {
+        let i = impact(&params_of(&pf4), 94.5e3, 94.5e3, speed);
+        let area = capacity(&whole_loading(&pf4), i.peak_force);
+        assert!((i.gear_work_at_peak / area - 1.0).abs() < 2e-3, "{speed} m/s: {} J against {area} J", i.gear_work_at_peak);
+    }
+    let pgf = FITTED[index("DraftGear_PGF4")];
+    assert_eq!((pgf.loading, pgf.n, pgf.eta), (pf4.loading, pf4.n, pf4.eta));
+    assert!(pgf.booster_beta > 0.0 && pf4.booster_beta == 0.0);
+    let i = impact(&params_of(&pgf), 105e3, 105e3, 3.36);
+    let ratio = i.gear_work_at_peak / capacity(&whole_loading(&pgf), i.peak_force);
+    assert!((i.peak_force / 2e6 - 1.0).abs() < 1e-6 && (1.35..1.45).contains(&ratio), "{} N, ratio {ratio}", i.peak_force);
+    // Quasi-statically (0.01 m/s into one gear on a stiff structure) it is PF-4.
+    let slow = |d| {
+        let mut p = params_of(d);
+        p.gears[0].count = 1.0;
+        p.k_k = 1e12;
+        let mut c = Coupling::new(p, 0.0, 293.15);
+        for k in 1..=8000 {
+            c.move_to(-1e-5 * k as f64, 1e-3);
+        }
+        c.force()
+    };
+    let (a, b) = (slow(&pf4), slow(&pgf));
+    assert!((b - a).abs() < 1e-3 * a.abs(), "{a} N against {b} N at 80 mm");
+    // No pair carries a booster (its series solution walks one gear type).
+    assert!(PAIRS.iter().all(|(_, g)| FITTED[index(g)].booster_beta == 0.0));
 }
 
 /// A gear whose loading table grasps at 30 mm and releases to 40 mm (descending

@@ -121,6 +121,8 @@ def collision(fmu, s, m1, m2, speed, h, t_max=3.0):
     force = s.getReal([vr_s])[0]
     vr_b = fmu.vr.get("branch")
     t, peak, max_c, max_x, compressed = 0.0, 0.0, 0.0, 0.0, False
+    # One gear's work (trapezoid of |S| over its compression), and its value at the peak.
+    gear_work, gear_work_at_peak, x_prev = 0.0, 0.0, 0.0
     branches = []
     while t < t_max - 0.5 * h:
         v1h = v1 - force / m1 * 0.5 * h
@@ -128,16 +130,19 @@ def collision(fmu, s, m1, m2, speed, h, t_max=3.0):
         s.setReal([vr_q, vr_v], [x1 - x2, v1h - v2h])
         s.doStep(currentCommunicationPoint=t, communicationStepSize=h)
         out = s.getReal([vr_s] + ([vr_x] if vr_x is not None else []))
-        force = out[0]
+        f_prev, force = force, out[0]
         x1 += v1h * h
         x2 += v2h * h
         v1 = v1h - force / m1 * 0.5 * h
         v2 = v2h + force / m2 * 0.5 * h
         t += h
-        peak = max(peak, abs(force))
-        max_c = max(max_c, x2 - x1)
         if vr_x is not None:
+            gear_work += 0.5 * (abs(force) + abs(f_prev)) * (out[1] - x_prev)
+            x_prev = out[1]
             max_x = max(max_x, out[1])
+        if abs(force) > peak:
+            peak, gear_work_at_peak = abs(force), gear_work
+        max_c = max(max_c, x2 - x1)
         if vr_b is not None:
             b = s.getInteger([vr_b])[0]
             if not branches or branches[-1] != b:
@@ -156,4 +161,5 @@ def collision(fmu, s, m1, m2, speed, h, t_max=3.0):
         stored=e_stored,
         duration=t,
         branches=branches,
+        gear_work_at_peak=gear_work_at_peak,
     )

@@ -112,3 +112,49 @@ def test_the_gear_closes_at_the_stated_collision_speed(preset):
         above = collision(f, f.slave(), c["mass"], c["mass"], 1.055 * c["speed"], 1e-3)
         print(f"{f.md.coSimulation.modelIdentifier} line {c['line']}: branches {below['branches']} / {above['branches']}")
         assert CLOSED not in below["branches"] and CLOSED in above["branches"]
+
+
+def bisect(f, lo, hi, n=25, log=False):
+    """The x in [lo, hi] where the rising f crosses 0 (in ln x for log)."""
+    a, b = (math.log(lo), math.log(hi)) if log else (lo, hi)
+    for _ in range(n):
+        m = 0.5 * (a + b)
+        if f(math.exp(m) if log else m) < 0:
+            a = m
+        else:
+            b = m
+    m = 0.5 * (a + b)
+    return math.exp(m) if log else m
+
+
+def test_a_booster_gear_takes_its_stated_energy_in_a_collision(preset):
+    """PGF-4 (line 520): the energy capacity under a force stated beside collision tests
+    is each gear's work up to the peak of the collision that reaches the force; through
+    the packaged FMU within the stated range's 5 %."""
+    f, claims = preset
+    for c in claims:
+        if c["kind"] != "collision_work":
+            continue
+        h = 1e-4
+        v = bisect(lambda v: collision(f, f.slave(), c["mass"], c["mass"], v, h)["peak"] - c["force"], 0.5, 8.0)
+        w = collision(f, f.slave(), c["mass"], c["mass"], v, h)["gear_work_at_peak"]
+        err = min(0.0, w / c["lo"] - 1) + max(0.0, w / c["hi"] - 1)
+        print(f"{f.md.coSimulation.modelIdentifier} line {c['line']}: {c['force'] / 1e6:.2f} MN at {v:.3f} m/s, {w / 1e3:.1f} kJ per gear vs {c['lo'] / 1e3:.0f}...{c['hi'] / 1e3:.0f} kJ ({100 * err:+.2f} %)")
+        assert abs(err) < 0.05
+
+
+def test_a_locomotive_against_a_cut_leaves_the_stated_energy(preset):
+    """PGF-4 (line 520): a 180 t locomotive at 2.35 m/s against a cut at rest reaches
+    2.5 MN with the cut's mass solved for it, and each gear has then taken 170 kJ within
+    5 %; element k is the locomotive's side and the car's in series (the claim's k_k)."""
+    f, claims = preset
+    for c in claims:
+        if c["kind"] != "against_cut":
+            continue
+        h = 1e-4
+        run = lambda m: collision(f, f.slave(reals={"k_k": c["k_k"]}), m, c["mass"], c["speed"], h)
+        m = bisect(lambda m: run(m)["peak"] - c["force"], 0.1 * c["mass"], 100 * c["mass"], log=True)
+        w = run(m)["gear_work_at_peak"]
+        err = w / c["energy"] - 1
+        print(f"{f.md.coSimulation.modelIdentifier} line {c['line']}: cut of {m / 1e3:.0f} t, {w / 1e3:.1f} kJ per gear vs {c['energy'] / 1e3:.0f} kJ ({100 * err:+.2f} %)")
+        assert abs(err) < 0.05

@@ -32,6 +32,10 @@ pub struct GearData {
     /// force S(x), loading and unloading alike; the first `n_s` are used (0: none).
     pub spring: [(f64, f64); MAX_POINTS],
     pub n_s: usize,
+    /// Hydraulic booster in each gear (chapter 1's hydro-friction gears): β_h [N·s²/m²]
+    /// (0: none) and its differential valve's force [N] (0: no valve).
+    pub booster_beta: f64,
+    pub booster_valve: f64,
 }
 
 /// Names of one gear's parameter block (with a prefix in the two-gear layout).
@@ -499,6 +503,8 @@ const SAMPLE: GearData = GearData {
     g_housing: 0.0,
     spring: [(0.0, 0.0); MAX_POINTS],
     n_s: 0,
+    booster_beta: 0.0,
+    booster_valve: 0.0,
 };
 // A const, not a static: the compile-time checks below read it.
 #[allow(clippy::large_const_arrays)]
@@ -563,7 +569,9 @@ pub const fn variables(d: &GearData, r: &GearData, runs_in: bool) -> [Variable; 
     v[BETA_K_Q] = super::fmu::BETA_K_Q_VARIABLE;
     running_in_parameters(&mut v, RUN_IN_ENERGY, d, r, runs_in);
     v[BOOSTER] = super::fmu::BOOSTER_VARIABLES[0];
+    v[BOOSTER].start = d.booster_beta;
     v[BOOSTER + 1] = super::fmu::BOOSTER_VARIABLES[1];
+    v[BOOSTER + 1].start = d.booster_valve;
     v
 }
 

@@ -250,6 +250,8 @@ fn data_from(loading: &Curve, s: &Spec, k_k: f64) -> GearData {
         g_housing: 8.0,
         spring,
         n_s,
+        booster_beta: 0.0,
+        booster_valve: s.booster.map_or(0.0, |b| b.valve),
     }
 }
 
@@ -260,10 +262,15 @@ pub fn params_of(d: &GearData) -> CouplingParams {
     super::super::tabulated::params(&values).expect("fitted presets are valid")
 }
 
-/// Peak force and whether the gears closed when two cars of `mass` collide at `speed`
-/// (the physics directly, velocity Verlet with 0.1 ms steps and 10 µs sub-steps).
+/// A car of `at_rest` struck at `speed` by one of `moving` through `p` (the physics
+/// directly, velocity Verlet with 0.1 ms steps and 10 µs sub-steps).
+pub fn impact(p: &CouplingParams, at_rest: f64, moving: f64, speed: f64) -> Impact {
+    collision(&mut Coupling::new(p.clone(), 0.0, 293.15), at_rest, moving, speed, 1e-4, 10)
+}
+
+/// Peak force and whether the gears closed when two cars of `mass` collide at `speed`.
 pub fn collide(p: &CouplingParams, mass: f64, speed: f64) -> (f64, bool) {
-    let i = two_car_collision(&mut Coupling::new(p.clone(), 0.0, 293.15), mass, speed, 1e-4, 10);
+    let i = impact(p, mass, mass, speed);
     (i.peak_force, i.closed)
 }
 
@@ -309,6 +316,10 @@ pub const K_SIDE_PASSENGER: f64 = 2.0e8;
 /// force, or the least speed a stated closure can have (the gear closing on its last
 /// stated point). None for the statements that do not depend on k.
 fn predicted_error(s: &Spec, claim: &Claim, k_side: f64) -> Option<f64> {
+    // A booster's force depends on the rate: the quasi-static balance does not hold.
+    if s.booster.is_some() {
+        return None;
+    }
     let k = 0.5 * k_side;
     let speed = |mass: f64, energy: f64, force: f64| (4.0 * (2.0 * energy + force * force / (2.0 * k)) / mass).sqrt();
     match *claim {
@@ -358,7 +369,10 @@ pub fn class_stiffness(car: Car) -> f64 {
 /// Fits a spec: element k from its car class, the loading table in closed form (a
 /// stated closure by bisection on simulated collisions).
 pub fn fit(s: &Spec, k_side: f64) -> Result<GearData, String> {
-    let d = data_from(&loading_curve(s, k_side)?, s, k_side);
+    let mut d = data_from(&loading_curve(s, k_side)?, s, k_side);
+    if let Some(b) = s.booster {
+        d.booster_beta = booster_beta(s, &d, b.fit)?;
+    }
     if d.eta >= 0.999 || d.eta.is_nan() {
         return Err(format!(
             "{}: the friction part's own eta would be {:.4} (the spring part holds too much of the stated eta)",
@@ -366,6 +380,80 @@ pub fn fit(s: &Spec, k_side: f64) -> Result<GearData, String> {
         ));
     }
     Ok(d)
+}
+
+/// The β_h of a booster from the statement that fixes it: the weakest booster that
+/// meets it. Neither the peak force nor each gear's work to it is monotonic in β_h (a
+/// strong booster peaks at the first contact, early in the stroke), so the first sign
+/// change on a log grid over 1e3...1e8 N·s²/m², then bisection in ln β_h, on simulated
+/// collisions.
+fn booster_beta(s: &Spec, d: &GearData, fit: BoosterFit) -> Result<f64, String> {
+    let with = |beta: f64| params_of(&GearData { booster_beta: beta, ..*d });
+    let excess = |ln_beta: f64| -> f64 {
+        let p = with(ln_beta.exp());
+        match fit {
+            BoosterFit::Collision { mass, speed, force } => impact(&p, mass, mass, speed).peak_force / force - 1.0,
+            BoosterFit::Work { mass, force, energy } => {
+                impact(&p, mass, mass, speed_for_force(&p, mass, force)).gear_work_at_peak / energy - 1.0
+            }
+        }
+    };
+    const N: usize = 40;
+    let (from, to) = (1e3f64.ln(), 1e8f64.ln());
+    let at = |i: usize| from + (to - from) * i as f64 / N as f64;
+    let first = excess(from);
+    let mut bracket = None;
+    for i in 1..=N {
+        if (excess(at(i)) > 0.0) != (first > 0.0) {
+            bracket = Some((at(i - 1), at(i)));
+            break;
+        }
+    }
+    let Some((mut lo, mut hi)) = bracket else {
+        return Err(format!("{}: no booster of 1e3...1e8 N s2/m2 meets {fit:?} (1e3: {first:+.3})", s.id));
+    };
+    for _ in 0..30 {
+        let mid = 0.5 * (lo + hi);
+        if (excess(mid) > 0.0) == (first > 0.0) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    Ok((0.5 * (lo + hi)).exp())
+}
+
+/// Mass of a cut at rest that a vehicle of `moving` at `speed` meets with the peak
+/// `force` through `p` (the peak rises with the cut's mass: bisection in its log over
+/// 0.01...1000 times the vehicle's), with that collision; None if even the heaviest cut
+/// stays below the force.
+fn cut_for_force(p: &CouplingParams, moving: f64, speed: f64, force: f64) -> Option<(f64, Impact)> {
+    let (mut lo, mut hi) = ((0.01 * moving).ln(), (1e3 * moving).ln());
+    if impact(p, hi.exp(), moving, speed).peak_force < force {
+        return None;
+    }
+    for _ in 0..40 {
+        let mid = 0.5 * (lo + hi);
+        if impact(p, mid.exp(), moving, speed).peak_force < force {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let m = (0.5 * (lo + hi)).exp();
+    Some((m, impact(p, m, moving, speed)))
+}
+
+/// Relative error of `value` against the range [`lo`, `hi`]: 0 inside, else against the
+/// nearer end.
+fn range_error(value: f64, lo: f64, hi: f64) -> f64 {
+    if value < lo {
+        value / lo - 1.0
+    } else if value > hi {
+        value / hi - 1.0
+    } else {
+        0.0
+    }
 }
 
 /// Fits every preset, in [`SPECS`] order.
@@ -383,6 +471,13 @@ pub struct Row {
     pub preset: String,
     /// Relative error, or None for a bound that holds.
     pub error: Option<f64>,
+}
+
+impl Row {
+    /// The error column: the error, or "bound holds".
+    pub fn error_text(&self) -> String {
+        self.error.map_or("bound holds".to_string(), |e| format!("{:+.2} %", 100.0 * e))
+    }
 }
 
 /// Evaluates every statement of a spec against fitted data.
@@ -462,6 +557,44 @@ pub fn evaluate(s: &Spec, d: &GearData) -> Vec<Row> {
                     let eta = whole_eta(d);
                     (format!("{value:.2}"), format!("{eta:.3}"), Some(eta / value - 1.0))
                 }
+                Claim::CollisionWork { mass, force, lo, hi } => {
+                    let v = speed_for_force(&p, mass, force);
+                    let w = impact(&p, mass, mass, v).gear_work_at_peak;
+                    let range = if lo == hi { format!("{:.1} kJ", lo * 1e-3) } else { format!("{:.0}...{:.0} kJ", lo * 1e-3, hi * 1e-3) };
+                    (
+                        format!("{range} under {:.2} MN ({:.0} t cars)", force * 1e-6, mass * 1e-3),
+                        format!("{:.1} kJ per gear, {:.2} MN at {v:.3} m/s", w * 1e-3, force * 1e-6),
+                        Some(range_error(w, lo, hi)),
+                    )
+                }
+                Claim::AgainstCut { mass, car, speed, force, energy } => {
+                    // The coupling of a vehicle of class `car` and a car of the spec's:
+                    // their two sides of element k in series.
+                    let pc = CouplingParams { k_k: 1.0 / (1.0 / d.k_k + 1.0 / class_stiffness(car)), ..p.clone() };
+                    let stated = format!(
+                        "{:.0} kJ under {:.2} MN ({:.0} t vehicle, {} class, at {speed:.2} m/s against a cut)",
+                        energy * 1e-3,
+                        force * 1e-6,
+                        mass * 1e-3,
+                        car.name()
+                    );
+                    match cut_for_force(&pc, mass, speed, force) {
+                        Some((m, i)) => (
+                            stated,
+                            format!(
+                                "{:.1} kJ per gear; the cut, solved for {:.2} MN, {:.0} t",
+                                i.gear_work_at_peak * 1e-3,
+                                force * 1e-6,
+                                m * 1e-3
+                            ),
+                            Some(i.gear_work_at_peak / energy - 1.0),
+                        ),
+                        None => {
+                            let f = impact(&pc, 1e3 * mass, mass, speed).peak_force;
+                            (stated, format!("at most {:.2} MN against any cut", f * 1e-6), Some(f / force - 1.0))
+                        }
+                    }
+                }
             };
             Row { statement: st.text, line: st.line, stated, preset, error }
         })
@@ -472,7 +605,7 @@ pub fn evaluate(s: &Spec, d: &GearData) -> Vec<Row> {
 pub fn table_html(s: &Spec, rows: &[Row]) -> String {
     let mut h = format!("<h3>Calibration of {}</h3><table><tr><th>monograph statement</th><th>line</th><th>stated</th><th>preset gives</th><th>error</th></tr>", s.name);
     for r in rows {
-        let e = r.error.map_or("bound holds".to_string(), |e| format!("{:+.2} %", 100.0 * e));
+        let e = r.error_text();
         h.push_str(&format!("<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{e}</td></tr>", r.statement, r.line, r.stated, r.preset));
     }
     h.push_str(&format!("</table><p>Choices: {} {}</p>", s.choices, COMMON_CHOICES));
@@ -493,7 +626,7 @@ pub fn fitted_source(fitted: &[GearData]) -> String {
     out.push_str(&format!("{}] = [\n", fitted.len()));
     for (d, s) in fitted.iter().zip(SPECS.iter()) {
         out.push_str(&format!(
-            "    // {}\n    GearData {{\n        loading: {},\n        n: {},\n        eta: {:?},\n        unloading: {},\n        n_u: {},\n        k_b: {:?},\n        k_k: {:?},\n        beta_k: {:?},\n        gap: {:?},\n        n_gears: {},\n        c_housing: {:?},\n        g_housing: {:?},\n        spring: {},\n        n_s: {},\n    }},\n",
+            "    // {}\n    GearData {{\n        loading: {},\n        n: {},\n        eta: {:?},\n        unloading: {},\n        n_u: {},\n        k_b: {:?},\n        k_k: {:?},\n        beta_k: {:?},\n        gap: {:?},\n        n_gears: {},\n        c_housing: {:?},\n        g_housing: {:?},\n        spring: {},\n        n_s: {},\n        booster_beta: {:?},\n        booster_valve: {:?},\n    }},\n",
             s.name,
             table(&d.loading),
             d.n,
@@ -508,7 +641,9 @@ pub fn fitted_source(fitted: &[GearData]) -> String {
             d.c_housing,
             d.g_housing,
             table(&d.spring),
-            d.n_s
+            d.n_s,
+            d.booster_beta,
+            d.booster_valve
         ));
     }
     out.push_str("];\n");
@@ -528,8 +663,10 @@ split into one FMU per car agree. The gear's loading line goes through the state
 where a closure speed is stated, the line stiffens, and where it reaches its stated point is solved by bisection on\n\
 simulated collisions. Energy capacity is the area under the quasi-static loading line up to the force (10.1, line\n\
 2688); collision and closure speeds come from simulated collisions of two equal cars, one at rest, both with the\n\
-preset's gear (velocity Verlet, 0.1 ms). Errors are against the stated value; a bound is named where the wording is\n\
-one (\"enough for\").\n\n",
+preset's gear (velocity Verlet, 0.1 ms). A gear with a hydraulic booster (its force rises with the rate) has its\n\
+booster's beta_h fitted to a stated collision, and a capacity stated beside collision tests is each gear's work up to\n\
+the collision's peak. Errors are against the stated value (against the nearer end of a stated range); a bound is named\n\
+where the wording is one (\"enough for\").\n\n",
     );
     md.push_str(&format!("Common choices: {COMMON_CHOICES}\n\n"));
     md.push_str("| car class | k_k per car side MN/m | beta_k per side kN s/m | from |\n|---|---|---|---|\n");
@@ -549,7 +686,7 @@ one (\"enough for\").\n\n",
     md.push_str("| preset | statement | line | stated | preset gives | error |\n|---|---|---|---|---|---|\n");
     for (d, s) in fitted.iter().zip(SPECS.iter()) {
         for r in evaluate(s, d) {
-            let e = r.error.map_or("bound holds".to_string(), |e| format!("{:+.2} %", 100.0 * e));
+            let e = r.error_text();
             md.push_str(&format!("| {} | {} | {} | {} | {} | {} |\n", s.id, r.statement, r.line, r.stated, r.preset, e));
         }
     }
@@ -580,8 +717,7 @@ const NOT_IN_THE_CATALOGUE: &str = "
 |---|---|---|---|
 | Sh-6-TO-4U | 448-450 | its assembly only: Sh-6-TO-4 with the housing and removable bottom held by dowels instead of the coupling bolt (the print calls it an option of itself: OCR for Sh-6-TO-4) | no figure of its own; the friction unit is Sh-6-TO-4's: use `DraftGear_Sh6TO4_*` |
 | PMKP-110's polymer support | 406-431 | five polyester elastomer blocks in place of PMK-110A's springs, over 20 kJ instead of 12 kJ | no stiffness or hysteresis of the blocks; the gear as a whole is `DraftGear_PMKP110`, whose 19 kJ returned from closure (with its eta 0.8, the contact stiffness's part included) agrees with a support of over 20 kJ. The 12 kJ of PMK-110A's spring set bounds that preset's return (its eta) |
-| PGF / PGF-4 (hydro-friction) | 489-520 | PF-type friction unit with a hydraulic booster in the support set, a differential valve limiting its pressure; 2 MN at 3.36 m/s (105 t cars), 2.5 MN at 2.35 m/s (180 t locomotive against a braked cut of unstated mass), 140...150 kJ under 2 MN, 170 kJ under 2.5 MN (collision capacities) | the booster is in every one-gear-type friction FMU (`booster_beta`, `booster_valve`); no preset yet. Measured on the run-in PF-4 with the eight-wheel class's element k (70.3 MN/m for two sides): a booster of 3.67e5 N s2/m2 brings 2 MN to 3.36 m/s for every valve from 0.6 MN up (below about 0.5 MN no booster reaches it), and the energy balance there leaves 133.4 kJ per gear, 8 % below the 140...150 kJ stated beside it: the two statements need a stiffer structure. 170 kJ under 2.5 MN is 2.5 MN at 3.83 m/s by the same balance, and no booster meets both: on a grid of beta 2e5...2e6 N s2/m2 and valves 0.3...0.7 MN, those that give 2 MN at 3.36 m/s give 2.26...2.32 MN at 3.83 m/s (0.6 MN: 205.5 kJ at 2.5 MN, no valve 227.5 kJ), and those that reach 2.5 MN there overshoot 2 MN at 3.36 m/s (2.1...2.3 MN). The booster's force-speed curve is flatter than the statements: a preset would miss one of them by 15...20 % |
-| H-60 / H-100 (Cardwell Westinghouse) | 522-544 | plate friction unit with a hydraulic insert and a straight differential valve (valve 6 on spring 2); strokes 82.5 / 121.2 mm; 110...120 / 130...140 kJ under 2.25 MN (line 535 gives H-60 100 kJ under about 2.3 MN) | as PGF: the booster is there; no friction-unit characteristic is given to build on |
+| H-60 / H-100 (Cardwell Westinghouse) | 522-544 | plate friction unit with a hydraulic insert and a straight differential valve (valve 6 on spring 2); strokes 82.5 / 121.2 mm; 110...120 / 130...140 kJ under 2.25 MN; the insert almost doubles the capacity of the spring-friction H-50 / H-80 (line 522); line 535 gives H-60 100 kJ under about 2.3 MN | no characteristic of the friction unit, the insert or the car is given, and the statements cannot all be met by a booster on a straight friction line. Measured (two 100 t cars, the eight-wheel class's element k): the collision's peak comes where the gear stops, its booster at rest, so each gear's work up to a peak F is at most F times the stroke x_f(F) at which the friction unit alone reaches F, 1.9 times the quasi-static capacity of a straight line from 100 kN; on a grid of beta_h from 3e4 to 4.4e6 N s2/m2 the booster reached at most 1.49 times it (friction unit of 57.5 kJ under 2.25 MN, H-60's stroke) and 1.52 times (80 kJ). 'Almost doubles' needs a friction line that stiffens strongly, which the text does not give. Line 535's 100 kJ under about 2.3 MN is less than line 544's 110...120 kJ under the lower 2.25 MN, which no gear can be (the capacity under a force grows with the force) |
 | DC-12A, EPA-120 / APE-120I, SR-24, 73ZW (elastomer) | 641-731 | e.g. DC-12A 120 kJ at 1.6 MN over 110 mm; EPA-120 152 / 183 kJ (2.4 MN) dynamic, 105 kJ static; SR-24 117 kJ under 2.25 MN, 3.18 MN at 3.12 m/s; 73ZW 90 mm, 130 kJ dynamic, 200 kN initial, 1 MN static | rate-dependent (throttled elastomer): the (9.9) model's family, not the friction engine; not fitted yet |
 | Freightmaster (hydraulic) | 733-749 | strokes 178 / 254 / 381 mm; 2.23 MN at 4.73 / 5.8 m/s (no car mass) | a hydraulic end-of-car gear; no car mass for its speeds |
 ";
@@ -611,6 +747,17 @@ pub fn claims_json() -> String {
                 Claim::ReturnedAtMost { energy } => {
                     Some(format!("{{\"kind\": \"returned_at_most\", \"energy\": {energy:?}, \"line\": {}}}", st.line))
                 }
+                Claim::CollisionWork { mass, force, lo, hi } => Some(format!(
+                    "{{\"kind\": \"collision_work\", \"mass\": {mass:?}, \"force\": {force:?}, \"lo\": {lo:?}, \"hi\": {hi:?}, \"line\": {}}}",
+                    st.line
+                )),
+                // The coupling's k_k is per car side, halved for two cars: the two sides in
+                // series are written as the equal side that gives the same coupling.
+                Claim::AgainstCut { mass, car, speed, force, energy } => Some(format!(
+                    "{{\"kind\": \"against_cut\", \"mass\": {mass:?}, \"speed\": {speed:?}, \"force\": {force:?}, \"energy\": {energy:?}, \"k_k\": {:?}, \"line\": {}}}",
+                    2.0 / (1.0 / class_stiffness(s.car) + 1.0 / class_stiffness(car)),
+                    st.line
+                )),
                 _ => None,
             })
             .collect();

@@ -7,7 +7,7 @@ use super::*;
 /// closure (see the run-in preset's choices).
 const ETA_PMK110A: f64 = 0.935;
 
-pub const SPECS: [Spec; 20] = [
+pub const SPECS: [Spec; 21] = [
     Spec {
         id: "DraftGear_Sh1TM_RunIn",
         name: "Sh-1-TM, run in",
@@ -19,6 +19,7 @@ pub const SPECS: [Spec; 20] = [
         k_b: K_B_FRICTION,
         car: Car::EightWheel,
         c_housing: C_HOUSING,
+        booster: None,
         statements: &[
             st(Claim::Capacity { force: 2.5e6, energy: 50e3 }, 349, "run in: 50 kJ under 2.5...3 MN"),
             st(Claim::EnoughFor { mass: 84e3, speed: 2.22, energy: 50e3 }, 349, "enough for 84 t cars at 2.22 m/s"),
@@ -36,6 +37,7 @@ pub const SPECS: [Spec; 20] = [
         k_b: K_B_FRICTION,
         car: Car::EightWheel,
         c_housing: C_HOUSING,
+        booster: None,
         statements: &[st(Claim::ClosureEnergy { energy: 25e3 }, 347, "as delivered about 25 kJ")],
     },
     Spec {
@@ -49,6 +51,7 @@ pub const SPECS: [Spec; 20] = [
         k_b: K_B_FRICTION,
         car: Car::EightWheel,
         c_housing: C_HOUSING,
+        booster: None,
         statements: &[
             st(Claim::Capacity { force: 2.0e6, energy: 60e3 }, 351, "run in: 60 kJ under 2 MN"),
             st(Claim::Collision { mass: 85e3, speed: 2.78, force: 2.0e6 }, 351, "85 t cars: 2 MN at 2.78 m/s"),
@@ -66,6 +69,7 @@ pub const SPECS: [Spec; 20] = [
         k_b: K_B_FRICTION,
         car: Car::EightWheel,
         c_housing: C_HOUSING,
+        booster: None,
         statements: &[st(Claim::ClosureEnergy { energy: 25e3 }, 351, "as delivered about 25 kJ")],
     },
     Spec {
@@ -79,6 +83,7 @@ pub const SPECS: [Spec; 20] = [
         k_b: K_B_FRICTION,
         car: Car::SixteenWheel,
         c_housing: C_HOUSING,
+        booster: None,
         statements: &[
             st(Claim::Capacity { force: 2.5e6, energy: 65e3 }, 358, "run in: 65 kJ (under 2.5 MN)"),
             st(Claim::Collision { mass: 172e3, speed: 1.83, force: 2.5e6 }, 358, "172 t cars up to 1.83 m/s under 2.5 MN"),
@@ -95,6 +100,7 @@ pub const SPECS: [Spec; 20] = [
         k_b: K_B_FRICTION,
         car: Car::SixteenWheel,
         c_housing: C_HOUSING,
+        booster: None,
         statements: &[st(Claim::ClosureEnergy { energy: 30e3 }, 358, "unrun: about 30 kJ")],
     },
     Spec {
@@ -108,6 +114,7 @@ pub const SPECS: [Spec; 20] = [
         k_b: K_B_FRICTION,
         car: Car::Passenger,
         c_housing: 169.0 * 460.0,
+        booster: None,
         statements: &[
             st(Claim::ClosureEnergy { energy: 19.5e3 }, 390, "energy capacity 15...24 kJ"),
             st(Claim::FinalForce { force: 1.5e6 }, 377, "nominal final resistance force of the run-in unit 1.5 MN"),
@@ -125,6 +132,7 @@ pub const SPECS: [Spec; 20] = [
         k_b: K_B_FRICTION,
         car: Car::EightWheel,
         c_housing: C_HOUSING,
+        booster: None,
         statements: &[
             st(Claim::Capacity { force: 2.0e6, energy: 77.5e3 }, 404, "run in: 70...85 kJ under 2 MN"),
             st(Claim::ReturnedAtMost { energy: 12e3 }, 431, "its spring set holds 12 kJ"),
@@ -141,6 +149,7 @@ pub const SPECS: [Spec; 20] = [
         k_b: K_B_FRICTION,
         car: Car::EightWheel,
         c_housing: C_HOUSING,
+        booster: None,
         statements: &[
             st(Claim::ClosureEnergy { energy: 35e3 }, 404, "as delivered about 35 kJ"),
             st(Claim::ReturnedAtMost { energy: 12e3 }, 431, "its spring set holds 12 kJ"),
@@ -157,6 +166,7 @@ pub const SPECS: [Spec; 20] = [
         k_b: K_B_FRICTION,
         car: Car::EightWheel,
         c_housing: C_HOUSING,
+        booster: None,
         statements: &[
             st(Claim::Capacity { force: 1.95e6, energy: 70e3 }, 431, "standard capacity 70 kJ under 1.95 MN"),
             st(Claim::ClosureEnergy { energy: 90e3 }, 431, "maximum 90 kJ under 2.6...2.8 MN"),
@@ -174,6 +184,7 @@ pub const SPECS: [Spec; 20] = [
         k_b: K_B_FRICTION,
         car: Car::EightWheel,
         c_housing: C_HOUSING,
+        booster: None,
         statements: &[
             st(Claim::Capacity { force: 2.0e6, energy: 87.5e3 }, 440, "run in: 85...90 kJ under 2 MN"),
             st(Claim::Collision { mass: 88e3, speed: 2.92, force: 2.0e6 }, 442, "88 t cars: 2 MN at 2.92 m/s"),
@@ -191,6 +202,7 @@ pub const SPECS: [Spec; 20] = [
         k_b: K_B_FRICTION,
         car: Car::EightWheel,
         c_housing: C_HOUSING,
+        booster: None,
         statements: &[st(Claim::ClosureEnergy { energy: 40e3 }, 440, "as delivered about 40 kJ")],
     },
     Spec {
@@ -204,6 +216,7 @@ pub const SPECS: [Spec; 20] = [
         k_b: K_B_FRICTION,
         car: Car::EightWheel,
         c_housing: C_HOUSING,
+        booster: None,
         statements: &[
             st(Claim::Capacity { force: 2.0e6, energy: 95e3 }, 476, "run in: 90...100 kJ under 2 MN"),
             st(Claim::Collision { mass: 94.5e3, speed: 3.07, force: 2.0e6 }, 480, "94...95 t cars: 2 MN at 3.07 m/s"),
@@ -220,6 +233,7 @@ pub const SPECS: [Spec; 20] = [
         k_b: K_B_FRICTION,
         car: Car::EightWheel,
         c_housing: C_HOUSING,
+        booster: None,
         statements: &[st(Claim::ClosureEnergy { energy: 65e3 }, 476, "as delivered 60...70 kJ")],
     },
     Spec {
@@ -233,6 +247,7 @@ pub const SPECS: [Spec; 20] = [
         k_b: K_B_RUBBER,
         car: Car::Passenger,
         c_housing: 116.0 * 460.0,
+        booster: None,
         statements: &[
             st(Claim::InitialForce { force: 115e3 }, 552, "initial tension about 115 kN"),
             st(Claim::MaxStaticForce { force: 1.3e6 }, 552, "at most 1.3 MN at full quasi-static stroke"),
@@ -252,6 +267,7 @@ pub const SPECS: [Spec; 20] = [
         k_b: K_B_RUBBER,
         car: Car::Passenger,
         c_housing: 116.0 * 460.0,
+        booster: None,
         statements: &[
             st(Claim::Fullness { value: 0.40 }, 573, "completeness factor 0.4 dynamic"),
             st(Claim::ClosureEnergy { energy: 27e3 }, 575, "25...29 kJ under dynamic loads"),
@@ -269,6 +285,7 @@ pub const SPECS: [Spec; 20] = [
         k_b: K_B_RUBBER,
         car: Car::Passenger,
         c_housing: 253.0 * 460.0,
+        booster: None,
         statements: &[
             st(Claim::InitialForce { force: 115e3 }, 581, "initial tension corresponds to 115 kN"),
             st(Claim::Fullness { value: 0.35 }, 599, "completeness factor 0.35 static"),
@@ -287,6 +304,7 @@ pub const SPECS: [Spec; 20] = [
         k_b: K_B_RUBBER,
         car: Car::Passenger,
         c_housing: 253.0 * 460.0,
+        booster: None,
         statements: &[
             st(Claim::Fullness { value: 0.42 }, 599, "completeness factor 0.42 dynamic"),
             st(Claim::ClosureEnergy { energy: 50e3 }, 605, "50 kJ under dynamic load"),
@@ -304,6 +322,7 @@ pub const SPECS: [Spec; 20] = [
         k_b: K_B_FRICTION,
         car: Car::EightWheel,
         c_housing: C_HOUSING,
+        booster: None,
         statements: &[st(Claim::ClosureEnergy { energy: 73.5e3 }, 618, "static energy capacity 73.5 kJ")],
     },
     Spec {
@@ -317,7 +336,35 @@ pub const SPECS: [Spec; 20] = [
         k_b: K_B_FRICTION,
         car: Car::EightWheel,
         c_housing: C_HOUSING,
+        booster: None,
         statements: &[st(Claim::ClosureEnergy { energy: 78.4e3 }, 618, "dynamic energy capacity 78.4 kJ")],
+    },
+    Spec {
+        id: "DraftGear_PGF4",
+        name: "PGF-4, hydro-friction",
+        summary: "PGF-4 hydro-friction draft gear: PF-4's friction unit, run in, with a hydraulic booster inside its outer spring (120 mm stroke).",
+        choices: "Friction unit: the run-in PF-4's (the only difference is the booster, line 496), 95 kJ at 2 MN. The booster's beta_h is fitted to 2 MN at 3.36 m/s for two 105 t gondolas. No differential valve: the text gives no setting. The booster's force stays below 0.8 MN in the stated collisions, so a valve set at 0.8 MN or more changes none of them; at 0.6 MN, 2 MN comes at 3.347 m/s instead of 3.36 (booster_valve models one). A capacity under a force is each gear's work up to the peak of the collision that reaches the force (the collision tests of Figure 1.29, line 520). The 170 kJ under 2.5 MN is read as the locomotive test's: the 180 t sixteen-wheel TEM7 against a cut of eight-wheel cars at rest, taken as one rigid body whose mass (not stated) is solved for 2.5 MN at 2.35 m/s; element k is the locomotive's side and the car's in series.",
+        stroke: 0.120,
+        shape: Shape::Capacities { s0: S0_FRICTION, at: &[(2.0e6, 95e3)] },
+        eta: ETA_FRICTION,
+        k_b: K_B_FRICTION,
+        car: Car::EightWheel,
+        c_housing: C_HOUSING,
+        booster: Some(BoosterSpec { valve: 0.0, fit: BoosterFit::Collision { mass: 105e3, speed: 3.36, force: 2.0e6 } }),
+        statements: &[
+            st(
+                Claim::Capacity { force: 2.0e6, energy: 95e3 },
+                496,
+                "PF's structure but for the booster, which hardly resists quasi-static compression (line 500): PF-4 run in, 90...100 kJ under 2 MN",
+            ),
+            st(Claim::Collision { mass: 105e3, speed: 3.36, force: 2.0e6 }, 520, "105 t gondolas: 2 MN at 3.36 m/s"),
+            st(Claim::CollisionWork { mass: 105e3, force: 2.0e6, lo: 140e3, hi: 150e3 }, 520, "140...150 kJ under 2 MN"),
+            st(
+                Claim::AgainstCut { mass: 180e3, car: Car::SixteenWheel, speed: 2.35, force: 2.5e6, energy: 170e3 },
+                520,
+                "180 t locomotive against a slowed cut: 2.5 MN at 2.35 m/s; 170 kJ under 2.5 MN",
+            ),
+        ],
     },
 ];
 

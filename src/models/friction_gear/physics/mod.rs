@@ -657,5 +657,5 @@ mod running_in;
 mod series;
 mod state;
 
-pub use collision::{two_car_collision, Impact};
+pub use collision::{collision, two_car_collision, Impact};
 pub use running_in::RunningIn;

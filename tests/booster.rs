@@ -2,6 +2,9 @@
 //! parallel with the friction unit, β_h·ẋ² up to the differential valve's S_v, free on
 //! release.
 
+mod common;
+
+use common::suite::Rng;
 use railfmu::models::friction_gear::catalogue::{index, params_of, FITTED};
 use railfmu::models::friction_gear::physics::{two_car_collision, Booster, Coupling};
 
@@ -120,4 +123,134 @@ fn a_collision_with_boosters_balances_its_energy_and_absorbs_more() {
     assert!((housing_heat - one_gear).abs() < 1e-9 * one_gear, "{housing_heat} vs {one_gear}");
     assert!(a.max_gear < plain.max_gear, "the boosters take energy the friction alone would have needed stroke for");
     assert!((a.peak_force / b.peak_force - 1.0).abs() < 5e-3, "{} vs {}", a.peak_force, b.peak_force);
+}
+
+/// A coupling of a run-in PF-4 with a booster (gear 1) and another catalogue gear
+/// (gear 2) in series, one of each, element k without its dashpot: the field test of
+/// 10.1 has the test gear against a mass-produced one.
+fn booster_against(second: &str, booster: Option<Booster>) -> Coupling {
+    let mut p = params_of(&FITTED[index("DraftGear_PF4_RunIn")]);
+    let mut other = params_of(&FITTED[index(second)]).gears[0].clone();
+    p.gears[0].count = 1.0;
+    other.count = 1.0;
+    p.gears[0].booster = booster;
+    p.gears.push(other);
+    p.beta_k = 0.0;
+    Coupling::new(p, 0.0, 293.15)
+}
+
+#[test]
+fn beside_a_second_gear_type_the_booster_shares_the_one_force_of_the_series() {
+    // Compressed at a steady input rate: at every 10 us sub-step the second gear's
+    // wedges carry the coupling's force, the first gear's friction unit carries it less
+    // its booster's β_h·ẋ² (or S_v), and element k carries it too.
+    let (beta, valve) = (4e5, 6e5);
+    for (v, second) in [(0.8f64, "DraftGear_Sh2V_RunIn"), (2.5, "DraftGear_Sh2V_RunIn"), (2.5, "DraftGear_Sh1TM_RunIn")] {
+        let mut c = booster_against(second, Some(Booster { beta, valve }));
+        let dt = 1e-5;
+        let (mut q, mut x_last, mut checked) = (0.0, 0.0, 0);
+        let (kb0, kb1) = (c.p.gears[0].law.k_b, c.p.gears[1].law.k_b);
+        while c.gear_compression() < 0.05 && c.sets[1].x < 0.06 {
+            q -= v * dt;
+            c.move_to(q, dt);
+            let s = -c.force();
+            let rate = (c.sets[0].x - x_last) / dt;
+            x_last = c.sets[0].x;
+            let (g0, g1) = (&c.sets[0], &c.sets[1]);
+            let boost = (beta * rate * rate).min(valve);
+            assert!((kb1 * (g1.x - g1.y) - s).abs() <= 1e-9 * s.max(1.0), "v {v}: gear 2 carries {} N of {s} N", kb1 * (g1.x - g1.y));
+            assert!(
+                (kb0 * (g0.x - g0.y) + boost - s).abs() <= 1e-6 * s.max(1.0),
+                "v {v}: gear 1 {} N + booster {boost} N of {s} N",
+                kb0 * (g0.x - g0.y)
+            );
+            assert!((c.p.k_k * c.structure_deformation().abs() - s).abs() <= 1e-9 * s.max(1.0));
+            checked += (boost > 1e3) as usize;
+        }
+        println!(
+            "v {v} m/s against {second}: {checked} sub-steps with the booster at work, gear 1 at {:.1} mm, gear 2 at {:.1} mm",
+            c.sets[0].x * 1e3,
+            c.sets[1].x * 1e3
+        );
+        assert!(checked > 100);
+    }
+}
+
+#[test]
+fn the_series_solution_with_a_booster_is_the_one_gear_solution_when_the_rest_is_rigid() {
+    // One gear set with its booster: the direct solution of one set, and the series
+    // solution (taken when element k can yield) with a yield force never reached agree.
+    let run = |plastic: bool| {
+        let mut p = params_of(&FITTED[index("DraftGear_PF4_RunIn")]);
+        p.gears[0].booster = Some(Booster { beta: 4e5, valve: 6e5 });
+        if plastic {
+            p.plastic = Some(railfmu::models::friction_gear::physics::Plastic { s_s: 1e12, k_ks: 0.1 * p.k_k });
+        }
+        let mut c = Coupling::new(p, 0.0, 293.15);
+        let i = two_car_collision(&mut c, 100e3, 3.0, 1e-4, 10);
+        // Then pressed in a few jumps in no time (the booster rigid up to its valve) and
+        // steps between them.
+        let mut forces = vec![];
+        for k in 1..=6 {
+            c.move_to(-0.02 * k as f64, if k % 2 == 0 { 0.0 } else { 1e-4 });
+            forces.push(c.force());
+        }
+        (i, c.work(), c.dissipated(), forces)
+    };
+    let (a, b) = (run(false), run(true));
+    for (fa, fb) in a.3.iter().zip(&b.3) {
+        assert!((fa - fb).abs() <= 1e-9 * fa.abs().max(1.0), "{fa} N against {fb} N after a jump");
+    }
+    println!(
+        "peak {:.6} / {:.6} MN, gear {:.6} / {:.6} mm",
+        a.0.peak_force * 1e-6,
+        b.0.peak_force * 1e-6,
+        a.0.max_gear * 1e3,
+        b.0.max_gear * 1e3
+    );
+    assert!((a.0.peak_force / b.0.peak_force - 1.0).abs() < 1e-9);
+    assert!((a.0.max_gear / b.0.max_gear - 1.0).abs() < 1e-9);
+    assert!((a.2 / b.2 - 1.0).abs() < 1e-9 && (a.1 / b.1 - 1.0).abs() < 1e-9);
+}
+
+#[test]
+fn a_booster_gear_against_a_plain_one_balances_its_energy_on_random_paths() {
+    // Random ramps in and out (steps of 2...50 us, rates up to 4 m/s, a jump in no time
+    // now and then, reversals inside the stroke and at closure; element k yielding at
+    // 1.2 MN in half the cases): W = E_abs + E_stored within 1e-6 of the work turned
+    // over at every step, and the booster's heat in gear 1's housing.
+    let mut rng = Rng(0x5eed_b005);
+    for case in 0..8 {
+        let valve = if case % 2 == 0 { 6e5 } else { f64::INFINITY };
+        let mut c = booster_against("DraftGear_Sh2V_RunIn", Some(Booster { beta: rng.range(1e5, 1e6), valve }));
+        if case >= 4 {
+            let k_k = c.p.k_k;
+            c.p.plastic = Some(railfmu::models::friction_gear::physics::Plastic { s_s: 1.2e6, k_ks: 0.1 * k_k });
+        }
+        let (mut q, mut turned) = (0.0f64, 0.0f64);
+        let mut w_last = 0.0;
+        for _ in 0..40 {
+            let target = -rng.range(0.0, 0.24);
+            let rate = rng.range(0.05, 4.0);
+            while (q - target).abs() > 1e-12 {
+                let dt = rng.range(2e-6, 5e-5);
+                q = if q > target { (q - rate * dt).max(target) } else { (q + rate * dt).min(target) };
+                c.move_to(q, if rng.next() < 0.05 { 0.0 } else { dt });
+                turned += (c.work() - w_last).abs();
+                w_last = c.work();
+                let gap = c.work() - c.dissipated() - c.stored();
+                assert!(gap.abs() <= 1e-6 * turned.max(1.0), "case {case}: W - E_abs - E_stored = {gap} J of {turned} J turned over");
+            }
+        }
+        let one_gear = c.sets[0].friction / c.p.gears[0].count;
+        let h = c.housing();
+        let housing_heat = c.p.gears[0].thermal.capacity * (h.temperature - 293.15) + h.heat_lost;
+        assert!((housing_heat - one_gear).abs() < 1e-9 * one_gear, "{housing_heat} vs {one_gear}");
+        println!(
+            "case {case}: {:.1} kJ turned over, gear 1 heat {:.1} kJ, gear 2 {:.1} kJ",
+            turned * 1e-3,
+            one_gear * 1e-3,
+            c.sets[1].friction * 1e-3
+        );
+    }
 }

@@ -3,7 +3,7 @@
 
 use railfmu::models::friction_gear::catalogue::{
     calibration_markdown, capacity, claims_json, evaluate, fit_all, fitted_source, impact, index, params_of, whole_loading, Claim, FITTED,
-    PAIRS, SPECS,
+    SPECS,
 };
 use railfmu::models::friction_gear::curve::Curve;
 use railfmu::models::friction_gear::gear::GearLaw;
@@ -73,8 +73,6 @@ fn a_collision_s_gear_work_to_its_peak_is_the_loading_area_unless_a_booster_adds
     };
     let (a, b) = (slow(&pf4), slow(&pgf));
     assert!((b - a).abs() < 1e-3 * a.abs(), "{a} N against {b} N at 80 mm");
-    // No pair carries a booster (its series solution walks one gear type).
-    assert!(PAIRS.iter().all(|(_, g)| FITTED[index(g)].booster_beta == 0.0));
 }
 
 /// A gear whose loading table grasps at 30 mm and releases to 40 mm (descending

@@ -201,8 +201,8 @@ def test_friction_heat_warms_the_housings(gear):
 def test_a_booster_in_a_catalogue_gear_absorbs_at_impact_rates_and_balances():
     """A hydraulic booster (booster_beta, booster_valve) in the run-in PF-4, the gear PGF
     is built on: two 100 t cars at 2.5 m/s take less stroke and a lower peak than the
-    plain gear, the energies balance, the host's step does not matter; a booster beside
-    a plastic element k or a spring part is refused by name."""
+    plain gear, the energies balance, the host's step does not matter; beside a plastic
+    element k or a spring part it balances too, and a negative one is refused by name."""
     from test_hydraulic import check_named_error
 
     f = Fmu("DraftGear_PF4_RunIn")
@@ -217,6 +217,12 @@ def test_a_booster_in_a_catalogue_gear_absorbs_at_impact_rates_and_balances():
           f"gear {plain['max_gear'] * 1e3:.2f} / {a['max_gear'] * 1e3:.2f} mm")
     assert a["max_gear"] < plain["max_gear"] and a["peak"] < plain["peak"]
     assert abs(a["peak"] - b["peak"]) < 0.005 * b["peak"] and abs(a["max_gear"] - b["max_gear"]) < 0.005 * b["max_gear"]
-    check_named_error("DraftGear_PF4_RunIn", dict(boost, S_s=1.5e6), "booster_beta = 400000")
-    check_named_error("DraftGear_TsNIIN6", boost, "a booster needs a single gear type")
+    for name, extra in [("DraftGear_PF4_RunIn", {"S_s": 1.5e6}), ("DraftGear_TsNIIN6", {})]:
+        g = Fmu(name)
+        c = collision(g, g.slave(reals=dict(boost, **extra)), 100e3, 100e3, 2.5, 1e-4)
+        err = abs(c["ke0"] - c["ke1"] - c["absorbed"]) / c["ke0"]
+        print(f"{name} {extra}: peak {c['peak'] / 1e6:.3f} MN, balance {err:.1e}")
+        assert err < 5e-3
+        g.cleanup()
+    check_named_error("DraftGear_PF4_RunIn", dict(boost, booster_beta=-1.0), "booster_beta = -1")
     f.cleanup()

@@ -85,26 +85,17 @@ pub const BOOSTER_VARIABLES: [Variable; 2] = [
     ),
 ];
 
-/// The booster of a one-gear-type coupling `p` from its two parameters at `at`, checked:
-/// it needs a single gear type without element k's plasticity (the series solution that
-/// takes it walks one gear's path).
-pub fn read_booster(values: &[f64], at: usize, p: &mut CouplingParams) -> Result<(), String> {
+/// The booster of the first gear set of `p` from its two parameters at `at` (named
+/// `names`), checked. It may stand beside a spring part, a second gear and element k's
+/// plasticity: the series solution takes the first set's compression as its unknown
+/// while the booster acts.
+pub fn read_booster(values: &[f64], at: usize, names: [&str; 2], p: &mut CouplingParams) -> Result<(), String> {
     let (beta, valve) = (values[at], values[at + 1]);
     if !(beta >= 0.0 && beta.is_finite() && valve >= 0.0 && valve.is_finite()) {
-        return Err(format!("booster_beta = {beta} N.s2/m2, booster_valve = {valve} N: both must be finite and >= 0"));
+        return Err(format!("{} = {beta} N.s2/m2, {} = {valve} N: both must be finite and >= 0", names[0], names[1]));
     }
     if beta == 0.0 {
         return Ok(());
-    }
-    if p.gears.len() > 1 {
-        return Err(format!(
-            "booster_beta = {beta} N.s2/m2: a booster needs a single gear type (this coupling has a spring part or a second gear)"
-        ));
-    }
-    if p.plastic.is_some() {
-        return Err(format!(
-            "booster_beta = {beta} N.s2/m2: a booster with element k's plasticity (S_s > 0) is not modelled; give one of them"
-        ));
     }
     p.gears[0].booster = Some(Booster { beta, valve: if valve > 0.0 { valve } else { f64::INFINITY } });
     Ok(())

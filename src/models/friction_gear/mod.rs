@@ -147,7 +147,7 @@ chapter 2 (lines 903-1039) and the Introduction (lines 55-120); Sh-2-V data from
         ("(I.1)-(I.3)", "Coupling of <i>a</i> identical gears, the slack delta and element k in series: q_f = a*x + q_k beyond the free play |q| &lt;= delta/2, or 0 &lt;= q &lt;= delta as (I.2) writes it (slack_one_sided = 1)."),
         ("(I.5)", "Element k: S = k_k*q_k + beta_k*dq_k/dt, solved in closed form on each straight piece of the path (exponential solution), from event to event."),
         ("(I.4)", "Optional (beta_k_q > 0): S = k_k*q_k + beta_k_q*|q_k|*dq_k/dt, no viscous jump at first contact; on the backward-Euler grid with |q_k| at each sub-step's start (10 us unless h_max says otherwise)."),
-        ("booster", "Optional (booster_beta &gt; 0, chapter 1's hydro-friction gears PGF, H-60/H-100): in each gear a hydraulic booster in parallel with the friction unit, beta_h*(dx/dt)^2 while the gear compresses, held at booster_valve once the differential valve opens, nothing on release; implicit on the backward-Euler grid (10 us unless h_max says otherwise). Its heat goes to the gear's housing and E_friction."),
+        ("booster", "Optional (booster_beta &gt; 0, chapter 1's hydro-friction gears PGF, H-60/H-100): in each gear a hydraulic booster in parallel with the friction unit, beta_h*(dx/dt)^2 while the gear compresses, held at booster_valve once the differential valve opens, nothing on release; implicit on the backward-Euler grid (10 us unless h_max says otherwise), also beside element k's plasticity. Its heat goes to the gear's housing and E_friction."),
         ("(I.6)-(I.8)", "Residual deformation of element k beyond S_s (off by default): Prandtl hardening with k_ks, the residual widening the free play on its side; the Bauschinger term moves the elastic range with the residual, so the other side yields at S_s - H*delta_s."),
         ("(2.1)-(2.2)", "Hysteresis with loading, unloading, stuck (slope k_b) and closure branches, held as a state (wedge slip position) rather than a velocity-sign switch."),
         ("(2.3)-(2.5)", "Energy capacity A, absorbed work A_abs and eta; the outputs W, E_abs and E_stored satisfy W = E_abs + E_stored."),
@@ -219,7 +219,7 @@ impl Linear {
         );
         p.plastic = tabulated::plastic_of_sides(values, S_S, K_KS, K_K, values[N_GEARS])?;
         p.beta_k_q = CouplingParams::beta_k_q_of_sides(values[BETA_K_Q], values[N_GEARS]);
-        fmu::read_booster(values, BOOSTER, &mut p)?;
+        fmu::read_booster(values, BOOSTER, ["booster_beta", "booster_valve"], &mut p)?;
         Ok(p)
     }
 }

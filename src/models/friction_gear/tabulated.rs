@@ -584,7 +584,7 @@ pub fn params(values: &[f64]) -> Result<CouplingParams, String> {
     set.running_in = read_running_in(values, &set)?;
     let spring = read_spring(values, N_POINTS_S, &SPRING, &set, "k_b")?;
     let mut p = coupling_of(std::iter::once(set).chain(spring).collect(), values, K_K, BETA_K_Q, values[N_GEARS])?;
-    super::fmu::read_booster(values, BOOSTER, &mut p)?;
+    super::fmu::read_booster(values, BOOSTER, ["booster_beta", "booster_valve"], &mut p)?;
     Ok(p)
 }
 
@@ -671,7 +671,15 @@ pub mod pair {
     pub const BETA_K_Q: usize = SLACK + 1;
     /// Gear 1's spring part (a TsNII-N6 under test); gear 2 (the reference) has none.
     pub const G1_N_POINTS_S: usize = BETA_K_Q + 1;
-    pub const N_VARS: usize = G1_N_POINTS_S + SPRING_BLOCK;
+    /// Gear 1's booster (after the rest: the value references before it are those of
+    /// the layout without one).
+    pub const G1_BOOSTER: usize = G1_N_POINTS_S + SPRING_BLOCK;
+    pub const N_VARS: usize = G1_BOOSTER + 2;
+    const BOOSTER_NAMES: [&str; 2] = ["g1_booster_beta", "g1_booster_valve"];
+    const BOOSTER_TEXT: [&str; 2] = [
+        "Hydraulic booster of gear 1, in parallel with its friction unit (hydro-friction gears PGF): its force beta_h*(dx/dt)^2 while gear 1 compresses, none on release; > 0 steps on the grid (h_max, or 10 us when h_max = 0); 0: no booster",
+        "Force at which gear 1's booster valve opens and holds it; 0: no valve, the quadratic law throughout",
+    ];
 
     /// Variables of a coupling of gear `g1` (on body 1's side, say the test car) and
     /// gear `g2` (body 2's side, the hammer car), each one gear.
@@ -728,6 +736,15 @@ pub mod pair {
         v[SLACK] = super::super::fmu::SLACK_VARIABLE;
         v[BETA_K_Q] = super::super::fmu::BETA_K_Q_VARIABLE;
         spring_parameters(&mut v, G1_N_POINTS_S, &SPRING_1, g1);
+        let starts = [g1.booster_beta, g1.booster_valve];
+        let mut i = 0;
+        while i < 2 {
+            v[G1_BOOSTER + i] = super::super::fmu::BOOSTER_VARIABLES[i];
+            v[G1_BOOSTER + i].name = BOOSTER_NAMES[i];
+            v[G1_BOOSTER + i].start = starts[i];
+            v[G1_BOOSTER + i].description = BOOSTER_TEXT[i];
+            i += 1;
+        }
         v
     }
 
@@ -740,7 +757,9 @@ pub mod pair {
         // Two cars, each with its gear and its side of element k; gear 1's spring part
         // (if any) is the third set.
         let spring = read_spring(values, G1_N_POINTS_S, &SPRING_1, &g1, "g1_k_b")?;
-        coupling_of([g1, g2].into_iter().chain(spring).collect(), values, K_K, BETA_K_Q, 2.0)
+        let mut p = coupling_of([g1, g2].into_iter().chain(spring).collect(), values, K_K, BETA_K_Q, 2.0)?;
+        super::super::fmu::read_booster(values, G1_BOOSTER, BOOSTER_NAMES, &mut p)?;
+        Ok(p)
     }
 }
 
@@ -789,7 +808,7 @@ pub const fn docs(summary: &'static str, defaults: &'static str) -> ModelDocs {
             ("(I.1)-(I.3)", "a identical gears, the slack delta and element k in series; free play |q| &lt;= delta/2, or 0 &lt;= q &lt;= delta as (I.2) writes it (slack_one_sided = 1)."),
             ("(I.5)", "Element k: S = k_k*q_k + beta_k*dq_k/dt, solved in closed form on each straight piece of the path, from event to event."),
             ("(I.4)", "Optional (beta_k_q > 0): S = k_k*q_k + beta_k_q*|q_k|*dq_k/dt, no viscous jump at first contact; on the backward-Euler grid with |q_k| at each sub-step's start (10 us unless h_max says otherwise)."),
-        ("booster", "Optional in the one-gear-type presets (booster_beta &gt; 0, chapter 1's hydro-friction gears PGF, H-60/H-100): in each gear a hydraulic booster in parallel with the friction unit, beta_h*(dx/dt)^2 while the gear compresses, held at booster_valve once the differential valve opens, nothing on release; implicit on the backward-Euler grid (10 us unless h_max says otherwise). Its heat goes to the gear's housing and E_friction."),
+        ("booster", "Optional (booster_beta &gt; 0, or g1_booster_beta for gear 1 of the two-gear layout; chapter 1's hydro-friction gears PGF, H-60/H-100; the PGF-4 preset has one): in each gear a hydraulic booster in parallel with the friction unit, beta_h*(dx/dt)^2 while the gear compresses, held at booster_valve once the differential valve opens, nothing on release; implicit on the backward-Euler grid (10 us unless h_max says otherwise), also beside a spring part, a second gear or element k's plasticity (the series solution then takes the boosted gear's compression as its unknown). Its heat goes to the gear's housing and E_friction."),
             ("(I.6)-(I.8)", "Residual deformation of element k beyond S_s (off by default): Prandtl hardening with k_ks, the residual widening the free play on its side; the Bauschinger term moves the elastic range with the residual, so the other side yields at S_s - H*delta_s."),
             ("(2.1)-(2.2)", "Hysteresis state: loading, unloading, stuck (slope k_b) and closure branches."),
             ("(2.6), (2.10)", "Unloading branch (1-eta)*S_l or its own table; its lower non-decreasing envelope is used."),

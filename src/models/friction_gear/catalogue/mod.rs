@@ -255,51 +255,30 @@ static METAS: [ModelMeta; N_PRESETS] = {
 };
 
 /// Two-gear couplings for the car-collision test (10.1): the preset's gear on the test
-/// car (gear 1) against a run-in Sh-2-V on the hammer car (gear 2), with the preset each
-/// is made of. Every preset without a booster has one (the series solution that carries
-/// a booster walks one gear type's path).
-pub const PAIRS: [(&str, &str); N_PAIRS] = [
-    ("DraftGearPair_Sh1TM_RunIn", "DraftGear_Sh1TM_RunIn"),
-    ("DraftGearPair_Sh1TM_AsDelivered", "DraftGear_Sh1TM_AsDelivered"),
-    ("DraftGearPair_Sh2V_RunIn", "DraftGear_Sh2V_RunIn"),
-    ("DraftGearPair_Sh2V_AsDelivered", "DraftGear_Sh2V_AsDelivered"),
-    ("DraftGearPair_Sh2T_RunIn", "DraftGear_Sh2T_RunIn"),
-    ("DraftGearPair_Sh2T_AsDelivered", "DraftGear_Sh2T_AsDelivered"),
-    ("DraftGearPair_TsNIIN6", "DraftGear_TsNIIN6"),
-    ("DraftGearPair_PMK110A_RunIn", "DraftGear_PMK110A_RunIn"),
-    ("DraftGearPair_PMK110A_AsDelivered", "DraftGear_PMK110A_AsDelivered"),
-    ("DraftGearPair_PMKP110", "DraftGear_PMKP110"),
-    ("DraftGearPair_Sh6TO4_RunIn", "DraftGear_Sh6TO4_RunIn"),
-    ("DraftGearPair_Sh6TO4_AsDelivered", "DraftGear_Sh6TO4_AsDelivered"),
-    ("DraftGearPair_PF4_RunIn", "DraftGear_PF4_RunIn"),
-    ("DraftGearPair_PF4_AsDelivered", "DraftGear_PF4_AsDelivered"),
-    ("DraftGearPair_R2P_Static", "DraftGear_R2P_Static"),
-    ("DraftGearPair_R2P_Dynamic", "DraftGear_R2P_Dynamic"),
-    ("DraftGearPair_R5P_Static", "DraftGear_R5P_Static"),
-    ("DraftGearPair_R5P_Dynamic", "DraftGear_R5P_Dynamic"),
-    ("DraftGearPair_RF431CF_Static", "DraftGear_RF431CF_Static"),
-    ("DraftGearPair_RF431CF_Dynamic", "DraftGear_RF431CF_Dynamic"),
+/// car (gear 1) against a run-in Sh-2-V on the hammer car (gear 2), in [`SPECS`] order.
+pub const PAIR_IDS: [&str; N_PRESETS] = [
+    "DraftGearPair_Sh1TM_RunIn",
+    "DraftGearPair_Sh1TM_AsDelivered",
+    "DraftGearPair_Sh2V_RunIn",
+    "DraftGearPair_Sh2V_AsDelivered",
+    "DraftGearPair_Sh2T_RunIn",
+    "DraftGearPair_Sh2T_AsDelivered",
+    "DraftGearPair_TsNIIN6",
+    "DraftGearPair_PMK110A_RunIn",
+    "DraftGearPair_PMK110A_AsDelivered",
+    "DraftGearPair_PMKP110",
+    "DraftGearPair_Sh6TO4_RunIn",
+    "DraftGearPair_Sh6TO4_AsDelivered",
+    "DraftGearPair_PF4_RunIn",
+    "DraftGearPair_PF4_AsDelivered",
+    "DraftGearPair_R2P_Static",
+    "DraftGearPair_R2P_Dynamic",
+    "DraftGearPair_R5P_Static",
+    "DraftGearPair_R5P_Dynamic",
+    "DraftGearPair_RF431CF_Static",
+    "DraftGearPair_RF431CF_Dynamic",
+    "DraftGearPair_PGF4",
 ];
-
-const N_PAIRS: usize = 20;
-
-/// No pair is made of a preset with a booster, and every other preset has one.
-const _: () = {
-    let mut i = 0;
-    let mut without = 0;
-    while i < N_PRESETS {
-        if SPECS[i].booster.is_none() {
-            without += 1;
-        }
-        i += 1;
-    }
-    assert!(without == N_PAIRS);
-    let mut j = 0;
-    while j < N_PAIRS {
-        assert!(SPECS[index(PAIRS[j].1)].booster.is_none());
-        j += 1;
-    }
-};
 
 const PAIR_SUMMARY: &str = "Car-collision test coupling (10.1): gear 1 is the catalogue gear under test on the test car, \
 gear 2 a run-in Sh-2-V on the hammer car, with the coupler slack and the structure element k in series. Both gears \
@@ -307,23 +286,23 @@ carry one force, each on its own hysteresis branch; every parameter of both gear
 const PAIR_CHOICES: &str =
     "Gear 1: the preset of the same name (see its calibration); gear 2: the run-in Sh-2-V preset; k_k and beta_k are one car side of gear 1's car class, and the coupling of the two cars has half of each.";
 
-static PAIR_VARS: [[Variable; pair::N_VARS]; N_PAIRS] = {
-    let mut a = [[INTERFACE[0]; pair::N_VARS]; N_PAIRS];
+static PAIR_VARS: [[Variable; pair::N_VARS]; N_PRESETS] = {
+    let mut a = [[INTERFACE[0]; pair::N_VARS]; N_PRESETS];
     let mut i = 0;
-    while i < N_PAIRS {
-        a[i] = pair::variables(&FITTED[index(PAIRS[i].1)], &FITTED[index("DraftGear_Sh2V_RunIn")]);
+    while i < N_PRESETS {
+        a[i] = pair::variables(&FITTED[i], &FITTED[index("DraftGear_Sh2V_RunIn")]);
         i += 1;
     }
     a
 };
 
-static PAIR_METAS: [ModelMeta; N_PAIRS] = {
-    let mut a = [PLACEHOLDER; N_PAIRS];
+static PAIR_METAS: [ModelMeta; N_PRESETS] = {
+    let mut a = [PLACEHOLDER; N_PRESETS];
     let mut i = 0;
-    while i < N_PAIRS {
+    while i < N_PRESETS {
         a[i] = ModelMeta {
-            model_identifier: PAIRS[i].0,
-            model_name: PAIRS[i].0,
+            model_identifier: PAIR_IDS[i],
+            model_name: PAIR_IDS[i],
             description: PAIR_SUMMARY,
             variables: &PAIR_VARS[i],
             units: crate::models::units::RAILWAY,
@@ -337,11 +316,11 @@ static PAIR_METAS: [ModelMeta; N_PAIRS] = {
     a
 };
 
-/// The metadata of every two-gear coupling, in [`PAIRS`] order.
-pub static PAIR_VARIANTS: [&ModelMeta; N_PAIRS] = {
-    let mut a = [&PAIR_METAS[0]; N_PAIRS];
+/// The metadata of every two-gear coupling, in [`SPECS`] order.
+pub static PAIR_VARIANTS: [&ModelMeta; N_PRESETS] = {
+    let mut a = [&PAIR_METAS[0]; N_PRESETS];
     let mut i = 0;
-    while i < N_PAIRS {
+    while i < N_PRESETS {
         a[i] = &PAIR_METAS[i];
         i += 1;
     }

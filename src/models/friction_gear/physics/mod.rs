@@ -274,8 +274,8 @@ pub struct GearState {
     seg_y: f64,
 }
 
-/// Series line F(X) = K·(w − X) − c, and the booster the gear's friction unit shares
-/// the force with while it loads (one gear set only).
+/// Series line F(X) = K·(w − X) − c, and the booster the first gear set's friction unit
+/// shares the force with while it loads.
 struct Series {
     kk: f64,
     w: f64,
@@ -533,8 +533,8 @@ impl Coupling {
             // (I.5) by backward Euler: F = k_k·q_k' + β_k·(q_k' − q_k)/dt. In no time
             // (dt = 0) the structure keeps its rate, and its viscous force with it.
             let (kk, c) = if dt > 0.0 { (self.p.k_k + beta / dt, beta / dt * q_k_old) } else { (self.p.k_k, -beta * rate_old) };
-            // The booster of a single gear set.
-            let boost = self.p.gears[0].booster.filter(|_| self.sets.len() == 1).map(|b| b.over(dt, self.sets[0].x));
+            // The first gear set's booster.
+            let boost = self.p.gears[0].booster.map(|b| b.over(dt, self.sets[0].x));
             let line = |sigma: f64| Series { kk, w: sigma * u, c: sigma * c, boost };
             if !self.solve(&line(self.sigma)) {
                 // The force passes through zero: each side unloads to rest, the other
@@ -589,7 +589,7 @@ impl Coupling {
         }
         // The booster's heat in one gear: its force at the sub-step's end over the gear's
         // travel (backward Euler, as it was solved); it goes to the gear's housing.
-        let boost_heat = self.p.gears[0].booster.filter(|_| self.sets.len() == 1 && !free).map_or(0.0, |b| {
+        let boost_heat = self.p.gears[0].booster.filter(|_| !free).map_or(0.0, |b| {
             let (from, to) = (self.sets[0].before.0, self.sets[0].x);
             if to > from {
                 b.over(dt, from).force(to) * (to - from)

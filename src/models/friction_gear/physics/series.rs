@@ -171,6 +171,11 @@ impl Coupling {
         if self.sets.len() == 1 && self.p.plastic.is_none() {
             return self.solve_one(line);
         }
+        if let Some(b) = line.boost {
+            if let Some(done) = self.solve_boosted(line, b) {
+                return done;
+            }
+        }
         loop {
             let Combined { paths, verts, jump_at_top } = self.combined();
             if line.force(verts[0].0) < 0.0 {
@@ -297,6 +302,191 @@ impl Coupling {
         }
     }
 
+    /// [`Coupling::solve`] while the first set's booster acts (the force rises, so that
+    /// set compresses): its compression x₀ is the unknown. Its force, its path's at x₀
+    /// plus the booster's, rises with x₀; the other paths (and element k's plastic part)
+    /// answer that force with their compressions, and the series line's force at the sum
+    /// falls as x₀ grows: one crossing, found by bisection on x₀ (the booster's quadratic
+    /// makes the first set's path curved in F, so the pieces of [`Combined`] do not
+    /// hold). Grasp releases on the way, as in `solve`. None when the force does not
+    /// rise: the booster is idle and `solve`'s paths hold.
+    fn solve_boosted(&mut self, line: &Series, boost: Boost) -> Option<bool> {
+        loop {
+            let mut paths = self.paths();
+            if let Some(pl) = &self.p.plastic {
+                let (yield_force, h) = self.yield_force(pl);
+                paths.push(plastic_path(yield_force, h, self.residual[self.side()]));
+            }
+            let counts: Vec<f64> = self.p.gears.iter().map(|g| g.count).collect();
+            let count = |i: usize| counts.get(i).copied().unwrap_or(1.0);
+            let law = &self.p.gears[0].law;
+            let kb = law.k_b;
+            let (x_start, y_start) = (self.sets[0].x, self.sets[0].y);
+            // The first set's path up from its state.
+            let mut up = vec![(x_start, kb * (x_start - y_start))];
+            let mut kinds = vec![];
+            let end = law.walk_up(x_start, y_start, |_, b, piece| {
+                up.push(b);
+                kinds.push(piece);
+                false
+            });
+            if kinds.is_empty() {
+                // Closed already: no piece up, the last piece is the one it closed on.
+                kinds.push(Piece::Loading);
+                up.push(up[0]);
+            }
+            // Its friction unit's force at x on that path, and the piece it is on.
+            let friction_at = |x: f64| -> (f64, Option<Piece>) {
+                for (w, &piece) in up.windows(2).zip(&kinds) {
+                    if x <= w[1].0 {
+                        let f = if w[1].0 > w[0].0 { w[0].1 + (w[1].1 - w[0].1) * (x - w[0].0) / (w[1].0 - w[0].0) } else { w[0].1 };
+                        return (f, Some(piece));
+                    }
+                }
+                (up.last().unwrap().1, None)
+            };
+            let force_at = |x: f64| friction_at(x).0 + boost.force(x);
+            // The others' compressions at a force (the least where one sits on a flat);
+            // None beyond a grasp release.
+            let others = |f: f64| -> Option<f64> { paths[1..].iter().enumerate().map(|(j, p)| p.at(f).map(|s| count(j + 1) * s.0)).sum() };
+            let cap = paths[1..]
+                .iter()
+                .filter(|p| matches!(p.end, End::Jump { .. }))
+                .map(|p| p.v.last().unwrap().1)
+                .fold(f64::INFINITY, f64::min);
+            let a0 = count(0);
+            // The series line's excess over the first set's force with x₀ = x.
+            let excess = |x: f64| -> f64 {
+                let f = force_at(x);
+                others(f).map_or(f64::NEG_INFINITY, |o| line.force(a0 * x + o) - f)
+            };
+            if excess(x_start) < 0.0 {
+                return None;
+            }
+            if !boost.beta_dt2.is_finite() {
+                // In no time the booster holds the gear up to its valve: the force first
+                // rises with the gear where it is.
+                let f_start = up[0].1;
+                let at_start = |f: f64| others(f).map_or(f64::NEG_INFINITY, |o| line.force(a0 * x_start + o) - f);
+                let f_held = (f_start + boost.valve).min(cap);
+                if at_start(f_held) <= 0.0 || !boost.valve.is_finite() {
+                    let f_high = others(f_start).map_or(f_start, |o| line.force(a0 * x_start + o)).min(f_held);
+                    if at_start(f_high) > 0.0 {
+                        // Beyond another set's grasp: it lets go first.
+                        self.release_grasps(&paths, cap);
+                        continue;
+                    }
+                    let f = bisect_falling(at_start, f_start, f_high);
+                    let piece = kinds.first().copied();
+                    self.place_boosted(&paths, line, (x_start, f, f_start), false, piece);
+                    return Some(true);
+                }
+            }
+            let x_top = up.last().unwrap().0;
+            // How far the first set may go before another set's grasp lets go.
+            let mut x_cap = x_top;
+            if cap.is_finite() && force_at(x_top) > cap {
+                let (mut lo, mut hi) = (x_start, x_top);
+                for _ in 0..200 {
+                    let mid = 0.5 * (lo + hi);
+                    if mid <= lo || mid >= hi {
+                        break;
+                    }
+                    if force_at(mid) > cap {
+                        hi = mid;
+                    } else {
+                        lo = mid;
+                    }
+                }
+                x_cap = lo;
+            }
+            if excess(x_cap) > 0.0 {
+                if x_cap < x_top {
+                    self.release_grasps(&paths, cap);
+                    continue;
+                }
+                match end {
+                    Some(End::Jump { x, f }) => {
+                        // The first set's wedges let go (2.9), as in `solve_one`.
+                        let g = &mut self.sets[0];
+                        g.x = x;
+                        g.y = x - f / kb;
+                        g.jumps += 1;
+                        continue;
+                    }
+                    _ => {
+                        // The first set closes; the force rises on through the others.
+                        let f_line = |f: f64| others(f).map_or(f64::NEG_INFINITY, |o| line.force(a0 * x_top + o) - f);
+                        let f_low = force_at(x_top);
+                        let f_high = others(f_low).map_or(f_low, |o| line.force(a0 * x_top + o)).min(cap);
+                        if f_line(f_high) > 0.0 {
+                            self.release_grasps(&paths, cap);
+                            continue;
+                        }
+                        let f = bisect_falling(f_line, f_low, f_high);
+                        let last = kinds.last().copied();
+                        self.place_boosted(&paths, line, (x_top, f, up.last().unwrap().1), true, last);
+                        return Some(true);
+                    }
+                }
+            }
+            let x0 = bisect_falling(excess, x_start, x_cap);
+            let (friction, piece) = friction_at(x0);
+            self.place_boosted(&paths, line, (x0, friction + boost.force(x0), friction), false, piece);
+            return Some(true);
+        }
+    }
+
+    /// Puts the first set at `x0` under the common force `f`, its friction unit carrying
+    /// `friction` of it (`closed`: at closure, `piece` the last it closed on; else on
+    /// `piece` of its path), and the other sets where the series line puts them at that
+    /// force: their least compressions, and as much of the flats they sit on as the line
+    /// asks for.
+    fn place_boosted(&mut self, paths: &[GearPath], line: &Series, (x0, f, friction): (f64, f64, f64), closed: bool, piece: Option<Piece>) {
+        let count = |i: usize| self.p.gears.get(i).map_or(1.0, |g| g.count);
+        let mut extra = line.w - (f + line.c) / line.kk - count(0) * x0;
+        let mut xs = vec![x0];
+        for (j, p) in paths.iter().enumerate().skip(1) {
+            let lo = p.at(f).map_or(p.v.last().unwrap().0, |s| s.0);
+            extra -= count(j) * lo;
+            xs.push(lo);
+        }
+        for (j, p) in paths.iter().enumerate().skip(1) {
+            if extra <= 0.0 {
+                break;
+            }
+            let (lo, hi, _) = p.at(f).unwrap_or((xs[j], xs[j], None));
+            let t = (extra / count(j)).min(hi - lo).max(0.0);
+            xs[j] += t;
+            extra -= count(j) * t;
+        }
+        let total: f64 = xs.iter().enumerate().map(|(j, x)| count(j) * x).sum();
+        let v = (total, f, xs);
+        self.place(paths, &v, &v, 0.0);
+        // The first set by its own path: its friction unit carries f less the booster's.
+        let set = &self.p.gears[0];
+        let kb = set.law.k_b;
+        let g = &mut self.sets[0];
+        g.x = x0;
+        if closed {
+            let d = set.law.stroke();
+            g.y = match piece {
+                Some(Piece::Stuck(y)) => y,
+                _ => d - set.law.loading.eval(d) / kb,
+            };
+            g.x = d;
+            g.branch = Branch::Closed;
+            return;
+        }
+        let (y, branch) = match piece {
+            Some(Piece::Stuck(y)) => (y, Branch::Stuck),
+            Some(Piece::Unloading) => ((x0 - friction / kb).max(0.0), Branch::Unloading),
+            _ => ((x0 - friction / kb).max(0.0), Branch::Loading),
+        };
+        g.y = y;
+        g.branch = if f == 0.0 && x0 == 0.0 { Branch::Gap } else { branch };
+    }
+
     /// Puts every gear at fraction `t` of the coupling's path piece from `a` to `b`
     /// (total compression, force, each gear's compression).
     pub(super) fn place(&mut self, paths: &[GearPath], a: &(f64, f64, Vec<f64>), b: &(f64, f64, Vec<f64>), t: f64) {
@@ -334,4 +524,20 @@ impl Coupling {
             };
         }
     }
+}
+
+/// Where a falling `g` (g(lo) ≥ 0 ≥ g(hi)) crosses zero, by bisection to the last bit.
+fn bisect_falling(g: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if mid <= lo || mid >= hi {
+            break;
+        }
+        if g(mid) > 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
 }

@@ -30,7 +30,7 @@ fn the_booster_resists_the_compression_rate_up_to_its_valve_and_not_the_release(
     // (its valve shut) or S_v (open); on the way back it takes nothing.
     let (beta, valve) = (4e5, 6e5);
     for v in [0.2f64, 0.8, 1.5, 3.0] {
-        let mut c = pf4_with(Some(Booster { beta, valve }));
+        let mut c = pf4_with(Some(Booster { beta, p2: 0.0, valve }));
         let dt = 1e-5;
         let (mut q, mut x_last, mut checked) = (0.0, 0.0, 0);
         while c.gear_compression() < 0.04 {
@@ -80,7 +80,7 @@ fn quasi_statically_the_booster_gear_is_the_friction_gear() {
         }
         (q, c.dissipated())
     };
-    let (plain, boosted) = (run(None), run(Some(Booster { beta: 4e5, valve: 6e5 })));
+    let (plain, boosted) = (run(None), run(Some(Booster { beta: 4e5, p2: 0.0, valve: 6e5 })));
     println!(
         "2 MN at q {:.4} mm (plain) / {:.4} mm (booster); absorbed {:.1} / {:.1} J",
         plain.0 * 1e3,
@@ -105,7 +105,7 @@ fn a_collision_with_boosters_balances_its_energy_and_absorbs_more() {
         let impact = two_car_collision(&mut c, 100e3, 2.5, h, 1);
         (impact, c)
     };
-    let booster = Some(Booster { beta: 4e5, valve: 6e5 });
+    let booster = Some(Booster { beta: 4e5, p2: 0.0, valve: 6e5 });
     let ((plain, _), (a, ca), (b, _)) = (with(None, 1e-5), with(booster, 1e-5), with(booster, 2e-6));
     println!(
         "peak force {:.3} MN plain, {:.4} / {:.4} MN with boosters; largest gear compression {:.2} / {:.2} mm",
@@ -144,9 +144,16 @@ fn beside_a_second_gear_type_the_booster_shares_the_one_force_of_the_series() {
     // Compressed at a steady input rate: at every 10 us sub-step the second gear's
     // wedges carry the coupling's force, the first gear's friction unit carries it less
     // its booster's β_h·ẋ² (or S_v), and element k carries it too.
-    let (beta, valve) = (4e5, 6e5);
-    for (v, second) in [(0.8f64, "DraftGear_Sh2V_RunIn"), (2.5, "DraftGear_Sh2V_RunIn"), (2.5, "DraftGear_Sh1TM_RunIn")] {
-        let mut c = booster_against(second, Some(Booster { beta, valve }));
+    // The part proportional to the friction unit's force ((9.9)'s law) likewise.
+    let valve = 6e5;
+    for (v, second, beta, p2) in [
+        (0.8f64, "DraftGear_Sh2V_RunIn", 4e5, 0.0),
+        (2.5, "DraftGear_Sh2V_RunIn", 4e5, 0.0),
+        (2.5, "DraftGear_Sh1TM_RunIn", 4e5, 0.0),
+        (2.5, "DraftGear_Sh2V_RunIn", 0.0, 0.8),
+        (1.5, "DraftGear_Sh2V_RunIn", 1e5, 0.5),
+    ] {
+        let mut c = booster_against(second, Some(Booster { beta, p2, valve }));
         let dt = 1e-5;
         let (mut q, mut x_last, mut checked) = (0.0, 0.0, 0);
         let (kb0, kb1) = (c.p.gears[0].law.k_b, c.p.gears[1].law.k_b);
@@ -157,7 +164,7 @@ fn beside_a_second_gear_type_the_booster_shares_the_one_force_of_the_series() {
             let rate = (c.sets[0].x - x_last) / dt;
             x_last = c.sets[0].x;
             let (g0, g1) = (&c.sets[0], &c.sets[1]);
-            let boost = (beta * rate * rate).min(valve);
+            let boost = ((beta + p2 * kb0 * (g0.x - g0.y)) * rate * rate).min(valve);
             assert!((kb1 * (g1.x - g1.y) - s).abs() <= 1e-9 * s.max(1.0), "v {v}: gear 2 carries {} N of {s} N", kb1 * (g1.x - g1.y));
             assert!(
                 (kb0 * (g0.x - g0.y) + boost - s).abs() <= 1e-6 * s.max(1.0),
@@ -168,7 +175,7 @@ fn beside_a_second_gear_type_the_booster_shares_the_one_force_of_the_series() {
             checked += (boost > 1e3) as usize;
         }
         println!(
-            "v {v} m/s against {second}: {checked} sub-steps with the booster at work, gear 1 at {:.1} mm, gear 2 at {:.1} mm",
+            "v {v} m/s against {second}, beta {beta}, p2 {p2}: {checked} sub-steps with the booster at work, gear 1 at {:.1} mm, gear 2 at {:.1} mm",
             c.sets[0].x * 1e3,
             c.sets[1].x * 1e3
         );
@@ -182,7 +189,7 @@ fn the_series_solution_with_a_booster_is_the_one_gear_solution_when_the_rest_is_
     // solution (taken when element k can yield) with a yield force never reached agree.
     let run = |plastic: bool| {
         let mut p = params_of(&FITTED[index("DraftGear_PF4_RunIn")]);
-        p.gears[0].booster = Some(Booster { beta: 4e5, valve: 6e5 });
+        p.gears[0].booster = Some(Booster { beta: 4e5, p2: 0.0, valve: 6e5 });
         if plastic {
             p.plastic = Some(railfmu::models::friction_gear::physics::Plastic { s_s: 1e12, k_ks: 0.1 * p.k_k });
         }
@@ -219,11 +226,15 @@ fn a_booster_gear_against_a_plain_one_balances_its_energy_on_random_paths() {
     // now and then, reversals inside the stroke and at closure; element k yielding at
     // 1.2 MN in half the cases): W = E_abs + E_stored within 1e-6 of the work turned
     // over at every step, and the booster's heat in gear 1's housing.
+    // Cases 8...11 have a part proportional to the friction unit's force, and jumps of a
+    // rounding's size between the steps (as a host's inputs make at each communication
+    // point).
     let mut rng = Rng(0x5eed_b005);
-    for case in 0..8 {
+    for case in 0..12 {
         let valve = if case % 2 == 0 { 6e5 } else { f64::INFINITY };
-        let mut c = booster_against("DraftGear_Sh2V_RunIn", Some(Booster { beta: rng.range(1e5, 1e6), valve }));
-        if case >= 4 {
+        let (beta, p2) = if case >= 8 { (rng.range(0.0, 2e5), rng.range(0.2, 2.0)) } else { (rng.range(1e5, 1e6), 0.0) };
+        let mut c = booster_against("DraftGear_Sh2V_RunIn", Some(Booster { beta, p2, valve }));
+        if (4..8).contains(&case) || case >= 10 {
             let k_k = c.p.k_k;
             c.p.plastic = Some(railfmu::models::friction_gear::physics::Plastic { s_s: 1.2e6, k_ks: 0.1 * k_k });
         }
@@ -236,6 +247,9 @@ fn a_booster_gear_against_a_plain_one_balances_its_energy_on_random_paths() {
                 let dt = rng.range(2e-6, 5e-5);
                 q = if q > target { (q - rate * dt).max(target) } else { (q + rate * dt).min(target) };
                 c.move_to(q, if rng.next() < 0.05 { 0.0 } else { dt });
+                if case >= 8 && rng.next() < 0.3 {
+                    c.move_to(q * (1.0 + 1e-15 * rng.range(-1.0, 1.0)), 0.0);
+                }
                 turned += (c.work() - w_last).abs();
                 w_last = c.work();
                 let gap = c.work() - c.dissipated() - c.stored();

@@ -52,13 +52,13 @@ fn a_collision_s_gear_work_to_its_peak_is_the_loading_area_unless_a_booster_adds
     for speed in [2.0, 2.8, 3.2] {
         let i = impact(&params_of(&pf4), 94.5e3, 94.5e3, speed);
         let area = capacity(&whole_loading(&pf4), i.peak_force);
-        assert!((i.gear_work_at_peak / area - 1.0).abs() < 2e-3, "{speed} m/s: {} J against {area} J", i.gear_work_at_peak);
+        assert!((i.gear_work / area - 1.0).abs() < 2e-3, "{speed} m/s: {} J against {area} J", i.gear_work);
     }
     let pgf = FITTED[index("DraftGear_PGF4")];
     assert_eq!((pgf.loading, pgf.n, pgf.eta), (pf4.loading, pf4.n, pf4.eta));
     assert!(pgf.booster_beta > 0.0 && pf4.booster_beta == 0.0);
     let i = impact(&params_of(&pgf), 105e3, 105e3, 3.36);
-    let ratio = i.gear_work_at_peak / capacity(&whole_loading(&pgf), i.peak_force);
+    let ratio = i.gear_work / capacity(&whole_loading(&pgf), i.peak_force);
     assert!((i.peak_force / 2e6 - 1.0).abs() < 1e-6 && (1.35..1.45).contains(&ratio), "{} N, ratio {ratio}", i.peak_force);
     // Quasi-statically (0.01 m/s into one gear on a stiff structure) it is PF-4.
     let slow = |d| {

@@ -114,15 +114,16 @@ def collision(fmu, s, m1, m2, speed, h, t_max=3.0):
     by velocity Verlet in the host; q = x1 - x2 moves within a step exactly as the FMU
     assumes (q + v*tau). Stops when the cars are back at q = 0 or at t_max."""
     vr_q, vr_v, vr_s = fmu.vr["q"], fmu.vr["v"], fmu.vr["S"]
-    vr_x = fmu.vr.get("x_gear")
+    vr_x = fmu.vr.get("x_gear", fmu.vr.get("x_gear_1"))  # one gear, or gear 1 of a pair
     x1 = x2 = 0.0
     v1, v2 = 0.0, speed
     ke0 = 0.5 * m1 * v1**2 + 0.5 * m2 * v2**2
     force = s.getReal([vr_s])[0]
     vr_b = fmu.vr.get("branch")
     t, peak, max_c, max_x, compressed = 0.0, 0.0, 0.0, 0.0, False
-    # One gear's work (trapezoid of |S| over its compression), and its value at the peak.
-    gear_work, gear_work_at_peak, x_prev = 0.0, 0.0, 0.0
+    # One gear's work (trapezoid of |S| over its compression), and its value at the
+    # gear's largest compression (10.1's W_e).
+    work, gear_work, x_prev = 0.0, 0.0, 0.0
     branches = []
     while t < t_max - 0.5 * h:
         v1h = v1 - force / m1 * 0.5 * h
@@ -137,11 +138,11 @@ def collision(fmu, s, m1, m2, speed, h, t_max=3.0):
         v2 = v2h + force / m2 * 0.5 * h
         t += h
         if vr_x is not None:
-            gear_work += 0.5 * (abs(force) + abs(f_prev)) * (out[1] - x_prev)
+            work += 0.5 * (abs(force) + abs(f_prev)) * (out[1] - x_prev)
             x_prev = out[1]
-            max_x = max(max_x, out[1])
-        if abs(force) > peak:
-            peak, gear_work_at_peak = abs(force), gear_work
+            if out[1] > max_x:
+                max_x, gear_work = out[1], work
+        peak = max(peak, abs(force))
         max_c = max(max_c, x2 - x1)
         if vr_b is not None:
             b = s.getInteger([vr_b])[0]
@@ -161,5 +162,5 @@ def collision(fmu, s, m1, m2, speed, h, t_max=3.0):
         stored=e_stored,
         duration=t,
         branches=branches,
-        gear_work_at_peak=gear_work_at_peak,
+        gear_work=gear_work,
     )

@@ -128,18 +128,24 @@ def bisect(f, lo, hi, n=25, log=False):
 
 
 def test_a_booster_gear_takes_its_stated_energy_in_a_collision(preset):
-    """PGF-4 (line 520): the energy capacity under a force stated beside collision tests
-    is each gear's work up to the peak of the collision that reaches the force; through
-    the packaged FMU within the stated range's 5 %."""
-    f, claims = preset
+    """PGF-4 (line 520), EPA-120 (line 678): the energy capacity under a force stated
+    beside collision tests is the gear's work up to its largest compression in the
+    collision that reaches the force (10.1's W_e at P_max), both cars with the gear or,
+    as in 10.1's car-collision test, the hammer car with a run-in Sh-2-V (the preset's
+    DraftGearPair FMU); through the packaged FMU within the stated range's 5 %."""
+    f0, claims = preset
     for c in claims:
         if c["kind"] != "collision_work":
             continue
         h = 1e-4
-        v = bisect(lambda v: collision(f, f.slave(), c["mass"], c["mass"], v, h)["peak"] - c["force"], 0.5, 8.0)
-        w = collision(f, f.slave(), c["mass"], c["mass"], v, h)["gear_work_at_peak"]
+        model = f0.md.coSimulation.modelIdentifier
+        f = Fmu(model.replace("DraftGear_", "DraftGearPair_")) if c["in_pair"] else f0
+        v = bisect(lambda v: collision(f, f.slave(), c["mass"], c["mass"], v, h)["peak"] - c["force"], 1.0, 6.0, n=20)
+        w = collision(f, f.slave(), c["mass"], c["mass"], v, h)["gear_work"]
         err = min(0.0, w / c["lo"] - 1) + max(0.0, w / c["hi"] - 1)
-        print(f"{f.md.coSimulation.modelIdentifier} line {c['line']}: {c['force'] / 1e6:.2f} MN at {v:.3f} m/s, {w / 1e3:.1f} kJ per gear vs {c['lo'] / 1e3:.0f}...{c['hi'] / 1e3:.0f} kJ ({100 * err:+.2f} %)")
+        print(f"{f.md.coSimulation.modelIdentifier} line {c['line']}: {c['force'] / 1e6:.2f} MN at {v:.3f} m/s, {w / 1e3:.1f} kJ in the gear vs {c['lo'] / 1e3:.0f}...{c['hi'] / 1e3:.0f} kJ ({100 * err:+.2f} %)")
+        if f is not f0:
+            f.cleanup()
         assert abs(err) < 0.05
 
 
@@ -154,7 +160,7 @@ def test_a_locomotive_against_a_cut_leaves_the_stated_energy(preset):
         h = 1e-4
         run = lambda m: collision(f, f.slave(reals={"k_k": c["k_k"]}), m, c["mass"], c["speed"], h)
         m = bisect(lambda m: run(m)["peak"] - c["force"], 0.1 * c["mass"], 100 * c["mass"], log=True)
-        w = run(m)["gear_work_at_peak"]
+        w = run(m)["gear_work"]
         err = w / c["energy"] - 1
         print(f"{f.md.coSimulation.modelIdentifier} line {c['line']}: cut of {m / 1e3:.0f} t, {w / 1e3:.1f} kJ per gear vs {c['energy'] / 1e3:.0f} kJ ({100 * err:+.2f} %)")
         assert abs(err) < 0.05

@@ -64,7 +64,7 @@ beside it), no viscous jump at first contact; > 0 steps on the grid (h_max, or 1
 
 /// The hydraulic booster of every one-gear-type friction coupling: its coefficient and
 /// its valve's force.
-pub const BOOSTER_VARIABLES: [Variable; 2] = [
+pub const BOOSTER_VARIABLES: [Variable; 3] = [
     Variable::parameter(
         "booster_beta",
         0.0,
@@ -83,21 +83,32 @@ pub const BOOSTER_VARIABLES: [Variable; 2] = [
         "kN",
         "Force at which the booster's differential valve opens and holds it (its slot widens); 0: no valve, the quadratic law throughout",
     ),
+    Variable::parameter(
+        "booster_p2",
+        0.0,
+        0.0,
+        1e4,
+        "s2/m2",
+        "",
+        "Part of the booster proportional to the friction unit's force S_f: p_2*S_f*(dx/dt)^2 while the gear compresses, (9.9)'s S_R*(1 + p_2 v^2) for a throttled elastomer (elastomer gears, chapter 1); 0: none",
+    ),
 ];
 
 /// The booster of the first gear set of `p` from its two parameters at `at` (named
 /// `names`), checked. It may stand beside a spring part, a second gear and element k's
 /// plasticity: the series solution takes the first set's compression as its unknown
 /// while the booster acts.
-pub fn read_booster(values: &[f64], at: usize, names: [&str; 2], p: &mut CouplingParams) -> Result<(), String> {
-    let (beta, valve) = (values[at], values[at + 1]);
-    if !(beta >= 0.0 && beta.is_finite() && valve >= 0.0 && valve.is_finite()) {
-        return Err(format!("{} = {beta} N.s2/m2, {} = {valve} N: both must be finite and >= 0", names[0], names[1]));
+pub fn read_booster(values: &[f64], at: usize, names: [&str; 3], p: &mut CouplingParams) -> Result<(), String> {
+    let (beta, valve, p2) = (values[at], values[at + 1], values[at + 2]);
+    for (name, v, unit) in [(names[0], beta, "N.s2/m2"), (names[1], valve, "N"), (names[2], p2, "s2/m2")] {
+        if !(v >= 0.0 && v.is_finite()) {
+            return Err(format!("{name} = {v} {unit}: must be finite and >= 0"));
+        }
     }
-    if beta == 0.0 {
+    if beta == 0.0 && p2 == 0.0 {
         return Ok(());
     }
-    p.gears[0].booster = Some(Booster { beta, valve: if valve > 0.0 { valve } else { f64::INFINITY } });
+    p.gears[0].booster = Some(Booster { beta, p2, valve: if valve > 0.0 { valve } else { f64::INFINITY } });
     Ok(())
 }
 

@@ -57,7 +57,7 @@ const _: () = assert!(
         && vr_of(&VARIABLES, "branch") == fmu::BRANCH
 );
 
-const VARIABLES: [Variable; 34] = coupling::table(&[
+const VARIABLES: [Variable; 35] = coupling::table(&[
     Variable::output("T_housing", "K", "degC", Some(0.0), true, "Lumped housing temperature of each gear, heated by its friction work"),
     Variable::output("Q_ambient", "J", "kJ", None, true, "Heat given off by all gear housings to ambient since the start"),
     Variable::output("x_gear", "m", "mm", Some(0.0), true, "Compression of each gear (0 ... stroke), same in tension and compression"),
@@ -119,6 +119,7 @@ const VARIABLES: [Variable; 34] = coupling::table(&[
     fmu::BETA_K_Q_VARIABLE,
     fmu::BOOSTER_VARIABLES[0],
     fmu::BOOSTER_VARIABLES[1],
+    fmu::BOOSTER_VARIABLES[2],
 ]);
 
 pub const DEFAULTS_DOC: &str = "<p>The defaults are the run-in Sh-2-V preset of the catalogue \
@@ -219,7 +220,7 @@ impl Linear {
         );
         p.plastic = tabulated::plastic_of_sides(values, S_S, K_KS, K_K, values[N_GEARS])?;
         p.beta_k_q = CouplingParams::beta_k_q_of_sides(values[BETA_K_Q], values[N_GEARS]);
-        fmu::read_booster(values, BOOSTER, ["booster_beta", "booster_valve"], &mut p)?;
+        fmu::read_booster(values, BOOSTER, ["booster_beta", "booster_valve", "booster_p2"], &mut p)?;
         Ok(p)
     }
 }

@@ -33,9 +33,11 @@ pub struct GearData {
     pub spring: [(f64, f64); MAX_POINTS],
     pub n_s: usize,
     /// Hydraulic booster in each gear (chapter 1's hydro-friction gears): β_h [N·s²/m²]
-    /// (0: none) and its differential valve's force [N] (0: no valve).
+    /// (0: none), its differential valve's force [N] (0: no valve), and the part
+    /// proportional to the friction unit's force p₂ [s²/m²] (the elastomer gears).
     pub booster_beta: f64,
     pub booster_valve: f64,
+    pub booster_p2: f64,
 }
 
 /// Names of one gear's parameter block (with a prefix in the two-gear layout).
@@ -235,9 +237,9 @@ pub const R_X_1: usize = R_N_POINTS + 1;
 pub const R_S_1: usize = R_X_1 + MAX_POINTS;
 pub const R_ETA: usize = R_S_1 + MAX_POINTS;
 pub const RUN_IN_EXPONENT: usize = R_ETA + 1;
-/// The booster's two parameters.
+/// The booster's three parameters.
 pub const BOOSTER: usize = RUN_IN_EXPONENT + 1;
-pub const N_VARS: usize = BOOSTER + 2;
+pub const N_VARS: usize = BOOSTER + 3;
 
 /// Names of the run-in table's parameters.
 const R_X: [&str; MAX_POINTS] = numbered!("r_", "x_");
@@ -505,6 +507,7 @@ const SAMPLE: GearData = GearData {
     n_s: 0,
     booster_beta: 0.0,
     booster_valve: 0.0,
+    booster_p2: 0.0,
 };
 // A const, not a static: the compile-time checks below read it.
 #[allow(clippy::large_const_arrays)]
@@ -568,10 +571,13 @@ pub const fn variables(d: &GearData, r: &GearData, runs_in: bool) -> [Variable; 
     v[SLACK] = super::fmu::SLACK_VARIABLE;
     v[BETA_K_Q] = super::fmu::BETA_K_Q_VARIABLE;
     running_in_parameters(&mut v, RUN_IN_ENERGY, d, r, runs_in);
-    v[BOOSTER] = super::fmu::BOOSTER_VARIABLES[0];
-    v[BOOSTER].start = d.booster_beta;
-    v[BOOSTER + 1] = super::fmu::BOOSTER_VARIABLES[1];
-    v[BOOSTER + 1].start = d.booster_valve;
+    let starts = [d.booster_beta, d.booster_valve, d.booster_p2];
+    let mut i = 0;
+    while i < 3 {
+        v[BOOSTER + i] = super::fmu::BOOSTER_VARIABLES[i];
+        v[BOOSTER + i].start = starts[i];
+        i += 1;
+    }
     v
 }
 
@@ -584,7 +590,7 @@ pub fn params(values: &[f64]) -> Result<CouplingParams, String> {
     set.running_in = read_running_in(values, &set)?;
     let spring = read_spring(values, N_POINTS_S, &SPRING, &set, "k_b")?;
     let mut p = coupling_of(std::iter::once(set).chain(spring).collect(), values, K_K, BETA_K_Q, values[N_GEARS])?;
-    super::fmu::read_booster(values, BOOSTER, ["booster_beta", "booster_valve"], &mut p)?;
+    super::fmu::read_booster(values, BOOSTER, ["booster_beta", "booster_valve", "booster_p2"], &mut p)?;
     Ok(p)
 }
 
@@ -674,11 +680,12 @@ pub mod pair {
     /// Gear 1's booster (after the rest: the value references before it are those of
     /// the layout without one).
     pub const G1_BOOSTER: usize = G1_N_POINTS_S + SPRING_BLOCK;
-    pub const N_VARS: usize = G1_BOOSTER + 2;
-    const BOOSTER_NAMES: [&str; 2] = ["g1_booster_beta", "g1_booster_valve"];
-    const BOOSTER_TEXT: [&str; 2] = [
+    pub const N_VARS: usize = G1_BOOSTER + 3;
+    const BOOSTER_NAMES: [&str; 3] = ["g1_booster_beta", "g1_booster_valve", "g1_booster_p2"];
+    const BOOSTER_TEXT: [&str; 3] = [
         "Hydraulic booster of gear 1, in parallel with its friction unit (hydro-friction gears PGF): its force beta_h*(dx/dt)^2 while gear 1 compresses, none on release; > 0 steps on the grid (h_max, or 10 us when h_max = 0); 0: no booster",
         "Force at which gear 1's booster valve opens and holds it; 0: no valve, the quadratic law throughout",
+        "Part of gear 1's booster proportional to its friction unit's force S_f: p_2*S_f*(dx/dt)^2 while it compresses ((9.9), elastomer gears); 0: none",
     ];
 
     /// Variables of a coupling of gear `g1` (on body 1's side, say the test car) and
@@ -736,9 +743,9 @@ pub mod pair {
         v[SLACK] = super::super::fmu::SLACK_VARIABLE;
         v[BETA_K_Q] = super::super::fmu::BETA_K_Q_VARIABLE;
         spring_parameters(&mut v, G1_N_POINTS_S, &SPRING_1, g1);
-        let starts = [g1.booster_beta, g1.booster_valve];
+        let starts = [g1.booster_beta, g1.booster_valve, g1.booster_p2];
         let mut i = 0;
-        while i < 2 {
+        while i < 3 {
             v[G1_BOOSTER + i] = super::super::fmu::BOOSTER_VARIABLES[i];
             v[G1_BOOSTER + i].name = BOOSTER_NAMES[i];
             v[G1_BOOSTER + i].start = starts[i];

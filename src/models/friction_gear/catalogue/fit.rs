@@ -252,6 +252,7 @@ fn data_from(loading: &Curve, s: &Spec, k_k: f64) -> GearData {
         n_s,
         booster_beta: 0.0,
         booster_valve: s.booster.map_or(0.0, |b| b.valve),
+        booster_p2: 0.0,
     }
 }
 
@@ -260,6 +261,18 @@ pub fn params_of(d: &GearData) -> CouplingParams {
     let mut values: Vec<f64> = variables(d, d, false).iter().map(|v| v.start).collect();
     values[crate::coupling::Q] = 0.0;
     super::super::tabulated::params(&values).expect("fitted presets are valid")
+}
+
+/// The coupling of 10.1's car-collision test: the gear `d` on the test car against a
+/// run-in Sh-2-V on the hammer car (the `DraftGearPair` layout's defaults), or two of
+/// the gear.
+pub fn test_coupling(d: &GearData, in_pair: bool) -> CouplingParams {
+    if !in_pair {
+        return params_of(d);
+    }
+    let mut values: Vec<f64> = pair::variables(d, &FITTED[index("DraftGear_Sh2V_RunIn")]).iter().map(|v| v.start).collect();
+    values[crate::coupling::Q] = 0.0;
+    pair::params(&values).expect("fitted presets are valid")
 }
 
 /// A car of `at_rest` struck at `speed` by one of `moving` through `p` (the physics
@@ -275,17 +288,12 @@ pub fn collide(p: &CouplingParams, mass: f64, speed: f64) -> (f64, bool) {
 }
 
 /// Speed at which two cars of `mass` reach `force` (bisection on simulated collisions).
+/// The peak rises with the speed, continuously (with kinks where a gear closes): the
+/// Illinois iteration over 0.01...20 m/s, to 1e-10 of the force or of a m/s.
 pub fn speed_for_force(p: &CouplingParams, mass: f64, force: f64) -> f64 {
-    let (mut lo, mut hi) = (0.01, 20.0);
-    for _ in 0..40 {
-        let mid = 0.5 * (lo + hi);
-        if collide(p, mass, mid).0 < force {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    0.5 * (lo + hi)
+    let excess = |v: f64| collide(p, mass, v).0 / force - 1.0;
+    let (lo, hi) = (0.01, 20.0);
+    crate::numeric::illinois((lo, excess(lo)), (hi, excess(hi)), None, excess, |a, b, e| e.abs() < 1e-10 || (b - a).abs() < 1e-10)
 }
 
 /// Lowest speed at which two cars of `mass` close the gears.
@@ -371,7 +379,11 @@ pub fn class_stiffness(car: Car) -> f64 {
 pub fn fit(s: &Spec, k_side: f64) -> Result<GearData, String> {
     let mut d = data_from(&loading_curve(s, k_side)?, s, k_side);
     if let Some(b) = s.booster {
-        d.booster_beta = booster_beta(s, &d, b.fit)?;
+        let c = booster_coefficient(s, &d, b)?;
+        match b.law {
+            BoosterLaw::Quadratic => d.booster_beta = c,
+            BoosterLaw::Proportional => d.booster_p2 = c,
+        }
     }
     if d.eta >= 0.999 || d.eta.is_nan() {
         return Err(format!(
@@ -382,45 +394,62 @@ pub fn fit(s: &Spec, k_side: f64) -> Result<GearData, String> {
     Ok(d)
 }
 
-/// The β_h of a booster from the statement that fixes it: the weakest booster that
-/// meets it. Neither the peak force nor each gear's work to it is monotonic in β_h (a
-/// strong booster peaks at the first contact, early in the stroke), so the first sign
-/// change on a log grid over 1e3...1e8 N·s²/m², then bisection in ln β_h, on simulated
-/// collisions.
-fn booster_beta(s: &Spec, d: &GearData, fit: BoosterFit) -> Result<f64, String> {
-    let with = |beta: f64| params_of(&GearData { booster_beta: beta, ..*d });
-    let excess = |ln_beta: f64| -> f64 {
-        let p = with(ln_beta.exp());
+/// A booster's coefficient from the statements that fix it, on simulated collisions.
+/// Neither a collision's peak force nor the gear's work is monotonic in it (a strong
+/// booster peaks at the first contact, a weak one lets the gear close before the
+/// force), so: the first sign change of the criterion on a log grid (four points a
+/// decade, from the weakest booster up, skipping coefficients at which a fitted collision
+/// closes the gear), then the Illinois iteration in its log. For a stated collision the
+/// criterion is the peak's error; for stated works, the largest error plus the most
+/// negative one (zero where the largest error is least, as for the class stiffness).
+fn booster_coefficient(s: &Spec, d: &GearData, b: BoosterSpec) -> Result<f64, String> {
+    let with = |c: f64| match b.law {
+        BoosterLaw::Quadratic => GearData { booster_beta: c, ..*d },
+        BoosterLaw::Proportional => GearData { booster_p2: c, ..*d },
+    };
+    let fit = b.fit;
+    // The criterion at ln c, and whether a fitted collision closes the gear.
+    let criterion = |ln_c: f64| -> (f64, bool) {
+        let g = with(ln_c.exp());
         match fit {
-            BoosterFit::Collision { mass, speed, force } => impact(&p, mass, mass, speed).peak_force / force - 1.0,
-            BoosterFit::Work { mass, force, energy } => {
-                impact(&p, mass, mass, speed_for_force(&p, mass, force)).gear_work_at_peak / energy - 1.0
+            BoosterFit::Collision { mass, speed, force } => (impact(&params_of(&g), mass, mass, speed).peak_force / force - 1.0, false),
+            BoosterFit::Works { mass, at, in_pair } => {
+                let p = test_coupling(&g, in_pair);
+                let (mut hi, mut lo, mut closed) = (f64::NEG_INFINITY, f64::INFINITY, false);
+                for &(force, energy) in at {
+                    let i = impact(&p, mass, mass, speed_for_force(&p, mass, force));
+                    let e = i.gear_work / energy - 1.0;
+                    (hi, lo, closed) = (hi.max(e), lo.min(e), closed || i.closed);
+                }
+                (hi + lo, closed)
             }
         }
     };
-    const N: usize = 40;
-    let (from, to) = (1e3f64.ln(), 1e8f64.ln());
-    let at = |i: usize| from + (to - from) * i as f64 / N as f64;
-    let first = excess(from);
-    let mut bracket = None;
-    for i in 1..=N {
-        if (excess(at(i)) > 0.0) != (first > 0.0) {
-            bracket = Some((at(i - 1), at(i)));
-            break;
-        }
-    }
-    let Some((mut lo, mut hi)) = bracket else {
-        return Err(format!("{}: no booster of 1e3...1e8 N s2/m2 meets {fit:?} (1e3: {first:+.3})", s.id));
+    // β_h over 1e3...1e8 N·s²/m²; p₂, whose force is S_f (about 1 MN) times more, over
+    // 1e-2...1e2 s²/m².
+    let (from, to) = match b.law {
+        BoosterLaw::Quadratic => (1e3f64.ln(), 1e8f64.ln()),
+        BoosterLaw::Proportional => (1e-2f64.ln(), 1e2f64.ln()),
     };
-    for _ in 0..30 {
-        let mid = 0.5 * (lo + hi);
-        if (excess(mid) > 0.0) == (first > 0.0) {
-            lo = mid;
-        } else {
-            hi = mid;
+    let n = (4.0 * (to - from) / std::f64::consts::LN_10).round() as usize;
+    let mut last: Option<(f64, f64)> = None;
+    for i in 0..=n {
+        let x = from + (to - from) * i as f64 / n as f64;
+        let (e, closed) = criterion(x);
+        if closed {
+            last = None;
+            continue;
         }
+        if let Some((x0, e0)) = last {
+            if (e > 0.0) != (e0 > 0.0) {
+                let ln_c =
+                    crate::numeric::illinois((x0, e0), (x, e), None, |x| criterion(x).0, |a, b, e| e.abs() < 1e-9 || (b - a).abs() < 1e-12);
+                return Ok(ln_c.exp());
+            }
+        }
+        last = Some((x, e));
     }
-    Ok((0.5 * (lo + hi)).exp())
+    Err(format!("{}: no booster coefficient in {:.0e}...{:.0e} meets {fit:?}", s.id, from.exp(), to.exp()))
 }
 
 /// Mass of a cut at rest that a vehicle of `moving` at `speed` meets with the peak
@@ -557,13 +586,15 @@ pub fn evaluate(s: &Spec, d: &GearData) -> Vec<Row> {
                     let eta = whole_eta(d);
                     (format!("{value:.2}"), format!("{eta:.3}"), Some(eta / value - 1.0))
                 }
-                Claim::CollisionWork { mass, force, lo, hi } => {
+                Claim::CollisionWork { mass, force, lo, hi, in_pair } => {
+                    let p = test_coupling(d, in_pair);
                     let v = speed_for_force(&p, mass, force);
-                    let w = impact(&p, mass, mass, v).gear_work_at_peak;
+                    let w = impact(&p, mass, mass, v).gear_work;
                     let range = if lo == hi { format!("{:.1} kJ", lo * 1e-3) } else { format!("{:.0}...{:.0} kJ", lo * 1e-3, hi * 1e-3) };
+                    let against = if in_pair { ", against a run-in Sh-2-V" } else { "" };
                     (
-                        format!("{range} under {:.2} MN ({:.0} t cars)", force * 1e-6, mass * 1e-3),
-                        format!("{:.1} kJ per gear, {:.2} MN at {v:.3} m/s", w * 1e-3, force * 1e-6),
+                        format!("{range} under {:.2} MN ({:.0} t cars{against})", force * 1e-6, mass * 1e-3),
+                        format!("{:.1} kJ in the gear, {:.2} MN at {v:.3} m/s", w * 1e-3, force * 1e-6),
                         Some(range_error(w, lo, hi)),
                     )
                 }
@@ -581,13 +612,8 @@ pub fn evaluate(s: &Spec, d: &GearData) -> Vec<Row> {
                     match cut_for_force(&pc, mass, speed, force) {
                         Some((m, i)) => (
                             stated,
-                            format!(
-                                "{:.1} kJ per gear; the cut, solved for {:.2} MN, {:.0} t",
-                                i.gear_work_at_peak * 1e-3,
-                                force * 1e-6,
-                                m * 1e-3
-                            ),
-                            Some(i.gear_work_at_peak / energy - 1.0),
+                            format!("{:.1} kJ per gear; the cut, solved for {:.2} MN, {:.0} t", i.gear_work * 1e-3, force * 1e-6, m * 1e-3),
+                            Some(i.gear_work / energy - 1.0),
                         ),
                         None => {
                             let f = impact(&pc, 1e3 * mass, mass, speed).peak_force;
@@ -626,7 +652,7 @@ pub fn fitted_source(fitted: &[GearData]) -> String {
     out.push_str(&format!("{}] = [\n", fitted.len()));
     for (d, s) in fitted.iter().zip(SPECS.iter()) {
         out.push_str(&format!(
-            "    // {}\n    GearData {{\n        loading: {},\n        n: {},\n        eta: {:?},\n        unloading: {},\n        n_u: {},\n        k_b: {:?},\n        k_k: {:?},\n        beta_k: {:?},\n        gap: {:?},\n        n_gears: {},\n        c_housing: {:?},\n        g_housing: {:?},\n        spring: {},\n        n_s: {},\n        booster_beta: {:?},\n        booster_valve: {:?},\n    }},\n",
+            "    // {}\n    GearData {{\n        loading: {},\n        n: {},\n        eta: {:?},\n        unloading: {},\n        n_u: {},\n        k_b: {:?},\n        k_k: {:?},\n        beta_k: {:?},\n        gap: {:?},\n        n_gears: {},\n        c_housing: {:?},\n        g_housing: {:?},\n        spring: {},\n        n_s: {},\n        booster_beta: {:?},\n        booster_valve: {:?},\n        booster_p2: {:?},\n    }},\n",
             s.name,
             table(&d.loading),
             d.n,
@@ -643,7 +669,8 @@ pub fn fitted_source(fitted: &[GearData]) -> String {
             table(&d.spring),
             d.n_s,
             d.booster_beta,
-            d.booster_valve
+            d.booster_valve,
+            d.booster_p2
         ));
     }
     out.push_str("];\n");
@@ -747,8 +774,8 @@ pub fn claims_json() -> String {
                 Claim::ReturnedAtMost { energy } => {
                     Some(format!("{{\"kind\": \"returned_at_most\", \"energy\": {energy:?}, \"line\": {}}}", st.line))
                 }
-                Claim::CollisionWork { mass, force, lo, hi } => Some(format!(
-                    "{{\"kind\": \"collision_work\", \"mass\": {mass:?}, \"force\": {force:?}, \"lo\": {lo:?}, \"hi\": {hi:?}, \"line\": {}}}",
+                Claim::CollisionWork { mass, force, lo, hi, in_pair } => Some(format!(
+                    "{{\"kind\": \"collision_work\", \"mass\": {mass:?}, \"force\": {force:?}, \"lo\": {lo:?}, \"hi\": {hi:?}, \"in_pair\": {in_pair}, \"line\": {}}}",
                     st.line
                 )),
                 // The coupling's k_k is per car side, halved for two cars: the two sides in

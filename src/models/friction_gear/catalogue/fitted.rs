@@ -2,7 +2,7 @@
 // The test `catalogue_is_current` re-runs the fit and fails when this file is stale.
 
 /// Fitted presets, in `SPECS` order.
-pub const FITTED: [GearData; 21] = [
+pub const FITTED: [GearData; 22] = [
     // Sh-1-TM, run in
     GearData {
         loading: [(0.0, 100000.0), (0.011666666666666667, 110786.525938372), (0.023333333333333334, 187287.62090255608), (0.035, 396578.8502930168), (0.04666666666666667, 806356.1341584553), (0.05833333333333334, 1484705.1544218857), (0.07, 2500000.0), (0.07, 2500000.0), (0.07, 2500000.0), (0.07, 2500000.0), (0.07, 2500000.0), (0.07, 2500000.0)],
@@ -21,6 +21,7 @@ pub const FITTED: [GearData; 21] = [
         n_s: 0,
         booster_beta: 0.0,
         booster_valve: 0.0,
+        booster_p2: 0.0,
     },
     // Sh-1-TM, as delivered
     GearData {
@@ -40,6 +41,7 @@ pub const FITTED: [GearData; 21] = [
         n_s: 0,
         booster_beta: 0.0,
         booster_valve: 0.0,
+        booster_p2: 0.0,
     },
     // Sh-2-V, run in
     GearData {
@@ -59,6 +61,7 @@ pub const FITTED: [GearData; 21] = [
         n_s: 0,
         booster_beta: 0.0,
         booster_valve: 0.0,
+        booster_p2: 0.0,
     },
     // Sh-2-V, as delivered
     GearData {
@@ -78,6 +81,7 @@ pub const FITTED: [GearData; 21] = [
         n_s: 0,
         booster_beta: 0.0,
         booster_valve: 0.0,
+        booster_p2: 0.0,
     },
     // Sh-2-T, run in
     GearData {
@@ -97,6 +101,7 @@ pub const FITTED: [GearData; 21] = [
         n_s: 0,
         booster_beta: 0.0,
         booster_valve: 0.0,
+        booster_p2: 0.0,
     },
     // Sh-2-T, as delivered
     GearData {
@@ -116,6 +121,7 @@ pub const FITTED: [GearData; 21] = [
         n_s: 0,
         booster_beta: 0.0,
         booster_valve: 0.0,
+        booster_p2: 0.0,
     },
     // TsNII-N6
     GearData {
@@ -135,6 +141,7 @@ pub const FITTED: [GearData; 21] = [
         n_s: 3,
         booster_beta: 0.0,
         booster_valve: 0.0,
+        booster_p2: 0.0,
     },
     // PMK-110A, run in
     GearData {
@@ -154,6 +161,7 @@ pub const FITTED: [GearData; 21] = [
         n_s: 0,
         booster_beta: 0.0,
         booster_valve: 0.0,
+        booster_p2: 0.0,
     },
     // PMK-110A, as delivered
     GearData {
@@ -173,6 +181,7 @@ pub const FITTED: [GearData; 21] = [
         n_s: 0,
         booster_beta: 0.0,
         booster_valve: 0.0,
+        booster_p2: 0.0,
     },
     // PMKP-110
     GearData {
@@ -192,6 +201,7 @@ pub const FITTED: [GearData; 21] = [
         n_s: 0,
         booster_beta: 0.0,
         booster_valve: 0.0,
+        booster_p2: 0.0,
     },
     // Sh-6-TO-4, run in
     GearData {
@@ -211,6 +221,7 @@ pub const FITTED: [GearData; 21] = [
         n_s: 0,
         booster_beta: 0.0,
         booster_valve: 0.0,
+        booster_p2: 0.0,
     },
     // Sh-6-TO-4, as delivered
     GearData {
@@ -230,6 +241,7 @@ pub const FITTED: [GearData; 21] = [
         n_s: 0,
         booster_beta: 0.0,
         booster_valve: 0.0,
+        booster_p2: 0.0,
     },
     // PF-4, run in
     GearData {
@@ -249,6 +261,7 @@ pub const FITTED: [GearData; 21] = [
         n_s: 0,
         booster_beta: 0.0,
         booster_valve: 0.0,
+        booster_p2: 0.0,
     },
     // PF-4, as delivered
     GearData {
@@ -268,6 +281,7 @@ pub const FITTED: [GearData; 21] = [
         n_s: 0,
         booster_beta: 0.0,
         booster_valve: 0.0,
+        booster_p2: 0.0,
     },
     // R-2P, static characteristic
     GearData {
@@ -287,6 +301,7 @@ pub const FITTED: [GearData; 21] = [
         n_s: 0,
         booster_beta: 0.0,
         booster_valve: 0.0,
+        booster_p2: 0.0,
     },
     // R-2P, dynamic characteristic
     GearData {
@@ -306,6 +321,7 @@ pub const FITTED: [GearData; 21] = [
         n_s: 0,
         booster_beta: 0.0,
         booster_valve: 0.0,
+        booster_p2: 0.0,
     },
     // R-5P, static characteristic
     GearData {
@@ -325,6 +341,7 @@ pub const FITTED: [GearData; 21] = [
         n_s: 0,
         booster_beta: 0.0,
         booster_valve: 0.0,
+        booster_p2: 0.0,
     },
     // R-5P, dynamic characteristic
     GearData {
@@ -344,6 +361,7 @@ pub const FITTED: [GearData; 21] = [
         n_s: 0,
         booster_beta: 0.0,
         booster_valve: 0.0,
+        booster_p2: 0.0,
     },
     // RF-4-31-CF, static characteristic
     GearData {
@@ -363,6 +381,7 @@ pub const FITTED: [GearData; 21] = [
         n_s: 0,
         booster_beta: 0.0,
         booster_valve: 0.0,
+        booster_p2: 0.0,
     },
     // RF-4-31-CF, dynamic characteristic
     GearData {
@@ -382,6 +401,7 @@ pub const FITTED: [GearData; 21] = [
         n_s: 0,
         booster_beta: 0.0,
         booster_valve: 0.0,
+        booster_p2: 0.0,
     },
     // PGF-4, hydro-friction
     GearData {
@@ -399,7 +419,28 @@ pub const FITTED: [GearData; 21] = [
         g_housing: 8.0,
         spring: [(0.0, 0.0), (0.0, 0.0), (0.0, 0.0), (0.0, 0.0), (0.0, 0.0), (0.0, 0.0), (0.0, 0.0), (0.0, 0.0), (0.0, 0.0), (0.0, 0.0), (0.0, 0.0), (0.0, 0.0)],
         n_s: 0,
-        booster_beta: 366703.74543733016,
+        booster_beta: 366703.7452764983,
         booster_valve: 0.0,
+        booster_p2: 0.0,
+    },
+    // EPA-120, elastomer
+    GearData {
+        loading: [(0.0, 290000.0), (0.010909090909090908, 361241.09496935195), (0.021818181818181816, 454563.46199675056), (0.03272727272727272, 558551.4091412838), (0.04363636363636363, 670133.5877277901), (0.05454545454545454, 787725.8657625858), (0.06545454545454545, 910340.6844238949), (0.07636363636363636, 1037296.2079354308), (0.08727272727272727, 1168090.08613136), (0.09818181818181819, 1302335.0768653308), (0.10909090909090909, 1439722.5250462226), (0.12, 1580000.0000000002)],
+        n: 12,
+        eta: 0.125,
+        unloading: [(0.0, 290000.0), (0.010909090909090908, 361241.09496935195), (0.021818181818181816, 454563.46199675056), (0.03272727272727272, 558551.4091412838), (0.04363636363636363, 670133.5877277901), (0.05454545454545454, 787725.8657625858), (0.06545454545454545, 910340.6844238949), (0.07636363636363636, 1037296.2079354308), (0.08727272727272727, 1168090.08613136), (0.09818181818181819, 1302335.0768653308), (0.10909090909090909, 1439722.5250462226), (0.12, 1580000.0000000002)],
+        n_u: 0,
+        k_b: 1000000000.0,
+        k_k: 140509339.20196497,
+        beta_k: 100000.0,
+        gap: 0.0,
+        n_gears: 2,
+        c_housing: 60000.0,
+        g_housing: 8.0,
+        spring: [(0.0, 0.0), (0.0, 0.0), (0.0, 0.0), (0.0, 0.0), (0.0, 0.0), (0.0, 0.0), (0.0, 0.0), (0.0, 0.0), (0.0, 0.0), (0.0, 0.0), (0.0, 0.0), (0.0, 0.0)],
+        n_s: 0,
+        booster_beta: 0.0,
+        booster_valve: 0.0,
+        booster_p2: 1.024582987394962,
     },
 ];

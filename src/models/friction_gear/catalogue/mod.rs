@@ -80,7 +80,18 @@ impl Car {
 pub struct BoosterSpec {
     /// The differential valve's force S_v [N]; 0: none.
     pub valve: f64,
+    /// Which coefficient the fit sets.
+    pub law: BoosterLaw,
     pub fit: BoosterFit,
+}
+
+/// The booster's law: its coefficient is fitted, the other is 0.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BoosterLaw {
+    /// β_h·ẋ² (a hydro-friction gear's booster).
+    Quadratic,
+    /// p₂·S_f·ẋ², (9.9)'s law on the gear's loading line (a throttled elastomer).
+    Proportional,
 }
 
 /// The statement that fixes a booster's β_h (bisection on simulated collisions).
@@ -88,9 +99,10 @@ pub struct BoosterSpec {
 pub enum BoosterFit {
     /// Two cars of `mass`, one at `speed` against the other at rest, reach `force`.
     Collision { mass: f64, speed: f64, force: f64 },
-    /// In the collision of two cars of `mass` that peaks at `force`, each gear has taken
-    /// `energy` by the peak.
-    Work { mass: f64, force: f64, energy: f64 },
+    /// In the collisions of two cars of `mass` that peak at each (force, energy) of `at`,
+    /// the gear takes the energy (10.1's W_e; `in_pair`: against the run-in Sh-2-V, as
+    /// in 10.1's car-collision test), the largest error as small as it can be.
+    Works { mass: f64, at: &'static [(f64, f64)], in_pair: bool },
 }
 
 /// Something the monograph says about a gear, to check the preset against.
@@ -124,9 +136,11 @@ pub enum Claim {
     /// the springs are what pushes it back.
     ReturnedAtMost { energy: f64 },
     /// Energy capacity under a force as a collision test reads it (rate-dependent gears):
-    /// two cars of `mass`, at the speed at which they reach `force`; each gear's work up
-    /// to the peak lies in [`lo`, `hi`] [J].
-    CollisionWork { mass: f64, force: f64, lo: f64, hi: f64 },
+    /// two cars of `mass`, at the speed at which they reach `force`; the gear's work up to
+    /// its largest compression (10.1's W_e at P_max) lies in [`lo`, `hi`] [J]. Both cars
+    /// have the gear, or (`in_pair`) the hammer car a run-in Sh-2-V, as 10.1's
+    /// car-collision test has it (the `DraftGearPair` coupling).
+    CollisionWork { mass: f64, force: f64, lo: f64, hi: f64, in_pair: bool },
     /// A vehicle of `mass` of class `car` at `speed` against a cut of cars at rest (the
     /// spec's class), whose mass is solved for the peak `force`: each gear's work up to
     /// the peak is `energy` [J].
@@ -278,6 +292,7 @@ pub const PAIR_IDS: [&str; N_PRESETS] = [
     "DraftGearPair_RF431CF_Static",
     "DraftGearPair_RF431CF_Dynamic",
     "DraftGearPair_PGF4",
+    "DraftGearPair_EPA120",
 ];
 
 const PAIR_SUMMARY: &str = "Car-collision test coupling (10.1): gear 1 is the catalogue gear under test on the test car, \

@@ -7,7 +7,7 @@ use super::*;
 /// closure (see the run-in preset's choices).
 const ETA_PMK110A: f64 = 0.935;
 
-pub const SPECS: [Spec; 21] = [
+pub const SPECS: [Spec; 22] = [
     Spec {
         id: "DraftGear_Sh1TM_RunIn",
         name: "Sh-1-TM, run in",
@@ -350,7 +350,11 @@ pub const SPECS: [Spec; 21] = [
         k_b: K_B_FRICTION,
         car: Car::EightWheel,
         c_housing: C_HOUSING,
-        booster: Some(BoosterSpec { valve: 0.0, fit: BoosterFit::Collision { mass: 105e3, speed: 3.36, force: 2.0e6 } }),
+        booster: Some(BoosterSpec {
+            valve: 0.0,
+            law: BoosterLaw::Quadratic,
+            fit: BoosterFit::Collision { mass: 105e3, speed: 3.36, force: 2.0e6 },
+        }),
         statements: &[
             st(
                 Claim::Capacity { force: 2.0e6, energy: 95e3 },
@@ -358,11 +362,44 @@ pub const SPECS: [Spec; 21] = [
                 "PF's structure but for the booster, which hardly resists quasi-static compression (line 500): PF-4 run in, 90...100 kJ under 2 MN",
             ),
             st(Claim::Collision { mass: 105e3, speed: 3.36, force: 2.0e6 }, 520, "105 t gondolas: 2 MN at 3.36 m/s"),
-            st(Claim::CollisionWork { mass: 105e3, force: 2.0e6, lo: 140e3, hi: 150e3 }, 520, "140...150 kJ under 2 MN"),
+            st(Claim::CollisionWork { mass: 105e3, force: 2.0e6, lo: 140e3, hi: 150e3, in_pair: false }, 520, "140...150 kJ under 2 MN"),
             st(
                 Claim::AgainstCut { mass: 180e3, car: Car::SixteenWheel, speed: 2.35, force: 2.5e6, energy: 170e3 },
                 520,
                 "180 t locomotive against a slowed cut: 2.5 MN at 2.35 m/s; 170 kJ under 2.5 MN",
+            ),
+        ],
+    },
+    Spec {
+        id: "DraftGear_EPA120",
+        name: "EPA-120, elastomer",
+        summary: "EPA-120 elastomeric draft gear (class T3, 120 mm stroke): the elastomer's static characteristic, and its throttling as (9.9)'s p2*S*v^2 on it.",
+        choices: "Static characteristic of Figure 1.44 at the beginning of the endurance test (initial force 0.29 MN, 1.58 MN at the full 120 mm, 105 kJ), as a power-law line through the three. eta = 0.125, the middle of the silicone elastomer gears' 10...15 % hysteresis (line 645). The throttling through the calibrated gap is the booster's part proportional to the elastomer's force, p2*S_f*v^2: (9.9)'s S_R(1 + p2 v^2) with the gear's loading line as S_R. It meets the two field-test figures within 3.9 %; a booster of beta_h*v^2 alone comes no closer than about 5 % (measured: beta_h = 8e5 and 1e6 N s2/m2 give -2.3 / +8.4 % and -11.1 / -1.5 %). p2 is fitted to the field test's two capacities, where the larger of their errors is least: 10.1's car-collision test, two 100 t cars (the standard's 100 +- 5 t) with a run-in Sh-2-V on the other car (line 678), the energy W_e the gear takes up to its largest compression against the largest force. The nominal capacity is 152 kJ under 2 MN; the maximum, 183 kJ under the 'closing force' of 2.4 MN, is read as the same test's W_e at P_max = 2.4 MN, about where the Sh-2-V closes (2.38 MN). The gear stays open in both (a p2 below about 0.45 s2/m2 would close it before 2 MN). One p2 cannot meet both exactly: 152 kJ alone needs about 0.88 s2/m2, which gives about 198 kJ under 2.4 MN. Figure 1.45's 164 kJ at a start rate of 2.6 m/s comes from the endurance rig, whose masses are not given: two 100 t cars at 2.6 m/s bring 169 kJ in all, too little for 164 kJ in this gear and Sh-2-V's share: not checked. No release throttling (the booster acts while the gear compresses): the unloading line is (1 - eta) of the loading line.",
+        stroke: 0.120,
+        shape: Shape::PowerLaw { s0: 0.29e6, energy: 105e3, fullness: 105e3 / (1.58e6 * 0.120) },
+        eta: 0.125,
+        k_b: K_B_RUBBER,
+        car: Car::EightWheel,
+        c_housing: C_HOUSING,
+        booster: Some(BoosterSpec {
+            valve: 0.0,
+            law: BoosterLaw::Proportional,
+            fit: BoosterFit::Works { mass: 100e3, at: &[(2.0e6, 152e3), (2.4e6, 183e3)], in_pair: true },
+        }),
+        statements: &[
+            st(Claim::InitialForce { force: 0.29e6 }, 680, "static: initial force 0.29 MN at the beginning of the endurance test"),
+            st(Claim::FinalForce { force: 1.58e6 }, 680, "static: maximum force 1.58 MN"),
+            st(Claim::ClosureEnergy { energy: 105e3 }, 680, "static energy capacity 105 kJ"),
+            st(Claim::Eta { value: 0.125 }, 645, "hysteresis of silicone elastomer gears 10...15 %"),
+            st(
+                Claim::CollisionWork { mass: 100e3, force: 2.0e6, lo: 152e3, hi: 152e3, in_pair: true },
+                678,
+                "field test against Sh-2-V: nominal energy capacity 152 kJ",
+            ),
+            st(
+                Claim::CollisionWork { mass: 100e3, force: 2.4e6, lo: 183e3, hi: 183e3, in_pair: true },
+                678,
+                "maximum energy capacity 183 kJ under a closing force of 2.4 MN",
             ),
         ],
     },

@@ -11,10 +11,12 @@ pub struct Impact {
     pub max_gear: f64,
     /// Coupling compression x2 − x1 at which a force first appeared [m].
     pub first_contact: f64,
-    /// Work done on one gear of the first set up to the peak force [J]: the energy
-    /// capacity "under" that force that a collision test reads off its force-stroke
-    /// diagram (for a rate-dependent gear it is not the quasi-static area).
-    pub gear_work_at_peak: f64,
+    /// Work done on one gear of the first set up to its largest compression [J]: the
+    /// energy W_e that 10.1's car-collision test reads off the gear's force-stroke
+    /// diagram against the largest force P_max, the capacity "under" that force (for a
+    /// rate-dependent gear it is not the quasi-static area, and its force may peak
+    /// before the largest compression).
+    pub gear_work: f64,
 }
 
 /// Two cars of `mass` each, the hammer car (body 2) at `speed` against the other at
@@ -29,7 +31,7 @@ pub fn two_car_collision(c: &mut Coupling, mass: f64, speed: f64, h: f64, n_sub:
 /// `moving` [kg] (body 2) at `speed`: a locomotive against a cut, say.
 pub fn collision(c: &mut Coupling, at_rest: f64, moving: f64, speed: f64, h: f64, n_sub: usize) -> Impact {
     let (mut x1, mut x2, mut v1, mut v2) = (0.0f64, 0.0f64, 0.0f64, speed);
-    let mut impact = Impact { peak_force: 0.0, closed: false, max_gear: 0.0, first_contact: f64::NAN, gear_work_at_peak: 0.0 };
+    let mut impact = Impact { peak_force: 0.0, closed: false, max_gear: 0.0, first_contact: f64::NAN, gear_work: 0.0 };
     let (mut force, mut t) = (c.force(), 0.0);
     let (mut gear_work, mut x_gear) = (0.0, c.gear_compression());
     while t < 3.0 {
@@ -53,11 +55,11 @@ pub fn collision(c: &mut Coupling, at_rest: f64, moving: f64, speed: f64, h: f64
         v1 = v1h - force / at_rest * 0.5 * h;
         v2 = v2h + force / moving * 0.5 * h;
         t += h;
-        if force.abs() > impact.peak_force {
-            impact.peak_force = force.abs();
-            impact.gear_work_at_peak = gear_work;
+        impact.peak_force = impact.peak_force.max(force.abs());
+        if c.gear_compression() > impact.max_gear {
+            impact.max_gear = c.gear_compression();
+            impact.gear_work = gear_work;
         }
-        impact.max_gear = impact.max_gear.max(c.gear_compression());
         impact.closed |= c.branch() == Branch::Closed;
         if x1 - x2 >= 0.0 && t > h {
             break;

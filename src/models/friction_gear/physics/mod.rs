@@ -125,11 +125,15 @@ pub struct GearSet {
 /// differential valve is set for, beyond which the valve's slot opens and holds the
 /// force at S_v; on release its liquid returns through the valve freely (no force).
 /// Quasi-static loading meets almost no resistance, an impact a large one, as the
-/// chapter describes.
+/// chapter describes. A part p₂·S_f·ẋ² proportional to the friction unit's force S_f is
+/// (9.9)'s law S_R·(1 + p₂ẋ²), for a throttled elastomer whose static characteristic is
+/// the gear's loading line (the elastomer gears of lines 641-731).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Booster {
     /// β_h [N·s²/m²].
     pub beta: f64,
+    /// p₂ [s²/m²] of the part proportional to the friction unit's force.
+    pub p2: f64,
     /// The force S_v at which the differential valve opens [N] (infinite: none).
     pub valve: f64,
 }
@@ -138,27 +142,46 @@ impl Booster {
     /// The booster over one backward-Euler sub-step of `dt` from compression `from`; in
     /// no time it holds (rigid up to its valve).
     fn over(&self, dt: f64, from: f64) -> Boost {
-        Boost { beta_dt2: if dt > 0.0 { self.beta / (dt * dt) } else { f64::INFINITY }, valve: self.valve, from }
+        let per = |c: f64| {
+            if dt > 0.0 {
+                c / (dt * dt)
+            } else if c > 0.0 {
+                f64::INFINITY
+            } else {
+                0.0
+            }
+        };
+        Boost { beta_dt2: per(self.beta), p2_dt2: per(self.p2), valve: self.valve, from, rigid: dt <= 0.0 }
     }
 }
 
 /// A gear's booster over one backward-Euler sub-step of `dt` from compression `from`:
-/// its force at compression x, β_h·((x − from)/dt)² up to the valve, none for x ≤ from.
+/// its force at compression x with the friction unit at S_f, (β_h + p₂·S_f)·((x −
+/// from)/dt)² up to the valve, none for x ≤ from.
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Boost {
     beta_dt2: f64,
+    p2_dt2: f64,
     valve: f64,
     from: f64,
+    /// The sub-step takes no time: the booster is rigid up to its valve.
+    rigid: bool,
 }
 
 impl Boost {
-    fn force(&self, x: f64) -> f64 {
+    fn force(&self, x: f64, friction: f64) -> f64 {
         let d = x - self.from;
         if d <= 0.0 {
-            0.0
-        } else {
-            (self.beta_dt2 * d * d).min(self.valve)
+            return 0.0;
         }
+        let share = if self.p2_dt2 > 0.0 && friction > 0.0 { self.p2_dt2 * friction } else { 0.0 };
+        ((self.beta_dt2 + share) * d * d).min(self.valve)
+    }
+
+    /// Whether the force does not depend on the friction unit's (β_h alone): then each
+    /// piece of the gear's path has a closed-form crossing.
+    fn additive(&self) -> bool {
+        self.p2_dt2 == 0.0
     }
 }
 
@@ -588,11 +611,15 @@ impl Coupling {
             g.slip += set.law.friction_work(g.before.1, g.y);
         }
         // The booster's heat in one gear: its force at the sub-step's end over the gear's
-        // travel (backward Euler, as it was solved); it goes to the gear's housing.
-        let boost_heat = self.p.gears[0].booster.filter(|_| !free).map_or(0.0, |b| {
-            let (from, to) = (self.sets[0].before.0, self.sets[0].x);
+        // travel (backward Euler, as it was solved); it goes to the gear's housing. Its
+        // force is the part of the coupling's that the friction unit does not carry (the
+        // same as its law gives where it acted; none where the solve left it idle, as a
+        // rounding-sized inward step of an unloading gear, or in no time).
+        let boost_heat = self.p.gears[0].booster.filter(|_| !free).map_or(0.0, |_| {
+            let g = &self.sets[0];
+            let (from, to) = (g.before.0, g.x);
             if to > from {
-                b.over(dt, from).force(to) * (to - from)
+                (self.s.abs() - self.p.gears[0].law.k_b * (g.x - g.y)).max(0.0) * (to - from)
             } else {
                 0.0
             }

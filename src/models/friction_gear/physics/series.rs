@@ -168,7 +168,7 @@ impl Coupling {
     /// X(F), while the series line gives a decreasing F(X): one crossing, found piece by
     /// piece. Grasp releases move a gear on the way.
     pub(super) fn solve(&mut self, line: &Series) -> bool {
-        if self.sets.len() == 1 && self.p.plastic.is_none() {
+        if self.sets.len() == 1 && self.p.plastic.is_none() && line.boost.is_none_or(|b| b.additive()) {
             return self.solve_one(line);
         }
         if let Some(b) = line.boost {
@@ -229,7 +229,7 @@ impl Coupling {
             // While the gear loads, its booster takes part of the common force: the
             // friction unit carries the line's force less the booster's.
             let boost = line.boost.filter(|_| up);
-            let carried = |x: f64| line.force(a * x) - boost.map_or(0.0, |b| b.force(x));
+            let carried = |x: f64| line.force(a * x) - boost.map_or(0.0, |b| b.force(x, 0.0));
             let visit = |(xa, fa): (f64, f64), (xb, fb): (f64, f64), piece| {
                 last_piece = piece;
                 let beyond = if up { carried(xb) > fb } else { line.force(a * xb) < fb };
@@ -345,7 +345,10 @@ impl Coupling {
                 }
                 (up.last().unwrap().1, None)
             };
-            let force_at = |x: f64| friction_at(x).0 + boost.force(x);
+            let force_at = |x: f64| {
+                let f = friction_at(x).0;
+                f + boost.force(x, f)
+            };
             // The others' compressions at a force (the least where one sits on a flat);
             // None beyond a grasp release.
             let others = |f: f64| -> Option<f64> { paths[1..].iter().enumerate().map(|(j, p)| p.at(f).map(|s| count(j + 1) * s.0)).sum() };
@@ -363,7 +366,7 @@ impl Coupling {
             if excess(x_start) < 0.0 {
                 return None;
             }
-            if !boost.beta_dt2.is_finite() {
+            if boost.rigid {
                 // In no time the booster holds the gear up to its valve: the force first
                 // rises with the gear where it is.
                 let f_start = up[0].1;
@@ -432,7 +435,7 @@ impl Coupling {
             }
             let x0 = bisect_falling(excess, x_start, x_cap);
             let (friction, piece) = friction_at(x0);
-            self.place_boosted(&paths, line, (x0, friction + boost.force(x0), friction), false, piece);
+            self.place_boosted(&paths, line, (x0, friction + boost.force(x0, friction), friction), false, piece);
             return Some(true);
         }
     }
@@ -526,18 +529,18 @@ impl Coupling {
     }
 }
 
-/// Where a falling `g` (g(lo) ≥ 0 ≥ g(hi)) crosses zero, by bisection to the last bit.
-fn bisect_falling(g: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if mid <= lo || mid >= hi {
-            break;
-        }
-        if g(mid) > 0.0 {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
+/// Where a falling `g` (g(lo) ≥ 0 ≥ g(hi)) crosses zero: the Illinois iteration, to
+/// 1e-6 of a newton or the last bits of the argument (`g` is a force residual, smooth on
+/// each piece of the paths).
+fn bisect_falling(g: impl Fn(f64) -> f64, lo: f64, hi: f64) -> f64 {
+    let (g_lo, g_hi) = (g(lo), g(hi));
+    if g_lo <= 0.0 {
+        return lo;
     }
-    0.5 * (lo + hi)
+    if g_hi >= 0.0 {
+        return hi;
+    }
+    crate::numeric::illinois((lo, g_lo), (hi, g_hi), None, g, |a, b, f| {
+        f.abs() <= 1e-6 || (b - a).abs() <= 4.0 * f64::EPSILON * a.abs().max(b.abs())
+    })
 }

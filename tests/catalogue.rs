@@ -31,7 +31,7 @@ fn every_preset_meets_its_statements() {
             // the rest are fitted and exact.
             let tol = match st.claim {
                 Claim::Collision { .. } | Claim::ClosesAt { .. } => 0.055,
-                Claim::CollisionWork { .. } | Claim::AgainstCut { .. } => 0.05,
+                Claim::CollisionWork { .. } | Claim::AgainstCut { .. } | Claim::SpeedWork { .. } => 0.05,
                 _ => 1e-3,
             };
             if let Some(e) = row.error {

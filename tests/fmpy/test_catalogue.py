@@ -164,3 +164,22 @@ def test_a_locomotive_against_a_cut_leaves_the_stated_energy(preset):
         err = w / c["energy"] - 1
         print(f"{f.md.coSimulation.modelIdentifier} line {c['line']}: cut of {m / 1e3:.0f} t, {w / 1e3:.1f} kJ per gear vs {c['energy'] / 1e3:.0f} kJ ({100 * err:+.2f} %)")
         assert abs(err) < 0.05
+
+
+def test_an_elastomer_gear_takes_its_dynamic_capacity_at_its_nominal_rate(preset):
+    """73ZW (line 709): the dynamic capacity is what the gear takes at the nominal
+    collision rate, in 10.1's car-collision test against a run-in Sh-2-V (the preset's
+    DraftGearPair FMU); through the packaged FMU within 5 %."""
+    f0, claims = preset
+    for c in claims:
+        if c["kind"] != "speed_work":
+            continue
+        model = f0.md.coSimulation.modelIdentifier
+        f = Fmu(model.replace("DraftGear_", "DraftGearPair_")) if c["in_pair"] else f0
+        r = collision(f, f.slave(), c["mass"], c["mass"], c["speed"], 1e-4)
+        w = r["gear_work"]
+        err = min(0.0, w / c["lo"] - 1) + max(0.0, w / c["hi"] - 1)
+        print(f"{f.md.coSimulation.modelIdentifier} line {c['line']}: {c['speed']} m/s, {r['peak'] / 1e6:.2f} MN, {w / 1e3:.1f} kJ in the gear vs {c['lo'] / 1e3:.0f} kJ ({100 * err:+.2f} %)")
+        if f is not f0:
+            f.cleanup()
+        assert abs(err) < 0.05

@@ -423,6 +423,10 @@ fn booster_coefficient(s: &Spec, d: &GearData, b: BoosterSpec) -> Result<f64, St
                 }
                 (hi + lo, closed)
             }
+            BoosterFit::WorkAtSpeed { mass, speed, energy, in_pair } => {
+                let i = impact(&test_coupling(&g, in_pair), mass, mass, speed);
+                (i.gear_work / energy - 1.0, i.closed)
+            }
         }
     };
     // β_h over 1e3...1e8 N·s²/m²; p₂, whose force is S_f (about 1 MN) times more, over
@@ -598,6 +602,16 @@ pub fn evaluate(s: &Spec, d: &GearData) -> Vec<Row> {
                         Some(range_error(w, lo, hi)),
                     )
                 }
+                Claim::SpeedWork { mass, speed, lo, hi, in_pair } => {
+                    let i = impact(&test_coupling(d, in_pair), mass, mass, speed);
+                    let range = if lo == hi { format!("{:.1} kJ", lo * 1e-3) } else { format!("{:.0}...{:.0} kJ", lo * 1e-3, hi * 1e-3) };
+                    let against = if in_pair { ", against a run-in Sh-2-V" } else { "" };
+                    (
+                        format!("{range} at {speed:.2} m/s ({:.0} t cars{against})", mass * 1e-3),
+                        format!("{:.1} kJ in the gear, {:.2} MN, {:.1} mm", i.gear_work * 1e-3, i.peak_force * 1e-6, i.max_gear * 1e3),
+                        Some(range_error(i.gear_work, lo, hi)),
+                    )
+                }
                 Claim::AgainstCut { mass, car, speed, force, energy } => {
                     // The coupling of a vehicle of class `car` and a car of the spec's:
                     // their two sides of element k in series.
@@ -745,7 +759,7 @@ const NOT_IN_THE_CATALOGUE: &str = "
 | Sh-6-TO-4U | 448-450 | its assembly only: Sh-6-TO-4 with the housing and removable bottom held by dowels instead of the coupling bolt (the print calls it an option of itself: OCR for Sh-6-TO-4) | no figure of its own; the friction unit is Sh-6-TO-4's: use `DraftGear_Sh6TO4_*` |
 | PMKP-110's polymer support | 406-431 | five polyester elastomer blocks in place of PMK-110A's springs, over 20 kJ instead of 12 kJ | no stiffness or hysteresis of the blocks; the gear as a whole is `DraftGear_PMKP110`, whose 19 kJ returned from closure (with its eta 0.8, the contact stiffness's part included) agrees with a support of over 20 kJ. The 12 kJ of PMK-110A's spring set bounds that preset's return (its eta) |
 | H-60 / H-100 (Cardwell Westinghouse) | 522-544 | plate friction unit with a hydraulic insert and a straight differential valve (valve 6 on spring 2); strokes 82.5 / 121.2 mm; 110...120 / 130...140 kJ under 2.25 MN; the insert almost doubles the capacity of the spring-friction H-50 / H-80 (line 522); line 535 gives H-60 100 kJ under about 2.3 MN | no characteristic of the friction unit, the insert or the car is given, and the statements cannot all be met by a booster on a straight friction line. Measured (two 100 t cars, the eight-wheel class's element k): the collision's peak comes where the gear stops, its booster at rest, so each gear's work up to a peak F is at most F times the stroke x_f(F) at which the friction unit alone reaches F, 1.9 times the quasi-static capacity of a straight line from 100 kN; on a grid of beta_h from 3e4 to 4.4e6 N s2/m2 the booster reached at most 1.49 times it (friction unit of 57.5 kJ under 2.25 MN, H-60's stroke) and 1.52 times (80 kJ). 'Almost doubles' needs a friction line that stiffens strongly, which the text does not give. Line 535's 100 kJ under about 2.3 MN is less than line 544's 110...120 kJ under the lower 2.25 MN, which no gear can be (the capacity under a force grows with the force) |
-| DC-12A, EPA-120 / APE-120I, SR-24, 73ZW (elastomer) | 641-731 | e.g. DC-12A 120 kJ at 1.6 MN over 110 mm; EPA-120 152 / 183 kJ (2.4 MN) dynamic, 105 kJ static; SR-24 117 kJ under 2.25 MN, 3.18 MN at 3.12 m/s; 73ZW 90 mm, 130 kJ dynamic, 200 kN initial, 1 MN static | rate-dependent (throttled elastomer): the (9.9) model's family, not the friction engine; not fitted yet |
+| DC-12A, SR-24 (elastomer) | 659-693 | DC-12A: 120 kJ under 1.6 MN over its 110 mm stroke (Figure 1.42, static and dynamic curves not given as numbers); SR-24: 82 mm, 117 kJ under 2.25 MN, 3.18 MN at 3.12 m/s for loaded cars of unstated mass | no static characteristic for either (the elastomer presets EPA-120 and 73ZW are built on their static lines, with the booster's part proportional to the elastomer's force for the throttling), and SR-24's speed has no car mass; APE-120I is named beside EPA-120 without figures of its own |
 | Freightmaster (hydraulic) | 733-749 | strokes 178 / 254 / 381 mm; 2.23 MN at 4.73 / 5.8 m/s (no car mass) | a hydraulic end-of-car gear; no car mass for its speeds |
 ";
 
@@ -776,6 +790,10 @@ pub fn claims_json() -> String {
                 }
                 Claim::CollisionWork { mass, force, lo, hi, in_pair } => Some(format!(
                     "{{\"kind\": \"collision_work\", \"mass\": {mass:?}, \"force\": {force:?}, \"lo\": {lo:?}, \"hi\": {hi:?}, \"in_pair\": {in_pair}, \"line\": {}}}",
+                    st.line
+                )),
+                Claim::SpeedWork { mass, speed, lo, hi, in_pair } => Some(format!(
+                    "{{\"kind\": \"speed_work\", \"mass\": {mass:?}, \"speed\": {speed:?}, \"lo\": {lo:?}, \"hi\": {hi:?}, \"in_pair\": {in_pair}, \"line\": {}}}",
                     st.line
                 )),
                 // The coupling's k_k is per car side, halved for two cars: the two sides in

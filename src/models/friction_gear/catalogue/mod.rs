@@ -103,6 +103,9 @@ pub enum BoosterFit {
     /// the gear takes the energy (10.1's W_e; `in_pair`: against the run-in Sh-2-V, as
     /// in 10.1's car-collision test), the largest error as small as it can be.
     Works { mass: f64, at: &'static [(f64, f64)], in_pair: bool },
+    /// Two cars of `mass`, one at `speed`: the gear takes `energy` (10.1's W_e;
+    /// `in_pair` as for `Works`).
+    WorkAtSpeed { mass: f64, speed: f64, energy: f64, in_pair: bool },
 }
 
 /// Something the monograph says about a gear, to check the preset against.
@@ -141,6 +144,8 @@ pub enum Claim {
     /// have the gear, or (`in_pair`) the hammer car a run-in Sh-2-V, as 10.1's
     /// car-collision test has it (the `DraftGearPair` coupling).
     CollisionWork { mass: f64, force: f64, lo: f64, hi: f64, in_pair: bool },
+    /// As `CollisionWork`, at a stated collision `speed` [m/s] instead of a force.
+    SpeedWork { mass: f64, speed: f64, lo: f64, hi: f64, in_pair: bool },
     /// A vehicle of `mass` of class `car` at `speed` against a cut of cars at rest (the
     /// spec's class), whose mass is solved for the peak `force`: each gear's work up to
     /// the peak is `energy` [J].
@@ -293,6 +298,7 @@ pub const PAIR_IDS: [&str; N_PRESETS] = [
     "DraftGearPair_RF431CF_Dynamic",
     "DraftGearPair_PGF4",
     "DraftGearPair_EPA120",
+    "DraftGearPair_73ZW",
 ];
 
 const PAIR_SUMMARY: &str = "Car-collision test coupling (10.1): gear 1 is the catalogue gear under test on the test car, \

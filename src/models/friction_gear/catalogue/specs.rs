@@ -7,7 +7,7 @@ use super::*;
 /// closure (see the run-in preset's choices).
 const ETA_PMK110A: f64 = 0.935;
 
-pub const SPECS: [Spec; 22] = [
+pub const SPECS: [Spec; 23] = [
     Spec {
         id: "DraftGear_Sh1TM_RunIn",
         name: "Sh-1-TM, run in",
@@ -400,6 +400,32 @@ pub const SPECS: [Spec; 22] = [
                 Claim::CollisionWork { mass: 100e3, force: 2.4e6, lo: 183e3, hi: 183e3, in_pair: true },
                 678,
                 "maximum energy capacity 183 kJ under a closing force of 2.4 MN",
+            ),
+        ],
+    },
+    Spec {
+        id: "DraftGear_73ZW",
+        name: "73ZW (KAMAX), elastomer",
+        summary: "73ZW elastomeric draft gear (KAMAX, KZE-5-R2-1 absorber) for Russian freight and tank cars (90 mm stroke).",
+        choices: "The static characteristic is not drawn: straight from the 200 kN starting tension to the 1 MN static resistance force at the 90 mm stroke (54 kJ). eta = 0.125 as EPA-120's (the 10...15 % hysteresis of elastomer gears, line 645). The throttling is the booster's part proportional to the elastomer's force, p2*S_f*v^2, as EPA-120's; p2 is fitted so that the gear takes its dynamic capacity, 130 kJ, at the nominal collision rate of 3 m/s in 10.1's car-collision test (two 100 t cars, a run-in Sh-2-V on the hammer car: the text names no test).",
+        stroke: 0.090,
+        shape: Shape::ClosureEnergy { s0: 200e3, energy: 54e3 },
+        eta: 0.125,
+        k_b: K_B_RUBBER,
+        car: Car::EightWheel,
+        c_housing: C_HOUSING,
+        booster: Some(BoosterSpec {
+            valve: 0.0,
+            law: BoosterLaw::Proportional,
+            fit: BoosterFit::WorkAtSpeed { mass: 100e3, speed: 3.0, energy: 130e3, in_pair: true },
+        }),
+        statements: &[
+            st(Claim::InitialForce { force: 200e3 }, 709, "starting tension force 200 kN"),
+            st(Claim::FinalForce { force: 1.0e6 }, 709, "static resistance force 1000 kN"),
+            st(
+                Claim::SpeedWork { mass: 100e3, speed: 3.0, lo: 130e3, hi: 130e3, in_pair: true },
+                709,
+                "dynamic capacity 130 kJ, nominal collision rate 3 m/s",
             ),
         ],
     },

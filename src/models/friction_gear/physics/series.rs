@@ -116,10 +116,16 @@ impl Coupling {
 
     /// Each gear set's response over all forces from its state.
     pub(super) fn paths(&self) -> Vec<GearPath> {
+        self.paths_from(0)
+    }
+
+    /// [`Coupling::paths`] of the sets from `first` on.
+    fn paths_from(&self, first: usize) -> Vec<GearPath> {
         self.p
             .gears
             .iter()
             .zip(&self.sets)
+            .skip(first)
             .map(|(set, g)| {
                 let mut v = vec![(g.x, set.law.k_b * (g.x - g.y))];
                 let mut pieces = vec![];
@@ -312,7 +318,11 @@ impl Coupling {
     /// rise: the booster is idle and `solve`'s paths hold.
     fn solve_boosted(&mut self, line: &Series, boost: Boost) -> Option<bool> {
         loop {
-            let mut paths = self.paths();
+            // The first set's own path is walked below; in its place a stand-in, so that
+            // the others keep their indices (its placement is overwritten).
+            let stand_in = GearPath { v: vec![(self.sets[0].x, 0.0)], pieces: vec![], end: End::Closure };
+            let mut paths = vec![stand_in];
+            paths.extend(self.paths_from(1));
             if let Some(pl) = &self.p.plastic {
                 let (yield_force, h) = self.yield_force(pl);
                 paths.push(plastic_path(yield_force, h, self.residual[self.side()]));

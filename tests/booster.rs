@@ -6,6 +6,8 @@ mod common;
 
 use common::suite::Rng;
 use railfmu::models::friction_gear::catalogue::{index, params_of, FITTED};
+use railfmu::models::friction_gear::curve::Curve;
+use railfmu::models::friction_gear::gear::GearLaw;
 use railfmu::models::friction_gear::physics::{two_car_collision, Booster, Coupling};
 
 /// One run-in PF-4 (the friction gear PGF is built on) without a dashpot in element k,
@@ -221,50 +223,95 @@ fn the_series_solution_with_a_booster_is_the_one_gear_solution_when_the_rest_is_
 }
 
 #[test]
-fn a_booster_gear_against_a_plain_one_balances_its_energy_on_random_paths() {
+fn a_booster_gear_against_a_plain_one_does_the_work_of_its_force_on_random_paths() {
     // Random ramps in and out (steps of 2...50 us, rates up to 4 m/s, a jump in no time
-    // now and then, reversals inside the stroke and at closure; element k yielding at
-    // 1.2 MN in half the cases): W = E_abs + E_stored within 1e-6 of the work turned
-    // over at every step, and the booster's heat in gear 1's housing.
-    // Cases 8...11 have a part proportional to the friction unit's force, and jumps of a
+    // now and then, reversals inside the stroke and at closure). Cases 4...7: element k
+    // yields at 1.2 MN (6 and 7 without hardening: a flat of the series at the yield
+    // force); 8...11: a part proportional to the friction unit's force, with jumps of a
     // rounding's size between the steps (as a host's inputs make at each communication
-    // point).
+    // point), 10 and 11 yielding too; 12 and 13: the second gear grasps and lets go (a
+    // descending table, (2.9)). W, which the model books as E_abs + E_stored, is checked
+    // against the trapezoid of the force over the input path, and the booster's heat is in
+    // gear 1's housing.
     let mut rng = Rng(0x5eed_b005);
-    for case in 0..12 {
+    for case in 0..14 {
         let valve = if case % 2 == 0 { 6e5 } else { f64::INFINITY };
         let (beta, p2) = if case >= 8 { (rng.range(0.0, 2e5), rng.range(0.2, 2.0)) } else { (rng.range(1e5, 1e6), 0.0) };
         let mut c = booster_against("DraftGear_Sh2V_RunIn", Some(Booster { beta, p2, valve }));
-        if (4..8).contains(&case) || case >= 10 {
+        if (4..8).contains(&case) || (10..12).contains(&case) {
             let k_k = c.p.k_k;
-            c.p.plastic = Some(railfmu::models::friction_gear::physics::Plastic { s_s: 1.2e6, k_ks: 0.1 * k_k });
+            let k_ks = if (6..8).contains(&case) { 0.0 } else { 0.1 * k_k };
+            c.p.plastic = Some(railfmu::models::friction_gear::physics::Plastic { s_s: 1.2e6, k_ks });
         }
-        let (mut q, mut turned) = (0.0f64, 0.0f64);
-        let mut w_last = 0.0;
+        if case >= 12 {
+            let loading = Curve::new(vec![(0.0, 1e5), (0.03, 1.0e6), (0.04, 0.7e6), (0.09, 1.8e6)]).unwrap();
+            let unloading = loading.scaled(0.2);
+            c.p.gears[1].law = GearLaw::new(loading, unloading, 2e9).unwrap();
+            c = Coupling::new(c.p.clone(), 0.0, 293.15);
+        }
+        let (mut q, mut turned, mut trapezoid, mut worst) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+        let mut at = 0.0f64;
+        let mut step = |c: &mut Coupling, to: f64, dt: f64, turned: &mut f64, trapezoid: &mut f64| {
+            let (s0, w0) = (c.force(), c.work());
+            c.move_to(to, dt);
+            *trapezoid += 0.5 * (s0 + c.force()) * (to - at);
+            *turned += (c.work() - w0).abs();
+            at = to;
+        };
         for _ in 0..40 {
             let target = -rng.range(0.0, 0.24);
             let rate = rng.range(0.05, 4.0);
             while (q - target).abs() > 1e-12 {
                 let dt = rng.range(2e-6, 5e-5);
                 q = if q > target { (q - rate * dt).max(target) } else { (q + rate * dt).min(target) };
-                c.move_to(q, if rng.next() < 0.05 { 0.0 } else { dt });
+                step(&mut c, q, if rng.next() < 0.05 { 0.0 } else { dt }, &mut turned, &mut trapezoid);
                 if case >= 8 && rng.next() < 0.3 {
-                    c.move_to(q * (1.0 + 1e-15 * rng.range(-1.0, 1.0)), 0.0);
+                    step(&mut c, q * (1.0 + 1e-15 * rng.range(-1.0, 1.0)), 0.0, &mut turned, &mut trapezoid);
                 }
-                turned += (c.work() - w_last).abs();
-                w_last = c.work();
-                let gap = c.work() - c.dissipated() - c.stored();
-                assert!(gap.abs() <= 1e-6 * turned.max(1.0), "case {case}: W - E_abs - E_stored = {gap} J of {turned} J turned over");
+                assert!(c.work().is_finite() && c.stored().is_finite(), "case {case}: W = {}", c.work());
             }
+            worst = worst.max((c.work() - trapezoid).abs() / turned.max(1.0));
         }
         let one_gear = c.sets[0].friction / c.p.gears[0].count;
         let h = c.housing();
         let housing_heat = c.p.gears[0].thermal.capacity * (h.temperature - 293.15) + h.heat_lost;
         assert!((housing_heat - one_gear).abs() < 1e-9 * one_gear, "{housing_heat} vs {one_gear}");
         println!(
-            "case {case}: {:.1} kJ turned over, gear 1 heat {:.1} kJ, gear 2 {:.1} kJ",
+            "case {case}: {:.1} kJ turned over, W against the trapezoid {worst:.2e} of it, gear 1 heat {:.1} kJ, gear 2 {:.1} kJ, residual {:?}, {} grasp releases",
             turned * 1e-3,
             one_gear * 1e-3,
-            c.sets[1].friction * 1e-3
+            c.sets[1].friction * 1e-3,
+            c.residual(),
+            c.jumps()
         );
+        assert!(worst < WORK_TOLERANCE, "case {case}: W is {worst:.2e} of the work turned over off the trapezoid of the force");
+        assert!(case < 12 || c.jumps() > 0, "case {case}: the second gear never let go");
     }
+}
+
+/// How far W may lie from the trapezoid of the force over random paths of sub-steps up
+/// to 50 us, relative to the work turned over: the trapezoid's own error and the
+/// booster's first-order heat (backward Euler).
+/// (At most 1.6e-4 measured.)
+const WORK_TOLERANCE: f64 = 1e-3;
+
+#[test]
+fn a_preload_compresses_a_booster_gear_quasi_statically() {
+    // The start offset is a preload applied before the start: quasi-static, so the
+    // booster (rigid in no time) does not hold the gear; PGF-4 starts as PF-4 does.
+    let start = |booster: Option<Booster>| {
+        let mut p = params_of(&FITTED[index("DraftGear_PF4_RunIn")]);
+        p.gears[0].booster = booster;
+        let c = Coupling::new(p, -0.06, 293.15);
+        (c.force(), c.gear_compression())
+    };
+    let (plain, boosted) = (start(None), start(Some(Booster { beta: 4e5, p2: 0.5, valve: f64::INFINITY })));
+    println!(
+        "preload of 60 mm: {:.1} kN at {:.2} mm / {:.1} kN at {:.2} mm",
+        plain.0 * 1e-3,
+        plain.1 * 1e3,
+        boosted.0 * 1e-3,
+        boosted.1 * 1e3
+    );
+    assert!(plain.1 > 0.01 && plain == boosted);
 }

@@ -42,8 +42,9 @@ fn every_preset_meets_its_statements() {
 }
 
 /// The measure of the booster gear's capacity claims: without a booster (a force that
-/// does not depend on the rate) each gear's work up to a collision's peak is the area
-/// under the quasi-static loading line up to the peak force; PGF-4's booster, on the
+/// does not depend on the rate) each gear's work up to its largest compression in a
+/// collision (10.1's W_e) is the area under the quasi-static loading line up to the peak
+/// force; PGF-4's booster, on the
 /// same friction unit, takes 1.4 times it to the same 2 MN, and none of it
 /// quasi-statically.
 #[test]

@@ -72,7 +72,7 @@ pub const BOOSTER_VARIABLES: [Variable; 3] = [
         1e10,
         "N.s2/m2",
         "kN.s2/m2",
-        "Hydraulic booster inside each gear, in parallel with its friction unit (hydro-friction gears PGF, H-60/H-100): its force beta_h*(dx/dt)^2 while the gear compresses, none on release; > 0 steps on the grid (h_max, or 10 us when h_max = 0); 0: no booster",
+        "Hydraulic booster inside each gear, in parallel with its friction unit (hydro-friction gears PGF, H-60/H-100): its force beta_h*(dx/dt)^2 while the gear compresses, none on release; a booster (this or booster_p2 > 0) steps on the grid (h_max, or 10 us when h_max = 0); both 0: no booster",
     ),
     Variable::parameter(
         "booster_valve",
@@ -94,7 +94,7 @@ pub const BOOSTER_VARIABLES: [Variable; 3] = [
     ),
 ];
 
-/// The booster of the first gear set of `p` from its two parameters at `at` (named
+/// The booster of the first gear set of `p` from its three parameters at `at` (named
 /// `names`), checked. It may stand beside a spring part, a second gear and element k's
 /// plasticity: the series solution takes the first set's compression as its unknown
 /// while the booster acts.

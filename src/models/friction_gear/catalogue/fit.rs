@@ -398,10 +398,11 @@ pub fn fit(s: &Spec, k_side: f64) -> Result<GearData, String> {
 /// Neither a collision's peak force nor the gear's work is monotonic in it (a strong
 /// booster peaks at the first contact, a weak one lets the gear close before the
 /// force), so: the first sign change of the criterion on a log grid (four points a
-/// decade, from the weakest booster up, skipping coefficients at which a fitted collision
-/// closes the gear), then the Illinois iteration in its log. For a stated collision the
-/// criterion is the peak's error; for stated works, the largest error plus the most
-/// negative one (zero where the largest error is least, as for the class stiffness).
+/// decade, from the weakest booster up, skipping coefficients at which a stated work's
+/// collision closes the gear), then the Illinois iteration in its log. For a stated
+/// collision the criterion is the peak's error; for stated works, the largest error plus
+/// the most negative one (zero where the largest error is least, as for the class
+/// stiffness).
 fn booster_coefficient(s: &Spec, d: &GearData, b: BoosterSpec) -> Result<f64, String> {
     let with = |c: f64| match b.law {
         BoosterLaw::Quadratic => GearData { booster_beta: c, ..*d },
@@ -588,7 +589,7 @@ pub fn evaluate(s: &Spec, d: &GearData) -> Vec<Row> {
                 }
                 Claim::Eta { value } => {
                     let eta = whole_eta(d);
-                    (format!("{value:.2}"), format!("{eta:.3}"), Some(eta / value - 1.0))
+                    (format!("{value}"), format!("{eta:.3}"), Some(eta / value - 1.0))
                 }
                 Claim::CollisionWork { mass, force, lo, hi, in_pair } => {
                     let p = test_coupling(d, in_pair);
@@ -704,10 +705,12 @@ split into one FMU per car agree. The gear's loading line goes through the state
 where a closure speed is stated, the line stiffens, and where it reaches its stated point is solved by bisection on\n\
 simulated collisions. Energy capacity is the area under the quasi-static loading line up to the force (10.1, line\n\
 2688); collision and closure speeds come from simulated collisions of two equal cars, one at rest, both with the\n\
-preset's gear (velocity Verlet, 0.1 ms). A gear with a hydraulic booster (its force rises with the rate) has its\n\
-booster's beta_h fitted to a stated collision, and a capacity stated beside collision tests is each gear's work up to\n\
-the collision's peak. Errors are against the stated value (against the nearer end of a stated range); a bound is named\n\
-where the wording is one (\"enough for\").\n\n",
+preset's gear (velocity Verlet, 0.1 ms). A gear with a booster (a force that rises with the rate: the hydro-friction\n\
+booster's beta_h*v^2, or for the elastomer gears a part proportional to the gear's force, p2*S*v^2) has its coefficient\n\
+fitted to stated collisions; a capacity stated beside collision tests is 10.1's W_e, the gear's work up to its largest\n\
+compression in the collision that reaches the force, both cars with the gear or, as 10.1's car-collision test has it,\n\
+against a run-in Sh-2-V on the hammer car. Errors are against the stated value (against the nearer end of a stated\n\
+range); a bound is named where the wording is one (\"enough for\").\n\n",
     );
     md.push_str(&format!("Common choices: {COMMON_CHOICES}\n\n"));
     md.push_str("| car class | k_k per car side MN/m | beta_k per side kN s/m | from |\n|---|---|---|---|\n");

@@ -441,7 +441,7 @@ pub const FITTED: [GearData; 23] = [
         n_s: 0,
         booster_beta: 0.0,
         booster_valve: 0.0,
-        booster_p2: 1.024582987394962,
+        booster_p2: 1.0245829874116932,
     },
     // 73ZW (KAMAX), elastomer
     GearData {
@@ -461,6 +461,6 @@ pub const FITTED: [GearData; 23] = [
         n_s: 0,
         booster_beta: 0.0,
         booster_valve: 0.0,
-        booster_p2: 4.0241572241081975,
+        booster_p2: 4.0241572245768875,
     },
 ];

@@ -116,6 +116,8 @@ pub struct GearSet {
     /// How the law runs in as friction work accumulates (None: it stays as it is).
     pub running_in: Option<RunningIn>,
     /// A hydraulic booster inside each gear of the set (None: a plain friction gear).
+    /// Only the first set's acts (the series solution takes that set's compression as
+    /// its unknown while it does); the layouts put it there.
     pub booster: Option<Booster>,
 }
 
@@ -151,7 +153,10 @@ impl Booster {
                 0.0
             }
         };
-        Boost { beta_dt2: per(self.beta), p2_dt2: per(self.p2), valve: self.valve, from, rigid: dt <= 0.0 }
+        let (beta_dt2, p2_dt2) = (per(self.beta), per(self.p2));
+        // Rigid where a coefficient is infinite: in no time, or a sub-step so short that
+        // c/dt² overflows.
+        Boost { beta_dt2, p2_dt2, valve: self.valve, from, rigid: !beta_dt2.is_finite() || !p2_dt2.is_finite() }
     }
 }
 
@@ -164,7 +169,8 @@ struct Boost {
     p2_dt2: f64,
     valve: f64,
     from: f64,
-    /// The sub-step takes no time: the booster is rigid up to its valve.
+    /// The sub-step takes no time (or too little for c/dt²): the booster is rigid up to
+    /// its valve.
     rigid: bool,
 }
 
@@ -236,7 +242,7 @@ impl CouplingParams {
     /// Whether the coupling has a rate-dependent part without a closed form along a
     /// piece of path ((I.4)'s viscous term, a gear's booster): it steps on a grid.
     pub fn needs_grid(&self) -> bool {
-        self.beta_k_q > 0.0 || self.gears.iter().any(|g| g.booster.is_some())
+        self.beta_k_q > 0.0 || self.gears[0].booster.is_some()
     }
 
     /// The first gear set's characteristic.
@@ -430,7 +436,11 @@ impl Coupling {
         // Start from the unloaded gears at q0: the initial displacement is applied as a
         // quasi-static preload before the start: its friction is not counted, and W starts
         // at the energy it leaves behind, so that W = E_abs + E_stored from the start.
+        // (A booster would hold the gear rigid in no time: a preload is quasi-static, so
+        // it is applied without it.)
+        let booster = c.p.gears[0].booster.take();
         c.move_to(q0, 0.0);
+        c.p.gears[0].booster = booster;
         c.viscous = 0.0;
         for g in &mut c.sets {
             g.friction = 0.0;
@@ -556,10 +566,12 @@ impl Coupling {
             // (I.5) by backward Euler: F = k_k·q_k' + β_k·(q_k' − q_k)/dt. In no time
             // (dt = 0) the structure keeps its rate, and its viscous force with it.
             let (kk, c) = if dt > 0.0 { (self.p.k_k + beta / dt, beta / dt * q_k_old) } else { (self.p.k_k, -beta * rate_old) };
-            // The first gear set's booster.
-            let boost = self.p.gears[0].booster.map(|b| b.over(dt, self.sets[0].x));
-            let line = |sigma: f64| Series { kk, w: sigma * u, c: sigma * c, boost };
-            if !self.solve(&line(self.sigma)) {
+            // The first gear set's booster, from where that set starts the sub-step.
+            let booster = self.p.gears[0].booster;
+            let boost = |from: f64| booster.map(|b| b.over(dt, from));
+            let line = |sigma: f64, from: f64| Series { kk, w: sigma * u, c: sigma * c, boost: boost(from) };
+            let x_start = self.sets[0].x;
+            if !self.solve(&line(self.sigma, x_start)) {
                 // The force passes through zero: each side unloads to rest, the other
                 // side loads from rest.
                 for (set, g) in self.p.gears.iter().zip(self.sets.iter_mut()) {
@@ -572,7 +584,8 @@ impl Coupling {
                 // it: element k springing back cannot bridge the free play (without this
                 // check the backward-Euler rate of the relaxing element made a spurious
                 // spike of the other sign as the cars parted).
-                if (half_gap > 0.0 && self.sigma * u <= 0.0) || !self.acts_on(self.sigma) || !self.solve(&line(self.sigma)) {
+                // The other side's gears load from rest: their booster from 0.
+                if (half_gap > 0.0 && self.sigma * u <= 0.0) || !self.acts_on(self.sigma) || !self.solve(&line(self.sigma, 0.0)) {
                     // In contact on neither side: the free play widened by the residual
                     // deformations of element k (I.3), or a one-sided coupling in tension.
                     for g in &mut self.sets {
@@ -612,14 +625,18 @@ impl Coupling {
         }
         // The booster's heat in one gear: its force at the sub-step's end over the gear's
         // travel (backward Euler, as it was solved); it goes to the gear's housing. Its
-        // force is the part of the coupling's that the friction unit does not carry (the
-        // same as its law gives where it acted; none where the solve left it idle, as a
-        // rounding-sized inward step of an unloading gear, or in no time).
-        let boost_heat = self.p.gears[0].booster.filter(|_| !free).map_or(0.0, |_| {
+        // force is what its law gives, but no more than the part of the coupling's force
+        // that the friction unit does not carry: none where the solve left it idle (a
+        // rounding-sized inward step of an unloading gear), and not the solid gear's
+        // reaction on the sub-step that closes it. In no time it is rigid up to its
+        // valve: it takes heat only if the valve opened.
+        let boost_heat = self.p.gears[0].booster.filter(|_| !free).map_or(0.0, |b| {
             let g = &self.sets[0];
             let (from, to) = (g.before.0, g.x);
             if to > from {
-                (self.s.abs() - self.p.gears[0].law.k_b * (g.x - g.y)).max(0.0) * (to - from)
+                let friction = self.p.gears[0].law.k_b * (g.x - g.y);
+                let share = (self.s.abs() - friction).max(0.0);
+                share.min(b.over(dt, from).force(to, friction)) * (to - from)
             } else {
                 0.0
             }

@@ -21,6 +21,28 @@ fn plastic_path(yield_force: f64, h: f64, residual: f64) -> GearPath {
     }
 }
 
+/// Rounding leaves the gears' shared levels (the common force of their states, a flat
+/// both sit on) a few ulps apart from path to path; snapped to one value, so that a flat
+/// of one gear is flat at the level the other gears see.
+fn snap_levels(paths: &mut [GearPath]) {
+    let mut all: Vec<f64> = paths.iter().flat_map(|p| p.v.iter().map(|v| v.1)).collect();
+    all.sort_by(f64::total_cmp);
+    let mut reps: Vec<f64> = vec![];
+    for f in all {
+        if reps.last().is_none_or(|&r| f - r > 1e-9 * r.abs().max(1.0)) {
+            reps.push(f);
+        }
+    }
+    for p in paths {
+        for v in &mut p.v {
+            let i = reps.partition_point(|&r| r <= v.1).saturating_sub(1);
+            if (v.1 - reps[i]).abs() <= 1e-9 * reps[i].abs().max(1.0) {
+                v.1 = reps[i];
+            }
+        }
+    }
+}
+
 /// Rounding leaves pieces of no length where a gear sits on a junction (a stuck line
 /// meeting its branch a few ulps on): merged, so that no step walks them.
 fn dedup_vertices(verts: &mut Vec<(f64, f64, Vec<f64>)>) {
@@ -57,25 +79,7 @@ impl Coupling {
             let jump_at_top = matches!(paths[0].end, End::Jump { .. });
             return Combined { paths, verts, jump_at_top };
         }
-        // Rounding leaves the gears' shared levels (the common force of their states, a
-        // flat both sit on) a few ulps apart from path to path; snapped to one value, so
-        // that a flat of one gear is flat at the level the other gears see.
-        let mut all: Vec<f64> = paths.iter().flat_map(|p| p.v.iter().map(|v| v.1)).collect();
-        all.sort_by(f64::total_cmp);
-        let mut reps: Vec<f64> = vec![];
-        for f in all {
-            if reps.last().is_none_or(|&r| f - r > 1e-9 * r.abs().max(1.0)) {
-                reps.push(f);
-            }
-        }
-        for p in &mut paths {
-            for v in &mut p.v {
-                let i = reps.partition_point(|&r| r <= v.1).saturating_sub(1);
-                if (v.1 - reps[i]).abs() <= 1e-9 * reps[i].abs().max(1.0) {
-                    v.1 = reps[i];
-                }
-            }
-        }
+        snap_levels(&mut paths);
         let count = |i: usize| self.p.gears.get(i).map_or(1.0, |g| g.count);
         // The lowest force at which a gear lets go of a grasp (2.9).
         let cap = paths.iter().filter(|p| matches!(p.end, End::Jump { .. })).map(|p| p.v.last().unwrap().1).fold(f64::INFINITY, f64::min);
@@ -327,6 +331,8 @@ impl Coupling {
                 let (yield_force, h) = self.yield_force(pl);
                 paths.push(plastic_path(yield_force, h, self.residual[self.side()]));
             }
+            // The others' shared levels as one (their flats at one level each).
+            snap_levels(&mut paths[1..]);
             let counts: Vec<f64> = self.p.gears.iter().map(|g| g.count).collect();
             let count = |i: usize| counts.get(i).copied().unwrap_or(1.0);
             let law = &self.p.gears[0].law;
@@ -341,8 +347,9 @@ impl Coupling {
                 false
             });
             if kinds.is_empty() {
-                // Closed already: no piece up, the last piece is the one it closed on.
-                kinds.push(Piece::Loading);
+                // No piece up (at a grasp junction that lets go at once): a piece of no
+                // length, so that its end is reached at once.
+                kinds.push(Piece::Stuck(y_start));
                 up.push(up[0]);
             }
             // Its friction unit's force at x on that path, and the piece it is on.
@@ -367,12 +374,17 @@ impl Coupling {
                 .filter(|p| matches!(p.end, End::Jump { .. }))
                 .map(|p| p.v.last().unwrap().1)
                 .fold(f64::INFINITY, f64::min);
+            // The levels of the others' flats (a post-release slide, a plastic part without
+            // hardening): the residuals jump there, and a crossing in the jump sits on the
+            // flat at its level exactly, the flat taking what the line asks for.
+            let flats: Vec<f64> =
+                paths[1..].iter().flat_map(|p| p.v.windows(2).filter(|w| w[0].1 == w[1].1 && w[1].0 > w[0].0).map(|w| w[0].1)).collect();
+            let on_flat = |f: f64| flats.iter().copied().find(|&l| (f - l).abs() <= 1e-9 * l.abs().max(1.0));
             let a0 = count(0);
-            // The series line's excess over the first set's force with x₀ = x.
-            let excess = |x: f64| -> f64 {
-                let f = force_at(x);
-                others(f).map_or(f64::NEG_INFINITY, |o| line.force(a0 * x + o) - f)
-            };
+            // The series line's force over `f` with the first set at x and the others at f.
+            let line_excess = |x: f64, f: f64| others(f).map_or(f64::NEG_INFINITY, |o| line.force(a0 * x + o) - f);
+            // The same with the first set's own force at x.
+            let excess = |x: f64| line_excess(x, force_at(x));
             if excess(x_start) < 0.0 {
                 return None;
             }
@@ -380,7 +392,7 @@ impl Coupling {
                 // In no time the booster holds the gear up to its valve: the force first
                 // rises with the gear where it is.
                 let f_start = up[0].1;
-                let at_start = |f: f64| others(f).map_or(f64::NEG_INFINITY, |o| line.force(a0 * x_start + o) - f);
+                let at_start = |f: f64| line_excess(x_start, f);
                 let f_held = (f_start + boost.valve).min(cap);
                 if at_start(f_held) <= 0.0 || !boost.valve.is_finite() {
                     let f_high = others(f_start).map_or(f_start, |o| line.force(a0 * x_start + o)).min(f_held);
@@ -390,6 +402,7 @@ impl Coupling {
                         continue;
                     }
                     let f = bisect_falling(at_start, f_start, f_high);
+                    let f = on_flat(f).unwrap_or(f);
                     let piece = kinds.first().copied();
                     self.place_boosted(&paths, line, (x_start, f, f_start), false, piece);
                     return Some(true);
@@ -429,7 +442,7 @@ impl Coupling {
                     }
                     _ => {
                         // The first set closes; the force rises on through the others.
-                        let f_line = |f: f64| others(f).map_or(f64::NEG_INFINITY, |o| line.force(a0 * x_top + o) - f);
+                        let f_line = |f: f64| line_excess(x_top, f);
                         let f_low = force_at(x_top);
                         let f_high = others(f_low).map_or(f_low, |o| line.force(a0 * x_top + o)).min(cap);
                         if f_line(f_high) > 0.0 {
@@ -437,15 +450,21 @@ impl Coupling {
                             continue;
                         }
                         let f = bisect_falling(f_line, f_low, f_high);
+                        let f = on_flat(f).unwrap_or(f);
                         let last = kinds.last().copied();
                         self.place_boosted(&paths, line, (x_top, f, up.last().unwrap().1), true, last);
                         return Some(true);
                     }
                 }
             }
-            let x0 = bisect_falling(excess, x_start, x_cap);
+            let mut x0 = bisect_falling(excess, x_start, x_cap);
+            let mut f = force_at(x0);
+            if let Some(level) = on_flat(f) {
+                x0 = bisect_falling(|x| level - force_at(x), x_start, x_cap);
+                f = level;
+            }
             let (friction, piece) = friction_at(x0);
-            self.place_boosted(&paths, line, (x0, friction + boost.force(x0, friction), friction), false, piece);
+            self.place_boosted(&paths, line, (x0, f, friction), false, piece);
             return Some(true);
         }
     }
@@ -539,18 +558,53 @@ impl Coupling {
     }
 }
 
-/// Where a falling `g` (g(lo) ≥ 0 ≥ g(hi)) crosses zero: the Illinois iteration, to
-/// 1e-6 of a newton or the last bits of the argument (`g` is a force residual, smooth on
-/// each piece of the paths).
-fn bisect_falling(g: impl Fn(f64) -> f64, lo: f64, hi: f64) -> f64 {
-    let (g_lo, g_hi) = (g(lo), g(hi));
+/// Where a falling `g` (g(lo) ≥ 0 ≥ g(hi)) crosses zero, to 1e-6 of a newton or the
+/// last bits of the argument: the Illinois step (`g` is a force residual, smooth on each
+/// piece of the paths), and a halving of the bracket whenever two steps have not halved
+/// it (a residual jumps where another set sits on a flat, and there regula falsi crawls).
+fn bisect_falling(g: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
+    let (mut g_lo, mut g_hi) = (g(lo), g(hi));
     if g_lo <= 0.0 {
         return lo;
     }
     if g_hi >= 0.0 {
         return hi;
     }
-    crate::numeric::illinois((lo, g_lo), (hi, g_hi), None, g, |a, b, f| {
-        f.abs() <= 1e-6 || (b - a).abs() <= 4.0 * f64::EPSILON * a.abs().max(b.abs())
-    })
+    let (mut side, mut width) = (0, hi - lo);
+    for k in 0..400 {
+        let mut x = lo - g_lo * (hi - lo) / (g_hi - g_lo);
+        if k % 2 == 1 {
+            if hi - lo > 0.5 * width {
+                x = 0.5 * (lo + hi);
+            }
+            width = hi - lo;
+        }
+        if !(x > lo && x < hi) {
+            x = 0.5 * (lo + hi);
+            if !(x > lo && x < hi) {
+                break;
+            }
+        }
+        let gx = g(x);
+        if gx.abs() <= 1e-6 {
+            return x;
+        }
+        if gx > 0.0 {
+            (lo, g_lo) = (x, gx);
+            if side == 1 {
+                g_hi *= 0.5;
+            }
+            side = 1;
+        } else {
+            (hi, g_hi) = (x, gx);
+            if side == -1 {
+                g_lo *= 0.5;
+            }
+            side = -1;
+        }
+        if hi - lo <= 4.0 * f64::EPSILON * lo.abs().max(hi.abs()) {
+            break;
+        }
+    }
+    0.5 * (lo + hi)
 }

@@ -385,6 +385,16 @@ impl Coupling {
             let line_excess = |x: f64, f: f64| others(f).map_or(f64::NEG_INFINITY, |o| line.force(a0 * x + o) - f);
             // The same with the first set's own force at x.
             let excess = |x: f64| line_excess(x, force_at(x));
+            // The common force with the first set held at x, from `f_low` up to `f_max`
+            // (None: beyond another set's grasp, which lets go first).
+            let held_at = |x: f64, f_low: f64, f_max: f64| -> Option<f64> {
+                let f_high = others(f_low).map_or(f_low, |o| line.force(a0 * x + o)).min(f_max);
+                if line_excess(x, f_high) > 0.0 {
+                    return None;
+                }
+                let f = bisect_falling(|f| line_excess(x, f), f_low, f_high);
+                Some(on_flat(f).unwrap_or(f))
+            };
             if excess(x_start) < 0.0 {
                 return None;
             }
@@ -392,17 +402,12 @@ impl Coupling {
                 // In no time the booster holds the gear up to its valve: the force first
                 // rises with the gear where it is.
                 let f_start = up[0].1;
-                let at_start = |f: f64| line_excess(x_start, f);
                 let f_held = (f_start + boost.valve).min(cap);
-                if at_start(f_held) <= 0.0 || !boost.valve.is_finite() {
-                    let f_high = others(f_start).map_or(f_start, |o| line.force(a0 * x_start + o)).min(f_held);
-                    if at_start(f_high) > 0.0 {
-                        // Beyond another set's grasp: it lets go first.
+                if line_excess(x_start, f_held) <= 0.0 || !boost.valve.is_finite() {
+                    let Some(f) = held_at(x_start, f_start, f_held) else {
                         self.release_grasps(&paths, cap);
                         continue;
-                    }
-                    let f = bisect_falling(at_start, f_start, f_high);
-                    let f = on_flat(f).unwrap_or(f);
+                    };
                     let piece = kinds.first().copied();
                     self.place_boosted(&paths, line, (x_start, f, f_start), false, piece);
                     return Some(true);
@@ -442,15 +447,10 @@ impl Coupling {
                     }
                     _ => {
                         // The first set closes; the force rises on through the others.
-                        let f_line = |f: f64| line_excess(x_top, f);
-                        let f_low = force_at(x_top);
-                        let f_high = others(f_low).map_or(f_low, |o| line.force(a0 * x_top + o)).min(cap);
-                        if f_line(f_high) > 0.0 {
+                        let Some(f) = held_at(x_top, force_at(x_top), cap) else {
                             self.release_grasps(&paths, cap);
                             continue;
-                        }
-                        let f = bisect_falling(f_line, f_low, f_high);
-                        let f = on_flat(f).unwrap_or(f);
+                        };
                         let last = kinds.last().copied();
                         self.place_boosted(&paths, line, (x_top, f, up.last().unwrap().1), true, last);
                         return Some(true);

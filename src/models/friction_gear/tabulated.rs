@@ -571,14 +571,29 @@ pub const fn variables(d: &GearData, r: &GearData, runs_in: bool) -> [Variable; 
     v[SLACK] = super::fmu::SLACK_VARIABLE;
     v[BETA_K_Q] = super::fmu::BETA_K_Q_VARIABLE;
     running_in_parameters(&mut v, RUN_IN_ENERGY, d, r, runs_in);
+    booster_parameters(&mut v, BOOSTER, d, None);
+    v
+}
+
+/// The booster's three parameters at `at` with the start values of `d`, under the
+/// one-gear layout's names or (`renamed`) other names and descriptions.
+const fn booster_parameters<const N: usize>(
+    v: &mut [Variable; N],
+    at: usize,
+    d: &GearData,
+    renamed: Option<(&[&'static str; 3], &[&'static str; 3])>,
+) {
     let starts = [d.booster_beta, d.booster_valve, d.booster_p2];
     let mut i = 0;
     while i < 3 {
-        v[BOOSTER + i] = super::fmu::BOOSTER_VARIABLES[i];
-        v[BOOSTER + i].start = starts[i];
+        v[at + i] = super::fmu::BOOSTER_VARIABLES[i];
+        v[at + i].start = starts[i];
+        if let Some((names, texts)) = renamed {
+            v[at + i].name = names[i];
+            v[at + i].description = texts[i];
+        }
         i += 1;
     }
-    v
 }
 
 /// Coupling parameters from a value table of the one-gear-type layout.
@@ -743,15 +758,7 @@ pub mod pair {
         v[SLACK] = super::super::fmu::SLACK_VARIABLE;
         v[BETA_K_Q] = super::super::fmu::BETA_K_Q_VARIABLE;
         spring_parameters(&mut v, G1_N_POINTS_S, &SPRING_1, g1);
-        let starts = [g1.booster_beta, g1.booster_valve, g1.booster_p2];
-        let mut i = 0;
-        while i < 3 {
-            v[G1_BOOSTER + i] = super::super::fmu::BOOSTER_VARIABLES[i];
-            v[G1_BOOSTER + i].name = BOOSTER_NAMES[i];
-            v[G1_BOOSTER + i].start = starts[i];
-            v[G1_BOOSTER + i].description = BOOSTER_TEXT[i];
-            i += 1;
-        }
+        booster_parameters(&mut v, G1_BOOSTER, g1, Some((&BOOSTER_NAMES, &BOOSTER_TEXT)));
         v
     }
 

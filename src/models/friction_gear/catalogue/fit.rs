@@ -379,11 +379,7 @@ pub fn class_stiffness(car: Car) -> f64 {
 pub fn fit(s: &Spec, k_side: f64) -> Result<GearData, String> {
     let mut d = data_from(&loading_curve(s, k_side)?, s, k_side);
     if let Some(b) = s.booster {
-        let c = booster_coefficient(s, &d, b)?;
-        match b.law {
-            BoosterLaw::Quadratic => d.booster_beta = c,
-            BoosterLaw::Proportional => d.booster_p2 = c,
-        }
+        d = b.law.with(&d, booster_coefficient(s, &d, b)?);
     }
     if d.eta >= 0.999 || d.eta.is_nan() {
         return Err(format!(
@@ -404,14 +400,10 @@ pub fn fit(s: &Spec, k_side: f64) -> Result<GearData, String> {
 /// the most negative one (zero where the largest error is least, as for the class
 /// stiffness).
 fn booster_coefficient(s: &Spec, d: &GearData, b: BoosterSpec) -> Result<f64, String> {
-    let with = |c: f64| match b.law {
-        BoosterLaw::Quadratic => GearData { booster_beta: c, ..*d },
-        BoosterLaw::Proportional => GearData { booster_p2: c, ..*d },
-    };
     let fit = b.fit;
     // The criterion at ln c, and whether a fitted collision closes the gear.
     let criterion = |ln_c: f64| -> (f64, bool) {
-        let g = with(ln_c.exp());
+        let g = b.law.with(d, ln_c.exp());
         match fit {
             BoosterFit::Collision { mass, speed, force } => (impact(&params_of(&g), mass, mass, speed).peak_force / force - 1.0, false),
             BoosterFit::Works { mass, at, in_pair } => {
@@ -476,6 +468,13 @@ fn cut_for_force(p: &CouplingParams, moving: f64, speed: f64, force: f64) -> Opt
     }
     let m = (0.5 * (lo + hi)).exp();
     Some((m, impact(p, m, moving, speed)))
+}
+
+/// A stated work in [`lo`, `hi`] with the collision's `condition`, for the table.
+fn stated_work(lo: f64, hi: f64, condition: &str, mass: f64, in_pair: bool) -> String {
+    let range = if lo == hi { format!("{:.1} kJ", lo * 1e-3) } else { format!("{:.0}...{:.0} kJ", lo * 1e-3, hi * 1e-3) };
+    let against = if in_pair { ", against a run-in Sh-2-V" } else { "" };
+    format!("{range} {condition} ({:.0} t cars{against})", mass * 1e-3)
 }
 
 /// Relative error of `value` against the range [`lo`, `hi`]: 0 inside, else against the
@@ -595,20 +594,16 @@ pub fn evaluate(s: &Spec, d: &GearData) -> Vec<Row> {
                     let p = test_coupling(d, in_pair);
                     let v = speed_for_force(&p, mass, force);
                     let w = impact(&p, mass, mass, v).gear_work;
-                    let range = if lo == hi { format!("{:.1} kJ", lo * 1e-3) } else { format!("{:.0}...{:.0} kJ", lo * 1e-3, hi * 1e-3) };
-                    let against = if in_pair { ", against a run-in Sh-2-V" } else { "" };
                     (
-                        format!("{range} under {:.2} MN ({:.0} t cars{against})", force * 1e-6, mass * 1e-3),
+                        stated_work(lo, hi, &format!("under {:.2} MN", force * 1e-6), mass, in_pair),
                         format!("{:.1} kJ in the gear, {:.2} MN at {v:.3} m/s", w * 1e-3, force * 1e-6),
                         Some(range_error(w, lo, hi)),
                     )
                 }
                 Claim::SpeedWork { mass, speed, lo, hi, in_pair } => {
                     let i = impact(&test_coupling(d, in_pair), mass, mass, speed);
-                    let range = if lo == hi { format!("{:.1} kJ", lo * 1e-3) } else { format!("{:.0}...{:.0} kJ", lo * 1e-3, hi * 1e-3) };
-                    let against = if in_pair { ", against a run-in Sh-2-V" } else { "" };
                     (
-                        format!("{range} at {speed:.2} m/s ({:.0} t cars{against})", mass * 1e-3),
+                        stated_work(lo, hi, &format!("at {speed:.2} m/s"), mass, in_pair),
                         format!("{:.1} kJ in the gear, {:.2} MN, {:.1} mm", i.gear_work * 1e-3, i.peak_force * 1e-6, i.max_gear * 1e3),
                         Some(range_error(i.gear_work, lo, hi)),
                     )

@@ -94,6 +94,16 @@ pub enum BoosterLaw {
     Proportional,
 }
 
+impl BoosterLaw {
+    /// `d` with this law's coefficient set to `c`.
+    pub fn with(self, d: &GearData, c: f64) -> GearData {
+        match self {
+            BoosterLaw::Quadratic => GearData { booster_beta: c, ..*d },
+            BoosterLaw::Proportional => GearData { booster_p2: c, ..*d },
+        }
+    }
+}
+
 /// The statement that fixes a booster's β_h (bisection on simulated collisions).
 #[derive(Clone, Copy, Debug)]
 pub enum BoosterFit {

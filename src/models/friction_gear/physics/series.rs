@@ -21,6 +21,30 @@ fn plastic_path(yield_force: f64, h: f64, residual: f64) -> GearPath {
     }
 }
 
+/// Puts one gear set at `x` on `piece` of its path, its wedges carrying `f` there: the
+/// slip position and branch that piece means (at rest: the gap).
+fn put_on(g: &mut GearState, piece: Piece, x: f64, f: f64, kb: f64) {
+    let (y, branch) = match piece {
+        Piece::Stuck(y) => (y, Branch::Stuck),
+        Piece::Loading => ((x - f / kb).max(0.0), Branch::Loading),
+        Piece::Unloading => ((x - f / kb).max(0.0), Branch::Unloading),
+    };
+    (g.x, g.y) = (x, y);
+    g.branch = if f == 0.0 && x == 0.0 { Branch::Gap } else { branch };
+}
+
+/// Puts one gear set at its closure, reached on `last` (stuck: its slip stays; sliding:
+/// the slip at the loading line's end).
+fn put_closed(g: &mut GearState, law: &GearLaw, last: Piece) {
+    let d = law.stroke();
+    g.y = match last {
+        Piece::Stuck(y) => y,
+        _ => d - law.loading.eval(d) / law.k_b,
+    };
+    g.x = d;
+    g.branch = Branch::Closed;
+}
+
 /// Rounding leaves the gears' shared levels (the common force of their states, a flat
 /// both sit on) a few ulps apart from path to path; snapped to one value, so that a flat
 /// of one gear is flat at the level the other gears see.
@@ -279,24 +303,12 @@ impl Coupling {
             };
             let end = if up { law.walk_up(g.x, g.y, visit) } else { law.walk_down(g.x, g.y, visit) };
             if let Some((x, f, piece)) = found {
-                let (y, branch) = match piece {
-                    Piece::Stuck(y) => (y, Branch::Stuck),
-                    Piece::Loading => ((x - f / kb).max(0.0), Branch::Loading),
-                    Piece::Unloading => ((x - f / kb).max(0.0), Branch::Unloading),
-                };
-                (g.x, g.y) = (x, y);
-                g.branch = if f == 0.0 && x == 0.0 { Branch::Gap } else { branch };
+                put_on(g, piece, x, f, kb);
                 return true;
             }
             match end.unwrap_or(End::Rest) {
                 End::Closure => {
-                    let d = law.stroke();
-                    g.y = match last_piece {
-                        Piece::Stuck(y) => y,
-                        _ => d - law.loading.eval(d) / kb,
-                    };
-                    g.x = d;
-                    g.branch = Branch::Closed;
+                    put_closed(g, law, last_piece);
                     return true;
                 }
                 End::Jump { x, f } => {
@@ -496,27 +508,15 @@ impl Coupling {
         let v = (total, f, xs);
         self.place(paths, &v, &v, 0.0);
         // The first set by its own path: its friction unit carries f less the booster's.
-        let set = &self.p.gears[0];
-        let kb = set.law.k_b;
-        let g = &mut self.sets[0];
-        g.x = x0;
+        let law = &self.p.gears[0].law;
+        let piece = piece.unwrap_or(Piece::Loading);
         if closed {
-            let d = set.law.stroke();
-            g.y = match piece {
-                Some(Piece::Stuck(y)) => y,
-                _ => d - set.law.loading.eval(d) / kb,
-            };
-            g.x = d;
-            g.branch = Branch::Closed;
-            return;
+            put_closed(&mut self.sets[0], law, piece);
+        } else {
+            // Its slip follows its friction unit's share of the force (at x₀ = 0 the
+            // booster carries nothing, so that share is 0 exactly when f is).
+            put_on(&mut self.sets[0], piece, x0, friction, law.k_b);
         }
-        let (y, branch) = match piece {
-            Some(Piece::Stuck(y)) => (y, Branch::Stuck),
-            Some(Piece::Unloading) => ((x0 - friction / kb).max(0.0), Branch::Unloading),
-            _ => ((x0 - friction / kb).max(0.0), Branch::Loading),
-        };
-        g.y = y;
-        g.branch = if f == 0.0 && x0 == 0.0 { Branch::Gap } else { branch };
     }
 
     /// Puts every gear at fraction `t` of the coupling's path piece from `a` to `b`

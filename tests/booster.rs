@@ -315,3 +315,29 @@ fn a_preload_compresses_a_booster_gear_quasi_statically() {
     );
     assert!(plain.1 > 0.01 && plain == boosted);
 }
+
+#[test]
+fn a_booster_does_the_work_of_its_force_where_the_force_changes_sign_inside_a_sub_step() {
+    // Driven from 50 mm of compression to 50 mm of tension and back at 3 m/s in 50 us
+    // sub-steps, no slack: the force passes zero inside sub-steps, and the side that
+    // loads from rest has its booster from rest there. W (booked as E_abs + E_stored)
+    // against the trapezoid of the force, within 1e-3 of the work turned over.
+    for p2 in [0.0, 0.8] {
+        let mut c = booster_against("DraftGear_Sh2V_RunIn", Some(Booster { beta: 6e5, p2, valve: f64::INFINITY }));
+        let dt = 5e-5;
+        let (mut q, mut turned, mut trapezoid, mut flips) = (0.0f64, 0.0f64, 0.0f64, 0);
+        for k in 0..4000 {
+            let sign = if (k / 700) % 2 == 0 { -1.0 } else { 1.0 };
+            let to = (q + sign * 3.0 * dt).clamp(-0.05, 0.05);
+            let (s0, w0) = (c.force(), c.work());
+            c.move_to(to, dt);
+            trapezoid += 0.5 * (s0 + c.force()) * (to - q);
+            turned += (c.work() - w0).abs();
+            flips += (s0 * c.force() < 0.0) as usize;
+            q = to;
+        }
+        let off = (c.work() - trapezoid).abs() / turned;
+        println!("p2 {p2}: {flips} sign changes inside a sub-step, W off the trapezoid by {off:.2e} of {:.1} kJ", turned * 1e-3);
+        assert!(flips >= 4 && off < WORK_TOLERANCE, "p2 {p2}: {flips} flips, {off:.2e}");
+    }
+}

@@ -549,6 +549,9 @@ impl Coupling {
             g.slip = 0.0;
         }
         let mut balance = false;
+        // Where the first set's booster starts the sub-step (from rest on the other side
+        // after a sign change): the solve and the booster's heat take the same.
+        let mut boost_from = self.sets[0].x;
         let mut free = false;
         let residual_old = self.residual;
         if q.abs() <= half_gap {
@@ -570,8 +573,7 @@ impl Coupling {
             let booster = self.p.gears[0].booster;
             let boost = |from: f64| booster.map(|b| b.over(dt, from));
             let line = |sigma: f64, from: f64| Series { kk, w: sigma * u, c: sigma * c, boost: boost(from) };
-            let x_start = self.sets[0].x;
-            if !self.solve(&line(self.sigma, x_start)) {
+            if !self.solve(&line(self.sigma, boost_from)) {
                 // The force passes through zero: each side unloads to rest, the other
                 // side loads from rest.
                 for (set, g) in self.p.gears.iter().zip(self.sets.iter_mut()) {
@@ -585,7 +587,8 @@ impl Coupling {
                 // check the backward-Euler rate of the relaxing element made a spurious
                 // spike of the other sign as the cars parted).
                 // The other side's gears load from rest: their booster from 0.
-                if (half_gap > 0.0 && self.sigma * u <= 0.0) || !self.acts_on(self.sigma) || !self.solve(&line(self.sigma, 0.0)) {
+                boost_from = 0.0;
+                if (half_gap > 0.0 && self.sigma * u <= 0.0) || !self.acts_on(self.sigma) || !self.solve(&line(self.sigma, boost_from)) {
                     // In contact on neither side: the free play widened by the residual
                     // deformations of element k (I.3), or a one-sided coupling in tension.
                     for g in &mut self.sets {
@@ -632,7 +635,7 @@ impl Coupling {
         // valve: it takes heat only if the valve opened.
         let boost_heat = self.p.gears[0].booster.filter(|_| !free).map_or(0.0, |b| {
             let g = &self.sets[0];
-            let (from, to) = (g.before.0, g.x);
+            let (from, to) = (boost_from, g.x);
             if to > from {
                 let friction = self.p.gears[0].law.k_b * (g.x - g.y);
                 let share = (self.s.abs() - friction).max(0.0);

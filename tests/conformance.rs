@@ -16,7 +16,7 @@ use std::sync::Arc;
 
 use common::suite::*;
 use railfmu::fmi::log::Status;
-use railfmu::fmi::meta::{ModelMeta, VarType};
+use railfmu::fmi::meta::{DeviceKind, ModelMeta, VarType};
 use railfmu::import::{Library, Slave};
 use railfmu::models::catalogue;
 
@@ -98,6 +98,49 @@ fn energy_balance_holds_and_absorbed_energy_never_decreases_on_random_paths() {
             assert!(worst_drop <= allowed, "{} seed {seed}: E_abs decreased by {worst_drop:e} J in one step", meta.model_identifier);
         }
         assert!(total > 1.0, "{}: neither path did work ({total} J)", meta.model_identifier);
+    }
+}
+
+/// The coupling force, work and energies after every step of `path`.
+fn forces(meta: &ModelMeta, lib: &Arc<Library>, name: &str, path: &[Vec<(u32, f64)>], h: f64) -> Vec<[f64; 4]> {
+    let vrs = ["S", "W", "E_abs", "E_stored"].map(|n| vr(meta, n));
+    let mut s = Slave::ready(lib, name, &[], &[]).unwrap();
+    let mut out = Vec::with_capacity(path.len());
+    for (k, row) in path.iter().enumerate() {
+        set_row(&mut s, row);
+        assert!(s.do_step(k as f64 * h, h).unwrap() <= Status::Warning, "{name}: {:?}", s.messages());
+        let (_, e) = s.get_real(&vrs).unwrap();
+        out.push([e[0], e[1], e[2], e[3]]);
+    }
+    out
+}
+
+#[test]
+fn draft_gears_act_alike_in_draft_and_buff_on_mirrored_random_paths() {
+    // S(-q) = -S(q): a path and its mirror image (every input negated), each on its own
+    // instance, give opposite forces and the same energies; and the gear carries force
+    // in draft (q > 0) as in buff.
+    let h = 1e-3;
+    for (meta, lib) in fmus().into_iter().filter(|(m, _)| m.kind == DeviceKind::DraftGear) {
+        for seed in [31, 32] {
+            let path = random_path_from(meta, seed, 1500, h, if seed % 2 == 0 { 1.0 } else { -1.0 });
+            let mirror: Vec<Vec<(u32, f64)>> = path.iter().map(|row| row.iter().map(|&(v, x)| (v, -x)).collect()).collect();
+            let id = meta.model_identifier;
+            let a = forces(meta, &lib, &format!("mirror-a-{id}-{seed}"), &path, h);
+            let b = forces(meta, &lib, &format!("mirror-b-{id}-{seed}"), &mirror, h);
+            let peak = a.iter().fold(0.0f64, |m, r| m.max(r[0].abs()));
+            let energy = a.iter().fold(1.0f64, |m, r| m.max(r[1].abs()));
+            let (mut worst_s, mut worst_e) = (0.0f64, 0.0f64);
+            for (ra, rb) in a.iter().zip(&b) {
+                worst_s = worst_s.max((ra[0] + rb[0]).abs());
+                worst_e = worst_e.max((1..4).fold(0.0f64, |m, i| m.max((ra[i] - rb[i]).abs())));
+            }
+            // With S(-q) = -S(q), whichever sign of q one path loads, its mirror loads the other.
+            eprintln!("{id} seed {seed}: |S + S_mirror| {:.1e} of the peak {peak:.3e} N", worst_s / peak);
+            assert!(peak > 1e3, "{id} seed {seed}: the path carried no force ({peak} N)");
+            assert!(worst_s <= 1e-9 * peak, "{id} seed {seed}: S(-q) differs from -S(q) by {worst_s:e} N of {peak:e} N");
+            assert!(worst_e <= 1e-9 * energy, "{id} seed {seed}: the mirrored path's energies differ by {worst_e:e} J");
+        }
     }
 }
 

@@ -40,7 +40,7 @@ const fn out(name: &'static str, unit: &'static str, display: &'static str, min:
     Variable::output(name, unit, display, min, true, d)
 }
 
-const N_VARS: usize = 49;
+const N_VARS: usize = 50;
 
 const VARIABLES: [Variable; N_VARS] = coupling::with_net_absorbed(coupling::table(&[
     out("x_gear", "m", "mm", Some(0.0), "Stroke q_0 = q_1 + q_2 + S_0/k_lq of one gear from its rest position (6.1)"),
@@ -105,6 +105,7 @@ const VARIABLES: [Variable; N_VARS] = coupling::with_net_absorbed(coupling::tabl
         "mm",
         "Local error bound of one sub-step on the plunger position (error control); 0: fixed sub-steps of h_max",
     ),
+    crate::models::yoke::ARRANGEMENT,
 ]));
 
 const STROKE: usize = vr_of(&VARIABLES, "x_gear");

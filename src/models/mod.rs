@@ -12,6 +12,7 @@ pub mod spool_absorber;
 pub mod spring_damper;
 pub mod units;
 pub mod wedge;
+pub mod yoke;
 
 use crate::fmi::meta::ModelMeta;
 use crate::fmi::CouplingModel;
@@ -29,13 +30,13 @@ macro_rules! families {
         $apply!(MaxwellElement, $crate::models::maxwell::MaxwellElement);
         $apply!(HydraulicDamper, $crate::models::hydraulic::fmu::HydraulicDamper);
         $apply!(InclinedDamper, $crate::models::hydraulic::fmu::inclined::InclinedDamper);
-        $apply!(HydraulicMember, $crate::models::hydraulic::fmu::member::HydraulicMember);
+        $apply!(HydraulicMember, $crate::models::yoke::Yoke<$crate::models::hydraulic::fmu::member::HydraulicMember>);
         $apply!(DraftGear, $crate::models::friction_gear::presets::DraftGear);
         $apply!(DraftGearPair, $crate::models::friction_gear::presets::DraftGearPair);
-        $apply!(HydroGasGear, $crate::models::hydro_gas::HydroGasGear);
-        $apply!(VariableGasMassGear, $crate::models::gas_mass_gear::fmu::VariableGasMassGear);
-        $apply!(ApproximatedHydroGasGear, $crate::models::approx_hydro_gas::fmu::ApproximatedHydroGasGear);
-        $apply!(SpoolAbsorber, $crate::models::spool_absorber::fmu::SpoolAbsorber);
+        $apply!(HydroGasGear, $crate::models::yoke::Yoke<$crate::models::hydro_gas::HydroGasGear>);
+        $apply!(VariableGasMassGear, $crate::models::yoke::Yoke<$crate::models::gas_mass_gear::fmu::VariableGasMassGear>);
+        $apply!(ApproximatedHydroGasGear, $crate::models::yoke::Yoke<$crate::models::approx_hydro_gas::fmu::ApproximatedHydroGasGear>);
+        $apply!(SpoolAbsorber, $crate::models::yoke::Yoke<$crate::models::spool_absorber::fmu::SpoolAbsorber>);
         $apply!(WedgeSpringSet, $crate::models::wedge::WedgeSpringSet);
         $apply!(WedgeSpringSet3D, $crate::models::wedge::spatial_fmu::WedgeSpringSet3D);
     };

@@ -2,4 +2,4 @@
 //! `railfmu::models::hydraulic::fmu::member::HydraulicMember`.
 #![allow(non_snake_case)]
 
-railfmu::export_fmu!(railfmu::models::hydraulic::fmu::member::HydraulicMember);
+railfmu::export_fmu!(railfmu::models::yoke::Yoke<railfmu::models::hydraulic::fmu::member::HydraulicMember>);

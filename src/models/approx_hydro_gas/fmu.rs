@@ -43,7 +43,7 @@ pub const PRESETS: [Preset; 3] = [
     Preset { id: "ApproximatedHydroGasGear_GA500", name: "GA-500", s0: 0.1e6, r: 8.0, n: 1.7, p2: 3.7, stroke: 0.115 },
 ];
 
-const N_VARS: usize = 36;
+const N_VARS: usize = 37;
 
 /// The inputs the force follows at once: q and, through the oil's resistance, v.
 const BOTH: &[&str] = &["q", "v"];
@@ -114,6 +114,7 @@ const fn variables(p: &Preset) -> [Variable; N_VARS] {
         Variable::parameter("opt_mass", 85e3, 1.0, 1e7, "kg", "", "(9.24): mass m of the collision per gear (the car mass for two equal cars)"),
         Variable::parameter("opt_force", 1e6, 1.0, 1e8, "N", "MN", "(9.24): the constant force S_bar the gear is to hold"),
         Variable::parameter("opt_stroke", 0.7 * p.stroke, 1e-4, 1.0, "m", "mm", "(9.24): the stroke q_bar over which it holds it; with beta_mode 2 the plunger's stop is there (default 0.7 stroke)"),
+        crate::models::yoke::ARRANGEMENT,
     ]);
     // S (and the work of an instantaneous displacement, and q*) follow v at once.
     t[coupling::S] = t[coupling::S].depending_on(BOTH);

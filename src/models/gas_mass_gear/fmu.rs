@@ -26,7 +26,7 @@ const fn out(name: &'static str, unit: &'static str, display: &'static str, min:
     Variable::output(name, unit, display, min, true, d)
 }
 
-const N_VARS: usize = 51;
+const N_VARS: usize = 52;
 
 const VARIABLES: [Variable; N_VARS] = coupling::with_net_absorbed(coupling::table(&[
     out(
@@ -129,6 +129,7 @@ const VARIABLES: [Variable; N_VARS] = coupling::with_net_absorbed(coupling::tabl
         "mm",
         "Local error bound of one sub-step as piston travel (error control; the valve's gas flow as the travel that changes gas 1 alike); 0: fixed sub-steps of h_max",
     ),
+    crate::models::yoke::ARRANGEMENT,
 ]));
 
 crate::value_refs!(

@@ -25,7 +25,7 @@ const fn par(name: &'static str, start: f64, min: f64, max: f64, unit: &'static 
     Variable::parameter(name, start, min, max, unit, display, d)
 }
 
-const N_VARS: usize = 30;
+const N_VARS: usize = 31;
 
 static VARIABLES: [Variable; N_VARS] = VARS;
 const VARS: [Variable; N_VARS] = coupling::table(&[
@@ -58,6 +58,7 @@ const VARS: [Variable; N_VARS] = coupling::table(&[
     par("psi_R", 0.01, 0.0, 1.0, "", "", "psi_R: spool to floating piston area ratio (9.45)"),
     par("psi_y", 0.01, 0.0, 1.0, "", "", "psi_y: spool to piston 4 area ratio (9.46)"),
     par("h_max", 1e-4, 1e-7, 1e-2, "s", "ms", "Largest internal sub-step (the spool's period is about 125 ms)"),
+    crate::models::yoke::ARRANGEMENT,
 ]);
 
 crate::value_refs!(

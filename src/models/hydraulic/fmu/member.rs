@@ -55,7 +55,7 @@ pub const TABLE_N: usize = vr_of(&TABLE, "table_n");
 pub const TABLE_X_1: usize = vr_of(&TABLE, "table_x_1");
 pub const TABLE_BETA_1: usize = vr_of(&TABLE, "table_beta_1");
 pub const COLUMN_FORM: usize = vr_of(&TABLE, "column_form");
-pub const N_VARS: usize = 68;
+pub const N_VARS: usize = 69;
 
 const BETA_POINTS: usize = crate::models::beta_table::POINTS;
 const TABLE_X: [&str; BETA_POINTS] = ["table_x_1", "table_x_2", "table_x_3", "table_x_4", "table_x_5", "table_x_6"];
@@ -347,6 +347,7 @@ const fn variables() -> [Variable; N_VARS] {
             "Liquid column of chamber O: 0 linear (4.25)-(4.26), modulus at mean_pressure; 1 exact compression (4.21)-(4.22), the column l - x at its own pressure (liquid_length must exceed the chambers' full displacement)",
         ),
     );
+    put(&mut v, &mut at, crate::models::yoke::ARRANGEMENT_ONE_WAY);
     assert!(at == N_VARS, "the table holds N_VARS variables");
     v
 }

@@ -85,6 +85,10 @@ pub struct TrainRun {
     /// Per coupling: largest tension and compression (positive) [N] and when [s].
     pub max_tension: Vec<(f64, f64)>,
     pub max_compression: Vec<(f64, f64)>,
+    /// Per coupling: largest extension and closing of its travel q (positive) [m], the
+    /// relative displacement of the two vehicles (both gears and the heads of a pair).
+    pub max_extension: Vec<f64>,
+    pub max_closing: Vec<f64>,
     /// Work of traction and of the brakes [J] (the brakes' negative).
     pub traction_work: f64,
     pub brake_work: f64,
@@ -266,6 +270,8 @@ pub fn run(train: &Train, progress: &dyn Progress) -> Result<TrainRun, String> {
     let mut out = TrainRun {
         max_tension: vec![(0.0, 0.0); train.links.len()],
         max_compression: vec![(0.0, 0.0); train.links.len()],
+        max_extension: vec![0.0; train.links.len()],
+        max_closing: vec![0.0; train.links.len()],
         kinetic_start: kinetic(&v),
         ..Default::default()
     };
@@ -333,6 +339,10 @@ pub fn run(train: &Train, progress: &dyn Progress) -> Result<TrainRun, String> {
             if -f > out.max_compression[k].0 {
                 out.max_compression[k] = (-f, t1);
             }
+            let parts = if matches!(train.links[k], Link::Pair { .. }) { 2 } else { 1 };
+            let q: f64 = elements[c..c + parts].iter().map(|e| e.q).sum();
+            out.max_extension[k] = out.max_extension[k].max(q);
+            out.max_closing[k] = out.max_closing[k].max(-q);
         }
         if (step + 1) % train.every.max(1) == 0 || step + 1 == steps {
             out.times.push(t1);

@@ -283,6 +283,10 @@ fn report(file: &TrainFile, train: &Train, r: &consist::TrainRun, wall: f64, pat
     let (kc, tc) = r.max_compression.iter().enumerate().fold((0, (0.0, 0.0)), |a, (k, &p)| if p.0 > a.1 .0 { (k, p) } else { a });
     rep.figure("max_tension", &format!("largest tension (coupling {}, t = {:.3} s)", kt + 1, tt.1), tt.0, "N", "kN", 1e-3);
     rep.figure("max_compression", &format!("largest compression (coupling {}, t = {:.3} s)", kc + 1, tc.1), tc.0, "N", "kN", 1e-3);
+    let (ke, xe) = r.max_extension.iter().enumerate().fold((0, 0.0), |a, (k, &x)| if x > a.1 { (k, x) } else { a });
+    let (kx, xc) = r.max_closing.iter().enumerate().fold((0, 0.0), |a, (k, &x)| if x > a.1 { (k, x) } else { a });
+    rep.figure("max_extension", &format!("largest extension of a coupling's travel q (coupling {})", ke + 1), xe, "m", "mm", 1e3);
+    rep.figure("max_closing", &format!("largest closing of a coupling's travel q (coupling {})", kx + 1), xc, "m", "mm", 1e3);
     rep.figure("traction_work", "work of the locomotives", r.traction_work, "J", "kJ", 1e-3);
     rep.figure("brake_work", "work of the brakes", r.brake_work, "J", "kJ", 1e-3);
     rep.figure("kinetic_start", "kinetic energy at the start", r.kinetic_start, "J", "kJ", 1e-3);
@@ -308,9 +312,12 @@ fn report(file: &TrainFile, train: &Train, r: &consist::TrainRun, wall: f64, pat
     );
     rep.figure("wall_time", "wall time of the run", wall, "s", "s", 1.0);
     rep.figure("real_time_factor", "simulated time per wall time", train.duration / wall, "", "", 1.0);
-    let mut peaks = Table::new("largest_forces", &["coupling", "max tension [N]", "at [s]", "max compression [N]", "at [s]"]);
+    let mut peaks = Table::new(
+        "largest_forces",
+        &["coupling", "max tension [N]", "at [s]", "max compression [N]", "at [s]", "max extension [m]", "max closing [m]"],
+    );
     for (k, (t, c)) in r.max_tension.iter().zip(&r.max_compression).enumerate() {
-        peaks.rows.push(vec![(k + 1) as f64, t.0, t.1, c.0, c.1]);
+        peaks.rows.push(vec![(k + 1) as f64, t.0, t.1, c.0, c.1, r.max_extension[k], r.max_closing[k]]);
     }
     let mut cols: Vec<String> = vec!["time".into()];
     cols.extend((1..=train.links.len()).map(|k| format!("S_{k}")));

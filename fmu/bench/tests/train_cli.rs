@@ -208,3 +208,53 @@ fn bad_input_is_refused_with_exit_code_1_and_nothing_written() {
         assert!(!out.exists(), "case {i}: something was written");
     }
 }
+
+/// An example train file with its FMU path made absolute, shortened to `duration`.
+fn example(file: &str, duration: Option<&str>) -> String {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/trains").join(file);
+    let text = std::fs::read_to_string(path).unwrap();
+    text.lines()
+        .map(|l| match (l.strip_prefix("fmu = \"../../target/fmu/"), duration) {
+            (Some(rest), _) => format!("fmu = \"{}\"", fmu(rest.trim_end_matches(".fmu\""))),
+            (None, Some(d)) if l.starts_with("duration = ") => format!("duration = {d}"),
+            _ => l.to_string(),
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+/// Issue 30's traction start: a locomotive pulling 20 cars of 85 t with 400 kN through
+/// gas gears in yokes (they carried no force in draft, and the train came apart at
+/// 10.7 s). The chapter-9 gear's train runs its whole example (pull, shut-off, brake
+/// wave); the full GA-500's through the traction start. Each coupling's travel stays
+/// within its two gears' strokes and their liquid's compression, the couplings carry
+/// the pull (coupling 1 about F*M_behind/M), and the energy balances as the other
+/// trains' do: the master's scheme term aside, to rounding.
+#[test]
+fn gas_gear_trains_pull_and_brake_together() {
+    let trains = [
+        ("traction_braking_approx_ga500.toml", None, 2.0 * 0.115),
+        ("traction_braking_ga500.toml", Some("12.0"), 2.0 * (0.02 + 0.10)),
+    ];
+    for (file, duration, strokes) in trains {
+        let (v, _) = run_train(file.trim_end_matches(".toml"), &example(file, duration));
+        let (ext, clo) = (figure(&v, "max_extension"), figure(&v, "max_closing"));
+        let (tension, comp) = (figure(&v, "max_tension"), figure(&v, "max_compression"));
+        let (balance, beyond) = (figure(&v, "energy_balance"), figure(&v, "energy_balance_beyond_scheme"));
+        eprintln!(
+            "{file}: tension {:.1} kN, compression {:.1} kN, travel +{:.1} / -{:.1} mm, balance {balance:.1e} ({beyond:.1e} beyond the scheme)",
+            tension * 1e-3,
+            comp * 1e-3,
+            ext * 1e3,
+            clo * 1e3
+        );
+        // Coupling 1 carries the pull on 20 cars: 400 kN * 1700 t / 1838 t = 370 kN, and
+        // more while the train's stretch overshoots.
+        assert!(tension > 0.9 * 400e3 * 1700.0 / 1838.0, "{file}: largest tension {tension} N");
+        let liquid = 2.0 * tension.max(comp) / 320e6;
+        assert!(ext > 0.01 && ext <= strokes + liquid, "{file}: a coupling extended {ext} m (strokes {strokes} m)");
+        assert!(clo <= strokes + liquid, "{file}: a coupling closed {clo} m");
+        assert!(balance.abs() <= 3e-5, "{file}: energy balance {balance}");
+        assert!(beyond.abs() <= 1e-11, "{file}: balance beyond the scheme {beyond}");
+    }
+}

@@ -249,8 +249,10 @@ fn optimal_resistance_gives_a_flat_diagram_and_the_lowest_peak() {
 }
 
 /// The optimal resistance through the packaged FMU: two 85 t cars at 2·v̄₁₀, the coupling
-/// of two gears with beta_mode = 2, the host at 0.1 ms: the force holds S̄ from 5 % to
-/// 95 % of the stroke (at the turning point it falls to S_R(q̄), the gas alone).
+/// of two gears with beta_mode = 2, the host at 0.1 ms: the force holds S̄ from 10 % to
+/// 95 % of the stroke (at the turning point it falls to S_R(q̄), the gas alone). Over the
+/// first 8 mm element k in series takes up the load while the plunger gathers speed: the
+/// force overshoots S̄ by 2.6 % (measured) and settles within about 1 ms.
 #[test]
 fn fmu_with_the_optimal_resistance_holds_its_force() {
     let meta = &METAS[GA500];
@@ -264,7 +266,7 @@ fn fmu_with_the_optimal_resistance_holds_its_force() {
     collision_observed(&mut s, m, m, 2.0 * v10, 1e-4, 1.0, true, |s, _, f| {
         let q = s.get_real(&[vr("q_gear")])?.1[0];
         peak = peak.max(-f);
-        if q > 0.05 * q_bar && q < 0.95 * q_bar && q > q_max {
+        if q > 0.1 * q_bar && q < 0.95 * q_bar && q > q_max {
             plateau = plateau.min(-f);
         }
         q_max = q_max.max(q);
@@ -277,7 +279,7 @@ fn fmu_with_the_optimal_resistance_holds_its_force() {
         plateau * 1e-6,
         q_max * 1e3
     );
-    assert!((peak / s_bar - 1.0).abs() < 0.02 && plateau > 0.97 * s_bar, "{peak} {plateau}");
+    assert!((peak / s_bar - 1.0).abs() < 0.03 && plateau > 0.999 * s_bar, "{peak} {plateau}");
     assert!((q_max / q_bar - 1.0).abs() < 0.01, "{q_max}");
 }
 
@@ -316,4 +318,47 @@ fn power_characteristic_9_14() {
     );
     assert!(samples[0] > 100 && samples[1] > 100);
     assert!(worst[0] < 1e-3 && worst[1] < 1e-3, "{worst:?}");
+}
+
+/// Beyond its design energy the gear with β_opt(q) closes at its stroke q̄ and element k
+/// in series takes the rest (it was unbounded: 31 MN at 1.05 times the design energy with
+/// a 0.1 ms host step, 113 MN at 10 µs). Two 85 t cars, two gears, S̄ = 1 MN over q̄ =
+/// 80 mm, at 1.05, 1.5 and 2 times the design energy: the peak lies between S̄ and the
+/// bound of the whole collision energy in element k, √(2·k_k·E), and the peaks at a 1 ms
+/// and a 10 µs host step agree within 0.5 %.
+#[test]
+fn the_optimal_resistance_beyond_its_design_closes_on_element_k() {
+    let meta = &METAS[GA500];
+    let lib = common::load(meta);
+    let vr = |n: &str| meta.vr(n).unwrap();
+    let (m, s_bar, q_bar) = (85e3f64, 1.0e6, 0.08);
+    let k_k = meta.variables[vr("k_k") as usize].start;
+    let v10 = (2.0 * s_bar * q_bar / m).sqrt();
+    let reals = [(vr("opt_mass"), m), (vr("opt_force"), s_bar), (vr("opt_stroke"), q_bar)];
+    for factor in [1.05f64, 1.5, 2.0] {
+        let v0 = 2.0 * v10 * factor.sqrt();
+        let energy_per_gear = 0.5 * m * (v0 / 2.0).powi(2);
+        let bound = (2.0 * k_k * energy_per_gear).sqrt();
+        let mut peaks = vec![];
+        for h in [1e-3, 1e-5] {
+            let mut s = Slave::ready(&lib, "optimal-beyond", &reals, &[(vr("beta_mode"), 2)]).unwrap();
+            let mut plunger = 0.0f64;
+            let c = collision_observed(&mut s, m, m, v0, h, 0.6, true, |s, _, _| {
+                plunger = plunger.max(s.get_real(&[vr("q_gear")])?.1[0]);
+                Ok(())
+            })
+            .unwrap();
+            println!(
+                "{factor} x design energy, h = {h:e}: peak {:.4} MN (bound {:.2} MN), plunger {:.3} mm, coupling {:.2} mm",
+                c.peak_force * 1e-6,
+                bound * 1e-6,
+                plunger * 1e3,
+                c.max_compression * 1e3
+            );
+            assert!(c.peak_force > s_bar && c.peak_force < bound, "{factor}: peak {} N", c.peak_force);
+            assert!((plunger / q_bar - 1.0).abs() < 1e-6, "{factor}: the plunger stopped at {plunger} m");
+            peaks.push(c.peak_force);
+        }
+        assert!((peaks[0] / peaks[1] - 1.0).abs() < 5e-3, "{factor}: peaks {peaks:?} at 1 ms and 10 us");
+    }
 }

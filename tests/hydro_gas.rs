@@ -151,19 +151,22 @@ fn first_compression_loses_under_one_percent_to_heat_exchange() {
 }
 
 /// Chapter 6's second weakness: the gear returns with a delay. After a collision of two
-/// 85 t cars at 2 m/s the gears part from each other still compressed and come back to
+/// 85 t cars at 2 m/s (not coupled: `arrangement` 1) the gears part from each other still compressed and come back to
 /// within 1 mm of rest only later; with the loading resistance of (6.6) also on the way
 /// back they return faster and part less compressed.
 #[test]
 fn the_gear_returns_with_a_delay() {
     let lib = common::load(&META);
-    let r = collide(&lib, 2.0, 1e-3, 60.0, &[], &[("h_max", 2e-4)]);
+    // Two cars that part after the collision (compression only): coupled, they would go
+    // on into draft and compress the gears in their yokes again.
+    let one_way = [("arrangement", 1)];
+    let r = collide(&lib, 2.0, 1e-3, 60.0, &one_way, &[("h_max", 2e-4)]);
     let symmetric = collide(
         &lib,
         2.0,
         1e-3,
         60.0,
-        &[],
+        &one_way,
         &[("h_max", 2e-4), ("beta_2_out_0", 0.64e6), ("beta_2_out_1", 6.65e6), ("beta_2_out_7", 67.5e11)],
     );
     println!(

@@ -1,4 +1,6 @@
 //! Random FMI 2.0 call sequences on railfmu::models::hydro_gas::HydroGasGear.
 #![no_main]
 
-libfuzzer_sys::fuzz_target!(|data: &[u8]| railfmu_fuzz::drive::<railfmu::models::yoke::Yoke<railfmu::models::hydro_gas::HydroGasGear>>(data));
+libfuzzer_sys::fuzz_target!(|data: &[u8]| railfmu_fuzz::drive::<railfmu::models::yoke::Yoke<railfmu::models::hydro_gas::HydroGasGear>>(
+    data
+));

@@ -232,10 +232,8 @@ fn example(file: &str, duration: Option<&str>) -> String {
 /// trains' do: the master's scheme term aside, to rounding.
 #[test]
 fn gas_gear_trains_pull_and_brake_together() {
-    let trains = [
-        ("traction_braking_approx_ga500.toml", None, 2.0 * 0.115),
-        ("traction_braking_ga500.toml", Some("12.0"), 2.0 * (0.02 + 0.10)),
-    ];
+    let trains =
+        [("traction_braking_approx_ga500.toml", None, 2.0 * 0.115), ("traction_braking_ga500.toml", Some("12.0"), 2.0 * (0.02 + 0.10))];
     for (file, duration, strokes) in trains {
         let (v, _) = run_train(file.trim_end_matches(".toml"), &example(file, duration));
         let (ext, clo) = (figure(&v, "max_extension"), figure(&v, "max_closing"));

@@ -10,6 +10,7 @@
 //! structure (k_k) carries the rest. Outputs: the plunger displacement with the
 //! liquid's compression q* (9.15)-(9.16) as `x_gear`, and the gas force S_R.
 
+use super::plunger::Series;
 use super::{Approx, Liquid, Resistance, TABLE_POINTS};
 use crate::coupling;
 use crate::fmi::meta::{ModelDocs, ModelMeta, Variable};
@@ -90,7 +91,7 @@ const fn variables(p: &Preset) -> [Variable; N_VARS] {
             "MN/m",
             "Liquid stiffness k_lq = E_lq F/Delta of (9.15) (the GA-500's 320 MN/m, line 1651)",
         ),
-        Variable::parameter("k_k", 1e9, 1e5, 1e13, "N/m", "MN/m", "Structure on the plunger's stop: stiffness beyond the stroke"),
+        Variable::parameter("k_k", 1e9, 1e5, 1e13, "N/m", "MN/m", "Structure element k: stiffness beyond the plunger's stop (beta_mode 0, 1); in series with the plunger throughout with beta_mode 2"),
         Variable::integer_parameter(
             "beta_mode",
             0,
@@ -165,7 +166,7 @@ const fn meta(i: usize, variables: &'static [Variable]) -> ModelMeta {
         docs: ModelDocs {
             summary: "The four-parameter model chapter 9 fits to the tests of the GA-100 and GA-500 hydro-gas gears: a polytropic gas \
 force S_0 (1 - r q)^-n raised by the oil's resistance p_2 v^2 while the gear is compressed and lowered by xi p_2 v^2 while it releases. \
-No internal state: the force follows q and v. The closed forms (9.10)-(9.13) for the largest force and compression in a collision of \
+No internal state (beta_mode 0 and 1): the force follows q and v. With the optimal beta_opt(q) (beta_mode 2) the plunger is in series with element k and its compression is a state: beyond the energy it was laid out for, the gear closes at q_bar and element k takes the rest, bounded and independent of the host step. In a yoke (arrangement 0, the default) the gear is compressed by |q| in draft and buff alike. The closed forms (9.10)-(9.13) for the largest force and compression in a collision of \
 two cars are in `railfmu estimate collision`.",
             source: "Manashkin, Myamlin, Prikhodko (2007), chapter 9 (lines 2165-2300), Table 9.1.",
             equations: &[
@@ -188,7 +189,7 @@ alpha_2 = (2 p_2 S_0/(m n r))^(1/(n-1)), phi_10 = p_2 v_10^2.",
                 ("(9.15)-(9.16)", "q* = q + (S - |q|/Delta (S - S_0 (1 - r q)^-n))/k_lq."),
                 ("(9.17)", "Optimal p_2 = 0.5 m r / S_0."),
                 ("(9.18)", "beta_mode 1: S = S_R(q) + beta(q) v_1|v_1| (xi beta on release), beta(q) linear in a table of up to 6 points."),
-                ("(9.24)", "beta_mode 2: beta_opt(q) = 0.5 m (1 - S_R(q)/S_bar)/(q_bar - q): the collision (9.23) 0.5 m V_bar = S_bar q_bar taken at the constant force S_bar over the stroke q_bar (needs S_R(q_bar) <= S_bar)."),
+                ("(9.24)", "beta_mode 2: beta_opt(q) = 0.5 m (1 - S_R(q)/S_bar)/(q_bar - q): the collision (9.23) 0.5 m V_bar = S_bar q_bar taken at the constant force S_bar over the stroke q_bar (needs S_R(q_bar) <= S_bar); in series with element k: k_k (u - x) = S_R(x) + beta_opt(x) dx/dt |dx/dt| (xi beta_opt returning), the plunger x at rest on its stop at q_bar, implicit midpoint sub-steps of 20 us."),
             ],
             defaults: "<ul><li>S_0, r, n, p_2: Table 9.1 (line 2257); the GA100_Elastic preset takes the bracketed p_2 = 7.2.</li>\
 <li>xi = 3: Figure 9.1's dashed lines.</li><li>stroke 0.92/r, k_liquid 320 MN/m (chapter 6's GA-500), k_k: documented choices.</li></ul>",
@@ -202,6 +203,10 @@ as the estimate and Table 9.3 give.",
 pub static METAS: [ModelMeta; 3] = [meta(0, &VARS[0]), meta(1, &VARS[1]), meta(2, &VARS[2])];
 static VARIANTS: [&ModelMeta; 3] = [&METAS[0], &METAS[1], &METAS[2]];
 
+/// The plunger grid of beta_mode 2 [s]: the series' time constant 2·√(β·S)/k_k is about
+/// 1 ms at the start of a GA-500 collision, so the midpoint rule's error is ~1e-4.
+const SERIES_SUBSTEP: f64 = 2e-5;
+
 /// The FMU model.
 #[derive(Clone, Debug)]
 pub struct ApproximatedHydroGasGear {
@@ -211,6 +216,10 @@ pub struct ApproximatedHydroGasGear {
     stroke: f64,
     liquid: Liquid,
     k_k: f64,
+    /// With β_opt (beta_mode 2): the plunger in series with element k, and its
+    /// compression `x`, a state (see [`plunger`](super::plunger)).
+    series: Option<Series>,
+    x: f64,
     /// Compression of one gear, its rate, the energy dissipated (W = E_abs + E_stored
     /// exactly), the last sub-step's power.
     q: f64,
@@ -257,6 +266,12 @@ impl ApproximatedHydroGasGear {
                 if q_bar > stroke {
                     return Err(format!("opt_stroke = {q_bar} m must not exceed stroke = {stroke} m"));
                 }
+                if values[XI] <= 0.0 {
+                    return Err(format!(
+                        "xi = {}: beta_mode 2 needs xi > 0 (the plunger would return from its stop without resistance)",
+                        values[XI]
+                    ));
+                }
                 let s_end = a.gas_force(q_bar);
                 if s_end > force {
                     return Err(format!(
@@ -270,6 +285,9 @@ impl ApproximatedHydroGasGear {
 
     /// Gear force [N] (compression positive) and stored energy of one gear at q_g.
     fn gear(&self, q: f64, v: f64) -> (f64, f64) {
+        if let Some(series) = &self.series {
+            return (series.force(q, self.x), series.stored(q, self.x));
+        }
         if q <= 0.0 {
             // (9.9)'s sign q: a gear not compressed carries nothing (its pre-tension holds
             // the plunger on its stop inside the housing).
@@ -308,19 +326,32 @@ impl CouplingModel for ApproximatedHydroGasGear {
             stroke,
             liquid: Liquid { k: values[K_LIQUID], stroke },
             k_k: values[K_K],
+            series: None,
+            x: 0.0,
             q: 0.0,
             v: 0.0,
             absorbed: 0.0,
             power: 0.0,
         };
         m.q = (-values[coupling::Q]).max(0.0) / n_gears;
+        if let Resistance::Optimal { .. } = resistance {
+            let series = Series { a, resistance, k_k: m.k_k, stroke };
+            // A start displacement finds the plunger at rest where element k balances the gas.
+            m.x = series.rest(m.q);
+            m.series = Some(series);
+        }
         // W starts at the stored energy of the start displacement (W = E_abs + E_stored).
         Ok(m)
     }
 
     fn max_substep(&self) -> f64 {
-        // Stateless: any sub-step is exact for the linear path of q.
-        f64::INFINITY
+        // Stateless: any sub-step is exact for the linear path of q; the plunger of
+        // (9.24) in series with element k is a state, stepped on a grid of its own.
+        if self.series.is_some() {
+            SERIES_SUBSTEP
+        } else {
+            f64::INFINITY
+        }
     }
 
     fn substep(&mut self, inputs: &[f64], dt: f64) {
@@ -337,6 +368,13 @@ impl CouplingModel for ApproximatedHydroGasGear {
         // last step took it) moves the gas without the oil's resistance.
         let hydraulic = match self.resistance {
             _ if dt == 0.0 => 0.0,
+            // The plunger's step; in no time it holds and element k takes the jump.
+            Resistance::Optimal { .. } => {
+                let series = self.series.expect("beta_mode 2 has its series");
+                let (x1, d) = series.step(self.x, q0, q1, dt);
+                self.x = x1;
+                d
+            }
             Resistance::Proportional => (self.a.hydraulic_factor(v) - 1.0) * gas_part,
             r => crate::numeric::simpson(a0, a1, 8, |q| r.force(&self.a, q, v) - self.a.gas_force(q)),
         };
@@ -356,24 +394,26 @@ impl CouplingModel for ApproximatedHydroGasGear {
             values,
             &coupling::Outputs { force: -s, work: self.absorbed + stored, absorbed: self.absorbed, power: self.power, stored },
         );
-        let q = self.q.min(self.stroke);
+        let q_gear = if self.series.is_some() { self.x } else { self.q };
+        let q = q_gear.min(self.stroke);
         let s_r = self.a.gas_force(q);
         values[S_R] = s_r;
-        values[Q_GEAR] = self.q;
+        values[Q_GEAR] = q_gear;
         // (9.15)-(9.16).
-        values[X_GEAR] = self.q + (s - q / self.liquid.stroke * (s - s_r)) / self.liquid.k;
+        values[X_GEAR] = q_gear + (s - q / self.liquid.stroke * (s - s_r)) / self.liquid.k;
     }
 
     fn save_state(&self) -> Vec<f64> {
-        vec![self.q, self.v, self.absorbed, self.power]
+        vec![self.q, self.v, self.absorbed, self.power, self.x]
     }
 
     fn load_state(&mut self, s: &[f64]) -> Result<(), String> {
-        let [q, v, absorbed, power] = s else { return Err(format!("expected 4 state values, got {}", s.len())) };
-        if !(q.is_finite() && *q >= 0.0 && v.is_finite() && absorbed.is_finite() && *absorbed >= 0.0 && power.is_finite()) {
+        let [q, v, absorbed, power, x] = s else { return Err(format!("expected 5 state values, got {}", s.len())) };
+        let plunger_ok = (0.0..=self.stroke).contains(x) && (self.series.is_some() || *x == 0.0);
+        if !(q.is_finite() && *q >= 0.0 && v.is_finite() && absorbed.is_finite() && *absorbed >= 0.0 && power.is_finite() && plunger_ok) {
             return Err("state outside the model's domain".into());
         }
-        (self.q, self.v, self.absorbed, self.power) = (*q, *v, *absorbed, *power);
+        (self.q, self.v, self.absorbed, self.power, self.x) = (*q, *v, *absorbed, *power, *x);
         Ok(())
     }
 }

@@ -362,3 +362,99 @@ fn the_optimal_resistance_beyond_its_design_closes_on_element_k() {
         assert!((peaks[0] / peaks[1] - 1.0).abs() < 5e-3, "{factor}: peaks {peaks:?} at 1 ms and 10 us");
     }
 }
+
+/// (9.3)-(9.7) solved for a general φ(v) reproduce the closed forms (9.10)-(9.13) for
+/// φ = p₂v² on every branch, and (9.5)'s rebound speed the closed form of the release
+/// branch −ξ·p₂·v²: within 1e-6 (q_s, which (9.10) gives in closed form, within 1e-6 of
+/// the stroke).
+#[test]
+fn the_general_dissipation_reproduces_the_closed_forms() {
+    use railfmu::models::approx_hydro_gas::general::{collision, rebound_speed, Dissipation};
+    let (mut worst, mut cases) = (0.0f64, [0usize; 3]);
+    for i in [GA100, GA500] {
+        let a = approx(i);
+        let up = |v: f64| a.p2 * v * v;
+        let down = |v: f64| -a.xi * a.p2 * v * v;
+        let d = Dissipation { compressing: &up, releasing: &down };
+        for m in [40e3, 85e3, 130e3] {
+            for v10 in [0.3, 1.0, 2.0] {
+                let e = estimate(&a, m, v10, None);
+                let g = collision(&a, &d, m, v10);
+                let v1 = rebound_speed(&a, m, e.q_m);
+                cases[e.branch as usize] += 1;
+                let q_s = if e.branch == Branch::BeforeMaxCompression { e.q_s } else { g.q_s };
+                for (x, y, what) in [(g.q_m, e.q_m, "q_m"), (g.s_m, e.s_m, "S_m"), (g.v1, v1, "v1")] {
+                    let err = (x / y - 1.0).abs();
+                    worst = worst.max(err);
+                    assert!(err < 1e-6, "{i} m {m} v {v10}: {what} {x} vs {y} ({:?})", e.branch);
+                }
+                assert!((g.q_s - q_s).abs() < 1e-6 * a.r.recip(), "q_s {} vs {}", g.q_s, q_s);
+                assert!((g.eta - (1.0 - (v1 / v10).powi(2))).abs() < 1e-6);
+            }
+        }
+    }
+    println!("general phi against the closed forms: worst {worst:.1e}; cases per branch {cases:?}");
+}
+
+/// A φ outside chapter 9's forms, a linear and a quadratic part (φ = c₁v + p₂v²): (9.3)-(9.7)
+/// against the direct numerical solution of the equation of motion (RK4 in q): q_m and
+/// S_m within 1e-5, and the rebound speed of (9.5) against RK4 of the release from q_m
+/// (with its release branch −ξ·φ).
+#[test]
+fn the_general_dissipation_matches_the_equation_of_motion() {
+    use railfmu::models::approx_hydro_gas::general::{collision, Dissipation};
+    let a = approx(GA500);
+    let c1 = 1.5;
+    let up = |v: f64| c1 * v + a.p2 * v * v;
+    let down = |v: f64| -a.xi * (c1 * v + a.p2 * v * v);
+    let d = Dissipation { compressing: &up, releasing: &down };
+    for (m, v10) in [(85e3, 0.5), (85e3, 1.5), (60e3, 2.5)] {
+        let g = collision(&a, &d, m, v10);
+        let direct = solve_with(&|q, v| a.gas_force(q) * (1.0 + up(v)), m, v10, 0.12, 20_000);
+        // Release from q_m at rest: with V = v², dV/dq = −2·S_R(q)·(1 − ξφ(v))/m going out.
+        let steps = 20_000;
+        let h = -g.q_m / steps as f64;
+        let f = |q: f64, w: f64| -2.0 * a.gas_force(q) * (1.0 + down(w.max(0.0).sqrt())) / m;
+        let (mut q, mut w) = (g.q_m, 0.0f64);
+        for _ in 0..steps {
+            let k1 = f(q, w);
+            let k2 = f(q + 0.5 * h, w + 0.5 * h * k1);
+            let k3 = f(q + 0.5 * h, w + 0.5 * h * k2);
+            let k4 = f(q + h, w + h * k3);
+            w += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+            q += h;
+        }
+        let v1 = w.sqrt();
+        println!(
+            "m {m} v10 {v10}: q_m {:.3}/{:.3} mm, S_m {:.4}/{:.4} MN, q_s {:.2} mm, v1 {v1:.4}/{:.4} m/s, eta {:.3}",
+            g.q_m * 1e3,
+            direct.q_m * 1e3,
+            g.s_m * 1e-6,
+            direct.s_max * 1e-6,
+            g.q_s * 1e3,
+            g.v1,
+            g.eta
+        );
+        assert!((g.q_m / direct.q_m - 1.0).abs() < 1e-5 && (g.s_m / direct.s_max - 1.0).abs() < 1e-5);
+        assert!((g.v1 / v1 - 1.0).abs() < 1e-5, "v1 {} vs {v1}", g.v1);
+    }
+}
+
+/// (9.5) through the packaged FMU: two 85 t cars that part after the collision
+/// (`arrangement` 1), the project's collision host at 10 µs: the cars separate at
+/// n_gears·v₁ within 0.2 %.
+#[test]
+fn the_fmu_rebounds_at_the_speed_of_9_5() {
+    use railfmu::models::approx_hydro_gas::general::rebound_speed;
+    let meta = &METAS[GA500];
+    let lib = common::load(meta);
+    let a = approx(GA500);
+    for v0 in [1.0, 2.0, 3.0] {
+        let mut s = Slave::ready(&lib, &format!("rebound-{v0}"), &[], &[(meta.vr("arrangement").unwrap(), 1)]).unwrap();
+        let c = railfmu::import::collision(&mut s, 85e3, 85e3, v0, 1e-5, 2.0).unwrap();
+        let e = estimate(&a, 85e3, v0 / 2.0, None);
+        let v1 = 2.0 * rebound_speed(&a, 85e3, e.q_m);
+        println!("{v0} m/s: the cars part at {:.4} m/s, (9.5) gives {v1:.4} m/s (eta {:.3})", c.separation_speed, 1.0 - (v1 / v0).powi(2));
+        assert!(c.separated && (c.separation_speed.abs() / v1 - 1.0).abs() < 2e-3, "{}", c.separation_speed);
+    }
+}

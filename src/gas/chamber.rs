@@ -334,7 +334,9 @@ fn isentropic_path(g: &dyn GasLaw, n: f64, v: f64, t: f64, v1: f64, m: usize) ->
 fn covered(law: &Law, p: f64, t: f64) -> Result<(), String> {
     let l = law.as_law();
     match l.range() {
-        Some(r) if !r.covers(p, t) => Err(format!(
+        _ if l.covers(p, t) => Ok(()),
+        None => Err(format!("p = {p:.4e} Pa, T = {t} K lies outside what the {} covers", l.name())),
+        Some(r) => Err(format!(
             "p = {p:.4e} Pa, T = {t} K lies outside the {}: {:.3e}...{:.3e} Pa, {}...{} K",
             l.name(),
             r.p.0,
@@ -342,7 +344,6 @@ fn covered(law: &Law, p: f64, t: f64) -> Result<(), String> {
             r.t.0,
             r.t.1
         )),
-        _ => Ok(()),
     }
 }
 

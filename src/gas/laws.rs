@@ -111,6 +111,10 @@ pub trait GasLaw {
     fn range(&self) -> Option<Range> {
         None
     }
+    /// Whether the law's data cover the state (p, T): by default its [`GasLaw::range`].
+    fn covers(&self, p: f64, t: f64) -> bool {
+        self.range().is_none_or(|r| r.covers(p, t))
+    }
     fn name(&self) -> &'static str;
 }
 
@@ -460,11 +464,12 @@ pub enum Law {
     Table(Box<TabulatedNitrogen>),
     Approximated(ApproximatedZ),
     Cubic(Cubic),
+    Switched(super::switched::Switched),
 }
 
 impl Law {
     /// The law of the FMU parameter `gas_law`: 0 ideal, 1 Table 5.1, 2 (8.40),
-    /// 3 Van der Waals, 4 second Dieterici.
+    /// 3 Van der Waals, 4 second Dieterici, 5 the choice at each moment of chapters 5, 7.
     pub fn from_code(code: i64) -> Option<Law> {
         Some(match code {
             0 => Law::Ideal(Ideal),
@@ -472,13 +477,14 @@ impl Law {
             2 => Law::Approximated(APPROXIMATED_N2),
             3 => Law::Cubic(VAN_DER_WAALS_N2),
             4 => Law::Cubic(DIETERICI_N2),
+            5 => Law::Switched(super::switched::Switched),
             _ => return None,
         })
     }
 
     /// The law of an FMU's `gas_law` parameter value, or the error naming it.
     pub fn from_parameter(value: f64) -> Result<Law, String> {
-        Law::from_code(value as i64).ok_or_else(|| format!("gas_law = {value}: must be 0...4"))
+        Law::from_code(value as i64).ok_or_else(|| format!("gas_law = {value}: must be 0...5"))
     }
 
     pub fn as_law(&self) -> &dyn GasLaw {
@@ -487,6 +493,7 @@ impl Law {
             Law::Table(l) => l.as_ref(),
             Law::Approximated(l) => l,
             Law::Cubic(l) => l,
+            Law::Switched(l) => l,
         }
     }
 }
@@ -528,7 +535,7 @@ mod tests {
     use super::*;
 
     fn laws() -> Vec<Law> {
-        (0..5).map(|c| Law::from_code(c).unwrap()).collect()
+        (0..6).map(|c| Law::from_code(c).unwrap()).collect()
     }
 
     #[test]

@@ -9,6 +9,7 @@ pub mod flow;
 pub mod laws;
 pub mod nitrogen;
 pub mod polytropic;
+pub mod switched;
 
 pub use chamber::{GasSpec, GasState, Thermal};
 pub use laws::{GasError, GasLaw, Law};
@@ -30,7 +31,7 @@ impl<const N: usize> Default for RangeWatch<N> {
 impl<const N: usize> RangeWatch<N> {
     /// The message when chamber `chamber` (from 0) at (p, T) first leaves `law`'s data.
     pub fn check(&mut self, chamber: usize, law: &dyn GasLaw, p: f64, t: f64) -> Option<String> {
-        if self.warned[chamber] || law.range().is_none_or(|r| r.covers(p, t)) {
+        if self.warned[chamber] || law.covers(p, t) {
             return None;
         }
         self.warned[chamber] = true;

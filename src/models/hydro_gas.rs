@@ -78,10 +78,10 @@ const VARIABLES: [Variable; N_VARS] = coupling::with_net_absorbed(coupling::tabl
     par("beta_2_out_7", 760e11, 0.0, 1e20, "N.s2/m9", "", "(6.6) unloading: c7 (760e5 MN s2/m9)"),
     Variable::integer_parameter(
         "gas_law",
-        1,
+        2,
         0,
-        4,
-        "Gas law of both chambers: 0 ideal, 1 nitrogen Table 5.1 (7.1), 2 approximation (8.40), 3 Van der Waals, 4 Dieterici (7.2)",
+        5,
+        "Gas law of both chambers: 0 ideal, 1 nitrogen Table 5.1 (7.1) (-50...+50 degC), 2 approximation (8.40) (-46...+484 degC, to 136 MPa: the default, it covers the states a collision reaches), 3 Van der Waals, 4 Dieterici (7.2), 5 the choice at each moment of chapters 5 and 7 (ideal, Van der Waals, Dieterici by V against nu*b, blended across each switch)",
     ),
     Variable::integer_parameter(
         "thermal",
@@ -177,8 +177,10 @@ pub static META: ModelMeta = ModelMeta {
         summary: "The plunger presses AMG-10 oil through jet nozzles into a low-pressure gas chamber (floating piston, 20 mm to its \
 stops) and, through the profiled grooves of the rod, into the high-pressure chamber, whose resistance beta_2(q_0) rises with the \
 stroke and is far higher on the way back (6.6): the gear returns slowly, the second weakness chapter 6 names. Each gas chamber has \
-its own temperature and pressure: nitrogen by Table 5.1 by default, heated by compression and exchanging heat with the oil and housing, \
-which exchange heat with the car. Works in compression (q &lt; 0); n_gears gears in series.",
+its own temperature and pressure: nitrogen by the approximation (8.40) by default (Table 5.1 stops at +50 degC, which a collision's \
+gas passes within 15-70 ms from 4 km/h on), heated by compression and exchanging heat with the oil and housing, \
+which exchange heat with the car. In a yoke (arrangement 0, the default) the gear is compressed by |q| in draft and buff alike; \
+n_gears gears in series.",
         source: "Manashkin, Myamlin, Prikhodko (2007), chapter 6 (lines 1589-1671), gas laws and heat exchange of chapters 5 and 7; \
 built on the multi-chamber member of chapter 4.",
         equations: &[

@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 use clap::{Arg, ArgAction, ArgMatches, Command};
 use railfmu::certify::Device;
 use railfmu::models::approx_hydro_gas::fmu::PRESETS;
+use railfmu::models::approx_hydro_gas::general::{collision, rebound_speed, Dissipation};
 use railfmu::models::approx_hydro_gas::{estimate, optimal_p2, Approx, Liquid};
 use serde_json::json;
 
@@ -29,6 +30,13 @@ pub fn command() -> Command {
         .arg(number("mass-2", "Mass of car 2 [kg]"))
         .arg(number("speed", "Collision speed [m/s]").required(true))
         .arg(number("n-gears", "Gears in series between the cars [default: the FMU's n_gears, else 2]"))
+        .arg(
+            Arg::new("phi")
+                .long("phi")
+                .value_name("C1,C2,...")
+                .allow_hyphen_values(true)
+                .help("A general dissipation phi(v) = C1 v + C2 v^2 + ... of one gear's rate in place of (9.9)'s p_2 v^2, solved by (9.3)-(9.7); xi*phi on release"),
+        )
         .arg(Arg::new("json").long("json").action(ArgAction::SetTrue).help("One JSON object, SI units"));
     Command::new("estimate").about("Closed-form estimates of monograph chapter 9").subcommand_required(true).subcommand(collision)
 }
@@ -99,13 +107,20 @@ pub fn run(m: &ArgMatches) -> Result<String, String> {
     // Each gear: m·q̈ + S = 0 with m = n_gears·m₁m₂/(m₁ + m₂), q̇(0) = v₀/n_gears.
     let mass = n_gears * m1 * m2 / (m1 + m2);
     let v10 = speed / n_gears;
+    if let Some(text) = c.get_one::<String>("phi") {
+        return general(&gear.name, &a, text, mass, v10, speed, n_gears, c.get_flag("json"));
+    }
     let e = estimate(&a, mass, v10, gear.liquid);
     let p2_opt = optimal_p2(&a, mass);
+    // (9.5): the rebound of one gear, the cars' at n_gears times it.
+    let v1 = rebound_speed(&a, mass, e.q_m);
+    let eta = 1.0 - (v1 / v10).powi(2);
     if c.get_flag("json") {
         let v = json!({
             "gear": gear.name, "mass_1": m1, "mass_2": m2, "speed": speed, "n_gears": n_gears, "m": mass, "v10": v10,
-            "S_0": a.s0, "r": a.r, "n": a.n, "p_2": a.p2,
+            "S_0": a.s0, "r": a.r, "n": a.n, "p_2": a.p2, "xi": a.xi,
             "q_m": e.q_m, "q_star": e.q_star, "q_s": e.q_s, "S_m": e.s_m, "branch": e.branch.formula(), "p_2_optimal": p2_opt,
+            "v1": v1, "rebound_speed": n_gears * v1, "eta": eta,
         });
         return serde_json::to_string_pretty(&v).map_err(|x| x.to_string());
     }
@@ -120,6 +135,7 @@ pub fn run(m: &ArgMatches) -> Result<String, String> {
          q*     = {:.1} mm  with the liquid's compression (9.15)-(9.16)\n\
          q_s    = {:.1} mm  (9.10)\n\
          S_m    = {:.4} MN  {} {why}\n\
+         v_1    = {:.4} m/s rebound of the cars ({v1:.4} m/s per gear, xi = {}), eta = {eta:.3} (9.5)\n\
          p_2    = {} s2/m2; optimal for this mass {p2_opt:.3} s2/m2 (9.17)",
         gear.name,
         e.q_m * 1e3,
@@ -127,6 +143,44 @@ pub fn run(m: &ArgMatches) -> Result<String, String> {
         e.q_s * 1e3,
         e.s_m * 1e-6,
         e.branch.formula(),
+        n_gears * v1,
+        a.xi,
         a.p2,
+    ))
+}
+
+/// `--phi`: (9.3)-(9.7) for φ(v) = Σ c_k v^k, ξ·φ on release.
+#[allow(clippy::too_many_arguments)]
+fn general(name: &str, a: &Approx, text: &str, mass: f64, v10: f64, speed: f64, n_gears: f64, as_json: bool) -> Result<String, String> {
+    let coefficients: Vec<f64> = text
+        .split(',')
+        .map(|x| x.trim().parse::<f64>().map_err(|_| format!("--phi {text}: `{x}` is not a number")))
+        .collect::<Result<_, _>>()?;
+    if coefficients.is_empty() || coefficients.iter().any(|c| !(c.is_finite() && *c >= 0.0)) || coefficients.iter().all(|&c| c == 0.0) {
+        return Err(format!("--phi {text}: the coefficients of v, v^2, ... must be >= 0, not all 0"));
+    }
+    let phi = |v: f64| coefficients.iter().enumerate().map(|(k, c)| c * v.powi(k as i32 + 1)).sum::<f64>();
+    let up = |v: f64| phi(v);
+    let down = |v: f64| -a.xi * phi(v);
+    let g = collision(a, &Dissipation { compressing: &up, releasing: &down }, mass, v10);
+    if as_json {
+        let v = json!({
+            "gear": name, "speed": speed, "n_gears": n_gears, "m": mass, "v10": v10, "phi": coefficients, "xi": a.xi,
+            "q_m": g.q_m, "q_s": g.q_s, "S_m": g.s_m, "v1": g.v1, "rebound_speed": n_gears * g.v1, "eta": g.eta,
+        });
+        return serde_json::to_string_pretty(&v).map_err(|x| x.to_string());
+    }
+    Ok(format!(
+        "{name} with phi(v) = {text} (coefficients of v, v^2, ...): {speed} m/s through {n_gears} gears (each: m = {mass:.0} kg, v10 = {v10:.4} m/s)\n\
+         q_m    = {:.1} mm  largest compression of one gear (9.3)\n\
+         q_s    = {:.1} mm  where the force peaks (9.7)\n\
+         S_m    = {:.4} MN  (9.6)\n\
+         v_1    = {:.4} m/s rebound of the cars ({:.4} m/s per gear), eta = {:.3} (9.5)",
+        g.q_m * 1e3,
+        g.q_s * 1e3,
+        g.s_m * 1e-6,
+        n_gears * g.v1,
+        g.v1,
+        g.eta
     ))
 }

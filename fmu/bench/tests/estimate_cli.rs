@@ -30,6 +30,9 @@ fn bad_input_is_refused_with_exit_code_1() {
         (vec!["--preset", "GA-500", "--mass", "85e3", "--speed", "0"], "--speed"),
         (vec!["--preset", "GA-500", "--speed", "2"], "--mass"),
         (vec!["Cargo.toml", "--mass", "85e3", "--speed", "2"], "Cargo.toml"),
+        (vec!["--preset", "GA-500", "--mass", "85e3", "--speed", "2", "--phi", "1,x"], "--phi"),
+        (vec!["--preset", "GA-500", "--mass", "85e3", "--speed", "2", "--phi", "-1"], "--phi"),
+        (vec!["--preset", "GA-500", "--mass", "85e3", "--speed", "2", "--phi", "0,0"], "--phi"),
     ] {
         let mut all = vec!["estimate", "collision"];
         all.extend(args.iter());
@@ -38,4 +41,25 @@ fn bad_input_is_refused_with_exit_code_1() {
         assert_eq!(out.status.code(), Some(1), "{all:?}: {err}");
         assert!(err.contains(says), "{all:?}: {err}");
     }
+}
+
+/// (9.5)'s rebound in the closed-form mode, and `--phi` with (9.9)'s own φ = p₂v²
+/// giving the closed forms' numbers through (9.3)-(9.7).
+#[test]
+fn rebound_and_the_general_dissipation() {
+    let json = |extra: &[&str]| -> serde_json::Value {
+        let mut args = vec!["estimate", "collision", "--preset", "GA-500", "--mass", "85e3", "--speed", "2", "--json"];
+        args.extend(extra);
+        let out = railfmu(&args);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        serde_json::from_slice(&out.stdout).unwrap()
+    };
+    let closed = json(&[]);
+    let general = json(&["--phi", "0,3.7"]);
+    for key in ["q_m", "S_m", "v1", "eta", "rebound_speed"] {
+        let (a, b) = (closed[key].as_f64().unwrap(), general[key].as_f64().unwrap());
+        assert!((a / b - 1.0).abs() < 1e-6, "{key}: {a} vs {b}");
+    }
+    let (v1, eta) = (closed["rebound_speed"].as_f64().unwrap(), closed["eta"].as_f64().unwrap());
+    assert!((eta - (1.0 - (v1 / 2.0).powi(2))).abs() < 1e-12 && v1 > 0.0 && v1 < 2.0);
 }

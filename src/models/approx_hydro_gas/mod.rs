@@ -19,6 +19,7 @@
 //! decides.
 
 pub mod fmu;
+pub mod general;
 pub mod plunger;
 
 /// The four parameters of (9.9) and the unloading factor ξ.

@@ -108,8 +108,8 @@ const VARIABLES: [Variable; N_VARS] = coupling::with_net_absorbed(coupling::tabl
         "gas_law",
         2,
         0,
-        4,
-        "Gas law: 0 ideal, 1 nitrogen Table 5.1, 2 approximation (8.40), 3 Van der Waals, 4 Dieterici",
+        5,
+        "Gas law: 0 ideal, 1 nitrogen Table 5.1, 2 approximation (8.40), 3 Van der Waals, 4 Dieterici, 5 the choice at each moment of chapters 5 and 7 (ideal, Van der Waals, Dieterici by V against nu*b, blended across each switch)",
     ),
     Variable::integer_parameter("thermal", 2, 0, 2, "Thermal mode: 0 adiabatic, 1 isothermal, 2 heat exchange (8.17)-(8.27)"),
     par("alpha_gas_1", 5.0, 0.0, 1e5, "W/K", "", "Heat transfer alpha_g1 of gas 1 to the wall (8.18) (150 W/m2K x 0.033 m2)"),
@@ -194,7 +194,7 @@ pub static META: ModelMeta = ModelMeta {
 chamber. Above the setting of the maximum pressure valve gas passes into the receiver, which caps the gas force at S_GR = F0*p_max; on \
 the way back the minimum pressure valve refills the working chamber from the receiver to its nominal pressure, so the gear always returns \
 with the force S_in. At impacts the throttled oil adds its resistance, capped by the safety valve at S_g. The gas flow through the \
-valves is the real-gas flow of (8.30)-(8.38), critical (choked) below the critical pressure ratio. Works in compression (q &lt; 0); \
+valves is the real-gas flow of (8.30)-(8.38), critical (choked) below the critical pressure ratio. In a yoke (arrangement 0, the default) the gear is compressed by |q| in draft and buff alike; \
 n_gears gears in series.",
         source: "Manashkin, Myamlin, Prikhodko (2007), chapter 8 (lines 1828-2164), invention [148]; parameters are a documented design \
 (the chapter prints none).",

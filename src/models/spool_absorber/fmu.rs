@@ -100,7 +100,7 @@ pub static META: ModelMeta = ModelMeta {
         summary: "A gas-sprung plunger whose oil passes the ports of a spool. The spool is held shut by its spring while the compression \
 is slow, as in a train, so the resistance stays the one chosen for trains; the pressure behind a calibrated port and the car's acceleration \
 push it open at impacts, lowering the resistance to what a collision needs. The car's acceleration is a third input (a_car); left at 0 \
-the spool follows the force alone. Works in compression (q &lt; 0); n_gears absorbers in series.",
+the spool follows the force alone. In a yoke (arrangement 0, the default) the absorber is compressed by |q| in draft and buff alike (a_car mirrored with q); n_gears absorbers in series.",
         source: "Manashkin, Myamlin, Prikhodko (2007), chapter 9 (lines 2491-2543), invention [160]; parameters are a documented design \
 (the chapter prints none).",
         equations: &[

@@ -250,16 +250,84 @@ fn repeated_strokes_warm_gas_and_gear() {
     assert!(at_rest[19].0 > at_rest[1].0 + 0.5 && at_rest[19].1 > at_rest[0].1 + 0.5);
 }
 
-/// Bad input: a named fmi2Error, never a NaN: the filling pressure outside Table 5.1's
-/// range, a start temperature outside it, a stroke that would close the gas volume.
+/// Bad input: a named fmi2Error, never a NaN: a filling pressure beyond the parameter's
+/// range, a start temperature outside Table 5.1's data when that law is chosen (the
+/// default (8.40) covers it), a stroke that would close the gas volume.
 #[test]
 fn bad_parameters_are_named_errors() {
     let lib = common::load(&META);
-    for (name, value, says) in [("p0_2", 150e6, "p0"), ("T_start", 380.0, "T_start"), ("r_2", 12.0, "r_2")] {
-        let e = match Slave::ready(&lib, "bad", &[(vr(name), value)], &[]) {
+    let table = [(vr("gas_law"), 1)];
+    for (name, value, ints, says) in
+        [("p0_2", 150e6, &[][..], "p0"), ("T_start", 380.0, &table[..], "T_start"), ("r_2", 12.0, &[][..], "r_2")]
+    {
+        let e = match Slave::ready(&lib, "bad", &[(vr(name), value)], ints) {
             Ok(_) => panic!("{name} = {value} accepted"),
             Err(e) => e,
         };
         assert!(e.contains(says), "{name} = {value}: {e}");
+    }
+    // The default law takes the same start temperature.
+    assert!(Slave::ready(&lib, "hot-start", &[(vr("T_start"), 380.0)], &[]).is_ok());
+}
+
+/// The first compression of a collision through the gear's own physics (the member of
+/// one gear, two 85 t cars, two gears, velocity Verlet at 0.1 ms up to the largest
+/// compression): the heat the gases gave to the wall and the work the gases took
+/// (∫p dV of each chamber), with `alpha_scale` on both chambers' α_g.
+fn first_compression(v0: f64, alpha_scale: f64) -> (f64, f64) {
+    let mut values: Vec<f64> = META.variables.iter().map(|v| v.start).collect();
+    for name in ["alpha_gas_1", "alpha_gas_2"] {
+        values[vr(name) as usize] *= alpha_scale;
+    }
+    let mut m = railfmu::models::hydro_gas::member(&values).unwrap();
+    let (mu, h) = (0.5 * CAR, 1e-4);
+    let (mut q, mut v) = (0.0f64, -v0);
+    let volumes = |m: &railfmu::models::hydraulic::chambers::Member| -> Vec<(f64, f64)> {
+        m.gas.iter().flatten().map(|g| (g.volume, g.pressure)).collect()
+    };
+    let mut last = volumes(&m);
+    let (mut taken, mut s) = (0.0, m.force());
+    loop {
+        let half = v - 0.5 * h * s / mu;
+        q += half * h;
+        m.move_to(q / 2.0, h);
+        s = m.force();
+        let now = volumes(&m);
+        taken += last.iter().zip(&now).map(|(a, b)| 0.5 * (a.1 + b.1) * (a.0 - b.0)).sum::<f64>();
+        last = now;
+        v = half - 0.5 * h * s / mu;
+        if v >= 0.0 {
+            break;
+        }
+    }
+    let heat: f64 = m.gas.iter().flatten().map(|g| g.heat_to_wall).sum();
+    (heat, taken)
+}
+
+/// Chapter 5's "not more than 1 per cent of energy acquired by gas during adiabatic
+/// compression is lost due to the heat exchange" (line 1480), read literally: the heat the
+/// gases give to the wall over the work they take in the first compression. It is the
+/// reading that holds the monograph's words ("energy ... lost due to the heat exchange" is
+/// the heat that leaves); the drop of the energy the gear can give back (the test above)
+/// is smaller, since a heat Q lost at volume V lowers the returnable work by only
+/// Q·(1 − (V/V₀)^(k−1)). Measured: with the default α_g (h = 45 W/(m²K)) 0.98 %, 0.65 %,
+/// 0.44 % at 1, 2, 3 m/s; with the textbook h = 150 W/(m²K) the defaults once had,
+/// 3.21 %, 2.14 %, 1.45 % (the energy-drop reading gave 0.50-0.90 % there, which is why
+/// that reading passed).
+#[test]
+fn first_compression_heat_over_the_gas_work() {
+    for v0 in [1.0, 2.0, 3.0] {
+        let (heat, taken) = first_compression(v0, 1.0);
+        let (heat_hi, taken_hi) = first_compression(v0, 150.0 / 45.0);
+        let (share, share_hi) = (heat / taken, heat_hi / taken_hi);
+        println!(
+            "v0 {v0} m/s: the gases took {:.2} kJ and gave {:.3} kJ to the wall: {:.2} % ({:.2} % with h = 150 W/m2K)",
+            taken * 1e-3,
+            heat * 1e-3,
+            100.0 * share,
+            100.0 * share_hi
+        );
+        assert!(share < 0.01, "v0 {v0}: {share}");
+        assert!(share_hi > 0.014, "v0 {v0}: {share_hi}");
     }
 }

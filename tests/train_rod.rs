@@ -5,35 +5,11 @@
 
 mod common;
 
-use railfmu::certify::train::{run, RodStart};
+use railfmu::certify::train::{front_speed, front_width, run, RodStart};
 use railfmu::models::approx_hydro_gas::fmu::{METAS, PRESETS};
 use railfmu::models::approx_hydro_gas::{front_width_cars, p2_for_front_width, wave_speed_cars, Approx};
 
 const CAR: f64 = 85e3;
-
-/// The front's width in cars at the record where its middle is nearest the middle of the
-/// train: the distance between the 5 % and 95 % levels of the compression, over the share
-/// 2·asin(0.9)/π = 0.713 of the full width that a sine front (9.41) spends between them.
-fn measured_width(r: &railfmu::certify::train::TrainRun) -> (f64, f64) {
-    let n = r.compression[0].len();
-    let level = |row: &[f64], f: f64| -> Option<f64> {
-        let c = r.c1 + f * (r.c2 - r.c1);
-        // From the free end (coupling 0) towards the loaded end, the first crossing.
-        (0..n - 1)
-            .find(|&k| (row[k] - c) * (row[k + 1] - c) <= 0.0 && row[k + 1] != row[k])
-            .map(|k| k as f64 + (c - row[k]) / (row[k + 1] - row[k]))
-    };
-    let mut best = (f64::INFINITY, f64::NAN, 0.0);
-    for (i, row) in r.compression.iter().enumerate() {
-        if let (Some(a), Some(b), Some(mid)) = (level(row, 0.05), level(row, 0.95), level(row, 0.5)) {
-            let off = (mid - 0.5 * n as f64).abs();
-            if off < best.0 {
-                best = (off, (b - a).abs() / (2.0 * 0.9f64.asin() / std::f64::consts::PI), r.times[i]);
-            }
-        }
-    }
-    (best.1, best.2)
-}
 
 /// One train start: the measured front width and the largest coupling force's excess over
 /// F₁ in units of F₀.
@@ -47,7 +23,7 @@ fn start(cars: usize, p2: f64, n: f64, rise: f64) -> (f64, f64) {
     let p = RodStart { cars, car_mass: CAR, f1, f0, rise, step: 1e-3, duration: rise + 0.75 * cars as f64 / 5.6, every: 10 };
     let r = run(&d, &p).unwrap();
     let peak = r.peak.iter().cloned().fold(0.0, f64::max);
-    (measured_width(&r).0, (peak - f1) / f0)
+    (front_width(&r).expect("the front passes the middle").0, (peak - f1) / f0)
 }
 
 /// Trains of 20, 40 and 80 loaded 85 t cars with the GA-500's S₀ and r (n = 1.01: the
@@ -112,14 +88,7 @@ fn front_speed_9_33() {
     d.set("p_2", p2_for_front_width(&a, CAR, 3.0)).unwrap();
     let (f1, f0, cars) = (0.15e6, 0.3e6, 80);
     let r = run(&d, &RodStart { cars, car_mass: CAR, f1, f0, rise: 0.2, step: 1e-3, duration: 12.0, every: 10 }).unwrap();
-    let n = cars - 1;
-    let half = r.c1 + 0.5 * (r.c2 - r.c1);
-    let position =
-        |row: &[f64]| (0..n - 1).find(|&k| row[k] < half && row[k + 1] >= half).map(|k| k as f64 + (half - row[k]) / (row[k + 1] - row[k]));
-    let track: Vec<(f64, f64)> = r.compression.iter().zip(&r.times).filter_map(|(row, &t)| position(row).map(|x| (t, x))).collect();
-    let at = |frac: f64| track.iter().find(|(_, x)| *x <= frac * n as f64).copied().unwrap();
-    let ((t0, x0), (t1, x1)) = (at(0.7), at(0.3));
-    let measured = (x0 - x1) / (t1 - t0);
+    let measured = front_speed(&r).expect("the front passes 70 % and 30 % of the train");
     let want = wave_speed_cars(f1, f1 + f0, r.c1, r.c2, CAR);
     println!("front speed {measured:.3} cars/s, (9.33) {want:.3}");
     assert!((measured / want - 1.0).abs() < 0.02, "{measured} against {want}");

@@ -135,3 +135,47 @@ pub fn run(d: &Device, p: &RodStart) -> Result<TrainRun, String> {
     }
     Ok(run)
 }
+
+/// The front's width in cars, measured at the record where its middle is nearest the
+/// middle of the train: the distance between the 5 % and 95 % levels of the compression
+/// between c₁ and c₂, over the share 2·asin(0.9)/π = 0.713 of the full width that a sine
+/// front (9.41) spends between them; with the time of that record. `None` while no record
+/// holds the whole front.
+pub fn front_width(r: &TrainRun) -> Option<(f64, f64)> {
+    let mut best: Option<(f64, f64, f64)> = None;
+    let n = r.compression.first()?.len();
+    for (i, row) in r.compression.iter().enumerate() {
+        if let (Some(a), Some(b), Some(mid)) = (level(r, row, 0.05), level(r, row, 0.95), level(r, row, 0.5)) {
+            let off = (mid - 0.5 * n as f64).abs();
+            if best.is_none_or(|x| off < x.0) {
+                best = Some((off, (b - a).abs() / (2.0 * 0.9f64.asin() / std::f64::consts::PI), r.times[i]));
+            }
+        }
+    }
+    best.map(|b| (b.1, b.2))
+}
+
+/// Where along a record (couplings from the free end, fractional) the compression first
+/// crosses the level c₁ + f·(c₂ − c₁).
+fn level(r: &TrainRun, row: &[f64], f: f64) -> Option<f64> {
+    let c = r.c1 + f * (r.c2 - r.c1);
+    (0..row.len().saturating_sub(1))
+        .find(|&k| (row[k] - c) * (row[k + 1] - c) <= 0.0 && row[k + 1] != row[k])
+        .map(|k| k as f64 + (c - row[k]) / (row[k + 1] - row[k]))
+}
+
+/// The front's speed in cars per second: its 50 % level timed from 70 % to 30 % of the
+/// train's length (from the free end). `None` if the run does not see it pass both.
+pub fn front_speed(r: &TrainRun) -> Option<f64> {
+    let n = r.compression.first()?.len() as f64;
+    let half = r.c1 + 0.5 * (r.c2 - r.c1);
+    let position = |row: &[f64]| {
+        (0..row.len().saturating_sub(1))
+            .find(|&k| row[k] < half && row[k + 1] >= half)
+            .map(|k| k as f64 + (half - row[k]) / (row[k + 1] - row[k]))
+    };
+    let track: Vec<(f64, f64)> = r.compression.iter().zip(&r.times).filter_map(|(row, &t)| position(row).map(|x| (t, x))).collect();
+    let at = |frac: f64| track.iter().find(|(_, x)| *x <= frac * n).copied();
+    let ((t0, x0), (t1, x1)) = (at(0.7)?, at(0.3)?);
+    (t1 > t0).then(|| (x0 - x1) / (t1 - t0))
+}

@@ -439,8 +439,10 @@ impl Compressibility for ApproximatedZ {
         (z, z_pr / self.p_c, z_tr / self.t_c)
     }
     fn z_range(&self) -> Range {
-        // "within 0 ≤ p_r ≤ 40 and 1.8 ≤ T_r ≤ 6.0" (line 2110).
-        Range { p: (0.0, 40.0 * self.p_c), t: (1.8 * self.t_c, 6.0 * self.t_c) }
+        // "within 0 ≤ p_r ≤ 40 and 1.8 ≤ T_r ≤ 6.0 (for nitrogen −50 °C to +483 °C)"
+        // (line 2100): 6·T_c is the +483 °C; 1.8·T_c = 226.8 K is −46 °C, which the text
+        // and Table 8.1's block label round to −50 °C: the text's −50 °C is taken.
+        Range { p: (0.0, 40.0 * self.p_c), t: ((1.8 * self.t_c).min(223.15), 6.0 * self.t_c) }
     }
     fn z_name(&self) -> &'static str {
         "approximation (8.40)"

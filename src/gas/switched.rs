@@ -123,3 +123,70 @@ impl GasLaw for Switched {
         "switched ideal / Van der Waals / Dieterici law (chapters 5, 7)"
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::gas::laws::Ideal;
+
+    #[test]
+    fn outside_its_bands_it_is_the_chosen_law() {
+        let s = Switched;
+        let (n, t) = (10.0, 300.0);
+        // Ideal: νRT/V below 18 MPa.
+        let v = n * R * t / 10e6;
+        assert_eq!(s.pressure(n, v, t).unwrap(), Ideal.pressure(n, v, t).unwrap());
+        // Van der Waals: above 22 MPa and V ≥ 3.3·ν·b₂ (νRT/V = 31.7 MPa at 3.4·ν·b₂, 500 K).
+        let (v, hot) = (3.4 * n * VAN_DER_WAALS_N2.b, 500.0);
+        assert!(n * R * hot / v > 22e6);
+        assert_eq!(s.pressure(n, v, hot).unwrap(), VAN_DER_WAALS_N2.pressure(n, v, hot).unwrap());
+        // Dieterici below 2.7·ν·b₂.
+        let v = 2.6 * n * VAN_DER_WAALS_N2.b;
+        assert_eq!(s.pressure(n, v, t).unwrap(), DIETERICI_N2.pressure(n, v, t).unwrap());
+    }
+
+    #[test]
+    fn the_pressure_and_its_temperature_slope_have_no_jump_at_a_switch() {
+        // Along V at several temperatures, through both bands: neighbouring samples 1e-5
+        // apart in ln V differ by no more than the smooth law's slope allows (a switch
+        // outright jumps by some per cent: measured below), and (∂p/∂T)_V is the
+        // derivative of p.
+        let s = Switched;
+        let n = 10.0;
+        for t in [230.0, 300.0, 450.0, 700.0] {
+            let (v_hi, v_lo) = (n * R * t / 10e6, 3.0 * n * DIETERICI_N2.b);
+            let steps = 200_000;
+            let ratio = (v_lo / v_hi).powf(1.0 / steps as f64);
+            let (mut v, mut p) = (v_hi, s.pressure(n, v_hi, t).unwrap());
+            let mut worst = 0.0f64;
+            for _ in 0..steps {
+                let v1 = v * ratio;
+                let p1 = s.pressure(n, v1, t).unwrap();
+                // For p ∝ V^-k with k up to ~6 here, a step of 1e-5 in ln V moves p by < 1e-4.
+                worst = worst.max((p1 / p - 1.0).abs());
+                (v, p) = (v1, p1);
+            }
+            assert!(worst < 1e-4, "T {t}: a step of {worst:e}");
+            for v in [n * R * t / 20e6, 3.0 * n * VAN_DER_WAALS_N2.b] {
+                let h = 1e-3;
+                let fd = (s.pressure(n, v, t + h).unwrap() - s.pressure(n, v, t - h).unwrap()) / (2.0 * h);
+                let d = s.dp_dt(n, v, t).unwrap();
+                assert!((d / fd - 1.0).abs() < 1e-6, "T {t}, V {v}: {d} vs {fd}");
+            }
+        }
+        // What an outright switch would do at 3·ν·b₂: Van der Waals against Dieterici.
+        let v = 3.0 * n * VAN_DER_WAALS_N2.b;
+        let jump = VAN_DER_WAALS_N2.pressure(n, v, 300.0).unwrap() / DIETERICI_N2.pressure(n, v, 300.0).unwrap() - 1.0;
+        assert!(jump.abs() > 0.02, "{jump}");
+    }
+
+    #[test]
+    fn it_covers_the_gas_down_to_three_times_the_dieterici_volume() {
+        let s = Switched;
+        let (n, t) = (10.0, 300.0);
+        let edge = 3.0 * n * DIETERICI_N2.b;
+        assert!(s.covers(s.pressure(n, edge * 1.001, t).unwrap(), t));
+        assert!(!s.covers(s.pressure(n, edge * 0.999, t).unwrap(), t));
+        assert!((s.moles(s.pressure(n, 2e-3, t).unwrap(), 2e-3, t).unwrap() / n - 1.0).abs() < 1e-12);
+    }
+}

@@ -20,8 +20,14 @@
 //!   β of (4.27) is in N·s²/m²), k_lq = 320 MN/m (printed k_f), κ₀ = 0.1, κ₁ = κ₂ = 0.
 //! * (6.6) is read in the chamber's flow direction: the loading coefficients while the
 //!   chamber fills, the unloading ones while it empties (the monograph: by sign q̇₀).
-//! * Heat exchange (7.11): α_g = h·A with h ≈ 150 W/(m²K) and the wall areas of the two
-//!   chambers (0.13 m² and 0.045 m² for cylinders twice as long as wide): 20 and 7 W/K.
+//! * Heat exchange (7.11): α_g = h·A with the wall areas of the two chambers (0.13 m² and
+//!   0.045 m² for cylinders twice as long as wide) and h = 45 W/(m²K): 6 and 2.1 W/K. The
+//!   one datum the monograph gives on it is chapter 5's: "not more than 1 per cent of
+//!   energy acquired by gas during adiabatic compression is lost due to the heat
+//!   exchange" in the first compression of an impact (line 1480), read as the heat the
+//!   gases give off over the work they take. h = 45 W/(m²K) is the largest that keeps it
+//!   (0.98 % at 1 m/s, 0.44 % at 3 m/s: tests/hydro_gas.rs); the textbook 150 W/(m²K) for
+//!   a gas on a wall gave 1.45-3.2 %.
 //!   The wall is the oil and housing node (C = 50 kJ/K: about 100 kg of steel and 3 l of
 //!   oil), which loses heat to the car (ambient) through α = 10 W/K.
 
@@ -63,13 +69,13 @@ const VARIABLES: [Variable; N_VARS] = coupling::with_net_absorbed(coupling::tabl
     par("beta_1", 1e7, 1.0, 1e12, "N.s2/m2", "kN.s2/m2", "Channel resistance beta_1 into chamber 1 (10 MN s2/m2, line 1651)"),
     par("kappa_1", 0.0, 0.0, 0.9, "", "", "Seal friction kappa_1 of piston 1 (0, line 1651)"),
     par("n_1", 1.4, 1.0, 3.0, "", "", "Polytropic index n_1 of chamber 1 (thermal = 2) (1.4, line 1651)"),
-    par("alpha_gas_1", 7.0, 0.0, 1e5, "W/K", "", "Heat exchange alpha_g of gas 1 with the wall (7.11) (estimate: 150 W/m2K x 0.045 m2)"),
+    par("alpha_gas_1", 2.1, 0.0, 1e5, "W/K", "", "Heat exchange alpha_g of gas 1 with the wall (7.11) (45 W/m2K x 0.045 m2: chapter 5's 1 % in the first compression)"),
     par("p0_2", 5e6, 1e4, 50e6, "Pa", "MPa", "Filling pressure of chamber 2 at T_fill (5 MPa, line 1556)"),
     par("r_2", 8.57, 0.1, 1e3, "1/m", "", "r_2 = F0/V_20 of chamber 2 (8.57 1/m from the drawings, line 1558)"),
     par("stroke_2", 0.10, 1e-4, 0.5, "m", "mm", "Reduced stroke of piston 2 (100 mm, line 1556)"),
     par("kappa_2", 0.0, 0.0, 0.9, "", "", "Seal friction kappa_2 of piston 2 (0, line 1651)"),
     par("n_2", 1.5, 1.0, 3.0, "", "", "Polytropic index n_2 of chamber 2 (thermal = 2) (1.5, line 1651)"),
-    par("alpha_gas_2", 20.0, 0.0, 1e5, "W/K", "", "Heat exchange alpha_g of gas 2 with the wall (7.11) (estimate: 150 W/m2K x 0.13 m2)"),
+    par("alpha_gas_2", 6.0, 0.0, 1e5, "W/K", "", "Heat exchange alpha_g of gas 2 with the wall (7.11) (45 W/m2K x 0.13 m2: chapter 5's 1 % in the first compression)"),
     par("beta_2_in_0", 0.64e6, 0.0, 1e12, "N.s2/m2", "kN.s2/m2", "(6.6) loading: beta_2 = c0 + c1*q_0 + c7*q_0^7, c0"),
     par("beta_2_in_1", 6.65e6, 0.0, 1e12, "N.s2/m3", "", "(6.6) loading: c1"),
     par("beta_2_in_7", 67.5e11, 0.0, 1e20, "N.s2/m9", "", "(6.6) loading: c7 (67.5e5 MN s2/m9)"),
@@ -200,7 +206,7 @@ heat exchange took from the work it can return. The heat the gas gives off goes 
         ],
         defaults: "<ul><li>F0 = 0.0284 m2, p0_2 = 5 MPa, r_2 = 8.57 1/m: the tested gears of Table 5.4 (lines 1556-1558; chapter 6's \
 list prints S_20 = 35 kN, which contradicts them, see the module documentation).</li><li>S_10 = 35 kN, r_1 = 37.6 1/m, beta_1 = 10 \
-MN s2/m2, k_lq = 320 MN/m, kappa_0 = 0.1, (6.6): chapter 6's parameter list (line 1651).</li><li>alpha_gas = 150 W/(m2 K) times the \
+MN s2/m2, k_lq = 320 MN/m, kappa_0 = 0.1, (6.6): chapter 6's parameter list (line 1651).</li><li>alpha_gas = 45 W/(m2 K) (the largest that keeps chapter 5's 1 % of the gas work lost as heat in the first compression) times the \
 chamber wall areas; C_oil and alpha: estimates for the housing, documented with each variable.</li></ul>",
         example: "Two 100 t cars at 1.5 m/s through the coupling of two gears: the gas of chamber 2 heats by some tens of kelvin during the \
 compression, the gear holds most of the energy in the gas, then returns slowly through the high unloading resistance.",

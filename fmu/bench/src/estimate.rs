@@ -38,7 +38,23 @@ pub fn command() -> Command {
                 .help("A general dissipation phi(v) = C1 v + C2 v^2 + ... of one gear's rate in place of (9.9)'s p_2 v^2, solved by (9.3)-(9.7); xi*phi on release"),
         )
         .arg(Arg::new("json").long("json").action(ArgAction::SetTrue).help("One JSON object, SI units"));
-    Command::new("estimate").about("Closed-form estimates of monograph chapter 9").subcommand_required(true).subcommand(collision)
+    let train = Command::new("train")
+        .about("Hydraulic resistance p_2 of hydro-gas gears for trains, (9.42)-(9.43), against the shunting optimum (9.17)")
+        .arg(
+            Arg::new("fmu")
+                .value_name("FMU")
+                .value_parser(clap::value_parser!(PathBuf))
+                .help("An ApproximatedHydroGasGear FMU: its S_0, r, p_2"),
+        )
+        .arg(Arg::new("preset").long("preset").value_name("NAME").help("A preset of Table 9.1: GA-100, GA-100-elastic, GA-500"))
+        .arg(number("mass", "Mass of a car [kg]").required(true))
+        .arg(number("front-cars", "Width n_f of the compression wave's front to lay p_2 out for [cars] [default: 3]"))
+        .arg(Arg::new("json").long("json").action(ArgAction::SetTrue).help("One JSON object, SI units"));
+    Command::new("estimate")
+        .about("Closed-form estimates of monograph chapter 9")
+        .subcommand_required(true)
+        .subcommand(collision)
+        .subcommand(train)
 }
 
 /// The parameters of the gear and where they came from.
@@ -78,7 +94,10 @@ fn from_fmu(path: &Path) -> Result<Gear, String> {
 
 /// Runs `estimate collision`; the text or JSON to print.
 pub fn run(m: &ArgMatches) -> Result<String, String> {
-    let Some(("collision", c)) = m.subcommand() else { return Err("expected `estimate collision`".into()) };
+    if let Some(("train", t)) = m.subcommand() {
+        return train(t);
+    }
+    let Some(("collision", c)) = m.subcommand() else { return Err("expected `estimate collision` or `estimate train`".into()) };
     let f = |k: &str| c.get_one::<f64>(k).copied();
     let gear = match (c.get_one::<PathBuf>("fmu"), c.get_one::<String>("preset")) {
         (Some(p), None) => from_fmu(p)?,
@@ -182,5 +201,46 @@ fn general(name: &str, a: &Approx, text: &str, mass: f64, v10: f64, speed: f64, 
         n_gears * g.v1,
         g.v1,
         g.eta
+    ))
+}
+
+/// `estimate train`: the front width (9.42) of the gear's own p₂, the p₂ (9.43) for a front
+/// n_f cars wide, and the shunting optimum (9.17): p₂(n_f)/p₂(9.17) = 4·n_f²/π², which is
+/// 1 at n_f = π/2 = 1.57 (line 2488's "n_f ≈ 1.6").
+fn train(t: &ArgMatches) -> Result<String, String> {
+    use railfmu::models::approx_hydro_gas::{front_width_cars, p2_for_front_width};
+    let gear = match (t.get_one::<PathBuf>("fmu"), t.get_one::<String>("preset")) {
+        (Some(p), None) => from_fmu(p)?,
+        (None, Some(name)) => preset(name)?,
+        _ => return Err("give either an FMU or --preset NAME".into()),
+    };
+    let mass = *t.get_one::<f64>("mass").expect("required");
+    let n_f = t.get_one::<f64>("front-cars").copied().unwrap_or(3.0);
+    for (name, x) in [("mass", mass), ("front-cars", n_f)] {
+        if !(x > 0.0 && x.is_finite()) {
+            return Err(format!("--{name} {x}: must be a positive number"));
+        }
+    }
+    let a = gear.a;
+    if !(a.s0 > 0.0 && a.r > 0.0) {
+        return Err(format!("S_0 = {}, r = {}: need S_0 > 0, r > 0", a.s0, a.r));
+    }
+    let (own, p2_train, p2_shunting) = (front_width_cars(&a, mass), p2_for_front_width(&a, mass, n_f), optimal_p2(&a, mass));
+    let ratio = p2_train / p2_shunting;
+    let shunting_front = front_width_cars(&Approx { p2: p2_shunting, ..a }, mass);
+    if t.get_flag("json") {
+        let v = json!({
+            "gear": gear.name, "mass": mass, "S_0": a.s0, "r": a.r, "p_2": a.p2, "front_cars": own,
+            "n_f": n_f, "p_2_train": p2_train, "p_2_shunting": p2_shunting, "ratio": ratio, "shunting_front_cars": shunting_front,
+        });
+        return serde_json::to_string_pretty(&v).map_err(|x| x.to_string());
+    }
+    Ok(format!(
+        "{}: cars of {mass} kg\n\
+         n_f    = {own:.2} cars  front width of the gear's p_2 = {} s2/m2 (9.42)\n\
+         p_2    = {p2_train:.3} s2/m2  for a front {n_f} cars wide (9.43)\n\
+         p_2    = {p2_shunting:.3} s2/m2  the shunting optimum (9.17), a front {shunting_front:.2} cars wide\n\
+         ratio  = {ratio:.2}  (the text: 2.5-4 for trains, fronts of 2.5-3.1 cars; at n_f = 3-4 the largest force is about F_0)",
+        gear.name, a.p2
     ))
 }

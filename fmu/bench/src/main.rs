@@ -16,6 +16,7 @@ mod compare;
 mod estimate;
 mod identify;
 mod plot;
+mod rod;
 mod train;
 
 pub(crate) const PROCEDURES: [&str; 7] = ["static", "drop-hammer", "collision", "damper", "damper-endurance", "endurance", "frf"];

@@ -2,6 +2,7 @@
 //! FMUs ([`railfmu::certify::consist`]), described by a TOML file; writes report.md,
 //! results.json, the coupler forces per coupling over time (CSV), the largest forces per
 //! position, and PNG plots. Nothing is written when the file, an FMU or the run fails.
+//! A file with a `[rod_start]` section runs chapter 9's train start instead ([`crate::rod`]).
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -180,6 +181,16 @@ fn build(file: &TrainFile, base: &Path) -> Result<Train, String> {
 pub fn run(m: &ArgMatches) -> Result<PathBuf, String> {
     let path = m.get_one::<PathBuf>("file").expect("required");
     let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "train".into());
+    let out = m.get_one::<PathBuf>("out").cloned().unwrap_or_else(|| PathBuf::from("target/train").join(&stem));
+    let value: toml::Table = toml::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+    if value.contains_key("rod_start") {
+        crate::check_out(&out)?;
+        let (mut report, config) = crate::rod::report(&text, path)?;
+        crate::write_folder(&out, |dir| crate::write(&mut report, dir, config))?;
+        print!("{}", crate::summary(&report));
+        return Ok(out);
+    }
     let file: TrainFile = toml::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
     let base = path.parent().unwrap_or(Path::new("."));
     let train = build(&file, base)?;
@@ -189,8 +200,6 @@ pub fn run(m: &ArgMatches) -> Result<PathBuf, String> {
             return Err(format!("plot = {k}: couplings are numbered 1 to {}", train.links.len()));
         }
     }
-    let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "train".into());
-    let out = m.get_one::<PathBuf>("out").cloned().unwrap_or_else(|| PathBuf::from("target/train").join(&stem));
     crate::check_out(&out)?;
     let bar = indicatif::ProgressBar::new(1);
     if m.get_flag("quiet") {

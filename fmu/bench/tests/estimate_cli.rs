@@ -63,3 +63,21 @@ fn rebound_and_the_general_dissipation() {
     let (v1, eta) = (closed["rebound_speed"].as_f64().unwrap(), closed["eta"].as_f64().unwrap());
     assert!((eta - (1.0 - (v1 / 2.0).powi(2))).abs() < 1e-12 && v1 > 0.0 && v1 < 2.0);
 }
+
+/// `estimate train`: (9.43)'s p₂ for trains against the shunting optimum (9.17): their
+/// ratio 4·n_f²/π², 1 at n_f = π/2 ("n_f ≈ 1.6", line 2488), 3.65 at 3 cars; the GA-500's
+/// own p₂ = 3.7 makes a front 1.64 cars wide.
+#[test]
+fn train_p2_against_the_shunting_optimum() {
+    let out = railfmu(&["estimate", "train", "--preset", "GA-500", "--mass", "85e3", "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let f = |k: &str| v[k].as_f64().unwrap();
+    assert!((f("p_2_shunting") - 3.4).abs() < 1e-9);
+    assert!((f("ratio") - 36.0 / std::f64::consts::PI.powi(2)).abs() < 1e-9, "{}", f("ratio"));
+    assert!((f("shunting_front_cars") - std::f64::consts::FRAC_PI_2).abs() < 1e-9);
+    assert!((f("front_cars") - std::f64::consts::PI * (0.1e6 * 3.7 / (2.0 * 85e3 * 8.0)).sqrt()).abs() < 1e-12);
+    let bad = railfmu(&["estimate", "train", "--preset", "GA-500", "--mass", "85e3", "--front-cars", "0"]);
+    assert_eq!(bad.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("--front-cars"));
+}

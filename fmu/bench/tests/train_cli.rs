@@ -256,3 +256,29 @@ fn gas_gear_trains_pull_and_brake_together() {
         assert!(beyond.abs() <= 1e-11, "{file}: balance beyond the scheme {beyond}");
     }
 }
+
+/// Chapter 9's train start through `railfmu train` (a file with `[rod_start]`): the
+/// example's 40 cars with (9.43)'s p₂ for a front 3 cars wide. Measured: the front 3.70
+/// cars wide against (9.42)'s 3.0 (the continuum limit: a chain of cars adds about 0.7 of
+/// a car at n_f = 3, tests/train_rod.rs), running at 5.656 cars/s against 5.640 by (9.33),
+/// the largest force F₁ + 1.11·F₀. A gear without (9.9)'s parameters gets (9.42) as not
+/// applicable, with the reason.
+#[test]
+fn the_rod_start_reports_the_front_width_and_speed() {
+    let (v, out) = run_train("rod_start", &example("rod_start_ga500.toml", None));
+    let (width, formula) = (figure(&v, "front_width"), figure(&v, "front_width_9_42"));
+    let (speed, speed_933) = (figure(&v, "front_speed"), figure(&v, "front_speed_9_33"));
+    eprintln!("front {width:.3} cars ((9.42) {formula:.3}), speed {speed:.3} cars/s ((9.33) {speed_933:.3})");
+    assert!((formula / 3.0 - 1.0).abs() < 1e-3, "{formula}");
+    assert!(width > formula && width < 1.3 * formula, "{width}");
+    assert!((speed / speed_933 - 1.0).abs() < 0.01, "{speed} vs {speed_933}");
+    assert!(figure(&v, "max_force_excess") < 1.12);
+    assert!(out.join("largest_forces.csv").exists() && out.join("report.md").exists());
+    let toml = format!(
+        "step = 1e-3\nduration = 1.0\n[gear]\nfmu = \"{}\"\nset = {{ k = 2e7, c = 2e5 }}\n[rod_start]\ncars = 10\ncar_mass = 85e3\nf1 = 1e5\nf0 = 1e5\nrise = 0.2\n",
+        fmu("SpringDamper")
+    );
+    let (v, _) = run_train("rod_spring", &toml);
+    let f = &v["figures"]["front_width_9_42"];
+    assert!(f["value"].is_null() && f["reason"].as_str().unwrap().contains("(9.9)"), "{f}");
+}

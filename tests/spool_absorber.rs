@@ -102,3 +102,50 @@ fn without_the_acceleration_the_force_opens_the_spool() {
     println!("a_car = 0, 85 t at 2 m/s: {:.3} MN (spool {:.1} mm), locked {:.3} MN", p * 1e-6, spool * 1e3, p_locked * 1e-6);
     assert!(spool > 0.0 && p < p_locked);
 }
+
+/// (9.44)'s port area as a function of the plunger's travel as well as the spool's: with
+/// port_taper = 0.5 and the spool held shut (its spring pre-tension raised), the force
+/// beyond the gas is β_closed/(1 − 0.5·q_a/stroke)²·q̇_a² at the plunger's own rate (it lags
+/// the compression as the force rises: 0.198 and 0.192 m/s against 0.2), within 1 % at 30
+/// and 60 % of the stroke (measured 0.2 % and 0.4 %), and the beta_ports output is that β.
+#[test]
+fn the_port_area_narrows_with_the_plunger_travel() {
+    let lib = common::load(&META);
+    let start = |n: &str| META.variables[vr(n) as usize].start;
+    let (stroke, beta_closed) = (start("stroke"), start("beta_closed"));
+    // The spool's spring pre-tension high enough to keep it shut: the narrowing ports
+    // raise the pressure behind the calibrated port, which would open it.
+    let reals = [(vr("port_taper"), 0.5), (vr("S_0spool"), 1e7)];
+    let mut s = Slave::ready(&lib, "taper", &reals, &[(vr("arrangement"), 1)]).unwrap();
+    // One absorber per gear of two: the coupling at 0.4 m/s moves each at 0.2 m/s.
+    let (h, rate) = (1e-3, 0.4);
+    let (mut checked, mut last_q) = (0, 0.0f64);
+    for k in 0..2000 {
+        let t = k as f64 * h;
+        s.set_real(&[vr("q"), vr("v")], &[-rate * t, -rate]).unwrap();
+        s.do_step(t, h).unwrap();
+        let (_, o) = s.get_real(&[vr("x_gear"), vr("beta_ports"), vr("S_R"), vr("S")]).unwrap();
+        let (q_a, beta, s_r, force) = (o[0], o[1], o[2], -o[3]);
+        let plunger_rate = (q_a - last_q) / h;
+        last_q = q_a;
+        for frac in [0.3, 0.6] {
+            if (q_a / stroke - frac).abs() < 0.5 * 0.2 * h / stroke {
+                let want = beta_closed / (1.0 - 0.5 * q_a / stroke).powi(2);
+                assert!((beta / want - 1.0).abs() < 1e-9, "beta_ports {beta} vs {want}");
+                // S/(1 + kappa_0) = S_0: the plunger side's force beyond the gas.
+                let kappa = start("kappa_0");
+                let excess = force / (1.0 + kappa) - s_r;
+                let expected = want * plunger_rate * plunger_rate;
+                println!(
+                    "q_a {:.1} mm: S_0 - S_R {:.1} kN, beta*v^2 {:.1} kN (plunger at {plunger_rate:.4} m/s)",
+                    q_a * 1e3,
+                    excess * 1e-3,
+                    expected * 1e-3
+                );
+                assert!((excess / expected - 1.0).abs() < 0.01, "{excess} vs {expected}");
+                checked += 1;
+            }
+        }
+    }
+    assert_eq!(checked, 2);
+}

@@ -76,7 +76,7 @@ fn train_p2_against_the_shunting_optimum() {
     assert!((f("p_2_shunting") - 3.4).abs() < 1e-9);
     assert!((f("ratio") - 36.0 / std::f64::consts::PI.powi(2)).abs() < 1e-9, "{}", f("ratio"));
     assert!((f("shunting_front_cars") - std::f64::consts::FRAC_PI_2).abs() < 1e-9);
-    assert!((f("front_cars") - std::f64::consts::PI * (0.1e6 * 3.7 / (2.0 * 85e3 * 8.0)).sqrt()).abs() < 1e-12);
+    assert!((f("front_cars") - std::f64::consts::PI * (0.1e6f64 * 3.7 / (2.0 * 85e3 * 8.0)).sqrt()).abs() < 1e-12);
     let bad = railfmu(&["estimate", "train", "--preset", "GA-500", "--mass", "85e3", "--front-cars", "0"]);
     assert_eq!(bad.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("--front-cars"));

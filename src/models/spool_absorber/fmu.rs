@@ -25,7 +25,7 @@ const fn par(name: &'static str, start: f64, min: f64, max: f64, unit: &'static 
     Variable::parameter(name, start, min, max, unit, display, d)
 }
 
-const N_VARS: usize = 31;
+const N_VARS: usize = 32;
 
 static VARIABLES: [Variable; N_VARS] = VARS;
 const VARS: [Variable; N_VARS] = coupling::table(&[
@@ -38,7 +38,7 @@ const VARS: [Variable; N_VARS] = coupling::table(&[
     ),
     Variable::output("x_gear", "m", "mm", Some(0.0), true, "Plunger travel q_a of one absorber (9.44)"),
     Variable::output("q_spool", "m", "mm", Some(0.0), false, "Spool travel from its stop (9.45)"),
-    Variable::output("beta_ports", "N.s2/m2", "kN.s2/m2", Some(0.0), false, "Resistance of the spool's ports at its travel (9.44)"),
+    Variable::output("beta_ports", "N.s2/m2", "kN.s2/m2", Some(0.0), false, "Resistance of the ports at the plunger's and the spool's travel (9.44)"),
     Variable::output("S_R", "N", "kN", Some(0.0), true, "Gas force of one absorber"),
     Variable::integer_parameter("n_gears", 2, 1, 4, "Identical absorbers in series in the coupling (2: those of two cars)"),
     par("S_R0", 0.1e6, 1.0, 1e8, "N", "MN", "Gas pre-tension (the GA-500's S_0 of Table 9.1)"),
@@ -50,6 +50,7 @@ const VARS: [Variable; N_VARS] = coupling::table(&[
     par("kappa_0", 0.05, 0.0, 0.9, "", "", "Plunger seal friction (6.1)"),
     par("beta_closed", 1.0e6, 1.0, 1e12, "N.s2/m2", "kN.s2/m2", "Resistance with the spool shut: the one chosen for trains (3 x the shunting optimum)"),
     par("area_ratio", 2.0, 1.0, 100.0, "", "", "Port area fully open over shut, f_open/f_closed (beta_open = beta_closed/ratio^2)"),
+    par("port_taper", 0.0, 0.0, 0.95, "", "", "Share by which the ports' area narrows over the plunger's stroke, f(q_a, q_spool) of (9.44): f ~ 1 - port_taper*q_a/stroke (0: the spool alone)"),
     par("beta_k", 0.95e6, 0.0, 1e12, "N.s2/m2", "kN.s2/m2", "Resistance beta_k of the calibrated port 22 (9.46): close to beta_closed, so that the car acceleration governs (line 2535)"),
     par("m_spool", 2.0, 1e-4, 100.0, "kg", "g", "Spool mass m_spool (9.45)"),
     par("S_0spool", 30.0, 0.0, 1e7, "N", "", "Spool spring pre-tension S_0spool (9.45): opens above 15 m/s2 of car acceleration (the pressure alone opens it a little above 0.25 m/s)"),
@@ -77,6 +78,7 @@ crate::value_refs!(
     KAPPA_0 = "kappa_0",
     BETA_CLOSED = "beta_closed",
     AREA_RATIO = "area_ratio",
+    PORT_TAPER = "port_taper",
     BETA_K = "beta_k",
     M_SPOOL = "m_spool",
     S_0SPOOL = "S_0spool",
@@ -147,6 +149,7 @@ impl CouplingModel for SpoolAbsorber {
             kappa_0: v[KAPPA_0],
             beta_closed: v[BETA_CLOSED],
             area_ratio: v[AREA_RATIO],
+            port_taper: v[PORT_TAPER],
             beta_k: v[BETA_K],
             spool_mass: v[M_SPOOL],
             spool_preload: v[S_0SPOOL],
@@ -191,7 +194,7 @@ impl CouplingModel for SpoolAbsorber {
         );
         values[X_GEAR] = a.q;
         values[Q_SPOOL] = a.spool;
-        values[BETA_PORTS] = a.p.beta(a.spool);
+        values[BETA_PORTS] = a.p.beta(a.q, a.spool);
         values[S_R] = a.gas_force();
     }
 

@@ -8,7 +8,9 @@
 //! * (9.44): the liquid passes the spool's ports 9, 13 of area f(q_spool) (and the much
 //!   smaller calibrated ports in parallel): S_0 − S_R = β(q_spool)·q̇_a|q̇_a| with
 //!   β = β_closed·(f_closed/f)², f rising linearly from f_closed to f_open over the spool's
-//!   travel Δ_spool (the (9.44) form β = ρF0³/(2μ²f²) with the area ratio as parameter);
+//!   travel Δ_spool (the (9.44) form β = ρF0³/(2μ²f²) with the area ratio as parameter),
+//!   and narrowing with the plunger's travel q_a by the share `port_taper` over the stroke
+//!   ((9.44)'s f(q_a, q_spool); 0 by default), both taken at the sub-step's start;
 //! * the gas of chamber 6 behind the floating piston: S_R = S_R0·(1 − r·q_a)^(−n), the gas
 //!   force of (9.9);
 //! * (9.45): the spool (mass m_s) held at its stop while S_y − ψ_R·S_R ≤ S_0spool, else
@@ -47,6 +49,9 @@ pub struct Params {
     /// β with the spool shut and the area ratio f_open/f_closed.
     pub beta_closed: f64,
     pub area_ratio: f64,
+    /// Share by which the ports' area narrows over the plunger's stroke (9.44)'s
+    /// dependence of f on q_a: f ∝ 1 − taper·q_a/stroke.
+    pub port_taper: f64,
     pub beta_k: f64,
     pub spool_mass: f64,
     pub spool_preload: f64,
@@ -57,10 +62,13 @@ pub struct Params {
 }
 
 impl Params {
-    /// β(q_spool) of (9.44).
-    pub fn beta(&self, q_spool: f64) -> f64 {
+    /// β(q_a, q_spool) of (9.44), β = ρF0³/(2μ²f²): the port area f(q_a, q_spool) =
+    /// f_closed·(1 + (ratio − 1)·q_spool/Δ_spool)·(1 − taper·q_a/stroke), so β =
+    /// β_closed·(f_closed/f)².
+    pub fn beta(&self, q_a: f64, q_spool: f64) -> f64 {
         let s = (q_spool / self.spool_travel).clamp(0.0, 1.0);
-        let f = 1.0 + (self.area_ratio - 1.0) * s;
+        let plunger = 1.0 - self.port_taper * (q_a / self.stroke).clamp(0.0, 1.0);
+        let f = (1.0 + (self.area_ratio - 1.0) * s) * plunger;
         self.beta_closed / (f * f)
     }
 }
@@ -102,7 +110,7 @@ impl Absorber {
         let p = self.p;
         let (k, sr) = (p.k_series, self.gas_force());
         let fr = 1.0 + p.kappa_0 * crate::coupling::direction(self.u, u1);
-        let beta = p.beta(self.spool);
+        let beta = p.beta(self.q, self.spool);
         // (9.44) with S at the end of the step: β·r|r| + c·r = A − S_R, A the plunger-side
         // force with the plunger held, c = k*·dt/(1 ± κ₀).
         let a = k * (u1 - self.q) / fr;

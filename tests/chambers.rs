@@ -535,3 +535,29 @@ fn under_error_control_the_after_plunger_chamber_costs_what_its_flow_needs() {
         assert!((controlled.0 / fine.0 - 1.0).abs() < 2e-3 && (controlled.2 / fine.2 - 1.0).abs() < 2e-3, "{controlled:?} vs {fine:?}");
     }
 }
+
+/// (6.5)'s channel by orifice area: the flow q̇ = μ·f·√(2·|ΔS|/(ρ·F0³)) is the β form
+/// ΔS = β·q̇² with β = ρF0³/(2μ²f²), f linear between the table's points; dβ/dx is the
+/// derivative of that β (central difference within 1e-6 inside a segment).
+#[test]
+fn orifice_profile_6_5_is_the_flow_law() {
+    use railfmu::models::beta_table::BetaTable;
+    use railfmu::models::hydraulic::chambers::Profile;
+    let (rho, f0, mu) = (850.0f64, 0.0284f64, 0.7f64);
+    let factor = rho * f0.powi(3) / (2.0 * mu * mu);
+    let area = BetaTable::new(3, &[0.0, 0.05, 0.1], &[2e-4, 1e-4, 5e-5], 1e-10, |i| format!("q{i}"), |i| format!("f{i}")).unwrap();
+    let p = Profile::Orifice { area, factor };
+    for x in [0.0, 0.02, 0.05, 0.07, 0.1, 0.2] {
+        let f = area.value(x);
+        let beta = p.beta(x, true);
+        let ds = 0.3e6;
+        let rate = mu * f * (2.0 * ds / (rho * f0.powi(3))).sqrt();
+        assert!((beta * rate * rate / ds - 1.0).abs() < 1e-12, "x {x}: {beta}");
+        assert_eq!(beta, p.beta(x, false), "alike both ways");
+        if x > 0.0 && x < 0.1 && x != 0.05 {
+            let h = 1e-7;
+            let fd = (p.beta(x + h, true) - p.beta(x - h, true)) / (2.0 * h);
+            assert!((p.slope(x, true) / fd - 1.0).abs() < 1e-6, "x {x}: {} vs {fd}", p.slope(x, true));
+        }
+    }
+}

@@ -331,3 +331,30 @@ fn first_compression_heat_over_the_gas_work() {
         assert!(share_hi > 0.014, "v0 {v0}: {share_hi}");
     }
 }
+
+/// (6.5): the channels by their orifice areas, β = ρF0³/(2μ²f²). With the default areas,
+/// (6.6)'s loading curve sampled at six strokes (μ = 0.7, ρ = 850 kg/m³) and chamber 1's
+/// β₁, a 2 m/s collision compresses as with (6.6): measured peak 0.5631 against 0.5673 MN
+/// (−0.7 %, the areas linear between the samples), largest stroke 84.57 against 84.49 mm;
+/// a channel 2 % wider everywhere lowers the resistance by 1/1.02² and the peak (0.5555 MN).
+#[test]
+fn orifice_areas_6_5_reproduce_the_loading_resistance() {
+    let lib = common::load(&META);
+    let resistances = collide(&lib, 2.0, 1e-4, 1.0, &[], &[]);
+    let areas = collide(&lib, 2.0, 1e-4, 1.0, &[("channel_form", 1)], &[]);
+    let names = ["f_2_1", "f_2_2", "f_2_3", "f_2_4", "f_2_5", "f_2_6", "f_1"];
+    let wider: Vec<(&str, f64)> = names.iter().map(|&n| (n, 1.02 * META.variables[vr(n) as usize].start)).collect();
+    let wide = collide(&lib, 2.0, 1e-4, 1.0, &[("channel_form", 1)], &wider);
+    println!(
+        "(6.6): peak {:.4} MN, stroke {:.2} mm; (6.5): {:.4} MN, {:.2} mm; 2 % wider: {:.4} MN",
+        resistances.peak_force * 1e-6,
+        resistances.q_max * 1e3,
+        areas.peak_force * 1e-6,
+        areas.q_max * 1e3,
+        wide.peak_force * 1e-6
+    );
+    assert!((areas.peak_force / resistances.peak_force - 1.0).abs() < 0.01);
+    assert!((areas.q_max / resistances.q_max - 1.0).abs() < 0.01);
+    assert!(wide.peak_force < areas.peak_force);
+    assert!(areas.balance.abs() < 1e-6 && areas.identity.abs() < 1e-9, "{} {}", areas.balance, areas.identity);
+}

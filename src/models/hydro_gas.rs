@@ -35,6 +35,7 @@ use crate::coupling;
 use crate::fmi::meta::{vr_of, ModelDocs, ModelMeta, Variable};
 use crate::fmi::{CouplingModel, Event};
 use crate::gas::{GasSpec, Law, RangeWatch, Thermal};
+use crate::models::beta_table::{BetaTable, POINTS};
 use crate::models::hydraulic::chambers::{BetaProfile, Chamber, Member, MemberParams, Profile, Return};
 use crate::thermal::ThermalParams;
 
@@ -46,7 +47,7 @@ const fn out(name: &'static str, unit: &'static str, display: &'static str, min:
     Variable::output(name, unit, display, min, true, d)
 }
 
-const N_VARS: usize = 50;
+const N_VARS: usize = 66;
 
 const VARIABLES: [Variable; N_VARS] = coupling::with_net_absorbed(coupling::table(&[
     out("x_gear", "m", "mm", Some(0.0), "Stroke q_0 = q_1 + q_2 + S_0/k_lq of one gear from its rest position (6.1)"),
@@ -112,6 +113,28 @@ const VARIABLES: [Variable; N_VARS] = coupling::with_net_absorbed(coupling::tabl
         "Local error bound of one sub-step on the plunger position (error control); 0: fixed sub-steps of h_max",
     ),
     crate::models::yoke::ARRANGEMENT,
+    Variable::integer_parameter(
+        "channel_form",
+        0,
+        0,
+        1,
+        "Channels: 0 beta_1 and (6.6)'s beta_2(q_0) (the defaults); 1 (6.5) by orifice area, beta = rho*F0^3/(2*mu^2*f^2): f_1 for chamber 1, the table f_2(q_0) for chamber 2, alike both ways",
+    ),
+    par("mu_channel", 0.7, 0.05, 1.0, "", "", "(6.5): discharge coefficient mu of the channels (channel_form 1)"),
+    par("rho_oil", 850.0, 500.0, 1500.0, "kg/m3", "", "(6.5): density rho of the oil (AMG-10, 850 kg/m3 at 20 degC) (channel_form 1)"),
+    par("f_1", 4.4573e-5, 1e-10, 1e-2, "m2", "mm2", "(6.5): orifice area f_1 of chamber 1's nozzles (default: beta_1 = 10 MN s2/m2 at mu 0.7)"),
+    par("f_2_q_1", 0.0, 0.0, 0.5, "m", "mm", "(6.5): f_2(q_0) table, stroke q_0 of point 1 (strictly increasing; (6.6)'s loading curve sampled by default)"),
+    par("f_2_q_2", 0.04, 0.0, 0.5, "m", "mm", "(6.5): f_2(q_0) table, q_0 of point 2"),
+    par("f_2_q_3", 0.07, 0.0, 0.5, "m", "mm", "(6.5): f_2(q_0) table, q_0 of point 3"),
+    par("f_2_q_4", 0.09, 0.0, 0.5, "m", "mm", "(6.5): f_2(q_0) table, q_0 of point 4"),
+    par("f_2_q_5", 0.105, 0.0, 0.5, "m", "mm", "(6.5): f_2(q_0) table, q_0 of point 5"),
+    par("f_2_q_6", 0.12, 0.0, 0.5, "m", "mm", "(6.5): f_2(q_0) table, q_0 of point 6 (the area held beyond it)"),
+    par("f_2_1", 1.7619e-4, 1e-10, 1e-2, "m2", "mm2", "(6.5): orifice area of chamber 2's grooves at point 1"),
+    par("f_2_2", 1.4799e-4, 1e-10, 1e-2, "m2", "mm2", "(6.5): f_2 at point 2"),
+    par("f_2_3", 1.3081e-4, 1e-10, 1e-2, "m2", "mm2", "(6.5): f_2 at point 3"),
+    par("f_2_4", 1.1280e-4, 1e-10, 1e-2, "m2", "mm2", "(6.5): f_2 at point 4"),
+    par("f_2_5", 9.3184e-5, 1e-10, 1e-2, "m2", "mm2", "(6.5): f_2 at point 5"),
+    par("f_2_6", 7.1774e-5, 1e-10, 1e-2, "m2", "mm2", "(6.5): f_2 at point 6"),
 ]));
 
 const STROKE: usize = vr_of(&VARIABLES, "x_gear");
@@ -167,6 +190,12 @@ const CHAMBERS: [ChamberVrs; 2] = [
     },
 ];
 const BETA_1: usize = vr_of(&VARIABLES, "beta_1");
+const CHANNEL_FORM: usize = vr_of(&VARIABLES, "channel_form");
+const MU_CHANNEL: usize = vr_of(&VARIABLES, "mu_channel");
+const RHO_OIL: usize = vr_of(&VARIABLES, "rho_oil");
+const F_1: usize = vr_of(&VARIABLES, "f_1");
+const F_2_Q: usize = vr_of(&VARIABLES, "f_2_q_1");
+const F_2: usize = vr_of(&VARIABLES, "f_2_1");
 const BETA_2_IN: usize = vr_of(&VARIABLES, "beta_2_in_0");
 const BETA_2_OUT: usize = vr_of(&VARIABLES, "beta_2_out_0");
 
@@ -194,6 +223,11 @@ built on the multi-chamber member of chapter 4.",
             ("(6.2)-(6.3), (4.27)", "dq_i/dt = sqrt(|S_0 - S_i|/beta_i)*sign(S_0 - S_i) beyond the band S_Ri*(1 -/+ kappa_i), pistons held at 0 and Delta_i."),
             ("(5.1), (6.4)", "S_Ri = F0*p_i, the gas volume V_i = V_i0*(1 - r_i*q_i), r_i = F0/V_i0."),
             ("(6.6)", "beta_2(q_0) = 0.64 + 6.65*q_0 + 67.5e5*q_0^7 MN s2/m2 filling, 0.1 + 1.1*q_0 + 760e5*q_0^7 emptying."),
+            (
+                "(6.5)",
+                "channel_form 1: dq_j/dt = mu f_j(q_0) sqrt(2 |S_0 - S_j|/(rho F0^3)) sign(S_0 - S_j), i.e. beta_j = rho F0^3/(2 mu^2 f_j^2): \
+f_1 constant, f_2(q_0) linear between six points (by default (6.6)'s loading curve sampled at mu = 0.7, rho = 850 kg/m3), alike both ways.",
+            ),
             ("(7.1), (7.2), Table 5.1", "p_i from the chosen law at (nu_i, V_i, T_i); nu_i from the filling p0_i at T_fill."),
             ("(7.8)-(7.10)", "First approximation on the isentrope: dT/dV = -T*(dp/dT)_V/(nu*C_v), C_v = 5R/2 (k = 1.4)."),
             ("(7.11)-(7.17)", "Heat to the wall -alpha_g*(T_a/2 + T/2 - T_oil)*dt, seal friction kappa_i*S_Ri*|dq_i|; T = T_a + dQ/(nu*C_v)."),
@@ -221,6 +255,17 @@ fn thermal(values: &[f64], c: &ChamberVrs) -> Thermal {
         2 => Thermal::Polytropic { n: values[c.n] },
         _ => Thermal::Exchange { alpha: values[c.alpha] },
     }
+}
+
+/// (6.5)'s channels (channel_form 1): the factor ρ·F0³/(2μ²) of β = factor/f² and chamber
+/// 2's area table f₂(q₀); `None` for (6.6)'s resistances.
+fn orifices(values: &[f64]) -> Result<Option<(f64, BetaTable)>, String> {
+    if values[CHANNEL_FORM] == 0.0 {
+        return Ok(None);
+    }
+    let factor = values[RHO_OIL] * values[AREA].powi(3) / (2.0 * values[MU_CHANNEL].powi(2));
+    let area = BetaTable::from_values(values, POINTS as f64, F_2_Q, F_2, 1e-10, |i| format!("f_2_q_{i}"), |i| format!("f_2_{i}"))?;
+    Ok(Some((factor, area)))
 }
 
 /// The member of one gear, from the FMU's value table.
@@ -255,14 +300,13 @@ pub fn member(values: &[f64]) -> Result<Member, String> {
                 ));
             }
         }
-        chambers.push(Chamber {
-            count: 1.0,
-            beta: if i == 0 { values[BETA_1] } else { values[BETA_2_IN] },
-            stroke,
-            kappa: values[c.kappa],
-            ret: Return::RealGas(Box::new(g)),
-            profile: profile.map(Profile::Polynomial),
-        });
+        let (beta, profile) = match orifices(values)? {
+            // (6.5): the channels by their orifice areas.
+            Some((factor, _)) if i == 0 => (factor / values[F_1].powi(2), None),
+            Some((factor, area)) => (factor / area.value(0.0).powi(2), Some(Profile::Orifice { area, factor })),
+            None => (if i == 0 { values[BETA_1] } else { values[BETA_2_IN] }, profile.map(Profile::Polynomial)),
+        };
+        chambers.push(Chamber { count: 1.0, beta, stroke, kappa: values[c.kappa], ret: Return::RealGas(Box::new(g)), profile });
     }
     let p = MemberParams {
         chambers,

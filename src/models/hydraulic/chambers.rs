@@ -115,6 +115,12 @@ impl BetaProfile {
 pub enum Profile {
     Polynomial(BetaProfile),
     Table(BetaTable),
+    /// (6.5): the channel by its orifice area f(x) [m²] (a table against the plunger
+    /// position), β = `factor`/f², `factor` = ρ·F0³/(2μ²): q̇ = μ·f·√(2|ΔS|/(ρF0³)).
+    Orifice {
+        area: BetaTable,
+        factor: f64,
+    },
 }
 
 impl Profile {
@@ -122,6 +128,7 @@ impl Profile {
         match self {
             Profile::Polynomial(p) => p.beta(x, filling),
             Profile::Table(t) => t.value(x),
+            Profile::Orifice { area, factor } => factor / area.value(x).powi(2),
         }
     }
 
@@ -130,6 +137,7 @@ impl Profile {
         match self {
             Profile::Polynomial(p) => p.slope(x, filling),
             Profile::Table(t) => t.slope(x),
+            Profile::Orifice { area, factor } => -2.0 * factor * area.slope(x) / area.value(x).powi(3),
         }
     }
 }

@@ -107,7 +107,11 @@ the spool follows the force alone. In a yoke (arrangement 0, the default) the ab
 (the chapter prints none).",
         equations: &[
             ("(6.1)", "S = k*(u - q_a), S_0 = S/(1 + kappa_0 sign du/dt)."),
-            ("(9.44)", "S_0 - S_R = beta(q_spool) dq_a/dt |dq_a/dt|, beta = beta_closed (f_closed/f)^2, f linear in q_spool."),
+            (
+                "(9.44)",
+                "S_0 - S_R = beta(q_a, q_spool) dq_a/dt |dq_a/dt|, beta = beta_closed (f_closed/f)^2, f(q_a, q_spool) linear in q_spool \
+(by area_ratio) times (1 - port_taper q_a/stroke).",
+            ),
             ("(9.45)", "m_spool d2q_spool/dt2 = S_y - psi_R S_R - S_0spool - k_spool q_spool once S_y - psi_R S_R > S_0spool, between its stops."),
             ("(9.46)", "S_y = m_spool a_car + psi_y (S_0 - beta_k (dq_a/dt)^2)."),
             ("energy", "E_stored = S^2/(2 k*) + the gas's Pi(q_a) (9.4); E_abs = W - E_stored."),

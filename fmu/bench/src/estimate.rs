@@ -15,16 +15,22 @@ fn number(name: &'static str, help: &'static str) -> Arg {
     Arg::new(name).long(name).value_name("NUMBER").value_parser(clap::value_parser!(f64)).allow_negative_numbers(true).help(help)
 }
 
+/// The gear's source (an FMU or a preset of Table 9.1) and `--json`, alike in every
+/// subcommand.
+fn with_gear(c: Command, uses: &str) -> Command {
+    c.arg(
+        Arg::new("fmu")
+            .value_name("FMU")
+            .value_parser(clap::value_parser!(PathBuf))
+            .help(format!("An ApproximatedHydroGasGear FMU: its {uses}")),
+    )
+    .arg(Arg::new("preset").long("preset").value_name("NAME").help("A preset of Table 9.1: GA-100, GA-100-elastic, GA-500"))
+    .arg(Arg::new("json").long("json").action(ArgAction::SetTrue).help("One JSON object, SI units"))
+}
+
 pub fn command() -> Command {
-    let collision = Command::new("collision")
+    let collision = with_gear(Command::new("collision"), "S_0, r, n, p_2")
         .about("Largest force and compression of a car collision through hydro-gas gears, (9.10)-(9.17)")
-        .arg(
-            Arg::new("fmu")
-                .value_name("FMU")
-                .value_parser(clap::value_parser!(PathBuf))
-                .help("An ApproximatedHydroGasGear FMU: its S_0, r, n, p_2"),
-        )
-        .arg(Arg::new("preset").long("preset").value_name("NAME").help("A preset of Table 9.1: GA-100, GA-100-elastic, GA-500"))
         .arg(number("mass", "Mass of each of two equal cars [kg]"))
         .arg(number("mass-1", "Mass of car 1 [kg]"))
         .arg(number("mass-2", "Mass of car 2 [kg]"))
@@ -36,20 +42,11 @@ pub fn command() -> Command {
                 .value_name("C1,C2,...")
                 .allow_hyphen_values(true)
                 .help("A general dissipation phi(v) = C1 v + C2 v^2 + ... of one gear's rate in place of (9.9)'s p_2 v^2, solved by (9.3)-(9.7); xi*phi on release"),
-        )
-        .arg(Arg::new("json").long("json").action(ArgAction::SetTrue).help("One JSON object, SI units"));
-    let train = Command::new("train")
+        );
+    let train = with_gear(Command::new("train"), "S_0, r, p_2")
         .about("Hydraulic resistance p_2 of hydro-gas gears for trains, (9.42)-(9.43), against the shunting optimum (9.17)")
-        .arg(
-            Arg::new("fmu")
-                .value_name("FMU")
-                .value_parser(clap::value_parser!(PathBuf))
-                .help("An ApproximatedHydroGasGear FMU: its S_0, r, p_2"),
-        )
-        .arg(Arg::new("preset").long("preset").value_name("NAME").help("A preset of Table 9.1: GA-100, GA-100-elastic, GA-500"))
         .arg(number("mass", "Mass of a car [kg]").required(true))
-        .arg(number("front-cars", "Width n_f of the compression wave's front to lay p_2 out for [cars] [default: 3]"))
-        .arg(Arg::new("json").long("json").action(ArgAction::SetTrue).help("One JSON object, SI units"));
+        .arg(number("front-cars", "Width n_f of the compression wave's front to lay p_2 out for [cars] [default: 3]"));
     Command::new("estimate")
         .about("Closed-form estimates of monograph chapter 9")
         .subcommand_required(true)

@@ -61,9 +61,12 @@ fn random_paths(id: &str, reals: &[(&str, f64)], ints: &[(&str, i32)], h: f64) -
     (identity, trapezoid)
 }
 
+/// An FMU, its Real and Integer settings.
+type Case = (&'static str, Vec<(&'static str, f64)>, Vec<(&'static str, i32)>);
+
 #[test]
 fn the_new_options_keep_the_energy_balance_on_random_paths() {
-    let cases: [(&str, Vec<(&str, f64)>, Vec<(&str, i32)>); 6] = [
+    let cases: [Case; 6] = [
         ("HydroGasGear_GA500", vec![], vec![("gas_law", 5)]),
         ("HydroGasGear_GA500", vec![], vec![("channel_form", 1)]),
         ("HydroGasGear_GA500", vec![], vec![("arrangement", 1)]),

@@ -18,6 +18,12 @@ fn approx(i: usize) -> Approx {
 const GA100: usize = 0;
 const GA500: usize = 2;
 
+/// k_liquid that makes the liquid's pretension zone (S_0/k_liquid, 0.31 mm by default)
+/// negligible (1e-8 m), for comparing (9.9) itself with the closed forms of the same
+/// equation of motion, which have no liquid. With the default zone a 1.2 m/s collision's
+/// peak moves by −6.0e-4 and its stroke by −4.1e-4 (−2.1e-4 and −4e-5 at 2.5 m/s).
+const RIGID_LIQUID: f64 = 1e13;
+
 fn liquid(i: usize) -> Option<Liquid> {
     Some(Liquid { k: 320e6, stroke: PRESETS[i].stroke })
 }
@@ -137,7 +143,7 @@ fn fmu_collisions_match_the_closed_forms() {
         let e = estimate(&a, 85e3, v0 / 2.0, None);
         let mut peaks = vec![];
         for h in [1e-3, 1e-5] {
-            let mut s = Slave::ready(&lib, "collision", &[], &[]).unwrap();
+            let mut s = Slave::ready(&lib, "collision", &[(vr("k_liquid"), RIGID_LIQUID)], &[]).unwrap();
             let (mut peak, mut q_max) = (0.0f64, 0.0f64);
             let c = collision_observed(&mut s, 85e3, 85e3, v0, h, 1.0, false, |s, _, f| {
                 peak = peak.max(-f);
@@ -170,6 +176,7 @@ fn fmu_collisions_match_the_closed_forms() {
     // The bench's collision master, one gear per car.
     let mut gear = common::device(meta.model_identifier);
     gear.set("n_gears", 1.0).unwrap();
+    gear.set("k_liquid", RIGID_LIQUID).unwrap();
     let p = certify::collision::CarCollision { hammer_mass: 85e3, test_mass: 85e3, ..Default::default() };
     let (im, _) = certify::collision::impact(&gear, &gear, &p, None, 2.5, false, None).unwrap();
     let e = estimate(&a, 85e3, 1.25, None);
@@ -293,7 +300,7 @@ fn power_characteristic_9_14() {
     let lib = common::load(meta);
     let a = approx(GA500);
     let vr = |n: &str| meta.vr(n).unwrap();
-    let mut s = Slave::ready(&lib, "characteristic", &[], &[]).unwrap();
+    let mut s = Slave::ready(&lib, "characteristic", &[(vr("k_liquid"), RIGID_LIQUID)], &[]).unwrap();
     let (mut q_top, mut worst, mut samples) = (0.0f64, [0.0f64; 2], [0usize; 2]);
     collision_observed(&mut s, 85e3, 85e3, 2.5, 1e-5, 1.0, true, |s, _, f| {
         let q = s.get_real(&[vr("q_gear")])?.1[0];
@@ -450,7 +457,8 @@ fn the_fmu_rebounds_at_the_speed_of_9_5() {
     let lib = common::load(meta);
     let a = approx(GA500);
     for v0 in [1.0, 2.0, 3.0] {
-        let mut s = Slave::ready(&lib, &format!("rebound-{v0}"), &[], &[(meta.vr("arrangement").unwrap(), 1)]).unwrap();
+        let rigid = [(meta.vr("k_liquid").unwrap(), RIGID_LIQUID)];
+        let mut s = Slave::ready(&lib, &format!("rebound-{v0}"), &rigid, &[(meta.vr("arrangement").unwrap(), 1)]).unwrap();
         let c = railfmu::import::collision(&mut s, 85e3, 85e3, v0, 1e-5, 2.0).unwrap();
         let e = estimate(&a, 85e3, v0 / 2.0, None);
         let v1 = 2.0 * rebound_speed(&a, 85e3, e.q_m);

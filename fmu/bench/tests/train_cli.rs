@@ -229,7 +229,10 @@ fn example(file: &str, duration: Option<&str>) -> String {
 /// wave); the full GA-500's through the traction start. Each coupling's travel stays
 /// within its two gears' strokes and their liquid's compression, the couplings carry
 /// the pull (coupling 1 about F*M_behind/M), and the energy balances as the other
-/// trains' do: the master's scheme term aside, to rounding.
+/// trains' do: within 1e-5 (measured 3.0e-8 and −1.6e-6), the master's scheme term aside
+/// to rounding. (Before the approximated gear's liquid took its pretension, its force
+/// jumped by 2·S₀ at q = 0 and the couplings at rest chattered across it at ±S₀: the
+/// balance was −1.5e-5.)
 #[test]
 fn gas_gear_trains_pull_and_brake_together() {
     let trains =
@@ -252,7 +255,7 @@ fn gas_gear_trains_pull_and_brake_together() {
         let liquid = 2.0 * tension.max(comp) / 320e6;
         assert!(ext > 0.01 && ext <= strokes + liquid, "{file}: a coupling extended {ext} m (strokes {strokes} m)");
         assert!(clo <= strokes + liquid, "{file}: a coupling closed {clo} m");
-        assert!(balance.abs() <= 3e-5, "{file}: energy balance {balance}");
+        assert!(balance.abs() <= 1e-5, "{file}: energy balance {balance}");
         assert!(beyond.abs() <= 1e-11, "{file}: balance beyond the scheme {beyond}");
     }
 }

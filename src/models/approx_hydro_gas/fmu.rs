@@ -187,6 +187,11 @@ alpha_2 = (2 p_2 S_0/(m n r))^(1/(n-1)), phi_10 = p_2 v_10^2.",
                 ),
                 ("(9.14)", "Along a collision: S = S_R (1 + phi_10)^xi_1 exp(xi_1 (1 - (1 - r q)^(1-n))/alpha_1), xi_1 = 1 compressing, -xi released."),
                 ("(9.15)-(9.16)", "q* = q + (S - |q|/Delta (S - S_0 (1 - r q)^-n))/k_lq."),
+                (
+                    "pretension",
+                    "The liquid takes the pretension before the plunger moves: S = k_lq u for u < S_0/k_lq (0.31 mm for the GA-500), (9.9) at \
+q = u - S_0/k_lq beyond, so the force passes through 0 continuously and a coupling at rest holds any force between -S_0 and S_0.",
+                ),
                 ("(9.17)", "Optimal p_2 = 0.5 m r / S_0."),
                 ("(9.18)", "beta_mode 1: S = S_R(q) + beta(q) v_1|v_1| (xi beta on release), beta(q) linear in a table of up to 6 points."),
                 ("(9.24)", "beta_mode 2: beta_opt(q) = 0.5 m (1 - S_R(q)/S_bar)/(q_bar - q): the collision (9.23) 0.5 m V_bar = S_bar q_bar taken at the constant force S_bar over the stroke q_bar (needs S_R(q_bar) <= S_bar); in series with element k: k_k (u - x) = S_R(x) + beta_opt(x) dx/dt |dx/dt| (xi beta_opt returning), the plunger x at rest on its stop at q_bar, implicit midpoint sub-steps of 20 us."),
@@ -283,22 +288,41 @@ impl ApproximatedHydroGasGear {
         }
     }
 
-    /// Gear force [N] (compression positive) and stored energy of one gear at q_g.
-    fn gear(&self, q: f64, v: f64) -> (f64, f64) {
+    /// The compression the liquid takes before the plunger moves: (9.15)'s liquid, loaded
+    /// up to the pretension S₀ while the pretension holds the plunger on its stop.
+    fn pretension_zone(&self) -> f64 {
+        self.a.s0 / self.liquid.k
+    }
+
+    /// The plunger's compression q of (9.9) at the gear's compression u (beta_mode 0, 1):
+    /// u less the liquid's pretension zone, up to the stroke.
+    fn plunger_at(&self, u: f64) -> f64 {
+        (u - self.pretension_zone()).clamp(0.0, self.stroke)
+    }
+
+    /// Gear force [N] (compression positive) and stored energy of one gear at its
+    /// compression u. The liquid carries the pretension first (S = k_lq·u for u below
+    /// S₀/k_lq, 0.3 mm for the GA-500), so that the force passes through 0 continuously:
+    /// a coupling at rest holds any force between −S₀ and S₀ (a jump of 2·S₀ at q = 0
+    /// made it chatter across it, ±S₀ at every step). Beyond it (9.9) at the plunger's q.
+    fn gear(&self, u: f64, v: f64) -> (f64, f64) {
         if let Some(series) = &self.series {
-            return (series.force(q, self.x), series.stored(q, self.x));
+            return (series.force(u, self.x), series.stored(u, self.x));
         }
-        if q <= 0.0 {
-            // (9.9)'s sign q: a gear not compressed carries nothing (its pre-tension holds
-            // the plunger on its stop inside the housing).
+        let zone = self.pretension_zone();
+        let liquid = 0.5 * self.a.s0 * zone;
+        if u <= 0.0 {
             (0.0, 0.0)
-        } else if q <= self.stroke {
-            (self.resistance.force(&self.a, q, v), self.a.gas_energy(q))
+        } else if u <= zone {
+            (self.liquid.k * u, 0.5 * self.liquid.k * u * u)
+        } else if u - zone <= self.stroke {
+            let q = u - zone;
+            (self.resistance.force(&self.a, q, v), liquid + self.a.gas_energy(q))
         } else {
-            let d = q - self.stroke;
+            let d = u - zone - self.stroke;
             (
                 self.a.gas_force(self.stroke) + self.k_k * d,
-                self.a.gas_energy(self.stroke) + self.a.gas_force(self.stroke) * d + 0.5 * self.k_k * d * d,
+                liquid + self.a.gas_energy(self.stroke) + self.a.gas_force(self.stroke) * d + 0.5 * self.k_k * d * d,
             )
         }
     }
@@ -316,6 +340,14 @@ impl CouplingModel for ApproximatedHydroGasGear {
             return Err(format!("r*stroke = {} * {stroke}: must be < 1 (the gas volume would vanish)", a.r));
         }
         let n_gears = values[N_GEARS];
+        if a.s0 / values[K_LIQUID] >= 0.5 * stroke {
+            return Err(format!(
+                "k_liquid = {} N/m: the liquid would take the pretension S_0 = {} N over {:.4} m, more than half the stroke {stroke} m",
+                values[K_LIQUID],
+                a.s0,
+                a.s0 / values[K_LIQUID]
+            ));
+        }
         let resistance = Self::resistance(values, &a, stroke)?;
         // (9.24)'s β grows without bound at q̄: there the plunger stands on its stop.
         let stroke = if let Resistance::Optimal { stroke: q_bar, .. } = resistance { q_bar } else { stroke };
@@ -359,8 +391,7 @@ impl CouplingModel for ApproximatedHydroGasGear {
         let v = -inputs[coupling::V] / self.n_gears;
         let (q0, n) = (self.q, self.n_gears);
         // The work is the stored energy's change (gas and stop) plus the hydraulic part.
-        let lo_hi = |q: f64| q.min(self.stroke);
-        let (a0, a1) = (lo_hi(q0), lo_hi(q1));
+        let (a0, a1) = (self.plunger_at(q0), self.plunger_at(q1));
         let gas_part = self.a.gas_energy(a1) - self.a.gas_energy(a0);
         // The hydraulic part ∫(S − S_R) dq: exact for (9.9) along the linear path at the
         // constant rate v, Simpson for (9.18); its terms share one sign, so it is ≥ 0.
@@ -394,7 +425,7 @@ impl CouplingModel for ApproximatedHydroGasGear {
             values,
             &coupling::Outputs { force: -s, work: self.absorbed + stored, absorbed: self.absorbed, power: self.power, stored },
         );
-        let q_gear = if self.series.is_some() { self.x } else { self.q };
+        let q_gear = if self.series.is_some() { self.x } else { self.plunger_at(self.q) };
         let q = q_gear.min(self.stroke);
         let s_r = self.a.gas_force(q);
         values[S_R] = s_r;

@@ -3,8 +3,13 @@
 mod tests {
     use super::super::*;
 
+    /// The GA-500's defaults with the liquid rigid (its pretension zone S_0/k_liquid 1e-25 m,
+    /// beyond what the FMU's range lets a host set): the checks below are of (9.9) and
+    /// (9.18) themselves, to 1e-9.
     fn defaults() -> Vec<f64> {
-        VARS[2].iter().map(|v| v.start).collect()
+        let mut v: Vec<f64> = VARS[2].iter().map(|v| v.start).collect();
+        v[K_LIQUID] = 1e30;
+        v
     }
 
     #[test]

@@ -81,6 +81,16 @@ pub fn report(text: &str, path: &Path) -> Result<(Report, Map<String, serde_json
     rep.figure("max_force_excess", "(largest force - F1)/F0", (peak - r.f1) / r.f0, "", "", 1.0);
     let not_seen = "the front did not pass the middle of the train within the run (lengthen the train or the run)";
     match front_width(&run) {
+        // Narrower than a car the chain does not resolve a width: the front is a jump
+        // from one coupling to the next (a shock), or the gears stand closed.
+        Some((w, _)) if w < 1.0 => rep.undetermined(
+            "front_width",
+            "front width measured",
+            "",
+            "",
+            1.0,
+            &format!("the front is narrower than one car ({w:.3} cars between its 5 % and 95 % levels): a jump from one coupling to the next, which a chain of cars does not resolve"),
+        ),
         Some((w, t)) => rep.figure("front_width", &format!("front width measured (5-95 % of c1...c2, t = {t:.2} s)"), w, "", "", 1.0),
         None => rep.undetermined("front_width", "front width measured", "", "", 1.0, not_seen),
     }

@@ -284,4 +284,14 @@ fn the_rod_start_reports_the_front_width_and_speed() {
     let (v, _) = run_train("rod_spring", &toml);
     let f = &v["figures"]["front_width_9_42"];
     assert!(f["value"].is_null() && f["reason"].as_str().unwrap().contains("(9.9)"), "{f}");
+    // R-2P gears driven to their closure (F1 + F0 = 1.3 MN at the stroke): the "front"
+    // between the 5 % and 95 % levels is 0.005 cars, no width a chain resolves, so it is
+    // not determined, with the reason.
+    let toml = format!(
+        "step = 2e-4\nduration = 5.0\nrecord = 0.005\n[gear]\nfmu = \"{}\"\n[rod_start]\ncars = 40\ncar_mass = 85e3\nf1 = 0.5e6\nf0 = 0.8e6\nrise = 1.0\n",
+        fmu("DraftGear_R2P_Static")
+    );
+    let (v, _) = run_train("rod_r2p", &toml);
+    let f = &v["figures"]["front_width"];
+    assert!(f["value"].is_null() && f["reason"].as_str().unwrap().contains("narrower than one car"), "{f}");
 }

@@ -84,6 +84,44 @@ pub fn simpson(a: f64, b: f64, m: usize, mut f: impl FnMut(f64) -> f64) -> f64 {
     }
 }
 
+/// The point where `left` turns false on [lo, hi] (`left(lo)` assumed true), to the
+/// resolution of f64.
+pub fn bisect(mut lo: f64, mut hi: f64, mut left: impl FnMut(f64) -> bool) -> f64 {
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if mid <= lo || mid >= hi {
+            break;
+        }
+        if left(mid) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// ∫ₐᵇ f by adaptive Simpson to the absolute tolerance `tol` (at most `depth` halvings):
+/// for an integrand that grows without bound near an end, where a fixed grid is poor.
+pub fn adaptive_simpson(f: &dyn Fn(f64) -> f64, a: f64, b: f64, tol: f64, depth: u32) -> f64 {
+    simpson_panel(f, a, b, [f(a), f(0.5 * (a + b)), f(b)], tol, depth)
+}
+
+/// One panel of [`adaptive_simpson`] with the values at a, the middle and b.
+fn simpson_panel(f: &dyn Fn(f64) -> f64, a: f64, b: f64, [fa, fm, fb]: [f64; 3], tol: f64, depth: u32) -> f64 {
+    let m = 0.5 * (a + b);
+    let (flm, frm) = (f(0.5 * (a + m)), f(0.5 * (m + b)));
+    let whole = (b - a) / 6.0 * (fa + 4.0 * fm + fb);
+    let left = (m - a) / 6.0 * (fa + 4.0 * flm + fm);
+    let right = (b - m) / 6.0 * (fm + 4.0 * frm + fb);
+    let diff = left + right - whole;
+    if depth == 0 || diff.abs() <= 15.0 * tol {
+        left + right + diff / 15.0
+    } else {
+        simpson_panel(f, a, m, [fa, flm, fm], 0.5 * tol, depth - 1) + simpson_panel(f, m, b, [fm, frm, fb], 0.5 * tol, depth - 1)
+    }
+}
+
 /// Variable-step BDF2 for y' = f(y): `y₁ − y₀ = c·(y₀ − y₋₁) + γ·h·f(y₁)`, with
 /// ω = h/h_last the ratio to the step before: (c, γ) = (ω²/(1 + 2ω), (1 + ω)/(1 + 2ω)).
 pub fn bdf2_coefficients(omega: f64) -> (f64, f64) {

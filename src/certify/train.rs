@@ -69,11 +69,16 @@ pub fn static_compression(d: &Device, force: f64) -> Result<f64, String> {
 
 /// Runs the train start on `cars` cars coupled by instances of `d`.
 pub fn run(d: &Device, p: &RodStart) -> Result<TrainRun, String> {
-    if p.cars < 2 || p.car_mass <= 0.0 || p.step <= 0.0 || p.f1 <= 0.0 {
-        return Err(format!(
-            "train: {} cars of {} kg, step {} s, F1 {} N: need 2 cars or more, positive masses, step and F1",
-            p.cars, p.car_mass, p.step, p.f1
-        ));
+    if p.cars < 2 {
+        return Err(format!("cars = {}: a train start needs 2 cars or more", p.cars));
+    }
+    for (name, x) in [("car_mass", p.car_mass), ("f1", p.f1), ("f0", p.f0), ("step", p.step), ("duration", p.duration)] {
+        if !(x > 0.0 && x.is_finite()) {
+            return Err(format!("{name} = {x}: must be > 0 and finite"));
+        }
+    }
+    if !(p.rise >= 0.0 && p.rise.is_finite()) {
+        return Err(format!("rise = {}: must be >= 0 and finite", p.rise));
     }
     let [vq, ..] = d.check_interface()?;
     let (c1, c2) = (static_compression(d, p.f1)?, static_compression(d, p.f1 + p.f0)?);

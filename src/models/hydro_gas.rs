@@ -88,7 +88,7 @@ const VARIABLES: [Variable; N_VARS] = coupling::with_net_absorbed(coupling::tabl
         2,
         0,
         5,
-        "Gas law of both chambers: 0 ideal, 1 nitrogen Table 5.1 (7.1) (-50...+50 degC), 2 approximation (8.40) (-46...+484 degC, to 136 MPa: the default, it covers the states a collision reaches), 3 Van der Waals, 4 Dieterici (7.2), 5 the choice at each moment of chapters 5 and 7 (ideal, Van der Waals, Dieterici by V against nu*b, blended across each switch)",
+        "Gas law of both chambers: 0 ideal, 1 nitrogen Table 5.1 (7.1) (-50...+50 degC), 2 approximation (8.40) (-50...+483 degC as the text states it, to 136 MPa: the default, it covers the states a collision reaches), 3 Van der Waals, 4 Dieterici (7.2), 5 the choice at each moment of chapters 5 and 7 (ideal, Van der Waals, Dieterici by V against nu*b, blended across each switch)",
     ),
     Variable::integer_parameter(
         "thermal",
@@ -272,6 +272,7 @@ fn orifices(values: &[f64]) -> Result<Option<(f64, BetaTable)>, String> {
 pub fn member(values: &[f64]) -> Result<Member, String> {
     let f0 = values[AREA];
     let (t_fill, t_start) = (values[T_FILL], values[T_START]);
+    let orifices = orifices(values)?;
     let mut chambers = Vec::new();
     for (i, c) in CHAMBERS.iter().enumerate() {
         let (r, stroke) = (values[c.r], values[c.stroke]);
@@ -300,7 +301,7 @@ pub fn member(values: &[f64]) -> Result<Member, String> {
                 ));
             }
         }
-        let (beta, profile) = match orifices(values)? {
+        let (beta, profile) = match orifices {
             // (6.5): the channels by their orifice areas.
             Some((factor, _)) if i == 0 => (factor / values[F_1].powi(2), None),
             Some((factor, area)) => (factor / area.value(0.0).powi(2), Some(Profile::Orifice { area, factor })),

@@ -51,23 +51,23 @@ pub struct Yoke<M> {
 }
 
 impl<M> Yoke<M> {
-    /// The wrapped model.
-    pub fn inner(&self) -> &M {
-        &self.inner
-    }
-
     /// −1 where the inputs `q` must be mirrored for the single-acting model, else 1.
     fn factor(&self, q: f64) -> f64 {
-        if self.both && q > 0.0 {
-            -1.0
-        } else {
-            1.0
-        }
+        mirror(self.both, q)
     }
 
     fn mirrored(&self, inputs: &[f64]) -> Vec<f64> {
         let f = self.factor(inputs[0]);
         inputs.iter().map(|x| f * x).collect()
+    }
+}
+
+/// −1 where a yoke (`both`) mirrors the inputs at `q`, else 1.
+fn mirror(both: bool, q: f64) -> f64 {
+    if both && q > 0.0 {
+        -1.0
+    } else {
+        1.0
     }
 }
 
@@ -84,7 +84,7 @@ impl<M: CouplingModel + std::fmt::Debug> CouplingModel for Yoke<M> {
         let m = meta::<M>();
         let both = m.vr("arrangement").is_none_or(|vr| values[vr as usize] == 0.0);
         let last: Vec<f64> = m.inputs().map(|i| values[i]).collect();
-        let f = if both && values[coupling::Q] > 0.0 { -1.0 } else { 1.0 };
+        let f = mirror(both, values[coupling::Q]);
         let mut start = values.to_vec();
         for i in m.inputs() {
             start[i] *= f;

@@ -41,9 +41,9 @@ struct Rod {
     rise: f64,
 }
 
-/// Runs the rod start of the file's text; the report and the settings to write.
-pub fn report(text: &str, path: &Path) -> Result<(Report, Map<String, serde_json::Value>), String> {
-    let file: RodFile = toml::from_str(text).map_err(|e| format!("{}: {e}", path.display()))?;
+/// Runs the rod start of the file `path`, parsed; the report and the settings to write.
+pub fn report(table: toml::Table, path: &Path) -> Result<(Report, Map<String, serde_json::Value>), String> {
+    let file: RodFile = table.try_into().map_err(|e| format!("{}: {e}", path.display()))?;
     let base = path.parent().unwrap_or(Path::new("."));
     let fmu = if file.gear.fmu.is_absolute() { file.gear.fmu.clone() } else { base.join(&file.gear.fmu) };
     let mut d = Device::open(&fmu)?;
@@ -51,19 +51,8 @@ pub fn report(text: &str, path: &Path) -> Result<(Report, Map<String, serde_json
         d.set(n, *v).map_err(|e| format!("{}: {e}", fmu.display()))?;
     }
     let r = &file.rod_start;
-    for (name, x) in [("car_mass", r.car_mass), ("f1", r.f1), ("f0", r.f0), ("step", file.step), ("duration", file.duration)] {
-        if !(x > 0.0 && x.is_finite()) {
-            return Err(format!("{name} = {x}: must be > 0 and finite"));
-        }
-    }
-    if !(r.rise >= 0.0 && r.rise.is_finite()) {
-        return Err(format!("rise = {}: must be >= 0", r.rise));
-    }
-    let every = match file.record {
-        Some(x) if !(x > 0.0 && x.is_finite()) => return Err(format!("record = {x} s: must be > 0 and finite")),
-        Some(x) => (x / file.step).round().max(1.0) as usize,
-        None => (0.01 / file.step).round().max(1.0) as usize,
-    };
+    let every = crate::train::record_every(file.record, file.step)?;
+    // The numbers are checked by the rod start itself.
     let p =
         RodStart { cars: r.cars, car_mass: r.car_mass, f1: r.f1, f0: r.f0, rise: r.rise, step: file.step, duration: file.duration, every };
     let run = run(&d, &p)?;

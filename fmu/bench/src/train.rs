@@ -108,6 +108,15 @@ fn head() -> f64 {
     500.0
 }
 
+/// Steps between records for a file's `record` [s] (default 10 ms) at its `step`.
+pub(crate) fn record_every(record: Option<f64>, step: f64) -> Result<usize, String> {
+    match record {
+        Some(r) if !r.is_finite() || r <= 0.0 => Err(format!("record = {r} s: must be > 0 and finite")),
+        Some(r) => Ok((r / step).round().max(1.0) as usize),
+        None => Ok((0.01 / step).round().max(1.0) as usize),
+    }
+}
+
 /// The train of a file, its devices opened and set (relative FMU paths from the file's
 /// folder).
 fn build(file: &TrainFile, base: &Path) -> Result<Train, String> {
@@ -160,11 +169,7 @@ fn build(file: &TrainFile, base: &Path) -> Result<Train, String> {
             }
         })
         .collect();
-    let every = match file.record {
-        Some(r) if !r.is_finite() || r <= 0.0 => return Err(format!("record = {r} s: must be > 0 and finite")),
-        Some(r) => (r / file.step).round().max(1.0) as usize,
-        None => (0.01 / file.step).round().max(1.0) as usize,
-    };
+    let every = record_every(file.record, file.step)?;
     Ok(Train {
         vehicles,
         links,
@@ -186,12 +191,12 @@ pub fn run(m: &ArgMatches) -> Result<PathBuf, String> {
     let value: toml::Table = toml::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
     if value.contains_key("rod_start") {
         crate::check_out(&out)?;
-        let (mut report, config) = crate::rod::report(&text, path)?;
+        let (mut report, config) = crate::rod::report(value, path)?;
         crate::write_folder(&out, |dir| crate::write(&mut report, dir, config))?;
         print!("{}", crate::summary(&report));
         return Ok(out);
     }
-    let file: TrainFile = toml::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+    let file: TrainFile = value.try_into().map_err(|e| format!("{}: {e}", path.display()))?;
     let base = path.parent().unwrap_or(Path::new("."));
     let train = build(&file, base)?;
     train.check()?;

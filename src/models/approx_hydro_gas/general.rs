@@ -45,41 +45,13 @@ fn big_phi(phi: &dyn Fn(f64) -> f64, v: f64) -> f64 {
 fn big_phi_release(phi: &dyn Fn(f64) -> f64, v: f64) -> f64 {
     let f = |x: f64| x / (1.0 + phi(x));
     let rough = crate::numeric::simpson(0.0, v, 16, f).abs().max(1e-300);
-    adaptive_simpson(&f, 0.0, v, f(0.0), f(0.5 * v), f(v), 1e-11 * rough, 40)
+    crate::numeric::adaptive_simpson(&f, 0.0, v, 1e-11 * rough, 40)
 }
 
-/// One panel of adaptive Simpson on [a, b] with the values at a, the middle and b.
-#[allow(clippy::too_many_arguments)]
-fn adaptive_simpson(f: &dyn Fn(f64) -> f64, a: f64, b: f64, fa: f64, fm: f64, fb: f64, tol: f64, depth: u32) -> f64 {
-    let m = 0.5 * (a + b);
-    let (lm, rm) = (0.5 * (a + m), 0.5 * (m + b));
-    let (flm, frm) = (f(lm), f(rm));
-    let whole = (b - a) / 6.0 * (fa + 4.0 * fm + fb);
-    let left = (m - a) / 6.0 * (fa + 4.0 * flm + fm);
-    let right = (b - m) / 6.0 * (fm + 4.0 * frm + fb);
-    let diff = left + right - whole;
-    if depth == 0 || diff.abs() <= 15.0 * tol {
-        left + right + diff / 15.0
-    } else {
-        adaptive_simpson(f, a, m, fa, flm, fm, 0.5 * tol, depth - 1) + adaptive_simpson(f, m, b, fm, frm, fb, 0.5 * tol, depth - 1)
-    }
-}
-
-/// Bisection for the x in [lo, hi] where `f` changes sign from `f(lo)`'s.
-fn bisect(mut lo: f64, mut hi: f64, f: impl Fn(f64) -> f64) -> f64 {
+/// The x in [lo, hi] where `f` changes sign from `f(lo)`'s ([`crate::numeric::bisect`]).
+fn sign_change(lo: f64, hi: f64, f: impl Fn(f64) -> f64) -> f64 {
     let side = f(lo) > 0.0;
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if (f(mid) > 0.0) == side {
-            lo = mid
-        } else {
-            hi = mid
-        }
-        if hi - lo <= 1e-15 * hi.abs().max(1e-300) {
-            break;
-        }
-    }
-    0.5 * (lo + hi)
+    crate::numeric::bisect(lo, hi, |x| (f(x) > 0.0) == side)
 }
 
 /// (9.3)-(9.7) for the gas force of `a` ((9.9)'s S_R) and the dissipation `d`, one gear
@@ -88,14 +60,14 @@ pub fn collision(a: &Approx, d: &Dissipation, m: f64, v0: f64) -> General {
     let q_top = (1.0 - 1e-9) / a.r;
     let phi0 = big_phi(d.compressing, v0);
     // (9.3): Π(q_m) = m·Φ(v₀), Π in closed form.
-    let q_m = bisect(0.0, q_top, |q| a.gas_energy(q) - m * phi0);
+    let q_m = sign_change(0.0, q_top, |q| a.gas_energy(q) - m * phi0);
     // The speed at q along the compression: Φ(v) = Φ(v₀) − Π(q)/m.
     let speed_at = |q: f64| {
         let target = phi0 - a.gas_energy(q) / m;
         if target <= 0.0 {
             0.0
         } else {
-            bisect(0.0, v0, |v| big_phi(d.compressing, v) - target)
+            sign_change(0.0, v0, |v| big_phi(d.compressing, v) - target)
         }
     };
     let force = |q: f64| a.gas_force(q) * (1.0 + (d.compressing)(speed_at(q)));
@@ -115,16 +87,19 @@ pub fn collision(a: &Approx, d: &Dissipation, m: f64, v0: f64) -> General {
     } else if slope(q_end) >= 0.0 {
         (q_m, force(q_end))
     } else {
-        let q_s = bisect(0.0, q_end, slope);
+        let q_s = sign_change(0.0, q_end, slope);
         (q_s, force(q_s))
     };
     // (9.5): m·Φ_r(v₁) = Π(q_m) on the release branch, below the speed at which the
     // release branch's 1 + φ reaches 0 (Φ_r grows without bound there).
     let pi_m = a.gas_energy(q_m);
     let alive = |v: f64| 1.0 + (d.releasing)(v) > 0.0;
-    let cut = if alive(1e3) { 1e3 } else { bisect(0.0, 1e3, |v| if alive(v) { 1.0 } else { -1.0 }) * (1.0 - 1e-9) };
-    let v1 =
-        if m * big_phi_release(d.releasing, cut) <= pi_m { cut } else { bisect(0.0, cut, |v| m * big_phi_release(d.releasing, v) - pi_m) };
+    let cut = if alive(1e3) { 1e3 } else { crate::numeric::bisect(0.0, 1e3, alive) * (1.0 - 1e-9) };
+    let v1 = if m * big_phi_release(d.releasing, cut) <= pi_m {
+        cut
+    } else {
+        sign_change(0.0, cut, |v| m * big_phi_release(d.releasing, v) - pi_m)
+    };
     General { q_m, q_s, s_m, v1, eta: 1.0 - (v1 / v0).powi(2) }
 }
 

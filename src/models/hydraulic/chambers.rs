@@ -46,7 +46,7 @@ use super::compressibility;
 use super::rear::{Rear, RearEnd};
 use crate::gas::{GasSpec, GasState};
 use crate::models::beta_table::BetaTable;
-use crate::numeric::Substep;
+use crate::numeric::{bisect, Substep};
 use crate::thermal::{ThermalNode, ThermalParams};
 
 /// A chamber's return mechanism.
@@ -889,21 +889,4 @@ fn root_decreasing(mut lo: f64, mut hi: f64, guess: f64, mut f: impl FnMut(f64) 
         x = next;
     }
     x
-}
-
-/// The point where `left` turns false on [lo, hi] (`left(lo)` assumed true), to the
-/// resolution of f64.
-fn bisect(mut lo: f64, mut hi: f64, mut left: impl FnMut(f64) -> bool) -> f64 {
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if mid <= lo || mid >= hi {
-            break;
-        }
-        if left(mid) {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    0.5 * (lo + hi)
 }

@@ -95,19 +95,10 @@ impl GasLaw for Switched {
     fn moles(&self, p: f64, v: f64, t: f64) -> Result<f64, GasError> {
         // p rises with ν at fixed V and T (above the critical temperature): bisection
         // below the co-volume's ν = V/b₅/₃.
-        let (mut lo, mut hi) = (0.0, v / DIETERICI_N2.b * (1.0 - 1e-12));
-        for _ in 0..200 {
-            let mid = 0.5 * (lo + hi);
-            if self.pressure(mid, v, t)? > p {
-                hi = mid
-            } else {
-                lo = mid
-            }
-            if hi - lo <= 1e-15 * hi {
-                break;
-            }
-        }
-        Ok(0.5 * (lo + hi))
+        let hi = v / DIETERICI_N2.b * (1.0 - 1e-12);
+        // The state's domain (V, T) once; inside the bracket every ν is a gas.
+        self.pressure(0.5 * hi, v, t)?;
+        Ok(crate::numeric::bisect(0.0, hi, |n| self.pressure(n, v, t).is_ok_and(|x| x <= p)))
     }
     fn covolume(&self) -> f64 {
         DIETERICI_N2.b
